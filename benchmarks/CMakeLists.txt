@@ -1,0 +1,15 @@
+# Benchmarks: separate executables that print figures and JSON; never run by ctest.
+# Run with cmake/scripts/bench.sh (Release build).
+function(qaview_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE qaview::qaview)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
+  target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  qaview_set_warnings(${name})
+endfunction()
+
+foreach(module topology visibility language)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,35 @@
+# Finds every dependency from its Debian package. A missing one stops configure
+# with the name of the package to install (cmake/scripts/install-deps.sh does it).
+include_guard(GLOBAL)
+
+macro(qaview_require name package)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR "qaview: dependency '${name}' not found. "
+      "Install the Debian package '${package}' (apt-get install ${package}), "
+      "or run cmake/scripts/install-deps.sh as root.")
+  endif()
+endmacro()
+
+qaview_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
+qaview_require(octomap liboctomap-dev)
+qaview_require(embree libembree-dev 3)
+qaview_require(CGAL libcgal-dev)
+qaview_require(Boost libboost-program-options-dev COMPONENTS program_options)
+qaview_require(yaml-cpp libyaml-cpp-dev)
+qaview_require(nlohmann_json nlohmann-json3-dev)
+qaview_require(SQLite3 libsqlite3-dev)
+qaview_require(PNG libpng-dev)
+qaview_require(TBB libtbb-dev)
+qaview_require(Threads libc6-dev)
+if(QAVIEW_BUILD_TESTS)
+  qaview_require(Catch2 catch2)
+endif()
+
+# OctoMap ships variables, not an imported target: wrap them in one.
+if(NOT TARGET qaview_octomap)
+  add_library(qaview_octomap INTERFACE IMPORTED)
+  set_target_properties(qaview_octomap PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${OCTOMAP_INCLUDE_DIRS}"
+    INTERFACE_LINK_LIBRARIES "${OCTOMAP_LIBRARIES}")
+endif()

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// A small RGB raster with the drawing primitives the pictures need (maps,
+/// potentials, viewpoint arrows) and PNG output. Pixel (0, 0) is the top-left.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace qaview::render {
+
+/// An 8-bit RGB colour.
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+  friend bool operator==(const Rgb&, const Rgb&) = default;
+};
+
+static_assert(sizeof(Rgb) == 3, "Rgb must be tightly packed for PNG output");
+
+/// A width × height RGB image, row-major, top row first.
+class Image {
+public:
+  Image() = default;
+  /// Creates an image filled with `fill`.
+  Image(int width, int height, Rgb fill = {255, 255, 255});
+
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+  /// True when (x, y) is inside the image.
+  bool contains(int x, int y) const noexcept { return x >= 0 && y >= 0 && x < width_ && y < height_; }
+  /// Pixel at column x, row y (top row is y = 0). Precondition: contains(x, y).
+  Rgb at(int x, int y) const { return pixels_[static_cast<std::size_t>(y) * width_ + x]; }
+  /// Sets a pixel; ignores pixels outside the image.
+  void set(int x, int y, Rgb c);
+  /// Blends `c` over the pixel with opacity `alpha` in [0, 1]; ignores pixels outside.
+  void blend(int x, int y, Rgb c, double alpha);
+  /// Draws a line from (x0, y0) to (x1, y1) in pixel coordinates, `thickness` pixels wide.
+  void line(double x0, double y0, double x1, double y1, Rgb c, int thickness = 1);
+  /// Draws a filled disc.
+  void disc(double cx, double cy, double radius, Rgb c);
+  /// Draws an arrow from (x, y) of `length` pixels at angle `angle` (radians,
+  /// counter-clockwise from +x with y pointing up, i.e. the map convention).
+  void arrow(double x, double y, double angle, double length, Rgb c, int thickness = 1);
+  /// Returns a copy scaled by an integer factor (nearest neighbour).
+  Image scaled(int factor) const;
+
+  /// Raw pixels, row-major, top row first.
+  const std::vector<Rgb>& pixels() const noexcept { return pixels_; }
+
+private:
+  int width_ = 0, height_ = 0;
+  std::vector<Rgb> pixels_;
+};
+
+/// Maps v in [0, 1] to a perceptual colour map (viridis-like: dark blue → yellow).
+/// Values outside [0, 1] are clamped.
+Rgb colormap(double v);
+
+/// Writes `image` as an 8-bit RGB PNG, atomically (temp file + rename).
+/// Throws qaview::IoError on failure.
+void write_png(const std::filesystem::path& path, const Image& image);
+
+}  // namespace qaview::render

@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// The information field P(I=1 | x, z) over the voxels of M3D for a descriptor z = (l, t).
+
+#include <string>
+#include <vector>
+
+#include <octomap/OcTreeKey.h>
+
+#include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/semantic_map.hpp"
+#include "qaview/world/voxel_map.hpp"
+
+namespace qaview::world {
+
+/// An information descriptor z = (l, t): a location symbol and a target symbol.
+struct Descriptor {
+  std::string location;        ///< location symbol l (a Location id of the semantic map)
+  std::string target = "any";  ///< target symbol t; `any` = uniform
+  friend bool operator==(const Descriptor&, const Descriptor&) = default;
+};
+
+/// One voxel with a positive weight P(I=1 | x, z).
+struct WeightedVoxel {
+  octomap::OcTreeKey key;
+  double weight = 0.0;
+};
+
+/// Sparse P(I=1 | x, z): only voxels with weight > 0, sorted by key.
+struct InformationField {
+  std::vector<WeightedVoxel> voxels;
+  double total_weight = 0.0;  ///< sum of weights
+};
+
+/// Computes P(I|x,z) = P(I|x,l) · P(I|x,t): P(I|x,l) = 1 for every occupied voxel whose column
+/// (the M2D cell under the voxel centre) lies inside l's area; P(I|x,t) = t's 2D distribution at
+/// that cell spread uniformly over the occupied voxels of the column. Throws InvalidArgument for
+/// an unknown location or a target without a prior. An empty result (no occupied voxel in l) is
+/// not an error.
+InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid,
+                                           const SemanticMap& semantics, const Descriptor& z);
+
+/// The same for an ad-hoc location (e.g. a region YAML) and an explicit per-cell target distribution
+/// (row-major, cy = 0 first, as target_distribution()).
+InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const Location& location,
+                                           const std::vector<double>& target_cells);
+
+}  // namespace qaview::world

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// The world manifest `world.yaml` and the loaded world W (+ M3D).
+///
+/// ```yaml
+/// map: floor.yaml            # required: map_server YAML (M2D)
+/// semantics: floor.geojson   # required: GeoJSON annotations (MS)
+/// knowledge: floor.sqlite    # required: knowledge base (D)
+/// octomap: prior.bt          # optional: M3D; built from W with the prior when absent
+/// topomap: topo.yaml         # optional: topological map
+/// camera: {height_m: 1.31, hfov_deg: 97, vfov_deg: 79, rays_h: 100, rays_v: 100,
+///          max_range_m: 15, pitch_deg: 0, yaws: 12}
+/// robot: {radius_m: 0.3}
+/// ```
+/// Paths are relative to the manifest's folder.
+
+#include <filesystem>
+#include <optional>
+
+#include "qaview/world/camera.hpp"
+#include "qaview/world/knowledge_base.hpp"
+#include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/semantic_map.hpp"
+#include "qaview/world/voxel_map.hpp"
+
+namespace qaview::world {
+
+/// The parsed manifest: absolute paths and parameters.
+struct WorldManifest {
+  std::filesystem::path map;
+  std::filesystem::path semantics;
+  std::filesystem::path knowledge;
+  std::optional<std::filesystem::path> octomap;
+  std::optional<std::filesystem::path> topomap;
+  CameraParameters camera;
+  RobotParameters robot;
+};
+
+/// Reads a manifest; throws FormatError naming the key at fault (unknown keys are errors too).
+WorldManifest load_world_manifest(const std::filesystem::path& path);
+
+/// The loaded static world W = (M2D, MS, D) with its parameters.
+struct World {
+  WorldManifest manifest;
+  OccupancyMap map;
+  SemanticMap semantics;
+  KnowledgeBase knowledge;
+};
+
+/// Loads the manifest and everything it names except the octomap and topomap.
+World load_world(const std::filesystem::path& manifest_path);
+
+}  // namespace qaview::world

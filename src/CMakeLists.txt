@@ -1,0 +1,29 @@
+# The one library target, qaview::qaview. Each module folder adds its sources
+# with target_sources() so that the folder tree stays a picture of the API:
+#   core/        errors, progress, atomic file output
+#   render/      PNG images for people to look at
+#   world/       W = (M2D, MS, D) and M3D: maps, annotations, knowledge base, voxels
+#   topology/    places and viewpoints by Gibbs sampling
+#   visibility/  ray casting and viewpoint scoring
+#   language/    questions to descriptors z = (l, t)
+#   execution/   drive, update, re-score; memory of past images
+add_library(qaview)
+add_library(qaview::qaview ALIAS qaview)
+set_target_properties(qaview PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME qaview POSITION_INDEPENDENT_CODE ON)
+target_compile_features(qaview PUBLIC cxx_std_20)
+target_include_directories(qaview PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(qaview
+  PUBLIC Eigen3::Eigen qaview_octomap Threads::Threads
+  PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb)
+qaview_set_warnings(qaview)
+
+foreach(module core render world topology visibility language execution)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+  endif()
+endforeach()

@@ -1,0 +1,3 @@
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/progress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/atomic_file.cpp)

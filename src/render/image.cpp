@@ -1,0 +1,120 @@
+#include "qaview/render/image.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/error.hpp"
+
+namespace qaview::render {
+
+Image::Image(int width, int height, Rgb fill) : width_(width), height_(height) {
+  if (width < 0 || height < 0) throw InvalidArgument("Image", "negative size");
+  pixels_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
+}
+
+void Image::set(int x, int y, Rgb c) {
+  if (contains(x, y)) pixels_[static_cast<std::size_t>(y) * width_ + x] = c;
+}
+
+void Image::blend(int x, int y, Rgb c, double alpha) {
+  if (!contains(x, y)) return;
+  alpha = std::clamp(alpha, 0.0, 1.0);
+  auto& p = pixels_[static_cast<std::size_t>(y) * width_ + x];
+  auto mix = [alpha](std::uint8_t a, std::uint8_t b) {
+    return static_cast<std::uint8_t>(std::lround(a * (1.0 - alpha) + b * alpha));
+  };
+  p = {mix(p.r, c.r), mix(p.g, c.g), mix(p.b, c.b)};
+}
+
+void Image::line(double x0, double y0, double x1, double y1, Rgb c, int thickness) {
+  const double len = std::hypot(x1 - x0, y1 - y0);
+  const int steps = std::max(1, static_cast<int>(std::ceil(len * 2)));
+  const double r = std::max(0, thickness - 1) / 2.0;
+  for (int i = 0; i <= steps; ++i) {
+    const double t = static_cast<double>(i) / steps;
+    const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
+    if (r <= 0) {
+      set(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(y)), c);
+    } else {
+      disc(x, y, r, c);
+    }
+  }
+}
+
+void Image::disc(double cx, double cy, double radius, Rgb c) {
+  const int x0 = static_cast<int>(std::floor(cx - radius)), x1 = static_cast<int>(std::ceil(cx + radius));
+  const int y0 = static_cast<int>(std::floor(cy - radius)), y1 = static_cast<int>(std::ceil(cy + radius));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= radius * radius + 0.25) set(x, y, c);
+}
+
+void Image::arrow(double x, double y, double angle, double length, Rgb c, int thickness) {
+  // Image rows grow downwards, so the map's +y is the image's -y.
+  const double ex = x + length * std::cos(angle), ey = y - length * std::sin(angle);
+  line(x, y, ex, ey, c, thickness);
+  const double head = std::max(2.0, length * 0.35);
+  for (double da : {2.6, -2.6}) {
+    line(ex, ey, ex + head * std::cos(angle + da), ey - head * std::sin(angle + da), c, thickness);
+  }
+}
+
+Image Image::scaled(int factor) const {
+  if (factor < 1) throw InvalidArgument("Image::scaled factor", "must be >= 1");
+  Image out(width_ * factor, height_ * factor);
+  for (int y = 0; y < out.height_; ++y)
+    for (int x = 0; x < out.width_; ++x) out.pixels_[static_cast<std::size_t>(y) * out.width_ + x] = at(x / factor, y / factor);
+  return out;
+}
+
+Rgb colormap(double v) {
+  // Five anchor colours of matplotlib's viridis, linearly interpolated.
+  static constexpr std::array<std::array<double, 3>, 5> kAnchors{{{68, 1, 84},
+                                                                  {59, 82, 139},
+                                                                  {33, 145, 140},
+                                                                  {94, 201, 98},
+                                                                  {253, 231, 37}}};
+  if (!std::isfinite(v)) v = 0;
+  v = std::clamp(v, 0.0, 1.0) * (kAnchors.size() - 1);
+  const auto i = std::min<std::size_t>(static_cast<std::size_t>(v), kAnchors.size() - 2);
+  const double t = v - static_cast<double>(i);
+  auto ch = [&](int k) {
+    return static_cast<std::uint8_t>(std::lround(kAnchors[i][k] * (1 - t) + kAnchors[i + 1][k] * t));
+  };
+  return {ch(0), ch(1), ch(2)};
+}
+
+void write_png(const std::filesystem::path& path, const Image& image) {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(tmp.c_str(), "wb"), &std::fclose);
+    if (!file) throw IoError(path.string(), "cannot open for writing");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
+      png_destroy_write_struct(&png, &info);
+      throw IoError(path.string(), "libpng initialisation failed");
+    }
+    if (setjmp(png_jmpbuf(png))) {
+      png_destroy_write_struct(&png, &info);
+      throw IoError(path.string(), "PNG write failed");
+    }
+    png_init_io(png, file.get());
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()), static_cast<png_uint_32>(image.height()), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    const auto* base = reinterpret_cast<const png_byte*>(image.pixels().data());
+    for (int y = 0; y < image.height(); ++y) {
+      png_write_row(png, base + static_cast<std::size_t>(y) * image.width() * 3);
+    }
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    if (std::fflush(file.get()) != 0) throw IoError(path.string(), "write failed");
+  });
+}
+
+}  // namespace qaview::render

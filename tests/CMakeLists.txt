@@ -1,0 +1,42 @@
+include(Catch)
+
+# Catch2's main, compiled once.
+add_library(qaview_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(qaview_catch_main PUBLIC Catch2::Catch2)
+# Main of real-data tests: skips (exit 77) when ../shared/data is absent.
+add_library(qaview_catch_main_real_data OBJECT support/catch_main_real_data.cpp)
+target_link_libraries(qaview_catch_main_real_data PUBLIC Catch2::Catch2)
+target_compile_definitions(qaview_catch_main_real_data PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# qaview_add_test(<name> <sources>...): a Catch2 test executable, one ctest test per TEST_CASE.
+function(qaview_add_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main>)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  qaview_set_warnings(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
+endfunction()
+
+# qaview_add_real_data_test(<name> <sources>...): as above, on ../shared/data; every test case
+# is reported as skipped, with the reason, when that folder is absent.
+function(qaview_add_real_data_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main_real_data>)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  qaview_set_warnings(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endfunction()
+
+foreach(module core render world topology visibility language execution tools examples)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
+if(QAVIEW_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

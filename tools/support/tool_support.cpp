@@ -1,0 +1,76 @@
+#include "tool_support.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "qaview/core/error.hpp"
+
+namespace po = boost::program_options;
+
+namespace qaview::tools {
+
+int run(const char* tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const po::error& e) {
+    std::cerr << tool << ": " << e.what() << "\n(try '" << tool << " --help')\n";
+    return kUsage;
+  } catch (const qaview::Cancelled&) {
+    std::cerr << tool << ": cancelled\n";
+    return kError;
+  } catch (const qaview::Error& e) {
+    std::cerr << tool << ": error: " << e.what() << "\n";
+    return kError;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": internal error: " << e.what() << "\n";
+    return kError;
+  }
+}
+
+bool parse_command_line(int argc, char** argv, const po::options_description& options, po::variables_map& vm,
+                        const po::positional_options_description* positional) {
+  auto parser = po::command_line_parser(argc, argv).options(options);
+  if (positional) parser.positional(*positional);
+  po::store(parser.run(), vm);
+  if (vm.count("help")) {
+    std::cout << options << "\n";
+    return false;
+  }
+  po::notify(vm);
+  return true;
+}
+
+bool progress_wanted(bool forced) { return forced || ::isatty(STDERR_FILENO) == 1; }
+
+Progress stderr_progress(bool enabled) {
+  Progress p;
+  if (!enabled) return p;
+  struct State {
+    std::string stage;
+    int last_percent = -1;
+  };
+  auto state = std::make_shared<State>();
+  p.report = [state](std::string_view stage, double fraction) {
+    const int percent = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * 100));
+    if (stage == state->stage && percent == state->last_percent) return;
+    if (stage != state->stage && !state->stage.empty()) std::fputc('\n', stderr);
+    state->stage = std::string(stage);
+    state->last_percent = percent;
+    const int filled = percent / 5;
+    std::fprintf(stderr, "\r%-24s [%-20s] %3d%%", state->stage.c_str(), std::string(filled, '#').c_str(), percent);
+    if (percent >= 100) {
+      std::fputc('\n', stderr);
+      state->stage.clear();
+    }
+    std::fflush(stderr);
+  };
+  return p;
+}
+
+}  // namespace qaview::tools

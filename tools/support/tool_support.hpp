@@ -1,0 +1,33 @@
+#pragma once
+// Shared plumbing of the qaview-* tools: error-to-exit-code mapping and a
+// stderr progress printer. Tools keep no logic of their own beyond this.
+
+#include <boost/program_options.hpp>
+#include <functional>
+#include <string>
+
+#include "qaview/core/progress.hpp"
+
+namespace qaview::tools {
+
+/// Exit codes shared by every tool.
+enum ExitCode : int { kOk = 0, kError = 1, kUsage = 2 };
+
+/// Runs `body` and maps exceptions to exit codes: qaview::Error → 1 (message on stderr, prefixed
+/// with the tool name), bad options → 2 (with the usage hint), anything else → 1.
+int run(const char* tool, const std::function<int()>& body);
+
+/// Parses the command line; prints `options` and returns false when --help was given.
+/// Throws boost::program_options errors for bad usage (run() maps them to exit code 2).
+bool parse_command_line(int argc, char** argv, const boost::program_options::options_description& options,
+                        boost::program_options::variables_map& vm,
+                        const boost::program_options::positional_options_description* positional = nullptr);
+
+/// A Progress that draws a one-line progress bar on stderr when `enabled`
+/// (use progress_wanted() to decide) and does nothing otherwise.
+Progress stderr_progress(bool enabled);
+
+/// True when progress should be shown: `forced` (the --progress flag) or stderr is a terminal.
+bool progress_wanted(bool forced);
+
+}  // namespace qaview::tools
