@@ -27,6 +27,12 @@ if(QAVIEW_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(QAVIEW_BUILD_FUZZERS)
+  # Coverage instrumentation for the library too, so libFuzzer sees inside the parsers.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src)
 
 if(QAVIEW_BUILD_TOOLS)

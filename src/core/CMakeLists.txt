@@ -1,3 +1,3 @@
-target_sources(qaview PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/progress.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/atomic_file.cpp)
+# Sources of the core module (every .cpp in this folder and its detail/ subfolder).
+file(GLOB qaview_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp ${CMAKE_CURRENT_LIST_DIR}/detail/*.cpp)
+target_sources(qaview PRIVATE ${qaview_core_sources})
