@@ -12,14 +12,24 @@ fi
 build="$root/build-fuzz"
 CC=clang CXX=clang++ bash "$here/build.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQAVIEW_BUILD_FUZZERS=ON \
   -DQAVIEW_BUILD_TESTS=ON -DQAVIEW_BUILD_TOOLS=OFF -DQAVIEW_BUILD_EXAMPLES=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF
+export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+status=0
 for fuzzer in "$build"/tests/fuzz/fuzz_*; do
-  [[ -x "$fuzzer" ]] || continue
+  [[ -x "$fuzzer" && -f "$fuzzer" ]] || continue
   name=$(basename "$fuzzer")
   corpus="$build/fuzz-corpus/$name"
   mkdir -p "$corpus"
+  dirs=("$corpus")
   seeds="$root/tests/fuzz/corpus/${name#fuzz_}"
+  [[ -d "$seeds" ]] && dirs+=("$seeds")
   echo "fuzz: $name for ${seconds}s" >&2
-  "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 "$corpus" ${seeds:+$( [[ -d $seeds ]] && echo "$seeds")} 2>&1 | tail -n 3
-  [[ ${PIPESTATUS[0]} -eq 0 ]] || { echo "fuzz: $name found a crash" >&2; exit 1; }
+  if "$fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 "${dirs[@]}" >"$build/$name.log" 2>&1; then
+    tail -n 2 "$build/$name.log" >&2
+  else
+    echo "fuzz: $name failed:" >&2
+    tail -n 40 "$build/$name.log" >&2
+    status=1
+  fi
 done
-echo "fuzz: all targets ran clean" >&2
+[[ $status -eq 0 ]] && echo "fuzz: all targets ran clean" >&2
+exit $status
