@@ -50,7 +50,3 @@ foreach(module core render world topology visibility language execution tools ex
     add_subdirectory(${module})
   endif()
 endforeach()
-
-if(QAVIEW_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
-endif()

@@ -11,7 +11,7 @@ if ! command -v clang++ >/dev/null; then
 fi
 build="$root/build-fuzz"
 CC=clang CXX=clang++ bash "$here/build.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQAVIEW_BUILD_FUZZERS=ON \
-  -DQAVIEW_BUILD_TESTS=ON -DQAVIEW_BUILD_TOOLS=OFF -DQAVIEW_BUILD_EXAMPLES=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF
+  -DQAVIEW_BUILD_TESTS=OFF -DQAVIEW_BUILD_TOOLS=OFF -DQAVIEW_BUILD_EXAMPLES=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 for fuzzer in "$build"/tests/fuzz/fuzz_*; do
