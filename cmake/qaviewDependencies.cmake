@@ -21,6 +21,7 @@ qaview_require(nlohmann_json nlohmann-json3-dev)
 qaview_require(SQLite3 libsqlite3-dev)
 qaview_require(PNG libpng-dev)
 qaview_require(TBB libtbb-dev)
+qaview_require(ICU libicu-dev COMPONENTS uc)  # language: NFC normalisation and case folding
 qaview_require(Threads libc6-dev)
 if(QAVIEW_BUILD_TESTS)
   qaview_require(Catch2 catch2)
