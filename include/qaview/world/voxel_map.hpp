@@ -29,6 +29,14 @@ struct Box3 {
   bool intersects(const Box3& other) const noexcept;
 };
 
+/// Strict weak ordering of octree keys: by x, then y, then z. Voxels of one vertical column are
+/// therefore adjacent and ordered bottom to top. Used to sort sparse voxel sets (InformationField).
+inline bool key_less(const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) noexcept {
+  if (a[0] != b[0]) return a[0] < b[0];
+  if (a[1] != b[1]) return a[1] < b[1];
+  return a[2] < b[2];
+}
+
 /// What an update changed.
 struct VoxelUpdate {
   /// Bounding box (map frame, voxel bounds) of every voxel whose classified state
@@ -48,28 +56,47 @@ public:
   VoxelMap& operator=(VoxelMap&&) noexcept;
   ~VoxelMap();
 
-  /// Loads a `.bt` (binary) or `.ot` (full) OctoMap file. Throws IoError for an unreadable
-  /// file and FormatError for a file that is not an OcTree (e.g. a ColorOcTree or garbage).
+  /// Loads a `.bt` (binary) or `.ot` (full) OctoMap file, chosen by the file's first line (not its
+  /// name). The header and the whole node stream are validated before octomap reads them (depth
+  /// at most 16, no truncation, node count equal to the header's `size`, finite log-odds), so a
+  /// bad file never reaches octomap. Throws IoError for a missing or unreadable file and
+  /// FormatError naming the file for a file that is not an OcTree (`not an OcTree: ColorOcTree`),
+  /// empty, garbage or truncated.
   static VoxelMap load(const std::filesystem::path& path);
-  /// Saves as `.bt` or `.ot` depending on the extension, atomically.
+  /// Saves as `.bt` (maximum-likelihood binary) or `.ot` (full log-odds) depending on the
+  /// extension (case-insensitive), atomically. Throws InvalidArgument for another extension and
+  /// IoError when writing fails.
   void save(const std::filesystem::path& path) const;
 
   double resolution() const noexcept;
+  /// Map-frame metres of the centre of the finest-resolution voxel with key `key`.
+  Eigen::Vector3d center(const octomap::OcTreeKey& key) const noexcept;
+  /// Key of the finest voxel containing `p`, or nullopt when `p` is outside the octree's range
+  /// (±resolution·2^15 around the origin) or not finite.
+  std::optional<octomap::OcTreeKey> key(const Eigen::Vector3d& p) const noexcept;
+  /// State of the finest voxel with key `key`.
+  VoxelState state(const octomap::OcTreeKey& key) const;
   /// State of the voxel that contains `p` (map frame, metres).
   VoxelState state(const Eigen::Vector3d& p) const;
-  /// Marks the voxel containing `p` occupied (or free) with a maximal-confidence update.
+  /// Marks the voxel containing `p` occupied (or free) with a maximal-confidence update
+  /// (log-odds set to the clamping threshold). Throws InvalidArgument when `p` is outside the
+  /// octree's range.
   void set_occupied(const Eigen::Vector3d& p, bool occupied = true);
   /// Inserts a depth point cloud (map-frame points) seen from `sensor_origin`: free space along
   /// each ray, occupied at the end point; points farther than `max_range` (metres, < 0 = no limit)
-  /// only clear space up to the range. Returns what changed.
+  /// only clear space up to the range. Uses octomap's insertPointCloud update (occupied end points
+  /// win over free cells of other rays; each voxel is updated once). Returns the voxels whose
+  /// classified state changed (a voxel inside a pruned node counts on its own). Throws
+  /// InvalidArgument for non-finite points, an origin outside the octree or a NaN max_range.
   VoxelUpdate insert_point_cloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                                  double max_range = -1.0);
   /// Calls `f(key, centre)` for every occupied leaf voxel, at the finest resolution
-  /// (coarser pruned leaves are expanded into their voxels).
+  /// (coarser pruned leaves are expanded into their voxels), in octree order.
   void for_each_occupied(const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const;
   /// Number of occupied voxels at the finest resolution.
   std::size_t occupied_count() const;
-  /// Bounding box of the known (stored) voxels; empty for an empty map.
+  /// Bounding box (voxel bounds, map-frame metres) of the known (stored, free or occupied) voxels;
+  /// empty for an empty map.
   Box3 bounds() const;
 
   /// The octree, for algorithms that need it directly (ray casting).

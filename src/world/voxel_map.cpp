@@ -1,0 +1,375 @@
+#include "qaview/world/voxel_map.hpp"
+
+#include <algorithm>
+#include <bitset>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/error.hpp"
+
+// OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary) print to stderr
+// from inside liboctomap. The library never prints, so the headers are read and written here and
+// only the silent node-stream functions of octomap (readBinaryData / readData and their writers)
+// are called, after the stream has been validated.
+
+namespace qaview::world {
+
+// ---- Box3 -------------------------------------------------------------------------------------
+
+void Box3::extend(const Eigen::Vector3d& p) noexcept {
+  if (empty()) {
+    min = max = p;
+  } else {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+}
+
+void Box3::extend(const Box3& other) noexcept {
+  if (other.empty()) return;
+  if (empty()) {
+    *this = other;
+    return;
+  }
+  min = min.cwiseMin(other.min);
+  max = max.cwiseMax(other.max);
+}
+
+bool Box3::intersects(const Box3& other) const noexcept {
+  if (empty() || other.empty()) return false;
+  return (min.array() <= other.max.array()).all() && (other.min.array() <= max.array()).all();
+}
+
+namespace {
+
+constexpr unsigned kTreeDepth = 16;
+constexpr const char* kBinaryFirstLine = "# Octomap OcTree binary file";
+constexpr const char* kFullFirstLine = "# Octomap OcTree file";
+
+/// The textual header of a .bt / .ot file.
+struct Header {
+  bool binary = true;
+  std::string id;
+  std::size_t size = 0;
+  double resolution = 0.0;
+  std::size_t data_offset = 0;  ///< byte offset of the node stream
+};
+
+std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError(path.string(), "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path.string(), "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string(), "cannot open for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(path.string(), "read failed");
+  return bytes;
+}
+
+/// Parses the header the way octomap writes it: first line, then `id`, `size`, `res` and `data`
+/// lines (comment lines start with '#'). Unknown keys and malformed values are errors.
+Header parse_header(const std::string& bytes, const std::string& file) {
+  if (bytes.empty()) throw FormatError(file, "line 1", "empty file");
+  Header h;
+  std::size_t pos = 0;
+  int line_no = 0;
+  auto next_line = [&](std::string& line) {
+    if (pos >= bytes.size()) return false;
+    const auto nl = bytes.find('\n', pos);
+    const auto end = nl == std::string::npos ? bytes.size() : nl;
+    line.assign(bytes, pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    pos = nl == std::string::npos ? bytes.size() : nl + 1;
+    ++line_no;
+    return true;
+  };
+  std::string line;
+  next_line(line);
+  if (line == kBinaryFirstLine) {
+    h.binary = true;
+  } else if (line == kFullFirstLine) {
+    h.binary = false;
+  } else {
+    throw FormatError(file, "line 1",
+                      std::string("not an OctoMap file (expected '") + kBinaryFirstLine + "' or '" + kFullFirstLine + "')");
+  }
+  bool have_size = false, have_res = false;
+  while (true) {
+    if (!next_line(line)) throw FormatError(file, "header", "no 'data' line");
+    const std::string where = "line " + std::to_string(line_no);
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream in(line);
+    std::string key;
+    in >> key;
+    if (key == "data") {
+      if (h.binary && h.id.empty()) h.id = "OcTree";  // files older than 1.0 have no id
+      if (h.id.empty()) throw FormatError(file, "header", "no 'id' line");
+      if (!have_size) throw FormatError(file, "header", "no 'size' line");
+      if (!have_res) throw FormatError(file, "header", "no 'res' line");
+      h.data_offset = pos;
+      return h;
+    }
+    std::string value, extra;
+    in >> value;
+    if (value.empty() || (in >> extra)) throw FormatError(file, where, "expected '" + key + " <value>'");
+    if (key == "id") {
+      h.id = value;
+    } else if (key == "size") {
+      const auto r = std::from_chars(value.data(), value.data() + value.size(), h.size);
+      if (r.ec != std::errc() || r.ptr != value.data() + value.size())
+        throw FormatError(file, where, "size must be a non-negative integer (got '" + value + "')");
+      have_size = true;
+    } else if (key == "res") {
+      const auto r = std::from_chars(value.data(), value.data() + value.size(), h.resolution);
+      if (r.ec != std::errc() || r.ptr != value.data() + value.size() || !std::isfinite(h.resolution) ||
+          h.resolution <= 0.0)
+        throw FormatError(file, where, "res must be a finite number > 0 (got '" + value + "')");
+      have_res = true;
+    } else {
+      throw FormatError(file, where, "unknown header key '" + key + "'");
+    }
+  }
+}
+
+/// Walks a .bt node stream (2 bytes of child bits per inner node, depth first) without building
+/// anything; returns the number of nodes it describes (root included).
+std::size_t count_binary_nodes(const std::string& bytes, std::size_t& pos, unsigned depth, const std::string& file) {
+  if (pos + 2 > bytes.size()) throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
+  const std::bitset<8> low(static_cast<unsigned char>(bytes[pos]));
+  const std::bitset<8> high(static_cast<unsigned char>(bytes[pos + 1]));
+  pos += 2;
+  std::size_t count = 1;
+  for (unsigned i = 0; i < 8; ++i) {
+    const auto& bits = i < 4 ? low : high;
+    const unsigned j = i % 4;
+    if (bits[j * 2] || bits[j * 2 + 1]) ++count;  // 10 free, 01 occupied, 11 inner
+  }
+  for (unsigned i = 0; i < 8; ++i) {
+    const auto& bits = i < 4 ? low : high;
+    const unsigned j = i % 4;
+    if (bits[j * 2] && bits[j * 2 + 1]) {
+      if (depth + 1 >= kTreeDepth) throw FormatError(file, "data", "node deeper than 16 levels");
+      count += count_binary_nodes(bytes, pos, depth + 1, file) - 1;
+    }
+  }
+  return count;
+}
+
+/// Walks a .ot node stream of an OcTree (float log-odds + 1 byte child mask per node).
+std::size_t count_full_nodes(const std::string& bytes, std::size_t& pos, unsigned depth, const std::string& file) {
+  if (pos + sizeof(float) + 1 > bytes.size())
+    throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
+  float value = 0.0f;
+  std::memcpy(&value, bytes.data() + pos, sizeof(float));
+  if (!std::isfinite(value))
+    throw FormatError(file, "data", "non-finite log-odds at byte " + std::to_string(pos));
+  const std::bitset<8> children(static_cast<unsigned char>(bytes[pos + sizeof(float)]));
+  pos += sizeof(float) + 1;
+  if (children.any() && depth >= kTreeDepth) throw FormatError(file, "data", "node deeper than 16 levels");
+  std::size_t count = 1;
+  for (unsigned i = 0; i < 8; ++i)
+    if (children[i]) count += count_full_nodes(bytes, pos, depth + 1, file);
+  return count;
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+  auto ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string format_resolution(double r) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), r);  // shortest round-trip form
+  return std::string(buf, res.ptr);
+}
+
+}  // namespace
+
+// ---- VoxelMap ---------------------------------------------------------------------------------
+
+VoxelMap::VoxelMap(double resolution) {
+  if (!std::isfinite(resolution) || resolution <= 0.0)
+    throw InvalidArgument("VoxelMap::resolution", "must be a finite number > 0 (got " + std::to_string(resolution) + ")");
+  tree_ = std::make_unique<octomap::OcTree>(resolution);
+}
+
+VoxelMap::VoxelMap(std::unique_ptr<octomap::OcTree> tree) : tree_(std::move(tree)) {
+  if (!tree_) throw InvalidArgument("VoxelMap::tree", "must not be null");
+}
+
+VoxelMap::VoxelMap(VoxelMap&&) noexcept = default;
+VoxelMap& VoxelMap::operator=(VoxelMap&&) noexcept = default;
+VoxelMap::~VoxelMap() = default;
+
+VoxelMap VoxelMap::load(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const std::string bytes = read_file(path);
+  const Header h = parse_header(bytes, file);
+  if (h.id != "OcTree") throw FormatError(file, "id", "not an OcTree: " + h.id);
+
+  std::size_t pos = h.data_offset;
+  std::size_t nodes = 0;
+  if (h.size > 0) {
+    nodes = h.binary ? count_binary_nodes(bytes, pos, 0, file) : count_full_nodes(bytes, pos, 0, file);
+  }
+  if (nodes != h.size)
+    throw FormatError(file, "size", "header says " + std::to_string(h.size) + " nodes, data has " + std::to_string(nodes));
+  if (pos != bytes.size())
+    throw FormatError(file, "data", std::to_string(bytes.size() - pos) + " trailing bytes after the node stream");
+
+  auto tree = std::make_unique<octomap::OcTree>(h.resolution);
+  if (h.size > 0) {
+    std::istringstream in(bytes.substr(h.data_offset));
+    if (h.binary)
+      tree->readBinaryData(in);
+    else
+      tree->readData(in);
+    if (!in) throw FormatError(file, "data", "octomap could not read the node stream");
+  }
+  return VoxelMap(std::move(tree));
+}
+
+void VoxelMap::save(const std::filesystem::path& path) const {
+  const auto ext = lower_extension(path);
+  if (ext != ".bt" && ext != ".ot")
+    throw InvalidArgument("path", "extension must be .bt or .ot (got '" + path.string() + "')");
+  const bool binary = ext == ".bt";
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw IoError(path.string(), "cannot open for writing");
+    out << (binary ? kBinaryFirstLine : kFullFirstLine) << '\n'
+        << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+        << "id " << tree_->getTreeType() << '\n'
+        << "size " << tree_->calcNumNodes() << '\n'
+        << "res " << format_resolution(tree_->getResolution()) << '\n'
+        << "data\n";
+    if (binary)
+      tree_->writeBinaryData(out);
+    else
+      tree_->writeData(out);
+    out.close();
+    if (!out) throw IoError(path.string(), "write failed");
+  });
+}
+
+double VoxelMap::resolution() const noexcept { return tree_->getResolution(); }
+
+Eigen::Vector3d VoxelMap::center(const octomap::OcTreeKey& key) const noexcept {
+  return {tree_->keyToCoord(key[0]), tree_->keyToCoord(key[1]), tree_->keyToCoord(key[2])};
+}
+
+std::optional<octomap::OcTreeKey> VoxelMap::key(const Eigen::Vector3d& p) const noexcept {
+  if (!p.allFinite()) return std::nullopt;
+  octomap::OcTreeKey k;
+  for (int i = 0; i < 3; ++i)
+    if (!tree_->coordToKeyChecked(p[i], k[static_cast<unsigned>(i)])) return std::nullopt;
+  return k;
+}
+
+VoxelState VoxelMap::state(const octomap::OcTreeKey& key) const {
+  const octomap::OcTreeNode* node = tree_->search(key);
+  if (node == nullptr) return VoxelState::Unknown;
+  return tree_->isNodeOccupied(node) ? VoxelState::Occupied : VoxelState::Free;
+}
+
+VoxelState VoxelMap::state(const Eigen::Vector3d& p) const {
+  const auto k = key(p);
+  return k ? state(*k) : VoxelState::Unknown;
+}
+
+void VoxelMap::set_occupied(const Eigen::Vector3d& p, bool occupied) {
+  const auto k = key(p);
+  if (!k) throw InvalidArgument("p", "outside the octree's range");
+  tree_->setNodeValue(*k, occupied ? tree_->getClampingThresMaxLog() : tree_->getClampingThresMinLog());
+}
+
+VoxelUpdate VoxelMap::insert_point_cloud(const std::vector<Eigen::Vector3d>& points,
+                                         const Eigen::Vector3d& sensor_origin, double max_range) {
+  if (std::isnan(max_range)) throw InvalidArgument("max_range", "must not be NaN");
+  if (!key(sensor_origin)) throw InvalidArgument("sensor_origin", "not finite or outside the octree's range");
+  octomap::Pointcloud cloud;
+  cloud.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) throw InvalidArgument("points[" + std::to_string(i) + "]", "not finite");
+    cloud.push_back(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
+                    static_cast<float>(points[i].z()));
+  }
+  const octomap::point3d origin(static_cast<float>(sensor_origin.x()), static_cast<float>(sensor_origin.y()),
+                                static_cast<float>(sensor_origin.z()));
+
+  // The same update as OcTree::insertPointCloud, split so that the state of every touched voxel
+  // can be recorded before and after.
+  octomap::KeySet free_cells, occupied_cells;
+  tree_->computeUpdate(cloud, origin, free_cells, occupied_cells, max_range);
+  std::vector<std::pair<octomap::OcTreeKey, VoxelState>> before;
+  before.reserve(free_cells.size() + occupied_cells.size());
+  for (const auto& k : free_cells) before.emplace_back(k, state(k));
+  for (const auto& k : occupied_cells) before.emplace_back(k, state(k));
+  for (const auto& k : free_cells) tree_->updateNode(k, false);
+  for (const auto& k : occupied_cells) tree_->updateNode(k, true);
+
+  VoxelUpdate update;
+  const double half = 0.5 * resolution();
+  for (const auto& [k, old_state] : before) {
+    if (state(k) == old_state) continue;
+    ++update.voxels_changed;
+    const Eigen::Vector3d c = center(k);
+    update.changed.extend(c - Eigen::Vector3d::Constant(half));
+    update.changed.extend(c + Eigen::Vector3d::Constant(half));
+  }
+  return update;
+}
+
+void VoxelMap::for_each_occupied(
+    const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const {
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const unsigned depth = it.getDepth();
+    const octomap::OcTreeKey k = it.getKey();
+    if (depth == kTreeDepth) {
+      f(k, center(k));
+      continue;
+    }
+    // A pruned leaf at depth d with key k covers keys [k - n/2, k + n/2) on each axis, n = 2^(16-d).
+    const unsigned n = 1u << (kTreeDepth - depth);
+    const unsigned lo[3] = {k[0] - n / 2u, k[1] - n / 2u, k[2] - n / 2u};
+    for (unsigned x = 0; x < n; ++x)
+      for (unsigned y = 0; y < n; ++y)
+        for (unsigned z = 0; z < n; ++z) {
+          const octomap::OcTreeKey v(static_cast<octomap::key_type>(lo[0] + x), static_cast<octomap::key_type>(lo[1] + y),
+                                     static_cast<octomap::key_type>(lo[2] + z));
+          f(v, center(v));
+        }
+  }
+}
+
+std::size_t VoxelMap::occupied_count() const {
+  std::size_t count = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const std::size_t n = std::size_t{1} << (kTreeDepth - it.getDepth());
+    count += n * n * n;
+  }
+  return count;
+}
+
+Box3 VoxelMap::bounds() const {
+  Box3 box;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    const double half = 0.5 * it.getSize();
+    const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
+    box.extend(c - Eigen::Vector3d::Constant(half));
+    box.extend(c + Eigen::Vector3d::Constant(half));
+  }
+  return box;
+}
+
+}  // namespace qaview::world
