@@ -12,14 +12,16 @@
 /// - `structure` (IMDF: opening for doors/windows, fixture for furniture): LineString or Polygon;
 ///   `structure` = wall | window | door | furniture; optional `height_m`; `state` open|closed
 ///   for doors (default open); optional `class` for furniture (e.g. `desk`, `whiteboard`).
-/// The full format is documented in the README ("Semantic map").
+/// The full format is documented in the README ("Semantic map (MS)").
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "qaview/world/geometry.hpp"
+#include "qaview/world/occupancy_map.hpp"
 
 namespace qaview::world {
 
@@ -30,6 +32,7 @@ struct Location {
   std::string category;            ///< e.g. `office`, `lab`, `kitchen`, `corridor`
   bool accessible = true;          ///< false: the robot may look in but not enter
   MultiPolygon area;               ///< map-frame metres
+  friend bool operator==(const Location&, const Location&) = default;
 };
 
 /// Where a target symbol (person, food, stapler, ...) is likely to be.
@@ -41,6 +44,7 @@ struct TargetPrior {
   double sigma_m = 0.5;  ///< standard deviation in metres, > 0 (Gaussian form only)
   /// ... or a uniform distribution over a polygon.
   std::optional<Polygon> polygon;
+  friend bool operator==(const TargetPrior&, const TargetPrior&) = default;
 };
 
 /// Kinds of built structure that shape the 3D prior.
@@ -55,7 +59,11 @@ struct Structure {
   bool open = true;                    ///< doors: `state` = open (true) or closed
   std::optional<LineString> line;      ///< LineString geometry ...
   std::optional<Polygon> polygon;      ///< ... or Polygon geometry
+  friend bool operator==(const Structure&, const Structure&) = default;
 };
+
+/// The GeoJSON name of a structure kind: `wall`, `window`, `door` or `furniture`.
+std::string_view structure_kind_name(StructureKind kind) noexcept;
 
 /// The annotations of a building.
 struct SemanticMap {
@@ -68,21 +76,42 @@ struct SemanticMap {
   const Location* find_location(std::string_view id) const noexcept;
   /// Distinct target symbols with at least one prior, sorted.
   std::vector<std::string> target_symbols() const;
+  friend bool operator==(const SemanticMap&, const SemanticMap&) = default;
 };
+
+/// Largest coordinate magnitude accepted, in metres (1000 km): anything larger is a unit or
+/// frame mistake (e.g. WGS84 degrees ×1e7, or millimetres of a projected CRS).
+inline constexpr double kMaxCoordinateM = 1.0e6;
 
 /// Loads a GeoJSON semantic map. Validates everything (with CGAL: simple rings, holes inside,
 /// finite coordinates, unique location ids, known kinds) and throws FormatError naming the file
-/// and `features[i]` (with the feature id) at fault.
+/// and `features[i]` (with the feature id) at fault, IoError when the file cannot be read.
+/// Rings are normalised to outer counter-clockwise, holes clockwise (either input orientation
+/// is accepted); consecutive repeated vertices are dropped.
 SemanticMap load_semantic_map(const std::filesystem::path& path);
 
 /// Parses a GeoJSON semantic map from a string; `source` names it in errors.
 SemanticMap parse_semantic_map(std::string_view geojson, const std::string& source = "<string>");
 
-/// Writes a semantic map as GeoJSON (atomically); load_semantic_map() reads it back equal.
+/// Serialises a semantic map as GeoJSON text (one feature per line; locations, then targets, then
+/// structures). Throws InvalidArgument when the map would not load back (e.g. an invalid polygon).
+std::string format_semantic_map(const SemanticMap& map);
+
+/// Writes a semantic map as GeoJSON (atomically); load_semantic_map() reads it back equal when
+/// its rings are normalised (as every loaded map is). Throws as format_semantic_map, IoError.
 void save_semantic_map(const SemanticMap& map, const std::filesystem::path& path);
 
-/// Reads the original system's single-region YAML (`coordinates: [[x, y], ...]`, map-frame metres)
-/// as a location with the given id (default: the file stem).
+/// Checks that every annotation lies inside or overlaps the map's extent
+/// [origin, origin + size · resolution]: a location or polygon shares a point with it, a line
+/// touches it, a Gaussian target's centre lies within 4 sigma of it. Throws FormatError naming
+/// `source` (the GeoJSON file) and the annotation, e.g. `locations[3] (id 'cse101')`,
+/// `targets[0] (target 'person')`, `structures[5]`.
+void check_inside(const SemanticMap& map, const MapGeometry& grid, const std::string& source = "<semantic map>");
+
+/// Reads the original system's single-region YAML (`coordinates: [[x, y], ...]`, map-frame metres,
+/// closing vertex repeated or not; optional `type`, e.g. `dimension`) as a location with the given
+/// id (default: the file stem), validated and normalised like a GeoJSON polygon. Throws
+/// FormatError naming the file and the key or `coordinates[i]` at fault, IoError.
 Location load_region_yaml(const std::filesystem::path& path, std::string id = {});
 
 }  // namespace qaview::world
