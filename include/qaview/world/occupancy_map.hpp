@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,7 +53,9 @@ struct MapGeometry {
   Eigen::Vector2d cell_center(int cx, int cy) const noexcept {
     return origin + resolution * Eigen::Vector2d(cx + 0.5, cy + 0.5);
   }
-  /// The cell that contains map-frame point `p` (may lie outside the grid; check contains()).
+  /// The cell that contains map-frame point `p` (metres): (floor((x - ox) / res), floor((y - oy) / res)).
+  /// The result may lie outside the grid (check contains()); coordinates beyond the int range
+  /// (and NaN) saturate to INT_MIN / INT_MAX, which are never inside.
   Eigen::Vector2i world_to_cell(const Eigen::Vector2d& p) const noexcept;
 };
 
@@ -61,7 +65,9 @@ struct MapMetadata {
   MapMode mode = MapMode::Trinary; ///< `mode`, default trinary
   bool negate = false;             ///< `negate`
   double occupied_thresh = 0.65;   ///< `occupied_thresh`, in [0, 1]
-  double free_thresh = 0.25;       ///< `free_thresh`, in [0, 1]
+  /// `free_thresh`, in [0, 1]. Default 0.196, as ROS map_saver writes it, so that the saved
+  /// unknown shade 205 (occ = 50/255 = 0.196078) reloads as unknown (nav2's 0.25 would make it free).
+  double free_thresh = 0.196;
   double origin_yaw = 0.0;         ///< `origin[2]`, radians; only 0 is supported
 };
 
@@ -77,10 +83,14 @@ struct MapLoadOptions {
   std::size_t max_cells = 100'000'000;
   /// Pixel interpretation (default nav2).
   MapServerFlavor flavor = MapServerFlavor::Nav2;
+
+  /// Empty when valid, else the reason naming the field (max_cells must be > 0).
+  std::string validate() const;
 };
 
-/// M2D: an occupancy grid with nav_msgs/OccupancyGrid values
-/// (-1 unknown, 0 free, 100 occupied, 1..99 in `scale` mode, 0..255 raw in `raw` mode).
+/// M2D: an occupancy grid with nav_msgs/OccupancyGrid values: -1 unknown, 0 free, 100 occupied,
+/// 0..100 in `scale` and `raw` mode (with MapServerFlavor::Ros1, `raw` gives the byte 0..255
+/// wrapped into int8, so 128..255 read as negative, i.e. unknown).
 class OccupancyMap {
 public:
   OccupancyMap() = default;
@@ -114,21 +124,51 @@ private:
   std::vector<std::int8_t> values_;
 };
 
-/// Loads a map_server YAML file and its image (PGM P5/P2 or PNG, 8 or 16 bit, grey, RGB or with
-/// alpha), exactly as nav2 map_server interprets it:
-/// - shade = mean of the colour channels (alpha excluded) / 255; occ = 1 - shade, or shade if `negate`;
-/// - trinary: occ > occupied_thresh → 100, occ < free_thresh → 0, else -1;
-/// - scale: as trinary at the thresholds; in between -1 if the pixel is not fully opaque
-///   (alpha < 255), else round(99 · (occ - free) / (occupied - free)) clamped to 1..99;
-/// - raw: the pixel value itself (0..255 stored wrapped into int8).
-/// With MapServerFlavor::Ros1 the ROS 1 differences apply (documented in occupancy_map.cpp).
-/// Throws FormatError naming the YAML or image file and the key or pixel row at fault, and
-/// IoError for unreadable files. Nothing is returned half-loaded.
+/// Loads a map_server YAML file and its image (PGM P5/P2, PNG; 8 or 16 bit; grey, RGB, palette,
+/// with or without alpha) and interprets the pixels exactly as nav2_map_server (Humble..Jazzy
+/// `loadMapFromFile`, GraphicsMagick Q16) does:
+/// - shade = mean of the R, G, B quanta (16 bit: an 8-bit sample v is 257·v), truncated to an
+///   integer quantum, / 65535; in `trinary` mode an image with alpha averages the alpha in as a
+///   fourth channel (nav2 "preserves existing behaviour" there); occ = negate ? shade : 1 - shade;
+/// - trinary: occupied_thresh < occ → 100, occ < free_thresh → 0, else -1;
+/// - scale: alpha < max → -1 (whatever the shade), else as trinary at the thresholds, and in
+///   between rint(100 · (occ - free) / (occupied - free)) (0..100, round half to even);
+/// - raw: round(255 · shade) when it is in 0..100, else -1 (`negate` is ignored).
+/// With MapServerFlavor::Ros1 the ROS 1 map_server (noetic `image_loader.cpp`, SDL) rules apply
+/// instead; they are listed in the README's "Occupancy map (M2D)" section: 8-bit channel values,
+/// alpha averaged in only in trinary mode, scale in-between 99·ratio truncated and unknown only
+/// for alpha = 0, raw = the (negated) channel mean truncated to a byte, wrapped into int8.
+///
+/// The YAML keys image, resolution, origin, negate, occupied_thresh and free_thresh are required
+/// and `mode` optional. Throws FormatError naming the YAML (or image) file and the key (or
+/// "header" / "pixel row N") at fault for: a missing or mistyped key, resolution <= 0, origin
+/// not [x, y, yaw] or with a non-zero yaw (key 'origin'), thresholds outside [0, 1] or
+/// free_thresh >= occupied_thresh, an unknown mode, a missing, unsupported or truncated image,
+/// or an image with more than options.max_cells pixels (refused from its header, before the
+/// pixels are allocated). Throws IoError for a YAML or image file that cannot be read, and
+/// InvalidArgument for invalid options. Nothing is returned half-loaded.
 OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options = {});
 
-/// Writes `yaml_path` and a PGM next to it (same stem, `.pgm`) in trinary mode so that
-/// map_server loads it back to identical values: 0 → 254, 100 → 0, -1 → 205; other values are
-/// written in `scale` mode. Both files are written atomically.
+/// As load_occupancy_map(), from memory: `yaml` is the YAML text and `image` the bytes of the
+/// image it refers to (its `image` key is validated but not opened). `yaml_name` and
+/// `image_name` name the two inputs in error messages. Used by the fuzz target and by callers
+/// that hold the files in memory.
+OccupancyMap parse_occupancy_map(std::string_view yaml, std::span<const std::uint8_t> image,
+                                 const MapLoadOptions& options = {}, const std::string& yaml_name = "<yaml>",
+                                 const std::string& image_name = "<image>");
+
+/// Writes `yaml_path` and a binary PGM (P5, 8 bit) next to it (same stem, `.pgm`) so that
+/// load_occupancy_map() — and nav2 map_server — load back identical values, geometry and
+/// thresholds. The mode is chosen from the values:
+/// - only -1, 0, 100: `trinary`, 0 → 254, 100 → 0, -1 → 205 (needs free_thresh <= 50/255 and
+///   occupied_thresh < 1, as the defaults; otherwise `raw` is used);
+/// - also values in 1..99 and no -1: `scale`, each value v written as a grey p whose nav2
+///   scale reading rint(100 · ((1 - p/255) - free) / (occupied - free)) is v (when the
+///   thresholds leave some v without such a p, `raw` is used);
+/// - also -1 (which a PGM cannot express in scale mode: it has no alpha): `raw`, v → v, -1 → 255.
+/// negate is written as 0 and the metadata's thresholds as they are. Both files are first
+/// written to temporaries, then renamed (image first). Throws InvalidArgument for an empty map,
+/// invalid thresholds or a value outside -1..100; IoError when a file cannot be written.
 void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& yaml_path);
 
 }  // namespace qaview::world

@@ -1,0 +1,574 @@
+// M2D: loading and saving map_server occupancy maps.
+//
+// Pixel interpretation follows nav2_map_server's map_io.cpp (loadMapFromFile, Humble..Jazzy,
+// GraphicsMagick with 16-bit quanta) or, with MapServerFlavor::Ros1, ROS 1 map_server's
+// image_loader.cpp (noetic, SDL_image surfaces of 8-bit channels). The differences:
+//
+// | | nav2 | ROS 1 |
+// | --- | --- | --- |
+// | channel values | 16-bit quanta (8-bit v → 257·v), mean truncated to a quantum | 8-bit bytes (16-bit → high byte), mean as double |
+// | grey + alpha | R = G = B = grey, plus alpha | converted to RGBA by SDL_image: same |
+// | alpha in the mean | trinary only | trinary only |
+// | thresholds | occupied_thresh < occ, occ < free_thresh | the same (occ > occ_th, occ < free_th) |
+// | scale, unknown | alpha < max, before the thresholds | alpha == 0 (the last byte: blue for RGB without alpha), between the thresholds only |
+// | scale, in between | rint(100·ratio): 0..100 | (unsigned char)(99·ratio): 0..99 |
+// | raw | round(255·shade) if in 0..100, else -1; negate ignored | (unsigned char) channel mean, negated if `negate`, wrapped into int8 |
+//
+// ROS 1 is emulated on decoded colours: SDL's palette indices (palette PNGs, 1/2/4-bit grey)
+// are not reproduced.
+
+#include "qaview/world/occupancy_map.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <system_error>
+
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/error.hpp"
+#include "world/detail/image_io.hpp"
+
+namespace qaview::world {
+namespace {
+
+constexpr std::size_t kHeaderPrefixBytes = 64 * 1024;
+
+int saturate_to_int(double v) noexcept {
+  if (!(v >= static_cast<double>(INT_MIN))) return INT_MIN;  // also NaN
+  if (v >= static_cast<double>(INT_MAX)) return INT_MAX;
+  return static_cast<int>(v);
+}
+
+std::string key_where(const char* key) { return std::string("key '") + key + "'"; }
+
+std::string scalar_text(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a sequence";
+  if (node.IsMap()) return "a mapping";
+  return "null";
+}
+
+const YAML::Node require_key(const YAML::Node& doc, const char* key, const std::string& file) {
+  const YAML::Node node = doc[key];
+  if (!node.IsDefined()) throw FormatError(file, key_where(key), "missing");
+  return node;
+}
+
+double as_finite_double(const YAML::Node& node, const std::string& file, const std::string& where) {
+  double v = 0.0;
+  bool ok = node.IsScalar();
+  if (ok) {
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) throw FormatError(file, where, "must be a number (got " + scalar_text(node) + ")");
+  if (!std::isfinite(v)) throw FormatError(file, where, "must be finite (got " + scalar_text(node) + ")");
+  return v;
+}
+
+/// Everything the YAML says, validated.
+struct ParsedYaml {
+  MapMetadata metadata;
+  double resolution = 0.0;
+  Eigen::Vector2d origin{0.0, 0.0};
+};
+
+ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(std::string(text));
+  } catch (const YAML::Exception& e) {
+    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
+  }
+  if (!doc.IsMap()) throw FormatError(file, "document", "must be a YAML mapping of map_server keys");
+
+  ParsedYaml out;
+  try {
+    // image
+    {
+      const auto node = require_key(doc, "image", file);
+      if (!node.IsScalar() || node.Scalar().empty())
+        throw FormatError(file, key_where("image"), "must be a non-empty path (got " + scalar_text(node) + ")");
+      out.metadata.image = node.Scalar();
+    }
+    // resolution
+    out.resolution = as_finite_double(require_key(doc, "resolution", file), file, key_where("resolution"));
+    if (!(out.resolution > 0.0))
+      throw FormatError(file, key_where("resolution"), "must be > 0 metres per cell (got " +
+                                                          scalar_text(doc["resolution"]) + ")");
+    // origin: [x, y, yaw]
+    {
+      const auto node = require_key(doc, "origin", file);
+      if (!node.IsSequence() || node.size() != 3)
+        throw FormatError(file, key_where("origin"), "must be [x, y, yaw] (got " + scalar_text(node) + " of " +
+                                                         std::to_string(node.IsSequence() ? node.size() : 0) +
+                                                         " elements)");
+      std::array<double, 3> o{};
+      for (std::size_t i = 0; i < 3; ++i)
+        o[i] = as_finite_double(node[i], file, key_where("origin") + " element " + std::to_string(i));
+      if (o[2] != 0.0)
+        throw FormatError(file, key_where("origin"),
+                          "non-zero yaw " + scalar_text(node[2]) +
+                              " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
+      out.origin = {o[0], o[1]};
+      out.metadata.origin_yaw = 0.0;
+    }
+    // negate: an int (non-zero = true) or a bool, as nav2 reads it
+    {
+      const auto node = require_key(doc, "negate", file);
+      bool ok = node.IsScalar();
+      if (ok) {
+        try {
+          out.metadata.negate = node.as<int>() != 0;
+        } catch (const YAML::Exception&) {
+          try {
+            out.metadata.negate = node.as<bool>();
+          } catch (const YAML::Exception&) {
+            ok = false;
+          }
+        }
+      }
+      if (!ok) throw FormatError(file, key_where("negate"), "must be 0, 1, true or false (got " + scalar_text(node) + ")");
+    }
+    // thresholds
+    for (const char* key : {"occupied_thresh", "free_thresh"}) {
+      const double v = as_finite_double(require_key(doc, key, file), file, key_where(key));
+      if (v < 0.0 || v > 1.0)
+        throw FormatError(file, key_where(key), "must be in [0, 1] (got " + scalar_text(doc[key]) + ")");
+      (std::string_view(key) == "free_thresh" ? out.metadata.free_thresh : out.metadata.occupied_thresh) = v;
+    }
+    if (!(out.metadata.free_thresh < out.metadata.occupied_thresh))
+      throw FormatError(file, key_where("free_thresh"),
+                        "must be < occupied_thresh (got " + scalar_text(doc["free_thresh"]) + " >= " +
+                            scalar_text(doc["occupied_thresh"]) + ")");
+    // mode (optional)
+    {
+      const auto node = doc["mode"];
+      if (!node.IsDefined()) {
+        out.metadata.mode = MapMode::Trinary;
+      } else {
+        const std::string m = node.IsScalar() ? node.Scalar() : "";
+        if (m == "trinary") out.metadata.mode = MapMode::Trinary;
+        else if (m == "scale") out.metadata.mode = MapMode::Scale;
+        else if (m == "raw") out.metadata.mode = MapMode::Raw;
+        else
+          throw FormatError(file, key_where("mode"),
+                            "unknown mode " + scalar_text(node) + " (expected trinary, scale or raw)");
+      }
+    }
+  } catch (const YAML::Exception& e) {  // yaml-cpp may throw on odd nodes; keep it typed
+    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid map YAML: " + e.msg);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- pixel interpretation
+
+/// One pixel's channel values, as stored by the image (0..maxval).
+struct Pixel {
+  std::array<std::uint32_t, 3> colour{};  // R, G, B (grey repeated)
+  std::uint32_t alpha = 0;
+  bool has_alpha = false;
+};
+
+/// nav2: GraphicsMagick Q16 quanta (MaxRGB = 65535).
+struct Nav2Interpreter {
+  const MapMetadata& m;
+  std::vector<std::uint16_t> quantum;  // sample value → quantum
+
+  Nav2Interpreter(const MapMetadata& meta, std::uint32_t maxval) : m(meta), quantum(maxval + 1) {
+    for (std::uint32_t v = 0; v <= maxval; ++v)
+      quantum[v] = static_cast<std::uint16_t>(maxval == 65535 ? v
+                                              : maxval == 255 ? v * 257
+                                                              : std::lround(v * 65535.0 / maxval));
+  }
+
+  std::int8_t operator()(const Pixel& px) const {
+    double sum = 0.0;
+    int n = 3;
+    for (const auto c : px.colour) sum += quantum[c];
+    if (m.mode == MapMode::Trinary && px.has_alpha) {
+      sum += quantum[px.alpha];  // MaxRGB - opacity, i.e. the alpha quantum
+      n = 4;
+    }
+    // Magick::ColorGray::scaleQuantumToDouble(const Quantum) in Q16: the mean is truncated.
+    const auto mean = static_cast<std::uint16_t>(sum / n);
+    const double shade = static_cast<double>(mean) / 65535.0;
+    const double occ = m.negate ? shade : 1.0 - shade;
+    switch (m.mode) {
+      case MapMode::Trinary:
+        if (m.occupied_thresh < occ) return kOccupiedValue;
+        if (occ < m.free_thresh) return kFreeValue;
+        return kUnknownValue;
+      case MapMode::Scale:
+        if (px.has_alpha && quantum[px.alpha] != 65535) return kUnknownValue;
+        if (m.occupied_thresh < occ) return kOccupiedValue;
+        if (occ < m.free_thresh) return kFreeValue;
+        return static_cast<std::int8_t>(
+            std::rint((occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh) * 100.0));
+      case MapMode::Raw: {
+        const double v = std::round(shade * 255);
+        if (0.0 <= v && v <= 100.0) return static_cast<std::int8_t>(v);
+        return kUnknownValue;
+      }
+    }
+    return kUnknownValue;
+  }
+};
+
+/// ROS 1: SDL surfaces of 8-bit channels.
+struct Ros1Interpreter {
+  const MapMetadata& m;
+  std::uint32_t maxval;
+
+  std::uint32_t byte(std::uint32_t v) const noexcept {
+    if (maxval == 255) return v;
+    if (maxval == 65535) return v >> 8;  // png_set_strip_16
+    return v * 255 / maxval;             // SDL_image's PNM loader scales small maxvals
+  }
+
+  std::int8_t operator()(const Pixel& px, int colour_channels) const {
+    // SDL bytes per pixel: grey 1, grey+alpha 4 (expanded to RGBA), RGB 3, RGBA 4.
+    std::array<std::uint32_t, 4> p{};
+    int n = 0;
+    if (colour_channels == 1 && !px.has_alpha) {
+      p[n++] = byte(px.colour[0]);
+    } else {
+      for (const auto c : px.colour) p[n++] = byte(c);
+      if (px.has_alpha) p[n++] = byte(px.alpha);
+    }
+    const int avg_channels = (m.mode == MapMode::Trinary || !px.has_alpha) ? n : n - 1;
+    int color_sum = 0;
+    for (int k = 0; k < avg_channels; ++k) color_sum += static_cast<int>(p[k]);
+    double color_avg = color_sum / static_cast<double>(avg_channels);
+    const int alpha = n == 1 ? 1 : static_cast<int>(p[n - 1]);
+    if (m.negate) color_avg = 255 - color_avg;
+    if (m.mode == MapMode::Raw) return static_cast<std::int8_t>(static_cast<unsigned char>(color_avg));
+    const double occ = (255 - color_avg) / 255.0;
+    if (occ > m.occupied_thresh) return kOccupiedValue;
+    if (occ < m.free_thresh) return kFreeValue;
+    if (m.mode == MapMode::Trinary || alpha < 1.0) return kUnknownValue;
+    const double ratio = (occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh);
+    return static_cast<std::int8_t>(static_cast<unsigned char>(99 * ratio));
+  }
+};
+
+std::vector<std::int8_t> interpret(const detail::DecodedImage& img, const MapMetadata& meta, MapServerFlavor flavor) {
+  const auto w = static_cast<std::size_t>(img.width);
+  const auto h = static_cast<std::size_t>(img.height);
+  const auto spp = static_cast<std::size_t>(img.samples_per_pixel());
+  std::vector<std::int8_t> values(w * h);
+  const Nav2Interpreter nav2(meta, flavor == MapServerFlavor::Nav2 ? img.maxval : 0);
+  const Ros1Interpreter ros1{meta, img.maxval};
+  Pixel px;
+  px.has_alpha = img.has_alpha;
+  for (std::size_t y = 0; y < h; ++y) {
+    const std::size_t cy = h - 1 - y;  // the image's top row is the map's last row
+    for (std::size_t x = 0; x < w; ++x) {
+      const std::uint16_t* s = img.samples.data() + (y * w + x) * spp;
+      if (img.colour_channels == 1) {
+        px.colour = {s[0], s[0], s[0]};
+      } else {
+        px.colour = {s[0], s[1], s[2]};
+      }
+      if (img.has_alpha) px.alpha = s[img.colour_channels];
+      values[cy * w + x] = flavor == MapServerFlavor::Nav2 ? nav2(px) : ros1(px, img.colour_channels);
+    }
+  }
+  return values;
+}
+
+OccupancyMap build_map(const ParsedYaml& parsed, const detail::DecodedImage& img, MapServerFlavor flavor) {
+  MapGeometry g;
+  g.width = img.width;
+  g.height = img.height;
+  g.resolution = parsed.resolution;
+  g.origin = parsed.origin;
+  OccupancyMap map(g, interpret(img, parsed.metadata, flavor));
+  map.set_metadata(parsed.metadata);
+  return map;
+}
+
+void validate_options(const MapLoadOptions& options) {
+  if (const auto reason = options.validate(); !reason.empty()) throw InvalidArgument("options", reason);
+}
+
+std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path, std::size_t max_bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string(), "cannot open for reading");
+  std::vector<std::uint8_t> bytes;
+  std::array<char, 64 * 1024> buffer{};
+  while (bytes.size() < max_bytes && in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(std::min(buffer.size(), max_bytes - bytes.size())));
+    bytes.insert(bytes.end(), buffer.data(), buffer.data() + in.gcount());
+  }
+  if (in.bad()) throw IoError(path.string(), "read failed");
+  return bytes;
+}
+
+// ---------------------------------------------------------------- saving
+
+/// Writes `contents` to `tmp`, reporting failures against `path`.
+void write_file(const std::filesystem::path& path, const std::filesystem::path& tmp, std::string_view contents) {
+  std::ofstream out;
+  out.exceptions(std::ios::failbit | std::ios::badbit);
+  try {
+    out.open(tmp, std::ios::binary | std::ios::trunc);
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    out.close();
+  } catch (const std::ios_base::failure& e) {
+    throw IoError(path.string(), std::string("cannot write: ") + e.code().message());
+  }
+}
+
+std::string number_text(double v) {
+  std::array<char, 64> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  std::string s(buf.data(), r.ptr);
+  // Keep it a YAML float even when integral (e.g. "1" → "1.0").
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string yaml_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      static constexpr char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+const char* mode_name(MapMode m) {
+  switch (m) {
+    case MapMode::Trinary: return "trinary";
+    case MapMode::Scale: return "scale";
+    case MapMode::Raw: return "raw";
+  }
+  return "trinary";
+}
+
+/// The nav2 reading of an 8-bit opaque grey pixel `p` under `meta`.
+std::int8_t nav2_grey(const Nav2Interpreter& nav2, std::uint32_t p) {
+  Pixel px;
+  px.colour = {p, p, p};
+  return nav2(px);
+}
+
+/// Grey value for every occupancy value -1..100 (index v + 1), or nullopt when some value in
+/// `needed` cannot be written in `meta.mode`.
+std::optional<std::array<int, 102>> grey_table(const MapMetadata& meta, const std::array<bool, 102>& needed) {
+  const Nav2Interpreter nav2(meta, 255);
+  std::array<int, 102> table{};
+  table.fill(-1);
+  const auto prefer = [&](int v, int p) {
+    if (nav2_grey(nav2, static_cast<std::uint32_t>(p)) == v) table[static_cast<std::size_t>(v + 1)] = p;
+  };
+  switch (meta.mode) {
+    case MapMode::Trinary:
+      prefer(kFreeValue, 254);
+      prefer(kOccupiedValue, 0);
+      prefer(kUnknownValue, 205);
+      break;
+    case MapMode::Raw:
+      for (int v = 0; v <= 100; ++v) prefer(v, v);
+      prefer(kUnknownValue, 255);
+      break;
+    case MapMode::Scale: {
+      prefer(kFreeValue, 254);
+      prefer(kOccupiedValue, 0);
+      // For the others the grey whose occ is nearest the middle of the value's interval.
+      std::array<double, 102> best{};
+      best.fill(std::numeric_limits<double>::infinity());
+      for (int p = 0; p <= 255; ++p) {
+        const int v = nav2_grey(nav2, static_cast<std::uint32_t>(p));
+        if (v < 1 || v > 99) continue;
+        const double occ = 1.0 - p / 255.0;
+        const double target = meta.free_thresh + v / 100.0 * (meta.occupied_thresh - meta.free_thresh);
+        const auto i = static_cast<std::size_t>(v + 1);
+        if (std::abs(occ - target) < best[i]) {
+          best[i] = std::abs(occ - target);
+          table[i] = p;
+        }
+      }
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < needed.size(); ++i)
+    if (needed[i] && table[i] < 0) return std::nullopt;
+  return table;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- public API
+
+Eigen::Vector2i MapGeometry::world_to_cell(const Eigen::Vector2d& p) const noexcept {
+  return {saturate_to_int(std::floor((p.x() - origin.x()) / resolution)),
+          saturate_to_int(std::floor((p.y() - origin.y()) / resolution))};
+}
+
+std::string MapLoadOptions::validate() const {
+  if (max_cells == 0) return "max_cells: must be > 0";
+  if (flavor != MapServerFlavor::Nav2 && flavor != MapServerFlavor::Ros1) return "flavor: unknown value";
+  return {};
+}
+
+OccupancyMap::OccupancyMap(MapGeometry geometry, std::int8_t fill) : geometry_(std::move(geometry)) {
+  if (geometry_.width < 0 || geometry_.height < 0)
+    throw InvalidArgument("geometry", "width and height must be >= 0 (got " + std::to_string(geometry_.width) + " x " +
+                                          std::to_string(geometry_.height) + ")");
+  values_.assign(geometry_.size(), fill);
+}
+
+OccupancyMap::OccupancyMap(MapGeometry geometry, std::vector<std::int8_t> values) : geometry_(std::move(geometry)) {
+  if (geometry_.width < 0 || geometry_.height < 0)
+    throw InvalidArgument("geometry", "width and height must be >= 0 (got " + std::to_string(geometry_.width) + " x " +
+                                          std::to_string(geometry_.height) + ")");
+  if (values.size() != geometry_.size())
+    throw InvalidArgument("values", "expected " + std::to_string(geometry_.size()) + " values for a " +
+                                        std::to_string(geometry_.width) + " x " + std::to_string(geometry_.height) +
+                                        " map, got " + std::to_string(values.size()));
+  values_ = std::move(values);
+}
+
+CellState OccupancyMap::state(int cx, int cy) const noexcept {
+  if (!geometry_.contains(cx, cy)) return CellState::Unknown;
+  const auto v = value(cx, cy);
+  if (v < 0) return CellState::Unknown;
+  if (v >= 50) return CellState::Occupied;
+  return CellState::Free;
+}
+
+OccupancyMap parse_occupancy_map(std::string_view yaml, std::span<const std::uint8_t> image,
+                                 const MapLoadOptions& options, const std::string& yaml_name,
+                                 const std::string& image_name) {
+  validate_options(options);
+  const auto parsed = parse_yaml(yaml, yaml_name);
+  const auto img = detail::decode_image(image, image_name, options.max_cells);
+  return build_map(parsed, img, options.flavor);
+}
+
+OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options) {
+  validate_options(options);
+  const std::string yaml_name = yaml_path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(yaml_path, ec)) throw IoError(yaml_name, "no such map YAML file");
+  const auto yaml_bytes = read_bytes(yaml_path, std::numeric_limits<std::size_t>::max());
+  const auto parsed = parse_yaml(std::string_view(reinterpret_cast<const char*>(yaml_bytes.data()), yaml_bytes.size()),
+                                 yaml_name);
+
+  std::filesystem::path image_path(parsed.metadata.image);
+  if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
+  const std::string image_name = image_path.string();
+  if (!std::filesystem::is_regular_file(image_path, ec))
+    throw FormatError(yaml_name, key_where("image"), "image file '" + image_name + "' does not exist");
+  const auto file_size = std::filesystem::file_size(image_path, ec);
+  if (ec) throw IoError(image_name, "cannot read the file size: " + ec.message());
+
+  // The header first: refuse an oversized image before reading or allocating its pixels.
+  auto bytes = read_bytes(image_path, kHeaderPrefixBytes);
+  if (bytes.size() < file_size) {
+    std::optional<detail::ImageHeader> header;
+    try {
+      header = detail::read_image_header(bytes, image_name);
+    } catch (const FormatError&) {
+      // A header longer than the prefix (huge comments or chunks): decode_image checks it.
+    }
+    if (header) detail::check_cells(*header, options.max_cells, image_name);
+    bytes = read_bytes(image_path, std::numeric_limits<std::size_t>::max());
+  }
+  const auto img = detail::decode_image(bytes, image_name, options.max_cells);
+  return build_map(parsed, img, options.flavor);
+}
+
+void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& yaml_path) {
+  const auto& g = map.geometry();
+  if (g.width <= 0 || g.height <= 0) throw InvalidArgument("map", "is empty (" + std::to_string(g.width) + " x " +
+                                                                      std::to_string(g.height) + " cells)");
+  if (!(g.resolution > 0.0) || !std::isfinite(g.resolution))
+    throw InvalidArgument("map.geometry().resolution", "must be finite and > 0");
+  if (!std::isfinite(g.origin.x()) || !std::isfinite(g.origin.y()))
+    throw InvalidArgument("map.geometry().origin", "must be finite");
+  MapMetadata meta = map.metadata();
+  if (!(meta.free_thresh >= 0.0 && meta.occupied_thresh <= 1.0 && meta.free_thresh < meta.occupied_thresh))
+    throw InvalidArgument("map.metadata()", "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
+
+  std::array<bool, 102> needed{};
+  bool has_unknown = false;
+  bool has_between = false;
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const int v = map.value(cx, cy);
+      if (v < -1 || v > 100)
+        throw InvalidArgument("map", "value " + std::to_string(v) + " of cell (" + std::to_string(cx) + ", " +
+                                         std::to_string(cy) + ") is outside -1..100 and cannot be saved");
+      needed[static_cast<std::size_t>(v + 1)] = true;
+      has_unknown = has_unknown || v == -1;
+      has_between = has_between || (v > 0 && v < 100);
+    }
+
+  meta.negate = false;
+  meta.origin_yaw = 0.0;
+  std::optional<std::array<int, 102>> table;
+  if (!has_between) {
+    meta.mode = MapMode::Trinary;
+    table = grey_table(meta, needed);
+  } else if (!has_unknown) {
+    meta.mode = MapMode::Scale;
+    table = grey_table(meta, needed);
+  }
+  if (!table) {
+    meta.mode = MapMode::Raw;
+    table = grey_table(meta, needed);
+  }
+
+  const auto w = static_cast<std::size_t>(g.width);
+  const auto h = static_cast<std::size_t>(g.height);
+  std::vector<std::uint8_t> grey(w * h);
+  for (std::size_t y = 0; y < h; ++y)
+    for (std::size_t x = 0; x < w; ++x) {
+      const int v = map.values()[(h - 1 - y) * w + x];
+      grey[y * w + x] = static_cast<std::uint8_t>((*table)[static_cast<std::size_t>(v + 1)]);
+    }
+  const auto pgm = detail::encode_pgm(g.width, g.height, grey);
+
+  auto image_path = yaml_path;
+  image_path.replace_extension(".pgm");
+  meta.image = image_path.filename().string();
+  std::string yaml;
+  yaml += "image: " + yaml_quoted(meta.image) + "\n";
+  yaml += std::string("mode: ") + mode_name(meta.mode) + "\n";
+  yaml += "resolution: " + number_text(g.resolution) + "\n";
+  yaml += "origin: [" + number_text(g.origin.x()) + ", " + number_text(g.origin.y()) + ", 0.0]\n";
+  yaml += "negate: 0\n";
+  yaml += "occupied_thresh: " + number_text(meta.occupied_thresh) + "\n";
+  yaml += "free_thresh: " + number_text(meta.free_thresh) + "\n";
+
+  // Both temporaries are written before either is renamed; the image is renamed first.
+  write_atomically(yaml_path, [&](const std::filesystem::path& yaml_tmp) {
+    write_file(yaml_path, yaml_tmp, yaml);
+    write_text_atomically(image_path, std::string_view(reinterpret_cast<const char*>(pgm.data()), pgm.size()));
+  });
+}
+
+}  // namespace qaview::world
