@@ -14,10 +14,11 @@
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 
-// OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary) print to stderr
-// from inside liboctomap. The library never prints, so the headers are read and written here and
-// only the silent node-stream functions of octomap (readBinaryData / readData and their writers)
-// are called, after the stream has been validated.
+// OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
+// writers writeBinaryData) print to stderr from inside liboctomap. The library never prints, so
+// headers and node streams are written here in octomap's exact format, and files are read by
+// validating header and node stream here and then calling octomap's silent node readers
+// (readBinaryData / readData).
 
 namespace qaview::world {
 
@@ -179,6 +180,42 @@ std::size_t count_full_nodes(const std::string& bytes, std::size_t& pos, unsigne
   return count;
 }
 
+/// octomap's .bt node stream: per inner node 2 bytes of 2-bit child codes (00 none, 10 free leaf,
+/// 01 occupied leaf, 11 inner), children 0..3 in the first byte, then the inner children.
+void write_binary_node(std::ostream& out, const octomap::OcTree& tree, const octomap::OcTreeNode* node) {
+  std::bitset<8> bits[2];
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    const octomap::OcTreeNode* child = tree.getNodeChild(node, i);
+    auto& b = bits[i / 4];
+    const unsigned j = i % 4;
+    if (tree.nodeHasChildren(child)) {
+      b[j * 2] = true;
+      b[j * 2 + 1] = true;
+    } else if (tree.isNodeOccupied(child)) {
+      b[j * 2 + 1] = true;
+    } else {
+      b[j * 2] = true;
+    }
+  }
+  out.put(static_cast<char>(bits[0].to_ulong()));
+  out.put(static_cast<char>(bits[1].to_ulong()));
+  for (unsigned i = 0; i < 8; ++i)
+    if (tree.nodeChildExists(node, i) && tree.nodeHasChildren(tree.getNodeChild(node, i)))
+      write_binary_node(out, tree, tree.getNodeChild(node, i));
+}
+
+/// octomap's .ot node stream: per node its float log-odds and a child-existence byte, depth first.
+void write_full_node(std::ostream& out, const octomap::OcTree& tree, const octomap::OcTreeNode* node) {
+  const float value = node->getLogOdds();
+  out.write(reinterpret_cast<const char*>(&value), sizeof(value));
+  std::bitset<8> children;
+  for (unsigned i = 0; i < 8; ++i) children[i] = tree.nodeChildExists(node, i);
+  out.put(static_cast<char>(children.to_ulong()));
+  for (unsigned i = 0; i < 8; ++i)
+    if (children[i]) write_full_node(out, tree, tree.getNodeChild(node, i));
+}
+
 std::string lower_extension(const std::filesystem::path& path) {
   auto ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -251,10 +288,12 @@ void VoxelMap::save(const std::filesystem::path& path) const {
         << "size " << tree_->calcNumNodes() << '\n'
         << "res " << format_resolution(tree_->getResolution()) << '\n'
         << "data\n";
-    if (binary)
-      tree_->writeBinaryData(out);
-    else
-      tree_->writeData(out);
+    if (const octomap::OcTreeNode* root = tree_->getRoot()) {
+      if (binary)
+        write_binary_node(out, *tree_, root);
+      else
+        write_full_node(out, *tree_, root);
+    }
     out.close();
     if (!out) throw IoError(path.string(), "write failed");
   });
