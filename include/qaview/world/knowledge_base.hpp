@@ -2,21 +2,39 @@
 /// @file
 /// D: the relational knowledge base (SQLite) of locations, targets and people.
 ///
-/// Schema (version 1, `PRAGMA user_version = 1`, table `qaview_meta(key, value)` with
-/// `format = qaview-kb`); documented in the README ("Knowledge base"):
-///   locations(symbol TEXT PRIMARY KEY, category TEXT)
-///   location_names(symbol TEXT REFERENCES locations, name TEXT)
-///   targets(symbol TEXT PRIMARY KEY, kind TEXT CHECK(kind IN ('person','object','state')))
-///   target_names(symbol TEXT REFERENCES targets, name TEXT)
-///   people(id INTEGER PRIMARY KEY, name TEXT UNIQUE)
-///   person_aliases(person INTEGER REFERENCES people, alias TEXT)
-///   assignments(person INTEGER REFERENCES people, role TEXT, location TEXT REFERENCES locations)
+/// File format (schema version 1; documented in the README, "Knowledge base (D)"):
+/// `PRAGMA user_version = 1` and a table `qaview_meta(key, value)` holding `format = qaview-kb`
+/// and `schema_version = 1` identify the file. Tables:
+///
+///     qaview_meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)
+///     locations(symbol TEXT PRIMARY KEY, category TEXT NOT NULL)
+///     location_names(symbol TEXT NOT NULL REFERENCES locations(symbol), position INTEGER NOT NULL,
+///                    name TEXT NOT NULL, PRIMARY KEY(symbol, position))
+///     targets(symbol TEXT PRIMARY KEY, kind TEXT NOT NULL CHECK(kind IN ('person','object','state')))
+///     target_names(symbol TEXT NOT NULL REFERENCES targets(symbol), position INTEGER NOT NULL,
+///                  name TEXT NOT NULL, PRIMARY KEY(symbol, position))
+///     people(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE)
+///     person_aliases(person INTEGER NOT NULL REFERENCES people(id), position INTEGER NOT NULL,
+///                    alias TEXT NOT NULL, PRIMARY KEY(person, position))
+///     assignments(person INTEGER NOT NULL REFERENCES people(id), role TEXT NOT NULL,
+///                 location TEXT NOT NULL REFERENCES locations(symbol), PRIMARY KEY(person, role))
+///
+/// `position` keeps the order of names and aliases (the first name is the preferred one). The
+/// only role read back is `office`; rows with other roles are ignored.
 /// A person is a target of kind `person` for the descriptor (instances are not distinguished).
+///
+/// Consistency rules (checked by every way in: CSV import, from_contents, write, open):
+/// symbols are non-empty without white space or control characters and unique (exactly);
+/// names and aliases are non-empty, without control characters or leading/trailing white space,
+/// and (being list items in the CSV files) without `;`; location names are unique over all locations, target names over all targets, person
+/// names over all people, aliases within one person (all compared ignoring ASCII case); an
+/// office is the symbol of a location. Two people may share an alias (e.g. "Mike").
 
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace qaview::world {
@@ -29,6 +47,8 @@ struct LocationEntry {
   std::string symbol;              ///< e.g. `cse101`
   std::string category;            ///< e.g. `office`
   std::vector<std::string> names;  ///< e.g. {"room 101", "the robotics lab"}
+
+  bool operator==(const LocationEntry&) const = default;
 };
 
 /// A target symbol and its names and synonyms.
@@ -36,6 +56,8 @@ struct TargetEntry {
   std::string symbol;              ///< e.g. `food`
   TargetKind kind = TargetKind::Object;
   std::vector<std::string> names;  ///< e.g. {"food", "snacks", "pizza"}
+
+  bool operator==(const TargetEntry&) const = default;
 };
 
 /// A person with aliases and assignments to locations.
@@ -43,6 +65,8 @@ struct Person {
   std::string name;                  ///< full name, e.g. "Mike Chung"
   std::vector<std::string> aliases;  ///< e.g. {"Mike", "Michael"}
   std::optional<std::string> office; ///< location symbol of the `office` assignment, if any
+
+  bool operator==(const Person&) const = default;
 };
 
 /// Everything in a knowledge base, as plain values (what the CSV importer writes).
@@ -50,16 +74,27 @@ struct KnowledgeBaseContents {
   std::vector<LocationEntry> locations;
   std::vector<TargetEntry> targets;
   std::vector<Person> people;
+
+  /// Empty when the contents follow the consistency rules (see the file comment), else the
+  /// reason naming the entry and field, e.g. `people[2].office: 'cse999' is not a location`.
+  std::string validate() const;
+
+  bool operator==(const KnowledgeBaseContents&) const = default;
 };
 
 /// Read-only access to a qaview knowledge base. Queries use bound parameters only.
 /// Thread-compatible: const member functions may be called concurrently.
 class KnowledgeBase {
 public:
-  /// Opens `path` read-only and checks that it is a qaview knowledge base of a supported
-  /// version. Throws IoError (missing file) or FormatError (corrupt, not SQLite, not qaview).
+  /// Opens `path` read-only (the file is never modified, no journal or lock file is made),
+  /// checks that it is a qaview knowledge base of a supported version, loads it completely
+  /// into memory and closes it. Throws IoError (missing or unreadable file) or FormatError
+  /// naming the file (not SQLite, corrupt, SQLite but not qaview, unsupported version,
+  /// contents breaking the consistency rules).
   static KnowledgeBase open(const std::filesystem::path& path);
-  /// A knowledge base held in memory (for tests and embedding without files).
+  /// A knowledge base held in memory (for tests and embedding without files), with the same
+  /// validation as open(); entries are sorted as the accessors document. Throws InvalidArgument
+  /// naming the entry (e.g. `contents.locations[3].symbol`) when contents.validate() fails.
   static KnowledgeBase from_contents(KnowledgeBaseContents contents);
 
   KnowledgeBase(KnowledgeBase&&) noexcept;
@@ -88,19 +123,28 @@ private:
 };
 
 /// Writes `contents` as a new SQLite knowledge base at `path` (atomically: a temp file renamed
-/// into place). Throws InvalidArgument on inconsistent contents (duplicate symbols, an office
-/// that is not a location, an unknown target kind) and IoError on write failure.
+/// into place, filled in one transaction with bound parameters), replacing any file there.
+/// Throws InvalidArgument on inconsistent contents (duplicate symbols, an office that is not a
+/// location, an unknown target kind: see KnowledgeBaseContents::validate) before touching the
+/// file system, and IoError on write failure.
 void write_knowledge_base(const KnowledgeBaseContents& contents, const std::filesystem::path& path);
 
 /// Reads the three CSV files of `qaview-kb import` (RFC 4180, header row required):
 /// people.csv `name,aliases,office` (aliases separated by `;`), locations.csv
-/// `symbol,category,names`, targets.csv `symbol,kind,names`. Throws FormatError naming the
-/// file, line and column at fault.
+/// `symbol,category,names`, targets.csv `symbol,kind,names` (names separated by `;`, kind
+/// `person|object|state`). Every field and every `;`-separated item is trimmed of surrounding
+/// white space; empty items are dropped; an empty office means none. Throws IoError (missing
+/// file) or FormatError naming the file, line and column at fault (bad quoting, missing or
+/// wrong header, wrong field count, unknown kind, an office that is not a location, a duplicate
+/// symbol or name, ...). Entries keep the files' order.
 KnowledgeBaseContents read_knowledge_base_csv(const std::filesystem::path& people_csv,
                                               const std::filesystem::path& locations_csv,
                                               const std::filesystem::path& targets_csv);
 
 /// Name of a target kind: `person`, `object`, `state`.
 std::string_view to_string(TargetKind kind) noexcept;
+
+/// The target kind named `name` (`person`, `object`, `state`; exact), or nullopt.
+std::optional<TargetKind> target_kind_from_string(std::string_view name) noexcept;
 
 }  // namespace qaview::world
