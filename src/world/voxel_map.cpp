@@ -313,7 +313,7 @@ std::optional<octomap::OcTreeKey> VoxelMap::key(const Eigen::Vector3d& p) const 
   return k;
 }
 
-VoxelState VoxelMap::state(const octomap::OcTreeKey& key) const {
+VoxelState VoxelMap::key_state(const octomap::OcTreeKey& key) const {
   const octomap::OcTreeNode* node = tree_->search(key);
   if (node == nullptr) return VoxelState::Unknown;
   return tree_->isNodeOccupied(node) ? VoxelState::Occupied : VoxelState::Free;
@@ -321,7 +321,7 @@ VoxelState VoxelMap::state(const octomap::OcTreeKey& key) const {
 
 VoxelState VoxelMap::state(const Eigen::Vector3d& p) const {
   const auto k = key(p);
-  return k ? state(*k) : VoxelState::Unknown;
+  return k ? key_state(*k) : VoxelState::Unknown;
 }
 
 void VoxelMap::set_occupied(const Eigen::Vector3d& p, bool occupied) {
@@ -350,15 +350,15 @@ VoxelUpdate VoxelMap::insert_point_cloud(const std::vector<Eigen::Vector3d>& poi
   tree_->computeUpdate(cloud, origin, free_cells, occupied_cells, max_range);
   std::vector<std::pair<octomap::OcTreeKey, VoxelState>> before;
   before.reserve(free_cells.size() + occupied_cells.size());
-  for (const auto& k : free_cells) before.emplace_back(k, state(k));
-  for (const auto& k : occupied_cells) before.emplace_back(k, state(k));
+  for (const auto& k : free_cells) before.emplace_back(k, key_state(k));
+  for (const auto& k : occupied_cells) before.emplace_back(k, key_state(k));
   for (const auto& k : free_cells) tree_->updateNode(k, false);
   for (const auto& k : occupied_cells) tree_->updateNode(k, true);
 
   VoxelUpdate update;
   const double half = 0.5 * resolution();
   for (const auto& [k, old_state] : before) {
-    if (state(k) == old_state) continue;
+    if (key_state(k) == old_state) continue;
     ++update.voxels_changed;
     const Eigen::Vector3d c = center(k);
     update.changed.extend(c - Eigen::Vector3d::Constant(half));

@@ -12,7 +12,9 @@
 
 namespace qaview::world {
 
-/// Gaussian size and height of one semantic class of object (metres).
+/// Gaussian size and height of one semantic class of object (metres). Samples are drawn
+/// independently per object and clamped: heights and elevations to >= 0, sizes to >= one voxel;
+/// an object spans [elevation, max(height, elevation + one voxel)] above the floor.
 struct ObjectClassPrior {
   double height_mean_m = 0.75;   ///< top of the object above the floor
   double height_sigma_m = 0.05;
@@ -23,17 +25,29 @@ struct ObjectClassPrior {
 };
 
 /// Options of build_prior(). Defaults are the paper's.
+///
+/// Precedence per M2D cell column (later rules replace the column, so the more specific
+/// annotation wins): occupied M2D cells and `wall` structures (walls only raise a column) <
+/// `window` structures (the column is cut or raised to the window height: a window is a wall you
+/// can see over, even where the map drew it as occupied) < `door` structures (closed: the closed
+/// door height; open: open_door_height, 0 = the column is cleared, so a door mapped while closed
+/// becomes passable to sight). Furniture and object targets are then added on top (union).
+/// Line geometry marks every cell the line passes through; polygon geometry the cells whose
+/// centres it contains (rasterize.hpp's rule). Objects: `furniture` structures of their class
+/// (or `default`); Point `target` priors whose symbol has an entry in `classes` (so `person`,
+/// which has none, is not in the prior; Polygon targets are areas, not objects, and are skipped).
 struct PriorOptions {
   double wall_height_m = 2.0;         ///< occupied M2D cells and `wall` structures, metres
   double window_height_m = 0.85;      ///< `window` structures: occupied up to this height
   double closed_door_height_m = 2.0;  ///< `door` structures with state closed
   double open_door_height_m = 0.0;    ///< `door` structures with state open (0 = nothing)
   double floor_z_m = 0.0;             ///< z of the floor
+  double resolution_m = 0.05;         ///< voxel side of the built M3D, metres
   /// Per-class Gaussians for furniture and object targets; `default` is used for unknown classes.
   /// The defaults are documented in prior.cpp (desk, table, chair, shelf, whiteboard, sofa,
   /// counter, printer, fridge, stapler, food, mail, package, default).
   std::map<std::string, ObjectClassPrior> classes = default_object_classes();
-  std::uint64_t seed = 0;             ///< seed of the size/height samples (deterministic)
+  std::uint64_t seed = 0;             ///< seed of the size/height samples (std::mt19937_64; deterministic)
 
   /// The documented default class table.
   static std::map<std::string, ObjectClassPrior> default_object_classes();
@@ -42,7 +56,11 @@ struct PriorOptions {
 };
 
 /// Builds M3D from W: walls from occupied M2D cells, then windows, doors and objects from the
-/// semantic map. Deterministic for a given options.seed. Throws InvalidArgument on invalid options.
+/// semantic map (see PriorOptions for the rules). A voxel is occupied when its centre lies in an
+/// extruded cell and in [floor + bottom, floor + top), so a 2.0 m wall is 40 voxels of 0.05 m.
+/// Samples are drawn in semantic-map order (structures, then targets), so the result is
+/// deterministic for a given options.seed. The tree is pruned. Throws InvalidArgument on invalid
+/// options.
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options = {});
 
 }  // namespace qaview::world

@@ -74,8 +74,8 @@ public:
   /// Key of the finest voxel containing `p`, or nullopt when `p` is outside the octree's range
   /// (±resolution·2^15 around the origin) or not finite.
   std::optional<octomap::OcTreeKey> key(const Eigen::Vector3d& p) const noexcept;
-  /// State of the finest voxel with key `key`.
-  VoxelState state(const octomap::OcTreeKey& key) const;
+  /// State of the finest voxel with key `key` (named apart from state() so that `state({x, y, z})` stays unambiguous).
+  VoxelState key_state(const octomap::OcTreeKey& key) const;
   /// State of the voxel that contains `p` (map frame, metres).
   VoxelState state(const Eigen::Vector3d& p) const;
   /// Marks the voxel containing `p` occupied (or free) with a maximal-confidence update

@@ -1,0 +1,277 @@
+#include "qaview/world/prior.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "qaview/core/error.hpp"
+#include "qaview/world/rasterize.hpp"
+
+namespace qaview::world {
+
+// The default class table (metres). `height` is the top of the object above the floor,
+// `elevation` its bottom, `size` the side of the square footprint given to Point targets.
+// Furniture sits on the floor except the whiteboard (hung from 0.8 m); small objects sit on a
+// desk or counter (elevation ≈ their support's height).
+//
+// | class      | height μ | σ    | size μ | σ    | elevation μ | σ    |
+// |------------|---------:|-----:|-------:|-----:|------------:|-----:|
+// | desk       | 0.75     | 0.03 | 1.2    | 0.2  | 0           | 0    |
+// | table      | 0.74     | 0.03 | 1.0    | 0.2  | 0           | 0    |
+// | chair      | 0.90     | 0.05 | 0.5    | 0.05 | 0           | 0    |
+// | shelf      | 1.80     | 0.20 | 0.8    | 0.1  | 0           | 0    |
+// | whiteboard | 2.00     | 0.05 | 1.5    | 0.3  | 0.8         | 0.05 |
+// | sofa       | 0.85     | 0.05 | 1.8    | 0.2  | 0           | 0    |
+// | counter    | 0.90     | 0.02 | 1.0    | 0.2  | 0           | 0    |
+// | printer    | 1.10     | 0.15 | 0.6    | 0.1  | 0           | 0    |
+// | fridge     | 1.75     | 0.10 | 0.7    | 0.05 | 0           | 0    |
+// | stapler    | 0.82     | 0.01 | 0.15   | 0.02 | 0.75        | 0.03 |
+// | food       | 1.05     | 0.05 | 0.3    | 0.05 | 0.90        | 0.05 |
+// | mail       | 0.90     | 0.05 | 0.3    | 0.05 | 0.80        | 0.10 |
+// | package    | 0.40     | 0.10 | 0.4    | 0.1  | 0           | 0    |
+// | default    | 0.75     | 0.05 | 0.5    | 0.1  | 0           | 0    |
+std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
+  auto c = [](double h, double hs, double s, double ss, double e = 0.0, double es = 0.0) {
+    return ObjectClassPrior{h, hs, s, ss, e, es};
+  };
+  return {
+      {"desk", c(0.75, 0.03, 1.2, 0.2)},
+      {"table", c(0.74, 0.03, 1.0, 0.2)},
+      {"chair", c(0.90, 0.05, 0.5, 0.05)},
+      {"shelf", c(1.80, 0.20, 0.8, 0.1)},
+      {"whiteboard", c(2.00, 0.05, 1.5, 0.3, 0.8, 0.05)},
+      {"sofa", c(0.85, 0.05, 1.8, 0.2)},
+      {"counter", c(0.90, 0.02, 1.0, 0.2)},
+      {"printer", c(1.10, 0.15, 0.6, 0.1)},
+      {"fridge", c(1.75, 0.10, 0.7, 0.05)},
+      {"stapler", c(0.82, 0.01, 0.15, 0.02, 0.75, 0.03)},
+      {"food", c(1.05, 0.05, 0.3, 0.05, 0.90, 0.05)},
+      {"mail", c(0.90, 0.05, 0.3, 0.05, 0.80, 0.10)},
+      {"package", c(0.40, 0.10, 0.4, 0.1)},
+      {"default", c(0.75, 0.05, 0.5, 0.1)},
+  };
+}
+
+std::string PriorOptions::validate() const {
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!non_negative(wall_height_m)) return "PriorOptions::wall_height_m: must be finite and >= 0";
+  if (!non_negative(window_height_m)) return "PriorOptions::window_height_m: must be finite and >= 0";
+  if (!non_negative(closed_door_height_m)) return "PriorOptions::closed_door_height_m: must be finite and >= 0";
+  if (!non_negative(open_door_height_m)) return "PriorOptions::open_door_height_m: must be finite and >= 0";
+  if (!std::isfinite(floor_z_m)) return "PriorOptions::floor_z_m: must be finite";
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return "PriorOptions::resolution_m: must be finite and > 0";
+  if (classes.count("default") == 0) return "PriorOptions::classes: must have a 'default' entry";
+  for (const auto& [name, c] : classes) {
+    const std::string field = "PriorOptions::classes[" + name + "].";
+    if (!non_negative(c.height_mean_m)) return field + "height_mean_m: must be finite and >= 0";
+    if (!non_negative(c.height_sigma_m)) return field + "height_sigma_m: must be finite and >= 0";
+    if (!std::isfinite(c.size_mean_m) || c.size_mean_m <= 0.0) return field + "size_mean_m: must be finite and > 0";
+    if (!non_negative(c.size_sigma_m)) return field + "size_sigma_m: must be finite and >= 0";
+    if (!non_negative(c.elevation_mean_m)) return field + "elevation_mean_m: must be finite and >= 0";
+    if (!non_negative(c.elevation_sigma_m)) return field + "elevation_sigma_m: must be finite and >= 0";
+  }
+  return {};
+}
+
+namespace {
+
+/// Clips segment a→b to the box [lo, hi] (Liang–Barsky); false when it misses the box.
+bool clip_segment(Eigen::Vector2d& a, Eigen::Vector2d& b, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  const Eigen::Vector2d d = b - a;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double p[2] = {-d[axis], d[axis]};
+    const double q[2] = {a[axis] - lo[axis], hi[axis] - a[axis]};
+    for (int i = 0; i < 2; ++i) {
+      if (p[i] == 0.0) {
+        if (q[i] < 0.0) return false;
+      } else {
+        const double t = q[i] / p[i];
+        if (p[i] < 0.0)
+          t0 = std::max(t0, t);
+        else
+          t1 = std::min(t1, t);
+      }
+    }
+  }
+  if (t0 > t1) return false;
+  const Eigen::Vector2d a0 = a;
+  a = a0 + t0 * d;
+  b = a0 + t1 * d;
+  return true;
+}
+
+/// Every cell of the grid whose interior segment a→b passes through (grid traversal of
+/// Amanatides & Woo in cell units), including the cells of both end points.
+void segment_cells(const MapGeometry& grid, Eigen::Vector2d a, Eigen::Vector2d b, std::vector<Eigen::Vector2i>& out) {
+  // Work in continuous cell coordinates, clipped to the grid.
+  a = (a - grid.origin) / grid.resolution;
+  b = (b - grid.origin) / grid.resolution;
+  if (!clip_segment(a, b, Eigen::Vector2d::Zero(), Eigen::Vector2d(grid.width, grid.height))) return;
+  auto clamp_cell = [&](const Eigen::Vector2d& u) {
+    return Eigen::Vector2i(std::clamp(static_cast<int>(std::floor(u.x())), 0, grid.width - 1),
+                           std::clamp(static_cast<int>(std::floor(u.y())), 0, grid.height - 1));
+  };
+  Eigen::Vector2i cell = clamp_cell(a);
+  const Eigen::Vector2i last = clamp_cell(b);
+  const Eigen::Vector2d d = b - a;
+  int step[2];
+  double t_max[2], t_delta[2];
+  for (int i = 0; i < 2; ++i) {
+    step[i] = d[i] > 0 ? 1 : (d[i] < 0 ? -1 : 0);
+    if (step[i] == 0) {
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::infinity();
+    } else {
+      const double boundary = step[i] > 0 ? cell[i] + 1.0 : static_cast<double>(cell[i]);
+      t_max[i] = (boundary - a[i]) / d[i];
+      t_delta[i] = 1.0 / std::abs(d[i]);
+    }
+  }
+  out.push_back(cell);
+  // At most |Δx| + |Δy| steps; the bound also guards against rounding at the last cell.
+  const int max_steps = std::abs(last.x() - cell.x()) + std::abs(last.y() - cell.y());
+  for (int n = 0; n < max_steps && cell != last; ++n) {
+    const int i = t_max[0] < t_max[1] ? 0 : 1;
+    cell[i] += step[i];
+    t_max[i] += t_delta[i];
+    if (!grid.contains(cell.x(), cell.y())) break;
+    out.push_back(cell);
+  }
+}
+
+/// The cells of a structure's geometry: lines by traversal, polygons by cell centres.
+std::vector<Eigen::Vector2i> structure_cells(const MapGeometry& grid, const Structure& s) {
+  std::vector<Eigen::Vector2i> cells;
+  if (s.line) {
+    const LineString& line = *s.line;
+    if (line.size() == 1) segment_cells(grid, line[0], line[0], cells);
+    for (std::size_t i = 1; i < line.size(); ++i) segment_cells(grid, line[i - 1], line[i], cells);
+  }
+  if (s.polygon) {
+    const auto inside = cells_inside(grid, MultiPolygon{*s.polygon});
+    cells.insert(cells.end(), inside.begin(), inside.end());
+  }
+  return cells;
+}
+
+/// Draws from N(mean, sigma); sigma == 0 gives the mean without drawing.
+double sample(std::mt19937_64& rng, double mean, double sigma) {
+  if (sigma == 0.0) return mean;
+  return std::normal_distribution<double>(mean, sigma)(rng);
+}
+
+/// Sets voxels of the map-frame box [x0,x1) × [y0,y1) × [z0,z1) occupied: those whose centres lie
+/// inside (the octree's voxel grid is anchored at the origin).
+class VoxelWriter {
+public:
+  explicit VoxelWriter(octomap::OcTree& tree) : tree_(tree), res_(tree.getResolution()) {}
+
+  /// Index range [lo, hi) of voxels whose centre coordinate lies in [a, b).
+  std::pair<long, long> range(double a, double b) const {
+    return {static_cast<long>(std::ceil(a / res_ - 0.5)), static_cast<long>(std::ceil(b / res_ - 0.5))};
+  }
+
+  void fill(double x0, double x1, double y0, double y1, double z0, double z1) {
+    const auto [ix0, ix1] = range(x0, x1);
+    const auto [iy0, iy1] = range(y0, y1);
+    const auto [iz0, iz1] = range(z0, z1);
+    octomap::OcTreeKey key;
+    for (long ix = ix0; ix < ix1; ++ix)
+      for (long iy = iy0; iy < iy1; ++iy)
+        for (long iz = iz0; iz < iz1; ++iz) {
+          if (!tree_.coordToKeyChecked(octomap::point3d(static_cast<float>((ix + 0.5) * res_),
+                                                        static_cast<float>((iy + 0.5) * res_),
+                                                        static_cast<float>((iz + 0.5) * res_)),
+                                       key))
+            continue;  // outside the octree's ±res·2^15 range
+          tree_.setNodeValue(key, tree_.getClampingThresMaxLog(), /*lazy_eval=*/true);
+        }
+  }
+
+  /// Fills the voxels above M2D cell (cx, cy) between z0 and z1.
+  void fill_cell(const MapGeometry& grid, int cx, int cy, double z0, double z1) {
+    const double x0 = grid.origin.x() + cx * grid.resolution, y0 = grid.origin.y() + cy * grid.resolution;
+    fill(x0, x0 + grid.resolution, y0, y0 + grid.resolution, z0, z1);
+  }
+
+private:
+  octomap::OcTree& tree_;
+  double res_;
+};
+
+}  // namespace
+
+VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
+  if (const auto reason = options.validate(); !reason.empty()) {
+    const auto colon = reason.find(": ");
+    throw InvalidArgument(reason.substr(0, colon), reason.substr(colon + 2));
+  }
+  const MapGeometry& grid = map.geometry();
+  VoxelMap voxels(options.resolution_m);
+  octomap::OcTree& tree = voxels.octree();
+  VoxelWriter writer(tree);
+  const double floor = options.floor_z_m;
+
+  // 1. Column tops above the floor per M2D cell (0 = no column), by the precedence rules.
+  std::vector<double> top(grid.size(), 0.0);
+  for (int cy = 0; cy < grid.height; ++cy)
+    for (int cx = 0; cx < grid.width; ++cx)
+      if (map.state(cx, cy) == CellState::Occupied) top[grid.index(cx, cy)] = options.wall_height_m;
+  for (const StructureKind kind : {StructureKind::Wall, StructureKind::Window, StructureKind::Door}) {
+    for (const Structure& s : semantics.structures) {
+      if (s.kind != kind) continue;
+      double h = 0.0;
+      switch (kind) {
+        case StructureKind::Wall: h = s.height_m.value_or(options.wall_height_m); break;
+        case StructureKind::Window: h = s.height_m.value_or(options.window_height_m); break;
+        default: h = s.open ? options.open_door_height_m : s.height_m.value_or(options.closed_door_height_m); break;
+      }
+      for (const Eigen::Vector2i& c : structure_cells(grid, s)) {
+        double& t = top[grid.index(c.x(), c.y())];
+        t = kind == StructureKind::Wall ? std::max(t, h) : h;
+      }
+    }
+  }
+  for (int cy = 0; cy < grid.height; ++cy)
+    for (int cx = 0; cx < grid.width; ++cx)
+      if (const double t = top[grid.index(cx, cy)]; t > 0.0) writer.fill_cell(grid, cx, cy, floor, floor + t);
+
+  // 2. Objects, sampled in semantic-map order.
+  std::mt19937_64 rng(options.seed);
+  const double res = options.resolution_m;
+  auto class_of = [&](const std::string& name) -> const ObjectClassPrior& {
+    const auto it = options.classes.find(name);
+    return it != options.classes.end() ? it->second : options.classes.at("default");
+  };
+  auto span = [&](const ObjectClassPrior& c, std::optional<double> height) {
+    const double sampled_top = std::max(0.0, sample(rng, c.height_mean_m, c.height_sigma_m));
+    const double bottom = std::max(0.0, sample(rng, c.elevation_mean_m, c.elevation_sigma_m));
+    const double t = std::max(height.value_or(sampled_top), bottom + res);
+    return std::pair{floor + bottom, floor + t};
+  };
+  for (const Structure& s : semantics.structures) {
+    if (s.kind != StructureKind::Furniture) continue;
+    const auto [z0, z1] = span(class_of(s.object_class), s.height_m);
+    for (const Eigen::Vector2i& c : structure_cells(grid, s)) writer.fill_cell(grid, c.x(), c.y(), z0, z1);
+  }
+  for (const TargetPrior& t : semantics.targets) {
+    if (!t.point || t.target == "default") continue;
+    const auto it = options.classes.find(t.target);
+    if (it == options.classes.end()) continue;  // not an object class (e.g. person)
+    const auto [z0, z1] = span(it->second, std::nullopt);
+    const double side = std::max(res, sample(rng, it->second.size_mean_m, it->second.size_sigma_m));
+    const Eigen::Vector2d& p = *t.point;
+    writer.fill(p.x() - side / 2, p.x() + side / 2, p.y() - side / 2, p.y() + side / 2, z0, z1);
+  }
+
+  tree.updateInnerOccupancy();
+  tree.prune();
+  return voxels;
+}
+
+}  // namespace qaview::world
