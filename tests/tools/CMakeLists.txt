@@ -1,0 +1,10 @@
+# Tests that run the built qaview-* tools. Each tool keeps its tests in its own delimited block.
+
+# --- qaview-kb (helper "kb") --------------------------------------------------------------------
+if(TARGET qaview-kb)
+  add_test(NAME tools_qaview_kb
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_KB=$<TARGET_FILE:qaview-kb> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-kb
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_kb_test.cmake)
+  set_tests_properties(tools_qaview_kb PROPERTIES TIMEOUT 120)
+endif()
+# --- end qaview-kb ------------------------------------------------------------------------------
