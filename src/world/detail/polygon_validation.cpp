@@ -86,10 +86,13 @@ std::string checked(const auto& check) {
 std::string ring_problem(const Ring& ring) {
   return checked([&]() -> std::string {
     if (ring.size() < 3) return "a ring needs at least 3 distinct vertices (got " + std::to_string(ring.size()) + ")";
-    if (signed_area(ring) == 0.0) return "the ring has zero area (all vertices collinear)";
     const std::vector<Point> points = to_cgal(ring);
-    if (!CGAL::is_simple_2(points.begin(), points.end(), Kernel())) return "the ring is not simple (it self-intersects)";
-    return {};
+    if (CGAL::is_simple_2(points.begin(), points.end(), Kernel())) return {};
+    const bool collinear = std::all_of(points.begin() + 2, points.end(), [&](const Point& p) {
+      return CGAL::collinear(points[0], points[1], p);
+    });
+    if (collinear) return "the ring has zero area (all vertices collinear)";
+    return "the ring is not simple (it self-intersects)";
   });
 }
 
