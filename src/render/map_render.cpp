@@ -1,0 +1,212 @@
+#include "qaview/render/map_render.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "qaview/core/error.hpp"
+
+namespace qaview::render {
+namespace {
+
+/// Image::line and Image::disc put pixel (i, j)'s centre at integer coordinates (i, j); MapView
+/// puts it at (i + 0.5, j + 0.5).
+Eigen::Vector2d drawing_coords(const MapView& view, const Eigen::Vector2d& p) {
+  return view.to_pixel(p) - Eigen::Vector2d(0.5, 0.5);
+}
+
+std::uint64_t fnv1a(std::string_view s) noexcept {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+MapView::MapView(const world::MapGeometry& geometry, int scale) : geometry_(geometry), scale_(scale) {
+  if (scale < 1) throw InvalidArgument("MapView scale", "must be >= 1 (got " + std::to_string(scale) + ")");
+  if (geometry.width <= 0 || geometry.height <= 0 || !(geometry.resolution > 0.0))
+    throw InvalidArgument("MapView geometry", "empty grid or resolution <= 0");
+}
+
+Eigen::Vector2d MapView::to_pixel(const Eigen::Vector2d& p) const noexcept {
+  const double k = pixels_per_metre();
+  return {(p.x() - geometry_.origin.x()) * k, height() - (p.y() - geometry_.origin.y()) * k};
+}
+
+Eigen::Vector2d MapView::to_world(const Eigen::Vector2d& pixel) const noexcept {
+  const double k = pixels_per_metre();
+  return {geometry_.origin.x() + pixel.x() / k, geometry_.origin.y() + (height() - pixel.y()) / k};
+}
+
+Eigen::Vector2i MapView::pixel_of(const Eigen::Vector2d& p) const noexcept {
+  const Eigen::Vector2d q = to_pixel(p);
+  return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y()))};
+}
+
+Image render_occupancy(const world::OccupancyMap& map, const MapView& view, const OccupancyStyle& style) {
+  if (map.width() != view.geometry().width || map.height() != view.geometry().height)
+    throw InvalidArgument("render_occupancy view", "the view's grid size differs from the map's");
+  Image image(view.width(), view.height(), style.unknown);
+  const int s = view.scale();
+  auto mix = [](std::uint8_t a, std::uint8_t b, double t) {
+    return static_cast<std::uint8_t>(std::lround(a * (1.0 - t) + b * t));
+  };
+  for (int cy = 0; cy < map.height(); ++cy) {
+    const int row0 = (map.height() - 1 - cy) * s;  // cy = 0 is the bottom row of the image
+    for (int cx = 0; cx < map.width(); ++cx) {
+      const int v = map.value(cx, cy);
+      Rgb c = style.unknown;
+      if (v == world::kFreeValue) c = style.free;
+      else if (v >= world::kOccupiedValue) c = style.occupied;
+      else if (v > 0) {
+        const double t = v / 100.0;
+        c = {mix(style.free.r, style.occupied.r, t), mix(style.free.g, style.occupied.g, t),
+             mix(style.free.b, style.occupied.b, t)};
+      }
+      if (c == style.unknown) continue;
+      for (int dy = 0; dy < s; ++dy)
+        for (int dx = 0; dx < s; ++dx) image.set(cx * s + dx, row0 + dy, c);
+    }
+  }
+  return image;
+}
+
+void draw_polyline(Image& image, const MapView& view, const std::vector<Eigen::Vector2d>& points, Rgb colour,
+                   int thickness, bool closed) {
+  if (points.empty()) return;
+  if (points.size() == 1) {
+    const auto q = drawing_coords(view, points.front());
+    image.disc(q.x(), q.y(), std::max(0, thickness - 1) / 2.0, colour);
+    return;
+  }
+  const std::size_t n = points.size(), segments = closed ? n : n - 1;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const auto a = drawing_coords(view, points[i]), b = drawing_coords(view, points[(i + 1) % n]);
+    image.line(a.x(), a.y(), b.x(), b.y(), colour, thickness);
+  }
+}
+
+void draw_outline(Image& image, const MapView& view, const world::Polygon& polygon, Rgb colour, int thickness) {
+  draw_polyline(image, view, polygon.outer, colour, thickness, true);
+  for (const auto& hole : polygon.holes) draw_polyline(image, view, hole, colour, thickness, true);
+}
+
+void fill_polygon(Image& image, const MapView& view, const world::Polygon& polygon, Rgb colour, double alpha) {
+  const world::BoundingBox box = world::bounding_box(polygon);
+  if (box.empty()) return;
+  const Eigen::Vector2d a = view.to_pixel({box.min.x(), box.max.y()}), b = view.to_pixel({box.max.x(), box.min.y()});
+  const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))), y0 = std::max(0, static_cast<int>(std::floor(a.y())));
+  const int x1 = std::min(image.width() - 1, static_cast<int>(std::ceil(b.x())));
+  const int y1 = std::min(image.height() - 1, static_cast<int>(std::ceil(b.y())));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (world::contains(polygon, view.to_world({x + 0.5, y + 0.5}))) image.blend(x, y, colour, alpha);
+}
+
+void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, double radius_px, Rgb colour) {
+  const auto q = drawing_coords(view, p);
+  image.disc(q.x(), q.y(), radius_px, colour);
+}
+
+Rgb palette(std::size_t i) noexcept {
+  static constexpr std::array<Rgb, 12> kPalette{{{31, 119, 180},
+                                                 {255, 127, 14},
+                                                 {44, 160, 44},
+                                                 {214, 39, 40},
+                                                 {148, 103, 189},
+                                                 {140, 86, 75},
+                                                 {227, 119, 194},
+                                                 {127, 127, 127},
+                                                 {188, 189, 34},
+                                                 {23, 190, 207},
+                                                 {255, 187, 120},
+                                                 {152, 223, 138}}};
+  return kPalette[i % kPalette.size()];
+}
+
+/// A named colour of a fixed table.
+struct NamedColour {
+  std::string_view name;
+  Rgb colour;
+};
+
+/// The colour of `name` in `table`, else a palette colour derived from the name.
+template <std::size_t N>
+Rgb lookup_colour(const std::array<NamedColour, N>& table, std::string_view name, std::size_t palette_shift) noexcept {
+  for (const auto& e : table)
+    if (e.name == name) return e.colour;
+  return palette(fnv1a(name) + palette_shift);
+}
+
+Rgb category_colour(std::string_view category) noexcept {
+  static constexpr std::array<NamedColour, 9> kFixed{{{"office", {31, 119, 180}},
+                                                     {"lab", {214, 39, 40}},
+                                                     {"conference", {148, 103, 189}},
+                                                     {"kitchen", {255, 127, 14}},
+                                                     {"lounge", {44, 160, 44}},
+                                                     {"printer", {140, 86, 75}},
+                                                     {"mail", {227, 119, 194}},
+                                                     {"reception", {188, 189, 34}},
+                                                     {"corridor", {160, 160, 160}}}};
+  return lookup_colour(kFixed, category, 0);
+}
+
+Rgb target_colour(std::string_view target) noexcept {
+  static constexpr std::array<NamedColour, 4> kFixed{{{"person", {230, 0, 126}},
+                                                     {"food", {255, 140, 0}},
+                                                     {"mail", {0, 120, 255}},
+                                                     {"stapler", {120, 0, 200}}}};
+  return lookup_colour(kFixed, target, 3);
+}
+
+Rgb darker(Rgb c, double factor) noexcept {
+  factor = std::clamp(factor, 0.0, 1.0);
+  auto f = [factor](std::uint8_t v) { return static_cast<std::uint8_t>(std::lround(v * factor)); };
+  return {f(c.r), f(c.g), f(c.b)};
+}
+
+void draw_semantics(Image& image, const MapView& view, const world::SemanticMap& semantics, const SemanticStyle& style) {
+  if (style.locations) {
+    for (const auto& l : semantics.locations)
+      for (const auto& p : l.area) fill_polygon(image, view, p, category_colour(l.category), style.location_alpha);
+    for (const auto& l : semantics.locations)
+      for (const auto& p : l.area) draw_outline(image, view, p, darker(category_colour(l.category), 0.6), style.outline_thickness);
+  }
+  if (style.structures) {
+    for (const auto& s : semantics.structures) {
+      Rgb c = style.wall;
+      int thickness = 1;
+      switch (s.kind) {
+        case world::StructureKind::Wall: break;
+        case world::StructureKind::Window: c = style.window; thickness = style.structure_thickness; break;
+        case world::StructureKind::Door:
+          c = s.open ? style.door_open : style.door_closed;
+          thickness = style.structure_thickness;
+          break;
+        case world::StructureKind::Furniture: c = style.furniture; break;
+      }
+      if (s.line) draw_polyline(image, view, *s.line, c, thickness);
+      if (s.polygon) {
+        if (s.kind == world::StructureKind::Furniture) fill_polygon(image, view, *s.polygon, c, 0.3);
+        draw_outline(image, view, *s.polygon, c, thickness);
+      }
+    }
+  }
+  if (style.targets) {
+    for (const auto& t : semantics.targets) {
+      const Rgb c = target_colour(t.target);
+      if (t.point) {
+        draw_point(image, view, *t.point, style.target_radius_px + 1.0, {0, 0, 0});
+        draw_point(image, view, *t.point, style.target_radius_px, c);
+      }
+      if (t.polygon) draw_outline(image, view, *t.polygon, c, 1);
+    }
+  }
+}
+
+}  // namespace qaview::render
