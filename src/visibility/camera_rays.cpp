@@ -1,0 +1,88 @@
+#include "qaview/visibility/camera_rays.hpp"
+
+#include <numbers>
+
+#include "qaview/core/error.hpp"
+
+namespace qaview::visibility {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Tile order over a w × h grid: 4 × 4 tiles row by row, column fastest inside a tile.
+template <class F>
+void for_each_in_tiles(int w, int h, F&& f) {
+  for (int tj = 0; tj < h; tj += 4)
+    for (int ti = 0; ti < w; ti += 4)
+      for (int j = tj; j < std::min(tj + 4, h); ++j)
+        for (int i = ti; i < std::min(ti + 4, w); ++i) f(i, j);
+}
+
+double offset(double fov, int n, int i) { return n == 1 ? 0.0 : fov / 2 - fov * i / (n - 1); }
+
+void check(const world::CameraParameters& camera) {
+  if (auto why = camera.validate(); !why.empty()) throw InvalidArgument("CameraParameters::" + why.substr(0, why.find(':')), why);
+}
+
+}  // namespace
+
+CameraRayGrid::CameraRayGrid(const world::CameraParameters& camera) : camera_(camera) {
+  check(camera);
+  const double hfov = camera.hfov_deg * kDeg, vfov = camera.vfov_deg * kDeg;
+  offsets_.reserve(static_cast<std::size_t>(camera.rays_h) * camera.rays_v);
+  for_each_in_tiles(camera.rays_h, camera.rays_v, [&](int i, int j) {
+    offsets_.emplace_back(offset(hfov, camera.rays_h, i), camera.pitch_deg * kDeg + offset(vfov, camera.rays_v, j));
+    cells_.emplace_back(i, j);
+    directions_.push_back(direction_of(offsets_.back().x(), offsets_.back().y()));
+  });
+}
+
+namespace {
+// Rotates yaw-0 directions by `theta` about z.
+void rotated(const std::vector<Eigen::Vector3d>& dirs, const Eigen::Vector3d& origin, double theta, std::vector<Ray>& out) {
+  out.resize(dirs.size());
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (std::size_t n = 0; n < dirs.size(); ++n) {
+    const auto& d = dirs[n];
+    out[n].origin = origin;
+    out[n].direction = Eigen::Vector3d(c * d.x() - s * d.y(), s * d.x() + c * d.y(), d.z());
+  }
+}
+}  // namespace
+
+void CameraRayGrid::rays(double x, double y, double theta, std::vector<Ray>& out) const {
+  rotated(directions_, Eigen::Vector3d(x, y, camera_.height_m), theta, out);
+}
+
+PanoramicRayGrid::PanoramicRayGrid(const world::CameraParameters& camera) : camera_(camera) {
+  check(camera);
+  const double spacing = 2 * std::numbers::pi / camera.yaws;
+  const double hfov = camera.hfov_deg * kDeg;
+  const double default_step = camera.rays_h > 1 ? hfov / (camera.rays_h - 1) : spacing;
+  const int per_spacing = std::max(1, static_cast<int>(std::ceil(spacing / default_step - 1e-9)));
+  step_ = spacing / per_spacing;
+  columns_ = camera.yaws * per_spacing;
+  half_width_ = camera.rays_h > 1 ? static_cast<int>(std::floor(hfov / 2 / step_ + 1e-9)) : 0;
+  rows_ = camera.rays_v;
+  const double vfov = camera.vfov_deg * kDeg;
+  for_each_in_tiles(columns_, rows_, [&](int c, int j) {
+    directions_.push_back(direction_of(c * step_, camera.pitch_deg * kDeg + offset(vfov, rows_, j)));
+    column_.push_back(c);
+  });
+}
+
+void PanoramicRayGrid::rays(double x, double y, double base, std::vector<Ray>& out, std::vector<int>* column_of) const {
+  rotated(directions_, Eigen::Vector3d(x, y, camera_.height_m), base, out);
+  if (column_of) *column_of = column_;
+}
+
+int PanoramicRayGrid::column_for(double base, double theta) const noexcept {
+  const double d = (theta - base) / step_;
+  const double m = std::round(d);
+  if (std::abs(d - m) * step_ > 1e-6) return -1;
+  long c = static_cast<long>(m) % columns_;
+  if (c < 0) c += columns_;
+  return static_cast<int>(c);
+}
+
+}  // namespace qaview::visibility

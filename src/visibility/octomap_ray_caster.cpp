@@ -1,0 +1,41 @@
+// The reference ray caster: octomap::OcTree::castRay, one ray at a time.
+#include <string>
+
+#include "qaview/core/error.hpp"
+#include "qaview/visibility/ray_caster.hpp"
+
+namespace qaview::visibility {
+
+OctomapRayCaster::OctomapRayCaster(const octomap::OcTree& tree, RayCastOptions options)
+    : tree_(&tree), options_(options) {
+  if (const auto why = options_.validate(); !why.empty()) throw InvalidArgument("RayCastOptions", why);
+}
+
+void OctomapRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const {
+  if (hits.size() != rays.size())
+    throw InvalidArgument("hits", "must have one entry per ray (" + std::to_string(rays.size()) + "), got " +
+                                      std::to_string(hits.size()));
+  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const auto& r = rays[i];
+    const octomap::point3d origin(static_cast<float>(r.origin.x()), static_cast<float>(r.origin.y()),
+                                  static_cast<float>(r.origin.z()));
+    const octomap::point3d direction(static_cast<float>(r.direction.x()), static_cast<float>(r.direction.y()),
+                                     static_cast<float>(r.direction.z()));
+    octomap::point3d end;
+    RayHit h;
+    if (tree_->castRay(origin, direction, end, options_.ignore_unknown, max_range_m)) {
+      h.hit = tree_->coordToKeyChecked(end, h.key);
+    }
+    hits[i] = h;
+  }
+}
+
+std::unique_ptr<RayCaster> make_ray_caster(const octomap::OcTree& tree, RayCasterBackend backend,
+                                           RayCastOptions options) {
+  if (backend == RayCasterBackend::Embree && options.ignore_unknown)
+    return std::make_unique<EmbreeRayCaster>(tree, options);
+  return std::make_unique<OctomapRayCaster>(tree, options);
+}
+
+}  // namespace qaview::visibility
