@@ -110,39 +110,35 @@ SquaredDistanceTransform squared_distance_transform(int width, int height, const
   }
 
   // Pass 2, along rows: the lower envelope of parabolas rooted at each column's 1D distance.
-  std::vector<std::int32_t> col_of(with_nearest ? n : 0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& rows) {
-    std::vector<int> v(w + 3);
-    std::vector<double> z(w + 4);
-    std::vector<std::int32_t> arg(w);
-    for (int y = rows.begin(); y < rows.end(); ++y) {
-      const std::size_t base = static_cast<std::size_t>(y) * w;
-      const auto g = [&](int x) -> double {
-        if (x < 0 || x >= width) return 0.0;  // virtual border sites (only used with border_is_site)
-        const std::int32_t r = row_of[base + static_cast<std::size_t>(x)];
-        return r == kNone ? kInf : double(r - y) * (r - y);
-      };
-      const int lo = border_is_site ? -1 : 0;
-      const int hi = border_is_site ? width : width - 1;
-      lower_envelope(lo, hi, g, width, out.squared_distance.data() + base, arg.data(), v, z);
-      if (with_nearest) std::copy(arg.begin(), arg.end(), col_of.begin() + static_cast<std::ptrdiff_t>(base));
-    }
-  });
-
   if (with_nearest) {
     out.nearest_x.assign(n, kNone);
     out.nearest_y.assign(n, kNone);
-    for (int y = 0; y < height; ++y) {
+  }
+  const int lo = border_is_site ? -1 : 0;
+  const int hi = border_is_site ? width : width - 1;
+  tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& rows) {
+    std::vector<int> v(w + 3);
+    std::vector<double> z(w + 4);
+    std::vector<double> g(w + 2);  // g[x + 1]: squared 1D distance of column x; g[0], g[w + 1]: the border
+    std::vector<std::int32_t> arg(w);
+    for (int y = rows.begin(); y < rows.end(); ++y) {
       const std::size_t base = static_cast<std::size_t>(y) * w;
+      g[0] = g[w + 1] = 0.0;
       for (std::size_t x = 0; x < w; ++x) {
-        const std::int32_t sx = col_of[base + x];
+        const std::int32_t r = row_of[base + x];
+        g[x + 1] = r == kNone ? kInf : double(r - y) * (r - y);
+      }
+      const double* gp = g.data() + 1;
+      lower_envelope(lo, hi, [gp](int x) { return gp[x]; }, width, out.squared_distance.data() + base, arg.data(), v, z);
+      if (!with_nearest) continue;
+      for (std::size_t x = 0; x < w; ++x) {
+        const std::int32_t sx = arg[x];
         if (sx == kNone) continue;
         out.nearest_x[base + x] = sx;
-        out.nearest_y[base + x] =
-            (sx < 0 || sx >= width) ? y : row_of[static_cast<std::size_t>(y) * w + static_cast<std::size_t>(sx)];
+        out.nearest_y[base + x] = (sx < 0 || sx >= width) ? y : row_of[base + static_cast<std::size_t>(sx)];
       }
     }
-  }
+  });
   return out;
 }
 

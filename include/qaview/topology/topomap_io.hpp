@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// Other output formats of the topological map: qaview's JSON and the nav2 route-server GeoJSON
+/// graph. (The original system's YAML is in topological_map.hpp.)
+
+#include <filesystem>
+#include <string>
+
+#include "qaview/topology/topological_map.hpp"
+
+namespace qaview::topology {
+
+/// JSON form of the map: `{"id", "metric_map_id", "frame": "map", "places": [{"id", "x", "y",
+/// "views": [{"id", "x", "y", "theta"}]}], "edges": [{"a", "b", "length"}]}` (metres, radians).
+std::string to_json(const TopologicalMap& map);
+
+/// Parses to_json()'s form back; throws FormatError naming `file` and the element at fault.
+TopologicalMap from_json(const std::string& text, const std::string& file = "<string>");
+
+/// The adjacency as a nav2_route GeoJSON graph: a FeatureCollection whose Point features are the
+/// nodes (`properties: {id, frame: "map", metadata: {place_id}}`, coordinates = the place in
+/// map-frame metres) and whose MultiLineString features are the directed edges (`properties:
+/// {id, startid, endid, cost, overridable, metadata: {length_m}}`, one per direction, cost = length
+/// in metres). Node ids are the place ids and edge ids continue after the largest node id, so all
+/// ids are unique as nav2_route requires. A top-level `"frame": "map"` says the coordinates are
+/// not WGS84.
+std::string to_route_geojson(const TopologicalMap& map);
+
+/// Writes to_json() to `path`, atomically.
+void save_topological_map_json(const TopologicalMap& map, const std::filesystem::path& path);
+/// Writes to_route_geojson() to `path`, atomically.
+void save_route_geojson(const TopologicalMap& map, const std::filesystem::path& path);
+
+}  // namespace qaview::topology

@@ -1,0 +1,71 @@
+// The place potentials φO, φV, φC and φG (see potentials.hpp).
+
+#include "qaview/topology/potentials.hpp"
+
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "qaview/core/error.hpp"
+
+namespace qaview::topology {
+
+namespace {
+std::string check(const char* name, double v, bool strictly_positive) {
+  if (!std::isfinite(v) || (strictly_positive ? v <= 0 : v < 0))
+    return std::string("PotentialOptions::") + name + ": must be finite and " + (strictly_positive ? "> 0" : ">= 0") +
+           " (got " + std::to_string(v) + ")";
+  return {};
+}
+}  // namespace
+
+std::string PotentialOptions::validate() const {
+  for (const std::string& why : {check("robot_radius_m", robot_radius_m, true),
+                                 check("obstacle_scaling", obstacle_scaling, true),
+                                 check("view_distance_m", view_distance_m, false),
+                                 check("view_scaling", view_scaling, false),
+                                 check("center_scaling", center_scaling, false)})
+    if (!why.empty()) return why;
+  return {};
+}
+
+double obstacle_potential(double d, const PotentialOptions& o) {
+  if (!(d >= o.robot_radius_m)) return 0.0;
+  return 1.0 - std::exp(-o.obstacle_scaling * (d - o.robot_radius_m));
+}
+
+double view_potential(double d, const PotentialOptions& o) { return std::exp(-o.view_scaling * std::abs(d - o.view_distance_m)); }
+
+double center_potential(double d, const PotentialOptions& o) {
+  if (std::isinf(d)) return 0.0;
+  return std::exp(-o.center_scaling * d);
+}
+
+PotentialMaps compute_potentials(const DistanceFields& fields, const PotentialOptions& options) {
+  if (const std::string why = options.validate(); !why.empty()) throw InvalidArgument("PotentialOptions", why);
+  const std::size_t n = fields.geometry.size();
+  if (fields.obstacle_distance.size() != n || fields.skeleton_distance.size() != n || fields.obstacle.size() != n)
+    throw InvalidArgument("fields", "distance fields do not match their geometry");
+  PotentialMaps p;
+  p.geometry = fields.geometry;
+  p.obstacle.resize(n);
+  p.view.resize(n);
+  p.center.resize(n);
+  p.goodness.resize(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const double d_o = fields.obstacle_distance[i];
+      const double po = fields.obstacle[i] ? 0.0 : obstacle_potential(d_o, options);
+      const double pv = view_potential(d_o, options);
+      const double pc = center_potential(fields.skeleton_distance[i], options);
+      p.obstacle[i] = static_cast<float>(po);
+      p.view[i] = static_cast<float>(pv);
+      p.center[i] = static_cast<float>(pc);
+      p.goodness[i] = static_cast<float>(goodness_potential(po, pc, pv));
+    }
+  });
+  return p;
+}
+
+}  // namespace qaview::topology

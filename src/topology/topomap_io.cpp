@@ -1,0 +1,124 @@
+// JSON and nav2 route-graph GeoJSON forms of the topological map (see topomap_io.hpp).
+
+#include "qaview/topology/topomap_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/error.hpp"
+
+namespace qaview::topology {
+
+using nlohmann::json;
+
+std::string to_json(const TopologicalMap& map) {
+  json places = json::array();
+  for (const Place& p : map.places) {
+    json views = json::array();
+    for (const Viewpoint& v : p.views) views.push_back({{"id", v.id}, {"x", v.x}, {"y", v.y}, {"theta", v.theta}});
+    places.push_back({{"id", p.id}, {"x", p.position.x()}, {"y", p.position.y()}, {"views", std::move(views)}});
+  }
+  json edges = json::array();
+  for (const Edge& e : map.edges) edges.push_back({{"a", e.a}, {"b", e.b}, {"length", e.length_m}});
+  const json doc = {{"id", map.id},
+                    {"metric_map_id", map.metric_map_id},
+                    {"frame", "map"},
+                    {"places", std::move(places)},
+                    {"edges", std::move(edges)}};
+  return doc.dump(1) + "\n";
+}
+
+TopologicalMap from_json(const std::string& text, const std::string& file) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw FormatError(file, "byte " + std::to_string(e.byte), e.what());
+  }
+  const auto number = [&](const json& o, const char* key, const std::string& where) {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_number()) throw FormatError(file, where + "." + key, "missing or not a number");
+    const double v = o[key].get<double>();
+    if (!std::isfinite(v)) throw FormatError(file, where + "." + key, "must be finite");
+    return v;
+  };
+  const auto integer = [&](const json& o, const char* key, const std::string& where) {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_number_integer()) throw FormatError(file, where + "." + key, "missing or not an integer");
+    return o[key].get<int>();
+  };
+  if (!doc.is_object() || !doc.contains("places") || !doc["places"].is_array()) throw FormatError(file, "places", "missing or not an array");
+  TopologicalMap m;
+  if (doc.contains("id") && doc["id"].is_string()) m.id = doc["id"].get<std::string>();
+  m.metric_map_id = doc.contains("metric_map_id") && doc["metric_map_id"].is_string() ? doc["metric_map_id"].get<std::string>() : m.id;
+  for (std::size_t i = 0; i < doc["places"].size(); ++i) {
+    const json& pj = doc["places"][i];
+    const std::string where = "places[" + std::to_string(i) + "]";
+    Place p;
+    p.id = integer(pj, "id", where);
+    p.position = {number(pj, "x", where), number(pj, "y", where)};
+    if (pj.contains("views")) {
+      if (!pj["views"].is_array()) throw FormatError(file, where + ".views", "not an array");
+      for (std::size_t k = 0; k < pj["views"].size(); ++k) {
+        const std::string vw = where + ".views[" + std::to_string(k) + "]";
+        const json& vj = pj["views"][k];
+        p.views.push_back({integer(vj, "id", vw), p.id, number(vj, "x", vw), number(vj, "y", vw), number(vj, "theta", vw)});
+      }
+    }
+    m.places.push_back(std::move(p));
+  }
+  if (doc.contains("edges")) {
+    if (!doc["edges"].is_array()) throw FormatError(file, "edges", "not an array");
+    for (std::size_t i = 0; i < doc["edges"].size(); ++i) {
+      const std::string where = "edges[" + std::to_string(i) + "]";
+      const json& ej = doc["edges"][i];
+      Edge e{integer(ej, "a", where), integer(ej, "b", where), number(ej, "length", where)};
+      for (const int id : {e.a, e.b})
+        if (std::none_of(m.places.begin(), m.places.end(), [&](const Place& p) { return p.id == id; }))
+          throw FormatError(file, where, "refers to unknown place id " + std::to_string(id));
+      m.edges.push_back(e);
+    }
+  }
+  return m;
+}
+
+std::string to_route_geojson(const TopologicalMap& map) {
+  json features = json::array();
+  int max_id = 0;
+  for (const Place& p : map.places) {
+    max_id = std::max(max_id, p.id);
+    features.push_back({{"type", "Feature"},
+                        {"properties", {{"id", p.id}, {"frame", "map"}, {"metadata", {{"place_id", p.id}}}}},
+                        {"geometry", {{"type", "Point"}, {"coordinates", {p.position.x(), p.position.y()}}}}});
+  }
+  const auto position = [&](int id) {
+    const auto it = std::find_if(map.places.begin(), map.places.end(), [&](const Place& p) { return p.id == id; });
+    if (it == map.places.end()) throw InvalidArgument("map.edges", "edge refers to unknown place id " + std::to_string(id));
+    return it->position;
+  };
+  int edge_id = max_id;
+  for (const Edge& e : map.edges) {
+    const Eigen::Vector2d a = position(e.a), b = position(e.b);
+    for (const auto& [from, to, pf, pt] : {std::tuple{e.a, e.b, a, b}, std::tuple{e.b, e.a, b, a}}) {
+      features.push_back(
+          {{"type", "Feature"},
+           {"properties",
+            {{"id", ++edge_id}, {"startid", from}, {"endid", to}, {"cost", e.length_m}, {"overridable", true},
+             {"metadata", {{"length_m", e.length_m}}}}},
+           {"geometry", {{"type", "MultiLineString"}, {"coordinates", {{{pf.x(), pf.y()}, {pt.x(), pt.y()}}}}}}});
+    }
+  }
+  const json doc = {{"type", "FeatureCollection"}, {"name", map.id}, {"frame", "map"}, {"features", std::move(features)}};
+  return doc.dump(1) + "\n";
+}
+
+void save_topological_map_json(const TopologicalMap& map, const std::filesystem::path& path) {
+  write_text_atomically(path, to_json(map));
+}
+
+void save_route_geojson(const TopologicalMap& map, const std::filesystem::path& path) {
+  write_text_atomically(path, to_route_geojson(map));
+}
+
+}  // namespace qaview::topology
