@@ -1,0 +1,140 @@
+#include "qaview/language/corpus.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "qaview/core/error.hpp"
+
+namespace qaview::language {
+
+std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const std::string& name) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FormatError(name, "byte " + std::to_string(e.byte), "invalid JSON");
+  }
+  if (!j.is_array()) throw FormatError(name, "top level", "must be a list of questions");
+  std::vector<CorpusEntry> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const auto& e = j[i];
+    const std::string at = "[" + std::to_string(i) + "]";
+    if (!e.is_object()) throw FormatError(name, at, "must be an object");
+    for (auto it = e.begin(); it != e.end(); ++it)
+      if (it.key() != "q" && it.key() != "valid" && it.key() != "expect" && it.key() != "tense" && it.key() != "note")
+        throw FormatError(name, at + "." + it.key(), "unknown key");
+    CorpusEntry entry;
+    if (!e.contains("q") || !e["q"].is_string()) throw FormatError(name, at + ".q", "must be a string");
+    entry.question = e["q"].get<std::string>();
+    if (!e.contains("valid") || !e["valid"].is_boolean()) throw FormatError(name, at + ".valid", "must be true or false");
+    entry.valid = e["valid"].get<bool>();
+    if (e.contains("expect")) {
+      const auto& x = e["expect"];
+      if (!x.is_array()) throw FormatError(name, at + ".expect", "must be a list of [location, target]");
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        const auto& p = x[k];
+        if (!p.is_array() || p.size() != 2 || !p[0].is_string() || !p[1].is_string())
+          throw FormatError(name, at + ".expect[" + std::to_string(k) + "]", "must be [location, target]");
+        entry.expect.push_back(world::Descriptor{p[0].get<std::string>(), p[1].get<std::string>()});
+      }
+    }
+    if (entry.valid && entry.expect.empty())
+      throw FormatError(name, at + ".expect", "a valid question needs at least one descriptor");
+    if (e.contains("tense") && !e["tense"].is_null()) {
+      if (!e["tense"].is_string()) throw FormatError(name, at + ".tense", "must be \"present\", \"past\" or null");
+      const auto t = e["tense"].get<std::string>();
+      if (t == "present") entry.tense = Tense::Present;
+      else if (t == "past") entry.tense = Tense::Past;
+      else throw FormatError(name, at + ".tense", "must be \"present\", \"past\" or null (got '" + t + "')");
+    }
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+std::vector<CorpusEntry> read_question_corpus(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string(), "cannot open the corpus");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_question_corpus(ss.str(), path.string());
+}
+
+double CorpusEvaluation::accuracy() const noexcept {
+  return questions ? static_cast<double>(true_positives + true_negatives) / static_cast<double>(questions) : 0.0;
+}
+double CorpusEvaluation::precision() const noexcept {
+  const auto d = true_positives + false_positives;
+  return d ? static_cast<double>(true_positives) / static_cast<double>(d) : 0.0;
+}
+double CorpusEvaluation::recall() const noexcept {
+  const auto d = true_positives + false_negatives;
+  return d ? static_cast<double>(true_positives) / static_cast<double>(d) : 0.0;
+}
+double CorpusEvaluation::descriptor_accuracy() const noexcept {
+  return true_positives ? static_cast<double>(descriptor_correct) / static_cast<double>(true_positives) : 0.0;
+}
+double CorpusEvaluation::tense_accuracy() const noexcept {
+  return tense_labelled ? static_cast<double>(tense_correct) / static_cast<double>(tense_labelled) : 0.0;
+}
+
+CorpusEvaluation evaluate_corpus(const QuestionParser& parser, const std::vector<CorpusEntry>& corpus) {
+  CorpusEvaluation ev;
+  ev.questions = corpus.size();
+  for (std::size_t i = 0; i < corpus.size(); ++i) {
+    const auto& e = corpus[i];
+    const auto t0 = std::chrono::steady_clock::now();
+    const ParseResult r = parser.parse(e.question);
+    ev.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto miss = [&](std::string what) { ev.misses.push_back({i, e.question, std::move(what)}); };
+    if (e.valid && r.valid) {
+      ++ev.true_positives;
+      const auto& top = r.descriptors.front().descriptor();
+      if (std::find(e.expect.begin(), e.expect.end(), top) != e.expect.end()) ++ev.descriptor_correct;
+      else
+        miss("descriptor (" + top.location + ", " + top.target + "), expected (" + e.expect.front().location + ", " +
+             e.expect.front().target + ")");
+      if (e.tense) {
+        ++ev.tense_labelled;
+        if (*e.tense == r.tense) ++ev.tense_correct;
+        else miss("tense " + std::string(to_string(r.tense)));
+      }
+    } else if (!e.valid && !r.valid) {
+      ++ev.true_negatives;
+    } else if (!e.valid && r.valid) {
+      ++ev.false_positives;
+      const auto& top = r.descriptors.front();
+      miss("false positive (" + top.location + ", " + top.target + ") via " + r.relation);
+    } else {
+      ++ev.false_negatives;
+      miss("false negative: " + std::string(to_string(r.verdict)) + ": " + r.reason);
+    }
+  }
+  return ev;
+}
+
+std::string format_evaluation(const CorpusEvaluation& ev) {
+  char buf[768];
+  std::snprintf(buf, sizeof buf,
+                "questions: %zu (valid %zu, not valid %zu)\n"
+                "valid-question accuracy: %.1f %%\n"
+                "precision: %.1f %%\n"
+                "recall: %.1f %%\n"
+                "TP %zu  TN %zu  FP %zu  FN %zu\n"
+                "descriptor accuracy (top-1, on the %zu correctly detected valid questions): %.1f %% (%zu/%zu)\n"
+                "tense accuracy: %.1f %% (%zu/%zu)\n"
+                "parse time: %.3f ms/question\n",
+                ev.questions, ev.true_positives + ev.false_negatives, ev.true_negatives + ev.false_positives,
+                100.0 * ev.accuracy(), 100.0 * ev.precision(), 100.0 * ev.recall(), ev.true_positives,
+                ev.true_negatives, ev.false_positives, ev.false_negatives, ev.true_positives,
+                100.0 * ev.descriptor_accuracy(), ev.descriptor_correct, ev.true_positives, 100.0 * ev.tense_accuracy(),
+                ev.tense_correct, ev.tense_labelled,
+                ev.questions ? 1000.0 * ev.seconds / static_cast<double>(ev.questions) : 0.0);
+  return buf;
+}
+
+}  // namespace qaview::language
