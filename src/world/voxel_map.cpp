@@ -367,27 +367,60 @@ VoxelUpdate VoxelMap::insert_point_cloud(const std::vector<Eigen::Vector3d>& poi
   return update;
 }
 
-void VoxelMap::for_each_occupied(
-    const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const {
-  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
-    if (!tree_->isNodeOccupied(*it)) continue;
+namespace {
+
+/// Calls f for every finest voxel of the occupied leaves in [it, end) whose key lies in [lo, hi].
+template <class Iterator>
+void visit_occupied(const octomap::OcTree& tree, Iterator it, const Iterator& end, const octomap::OcTreeKey& lo,
+                    const octomap::OcTreeKey& hi,
+                    const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) {
+  auto centre = [&](const octomap::OcTreeKey& k) {
+    return Eigen::Vector3d(tree.keyToCoord(k[0]), tree.keyToCoord(k[1]), tree.keyToCoord(k[2]));
+  };
+  for (; it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
     const unsigned depth = it.getDepth();
     const octomap::OcTreeKey k = it.getKey();
-    if (depth == kTreeDepth) {
-      f(k, center(k));
-      continue;
-    }
-    // A pruned leaf at depth d with key k covers keys [k - n/2, k + n/2) on each axis, n = 2^(16-d).
+    // A leaf at depth d with key k covers keys [k - n/2, k + n/2) on each axis, n = 2^(16-d)
+    // (for d = 16: just k).
     const unsigned n = 1u << (kTreeDepth - depth);
-    const unsigned lo[3] = {k[0] - n / 2u, k[1] - n / 2u, k[2] - n / 2u};
-    for (unsigned x = 0; x < n; ++x)
-      for (unsigned y = 0; y < n; ++y)
-        for (unsigned z = 0; z < n; ++z) {
-          const octomap::OcTreeKey v(static_cast<octomap::key_type>(lo[0] + x), static_cast<octomap::key_type>(lo[1] + y),
-                                     static_cast<octomap::key_type>(lo[2] + z));
-          f(v, center(v));
+    unsigned from[3], to[3];
+    for (unsigned a = 0; a < 3; ++a) {
+      from[a] = std::max<unsigned>(k[a] - n / 2u, lo[a]);
+      to[a] = std::min<unsigned>(k[a] - n / 2u + n - 1u, hi[a]);
+    }
+    for (unsigned x = from[0]; x <= to[0] && from[0] <= to[0]; ++x)
+      for (unsigned y = from[1]; y <= to[1] && from[1] <= to[1]; ++y)
+        for (unsigned z = from[2]; z <= to[2] && from[2] <= to[2]; ++z) {
+          const octomap::OcTreeKey v(static_cast<octomap::key_type>(x), static_cast<octomap::key_type>(y),
+                                     static_cast<octomap::key_type>(z));
+          f(v, centre(v));
         }
   }
+}
+
+}  // namespace
+
+void VoxelMap::for_each_occupied(
+    const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const {
+  visit_occupied(*tree_, tree_->begin_leafs(), tree_->end_leafs(), octomap::OcTreeKey(0, 0, 0),
+                 octomap::OcTreeKey(0xFFFF, 0xFFFF, 0xFFFF), f);
+}
+
+void VoxelMap::for_each_occupied_in(
+    const Box3& box, const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const {
+  if (box.empty() || !box.min.allFinite() || !box.max.allFinite()) return;
+  // Keys of the voxels whose centres lie in the box: centre(k) = (k - 2^15 + 0.5)·res.
+  const double res = resolution();
+  octomap::OcTreeKey lo, hi;
+  for (unsigned a = 0; a < 3; ++a) {
+    const double kmin = std::ceil(box.min[a] / res - 0.5) + 32768.0;
+    const double kmax = std::floor(box.max[a] / res - 0.5) + 32768.0;
+    if (kmax < 0.0 || kmin > 65535.0 || kmin > kmax) return;
+    lo[a] = static_cast<octomap::key_type>(std::max(kmin, 0.0));
+    hi[a] = static_cast<octomap::key_type>(std::min(kmax, 65535.0));
+  }
+  visit_occupied(*tree_, tree_->begin_leafs_bbx(lo, hi), tree_->end_leafs_bbx(), lo, hi, f);
 }
 
 std::size_t VoxelMap::occupied_count() const {

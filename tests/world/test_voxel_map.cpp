@@ -270,6 +270,27 @@ TEST_CASE("VoxelMap for_each_occupied expands pruned leaves", "[voxel_map]") {
 
   CHECK(occupied_keys(m) == expected);
   CHECK(m.occupied_count() == 66);
+
+  // Restricted to a box: centres x ∈ {0.15, 0.25} of the block, every y and z (the box ends
+  // exactly on the centre 0.25, closed), so 2 × 4 × 4 voxels, and the lone voxel at x = 2.35
+  // only when the box reaches it.
+  Box3 box;
+  box.extend(V(0.1, -1.0, -1.0));
+  box.extend(V(0.25, 1.0, 1.0));
+  std::set<std::tuple<unsigned, unsigned, unsigned>> in_box;
+  m.for_each_occupied_in(box, [&](const octomap::OcTreeKey& k, const V& c) {
+    CHECK(c.x() >= 0.1);
+    CHECK(c.x() <= 0.25 + 1e-9);
+    in_box.emplace(k[0], k[1], k[2]);
+  });
+  CHECK(in_box.size() == 32);
+  box.extend(V(2.4, 1.0, 1.0));
+  std::size_t n = 0;
+  m.for_each_occupied_in(box, [&](const octomap::OcTreeKey&, const V&) { ++n; });
+  CHECK(n == 48 + 1);
+  n = 0;
+  m.for_each_occupied_in(Box3{}, [&](const octomap::OcTreeKey&, const V&) { ++n; });
+  CHECK(n == 0);
   const Box3 b = m.bounds();  // includes the free voxel
   CHECK(b.min.isApprox(V(-0.1, -0.1, -0.1)));
   CHECK(b.max.isApprox(V(3.1, 0.4, 0.7)));

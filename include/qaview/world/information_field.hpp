@@ -26,22 +26,27 @@ struct WeightedVoxel {
   double weight = 0.0;
 };
 
-/// Sparse P(I=1 | x, z): only voxels with weight > 0, sorted by key.
+/// Sparse P(I=1 | x, z): only voxels with weight > 0, sorted by key_less() (x, then y, then z
+/// key), each key once. Keys are finest-resolution keys of the VoxelMap it was computed on.
 struct InformationField {
   std::vector<WeightedVoxel> voxels;
   double total_weight = 0.0;  ///< sum of weights
 };
 
 /// Computes P(I|x,z) = P(I|x,l) · P(I|x,t): P(I|x,l) = 1 for every occupied voxel whose column
-/// (the M2D cell under the voxel centre) lies inside l's area; P(I|x,t) = t's 2D distribution at
-/// that cell spread uniformly over the occupied voxels of the column. Throws InvalidArgument for
-/// an unknown location or a target without a prior. An empty result (no occupied voxel in l) is
-/// not an error.
+/// (the M2D cell under the voxel centre, grid.world_to_cell) is in l's location_mask(); P(I|x,t) =
+/// t's 2D distribution (target_distribution(), uniform for `any`) at that cell spread uniformly over
+/// the occupied voxels of the column (all voxels above the cell, when cells are coarser than
+/// voxels). So the weights of a column sum to the cell's probability, and total_weight is the mass
+/// of t in l's cells that have occupied voxels. One pass over the occupied voxels above l's
+/// bounding box. Throws InvalidArgument for an unknown location or a target without a prior. An
+/// empty result (no occupied voxel in l) is not an error.
 InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid,
                                            const SemanticMap& semantics, const Descriptor& z);
 
 /// The same for an ad-hoc location (e.g. a region YAML) and an explicit per-cell target distribution
-/// (row-major, cy = 0 first, as target_distribution()).
+/// (row-major, cy = 0 first, as target_distribution(); not required to sum to 1). Throws
+/// InvalidArgument when target_cells.size() != grid.size().
 InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const Location& location,
                                            const std::vector<double>& target_cells);
 

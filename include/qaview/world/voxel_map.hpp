@@ -93,6 +93,10 @@ public:
   /// Calls `f(key, centre)` for every occupied leaf voxel, at the finest resolution
   /// (coarser pruned leaves are expanded into their voxels), in octree order.
   void for_each_occupied(const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const;
+  /// As for_each_occupied(), restricted to the voxels whose centres lie in `box` (map frame,
+  /// closed). Only the octree nodes overlapping the box are visited.
+  void for_each_occupied_in(const Box3& box,
+                            const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const;
   /// Number of occupied voxels at the finest resolution.
   std::size_t occupied_count() const;
   /// Bounding box (voxel bounds, map-frame metres) of the known (stored, free or occupied) voxels;
