@@ -12,7 +12,10 @@
 ///          max_range_m: 15, pitch_deg: 0, yaws: 12}
 /// robot: {radius_m: 0.3}
 /// ```
-/// Paths are relative to the manifest's folder.
+/// Paths are relative to the manifest's folder (absolute paths are kept). `octomap`, `topomap`,
+/// `camera` and `robot` may be left out or empty (`~`); every camera / robot field is optional
+/// and defaults to the paper's value (CameraParameters, RobotParameters). Documented in the
+/// README ("World manifest").
 
 #include <filesystem>
 #include <optional>
@@ -36,7 +39,11 @@ struct WorldManifest {
   RobotParameters robot;
 };
 
-/// Reads a manifest; throws FormatError naming the key at fault (unknown keys are errors too).
+/// Reads a manifest and resolves its paths (to absolute, lexically normal paths; the files are
+/// not opened). Throws IoError when the manifest cannot be read, and FormatError naming the
+/// manifest and the key at fault, e.g. `key 'camera.hfov_deg'`: invalid YAML (at `line L,
+/// column C`), a missing required key, an unknown or repeated key, a value of the wrong type,
+/// camera or robot values that CameraParameters / RobotParameters::validate() refuse.
 WorldManifest load_world_manifest(const std::filesystem::path& path);
 
 /// The loaded static world W = (M2D, MS, D) with its parameters.
@@ -47,7 +54,9 @@ struct World {
   KnowledgeBase knowledge;
 };
 
-/// Loads the manifest and everything it names except the octomap and topomap.
+/// Loads the manifest and everything it names except the octomap and topomap:
+/// load_occupancy_map(), load_semantic_map() followed by check_inside() against the map, and
+/// KnowledgeBase::open(). Each part's errors name its own file; nothing is half-loaded.
 World load_world(const std::filesystem::path& manifest_path);
 
 }  // namespace qaview::world

@@ -1,0 +1,174 @@
+#include "qaview/world/world.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "qaview/core/error.hpp"
+
+namespace qaview::world {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kTopKeys = "map, semantics, knowledge, octomap, topomap, camera, robot";
+
+std::string key_where(const std::string& key) { return "key '" + key + "'"; }
+
+/// One numeric field of a parameter struct, by name.
+template <class Params>
+struct ParamField {
+  const char* name;
+  std::variant<double Params::*, int Params::*> member;
+};
+
+const std::vector<ParamField<CameraParameters>>& camera_fields() {
+  static const std::vector<ParamField<CameraParameters>> fields = {
+      {"height_m", &CameraParameters::height_m},       {"hfov_deg", &CameraParameters::hfov_deg},
+      {"vfov_deg", &CameraParameters::vfov_deg},       {"rays_h", &CameraParameters::rays_h},
+      {"rays_v", &CameraParameters::rays_v},           {"max_range_m", &CameraParameters::max_range_m},
+      {"pitch_deg", &CameraParameters::pitch_deg},     {"yaws", &CameraParameters::yaws},
+  };
+  return fields;
+}
+
+const std::vector<ParamField<RobotParameters>>& robot_fields() {
+  static const std::vector<ParamField<RobotParameters>> fields = {{"radius_m", &RobotParameters::radius_m}};
+  return fields;
+}
+
+/// The keys of a mapping node in order; duplicates are a FormatError (`prefix` is `camera.` etc.).
+std::vector<std::pair<std::string, YAML::Node>> mapping_entries(const YAML::Node& node, const std::string& file,
+                                                                const std::string& prefix) {
+  std::vector<std::pair<std::string, YAML::Node>> entries;
+  std::set<std::string> seen;
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar())
+      throw FormatError(file, prefix.empty() ? "document" : key_where(prefix.substr(0, prefix.size() - 1)),
+                        "keys must be plain names");
+    const std::string key = entry.first.Scalar();
+    if (!seen.insert(key).second) throw FormatError(file, key_where(prefix + key), "given twice");
+    entries.emplace_back(key, entry.second);
+  }
+  return entries;
+}
+
+/// Reads `section: {field: number, ...}` into `params` and validates it.
+template <class Params>
+void read_parameters(const YAML::Node& node, const std::string& section, const std::vector<ParamField<Params>>& fields,
+                     Params& params, const std::string& file) {
+  if (node.IsNull()) return;  // `camera:` alone keeps the defaults
+  if (!node.IsMap())
+    throw FormatError(file, key_where(section), "must be a mapping of parameters, e.g. {" +
+                                                    std::string(fields.front().name) + ": ...}");
+  for (const auto& [key, value] : mapping_entries(node, file, section + ".")) {
+    const std::string where = key_where(section + "." + key);
+    const ParamField<Params>* field = nullptr;
+    std::string expected;
+    for (const auto& f : fields) {
+      if (key == f.name) field = &f;
+      expected += (expected.empty() ? "" : ", ") + std::string(f.name);
+    }
+    if (!field) throw FormatError(file, where, "unknown key (expected one of " + expected + ")");
+    if (!value.IsScalar()) throw FormatError(file, where, "must be a number");
+    const std::string text = value.Scalar();
+    try {
+      if (std::holds_alternative<int Params::*>(field->member))
+        params.*std::get<int Params::*>(field->member) = value.template as<int>();
+      else
+        params.*std::get<double Params::*>(field->member) = value.template as<double>();
+    } catch (const YAML::Exception&) {
+      const bool integer = std::holds_alternative<int Params::*>(field->member);
+      throw FormatError(file, where, std::string(integer ? "must be an integer" : "must be a number") + " (got '" +
+                                         text + "')");
+    }
+  }
+  if (const std::string reason = params.validate(); !reason.empty()) {
+    const auto colon = reason.find(": ");
+    if (colon == std::string::npos) throw FormatError(file, key_where(section), reason);
+    throw FormatError(file, key_where(section + "." + reason.substr(0, colon)), reason.substr(colon + 2));
+  }
+}
+
+/// A path value, resolved against the manifest's folder.
+fs::path read_path(const YAML::Node& value, const std::string& key, const fs::path& base, const std::string& file) {
+  if (!value.IsScalar() || value.Scalar().empty())
+    throw FormatError(file, key_where(key), "must be a path (relative to the manifest's folder)");
+  const fs::path p(value.Scalar());
+  return (p.is_absolute() ? p : base / p).lexically_normal();
+}
+
+YAML::Node parse_yaml(const fs::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(file, "file not found");
+  if (!fs::is_regular_file(path, ec)) throw IoError(file, "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(file, "cannot open for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw IoError(file, "read failed");
+  try {
+    return YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw FormatError(file, "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1),
+                      "invalid YAML: " + e.msg);
+  }
+}
+
+}  // namespace
+
+WorldManifest load_world_manifest(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const YAML::Node root = parse_yaml(path);
+  if (!root.IsMap())
+    throw FormatError(file, "document", std::string("must be a mapping with the keys ") + kTopKeys);
+  const fs::path base = fs::absolute(path).parent_path();
+
+  WorldManifest manifest;
+  bool has_map = false, has_semantics = false, has_knowledge = false;
+  for (const auto& [key, value] : mapping_entries(root, file, "")) {
+    if (key == "map") {
+      manifest.map = read_path(value, key, base, file);
+      has_map = true;
+    } else if (key == "semantics") {
+      manifest.semantics = read_path(value, key, base, file);
+      has_semantics = true;
+    } else if (key == "knowledge") {
+      manifest.knowledge = read_path(value, key, base, file);
+      has_knowledge = true;
+    } else if (key == "octomap") {
+      if (!value.IsNull()) manifest.octomap = read_path(value, key, base, file);
+    } else if (key == "topomap") {
+      if (!value.IsNull()) manifest.topomap = read_path(value, key, base, file);
+    } else if (key == "camera") {
+      read_parameters(value, key, camera_fields(), manifest.camera, file);
+    } else if (key == "robot") {
+      read_parameters(value, key, robot_fields(), manifest.robot, file);
+    } else {
+      throw FormatError(file, key_where(key), std::string("unknown key (expected one of ") + kTopKeys + ")");
+    }
+  }
+  if (!has_map) throw FormatError(file, key_where("map"), "missing (required: the map_server YAML of M2D)");
+  if (!has_semantics) throw FormatError(file, key_where("semantics"), "missing (required: the GeoJSON of MS)");
+  if (!has_knowledge) throw FormatError(file, key_where("knowledge"), "missing (required: the knowledge base D)");
+  return manifest;
+}
+
+World load_world(const std::filesystem::path& manifest_path) {
+  WorldManifest manifest = load_world_manifest(manifest_path);
+  OccupancyMap map = load_occupancy_map(manifest.map);
+  SemanticMap semantics = load_semantic_map(manifest.semantics);
+  check_inside(semantics, map.geometry(), manifest.semantics.string());
+  KnowledgeBase knowledge = KnowledgeBase::open(manifest.knowledge);
+  return World{std::move(manifest), std::move(map), std::move(semantics), std::move(knowledge)};
+}
+
+}  // namespace qaview::world
