@@ -1,0 +1,330 @@
+// ViewpointScorer: hand-computed scores on analytic scenes, statuses, reachability, pruning,
+// the visibility index, incremental updates against full rebuilds, determinism.
+#include <catch2/catch.hpp>
+
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "qaview/core/error.hpp"
+#include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/viewpoint_scorer.hpp"
+#include "scenes.hpp"
+
+using namespace qaview;
+using Eigen::Vector3d;
+using visibility::ScoreStatus;
+using visibility::ViewpointScorer;
+
+namespace {
+
+// Door scene: wall at x = 2 m with a 1 m × 2 m door, back wall at x = 4 m, floor; all 0.1 m voxels.
+test::Scene door_scene(bool closed) {
+  test::Scene s;
+  s.add({-1.0, -3.0, -0.1}, {4.1, 3.0, 0.0});  // floor
+  s.add({2.0, -3.0, 0.0}, {2.1, -0.5, 2.5});
+  s.add({2.0, 0.5, 0.0}, {2.1, 3.0, 2.5});
+  s.add({2.0, -0.5, 2.0}, {2.1, 0.5, 2.5});
+  if (closed) s.add({2.0, -0.5, 0.0}, {2.1, 0.5, 2.0});
+  s.add({4.0, -3.0, 0.0}, {4.1, 3.0, 2.5});
+  return s;
+}
+
+// The field "the back wall": every voxel of the x = 4.0..4.1 layer, weight 1.
+world::InformationField back_wall_field(const octomap::OcTree& tree) {
+  world::InformationField f;
+  const auto x = tree.coordToKey(4.05);
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it) || it.getDepth() != tree.getTreeDepth()) continue;
+    if (it.getKey()[0] == x) f.voxels.push_back({it.getKey(), 1.0});
+  }
+  std::sort(f.voxels.begin(), f.voxels.end(), [](const auto& a, const auto& b) {
+    return std::lexicographical_compare(&a.key[0], &a.key[0] + 3, &b.key[0], &b.key[0] + 3);
+  });
+  f.total_weight = static_cast<double>(f.voxels.size());
+  return f;
+}
+
+std::vector<topology::Viewpoint> views_at(const std::vector<Eigen::Vector2d>& positions, int yaws) {
+  std::vector<topology::Viewpoint> v;
+  int id = 1;
+  for (std::size_t p = 0; p < positions.size(); ++p)
+    for (int k = 0; k < yaws; ++k)
+      v.push_back({id++, static_cast<int>(p) + 1, positions[p].x(), positions[p].y(), 2 * std::numbers::pi * k / yaws});
+  return v;
+}
+
+world::CameraParameters small_camera() {
+  world::CameraParameters c;
+  c.rays_h = 24;
+  c.rays_v = 20;
+  c.max_range_m = 8;
+  return c;
+}
+
+void require_same_scores(const visibility::ScoreResult& a, const visibility::ScoreResult& b) {
+  REQUIRE(a.ranked.size() == b.ranked.size());
+  for (std::size_t i = 0; i < a.ranked.size(); ++i) {
+    INFO("rank " << i);
+    REQUIRE(a.ranked[i].viewpoint_id == b.ranked[i].viewpoint_id);
+    REQUIRE(a.ranked[i].score == b.ranked[i].score);
+    REQUIRE(a.ranked[i].visible == b.ranked[i].visible);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("door open/closed: the score is the number of distinct back-wall voxels seen") {
+  const world::CameraParameters cam;
+  for (bool closed : {false, true}) {
+    const auto scene = door_scene(closed);
+    const auto tree = scene.tree();
+    const auto field = back_wall_field(tree);
+    REQUIRE(field.voxels.size() == 60 * 25 + 60);  // the wall and the floor row under it
+    const std::vector<topology::Viewpoint> views = {{1, 1, 0.013, 0.021, 0.0}, {2, 1, 0.013, 0.021, std::numbers::pi}};
+    // Expected: the distinct analytic first hits on the back wall of viewpoint 1's rays.
+    std::vector<visibility::Ray> rays;
+    visibility::CameraRayGrid(cam).rays(0.013, 0.021, 0.0, rays);
+    std::set<std::array<int, 3>> expected;
+    const auto x_back = tree.coordToKey(4.05);
+    for (const auto& r : rays) {
+      const auto k = scene.first_hit(r, cam.max_range_m);
+      if (k && (*k)[0] == x_back) expected.insert({(*k)[0], (*k)[1], (*k)[2]});
+    }
+    for (auto backend : {visibility::RayCasterBackend::Embree, visibility::RayCasterBackend::Octomap}) {
+      visibility::ScorerOptions o;
+      o.backend = backend;
+      ViewpointScorer scorer(tree, views, cam, o);
+      const auto r = scorer.score(field);
+      if (closed) {
+        CHECK(expected.empty());
+        CHECK(r.status == ScoreStatus::NothingVisible);
+        CHECK_FALSE(r.best.has_value());
+        CHECK(r.ranked[0].score == 0.0);
+      } else {
+        // Looking through the door from 2 m: a good part of the wall, each voxel once.
+        CHECK(expected.size() > 300);
+        REQUIRE(r.status == ScoreStatus::Ok);
+        REQUIRE(r.best);
+        CHECK(r.best->viewpoint_id == 1);
+        // Within the analytic set up to edge ties (none expected off the voxel edges here).
+        CHECK(std::abs(static_cast<double>(r.best->visible) - static_cast<double>(expected.size())) <= 2);
+        CHECK(r.best->score == Catch::Detail::Approx(static_cast<double>(r.best->visible)).epsilon(1e-9));
+        CHECK(r.ranked[1].score == 0.0);  // looking away
+        REQUIRE(r.places.size() == 1);
+        CHECK(r.places[0].best_viewpoint_id == 1);
+        CHECK(r.places[0].viewpoints == 2);
+      }
+    }
+  }
+}
+
+TEST_CASE("unreachable viewpoints score 0; unknown ids are rejected") {
+  const auto tree = door_scene(false).tree();
+  const auto field = back_wall_field(tree);
+  ViewpointScorer scorer(tree, views_at({{0.013, 0.021}, {0.5, -0.3}}, 4), small_camera());
+  const auto before = scorer.score(field);
+  REQUIRE(before.best);
+  const int best = before.best->viewpoint_id;
+  scorer.set_reachable(best, false);
+  CHECK_FALSE(scorer.reachable(best));
+  const auto after = scorer.score(field);
+  for (const auto& v : after.ranked)
+    if (v.viewpoint_id == best) {
+      CHECK(v.score == 0.0);
+      CHECK_FALSE(v.reachable);
+    }
+  REQUIRE(after.best);
+  CHECK(after.best->viewpoint_id != best);
+  CHECK_THROWS_AS(scorer.set_reachable(9999, false), InvalidArgument);
+  CHECK_THROWS_AS(scorer.reachable(-1), InvalidArgument);
+}
+
+TEST_CASE("pruning, the index and thread counts never change a score") {
+  auto scene = door_scene(false);
+  scene.add({-30.0, -3.0, 0.0}, {-29.9, 3.0, 2.5});  // a far wall, so far viewpoints lie inside the map
+  const auto tree = scene.tree();
+  const auto field = back_wall_field(tree);
+  const auto views = views_at({{0.013, 0.021}, {1.2, 1.7}, {-1.0, -2.0}, {-20.0, 0.5}, {-25.0, -1.0}}, 6);
+  visibility::ScorerOptions no_prune;
+  no_prune.prune = false;
+  const auto reference = ViewpointScorer(tree, views, small_camera(), no_prune).score(field);
+  ViewpointScorer pruned(tree, views, small_camera());
+  const auto p = pruned.score(field);
+  CHECK(p.stats.viewpoints_pruned == 12);  // the two places 20+ m away, 8 m range
+  require_same_scores(reference, p);
+  for (int threads : {1, 2, 3}) {
+    visibility::ScorerOptions o;
+    o.threads = threads;
+    ViewpointScorer s(tree, views, small_camera(), o);
+    require_same_scores(reference, s.score(field));
+    s.build_index();
+    const auto indexed = s.score(field);
+    CHECK(indexed.stats.used_index);
+    require_same_scores(reference, indexed);
+  }
+}
+
+TEST_CASE("statuses: empty field, no viewpoints, outside the map, empty map") {
+  const auto tree = door_scene(false).tree();
+  const auto views = views_at({{0.013, 0.021}}, 4);
+  ViewpointScorer scorer(tree, views, small_camera());
+  const auto empty = scorer.score(world::InformationField{});
+  CHECK(empty.status == ScoreStatus::EmptyField);
+  CHECK(empty.message == "no occupied voxel in the region: all scores are 0");
+  CHECK(empty.ranked.size() == 4);
+  CHECK_FALSE(empty.best);
+  const auto field = back_wall_field(tree);
+  CHECK(ViewpointScorer(tree, {}, small_camera()).score(field).status == ScoreStatus::NoViewpoints);
+  const auto outside = ViewpointScorer(tree, views_at({{50, 50}}, 2), small_camera()).score(field);
+  CHECK(outside.status == ScoreStatus::NoViewpointInsideMap);
+  CHECK_FALSE(outside.ranked[0].inside_map);
+  // Some outside, some inside: the inside ones are scored, the message says so.
+  auto mixed_views = views_at({{0.013, 0.021}}, 1);
+  mixed_views.push_back({99, 9, 80.0, 0.0, 0.0});
+  const auto mixed = ViewpointScorer(tree, mixed_views, small_camera()).score(field);
+  CHECK(mixed.status == ScoreStatus::Ok);
+  CHECK(mixed.message.find("1 viewpoint(s) outside the map") != std::string::npos);
+  octomap::OcTree none(0.05);
+  const auto e = ViewpointScorer(none, views, small_camera()).score(field);
+  CHECK(e.status == ScoreStatus::NoViewpointInsideMap);
+  CHECK(e.message.find("empty") != std::string::npos);
+  CHECK(visibility::to_string(ScoreStatus::EmptyField) == "empty_field");
+}
+
+TEST_CASE("bad input: camera parameters, options, duplicate ids") {
+  const auto tree = door_scene(false).tree();
+  const auto views = views_at({{0.0, 0.0}}, 2);
+  world::CameraParameters cam;
+  cam.hfov_deg = 180;
+  CHECK_THROWS_AS(ViewpointScorer(tree, views, cam), InvalidArgument);
+  cam = {};
+  cam.max_range_m = 0;
+  CHECK_THROWS_AS(ViewpointScorer(tree, views, cam), InvalidArgument);
+  cam = {};
+  cam.rays_v = 0;
+  CHECK_THROWS_AS(ViewpointScorer(tree, views, cam), InvalidArgument);
+  visibility::ScorerOptions o;
+  o.threads = -1;
+  CHECK_THROWS_AS(ViewpointScorer(tree, views, small_camera(), o), InvalidArgument);
+  o = {};
+  o.ignore_unknown = false;
+  CHECK_FALSE(o.validate().empty());
+  o.backend = visibility::RayCasterBackend::Octomap;
+  CHECK(o.validate().empty());
+  auto dup = views;
+  dup[1].id = dup[0].id;
+  CHECK_THROWS_AS(ViewpointScorer(tree, dup, small_camera()), InvalidArgument);
+}
+
+TEST_CASE("incremental updates equal full rebuilds on random changes") {
+  for (bool panoramic : {false, true}) {
+    std::mt19937_64 rng(panoramic ? 11 : 5);
+    test::Scene scene;
+    scene.res = 0.1;
+    scene.add({-3.0, -3.0, -0.1}, {3.0, 3.0, 0.0});  // floor
+    scene.add({-3.0, -3.0, 0.0}, {-2.9, 3.0, 2.5});
+    scene.add({2.9, -3.0, 0.0}, {3.0, 3.0, 2.5});
+    scene.add({-3.0, -3.0, 0.0}, {3.0, -2.9, 2.5});
+    scene.add({-3.0, 2.9, 0.0}, {3.0, 3.0, 2.5});
+    auto tree = scene.tree();
+    const auto views = views_at({{-1.5, -1.5}, {1.5, -1.5}, {0.2, 0.3}, {-1.2, 1.8}, {1.7, 1.1}}, 12);
+    visibility::ScorerOptions o;
+    o.panoramic = panoramic;
+    o.embree.chunk_voxels = 16;
+    ViewpointScorer inc(tree, views, small_camera(), o);
+    inc.build_index();
+    // The field: every voxel of the room, weight by height.
+    std::uniform_int_distribution<int> cell(-28, 27), size(1, 8), height(0, 20);
+    Vector3d last_lo(2.9, -1.0, 0.5), last_hi(3.0, 0.0, 1.5);
+    for (int round = 0; round < 8; ++round) {
+      // A random block appears or disappears.
+      // Every third round removes the block added before (or a part of a wall).
+      const bool add = round % 3 != 2;
+      Vector3d lo(cell(rng) * 0.1, cell(rng) * 0.1, height(rng) * 0.1);
+      Vector3d hi = lo + Vector3d(size(rng) * 0.1, size(rng) * 0.1, size(rng) * 0.1);
+      if (!add) {
+        lo = last_lo;
+        hi = last_hi;
+      }
+      last_lo = lo;
+      last_hi = hi;
+      world::Box3 changed;
+      for (double x = lo.x() + 0.05; x < hi.x(); x += 0.1)
+        for (double y = lo.y() + 0.05; y < hi.y(); y += 0.1)
+          for (double z = lo.z() + 0.05; z < hi.z(); z += 0.1) {
+            auto* n = tree.search(x, y, z);
+            const bool was = n && tree.isNodeOccupied(n);
+            if (was == add) continue;
+            tree.setNodeValue(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)),
+                              add ? 2.0f : -2.0f);  // log-odds: clearly occupied / clearly free
+            const Vector3d c(x, y, z);
+            if (changed.empty()) {
+              changed.min = c.array() - 0.05;
+              changed.max = c.array() + 0.05;
+            } else {
+              changed.min = changed.min.cwiseMin(Vector3d(c.array() - 0.05));
+              changed.max = changed.max.cwiseMax(Vector3d(c.array() + 0.05));
+            }
+          }
+      CHECK_FALSE(changed.empty());
+      const auto st = inc.update(changed);
+      ViewpointScorer full(tree, views, small_camera(), o);
+      full.build_index();
+      INFO("round " << round << " panoramic " << panoramic);
+      CHECK(st.viewpoints_recast <= views.size());
+      for (std::size_t i = 0; i < views.size(); ++i) REQUIRE(inc.visible_voxels(i) == full.visible_voxels(i));
+      world::InformationField field;
+      for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+        if (tree.isNodeOccupied(*it) && it.getDepth() == tree.getTreeDepth())
+          field.voxels.push_back({it.getKey(), 0.1 + it.getCoordinate().z()});
+      require_same_scores(inc.score(field), full.score(field));
+    }
+  }
+}
+
+TEST_CASE("an update far from every viewpoint's view re-casts nothing") {
+  auto scene = door_scene(false);
+  scene.add({-30.0, -3.0, 0.0}, {-29.9, 3.0, 2.5});
+  auto tree = scene.tree();
+  ViewpointScorer s(tree, views_at({{0.013, 0.021}}, 4), small_camera());
+  s.build_index();
+  world::Box3 b;
+  b.min = {-29.9, 0, 0};
+  b.max = {-29.8, 0.1, 0.1};
+  tree.updateNode(octomap::point3d(-29.85f, 0.05f, 0.05f), true);
+  CHECK(s.update(b).viewpoints_recast == 0);
+  // Behind the camera but within range: only the views facing it.
+  b.min = {-1.5, -0.1, 1.0};
+  b.max = {-1.4, 0.0, 1.1};
+  tree.updateNode(octomap::point3d(-1.45f, -0.05f, 1.05f), true);
+  const auto st = s.update(b);
+  CHECK(st.viewpoints_recast >= 1);
+  CHECK(st.viewpoints_recast <= 3);
+}
+
+TEST_CASE("panoramic scores stay close to the default ones") {
+  const auto tree = door_scene(false).tree();
+  const auto field = back_wall_field(tree);
+  const auto views = views_at({{0.013, 0.021}, {0.8, -0.4}}, 12);
+  const world::CameraParameters cam;
+  visibility::ScorerOptions pano;
+  pano.panoramic = true;
+  const auto a = ViewpointScorer(tree, views, cam).score(field);
+  const auto b = ViewpointScorer(tree, views, cam, pano).score(field);
+  REQUIRE(a.best);
+  REQUIRE(b.best);
+  // Panoramic columns are 1.2 % denser and shifted by up to half a column: every score within
+  // 5 % of the best score, and the default v* within 5 % of the panoramic best.
+  auto score_of = [](const visibility::ScoreResult& r, int id) {
+    for (const auto& v : r.ranked)
+      if (v.viewpoint_id == id) return v.score;
+    return -1.0;
+  };
+  for (const auto& v : a.ranked) {
+    INFO("viewpoint " << v.viewpoint_id << " default " << v.score << " panoramic " << score_of(b, v.viewpoint_id));
+    CHECK(std::abs(v.score - score_of(b, v.viewpoint_id)) <= 0.05 * a.best->score);
+  }
+  CHECK(score_of(b, a.best->viewpoint_id) >= 0.95 * b.best->score);
+  CHECK(b.stats.rays_cast < a.stats.rays_cast / 3);
+}
