@@ -8,3 +8,12 @@ if(TARGET qaview-kb)
   set_tests_properties(tools_qaview_kb PROPERTIES TIMEOUT 120)
 endif()
 # --- end qaview-kb ------------------------------------------------------------------------------
+
+# --- qaview-prior (helper "world3d") ------------------------------------------------------------
+if(TARGET qaview-prior AND TARGET qaview-kb)
+  add_test(NAME tools_qaview_prior
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_PRIOR=$<TARGET_FILE:qaview-prior> -DQAVIEW_KB=$<TARGET_FILE:qaview-kb>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-prior -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_prior_test.cmake)
+  set_tests_properties(tools_qaview_prior PROPERTIES TIMEOUT 120)
+endif()
+# --- end qaview-prior ---------------------------------------------------------------------------

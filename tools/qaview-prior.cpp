@@ -1,0 +1,57 @@
+// qaview-prior: build the 3D prior M3D of a world (W → M3D) and write it as an OctoMap.
+//
+//   qaview-prior --world W.yaml --out prior.bt [--seed N]
+#include <cstdint>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "qaview/world/prior.hpp"
+#include "qaview/world/world.hpp"
+#include "tool_support.hpp"
+
+namespace po = boost::program_options;
+using namespace qaview::world;
+
+namespace {
+
+std::string interval(double a, double b) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(2) << "[" << a << ", " << b << "]";
+  return s.str();
+}
+
+int prior_main(int argc, char** argv) {
+  po::options_description options("qaview-prior: build the 3D prior of a world and write it as an OctoMap");
+  std::string world_path, out;
+  std::uint64_t seed = 0;
+  options.add_options()("help,h", "show this help")("world", po::value(&world_path)->required(),
+                                                     "the world manifest (world.yaml)")(
+      "out", po::value(&out)->required(), "the OctoMap to write: .bt (binary) or .ot (full), replaced atomically")(
+      "seed", po::value(&seed)->default_value(0), "seed of the object size/height samples");
+  po::variables_map vm;
+  if (!qaview::tools::parse_command_line(argc, argv, options, vm)) return qaview::tools::kOk;
+
+  const World world = load_world(world_path);
+  PriorOptions prior;
+  prior.seed = seed;
+  const VoxelMap voxels = build_prior(world.map, world.semantics, prior);
+  voxels.save(out);
+
+  const Box3 b = voxels.bounds();
+  std::cout << "wrote " << out << ": " << voxels.occupied_count() << " occupied voxels of " << voxels.resolution()
+            << " m";
+  if (b.empty())
+    std::cout << ", empty\n";
+  else
+    std::cout << ", bounds x " << interval(b.min.x(), b.max.x()) << " y " << interval(b.min.y(), b.max.y()) << " z "
+              << interval(b.min.z(), b.max.z()) << " m\n";
+  return qaview::tools::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qaview::tools::run("qaview-prior", [&] { return prior_main(argc, argv); });
+}
