@@ -111,6 +111,7 @@ struct QuestionParser::Impl {
   std::vector<std::vector<std::string>> state_phrases;  // token sequences of state names
   std::set<std::string> state_words;
   detail::TokenWeights location_weights, target_weights, person_weights;
+  detail::Vocabulary vocabulary;  // distinct tokens of every name above
   std::unordered_map<std::string, std::pair<Cls, bool>> lexicon;
   std::unordered_set<std::string> kb_vocabulary;   // tokens of all names in D
   std::unordered_set<std::string> person_tokens;
@@ -180,10 +181,19 @@ QuestionParser::Impl::Impl(const world::KnowledgeBase& kb, ParserOptions opts) :
     };
     add(info.full);
     for (const auto& a : p.aliases) add(detail::make_name(a));
-    // First and last names on their own ("Chung", "Michael").
+    // First and last names on their own ("Chung", "Michael"), one-word aliases with the last
+    // name ("Mike Chung").
     if (info.full.tokens.size() > 1) {
       add(detail::make_name(info.full.tokens.front()));
       add(detail::make_name(info.full.tokens.back()));
+      const std::size_t count = info.names.size();
+      for (std::size_t k = 0; k < count; ++k)
+        if (info.names[k].tokens.size() == 1 && info.names[k].tokens[0] != info.full.tokens.back()) {
+          Name both = info.names[k];
+          both.tokens.push_back(info.full.tokens.back());
+          detail::prepare(both);
+          add(both);
+        }
     }
     for (const auto& n : info.names)
       for (const auto& w : n.tokens) person_tokens.insert(w);
@@ -194,7 +204,7 @@ QuestionParser::Impl::Impl(const world::KnowledgeBase& kb, ParserOptions opts) :
         for (const auto& n : info.names) {
           Name office = n;
           office.tokens.push_back("office");
-          office.joined = detail::join(office.tokens);
+          detail::prepare(office);
           locations[it->second].names.push_back(std::move(office));
         }
       }
@@ -210,6 +220,18 @@ QuestionParser::Impl::Impl(const world::KnowledgeBase& kb, ParserOptions opts) :
   groups.clear();
   for (const auto& p : people) groups.push_back(p.names);
   person_weights.build(groups);
+  for (auto& l : locations)
+    for (auto& n : l.names) location_weights.apply(n);
+  for (auto& t : targets)
+    for (auto& n : t.names) target_weights.apply(n);
+  for (auto& p : people)
+    for (auto& n : p.names) person_weights.apply(n);
+  for (auto& l : locations)
+    for (auto& n : l.names) vocabulary.add(n);
+  for (auto& t : targets)
+    for (auto& n : t.names) vocabulary.add(n);
+  for (auto& p : people)
+    for (auto& n : p.names) vocabulary.add(n);
   for (const auto& l : locations)
     for (const auto& n : l.names)
       for (const auto& w : n.tokens) {
@@ -262,6 +284,10 @@ void QuestionParser::Impl::tag(std::vector<Token>& tokens, std::vector<Cls>& cls
     if (it != lexicon.end()) {
       cls[i] = it->second.first;
       past[i] = it->second.second;
+    } else if (contains(detail::kTitles, t.key) && i + 1 < tokens.size() &&
+               (tokens[i + 1].text == "." || person_tokens.contains(tokens[i + 1].key))) {
+      cls[i] = Cls::Det;  // "Dr." / "Professor" before a name: like a determiner
+      if (i + 1 < tokens.size() && tokens[i + 1].text == ".") tokens[i + 1].kind = TokenKind::Symbol;
     }
   }
   // Context: KB words used as nouns ("the robot lab", "print room"), "'s", "her", "there", "that".
@@ -297,7 +323,10 @@ std::size_t QuestionParser::Impl::state_match(const std::vector<Token>& tokens, 
       if (t.kind != TokenKind::Word) {
         ok = false;
       } else if (t.key != phrase[k]) {
-        ok = phrase[k].size() >= 5 && detail::token_similarity(t.key, phrase[k]) >= 0.8;
+        // A misspelt state word ("ocupied"): long, same first letter, not a known other word.
+        ok = phrase[k].size() >= 5 && t.key.size() >= 4 && t.key[0] == phrase[k][0] && !lexicon.contains(t.key) &&
+             !contains(detail::kTimeWords, t.key) && !kb_vocabulary.contains(t.key) &&
+             detail::token_similarity(t.key, phrase[k]) >= 0.8;
       }
     }
     if (ok) best = phrase.size();
@@ -359,6 +388,14 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
       np.head.push_back(tokens[j].key);
       ++content;
       ++j;
+    }
+    // "something to eat": an infinitival modifier of an indefinite pronoun.
+    if (content == 1 && np.kind != NounPhrase::Kind::Content && is_word(j) && tokens[j].key == "to" &&
+        is_word(j + 1) && (cls[j + 1] == Cls::Verb || cls[j + 1] == Cls::Unknown)) {
+      np.head.push_back(tokens[j].key);
+      np.head.push_back(tokens[j + 1].key);
+      np.kind = NounPhrase::Kind::Content;
+      j += 2;
     }
     if (content == 0 && !np.possessive_only) {
       // "his" alone etc.: not an NP.
@@ -801,7 +838,7 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
   // pronouns and verbs of checking ("could you please check whether …", "I wonder if …").
   auto frame_like = [](const Chunk* k) {
     return k->type == CT::Modal || (k->type == CT::NP && k->np.kind == NounPhrase::Kind::Pron) ||
-           k->type == CT::FrameVerb || k->type == CT::Do || k->type == CT::Be || k->type == CT::Particle ||
+           k->type == CT::FrameVerb || k->type == CT::Do || k->type == CT::Be || k->type == CT::Have || k->type == CT::Particle ||
            k->type == CT::Conj || k->type == CT::Prep || k->type == CT::Verb || k->type == CT::Being;
   };
   for (std::size_t k = 0; k < c.size() && k < 12; ++k) {
@@ -864,11 +901,12 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
 std::vector<Candidate> QuestionParser::Impl::ground_locations(const std::vector<std::string>& tokens) const {
   std::vector<Candidate> out;
   if (tokens.empty()) return out;
-  const std::string joined = detail::join(tokens);
+  Name phrase = detail::make_phrase(tokens);
+  location_weights.apply(phrase);
+  detail::SimilarityCache cache(phrase, vocabulary);
   for (std::size_t l = 0; l < locations.size(); ++l) {
     double best = 0.0;
-    for (const Name& n : locations[l].names)
-      best = std::max(best, detail::phrase_similarity(tokens, joined, n, location_weights, kBeta));
+    for (const Name& n : locations[l].names) best = std::max(best, detail::phrase_similarity(phrase, n, kBeta, cache));
     if (best >= options.min_location_similarity) out.push_back({l, best});
   }
   std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
@@ -880,11 +918,12 @@ std::vector<Candidate> QuestionParser::Impl::ground_locations(const std::vector<
 std::vector<Candidate> QuestionParser::Impl::ground_people(const std::vector<std::string>& tokens) const {
   std::vector<Candidate> out;
   if (tokens.empty()) return out;
-  const std::string joined = detail::join(tokens);
+  Name phrase = detail::make_phrase(tokens);
+  person_weights.apply(phrase);
+  detail::SimilarityCache cache(phrase, vocabulary);
   for (std::size_t p = 0; p < people.size(); ++p) {
     double best = 0.0;
-    for (const Name& n : people[p].names)
-      best = std::max(best, detail::phrase_similarity(tokens, joined, n, person_weights, 1.0));
+    for (const Name& n : people[p].names) best = std::max(best, detail::phrase_similarity(phrase, n, 1.0, cache));
     if (best >= options.min_target_similarity) out.push_back({p, best});
   }
   std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
@@ -897,12 +936,13 @@ std::vector<Candidate> QuestionParser::Impl::ground_targets(const std::vector<st
                                                             bool states_only) const {
   std::vector<Candidate> out;
   if (tokens.empty()) return out;
-  const std::string joined = detail::join(tokens);
+  Name phrase = detail::make_phrase(tokens);
+  target_weights.apply(phrase);
+  detail::SimilarityCache cache(phrase, vocabulary);
   for (std::size_t t = 0; t < targets.size(); ++t) {
     if (states_only && targets[t].kind != world::TargetKind::State) continue;
     double best = 0.0;
-    for (const Name& n : targets[t].names)
-      best = std::max(best, detail::phrase_similarity(tokens, joined, n, target_weights, 1.0));
+    for (const Name& n : targets[t].names) best = std::max(best, detail::phrase_similarity(phrase, n, 1.0, cache));
     if (best >= options.min_target_similarity) out.push_back({t, best});
   }
   std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
@@ -982,7 +1022,7 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     }
     for (const auto& s : st) tgt.push_back({targets[s.index].symbol, s.d});
   }
-  if (!rel.target && !rel.state) tgt.push_back({"any", 1.0});
+  if (!rel.target && !rel.state) tgt.push_back({rel.name == "who" ? "person" : "any", 1.0});
   std::stable_sort(tgt.begin(), tgt.end(), [](const Target& a, const Target& b) { return a.d > b.d; });
 
   // Persons mentioned elsewhere (possessors) also serve as antecedents.
@@ -1020,6 +1060,8 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
   bool unresolved = false;
   std::string unresolved_word;
   bool building = false;
+  bool person_place = false;
+  bool no_office = false;
   auto ground_np_location = [&](const NounPhrase& np) -> std::vector<Loc> {
     std::vector<Loc> locs;
     std::vector<std::string> head = np.head;
@@ -1060,6 +1102,18 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
       for (const auto& p : top_persons()) phrases.push_back(owner_phrase(people[p.index].full.tokens));
       phrases.push_back(head);
     } else {
+      // A person where a place was expected ("check on Aisha") means their office.
+      const auto as_person = ground_people(head);
+      if (!as_person.empty()) {
+        const auto direct = ground_locations(head);
+        if (direct.empty() || direct.front().d < as_person.front().d) {
+          persons = as_person;
+          person_place = true;
+          if (offices_of(top_persons(), locs)) return locs;
+          no_office = true;
+          return locs;
+        }
+      }
       phrases.push_back(head);
     }
     for (const auto& ph : phrases) {
@@ -1151,12 +1205,15 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     groups.push_back(off);
     tgt = {{"person", persons.front().d}};
   }
+  if (person_place && tgt.size() == 1 && tgt.front().symbol == "any") tgt.front().symbol = "person";
   // Drop empty groups (alternatives that ground to nothing).
   std::vector<std::vector<Loc>> grounded;
   for (auto& g : groups)
     if (!g.empty()) grounded.push_back(std::move(g));
   if (grounded.empty()) {
-    if (building) {
+    if (no_office) {
+      fail(out, Verdict::NoOffice, "the knowledge base has no office for " + people[persons.front().index].name);
+    } else if (building) {
       fail(out, Verdict::WholeBuilding, "searching the whole building is out of scope for a single viewpoint");
     } else if (unresolved) {
       fail(out, Verdict::UnresolvedPronoun, "'" + unresolved_word + "' refers to nobody named in the question");
@@ -1356,13 +1413,17 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
     }
     std::vector<std::vector<const Chunk*>> sentences(1);
     std::vector<std::vector<const Chunk*>> sentence_all(1);
+    std::vector<std::vector<std::size_t>> restarts(1);  // clause starts after a comma ("excuse me, is …")
     for (const Chunk& c : chunks) {
       sentence_all.back().push_back(&c);
       if (c.type == CT::Punct && (c.word == "?" || c.word == "." || c.word == "!")) {
         sentences.emplace_back();
         sentence_all.emplace_back();
+        restarts.emplace_back();
         continue;
       }
+      if (c.type == CT::Punct && c.word == "," && !sentences.back().empty() && restarts.back().size() < 3)
+        restarts.back().push_back(sentences.back().size());
       if (c.type == CT::Punct || c.type == CT::Intj || c.type == CT::Neg || c.type == CT::Other ||
           (c.type == CT::Adverb))
         continue;
@@ -1374,6 +1435,13 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
     for (std::size_t s = 0; s < sentences.size(); ++s) {
       if (sentences[s].empty()) continue;
       auto rel = im.match(sentences[s], anywhere);
+      std::vector<const Chunk*> tail;
+      for (std::size_t k = 0; !rel && k < restarts[s].size(); ++k) {
+        tail.assign(sentences[s].begin() + static_cast<std::ptrdiff_t>(restarts[s][k]), sentences[s].end());
+        if (tail.empty()) break;
+        rel = im.match(tail, anywhere);
+      }
+      const std::vector<const Chunk*>& clause_chunks = rel && !tail.empty() ? tail : sentences[s];
       ParseResult attempt = out;
       if (!rel) {
         fail(attempt, Verdict::NotInformation, "not an information-checking question: no relation template fits");
@@ -1388,7 +1456,7 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
       im.resolve(*rel, attempt);
       // Tree of this sentence: chunks before the clause as a frame, then the clause.
       std::string frame, clause;
-      const Chunk* clause_first = rel->clause_begin < sentences[s].size() ? sentences[s][rel->clause_begin] : nullptr;
+      const Chunk* clause_first = rel->clause_begin < clause_chunks.size() ? clause_chunks[rel->clause_begin] : nullptr;
       bool in_clause = false;
       for (const Chunk* c : sentence_all[s]) {
         if (c == clause_first) in_clause = true;
