@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
@@ -259,7 +260,7 @@ std::vector<float> obstacle_distance_field(const world::OccupancyMap& map) {
 }
 
 DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options) {
-  if (const std::string why = options.validate(); !why.empty()) throw InvalidArgument("SkeletonOptions", why);
+  detail::throw_if_invalid(options.validate());
   DistanceFields f;
   f.geometry = map.geometry();
   const int w = map.width(), h = map.height();

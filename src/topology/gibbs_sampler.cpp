@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -13,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
@@ -35,10 +37,7 @@ std::string GibbsOptions::validate() const {
 namespace {
 
 void require_valid(const GibbsOptions& o) {
-  if (const std::string why = o.validate(); !why.empty()) {
-    const auto colon = why.find(':');
-    throw InvalidArgument(why.substr(0, colon), why.substr(colon + 2));
-  }
+  detail::throw_if_invalid(o.validate());
 }
 
 /// Offsets (dx, dy) of the cells closer than the radius (the φR neighbourhood, centre included).
@@ -108,7 +107,9 @@ std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const P
   std::int32_t chosen = 0;
   if (options.seed_point) {
     const Eigen::Vector2d p = *options.seed_point;
-    const std::string at = "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ")";
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
+    const std::string at = buf;
     const Eigen::Vector2i c = g.world_to_cell(p);
     if (!g.contains(c.x(), c.y())) throw InvalidArgument("GibbsOptions::seed_point", at + " is outside the map");
     const std::size_t i = g.index(c.x(), c.y());

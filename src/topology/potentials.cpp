@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
@@ -43,7 +44,7 @@ double center_potential(double d, const PotentialOptions& o) {
 }
 
 PotentialMaps compute_potentials(const DistanceFields& fields, const PotentialOptions& options) {
-  if (const std::string why = options.validate(); !why.empty()) throw InvalidArgument("PotentialOptions", why);
+  detail::throw_if_invalid(options.validate());
   const std::size_t n = fields.geometry.size();
   if (fields.obstacle_distance.size() != n || fields.skeleton_distance.size() != n || fields.obstacle.size() != n)
     throw InvalidArgument("fields", "distance fields do not match their geometry");

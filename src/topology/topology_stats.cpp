@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/validation.hpp"
 #include "qaview/topology/distance_fields.hpp"
 
 namespace qaview::topology {
@@ -21,10 +22,7 @@ std::string StatsOptions::validate() const {
 }
 
 TopologyStats compute_stats(const TopologicalMap& topomap, const world::OccupancyMap& map, const StatsOptions& o) {
-  if (const std::string why = o.validate(); !why.empty()) {
-    const auto colon = why.find(':');
-    throw InvalidArgument(why.substr(0, colon), why.substr(colon + 2));
-  }
+  detail::throw_if_invalid(o.validate());
   const world::MapGeometry& g = map.geometry();
   const std::vector<float> d_o = obstacle_distance_field(map);
   const std::vector<Place>& places = topomap.places;

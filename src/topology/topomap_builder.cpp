@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
@@ -95,10 +96,7 @@ std::vector<Edge> connect_places(const std::vector<Place>& places, const world::
 }
 
 TopomapResult build_topological_map(const world::OccupancyMap& map, const TopomapOptions& options, const Progress& progress) {
-  if (const std::string why = options.validate(); !why.empty()) {
-    const auto colon = why.find(':');
-    throw InvalidArgument(why.substr(0, colon), why.substr(colon + 2));
-  }
+  detail::throw_if_invalid(options.validate());
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   TopomapResult r;
