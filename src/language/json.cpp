@@ -6,23 +6,23 @@
 namespace qaview::language {
 
 std::string to_json(const ParseResult& r) {
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["valid"] = r.valid;
   j["verdict"] = std::string(to_string(r.verdict));
   j["reason"] = r.reason;
   j["tense"] = std::string(to_string(r.tense));
   j["retrospective"] = r.retrospective();
   j["relation"] = r.relation;
-  nlohmann::json ds = nlohmann::json::array();
+  nlohmann::ordered_json ds = nlohmann::ordered_json::array();
   for (const auto& d : r.descriptors)
     ds.push_back({{"location", d.location}, {"target", d.target}, {"score", d.score}});
   j["descriptors"] = ds;
-  nlohmann::json ts = nlohmann::json::array();
+  nlohmann::ordered_json ts = nlohmann::ordered_json::array();
   for (const auto& t : r.tokens) ts.push_back({{"text", t.text}, {"tag", t.tag}});
   j["tokens"] = ts;
   j["tree"] = r.tree;
   // Invalid UTF-8 cannot reach here (normalisation replaced it), but never throw on output.
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 }  // namespace qaview::language

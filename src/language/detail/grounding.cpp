@@ -9,9 +9,8 @@
 #include "qaview/language/text.hpp"
 
 namespace qaview::language::detail {
-namespace {
 
-std::u32string decode(const std::string& s) {
+std::u32string decode_utf8(std::string_view s) {
   std::u32string out;
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size();) {
@@ -26,6 +25,10 @@ std::u32string decode(const std::string& s) {
   return out;
 }
 
+namespace {
+
+std::u32string decode(const std::string& s) { return decode_utf8(s); }
+
 bool has_digit(const std::string& s) {
   return std::any_of(s.begin(), s.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
 }
@@ -38,10 +41,9 @@ std::string singular(const std::string& s) {
   return s;
 }
 
-/// Optimal-string-alignment distance on code points; stack rows for short strings. Stops early
-/// and returns a value > max_distance once every cell of a row exceeds it.
-std::size_t osa(const std::u32string& a, const std::u32string& b,
-                std::size_t max_distance = static_cast<std::size_t>(-1) / 2) {
+}  // namespace
+
+std::size_t osa_distance(const std::u32string& a, const std::u32string& b, std::size_t max_distance) {
   const std::size_t n = a.size(), m = b.size();
   if (n == 0) return m;
   if (m == 0) return n;
@@ -73,6 +75,13 @@ std::size_t osa(const std::u32string& a, const std::u32string& b,
     std::swap(prev, cur);
   }
   return prev[m];
+}
+
+namespace {
+
+std::size_t osa(const std::u32string& a, const std::u32string& b,
+                std::size_t max_distance = static_cast<std::size_t>(-1) / 2) {
+  return osa_distance(a, b, max_distance);
 }
 
 double sim32(const std::u32string& a, const std::u32string& b) {

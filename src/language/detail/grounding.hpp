@@ -4,6 +4,7 @@
 // to code points once so the inner loop allocates nothing.
 
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -81,6 +82,13 @@ double phrase_similarity(const Name& phrase, const Name& name, double beta, Simi
 
 /// Splits a name of D into matching-key tokens without determiners and titles (prepared, not weighted).
 Name make_name(const std::string& text);
+
+/// Decodes UTF-8 leniently (an invalid byte is one code point).
+std::u32string decode_utf8(std::string_view s);
+/// Optimal-string-alignment distance on code points; returns a value > max_distance as soon as
+/// the distance is known to exceed it.
+std::size_t osa_distance(const std::u32string& a, const std::u32string& b,
+                         std::size_t max_distance = static_cast<std::size_t>(-1) / 2);
 
 /// Joins tokens with single spaces.
 std::string join(const std::vector<std::string>& tokens);
