@@ -34,6 +34,7 @@ namespace qaview::world {
 // | food       | 1.05     | 0.05 | 0.3    | 0.05 | 0.90        | 0.05 |
 // | mail       | 0.90     | 0.05 | 0.3    | 0.05 | 0.80        | 0.10 |
 // | package    | 0.40     | 0.10 | 0.4    | 0.1  | 0           | 0    |
+// | laptop     | 0.78     | 0.01 | 0.35   | 0.03 | 0.75        | 0.03 |
 // | default    | 0.75     | 0.05 | 0.5    | 0.1  | 0           | 0    |
 std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
   auto c = [](double h, double hs, double s, double ss, double e = 0.0, double es = 0.0) {
@@ -53,6 +54,7 @@ std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
       {"food", c(1.05, 0.05, 0.3, 0.05, 0.90, 0.05)},
       {"mail", c(0.90, 0.05, 0.3, 0.05, 0.80, 0.10)},
       {"package", c(0.40, 0.10, 0.4, 0.1)},
+      {"laptop", c(0.78, 0.01, 0.35, 0.03, 0.75, 0.03)},
       {"default", c(0.75, 0.05, 0.5, 0.1)},
   };
 }
@@ -206,6 +208,11 @@ private:
 
 }  // namespace
 
+void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledge) {
+  for (const TargetEntry& t : knowledge.targets())
+    if (t.kind != TargetKind::Object) options.non_object_targets.insert(t.symbol);
+}
+
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
   if (const auto reason = options.validate(); !reason.empty()) {
     const auto colon = reason.find(": ");
@@ -260,12 +267,11 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
     for (const Eigen::Vector2i& c : structure_cells(grid, s)) writer.fill_cell(grid, c.x(), c.y(), z0, z1);
   }
   for (const TargetPrior& t : semantics.targets) {
-    if (!t.point || t.target == "default") continue;
-    const auto it = options.classes.find(t.target);
-    if (it == options.classes.end()) continue;  // not an object class (e.g. person)
-    const auto [z0, z1] = span(it->second, std::nullopt);
-    const double side = std::max(res, sample(rng, it->second.size_mean_m, it->second.size_sigma_m));
-    const Eigen::Vector2d& p = *t.point;
+    if (!t.point || options.non_object_targets.count(t.target) != 0) continue;
+    const ObjectClassPrior& c = class_of(t.target);
+    const auto [z0, z1] = span(c, std::nullopt);
+    const double side = std::max(res, sample(rng, c.size_mean_m, c.size_sigma_m));
+    const Eigen::Vector2d& p = *t.point;  // the box is centred on the Gaussian's mean
     writer.fill(p.x() - side / 2, p.x() + side / 2, p.y() - side / 2, p.y() + side / 2, z0, z1);
   }
 

@@ -207,6 +207,42 @@ TEST_CASE("prior: furniture and object targets from the class Gaussians", "[prio
   CHECK(sd < 0.06);
 }
 
+TEST_CASE("prior: which Point targets become objects", "[prior]") {
+  PriorOptions o;
+  o.classes = {{"default", {0.10, 0.0, 0.10, 0.0, 0.0, 0.0}}, {"food", {0.30, 0.0, 0.10, 0.0, 0.20, 0.0}}};
+  SemanticMap s;
+  auto point = [&](const std::string& symbol, V2 p) {
+    TargetPrior t;
+    t.target = symbol;
+    t.point = p;
+    s.targets.push_back(t);
+  };
+  // Each box is 2 × 2 voxels wide (side 0.1 m, centred off the voxel grid) and 2 voxels high.
+  point("food", V2(0.03, 0.23));     // its class: z [0.2, 0.3)
+  point("umbrella", V2(0.18, 0.23)); // no class: `default`, z [0, 0.1)
+  point("person", V2(0.18, 0.08));   // people are not objects
+  point("busy", V2(0.08, 0.08));     // a state, once the knowledge base says so
+  double bottom = 0;
+  const VoxelMap with_busy = build_prior(tiny_map(), s, o);
+  CHECK(column(with_busy, 0, 4, &bottom) == 2);
+  CHECK(bottom == Approx(0.2));
+  CHECK(column(with_busy, 3, 4, &bottom) == 2);
+  CHECK(bottom == Approx(0.0));
+  CHECK(column(with_busy, 3, 1) == 0);
+  CHECK(column(with_busy, 1, 1) == 40);  // the map wall; the `busy` box covers cells (1..2, 1..2)
+  CHECK(column(with_busy, 2, 2) == 2);
+  CHECK(with_busy.occupied_count() == 80 + 8 + 8 + 8 - 2);  // the busy box overlaps the wall at (1, 1)
+
+  KnowledgeBaseContents kb;
+  kb.targets = {{"busy", TargetKind::State, {"busy"}}, {"food", TargetKind::Object, {"food"}}};
+  add_non_object_targets(o, KnowledgeBase::from_contents(kb));
+  CHECK(o.non_object_targets.count("busy") == 1);
+  CHECK(o.non_object_targets.count("food") == 0);
+  const VoxelMap without_busy = build_prior(tiny_map(), s, o);
+  CHECK(column(without_busy, 2, 2) == 0);
+  CHECK(without_busy.occupied_count() == 80 + 8 + 8);
+}
+
 TEST_CASE("prior: deterministic for a seed, different across seeds", "[prior]") {
   PriorOptions o;
   o.classes["crate"] = {1.0, 0.3, 0.2, 0.08, 0.0, 0.0};

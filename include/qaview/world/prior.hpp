@@ -4,8 +4,10 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 
+#include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "qaview/world/semantic_map.hpp"
 #include "qaview/world/voxel_map.hpp"
@@ -34,8 +36,9 @@ struct ObjectClassPrior {
 /// becomes passable to sight). Furniture and object targets are then added on top (union).
 /// Line geometry marks every cell the line passes through; polygon geometry the cells whose
 /// centres it contains (rasterize.hpp's rule). Objects: `furniture` structures of their class
-/// (or `default`); Point `target` priors whose symbol has an entry in `classes` (so `person`,
-/// which has none, is not in the prior; Polygon targets are areas, not objects, and are skipped).
+/// (or `default`); Point `target` priors of their class (or `default`) unless the symbol is in
+/// `non_object_targets` (people and states are not in the prior); Polygon targets are areas, not
+/// objects, and are skipped.
 struct PriorOptions {
   double wall_height_m = 2.0;         ///< occupied M2D cells and `wall` structures, metres
   double window_height_m = 0.85;      ///< `window` structures: occupied up to this height
@@ -45,8 +48,11 @@ struct PriorOptions {
   double resolution_m = 0.05;         ///< voxel side of the built M3D, metres
   /// Per-class Gaussians for furniture and object targets; `default` is used for unknown classes.
   /// The defaults are documented in prior.cpp (desk, table, chair, shelf, whiteboard, sofa,
-  /// counter, printer, fridge, stapler, food, mail, package, default).
+  /// counter, printer, fridge, stapler, food, mail, package, laptop, default).
   std::map<std::string, ObjectClassPrior> classes = default_object_classes();
+  /// Point-target symbols that are not objects and stay out of the prior (see
+  /// add_non_object_targets() to take them from a knowledge base).
+  std::set<std::string> non_object_targets = {"person", "people", "any"};
   std::uint64_t seed = 0;             ///< seed of the size/height samples (std::mt19937_64; deterministic)
 
   /// The documented default class table.
@@ -54,6 +60,10 @@ struct PriorOptions {
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
 };
+
+/// Adds the knowledge base's `person` and `state` target symbols to options.non_object_targets,
+/// so that only targets of kind `object` become objects of the prior.
+void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledge);
 
 /// Builds M3D from W: walls from occupied M2D cells, then windows, doors and objects from the
 /// semantic map (see PriorOptions for the rules). A voxel is occupied when its centre lies in an
