@@ -364,7 +364,9 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
     }
     std::size_t content = 0;
     while (is_content(j) || (is_word(j) && tokens[j].key == "'s" && content > 0)) {
-      if (state_match(tokens, j) > 0 && content > 0) break;
+      // A state phrase ends the NP when used predicatively ("the kitchen busy", "the lights on"),
+      // not attributively ("any free seats").
+      if (const std::size_t len = state_match(tokens, j); len > 0 && !is_content(j + len)) break;
       if (tokens[j].key == "'s") {
         // Possessive when a noun follows, or at the end of a PP ("at mike's"); else the verb "is".
         if (is_content(j + 1) && state_match(tokens, j + 1) == 0) {
@@ -381,7 +383,6 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
         }
         break;
       }
-      if (state_match(tokens, j) > 0 && content == 0 && j > start) break;  // "the lights on"
       if (cls[j] == Cls::PersonPron) np.kind = NounPhrase::Kind::PersonPron;
       else if (cls[j] == Cls::ThingPron) np.kind = NounPhrase::Kind::ThingPron;
       else np.kind = NounPhrase::Kind::Content;
@@ -460,6 +461,14 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
       continue;
     }
     const Cls k = cls[i];
+    if (k == Cls::Being && is_word(i + 1) && cls[i + 1] == Cls::Verb && tokens[i + 1].key.ends_with("ed")) {
+      c.type = CT::State;  // "being used", "being cleaned"
+      c.state = {tokens[i].key, tokens[i + 1].key};
+      i += 2;
+      c.end = i;
+      out.push_back(std::move(c));
+      continue;
+    }
     if (k == Cls::LocPrep) {
       NounPhrase np;
       const std::size_t e = np_start(i + 1) ? parse_np(i + 1, true, np, parse_np) : i + 1;
@@ -603,18 +612,27 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
   if (b >= e) return std::nullopt;
   auto type = [&](std::size_t i) { return i < e ? c[i]->type : CT::Other; };
   // Locative PPs from i to the end (optionally after participles "sitting", "working").
+  // A modifier "for me", "from Mike", "by anyone" between the phrases.
+  auto modifier = [&](std::size_t i) {
+    return type(i) == CT::Prep && (c[i]->word == "for" || c[i]->word == "from" || c[i]->word == "by") &&
+           type(i + 1) == CT::NP;
+  };
   auto pps_to_end = [&](std::size_t i, Relation& r) {
-    while (i < e && (type(i) == CT::Verb || type(i) == CT::Being || type(i) == CT::Particle)) ++i;
+    while (i < e && (type(i) == CT::Verb || type(i) == CT::Being || type(i) == CT::Particle || modifier(i)))
+      i += modifier(i) ? 2 : 1;
     if (i >= e || type(i) != CT::LocPP) return false;
     for (; i < e; ++i) {
       if (type(i) == CT::LocPP) r.loc_pps.push_back(c[i]);
+      else if (modifier(i)) ++i;
       else if (type(i) != CT::Particle && type(i) != CT::Adverb) return false;
     }
     return true;
   };
   auto rest_is_particles = [&](std::size_t i) {
-    for (; i < e; ++i)
-      if (type(i) != CT::Particle && type(i) != CT::Adverb && type(i) != CT::Being) return false;
+    for (; i < e; ++i) {
+      if (modifier(i)) ++i;
+      else if (type(i) != CT::Particle && type(i) != CT::Adverb && type(i) != CT::Being) return false;
+    }
     return true;
   };
   Relation r;
@@ -667,6 +685,17 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
       r.target = &c[i + 2]->np;
       if (pps_to_end(i + 3, r)) return r;
       return std::nullopt;
+    }
+    if ((t0 == CT::Do || t0 == CT::Have) && type(i) == CT::NP && type(i + 1) == CT::Verb) {
+      // "did someone leave medication in the drug room", "has anyone dropped off a parcel at L"
+      std::size_t j = i + 2;
+      if (type(j) == CT::Particle) ++j;
+      if (type(j) == CT::NP && c[j]->np.kind != NounPhrase::Kind::Pron) {
+        r.name = "object-placed";
+        r.target = &c[j]->np;
+        if (pps_to_end(j + 1, r)) return r;
+        r.loc_pps.clear();
+      }
     }
     if (t0 == CT::Do && type(i) == CT::NP && (type(i + 1) == CT::Verb || type(i + 1) == CT::FrameVerb)) {
       // "did anyone come into the lab", "does anyone sit in room 101"
@@ -722,6 +751,12 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
       return std::nullopt;
     }
     r.target = &subject->np;
+    if (type(j) == CT::Verb && c[j]->word.ends_with("ing") && type(j + 1) == CT::NP && rest_is_particles(j + 2) &&
+        c[j + 1]->np.kind == NounPhrase::Kind::Content) {
+      r.name = "presence";  // "is somebody using exam room 1"
+      r.location_np = &c[j + 1]->np;
+      return r;
+    }
     if (pps_to_end(j, r)) {
       r.name = "presence";
       return r;
@@ -869,6 +904,10 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
     i += 2;
     modal = true;
   }
+  // "have a look", "take a look": the determiner was dropped, "look" is the verb.
+  if (i + 1 < c.size() && (c[i]->type == CT::Have || (c[i]->type == CT::Verb && c[i]->word == "take")) &&
+      c[i + 1]->type == CT::FrameVerb)
+    ++i;
   std::string verb;
   std::size_t v = i;
   while (v < c.size() && (c[v]->type == CT::FrameVerb || c[v]->type == CT::Conj ||
@@ -1015,7 +1054,11 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
   };
   if (rel.target && !ground_np_target(*rel.target)) return;
   if (rel.state) {
-    const auto st = ground_targets(rel.state->state, true);
+    auto st = ground_targets(rel.state->state, true);
+    for (const auto& [phrase, synonym] : detail::kStateSynonyms) {
+      if (!st.empty()) break;
+      if (detail::join(rel.state->state) == phrase) st = ground_targets(detail::make_name(std::string(synonym)).tokens, true);
+    }
     if (st.empty()) {
       fail(out, Verdict::UnknownTarget, "no state in the knowledge base matches '" + detail::join(rel.state->state) + "'");
       return;
