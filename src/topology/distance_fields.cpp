@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/buffers.hpp"
 #include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
@@ -74,20 +75,25 @@ void lower_envelope(int lo, int hi, const F& f, int n, double* d, std::int32_t* 
 
 }  // namespace
 
-SquaredDistanceTransform squared_distance_transform(int width, int height, const std::vector<std::uint8_t>& sites,
-                                                    bool border_is_site, bool with_nearest) {
-  if (width < 0 || height < 0 || sites.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
-    throw InvalidArgument("sites", "size " + std::to_string(sites.size()) + " does not match " + std::to_string(width) +
-                                       " x " + std::to_string(height));
+namespace {
+
+/// Outputs of edt(): any may be null.
+struct EdtOutputs {
+  double* squared = nullptr;  ///< squared distance, cells²
+  float* metres = nullptr;    ///< distance × resolution
+  double resolution = 1;
+  std::int32_t* nearest_x = nullptr;
+};
+
+/// The separable exact EDT. On return `row_of` holds the nearest site's row (the feature
+/// transform's y) when `out.nearest_x` is set, else the per-column nearest rows.
+void edt(int width, int height, const std::vector<std::uint8_t>& sites, bool border_is_site, const EdtOutputs& out,
+         std::vector<std::int32_t>& row_of) {
   const std::size_t w = static_cast<std::size_t>(width);
   const std::size_t n = sites.size();
-  SquaredDistanceTransform out;
-  out.squared_distance.assign(n, kInf);
-  if (n == 0) return out;
-
   // Pass 1, along columns: for a binary input the 1D transform is the distance to the nearest site
   // above or below, found by one upward and one downward scan over whole rows (cache friendly).
-  std::vector<std::int32_t> row_of(n, kNone);  // nearest site row in the same column
+  detail::assign_buffer(row_of, n, kNone);
   {
     std::vector<std::int32_t> last(w, border_is_site ? -1 : kNone);
     for (int y = 0; y < height; ++y) {
@@ -109,19 +115,16 @@ SquaredDistanceTransform squared_distance_transform(int width, int height, const
       }
     }
   }
-
   // Pass 2, along rows: the lower envelope of parabolas rooted at each column's 1D distance.
-  if (with_nearest) {
-    out.nearest_x.assign(n, kNone);
-    out.nearest_y.assign(n, kNone);
-  }
+  // A row reads and rewrites only its own part of row_of, so rows run in parallel.
   const int lo = border_is_site ? -1 : 0;
   const int hi = border_is_site ? width : width - 1;
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& rows) {
     std::vector<int> v(w + 3);
     std::vector<double> z(w + 4);
     std::vector<double> g(w + 2);  // g[x + 1]: squared 1D distance of column x; g[0], g[w + 1]: the border
-    std::vector<std::int32_t> arg(w);
+    std::vector<double> d(w);
+    std::vector<std::int32_t> arg(w), ny(w);
     for (int y = rows.begin(); y < rows.end(); ++y) {
       const std::size_t base = static_cast<std::size_t>(y) * w;
       g[0] = g[w + 1] = 0.0;
@@ -130,16 +133,40 @@ SquaredDistanceTransform squared_distance_transform(int width, int height, const
         g[x + 1] = r == kNone ? kInf : double(r - y) * (r - y);
       }
       const double* gp = g.data() + 1;
-      lower_envelope(lo, hi, [gp](int x) { return gp[x]; }, width, out.squared_distance.data() + base, arg.data(), v, z);
-      if (!with_nearest) continue;
+      lower_envelope(lo, hi, [gp](int x) { return gp[x]; }, width, d.data(), arg.data(), v, z);
+      if (out.squared) std::copy(d.begin(), d.end(), out.squared + base);
+      if (out.metres)
+        for (std::size_t x = 0; x < w; ++x) out.metres[base + x] = static_cast<float>(std::sqrt(d[x]) * out.resolution);
+      if (!out.nearest_x) continue;
       for (std::size_t x = 0; x < w; ++x) {
         const std::int32_t sx = arg[x];
-        if (sx == kNone) continue;
         out.nearest_x[base + x] = sx;
-        out.nearest_y[base + x] = (sx < 0 || sx >= width) ? y : row_of[base + static_cast<std::size_t>(sx)];
+        ny[x] = sx == kNone ? kNone : (sx < 0 || sx >= width) ? y : row_of[base + static_cast<std::size_t>(sx)];
       }
+      std::copy(ny.begin(), ny.end(), row_of.begin() + static_cast<std::ptrdiff_t>(base));
     }
   });
+}
+
+void check_sizes(int width, int height, const std::vector<std::uint8_t>& sites) {
+  if (width < 0 || height < 0 || sites.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw InvalidArgument("sites", "size " + std::to_string(sites.size()) + " does not match " + std::to_string(width) +
+                                       " x " + std::to_string(height));
+}
+
+}  // namespace
+
+SquaredDistanceTransform squared_distance_transform(int width, int height, const std::vector<std::uint8_t>& sites,
+                                                    bool border_is_site, bool with_nearest) {
+  check_sizes(width, height, sites);
+  SquaredDistanceTransform out;
+  const std::size_t n = sites.size();
+  detail::assign_buffer(out.squared_distance, n, kInf);
+  if (with_nearest) detail::assign_buffer(out.nearest_x, n, kNone);
+  if (n == 0) return out;
+  std::vector<std::int32_t> rows;
+  edt(width, height, sites, border_is_site, {out.squared_distance.data(), nullptr, 1, with_nearest ? out.nearest_x.data() : nullptr}, rows);
+  if (with_nearest) out.nearest_y = std::move(rows);
   return out;
 }
 
@@ -239,24 +266,21 @@ void prune(Grid g, std::vector<std::size_t> cells, int length) {
 
 std::vector<std::uint8_t> obstacle_mask(const world::OccupancyMap& map) {
   const int w = map.width(), h = map.height();
-  std::vector<std::uint8_t> obstacle(map.geometry().size());
+  std::vector<std::uint8_t> obstacle = detail::make_buffer<std::uint8_t>(map.geometry().size());
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       obstacle[std::size_t(y) * std::size_t(w) + std::size_t(x)] = map.state(x, y) == world::CellState::Free ? 0 : 1;
   return obstacle;
 }
 
-std::vector<float> to_metres(const std::vector<double>& squared, double resolution) {
-  std::vector<float> out(squared.size());
-  for (std::size_t i = 0; i < squared.size(); ++i) out[i] = static_cast<float>(std::sqrt(squared[i]) * resolution);
-  return out;
-}
-
 }  // namespace
 
 std::vector<float> obstacle_distance_field(const world::OccupancyMap& map) {
-  const auto edt = squared_distance_transform(map.width(), map.height(), obstacle_mask(map), true, false);
-  return to_metres(edt.squared_distance, map.resolution());
+  const auto obstacle = obstacle_mask(map);
+  std::vector<float> d = detail::make_buffer<float>(obstacle.size());
+  std::vector<std::int32_t> rows;
+  if (!obstacle.empty()) edt(map.width(), map.height(), obstacle, true, {nullptr, d.data(), map.resolution(), nullptr}, rows);
+  return d;
 }
 
 DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options) {
@@ -264,31 +288,44 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   DistanceFields f;
   f.geometry = map.geometry();
   const int w = map.width(), h = map.height();
+  const std::size_t n = f.geometry.size();
   const double res = map.resolution();
   f.obstacle = obstacle_mask(map);
-  const auto edt = squared_distance_transform(w, h, f.obstacle, true, true);
-  f.obstacle_distance = to_metres(edt.squared_distance, res);
+  f.obstacle_distance = detail::make_buffer<float>(n);
+  f.skeleton = detail::make_buffer<std::uint8_t>(n);
+  f.skeleton_distance = detail::make_buffer<float>(n, std::numeric_limits<float>::infinity());
+  if (n == 0) return f;
+  std::vector<std::int32_t> nearest_x = detail::make_buffer<std::int32_t>(n), nearest_y;
+  edt(w, h, f.obstacle, true, {nullptr, f.obstacle_distance.data(), res, nearest_x.data()}, nearest_y);
 
-  // Skeleton: pairs of 4-neighbours whose nearest obstacles are far apart.
-  const double min_d = options.min_voronoi_dist_m / res;
-  const double min_d2 = min_d * min_d;
-  const auto& d2 = edt.squared_distance;
-  const auto eligible = [&](std::size_t i) { return !f.obstacle[i] && d2[i] > min_d2; };
-  f.skeleton.assign(f.geometry.size(), 0);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-      if (!eligible(i)) continue;
-      for (const std::size_t j : {x + 1 < w ? i + 1 : i, y + 1 < h ? i + std::size_t(w) : i}) {
-        if (j == i || !eligible(j)) continue;
-        const double sx = double(edt.nearest_x[i]) - edt.nearest_x[j];
-        const double sy = double(edt.nearest_y[i]) - edt.nearest_y[j];
-        if (sx * sx + sy * sy < std::max(d2[i], d2[j])) continue;  // sites subtend < 60°
-        if (d2[i] >= d2[j]) f.skeleton[i] = 1;
-        if (d2[j] >= d2[i]) f.skeleton[j] = 1;
+  // Skeleton: pairs of 4-neighbours whose nearest obstacles are far apart. Squared distances in
+  // cells² from the metres (equal distances stay equal, so ridge ties are kept).
+  const float* d_o = f.obstacle_distance.data();
+  const double min_d = options.min_voronoi_dist_m;
+  const auto d2 = [&](std::size_t i) { const double c = d_o[i] / res; return c * c; };
+  const auto eligible = [&](std::size_t i) { return !f.obstacle[i] && d_o[i] > min_d; };
+  tbb::parallel_for(tbb::blocked_range<int>(0, h, 32), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+        if (!eligible(i)) continue;
+        const double di = d2(i);
+        // Each unordered pair is examined from both cells; a cell only flags itself.
+        for (const auto& [nx, ny] : {std::pair{x + 1, y}, std::pair{x - 1, y}, std::pair{x, y + 1}, std::pair{x, y - 1}}) {
+          if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+          const std::size_t j = std::size_t(ny) * std::size_t(w) + std::size_t(nx);
+          if (!eligible(j)) continue;
+          const double dj = d2(j);
+          if (di < dj) continue;  // the farther of the two from obstacles (both on a tie)
+          const double sx = double(nearest_x[i]) - nearest_x[j];
+          const double sy = double(nearest_y[i]) - nearest_y[j];
+          if (sx * sx + sy * sy < di) continue;  // the two sites subtend < 60° seen from the cell
+          f.skeleton[i] = 1;
+          break;
+        }
       }
     }
-  }
+  });
   std::vector<std::size_t> cells;
   for (std::size_t i = 0; i < f.skeleton.size(); ++i)
     if (f.skeleton[i]) cells.push_back(i);
@@ -296,8 +333,7 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   thin(grid, cells);
   prune(grid, cells, static_cast<int>(std::lround(options.min_spur_length_m / res)));
 
-  const auto skel = squared_distance_transform(w, h, f.skeleton, false, false);
-  f.skeleton_distance = to_metres(skel.squared_distance, res);
+  edt(w, h, f.skeleton, false, {nullptr, f.skeleton_distance.data(), res, nullptr}, nearest_y);
   return f;
 }
 

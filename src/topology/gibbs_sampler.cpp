@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/buffers.hpp"
 #include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
@@ -72,7 +73,7 @@ std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const P
   if (potentials.goodness.size() != n || fields.obstacle.size() != n)
     throw InvalidArgument("potentials", "potential maps do not match the distance fields");
   // Label the 4-connected components of the free space and count their candidate cells.
-  std::vector<std::int32_t> label(n, -1);
+  std::vector<std::int32_t> label = detail::make_buffer<std::int32_t>(n, -1);
   std::vector<std::size_t> candidates_of;
   std::vector<std::size_t> stack;
   const std::size_t w = static_cast<std::size_t>(g.width);
@@ -122,7 +123,7 @@ std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const P
   } else {
     chosen = static_cast<std::int32_t>(std::max_element(candidates_of.begin(), candidates_of.end()) - candidates_of.begin());
   }
-  std::vector<std::uint8_t> region(n, 0);
+  std::vector<std::uint8_t> region = detail::make_buffer<std::uint8_t>(n);
   for (std::size_t i = 0; i < n; ++i) region[i] = (label[i] == chosen && potentials.goodness[i] > 0) ? 1 : 0;
   return region;
 }
@@ -158,7 +159,7 @@ public:
     for (const auto& d : hood) pad_ = std::max(pad_, std::max(std::abs(d.x()), std::abs(d.y())));
     pw_ = static_cast<std::size_t>(g.width) + 2 * std::size_t(pad_);
     const std::size_t ph = static_cast<std::size_t>(g.height) + 2 * std::size_t(pad_);
-    counts_.assign(pw_ * ph, 0);
+    counts_ = detail::make_buffer<std::uint8_t>(pw_ * ph);
     for (const auto& d : hood) offsets_.push_back(std::ptrdiff_t(d.y()) * std::ptrdiff_t(pw_) + d.x());
 
     // Tiles of side >= 2 × radius (+1) so that same-colour tiles' neighbourhoods never overlap.

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/buffers.hpp"
 #include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
@@ -50,10 +51,10 @@ PotentialMaps compute_potentials(const DistanceFields& fields, const PotentialOp
     throw InvalidArgument("fields", "distance fields do not match their geometry");
   PotentialMaps p;
   p.geometry = fields.geometry;
-  p.obstacle.resize(n);
-  p.view.resize(n);
-  p.center.resize(n);
-  p.goodness.resize(n);
+  p.obstacle = detail::make_buffer<float>(n);
+  p.view = detail::make_buffer<float>(n);
+  p.center = detail::make_buffer<float>(n);
+  p.goodness = detail::make_buffer<float>(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const double d_o = fields.obstacle_distance[i];

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "qaview/core/error.hpp"
+#include "topology/detail/buffers.hpp"
 #include "topology/detail/validation.hpp"
 #include "qaview/topology/distance_fields.hpp"
 
@@ -57,7 +58,7 @@ TopologyStats compute_stats(const TopologicalMap& topomap, const world::Occupanc
   if (!places.empty()) s.violation_fraction = double(s.violating_places) / double(places.size());
 
   // Coverage: mark the cells whose centre lies within the radius of a place.
-  std::vector<std::uint8_t> covered(g.size(), 0);
+  std::vector<std::uint8_t> covered = detail::make_buffer<std::uint8_t>(g.size());
   const double rad = o.coverage_radius_m;
   for (const Place& p : places) {
     const Eigen::Vector2d q = (p.position - g.origin) / g.resolution;
