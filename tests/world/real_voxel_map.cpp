@@ -1,9 +1,15 @@
-// VoxelMap on the real corridor model of the UW CSE 4th floor (../shared/data/uw-cse).
+// VoxelMap and the information field on the real corridor model of the UW CSE 4th floor
+// (../shared/data/uw-cse).
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 #include <unordered_set>
+#include <vector>
 
+#include "qaview/world/information_field.hpp"
+#include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/semantic_map.hpp"
 #include "qaview/world/voxel_map.hpp"
 #include "test_support.hpp"
 
@@ -84,4 +90,43 @@ TEST_CASE("real corridor .bt: save and load again keep every leaf", "[real][voxe
   for (; a != m.octree().end_leafs() && b != r.octree().end_leafs(); ++a, ++b)
     if (a.getKey() != b.getKey() || a.getDepth() != b.getDepth()) ++mismatches;
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("real corridor .bt: information field of the CSE491 region", "[real][information_field]") {
+  const auto dir = qaview::test::uw_cse();
+  const VoxelMap m = VoxelMap::load(dir / kModel);
+  const qaview::world::OccupancyMap map = qaview::world::load_occupancy_map(dir / "real-floor4_corridor.yaml");
+  const qaview::world::MapGeometry& g = map.geometry();
+  const qaview::world::Location region = qaview::world::load_region_yaml(dir / "CSE491-region.yaml");
+  // A non-uniform, unnormalised per-cell target so that a voxel credited to the wrong column shows.
+  std::vector<double> t(g.size());
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(i % 7);
+  const qaview::world::InformationField f = qaview::world::compute_information_field(m, g, region, t);
+
+  // Independent computation: every occupied voxel, its cell by floor((x - origin) / resolution),
+  // inside the region by contains() at the cell centre; columns counted in a map.
+  std::map<std::size_t, std::size_t> column;
+  m.for_each_occupied([&](const octomap::OcTreeKey&, const Eigen::Vector3d& c) {
+    const int cx = static_cast<int>(std::floor((c.x() - g.origin.x()) / g.resolution));
+    const int cy = static_cast<int>(std::floor((c.y() - g.origin.y()) / g.resolution));
+    if (!g.contains(cx, cy) || !qaview::world::contains(region.area, g.cell_center(cx, cy))) return;
+    if (t[g.index(cx, cy)] > 0) ++column[g.index(cx, cy)];
+  });
+  std::size_t voxels = 0;
+  double total = 0;
+  for (const auto& [index, n] : column) {
+    voxels += n;
+    total += t[index];
+  }
+  REQUIRE(voxels > 100);  // the corridor model has some walls inside the room (857 voxels)
+  CHECK(f.voxels.size() == voxels);
+  CHECK(f.total_weight == Approx(total));
+  std::size_t wrong = 0;
+  for (const auto& v : f.voxels) {
+    const Eigen::Vector3d c = m.center(v.key);
+    const Eigen::Vector2i cell = g.world_to_cell(c.head<2>());
+    const auto it = column.find(g.index(cell.x(), cell.y()));
+    if (it == column.end() || std::abs(v.weight - t[it->first] / static_cast<double>(it->second)) > 1e-12) ++wrong;
+  }
+  CHECK(wrong == 0);
 }
