@@ -1,0 +1,46 @@
+#pragma once
+/// @file
+/// The picture of a scoring result (the paper's Fig. 4): the 2D map, one arrow per viewpoint
+/// coloured by its normalised score, the best viewpoint's field of view as two lines, and the
+/// location region outlined.
+
+#include <octomap/OcTree.h>
+
+#include "qaview/render/image.hpp"
+#include "qaview/visibility/viewpoint_scorer.hpp"
+#include "qaview/world/camera.hpp"
+#include "qaview/world/geometry.hpp"
+#include "qaview/world/occupancy_map.hpp"
+
+namespace qaview::visibility {
+
+/// A 2D background for an octree without a 2D map: one cell per voxel column over the octree's
+/// xy bounds; a column is occupied when it holds an occupied voxel reaching into [min_z_m,
+/// max_z_m] (metres; the default skips the floor), free otherwise (models such as the original
+/// system's hold occupied voxels only, so free and unknown cannot be told apart). Throws
+/// InvalidArgument when min_z_m > max_z_m; an empty octree gives an empty map.
+world::OccupancyMap project_octree(const octomap::OcTree& tree, double min_z_m = 0.1, double max_z_m = 2.0);
+
+/// Options of render_score_figure().
+struct ScoreFigureOptions {
+  int scale = 0;                 ///< pixels per map cell, 0 = automatic (longest side about 1600 px)
+  double arrow_length_m = 0.45;  ///< viewpoint arrows, metres
+  double fov_length_m = 4.0;     ///< length of the best viewpoint's field-of-view lines, metres
+  render::Rgb region{220, 0, 220};  ///< region outline
+  render::Rgb fov{230, 0, 0};       ///< field-of-view lines
+  bool crop = true;                 ///< crop to the viewpoints and the region ...
+  double margin_m = 2.0;            ///< ... with this margin, metres
+  /// Empty when valid, else the reason naming the field.
+  std::string validate() const;
+};
+
+/// Renders `result` over `map`: arrows coloured by score / best score with render::colormap
+/// (dark = 0, yellow = best; zero-score arrows drawn first, the best last and thicker), the field
+/// of view of v* (θ ± HFOV/2), and the outline of `region` when given; cropped to the viewpoints
+/// and the region unless `crop` is false. Throws InvalidArgument for
+/// an empty map or invalid options.
+render::Image render_score_figure(const world::OccupancyMap& map, const ScoreResult& result,
+                                  const world::CameraParameters& camera, const world::MultiPolygon* region = nullptr,
+                                  const ScoreFigureOptions& options = {});
+
+}  // namespace qaview::visibility

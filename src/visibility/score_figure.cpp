@@ -1,0 +1,111 @@
+#include "qaview/visibility/score_figure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "qaview/core/error.hpp"
+#include "qaview/render/map_render.hpp"
+
+namespace qaview::visibility {
+
+world::OccupancyMap project_octree(const octomap::OcTree& tree, double min_z_m, double max_z_m) {
+  if (!(min_z_m <= max_z_m)) throw InvalidArgument("min_z_m", "must be <= max_z_m");
+  if (tree.size() == 0) return {};
+  double x0, y0, z0, x1, y1, z1;
+  tree.getMetricMin(x0, y0, z0);
+  tree.getMetricMax(x1, y1, z1);
+  const double res = tree.getResolution();
+  world::MapGeometry g;
+  g.resolution = res;
+  g.origin = {std::floor(x0 / res) * res, std::floor(y0 / res) * res};
+  g.width = std::max(1, static_cast<int>(std::ceil((x1 - g.origin.x()) / res - 1e-6)));
+  g.height = std::max(1, static_cast<int>(std::ceil((y1 - g.origin.y()) / res - 1e-6)));
+  world::OccupancyMap map(g, world::kFreeValue);
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const bool occupied = tree.isNodeOccupied(*it);
+    if (!occupied) continue;
+    const double half = it.getSize() / 2;
+    const auto c = it.getCoordinate();
+    const bool in_band = c.z() + half > min_z_m && c.z() - half < max_z_m;
+    for (double x = c.x() - half + res / 2; x < c.x() + half; x += res)
+      for (double y = c.y() - half + res / 2; y < c.y() + half; y += res) {
+        const auto cell = g.world_to_cell({x, y});
+        if (!g.contains(cell.x(), cell.y())) continue;
+        if (occupied && in_band) map.set_value(cell.x(), cell.y(), world::kOccupiedValue);
+      }
+  }
+  return map;
+}
+
+std::string ScoreFigureOptions::validate() const {
+  if (scale < 0) return "scale: must be >= 0";
+  if (!(arrow_length_m > 0)) return "arrow_length_m: must be > 0";
+  if (!(fov_length_m > 0)) return "fov_length_m: must be > 0";
+  if (!(margin_m >= 0)) return "margin_m: must be >= 0";
+  return {};
+}
+
+render::Image render_score_figure(const world::OccupancyMap& map, const ScoreResult& result,
+                                  const world::CameraParameters& camera, const world::MultiPolygon* region,
+                                  const ScoreFigureOptions& options) {
+  if (auto why = options.validate(); !why.empty()) throw InvalidArgument("ScoreFigureOptions::" + why, "invalid");
+  if (map.width() == 0 || map.height() == 0) throw InvalidArgument("map", "is empty");
+  int scale = options.scale;
+  if (scale == 0) scale = std::clamp(1600 / std::max(map.width(), map.height()), 1, 8);
+  const render::MapView view(map.geometry(), scale);
+  render::Image image = render::render_occupancy(map, view);
+  if (region)
+    for (const auto& polygon : *region) render::draw_outline(image, view, polygon, options.region, 2);
+  const double best = result.best ? result.best->score : 0.0;
+  // Low scores first so that the high ones stay visible on top.
+  std::vector<const ViewpointScore*> order;
+  for (const auto& v : result.ranked) order.push_back(&v);
+  std::stable_sort(order.begin(), order.end(), [](auto* a, auto* b) { return a->score < b->score; });
+  const double len = options.arrow_length_m * view.pixels_per_metre();
+  for (const ViewpointScore* v : order) {
+    const double t = best > 0 ? v->score / best : 0.0;
+    // Zero scores (and unreachable viewpoints) in light grey so that the scored ones stand out.
+    const render::Rgb colour = v->reachable && v->score > 0 ? render::colormap(t) : render::Rgb{170, 170, 190};
+    const auto p = view.to_pixel({v->x, v->y});
+    image.arrow(p.x(), p.y(), v->theta, std::max(4.0, len), colour, t > 0.5 ? 2 : 1);
+  }
+  if (result.best) {
+    const auto& b = *result.best;
+    const double h = camera.hfov_deg * std::numbers::pi / 360;
+    const auto p = view.to_pixel({b.x, b.y});
+    for (double side : {-1.0, 1.0}) {
+      const Eigen::Vector2d end = Eigen::Vector2d(b.x, b.y) + options.fov_length_m * Eigen::Vector2d(std::cos(b.theta + side * h), std::sin(b.theta + side * h));
+      const auto q = view.to_pixel(end);
+      image.line(p.x(), p.y(), q.x(), q.y(), options.fov, 2);
+    }
+    image.arrow(p.x(), p.y(), b.theta, std::max(6.0, 1.6 * len), render::colormap(1.0), 3);
+    image.disc(p.x(), p.y(), std::max(2.0, 0.6 * scale), options.fov);
+  }
+  if (!options.crop) return image;
+  // Crop to the viewpoints and the region, with a margin.
+  double x0 = image.width(), y0 = image.height(), x1 = 0, y1 = 0;
+  auto extend = [&](const Eigen::Vector2d& w) {
+    const auto p = view.to_pixel(w);
+    x0 = std::min(x0, p.x());
+    y0 = std::min(y0, p.y());
+    x1 = std::max(x1, p.x());
+    y1 = std::max(y1, p.y());
+  };
+  for (const auto& v : result.ranked) extend({v.x, v.y});
+  if (region)
+    for (const auto& polygon : *region)
+      for (const auto& q : polygon.outer) extend(q);
+  if (x1 < x0) return image;
+  const double margin = options.margin_m * view.pixels_per_metre();
+  const int cx0 = std::clamp(static_cast<int>(x0 - margin), 0, image.width() - 1);
+  const int cy0 = std::clamp(static_cast<int>(y0 - margin), 0, image.height() - 1);
+  const int cx1 = std::clamp(static_cast<int>(x1 + margin), cx0, image.width() - 1);
+  const int cy1 = std::clamp(static_cast<int>(y1 + margin), cy0, image.height() - 1);
+  render::Image out(cx1 - cx0 + 1, cy1 - cy0 + 1);
+  for (int y = cy0; y <= cy1; ++y)
+    for (int x = cx0; x <= cx1; ++x) out.set(x - cx0, y - cy0, image.at(x, y));
+  return out;
+}
+
+}  // namespace qaview::visibility
