@@ -48,6 +48,7 @@ struct NounPhrase {
   enum class Kind { Content, PersonPron, ThingPron, Pron } kind = Kind::Content;
   std::string pron;                    // Pron: the pronoun
   bool possessive_only = false;        // "at mike's"
+  bool determiner = false;             // starts with a determiner ("the kitchen big")
   bool plural_person = false;
 };
 
@@ -360,6 +361,7 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
     }
     while (is_word(j) && (cls[j] == Cls::Det || cls[j] == Cls::PossPron)) {
       if (cls[j] == Cls::PossPron) np.poss_pronoun = tokens[j].key;
+      else np.determiner = true;
       ++j;
     }
     std::size_t content = 0;
@@ -1052,7 +1054,13 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     }
     return true;
   };
-  if (rel.target && !ground_np_target(*rel.target)) return;
+  if (rel.target && !ground_np_target(*rel.target)) {
+    // "Is the kitchen big?": a described thing, not a person whose office we could look into.
+    if (rel.default_office && rel.target->determiner && out.verdict == Verdict::UnknownTarget)
+      fail(out, Verdict::NotInformation,
+           "not an information-checking question: '" + np_text(*rel.target) + "' is not a person, and no state of D is asked");
+    return;
+  }
   if (rel.state) {
     auto st = ground_targets(rel.state->state, true);
     for (const auto& [phrase, synonym] : detail::kStateSynonyms) {
@@ -1526,7 +1534,7 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
       }
       return std::move(*best_failure);
     }
-    fail(out, Verdict::Empty, "no words in the question");
+    fail(out, Verdict::NotInformation, "not an information-checking question: only greetings or fillers");
     out.tree = "(ROOT)";
     return out;
   } catch (const std::exception& e) {
