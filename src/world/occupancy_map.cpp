@@ -19,6 +19,7 @@
 
 #include "qaview/world/occupancy_map.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -86,6 +87,8 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
   YAML::Node doc;
   try {
     doc = YAML::Load(std::string(text));
+  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp 0.7 words it "bad file"
+    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: nested too deeply");
   } catch (const YAML::Exception& e) {
     throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
   }

@@ -431,6 +431,9 @@ TEST_CASE("invalid YAML, missing files and bad options", "[occupancy_map][errors
   const auto e = format_error(dir / "map.yaml");
   CHECK(e.path() == (dir / "map.yaml").string());
   CHECK_THAT(e.where(), Catch::StartsWith("line "));
+  // Deep nesting is refused by yaml-cpp's depth guard, not by a stack overflow.
+  write_text(dir / "map.yaml", "image: " + std::string(5000, '[') + std::string(5000, ']') + "\n");
+  CHECK_THAT(format_error(dir / "map.yaml").what(), Catch::Contains("nested too deeply"));
   write_text(dir / "map.yaml", "- just\n- a list\n");
   CHECK(format_error(dir / "map.yaml").where() == "document");
 
