@@ -1,0 +1,8 @@
+# Extra tests of the language module: the qaview-parse tool.
+if(TARGET qaview-parse AND TARGET qaview-kb)
+  add_test(NAME tools_qaview_parse
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_PARSE=$<TARGET_FILE:qaview-parse> -DQAVIEW_KB=$<TARGET_FILE:qaview-kb>
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-parse
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_parse_test.cmake)
+  set_tests_properties(tools_qaview_parse PROPERTIES TIMEOUT 120)
+endif()

@@ -1,0 +1,99 @@
+// The labelled corpora: the development corpus on the example building must keep every metric
+// at or above 95 %; the held-out corpora (other made-up buildings) too.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "qaview/core/error.hpp"
+#include "qaview/language/corpus.hpp"
+#include "qaview/world/knowledge_base.hpp"
+
+using namespace qaview;
+
+namespace {
+
+language::CorpusEvaluation evaluate(const std::filesystem::path& kb_dir, const std::filesystem::path& corpus) {
+  const auto kb = world::KnowledgeBase::from_contents(
+      world::read_knowledge_base_csv(kb_dir / "people.csv", kb_dir / "locations.csv", kb_dir / "targets.csv"));
+  const language::QuestionParser parser(kb);
+  return language::evaluate_corpus(parser, language::read_question_corpus(corpus));
+}
+
+void require_quality(const language::CorpusEvaluation& ev, std::size_t min_questions) {
+  std::string misses;
+  for (const auto& m : ev.misses) misses += "[" + std::to_string(m.index) + "] " + m.question + " -> " + m.what + "\n";
+  INFO(language::format_evaluation(ev) << misses);
+  REQUIRE(ev.questions >= min_questions);
+  CHECK(ev.accuracy() >= 0.95);
+  CHECK(ev.precision() >= 0.95);
+  CHECK(ev.recall() >= 0.95);
+  CHECK(ev.descriptor_accuracy() >= 0.95);
+  CHECK(ev.tense_accuracy() >= 0.95);
+  CHECK(ev.true_positives + ev.true_negatives + ev.false_positives + ev.false_negatives == ev.questions);
+}
+
+const std::filesystem::path kSource = QAVIEW_SOURCE_DIR;
+
+}  // namespace
+
+TEST_CASE("development corpus on the example building: every metric >= 95 %") {
+  const auto ev = evaluate(kSource / "examples/building/data", kSource / "examples/corpus/questions.json");
+  require_quality(ev, 150);
+}
+
+TEST_CASE("held-out corpus on a made-up institute floor: every metric >= 95 %") {
+  require_quality(evaluate(kSource / "examples/corpus/heldout", kSource / "examples/corpus/heldout/questions.json"), 40);
+}
+
+TEST_CASE("held-out corpus on a made-up clinic: every metric >= 95 %") {
+  require_quality(
+      evaluate(kSource / "examples/corpus/heldout-clinic", kSource / "examples/corpus/heldout-clinic/questions.json"),
+      40);
+}
+
+TEST_CASE("evaluation counts: hand-made corpus with one of each outcome") {
+  world::KnowledgeBaseContents c;
+  c.locations = {{"k", "kitchen", {"kitchen"}}, {"l", "lab", {"lab"}}};
+  c.targets = {{"food", world::TargetKind::Object, {"food"}}};
+  const auto kb = world::KnowledgeBase::from_contents(c);
+  const language::QuestionParser parser(kb);
+  const auto corpus = language::parse_question_corpus(R"([
+    {"q": "Is there food in the kitchen?", "valid": true, "expect": [["k", "food"]], "tense": "present"},
+    {"q": "Is there food in the lab?", "valid": true, "expect": [["k", "food"]], "tense": "past"},
+    {"q": "What time is it?", "valid": false, "expect": [], "tense": null},
+    {"q": "Is there food in the lab?", "valid": false, "expect": [], "tense": null},
+    {"q": "Hello", "valid": true, "expect": [["k", "any"]], "tense": null}
+  ])");
+  const auto ev = language::evaluate_corpus(parser, corpus);
+  CHECK(ev.true_positives == 2);
+  CHECK(ev.true_negatives == 1);
+  CHECK(ev.false_positives == 1);
+  CHECK(ev.false_negatives == 1);
+  CHECK(ev.descriptor_correct == 1);
+  CHECK(ev.tense_labelled == 2);
+  CHECK(ev.tense_correct == 1);
+  CHECK(ev.accuracy() == Approx(3.0 / 5.0));
+  CHECK(ev.precision() == Approx(2.0 / 3.0));
+  CHECK(ev.recall() == Approx(2.0 / 3.0));
+  CHECK(ev.descriptor_accuracy() == Approx(0.5));
+}
+
+TEST_CASE("corpus format errors name the entry and key") {
+  auto where = [](const std::string& json) {
+    try {
+      language::parse_question_corpus(json, "c.json");
+    } catch (const FormatError& e) {
+      return e.where();
+    }
+    return std::string("no error");
+  };
+  CHECK(where("{}") == "top level");
+  CHECK(where("[{\"valid\": true}]") == "[0].q");
+  CHECK(where("[{\"q\": \"x\"}]") == "[0].valid");
+  CHECK(where("[{\"q\": \"x\", \"valid\": true, \"expect\": []}]") == "[0].expect");
+  CHECK(where("[{\"q\": \"x\", \"valid\": false, \"expect\": [[\"a\"]]}]") == "[0].expect[0]");
+  CHECK(where("[{\"q\": \"x\", \"valid\": false, \"tense\": \"future\"}]") == "[0].tense");
+  CHECK(where("[{\"q\": \"x\", \"valid\": false, \"colour\": 1}]") == "[0].colour");
+  CHECK(where("[{\"q\": ") .find("byte") == 0);
+  CHECK_THROWS_AS(language::read_question_corpus("/nonexistent/corpus.json"), IoError);
+}
