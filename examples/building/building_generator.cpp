@@ -294,7 +294,8 @@ private:
       target("person", table.center(), 1.0, 1.0);
       target("food", table.center(), 0.5, 0.5);
       target("laptop", table.center(), 0.6, 0.5);
-      target("whiteboard", {in.x0 + 0.05, 14.7}, 0.3, 1.0);
+      // Uniform over the board's strip: a Point would make the prior add a whiteboard-sized block.
+      target_area("whiteboard", {in.x0, 13.7, in.x0 + 0.3, 15.7}, 1.0);
       seats[id] = o_ + Vector2d(3.5, 13.6);
     } else if (base == "kitchen") {
       furniture("counter_kitchen", "counter", {in.x0, in.y0, 11.4, in.y0 + 0.6});
@@ -329,9 +330,9 @@ private:
       furniture("desk_reception", "desk", desk);
       furniture("sofa_reception", "sofa", {in.x1 - 0.9, 0.5, in.x1, 2.5});
       target("person", {23.2, 1.4}, 0.4, 1.0);
-      target("stapler", {23.8, 2.4}, 0.25, 1.0);
-      target("mail", {22.4, 2.4}, 0.3, 0.5);
-      target("package", {22.9, 2.4}, 0.3, 0.5);
+      target("stapler", {24.0, 2.4}, 0.25, 1.0);
+      target("mail", {22.2, 2.4}, 0.3, 0.5);
+      target("package", {23.0, 2.4}, 0.3, 0.5);
       target("umbrella", {in.x1 - 0.3, 3.9}, 0.2, 1.0);
       seats[id] = o_ + Vector2d(23.2, 1.4);
     }
@@ -367,14 +368,16 @@ private:
     seats[symbol("corridor_south")] = p(19.1, 5.5);
     seats[symbol("corridor_north")] = p(19.1, 18.5);
     seats[symbol("corridor_central")] = p(19.1, 12.0);
-    // Lab windows onto the south corridor (a sill of 0.85 m; the laser sees the wall below).
+    // Lab windows onto the south corridor: a sill of 0.85 m (the laser sees the wall below, so
+    // M2D has wall cells there); polygons over the wall's thickness so the prior lowers every
+    // wall cell under the window.
     int n = 0;
     for (const auto& w : kLabWindows) {
       Structure s;
       s.kind = StructureKind::Window;
       s.id = symbol("window_" + std::to_string(++n) + "_robotics_lab");
       s.height_m = 0.85;
-      s.line = world::LineString{p(w[0], 6.6), p(w[1], 6.6)};
+      s.polygon = poly({w[0], 6.6 - kInteriorHalf, w[1], 6.6 + kInteriorHalf});
       structures.push_back(s);
       wall_gaps_.push_back({{w[0], 6.6}, {w[1], 6.6}, kInteriorHalf});
     }
@@ -410,8 +413,9 @@ private:
         structures.push_back(s);
       };
       for (const auto& [ga, gb] : gaps) {
-        emit(start, ga);
-        start = std::max(start, gb);
+        // Stop a quarter cell short of openings so that the line's cells stay in the wall.
+        emit(start, ga - 0.0125);
+        start = std::max(start, gb + 0.0125);
       }
       emit(start, hi);
     }
@@ -483,14 +487,16 @@ void make_truth(Building& b, const std::map<std::string, Vector2d>& seats, const
   for (const auto& p : b.knowledge.people)
     if (!p.office && u(rng) < 0.5) truth.people_present.push_back({p.name, "breakout_area", seats.at("breakout_area"), 1.7});
   if (u(rng) < 0.5) truth.people_present.push_back({"", "kitchen", seats.at("kitchen"), 1.65});
-  // Objects of the first tile: each object target point present with probability 1/2.
+  // Objects of the first tile that the prior models (Point targets of a class of its table):
+  // each present with probability 1/2.
+  const auto classes = world::PriorOptions::default_object_classes();
   auto location_of = [&](const Vector2d& at) {
     for (const auto& l : b.semantics.locations)
       if (world::contains(l.area, at)) return l.id;
     return std::string();
   };
   for (const auto& t : b.semantics.targets) {
-    if (!t.point || t.target == "person" || t.target == "laptop") continue;
+    if (!t.point || !classes.count(t.target) || t.target == "default") continue;
     if (t.point->x() > kTileWidth || t.point->y() > kTileHeight) continue;
     truth.objects.push_back({t.target, location_of(*t.point), *t.point, u(rng) < 0.5, true});
   }
@@ -569,14 +575,38 @@ world::VoxelMap build_ground_truth(const Building& building, const world::PriorO
   const std::set<std::string> closed(building.truth.closed_doors.begin(), building.truth.closed_doors.end());
   for (auto& s : semantics.structures)
     if (s.kind == StructureKind::Door && closed.count(s.id)) s.open = false;
-  // Absent objects: their priors are dropped.
-  std::vector<Vector2d> absent;
-  for (const auto& o : building.truth.objects)
-    if (!o.present && o.in_prior) absent.push_back(o.center);
-  std::erase_if(semantics.targets, [&](const TargetPrior& t) {
-    return t.point && std::any_of(absent.begin(), absent.end(), [&](const Vector2d& a) { return (a - *t.point).norm() < 1e-9; });
-  });
   world::VoxelMap truth = world::build_prior(building.map, semantics, prior);
+
+  // Absent objects: free the voxels the prior gave them. The prior samples furniture before
+  // object targets, so the prior without object targets has the same walls and furniture and
+  // differs exactly by the objects' voxels; each of those belongs to the nearest object centre.
+  std::vector<const ObjectPresence*> modelled;
+  bool any_absent = false;
+  for (const auto& o : building.truth.objects)
+    if (o.in_prior && prior.classes.count(o.object)) {
+      modelled.push_back(&o);
+      any_absent |= !o.present;
+    }
+  if (any_absent) {
+    world::SemanticMap bare = semantics;
+    std::erase_if(bare.targets, [&](const TargetPrior& t) { return t.point && prior.classes.count(t.target); });
+    const world::VoxelMap base = world::build_prior(building.map, bare, prior);
+    std::vector<Eigen::Vector3d> remove;
+    truth.for_each_occupied([&](const octomap::OcTreeKey& key, const Eigen::Vector3d& c) {
+      if (base.key_state(key) == world::VoxelState::Occupied) return;
+      const ObjectPresence* nearest = nullptr;
+      double best = 1.0;  // metres: objects are far smaller
+      for (const auto* o : modelled) {
+        const double d = (c.head<2>() - o->center).lpNorm<Eigen::Infinity>();
+        if (d < best) best = d, nearest = o;
+      }
+      if (nearest && !nearest->present) remove.push_back(c);
+    });
+    // Marked free (the truth knows the space is empty); octomap's deleteNode asserts on pruned trees.
+    for (const auto& c : remove) truth.set_occupied(c, false);
+  }
+
+  // Additions: people and the breakout whiteboard as occupied boxes.
   const double res = truth.resolution();
   auto box = [&](const Vector2d& c, double hx, double hy, double z0, double z1) {
     for (double x = c.x() - hx + 0.5 * res; x < c.x() + hx; x += res)
@@ -587,11 +617,13 @@ world::VoxelMap build_ground_truth(const Building& building, const world::PriorO
   for (const auto& p : building.truth.people_present) box(p.center, 0.2, 0.2, 0.0, p.height_m);
   for (const auto& o : building.truth.objects)
     if (!o.in_prior && o.object == "whiteboard") box(o.center, 0.9, 0.05, 0.0, 1.9);
+  truth.octree().updateInnerOccupancy();
+  truth.octree().prune();
   return truth;
 }
 
 std::string ground_truth_json(const Building& building) {
-  using nlohmann::json;
+  using json = nlohmann::ordered_json;
   auto xy = [](const Vector2d& v) { return json::array({v.x(), v.y()}); };
   json doors = json::array();
   const std::set<std::string> closed(building.truth.closed_doors.begin(), building.truth.closed_doors.end());

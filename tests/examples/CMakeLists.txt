@@ -1,0 +1,32 @@
+# Tests of the examples: the example building (test_building.cpp, linked with its generator) and
+# the installed-package test (examples/embed built against `cmake --install` of this build).
+if(TARGET test_examples_building)
+  if(TARGET qaview_example_building)
+    target_link_libraries(test_examples_building PRIVATE qaview_example_building)
+  else()
+    # QAVIEW_BUILD_EXAMPLES=OFF: compile the generator into the test.
+    target_sources(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp)
+    target_include_directories(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building)
+    target_link_libraries(test_examples_building PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+  target_compile_definitions(test_examples_building PRIVATE
+    QAVIEW_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/building/data")
+endif()
+
+# examples/embed against an installed copy. The sanitizer build passes its flags on, so the
+# consumer links the sanitizer runtimes like the instrumented library.
+add_test(NAME examples_embed_installed
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/embed-installed -DCXX=${CMAKE_CXX_COMPILER}
+          -DBUILD_TYPE=$<CONFIG> -DGENERATOR=${CMAKE_GENERATOR} -DSANITIZE=${QAVIEW_SANITIZE}
+          -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_installed.cmake)
+set_tests_properties(examples_embed_installed PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The README's main job on the example building: generate it, then qaview-info with PNG and prior.
+if(TARGET qaview-make-building AND TARGET qaview-info)
+  add_test(NAME examples_main_job
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job.sh $<TARGET_FILE:qaview-make-building>
+            $<TARGET_FILE:qaview-info> ${CMAKE_CURRENT_BINARY_DIR}/main-job)
+  set_tests_properties(examples_main_job PROPERTIES TIMEOUT 600)
+endif()
