@@ -9,6 +9,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "qaview/core/atomic_file.hpp"
@@ -76,7 +77,7 @@ std::string read_file(const std::filesystem::path& path) {
 
 /// Parses the header the way octomap writes it: first line, then `id`, `size`, `res` and `data`
 /// lines (comment lines start with '#'). Unknown keys and malformed values are errors.
-Header parse_header(const std::string& bytes, const std::string& file) {
+Header parse_header(std::string_view bytes, const std::string& file) {
   if (bytes.empty()) throw FormatError(file, "line 1", "empty file");
   Header h;
   std::size_t pos = 0;
@@ -85,7 +86,7 @@ Header parse_header(const std::string& bytes, const std::string& file) {
     if (pos >= bytes.size()) return false;
     const auto nl = bytes.find('\n', pos);
     const auto end = nl == std::string::npos ? bytes.size() : nl;
-    line.assign(bytes, pos, end - pos);
+    line.assign(bytes.substr(pos, end - pos));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     pos = nl == std::string::npos ? bytes.size() : nl + 1;
     ++line_no;
@@ -141,7 +142,7 @@ Header parse_header(const std::string& bytes, const std::string& file) {
 
 /// Walks a .bt node stream (2 bytes of child bits per inner node, depth first) without building
 /// anything; returns the number of nodes it describes (root included).
-std::size_t count_binary_nodes(const std::string& bytes, std::size_t& pos, unsigned depth, const std::string& file) {
+std::size_t count_binary_nodes(std::string_view bytes, std::size_t& pos, unsigned depth, const std::string& file) {
   if (pos + 2 > bytes.size()) throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
   const std::bitset<8> low(static_cast<unsigned char>(bytes[pos]));
   const std::bitset<8> high(static_cast<unsigned char>(bytes[pos + 1]));
@@ -164,7 +165,7 @@ std::size_t count_binary_nodes(const std::string& bytes, std::size_t& pos, unsig
 }
 
 /// Walks a .ot node stream of an OcTree (float log-odds + 1 byte child mask per node).
-std::size_t count_full_nodes(const std::string& bytes, std::size_t& pos, unsigned depth, const std::string& file) {
+std::size_t count_full_nodes(std::string_view bytes, std::size_t& pos, unsigned depth, const std::string& file) {
   if (pos + sizeof(float) + 1 > bytes.size())
     throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
   float value = 0.0f;
@@ -246,9 +247,9 @@ VoxelMap::VoxelMap(VoxelMap&&) noexcept = default;
 VoxelMap& VoxelMap::operator=(VoxelMap&&) noexcept = default;
 VoxelMap::~VoxelMap() = default;
 
-VoxelMap VoxelMap::load(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const std::string bytes = read_file(path);
+VoxelMap VoxelMap::load(const std::filesystem::path& path) { return parse(read_file(path), path.string()); }
+
+VoxelMap VoxelMap::parse(std::string_view bytes, const std::string& file) {
   const Header h = parse_header(bytes, file);
   if (h.id != "OcTree") throw FormatError(file, "id", "not an OcTree: " + h.id);
 
@@ -264,7 +265,7 @@ VoxelMap VoxelMap::load(const std::filesystem::path& path) {
 
   auto tree = std::make_unique<octomap::OcTree>(h.resolution);
   if (h.size > 0) {
-    std::istringstream in(bytes.substr(h.data_offset));
+    std::istringstream in{std::string(bytes.substr(h.data_offset))};
     if (h.binary)
       tree->readBinaryData(in);
     else

@@ -6,6 +6,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -63,6 +65,8 @@ public:
   /// FormatError naming the file for a file that is not an OcTree (`not an OcTree: ColorOcTree`),
   /// empty, garbage or truncated.
   static VoxelMap load(const std::filesystem::path& path);
+  /// The same for the bytes of a `.bt` / `.ot` file held in memory; `source` names it in errors.
+  static VoxelMap parse(std::string_view bytes, const std::string& source = "<bytes>");
   /// Saves as `.bt` (maximum-likelihood binary) or `.ot` (full log-odds) depending on the
   /// extension (case-insensitive), atomically. Throws InvalidArgument for another extension and
   /// IoError when writing fails.
