@@ -33,7 +33,9 @@ std::string PotentialOptions::validate() const {
 }
 
 double obstacle_potential(double d, const PotentialOptions& o) {
-  if (!(d >= o.robot_radius_m)) return 0.0;
+  // Distances are stored as float metres: a cell exactly r away (e.g. 6 cells of 0.05 m, 0.3f) must
+  // not become "farther than r" by rounding, so anything within 1 µm of r counts as r (φO = 0).
+  if (!(d > o.robot_radius_m + 1e-6)) return 0.0;
   return 1.0 - std::exp(-o.obstacle_scaling * (d - o.robot_radius_m));
 }
 

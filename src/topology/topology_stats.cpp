@@ -72,7 +72,7 @@ TopologyStats compute_stats(const TopologicalMap& topomap, const world::Occupanc
   for (int y = 0; y < g.height; ++y)
     for (int x = 0; x < g.width; ++x) {
       const std::size_t i = g.index(x, y);
-      if (map.state(x, y) != world::CellState::Free || !(d_o[i] > o.robot_radius_m)) continue;
+      if (map.state(x, y) != world::CellState::Free || !(d_o[i] > o.robot_radius_m + kTolerance)) continue;
       ++s.coverable_cells;
       s.covered_cells += covered[i];
     }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The place potentials of the paper's model, per map cell:
-/// - φO(d_O) = 0 if d_O < r, else 1 − exp(−α (d_O − r))  (clearance; see below);
+/// - φO(d_O) = 0 if d_O ≤ r (within 1 µm), else 1 − exp(−α (d_O − r))  (clearance; see below);
 /// - φV(d_O) = exp(−β |d_O − d_V|)                       (good viewing distance from obstacles);
 /// - φC(d_C) = exp(−γ d_C)                                (central: near the Voronoi skeleton);
 /// - φG = φO · (φC + φV − φC φV)                          (goodness of a place at the cell).

@@ -26,7 +26,7 @@ struct TopologyStats {
   std::size_t places = 0;
   double min_nn_distance_m = 0;     ///< smallest nearest-neighbour distance between places (0 with < 2 places)
   double median_nn_distance_m = 0;  ///< median nearest-neighbour distance
-  /// Free cells farther than r from obstacles (d_O > r, obstacles = occupied or unknown cells).
+  /// Free cells farther than r from obstacles (d_O > r + 1 µm, obstacles = occupied or unknown cells).
   std::size_t coverable_cells = 0;
   /// Of those, the cells whose centre is within coverage_radius_m of a place.
   std::size_t covered_cells = 0;
