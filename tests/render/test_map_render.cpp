@@ -1,0 +1,136 @@
+// Map pictures: the map ↔ pixel transform, the occupancy image and the drawing helpers, with
+// pixels worked out by hand.
+#include <catch2/catch.hpp>
+
+#include "qaview/core/error.hpp"
+#include "qaview/render/map_render.hpp"
+
+using namespace qaview;
+using Eigen::Vector2d;
+
+namespace {
+
+/// 4 × 3 cells of 0.5 m, lower-left corner at (1, 2).
+world::MapGeometry small_grid() {
+  world::MapGeometry g;
+  g.width = 4;
+  g.height = 3;
+  g.resolution = 0.5;
+  g.origin = {1.0, 2.0};
+  return g;
+}
+
+int count(const render::Image& img, render::Rgb c) {
+  int n = 0;
+  for (const auto& p : img.pixels()) n += p == c;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("MapView maps map-frame metres to pixels with the top row at the maximum y", "[render]") {
+  const render::MapView view(small_grid(), 2);  // 4 pixels per metre
+  CHECK(view.width() == 8);
+  CHECK(view.height() == 6);
+  CHECK(view.pixels_per_metre() == Approx(4.0));
+  CHECK(view.to_pixel({1.0, 2.0}).isApprox(Vector2d(0.0, 6.0)));  // lower-left corner: bottom of the image
+  CHECK(view.to_pixel({3.0, 3.5}).isApprox(Vector2d(8.0, 0.0)));  // upper-right corner: top right
+  CHECK(view.pixel_of({1.1, 2.1}) == Eigen::Vector2i(0, 5));
+  CHECK(view.pixel_of({2.9, 3.4}) == Eigen::Vector2i(7, 0));
+  const Vector2d p(2.3, 2.7);
+  CHECK(view.to_world(view.to_pixel(p)).isApprox(p));
+  CHECK_THROWS_AS(render::MapView(small_grid(), 0), InvalidArgument);
+  CHECK_THROWS_AS(render::MapView(world::MapGeometry{}), InvalidArgument);
+}
+
+TEST_CASE("render_occupancy draws one block per cell in map_server greys", "[render]") {
+  world::OccupancyMap map(small_grid(), world::kFreeValue);
+  map.set_value(0, 0, world::kOccupiedValue);  // bottom-left cell
+  map.set_value(1, 0, world::kUnknownValue);
+  map.set_value(3, 2, 50);                     // top-right cell, `scale` value
+  const render::MapView view(map.geometry(), 2);
+  const auto img = render::render_occupancy(map, view);
+  REQUIRE(img.width() == 8);
+  REQUIRE(img.height() == 6);
+  const render::OccupancyStyle style;
+  for (int y : {4, 5})
+    for (int x : {0, 1}) CHECK(img.at(x, y) == style.occupied);
+  for (int y : {4, 5})
+    for (int x : {2, 3}) CHECK(img.at(x, y) == style.unknown);
+  CHECK(img.at(7, 0) == render::Rgb{127, 127, 127});  // halfway between 254 and 0, rounded
+  CHECK(img.at(0, 0) == style.free);
+  CHECK(count(img, style.occupied) == 4);
+  CHECK(count(img, style.unknown) == 4);
+  CHECK(count(img, style.free) == 48 - 12);
+  CHECK_THROWS_AS(render::render_occupancy(map, render::MapView(world::MapGeometry{1, 1, 0.5, {0, 0}})),
+                  InvalidArgument);
+}
+
+TEST_CASE("fill_polygon colours exactly the pixels whose centres are inside", "[render]") {
+  const render::MapView view(small_grid(), 2);
+  render::Image img(view.width(), view.height(), {0, 0, 0});
+  // x in [1, 2], y in [2, 2.5]: pixel columns 0..3, rows 4..5.
+  const world::Polygon rect{{{1.0, 2.0}, {2.0, 2.0}, {2.0, 2.5}, {1.0, 2.5}}, {}};
+  render::fill_polygon(img, view, rect, {255, 0, 0}, 1.0);
+  CHECK(count(img, {255, 0, 0}) == 8);
+  for (int y : {4, 5})
+    for (int x = 0; x < 4; ++x) CHECK(img.at(x, y) == render::Rgb{255, 0, 0});
+  // A hole leaves its pixels alone: a 2 m × 1.5 m square with a 0.5 m hole.
+  render::Image img2(view.width(), view.height(), {0, 0, 0});
+  const world::Polygon holed{{{1.0, 2.0}, {3.0, 2.0}, {3.0, 3.5}, {1.0, 3.5}},
+                             {{{2.0, 2.5}, {2.0, 3.0}, {2.5, 3.0}, {2.5, 2.5}}}};
+  render::fill_polygon(img2, view, holed, {0, 255, 0}, 0.5);
+  CHECK(count(img2, {0, 128, 0}) == 48 - 4);
+}
+
+TEST_CASE("polylines, outlines and points land on the pixels of their map-frame points", "[render]") {
+  const render::MapView view(small_grid(), 2);
+  render::Image img(view.width(), view.height(), {0, 0, 0});
+  render::draw_point(img, view, {1.125, 2.125}, 0.0, {9, 9, 9});  // centre of pixel (0, 5)
+  CHECK(img.at(0, 5) == render::Rgb{9, 9, 9});
+  CHECK(count(img, {9, 9, 9}) == 1);
+  // A horizontal line along the pixel row 2 centres (y = 3.5 - 2.5/4 = 2.875).
+  render::draw_polyline(img, view, {{1.125, 2.875}, {2.875, 2.875}}, {200, 0, 0});
+  for (int x = 0; x < 8; ++x) CHECK(img.at(x, 2) == render::Rgb{200, 0, 0});
+  CHECK(count(img, {200, 0, 0}) == 8);
+  render::Image img3(view.width(), view.height(), {0, 0, 0});
+  const world::Polygon square{{{1.125, 2.125}, {1.875, 2.125}, {1.875, 2.875}, {1.125, 2.875}}, {}};
+  render::draw_outline(img3, view, square, {1, 2, 3});
+  // The 4 × 4-pixel ring of pixels (0..3, 2..5): 12 pixels, the inside 2 × 2 untouched.
+  CHECK(count(img3, {1, 2, 3}) == 12);
+  CHECK(img3.at(1, 3) == render::Rgb{0, 0, 0});
+}
+
+TEST_CASE("colours are fixed for common names and deterministic for others", "[render]") {
+  CHECK(render::palette(0) == render::palette(12));
+  CHECK(render::palette(0) != render::palette(1));
+  CHECK(render::category_colour("office") == render::Rgb{31, 119, 180});
+  CHECK(render::category_colour("corridor") != render::category_colour("office"));
+  CHECK(render::category_colour("greenhouse") == render::category_colour("greenhouse"));
+  CHECK(render::target_colour("person") != render::target_colour("food"));
+  CHECK(render::darker({100, 200, 50}, 0.5) == render::Rgb{50, 100, 25});
+}
+
+TEST_CASE("draw_semantics tints locations and colours doors by state", "[render]") {
+  world::OccupancyMap map(small_grid(), world::kFreeValue);
+  const render::MapView view(map.geometry(), 2);
+  auto img = render::render_occupancy(map, view);
+  world::SemanticMap sem;
+  world::Location l;
+  l.id = "room";
+  l.category = "office";
+  l.area = {world::Polygon{{{1.0, 2.0}, {3.0, 2.0}, {3.0, 3.5}, {1.0, 3.5}}, {}}};
+  sem.locations.push_back(l);
+  world::Structure door;
+  door.kind = world::StructureKind::Door;
+  door.open = false;
+  door.line = world::LineString{{2.125, 2.625}, {2.875, 2.625}};  // pixel row 3, columns 4..7
+  sem.structures.push_back(door);
+  render::SemanticStyle style;
+  style.structure_thickness = 1;
+  style.targets = false;
+  render::draw_semantics(img, view, sem, style);
+  CHECK(img.at(5, 3) == style.door_closed);
+  CHECK(img.at(2, 3) != render::OccupancyStyle{}.free);  // tinted
+  CHECK(img.at(2, 3) != style.door_closed);
+}
