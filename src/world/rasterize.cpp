@@ -116,6 +116,7 @@ void add_uniform(const MapGeometry& grid, const Polygon& polygon, double weight,
 struct Axis {
   std::vector<double> value;  // exp(-(d² - d_min²) / 2σ²) for each grid index, 0 outside the window
   double normaliser = 0.0;    // sum of the same over every lattice index of the window
+  int begin = 0, end = 0;     // the window clipped to the grid: value is 0 outside [begin, end)
 };
 
 Axis gaussian_axis(double origin, double res, int count, double mu, double sigma) {
@@ -141,7 +142,9 @@ Axis gaussian_axis(double origin, double res, int count, double mu, double sigma
                       std::erf(kTruncation / std::numbers::sqrt2);
   }
   axis.value.assign(static_cast<std::size_t>(count), 0.0);
-  for (Index i = std::max<Index>(lo, 0); i < std::min<Index>(hi, count); ++i) axis.value[static_cast<std::size_t>(i)] = g(i);
+  axis.begin = static_cast<int>(std::clamp<Index>(lo, 0, count));
+  axis.end = static_cast<int>(std::clamp<Index>(hi, axis.begin, count));
+  for (int i = axis.begin; i < axis.end; ++i) axis.value[static_cast<std::size_t>(i)] = g(i);
   return axis;
 }
 
@@ -150,10 +153,9 @@ void add_gaussian(const MapGeometry& grid, const Eigen::Vector2d& mu, double sig
   const Axis ay = gaussian_axis(grid.origin.y(), grid.resolution, grid.height, mu.y(), sigma);
   const double scale = weight / (ax.normaliser * ay.normaliser);
   if (!std::isfinite(scale)) return;
-  for (int cy = 0; cy < grid.height; ++cy) {
+  for (int cy = ay.begin; cy < ay.end; ++cy) {
     const double wy = ay.value[static_cast<std::size_t>(cy)] * scale;
-    if (wy == 0.0) continue;
-    for (int cx = 0; cx < grid.width; ++cx) p[grid.index(cx, cy)] += wy * ax.value[static_cast<std::size_t>(cx)];
+    for (int cx = ax.begin; cx < ax.end; ++cx) p[grid.index(cx, cy)] += wy * ax.value[static_cast<std::size_t>(cx)];
   }
 }
 
