@@ -1,6 +1,7 @@
 #include "qaview/world/prior.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -167,32 +168,50 @@ double sample(std::mt19937_64& rng, double mean, double sigma) {
   return std::normal_distribution<double>(mean, sigma)(rng);
 }
 
-/// Sets voxels of the map-frame box [x0,x1) × [y0,y1) × [z0,z1) occupied: those whose centres lie
-/// inside (the octree's voxel grid is anchored at the origin).
+/// Spreads the 16 bits of `a` to every third bit (Morton code helper).
+std::uint64_t spread3(std::uint64_t a) {
+  a &= 0xFFFF;
+  a = (a | a << 32) & 0x1F00000000FFFFull;
+  a = (a | a << 16) & 0x1F0000FF0000FFull;
+  a = (a | a << 8) & 0x100F00F00F00F00Full;
+  a = (a | a << 4) & 0x10C30C30C30C30C3ull;
+  a = (a | a << 2) & 0x1249249249249249ull;
+  return a;
+}
+
+/// Inverse of spread3().
+std::uint16_t compact3(std::uint64_t a) {
+  a &= 0x1249249249249249ull;
+  a = (a ^ (a >> 2)) & 0x10C30C30C30C30C3ull;
+  a = (a ^ (a >> 4)) & 0x100F00F00F00F00Full;
+  a = (a ^ (a >> 8)) & 0x1F0000FF0000FFull;
+  a = (a ^ (a >> 16)) & 0x1F00000000FFFFull;
+  a = (a ^ (a >> 32)) & 0xFFFFull;
+  return static_cast<std::uint16_t>(a);
+}
+
+/// Collects the voxels of map-frame boxes [x0,x1) × [y0,y1) × [z0,z1) (those whose centres lie
+/// inside; the octree's voxel grid is anchored at the origin), then sets them occupied in octree
+/// (Morton) order, so that consecutive insertions share their path from the root.
 class VoxelWriter {
 public:
   explicit VoxelWriter(octomap::OcTree& tree) : tree_(tree), res_(tree.getResolution()) {}
 
-  /// Index range [lo, hi) of voxels whose centre coordinate lies in [a, b).
+  /// Key range [lo, hi) of voxels whose centre coordinate lies in [a, b), clipped to the octree.
   std::pair<long, long> range(double a, double b) const {
-    return {static_cast<long>(std::ceil(a / res_ - 0.5)), static_cast<long>(std::ceil(b / res_ - 0.5))};
+    const double lo = std::ceil(a / res_ - 0.5) + kKeyOffset, hi = std::ceil(b / res_ - 0.5) + kKeyOffset;
+    return {static_cast<long>(std::clamp(lo, 0.0, 65536.0)), static_cast<long>(std::clamp(hi, 0.0, 65536.0))};
   }
 
   void fill(double x0, double x1, double y0, double y1, double z0, double z1) {
-    const auto [ix0, ix1] = range(x0, x1);
-    const auto [iy0, iy1] = range(y0, y1);
-    const auto [iz0, iz1] = range(z0, z1);
-    octomap::OcTreeKey key;
-    for (long ix = ix0; ix < ix1; ++ix)
-      for (long iy = iy0; iy < iy1; ++iy)
-        for (long iz = iz0; iz < iz1; ++iz) {
-          if (!tree_.coordToKeyChecked(octomap::point3d(static_cast<float>((ix + 0.5) * res_),
-                                                        static_cast<float>((iy + 0.5) * res_),
-                                                        static_cast<float>((iz + 0.5) * res_)),
-                                       key))
-            continue;  // outside the octree's ±res·2^15 range
-          tree_.setNodeValue(key, tree_.getClampingThresMaxLog(), /*lazy_eval=*/true);
-        }
+    const auto [kx0, kx1] = range(x0, x1);
+    const auto [ky0, ky1] = range(y0, y1);
+    const auto [kz0, kz1] = range(z0, z1);
+    for (long kx = kx0; kx < kx1; ++kx)
+      for (long ky = ky0; ky < ky1; ++ky)
+        for (long kz = kz0; kz < kz1; ++kz)
+          codes_.push_back(spread3(static_cast<std::uint64_t>(kx)) | spread3(static_cast<std::uint64_t>(ky)) << 1 |
+                           spread3(static_cast<std::uint64_t>(kz)) << 2);
   }
 
   /// Fills the voxels above M2D cell (cx, cy) between z0 and z1.
@@ -201,9 +220,22 @@ public:
     fill(x0, x0 + grid.resolution, y0, y0 + grid.resolution, z0, z1);
   }
 
+  /// Writes the collected voxels into the tree (occupied, maximal log-odds).
+  void flush() {
+    std::sort(codes_.begin(), codes_.end());
+    codes_.erase(std::unique(codes_.begin(), codes_.end()), codes_.end());
+    const float value = tree_.getClampingThresMaxLog();
+    for (const std::uint64_t c : codes_)
+      tree_.setNodeValue(octomap::OcTreeKey(compact3(c), compact3(c >> 1), compact3(c >> 2)), value,
+                         /*lazy_eval=*/true);
+    codes_.clear();
+  }
+
 private:
+  static constexpr double kKeyOffset = 32768.0;  // key of the voxel [0, res) on each axis
   octomap::OcTree& tree_;
   double res_;
+  std::vector<std::uint64_t> codes_;
 };
 
 }  // namespace
@@ -275,6 +307,7 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
     writer.fill(p.x() - side / 2, p.x() + side / 2, p.y() - side / 2, p.y() + side / 2, z0, z1);
   }
 
+  writer.flush();
   tree.updateInnerOccupancy();
   tree.prune();
   return voxels;
