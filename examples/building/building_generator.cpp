@@ -588,11 +588,31 @@ world::VoxelMap build_ground_truth(const Building& building, const world::PriorO
       any_absent |= !o.present;
     }
   if (any_absent) {
+    // Only the region around the objects matters: crop M2D to it (the structures stay, in order,
+    // so that the furniture samples are the same; outside the crop they cover no cell).
+    world::BoundingBox region;
+    for (const auto* o : modelled) {
+      region.extend(o->center - Vector2d(1.0, 1.0));
+      region.extend(o->center + Vector2d(1.0, 1.0));
+    }
+    const auto& g = building.map.geometry();
+    const Eigen::Vector2i lo = g.world_to_cell(region.min).cwiseMax(0);
+    const Eigen::Vector2i hi = g.world_to_cell(region.max).cwiseMin(Eigen::Vector2i(g.width - 1, g.height - 1));
+    world::MapGeometry cg = g;
+    cg.width = hi.x() - lo.x() + 1;
+    cg.height = hi.y() - lo.y() + 1;
+    cg.origin = g.origin + g.resolution * lo.cast<double>();
+    world::OccupancyMap crop(cg);
+    for (int cy = 0; cy < cg.height; ++cy)
+      for (int cx = 0; cx < cg.width; ++cx) crop.set_value(cx, cy, building.map.value(cx + lo.x(), cy + lo.y()));
     world::SemanticMap bare = semantics;
     std::erase_if(bare.targets, [&](const TargetPrior& t) { return t.point && prior.classes.count(t.target); });
-    const world::VoxelMap base = world::build_prior(building.map, bare, prior);
+    const world::VoxelMap base = world::build_prior(crop, bare, prior);
+    world::Box3 box;
+    box.min = {region.min.x(), region.min.y(), -1e3};
+    box.max = {region.max.x(), region.max.y(), 1e3};
     std::vector<Eigen::Vector3d> remove;
-    truth.for_each_occupied([&](const octomap::OcTreeKey& key, const Eigen::Vector3d& c) {
+    truth.for_each_occupied_in(box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& c) {
       if (base.key_state(key) == world::VoxelState::Occupied) return;
       const ObjectPresence* nearest = nullptr;
       double best = 1.0;  // metres: objects are far smaller

@@ -157,10 +157,16 @@ Rgb category_colour(std::string_view category) noexcept {
 }
 
 Rgb target_colour(std::string_view target) noexcept {
-  static constexpr std::array<NamedColour, 4> kFixed{{{"person", {230, 0, 126}},
-                                                     {"food", {255, 140, 0}},
-                                                     {"mail", {0, 120, 255}},
-                                                     {"stapler", {120, 0, 200}}}};
+  static constexpr std::array<NamedColour, 10> kFixed{{{"person", {230, 0, 126}},
+                                                      {"food", {255, 140, 0}},
+                                                      {"mail", {0, 120, 255}},
+                                                      {"stapler", {120, 0, 200}},
+                                                      {"package", {150, 90, 20}},
+                                                      {"laptop", {255, 215, 0}},
+                                                      {"coffee", {100, 50, 20}},
+                                                      {"whiteboard", {0, 200, 200}},
+                                                      {"umbrella", {0, 150, 80}},
+                                                      {"printer_paper", {170, 170, 255}}}};
   return lookup_colour(kFixed, target, 3);
 }
 
