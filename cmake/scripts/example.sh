@@ -8,5 +8,5 @@ bash "$here/build.sh" "$build" -DCMAKE_BUILD_TYPE=Release
 out="$root/build/example-output"
 mkdir -p "$out"
 "$build/examples/qaview-make-building" --out "$out/building" --seed 1
-"$build/tools/qaview-info" --world "$out/building/world.yaml" --png "$out/world.png" --prior "$out/prior.bt"
+"$build/tools/qaview-info" --world "$out/building/world.yaml" --png "$out/world.png" --prior "$out/prior.bt" --seed 1
 echo "example outputs in $out" >&2
