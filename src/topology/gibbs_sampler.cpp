@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -149,7 +151,10 @@ double log_posterior(const PotentialMaps& potentials, const std::vector<std::siz
 namespace {
 
 /// The sampler's state: candidates grouped by tile, counts of places within the radius on a grid
-/// padded by the radius so that the neighbourhood offsets never leave it.
+/// padded by the radius so that the neighbourhood offsets never leave it, and the set of
+/// "active" candidates (a place, or no place within the radius). A visit to an inactive cell is a
+/// no-op of the exact Gibbs sweep (its conditional is P(N = 1) = 0 and it draws no random
+/// number), so a sweep visits only the active cells, in the same order, and gives the same chain.
 class Chain {
 public:
   Chain(const PotentialMaps& potentials, const std::vector<std::uint8_t>& region, const GibbsOptions& o) {
@@ -160,39 +165,53 @@ public:
     pw_ = static_cast<std::size_t>(g.width) + 2 * std::size_t(pad_);
     const std::size_t ph = static_cast<std::size_t>(g.height) + 2 * std::size_t(pad_);
     counts_ = detail::make_buffer<std::uint8_t>(pw_ * ph);
+    candidate_of_ = detail::make_buffer<std::int32_t>(pw_ * ph, -1);
     for (const auto& d : hood) offsets_.push_back(std::ptrdiff_t(d.y()) * std::ptrdiff_t(pw_) + d.x());
 
-    // Tiles of side >= 2 × radius (+1) so that same-colour tiles' neighbourhoods never overlap.
+    // Tiles of side >= 2 × radius (+2) so that same-colour tiles' neighbourhoods never overlap.
+    // Each tile's candidates start on a 64-bit word of the active set (unused slots stay inactive).
     const int side = std::max(2 * pad_ + 2, 32);
     const int tx = (g.width + side - 1) / side, ty = (g.height + side - 1) / side;
     for (int colour = 0; colour < 4; ++colour) {
       for (int j = colour / 2; j < ty; j += 2) {
         for (int i = colour % 2; i < tx; i += 2) {
           Tile t;
-          t.begin = cell_.size();
+          t.begin = padded_.size();
           for (int y = j * side; y < std::min(g.height, (j + 1) * side); ++y)
             for (int x = i * side; x < std::min(g.width, (i + 1) * side); ++x) {
               const std::size_t c = g.index(x, y);
               if (!region[c]) continue;
               const double phi = potentials.goodness[c];
               if (!(phi > 0)) throw InvalidArgument("region", "contains a cell with goodness 0");
-              cell_.push_back(c);
-              padded_.push_back((std::size_t(y) + std::size_t(pad_)) * pw_ + std::size_t(x) + std::size_t(pad_));
+              const std::size_t pc = (std::size_t(y) + std::size_t(pad_)) * pw_ + std::size_t(x) + std::size_t(pad_);
+              if (padded_.size() >= std::size_t(std::numeric_limits<std::int32_t>::max())) throw InvalidArgument("region", "too many candidate cells");
+              candidate_of_[pc] = static_cast<std::int32_t>(padded_.size());
+              padded_.push_back(pc);
               prob_.push_back(phi / (phi + o.empty_potential));
               gain_.push_back(std::log(phi / o.empty_potential));
             }
-          t.end = cell_.size();
+          t.end = padded_.size();
           if (t.end == t.begin) continue;
+          candidates_ += t.end - t.begin;
+          while (padded_.size() % 64) {  // padding slots: never active
+            padded_.push_back(0);
+            prob_.push_back(0);
+            gain_.push_back(0);
+          }
           t.rng.seed(splitmix64(o.seed ^ splitmix64(std::uint64_t(j) * std::uint64_t(tx) + std::uint64_t(i))));
           tiles_.push_back(std::move(t));
         }
       }
       colour_end_[std::size_t(colour)] = tiles_.size();
     }
-    state_.assign(cell_.size(), 0);
+    state_.assign(padded_.size(), 0);
+    active_.assign(padded_.size() / 64, 0);
+    for (const Tile& t : tiles_)  // empty map: every candidate is active
+      for (std::size_t k = t.begin; k < t.end; ++k) active_[k / 64] |= std::uint64_t{1} << (k % 64);
+    g_ = g;
   }
 
-  std::size_t candidates() const { return cell_.size(); }
+  std::size_t candidates() const { return candidates_; }
   double log_posterior() const { return log_posterior_; }
 
   /// One sweep: the four colours in turn, the tiles of a colour in parallel.
@@ -217,50 +236,89 @@ public:
   std::vector<std::size_t> places(const std::vector<std::uint8_t>& state) const {
     std::vector<std::size_t> out;
     for (std::size_t k = 0; k < state.size(); ++k)
-      if (state[k]) out.push_back(cell_[k]);
+      if (state[k]) {
+        const std::size_t y = padded_[k] / pw_ - std::size_t(pad_), x = padded_[k] % pw_ - std::size_t(pad_);
+        out.push_back(y * std::size_t(g_.width) + x);
+      }
     std::sort(out.begin(), out.end());
     return out;
   }
 
 private:
   struct Tile {
-    std::size_t begin = 0, end = 0;
+    std::size_t begin = 0, end = 0;  ///< candidate range; begin is a multiple of 64
     std::mt19937_64 rng;
     double delta = 0;
   };
 
-  void add(std::size_t padded, int by) {
-    std::uint8_t* base = counts_.data() + padded;
-    for (const std::ptrdiff_t d : offsets_) base[d] = static_cast<std::uint8_t>(base[d] + by);
+  /// Active-set words are shared by neighbouring tiles of other colours, whose bits a tile's
+  /// changes may flip while another tile of its colour flips other bits of the same word.
+  void set_active(std::size_t k, bool on) {
+    std::atomic_ref<std::uint64_t> word(active_[k / 64]);
+    const std::uint64_t bit = std::uint64_t{1} << (k % 64);
+    if (on) word.fetch_or(bit, std::memory_order_relaxed);
+    else word.fetch_and(~bit, std::memory_order_relaxed);
+  }
+
+  /// Adds `by` (±1) place at padded cell `pc` to the counts, keeping the active set.
+  void add(std::size_t pc, int by) {
+    std::uint8_t* base = counts_.data() + pc;
+    const std::int32_t* cand = candidate_of_.data() + pc;
+    for (const std::ptrdiff_t d : offsets_) {
+      const auto c = static_cast<std::uint8_t>(base[d] + by);
+      base[d] = c;
+      const std::int32_t k = cand[d];
+      if (k < 0) continue;
+      if (by > 0 && c == 1 && !state_[std::size_t(k)]) set_active(std::size_t(k), false);
+      if (by < 0 && c == 0) set_active(std::size_t(k), true);
+    }
   }
 
   void sweep_tile(Tile& t) {
-    for (std::size_t k = t.begin; k < t.end; ++k) {
-      const std::size_t pc = padded_[k];
-      if (state_[k]) {
-        // The configuration is valid, so no other place is within the radius.
-        if (uniform(t.rng) >= prob_[k]) {
-          state_[k] = 0;
-          add(pc, -1);
-          t.delta -= gain_[k];
+    const std::size_t w_end = (t.end + 63) / 64;
+    for (std::size_t wi = t.begin / 64; wi < w_end; ++wi) {
+      std::uint64_t bits = std::atomic_ref<std::uint64_t>(active_[wi]).load(std::memory_order_relaxed);
+      while (bits) {
+        const int b = std::countr_zero(bits);
+        bits &= bits - 1;
+        const std::size_t k = wi * 64 + std::size_t(b);
+        const std::size_t pc = padded_[k];
+        bool changed = false;
+        if (state_[k]) {
+          // The configuration is valid, so no other place is within the radius.
+          if (uniform(t.rng) >= prob_[k]) {
+            state_[k] = 0;
+            add(pc, -1);
+            t.delta -= gain_[k];
+            changed = true;
+          }
+        } else if (counts_[pc] == 0 && uniform(t.rng) < prob_[k]) {
+          state_[k] = 1;
+          add(pc, +1);
+          t.delta += gain_[k];
+          changed = true;
         }
-      } else if (counts_[pc] == 0 && uniform(t.rng) < prob_[k]) {
-        state_[k] = 1;
-        add(pc, +1);
-        t.delta += gain_[k];
+        if (changed && b < 63) {  // later cells of this word may have changed state
+          const std::uint64_t now = std::atomic_ref<std::uint64_t>(active_[wi]).load(std::memory_order_relaxed);
+          bits = now & (~std::uint64_t{0} << (b + 1));
+        }
       }
     }
   }
 
+  world::MapGeometry g_;
   int pad_ = 0;
   std::size_t pw_ = 0;
+  std::size_t candidates_ = 0;
   std::vector<std::uint8_t> counts_;
+  std::vector<std::int32_t> candidate_of_;  ///< candidate index of each padded cell, -1 for none
   std::vector<std::ptrdiff_t> offsets_;
   std::vector<Tile> tiles_;
   std::array<std::size_t, 4> colour_end_{};
-  std::vector<std::size_t> cell_, padded_;
+  std::vector<std::size_t> padded_;
   std::vector<double> prob_, gain_;
   std::vector<std::uint8_t> state_;
+  std::vector<std::uint64_t> active_;  ///< bit k: candidate k is a place or has no place within the radius
   double log_posterior_ = 0;
 };
 

@@ -11,9 +11,11 @@
 /// inconsistent with the posterior it maximised.)
 ///
 /// Speed: only cells that may hold a place (φG > 0, in the free space connected to the seed) are
-/// swept; a grid of per-cell counts of places within the radius is updated only when a cell
-/// changes, and the log-posterior is updated by the local change, so a sweep costs
-/// O(candidate cells + changes × radius²). Sweeps use several threads through a colouring: the
+/// candidates; a grid of per-cell counts of places within the radius is updated only when a cell
+/// changes, and the log-posterior is updated by the local change. A candidate with another place
+/// within the radius has P(N_i = 1) = 0 and draws nothing, so its visit is a no-op: a bit set of
+/// the other ("active") candidates, kept with the counts, lets a sweep visit only those, in the
+/// same order, for the same chain. A sweep costs O(candidates / 64 + active + changes × radius²). Sweeps use several threads through a colouring: the
 /// map is cut into square tiles of side ≥ 2 × radius coloured in a 2 × 2 checkerboard; tiles of one
 /// colour are farther apart than the radius (their cells are conditionally independent and their
 /// count updates do not overlap), so they are updated in parallel and the chain is still an exact
