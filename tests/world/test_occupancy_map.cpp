@@ -515,6 +515,31 @@ TEST_CASE("truncated, malformed and oversized images are FormatErrors naming the
   CHECK_THAT(e.what(), Catch::Contains("max_cells"));
 }
 
+TEST_CASE("images larger than the 64 KiB header prefix: limit from the header, long headers still load",
+          "[occupancy_map][errors]") {
+  TempDir dir;
+  // 300 x 300 = 90000 bytes of pixels: the loader reads a prefix, checks the header, then the rest.
+  std::vector<int> px(300 * 300, 254);
+  px[0] = 0;                   // top-left: occupied, cell (0, 299)
+  px[300 * 300 - 1] = 205;     // bottom-right: unknown, cell (299, 0)
+  const auto image = pgm_p5(300, 300, 255, px);
+  const auto m = load(dir, "m.pgm", image, yaml_text("m.pgm"));
+  CHECK(m.value(0, 299) == 100);
+  CHECK(m.value(299, 0) == -1);
+  CHECK(m.value(150, 150) == 0);
+  MapLoadOptions small;
+  small.max_cells = 89999;
+  const auto e = format_error(dir / "map.yaml", small);
+  CHECK(e.where() == "header");
+  CHECK_THAT(e.what(), Catch::Contains("90000") && Catch::Contains("max_cells"));
+  // A 70 000-byte comment pushes the header past the prefix: still read correctly.
+  std::string header = "P5\n#" + std::string(70000, 'c') + "\n2 1\n255\n";
+  Bytes long_header(header.begin(), header.end());
+  long_header.push_back(0);
+  long_header.push_back(254);
+  CHECK(image_order(load(dir, "m.pgm", long_header, yaml_text("m.pgm"))) == std::vector<int>{100, 0});
+}
+
 // ------------------------------------------------------------------ transforms and states
 
 TEST_CASE("cell <-> world: origin is the lower-left corner, floor, and the image's top row is max y",
