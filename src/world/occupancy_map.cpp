@@ -6,13 +6,13 @@
 //
 // | | nav2 | ROS 1 |
 // | --- | --- | --- |
-// | channel values | 16-bit quanta (8-bit v → 257·v), mean truncated to a quantum | 8-bit bytes (16-bit → high byte), mean as double |
-// | grey + alpha | R = G = B = grey, plus alpha | converted to RGBA by SDL_image: same |
-// | alpha in the mean | trinary only | trinary only |
-// | thresholds | occupied_thresh < occ, occ < free_thresh | the same (occ > occ_th, occ < free_th) |
-// | scale, unknown | alpha < max, before the thresholds | alpha == 0 (the last byte: blue for RGB without alpha), between the thresholds only |
-// | scale, in between | rint(100·ratio): 0..100 | (unsigned char)(99·ratio): 0..99 |
-// | raw | round(255·shade) if in 0..100, else -1; negate ignored | (unsigned char) channel mean, negated if `negate`, wrapped into int8 |
+// | channel values | 16-bit quanta (8-bit v → 257·v), mean truncated to a quantum | 8-bit bytes (16-bit → high byte),
+// mean as double | | grey + alpha | R = G = B = grey, plus alpha | converted to RGBA by SDL_image: same | | alpha in
+// the mean | trinary only | trinary only | | thresholds | occupied_thresh < occ, occ < free_thresh | the same (occ >
+// occ_th, occ < free_th) | | scale, unknown | alpha < max, before the thresholds | alpha == 0 (the last byte: blue for
+// RGB without alpha), between the thresholds only | | scale, in between | rint(100·ratio): 0..100 | (unsigned
+// char)(99·ratio): 0..99 | | raw | round(255·shade) if in 0..100, else -1; negate ignored | (unsigned char) channel
+// mean, negated if `negate`, wrapped into int8 |
 //
 // ROS 1 is emulated on decoded colours: SDL's palette indices (palette PNGs, 1/2/4-bit grey)
 // are not reproduced.
@@ -46,7 +46,9 @@ int saturate_to_int(double v) noexcept {
   return static_cast<int>(v);
 }
 
-std::string key_where(const char* key) { return std::string("key '") + key + "'"; }
+std::string key_where(const char* key) {
+  return std::string("key '") + key + "'";
+}
 
 std::string scalar_text(const YAML::Node& node) {
   if (node.IsScalar()) return "'" + node.Scalar() + "'";
@@ -106,22 +108,23 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
     // resolution
     out.resolution = as_finite_double(require_key(doc, "resolution", file), file, key_where("resolution"));
     if (!(out.resolution > 0.0))
-      throw FormatError(file, key_where("resolution"), "must be > 0 metres per cell (got " +
-                                                          scalar_text(doc["resolution"]) + ")");
+      throw FormatError(file, key_where("resolution"),
+                        "must be > 0 metres per cell (got " + scalar_text(doc["resolution"]) + ")");
     // origin: [x, y, yaw]
     {
       const auto node = require_key(doc, "origin", file);
       if (!node.IsSequence() || node.size() != 3)
-        throw FormatError(file, key_where("origin"), "must be [x, y, yaw] (got " + scalar_text(node) + " of " +
-                                                         std::to_string(node.IsSequence() ? node.size() : 0) +
-                                                         " elements)");
+        throw FormatError(file, key_where("origin"),
+                          "must be [x, y, yaw] (got " + scalar_text(node) + " of " +
+                              std::to_string(node.IsSequence() ? node.size() : 0) + " elements)");
       std::array<double, 3> o{};
       for (std::size_t i = 0; i < 3; ++i)
         o[i] = as_finite_double(node[i], file, key_where("origin") + " element " + std::to_string(i));
       if (o[2] != 0.0)
-        throw FormatError(file, key_where("origin"),
-                          "non-zero yaw " + scalar_text(node[2]) +
-                              " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
+        throw FormatError(
+            file, key_where("origin"),
+            "non-zero yaw " + scalar_text(node[2]) +
+                " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
       out.origin = {o[0], o[1]};
       out.metadata.origin_yaw = 0.0;
     }
@@ -140,7 +143,8 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
           }
         }
       }
-      if (!ok) throw FormatError(file, key_where("negate"), "must be 0, 1, true or false (got " + scalar_text(node) + ")");
+      if (!ok)
+        throw FormatError(file, key_where("negate"), "must be 0, 1, true or false (got " + scalar_text(node) + ")");
     }
     // thresholds
     for (const char* key : {"occupied_thresh", "free_thresh"}) {
@@ -151,8 +155,8 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
     }
     if (!(out.metadata.free_thresh < out.metadata.occupied_thresh))
       throw FormatError(file, key_where("free_thresh"),
-                        "must be < occupied_thresh (got " + scalar_text(doc["free_thresh"]) + " >= " +
-                            scalar_text(doc["occupied_thresh"]) + ")");
+                        "must be < occupied_thresh (got " + scalar_text(doc["free_thresh"]) +
+                            " >= " + scalar_text(doc["occupied_thresh"]) + ")");
     // mode (optional)
     {
       const auto node = doc["mode"];
@@ -160,9 +164,12 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
         out.metadata.mode = MapMode::Trinary;
       } else {
         const std::string m = node.IsScalar() ? node.Scalar() : "";
-        if (m == "trinary") out.metadata.mode = MapMode::Trinary;
-        else if (m == "scale") out.metadata.mode = MapMode::Scale;
-        else if (m == "raw") out.metadata.mode = MapMode::Raw;
+        if (m == "trinary")
+          out.metadata.mode = MapMode::Trinary;
+        else if (m == "scale")
+          out.metadata.mode = MapMode::Scale;
+        else if (m == "raw")
+          out.metadata.mode = MapMode::Raw;
         else
           throw FormatError(file, key_where("mode"),
                             "unknown mode " + scalar_text(node) + " (expected trinary, scale or raw)");
@@ -216,8 +223,7 @@ struct Nav2Interpreter {
         if (px.has_alpha && quantum[px.alpha] != 65535) return kUnknownValue;
         if (m.occupied_thresh < occ) return kOccupiedValue;
         if (occ < m.free_thresh) return kFreeValue;
-        return static_cast<std::int8_t>(
-            std::rint((occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh) * 100.0));
+        return static_cast<std::int8_t>(std::rint((occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh) * 100.0));
       case MapMode::Raw: {
         const double v = std::round(shade * 255);
         if (0.0 <= v && v <= 100.0) return static_cast<std::int8_t>(v);
@@ -363,9 +369,12 @@ std::string yaml_quoted(const std::string& s) {
 
 const char* mode_name(MapMode m) {
   switch (m) {
-    case MapMode::Trinary: return "trinary";
-    case MapMode::Scale: return "scale";
-    case MapMode::Raw: return "raw";
+    case MapMode::Trinary:
+      return "trinary";
+    case MapMode::Scale:
+      return "scale";
+    case MapMode::Raw:
+      return "raw";
   }
   return "trinary";
 }
@@ -477,8 +486,8 @@ OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const Ma
   std::error_code ec;
   if (!std::filesystem::is_regular_file(yaml_path, ec)) throw IoError(yaml_name, "no such map YAML file");
   const auto yaml_bytes = read_bytes(yaml_path, std::numeric_limits<std::size_t>::max());
-  const auto parsed = parse_yaml(std::string_view(reinterpret_cast<const char*>(yaml_bytes.data()), yaml_bytes.size()),
-                                 yaml_name);
+  const auto parsed =
+      parse_yaml(std::string_view(reinterpret_cast<const char*>(yaml_bytes.data()), yaml_bytes.size()), yaml_name);
 
   std::filesystem::path image_path(parsed.metadata.image);
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
@@ -506,8 +515,8 @@ OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const Ma
 
 void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& yaml_path) {
   const auto& g = map.geometry();
-  if (g.width <= 0 || g.height <= 0) throw InvalidArgument("map", "is empty (" + std::to_string(g.width) + " x " +
-                                                                      std::to_string(g.height) + " cells)");
+  if (g.width <= 0 || g.height <= 0)
+    throw InvalidArgument("map", "is empty (" + std::to_string(g.width) + " x " + std::to_string(g.height) + " cells)");
   if (!(g.resolution > 0.0) || !std::isfinite(g.resolution))
     throw InvalidArgument("map.geometry().resolution", "must be finite and > 0");
   if (!std::isfinite(g.origin.x()) || !std::isfinite(g.origin.y()))

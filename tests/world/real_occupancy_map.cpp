@@ -90,12 +90,14 @@ void check_map(const std::string& yaml_name, int expected_width, int expected_he
   std::vector<CellState> expected_state(pgm.pixels.size());
   for (int y = 0; y < pgm.height; ++y)
     for (int x = 0; x < pgm.width; ++x) {
-      const int v = pgm.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(pgm.width) +
-                               static_cast<std::size_t>(x)];
+      const int v =
+          pgm.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(pgm.width) + static_cast<std::size_t>(x)];
       const double occ = (255.0 - v) / 255.0;
       CellState s = CellState::Unknown;
-      if (occ > occupied_thresh) s = CellState::Occupied;
-      else if (occ < free_thresh) s = CellState::Free;
+      if (occ > occupied_thresh)
+        s = CellState::Occupied;
+      else if (occ < free_thresh)
+        s = CellState::Free;
       (s == CellState::Occupied ? expected.occupied : s == CellState::Free ? expected.free : expected.unknown)++;
       expected_state[static_cast<std::size_t>(pgm.height - 1 - y) * static_cast<std::size_t>(pgm.width) +
                      static_cast<std::size_t>(x)] = s;
@@ -145,7 +147,6 @@ TEST_CASE("real-floor4: cell states match an independent count of the PGM pixels
   check_map("real-floor4.yaml", 898, 1101);
 }
 
-TEST_CASE("real-floor4_corridor: cell states match an independent count of the PGM pixels",
-          "[real][occupancy_map]") {
+TEST_CASE("real-floor4_corridor: cell states match an independent count of the PGM pixels", "[real][occupancy_map]") {
   check_map("real-floor4_corridor.yaml", 1280, 1100);
 }

@@ -47,8 +47,8 @@ Bytes read_bytes(const std::filesystem::path& path) {
 
 /// Binary PGM; 16-bit samples big-endian when maxval > 255.
 Bytes pgm_p5(int w, int h, int maxval, const std::vector<int>& samples) {
-  const std::string header = "P5\n# test image\n" + std::to_string(w) + " " + std::to_string(h) + "\n" +
-                             std::to_string(maxval) + "\n";
+  const std::string header =
+      "P5\n# test image\n" + std::to_string(w) + " " + std::to_string(h) + "\n" + std::to_string(maxval) + "\n";
   Bytes out(header.begin(), header.end());
   for (const int s : samples) {
     if (maxval > 255) out.push_back(static_cast<std::uint8_t>(s >> 8));
@@ -321,8 +321,7 @@ TEST_CASE("PNG palette (with tRNS), 1-bit grey and 16-bit grey", "[occupancy_map
   CHECK(image_order(load(dir, "m.png", png(4, 1, 8, 3, {{0, 1, 2, 3}}, plte), yaml_text("m.png"))) ==
         std::vector<int>{100, 0, -1, 0});
   // 1-bit grey 1,0,1 (bits 101xxxxx): 1 expands to 255 (free), 0 to 0 (occupied).
-  CHECK(image_order(load(dir, "m.png", png(3, 1, 1, 0, {{0xa0}}), yaml_text("m.png"))) ==
-        std::vector<int>{0, 100, 0});
+  CHECK(image_order(load(dir, "m.png", png(3, 1, 1, 0, {{0xa0}}), yaml_text("m.png"))) == std::vector<int>{0, 100, 0});
   // 16-bit grey: 65535 -> 0; 0 -> 100; 52685 = 205·257 -> occ 0.19608 -> -1; 12850 -> occ 0.80392 -> 100.
   const auto g16 = png(4, 1, 16, 0, {{0xff, 0xff, 0x00, 0x00, 0xcd, 0xcd, 0x32, 0x32}});
   CHECK(image_order(load(dir, "m.png", g16, yaml_text("m.png"))) == std::vector<int>{0, 100, -1, 100});
@@ -370,9 +369,8 @@ TEST_CASE("missing, mistyped and out-of-range keys are FormatErrors naming the f
           "[occupancy_map][errors]") {
   TempDir dir;
   write_bytes(dir / "m.pgm", pgm_p5(3, 2, 255, {0, 0, 0, 0, 0, 0}));
-  const std::vector<std::string> lines = {"image: m.pgm",           "resolution: 0.5", "origin: [0.0, 0.0, 0.0]",
-                                          "negate: 0",              "occupied_thresh: 0.65",
-                                          "free_thresh: 0.196"};
+  const std::vector<std::string> lines = {"image: m.pgm", "resolution: 0.5",       "origin: [0.0, 0.0, 0.0]",
+                                          "negate: 0",    "occupied_thresh: 0.65", "free_thresh: 0.196"};
   const std::vector<std::string> keys = {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"};
   for (std::size_t skip = 0; skip < lines.size(); ++skip) {
     std::string yaml;
@@ -420,8 +418,9 @@ TEST_CASE("missing, mistyped and out-of-range keys are FormatErrors naming the f
     CHECK_THAT(e.what(), Catch::Contains("map.yaml") && Catch::Contains("key '" + b.key + "'"));
   }
   // The yaw message says what to do.
-  write_text(dir / "map.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 1.57]\nnegate: 0\n"
-                               "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  write_text(dir / "map.yaml",
+             "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 1.57]\nnegate: 0\n"
+             "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   CHECK_THAT(format_error(dir / "map.yaml").what(), Catch::Contains("yaw") && Catch::Contains("not supported"));
 }
 
@@ -520,8 +519,8 @@ TEST_CASE("images larger than the 64 KiB header prefix: limit from the header, l
   TempDir dir;
   // 300 x 300 = 90000 bytes of pixels: the loader reads a prefix, checks the header, then the rest.
   std::vector<int> px(300 * 300, 254);
-  px[0] = 0;                   // top-left: occupied, cell (0, 299)
-  px[300 * 300 - 1] = 205;     // bottom-right: unknown, cell (299, 0)
+  px[0] = 0;                // top-left: occupied, cell (0, 299)
+  px[300 * 300 - 1] = 205;  // bottom-right: unknown, cell (299, 0)
   const auto image = pgm_p5(300, 300, 255, px);
   const auto m = load(dir, "m.pgm", image, yaml_text("m.pgm"));
   CHECK(m.value(0, 299) == 100);
@@ -549,12 +548,12 @@ TEST_CASE("cell <-> world: origin is the lower-left corner, floor, and the image
   g.height = 3;
   g.resolution = 0.5;
   g.origin = {-1.0, 2.0};
-  CHECK(g.world_to_cell({-1.0, 2.0}) == Eigen::Vector2i(0, 0));    // the corner belongs to cell (0, 0)
-  CHECK(g.world_to_cell({-0.51, 2.49}) == Eigen::Vector2i(0, 0));  // (0.49/0.5, 0.49/0.5) floor to 0
-  CHECK(g.world_to_cell({-0.5, 2.5}) == Eigen::Vector2i(1, 1));    // exactly one cell on
+  CHECK(g.world_to_cell({-1.0, 2.0}) == Eigen::Vector2i(0, 0));      // the corner belongs to cell (0, 0)
+  CHECK(g.world_to_cell({-0.51, 2.49}) == Eigen::Vector2i(0, 0));    // (0.49/0.5, 0.49/0.5) floor to 0
+  CHECK(g.world_to_cell({-0.5, 2.5}) == Eigen::Vector2i(1, 1));      // exactly one cell on
   CHECK(g.world_to_cell({-1.01, 1.99}) == Eigen::Vector2i(-1, -1));  // floor, not truncation
-  CHECK(g.world_to_cell({0.99, 3.49}) == Eigen::Vector2i(3, 2));   // (1.99/0.5, 1.49/0.5) -> (3, 2)
-  CHECK(g.world_to_cell({1.0, 3.5}) == Eigen::Vector2i(4, 3));     // just outside
+  CHECK(g.world_to_cell({0.99, 3.49}) == Eigen::Vector2i(3, 2));     // (1.99/0.5, 1.49/0.5) -> (3, 2)
+  CHECK(g.world_to_cell({1.0, 3.5}) == Eigen::Vector2i(4, 3));       // just outside
   CHECK_FALSE(g.contains(4, 3));
   CHECK(g.cell_center(0, 0).isApprox(Eigen::Vector2d(-0.75, 2.25)));
   CHECK(g.cell_center(3, 2).isApprox(Eigen::Vector2d(0.75, 3.25)));
@@ -632,8 +631,7 @@ TEST_CASE("save -> load round trip in trinary mode writes 254 / 0 / 205", "[occu
   const std::string header = "P5\n3 2\n255\n";
   REQUIRE(pgm.size() == header.size() + 6);
   CHECK(std::string(pgm.begin(), pgm.begin() + static_cast<std::ptrdiff_t>(header.size())) == header);
-  CHECK(Bytes(pgm.begin() + static_cast<std::ptrdiff_t>(header.size()), pgm.end()) ==
-        Bytes{205, 254, 0, 254, 0, 205});
+  CHECK(Bytes(pgm.begin() + static_cast<std::ptrdiff_t>(header.size()), pgm.end()) == Bytes{205, 254, 0, 254, 0, 205});
   // Nothing else (no temporaries) left in the folder.
   int files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path())) ++files;
@@ -647,7 +645,8 @@ TEST_CASE("save -> load round trip in trinary mode writes 254 / 0 / 205", "[occu
 TEST_CASE("save writes scale mode for values 1..99 and they reload identically", "[occupancy_map][save]") {
   TempDir dir;
   // Every value 0..100, for several threshold pairs (including the defaults).
-  for (const auto& [occ, fr] : std::vector<std::pair<double, double>>{{0.65, 0.196}, {0.9, 0.1}, {0.65, 0.25}, {1.0, 0.0}}) {
+  for (const auto& [occ, fr] :
+       std::vector<std::pair<double, double>>{{0.65, 0.196}, {0.9, 0.1}, {0.65, 0.25}, {1.0, 0.0}}) {
     MapGeometry g;
     g.width = 101;
     g.height = 1;

@@ -61,14 +61,14 @@ struct MapGeometry {
 
 /// The parameters of a map YAML file other than the image (nav2 names).
 struct MapMetadata {
-  std::string image;               ///< image path as written in the YAML (relative to it)
-  MapMode mode = MapMode::Trinary; ///< `mode`, default trinary
-  bool negate = false;             ///< `negate`
-  double occupied_thresh = 0.65;   ///< `occupied_thresh`, in [0, 1]
+  std::string image;                ///< image path as written in the YAML (relative to it)
+  MapMode mode = MapMode::Trinary;  ///< `mode`, default trinary
+  bool negate = false;              ///< `negate`
+  double occupied_thresh = 0.65;    ///< `occupied_thresh`, in [0, 1]
   /// `free_thresh`, in [0, 1]. Default 0.196, as ROS map_saver writes it, so that the saved
   /// unknown shade 205 (occ = 50/255 = 0.196078) reloads as unknown (nav2's 0.25 would make it free).
   double free_thresh = 0.196;
-  double origin_yaw = 0.0;         ///< `origin[2]`, radians; only 0 is supported
+  double origin_yaw = 0.0;  ///< `origin[2]`, radians; only 0 is supported
 };
 
 /// Which map_server's pixel interpretation to use where the two differ.
@@ -92,7 +92,7 @@ struct MapLoadOptions {
 /// 0..100 in `scale` and `raw` mode (with MapServerFlavor::Ros1, `raw` gives the byte 0..255
 /// wrapped into int8, so 128..255 read as negative, i.e. unknown).
 class OccupancyMap {
-public:
+ public:
   OccupancyMap() = default;
   /// A map of the given geometry with every cell set to `fill`.
   explicit OccupancyMap(MapGeometry geometry, std::int8_t fill = kUnknownValue);
@@ -118,7 +118,7 @@ public:
   const MapMetadata& metadata() const noexcept { return metadata_; }
   void set_metadata(MapMetadata m) { metadata_ = std::move(m); }
 
-private:
+ private:
   MapGeometry geometry_;
   MapMetadata metadata_;
   std::vector<std::int8_t> values_;

@@ -27,11 +27,13 @@ struct PgmHeader {
   std::size_t data_offset = 0;  // first byte after the header (P5: after the single whitespace)
 };
 
-bool is_pnm_space(std::uint8_t c) noexcept { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+bool is_pnm_space(std::uint8_t c) noexcept {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
 
 /// Cursor over PGM text: skips whitespace and '#' comments, reads unsigned decimals.
 class PgmCursor {
-public:
+ public:
   PgmCursor(std::span<const std::uint8_t> bytes, std::size_t pos) : bytes_(bytes), pos_(pos) {}
 
   /// Skips whitespace and comments; false at the end of the data.
@@ -70,7 +72,7 @@ public:
 
   std::size_t pos() const noexcept { return pos_; }
 
-private:
+ private:
   std::span<const std::uint8_t> bytes_;
   std::size_t pos_;
 };
@@ -90,14 +92,16 @@ PgmHeader read_pgm_header(std::span<const std::uint8_t> bytes, const std::string
   std::uint64_t values[3] = {0, 0, 0};
   for (int i = 0; i < 3; ++i) {
     switch (cur.read_unsigned(limits[i], values[i])) {
-      case PgmCursor::Read::Ok: break;
+      case PgmCursor::Read::Ok:
+        break;
       case PgmCursor::Read::End:
         throw FormatError(name, "header", std::string("truncated PGM header: no ") + fields[i]);
       case PgmCursor::Read::NotANumber:
         throw FormatError(name, "header", std::string("PGM ") + fields[i] + " is not a decimal number");
       case PgmCursor::Read::TooLarge:
-        throw FormatError(name, "header", std::string("PGM ") + fields[i] + " is too large (at most " +
-                                              std::to_string(limits[i]) + ")");
+        throw FormatError(
+            name, "header",
+            std::string("PGM ") + fields[i] + " is too large (at most " + std::to_string(limits[i]) + ")");
     }
     if (values[i] == 0) throw FormatError(name, "header", std::string("PGM ") + fields[i] + " is 0");
   }
@@ -146,9 +150,9 @@ DecodedImage decode_pgm(std::span<const std::uint8_t> bytes, const std::string& 
   } else {
     // P2: the raster is whitespace-separated decimals; never more than one sample per 2 bytes.
     if (n > bytes.size()) {
-      throw FormatError(name, "pixel row " + std::to_string(bytes.size() / 2 / w),
-                        "truncated PGM: " + std::to_string(n) + " samples expected in " + std::to_string(bytes.size()) +
-                            " bytes");
+      throw FormatError(
+          name, "pixel row " + std::to_string(bytes.size() / 2 / w),
+          "truncated PGM: " + std::to_string(n) + " samples expected in " + std::to_string(bytes.size()) + " bytes");
     }
     img.samples.resize(n);
     PgmCursor cur(bytes, h.data_offset);
@@ -157,8 +161,9 @@ DecodedImage decode_pgm(std::span<const std::uint8_t> bytes, const std::string& 
       const auto r = cur.read_unsigned(h.maxval, v);
       const std::string where = "pixel row " + std::to_string(i / w);
       if (r == PgmCursor::Read::End)
-        throw FormatError(name, where, "truncated PGM: " + std::to_string(n) + " samples expected, " +
-                                           std::to_string(i) + " present");
+        throw FormatError(
+            name, where,
+            "truncated PGM: " + std::to_string(n) + " samples expected, " + std::to_string(i) + " present");
       if (r == PgmCursor::Read::NotANumber) throw FormatError(name, where, "PGM sample is not a decimal number");
       if (r == PgmCursor::Read::TooLarge)
         throw FormatError(name, where, "sample exceeds maxval " + std::to_string(h.maxval));
@@ -197,14 +202,16 @@ void png_on_warning(png_structp, png_const_charp) {}  // the library never print
 
 /// Owns the libpng read structures.
 class PngReader {
-public:
+ public:
   explicit PngReader(std::span<const std::uint8_t> bytes) {
     source_.data = bytes.data();
     source_.size = bytes.size();
     png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error_, png_on_error, png_on_warning);
     if (png_ != nullptr) info_ = png_create_info_struct(png_);
   }
-  ~PngReader() { png_destroy_read_struct(png_ != nullptr ? &png_ : nullptr, info_ != nullptr ? &info_ : nullptr, nullptr); }
+  ~PngReader() {
+    png_destroy_read_struct(png_ != nullptr ? &png_ : nullptr, info_ != nullptr ? &info_ : nullptr, nullptr);
+  }
   PngReader(const PngReader&) = delete;
   PngReader& operator=(const PngReader&) = delete;
 
@@ -214,7 +221,7 @@ public:
   PngSource* source() noexcept { return &source_; }
   const char* error() const noexcept { return error_.text; }
 
-private:
+ private:
   PngSource source_;
   PngErrorText error_;
   png_structp png_ = nullptr;
@@ -317,8 +324,8 @@ void check_cells(const ImageHeader& header, std::size_t max_cells, const std::st
   if (cells > max_cells)
     throw FormatError(name, "header",
                       "image of " + std::to_string(header.width) + " x " + std::to_string(header.height) + " = " +
-                          std::to_string(cells) + " cells exceeds MapLoadOptions::max_cells = " +
-                          std::to_string(max_cells));
+                          std::to_string(cells) +
+                          " cells exceeds MapLoadOptions::max_cells = " + std::to_string(max_cells));
 }
 
 bool looks_like_png(std::span<const std::uint8_t> bytes) noexcept {

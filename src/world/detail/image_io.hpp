@@ -22,8 +22,8 @@ struct ImageHeader {
 struct DecodedImage {
   int width = 0;
   int height = 0;
-  int colour_channels = 1;  ///< 1 (grey) or 3 (RGB); palettes are expanded to RGB
-  bool has_alpha = false;   ///< an alpha sample follows the colour samples of each pixel
+  int colour_channels = 1;     ///< 1 (grey) or 3 (RGB); palettes are expanded to RGB
+  bool has_alpha = false;      ///< an alpha sample follows the colour samples of each pixel
   std::uint32_t maxval = 255;  ///< the largest sample value (255 for 8 bit, 65535 for 16 bit PNG; PGM's maxval)
   /// colour_channels (+1 with alpha) samples per pixel, row-major, image row 0 (the top) first.
   std::vector<std::uint16_t> samples;
