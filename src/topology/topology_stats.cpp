@@ -63,8 +63,11 @@ TopologyStats compute_stats(const TopologicalMap& topomap, const world::Occupanc
   for (const Place& p : places) {
     const Eigen::Vector2d q = (p.position - g.origin) / g.resolution;
     const double rc = rad / g.resolution;
-    const int y0 = std::max(0, static_cast<int>(std::floor(q.y() - rc))), y1 = std::min(g.height - 1, static_cast<int>(std::ceil(q.y() + rc)));
-    const int x0 = std::max(0, static_cast<int>(std::floor(q.x() - rc))), x1 = std::min(g.width - 1, static_cast<int>(std::ceil(q.x() + rc)));
+    // Clamped in double before the conversion: a place far outside the map must not overflow int.
+    const auto lo = [](double v, int n) { return static_cast<int>(std::clamp(std::floor(v), 0.0, double(n))); };
+    const auto hi = [](double v, int n) { return static_cast<int>(std::clamp(std::ceil(v), -1.0, double(n - 1))); };
+    const int y0 = lo(q.y() - rc, g.height), y1 = hi(q.y() + rc, g.height);
+    const int x0 = lo(q.x() - rc, g.width), x1 = hi(q.x() + rc, g.width);
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
         if ((g.cell_center(x, y) - p.position).squaredNorm() <= rad * rad) covered[g.index(x, y)] = 1;

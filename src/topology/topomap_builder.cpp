@@ -43,6 +43,10 @@ bool line_of_sight(const world::OccupancyMap& map, const Eigen::Vector2d& a, con
   // Amanatides–Woo traversal of every cell the segment touches.
   const world::MapGeometry& g = map.geometry();
   const Eigen::Vector2d pa = (a - g.origin) / g.resolution, pb = (b - g.origin) / g.resolution;
+  const auto inside = [&](const Eigen::Vector2d& q) {  // outside cells are unknown: no sight (and no int overflow)
+    return q.allFinite() && q.x() >= 0 && q.y() >= 0 && q.x() < g.width && q.y() < g.height;
+  };
+  if (!inside(pa) || !inside(pb)) return false;
   int x = static_cast<int>(std::floor(pa.x())), y = static_cast<int>(std::floor(pa.y()));
   const int ex = static_cast<int>(std::floor(pb.x())), ey = static_cast<int>(std::floor(pb.y()));
   const Eigen::Vector2d d = pb - pa;

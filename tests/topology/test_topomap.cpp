@@ -125,6 +125,9 @@ TEST_CASE("statistics of hand-placed maps") {
   const TopologyStats far = compute_stats(one, room);
   CHECK(far.coverage == 0.0);
   CHECK(far.clearance_violations == 1);
+  one.places[0].position = {1e300, -1e300};  // absurd but finite, as a loaded file may hold
+  CHECK(compute_stats(one, room).clearance_violations == 1);
+  CHECK_FALSE(line_of_sight(room, {1.0, 1.0}, {1e300, 1.0}));
   CHECK(compute_stats(TopologicalMap{}, room).places == 0);
   StatsOptions bad;
   bad.coverage_radius_m = -1;
