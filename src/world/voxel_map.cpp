@@ -4,6 +4,7 @@
 #include <bitset>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -140,32 +141,47 @@ Header parse_header(std::string_view bytes, const std::string& file) {
   }
 }
 
-/// Walks a .bt node stream (2 bytes of child bits per inner node, depth first) without building
-/// anything; returns the number of nodes it describes (root included).
-std::size_t count_binary_nodes(std::string_view bytes, std::size_t& pos, unsigned depth, const std::string& file) {
+/// What a walk over a node stream found.
+struct StreamStats {
+  std::size_t nodes = 0;               ///< nodes, root included
+  std::uint64_t occupied_voxels = 0;   ///< finest voxels covered by occupied leaves (< 2^49)
+};
+
+/// Finest voxels covered by a leaf at `depth`.
+std::uint64_t voxels_at(unsigned depth) { return std::uint64_t{1} << (3 * (kTreeDepth - depth)); }
+
+/// Walks a .bt node stream (2 bytes of child codes per inner node, depth first) without building
+/// anything. An inner node (code 11) must have children.
+void walk_binary(std::string_view bytes, std::size_t& pos, unsigned depth, const std::string& file, StreamStats& s) {
   if (pos + 2 > bytes.size()) throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
   const std::bitset<8> low(static_cast<unsigned char>(bytes[pos]));
   const std::bitset<8> high(static_cast<unsigned char>(bytes[pos + 1]));
+  if (depth > 0 && low.none() && high.none())
+    throw FormatError(file, "data", "inner node without children at byte " + std::to_string(pos));
   pos += 2;
-  std::size_t count = 1;
+  ++s.nodes;
   for (unsigned i = 0; i < 8; ++i) {
     const auto& bits = i < 4 ? low : high;
     const unsigned j = i % 4;
-    if (bits[j * 2] || bits[j * 2 + 1]) ++count;  // 10 free, 01 occupied, 11 inner
-  }
-  for (unsigned i = 0; i < 8; ++i) {
-    const auto& bits = i < 4 ? low : high;
-    const unsigned j = i % 4;
-    if (bits[j * 2] && bits[j * 2 + 1]) {
+    const bool a = bits[j * 2], b = bits[j * 2 + 1];
+    if (a && b) {  // 11: inner child, described next
       if (depth + 1 >= kTreeDepth) throw FormatError(file, "data", "node deeper than 16 levels");
-      count += count_binary_nodes(bytes, pos, depth + 1, file) - 1;
+    } else if (b) {  // 01: occupied leaf
+      ++s.nodes;
+      s.occupied_voxels += voxels_at(depth + 1);
+    } else if (a) {  // 10: free leaf
+      ++s.nodes;
     }
   }
-  return count;
+  for (unsigned i = 0; i < 8; ++i) {
+    const auto& bits = i < 4 ? low : high;
+    const unsigned j = i % 4;
+    if (bits[j * 2] && bits[j * 2 + 1]) walk_binary(bytes, pos, depth + 1, file, s);
+  }
 }
 
 /// Walks a .ot node stream of an OcTree (float log-odds + 1 byte child mask per node).
-std::size_t count_full_nodes(std::string_view bytes, std::size_t& pos, unsigned depth, const std::string& file) {
+void walk_full(std::string_view bytes, std::size_t& pos, unsigned depth, const std::string& file, StreamStats& s) {
   if (pos + sizeof(float) + 1 > bytes.size())
     throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
   float value = 0.0f;
@@ -174,11 +190,14 @@ std::size_t count_full_nodes(std::string_view bytes, std::size_t& pos, unsigned 
     throw FormatError(file, "data", "non-finite log-odds at byte " + std::to_string(pos));
   const std::bitset<8> children(static_cast<unsigned char>(bytes[pos + sizeof(float)]));
   pos += sizeof(float) + 1;
-  if (children.any() && depth >= kTreeDepth) throw FormatError(file, "data", "node deeper than 16 levels");
-  std::size_t count = 1;
+  ++s.nodes;
+  if (children.none()) {
+    if (value >= 0.0f) s.occupied_voxels += voxels_at(depth);  // octomap's default threshold, p = 0.5
+    return;
+  }
+  if (depth >= kTreeDepth) throw FormatError(file, "data", "node deeper than 16 levels");
   for (unsigned i = 0; i < 8; ++i)
-    if (children[i]) count += count_full_nodes(bytes, pos, depth + 1, file);
-  return count;
+    if (children[i]) walk_full(bytes, pos, depth + 1, file, s);
 }
 
 /// octomap's .bt node stream: per inner node 2 bytes of 2-bit child codes (00 none, 10 free leaf,
@@ -247,21 +266,38 @@ VoxelMap::VoxelMap(VoxelMap&&) noexcept = default;
 VoxelMap& VoxelMap::operator=(VoxelMap&&) noexcept = default;
 VoxelMap::~VoxelMap() = default;
 
-VoxelMap VoxelMap::load(const std::filesystem::path& path) { return parse(read_file(path), path.string()); }
+VoxelMap VoxelMap::load(const std::filesystem::path& path, std::uint64_t max_occupied_voxels) {
+  return parse(read_file(path), path.string(), max_occupied_voxels);
+}
 
-VoxelMap VoxelMap::parse(std::string_view bytes, const std::string& file) {
+VoxelMap VoxelMap::parse(std::string_view bytes, const std::string& file, std::uint64_t max_occupied_voxels) {
   const Header h = parse_header(bytes, file);
   if (h.id != "OcTree") throw FormatError(file, "id", "not an OcTree: " + h.id);
 
   std::size_t pos = h.data_offset;
-  std::size_t nodes = 0;
+  StreamStats stats;
+  bool empty_root = false;  // a .bt root without children (octomap can write one): an empty map
   if (h.size > 0) {
-    nodes = h.binary ? count_binary_nodes(bytes, pos, 0, file) : count_full_nodes(bytes, pos, 0, file);
+    if (h.binary && pos + 2 <= bytes.size() && bytes[pos] == 0 && bytes[pos + 1] == 0 && h.size == 1) {
+      empty_root = true;
+      pos += 2;
+      stats.nodes = 1;
+    } else if (h.binary) {
+      walk_binary(bytes, pos, 0, file, stats);
+    } else {
+      walk_full(bytes, pos, 0, file, stats);
+    }
   }
-  if (nodes != h.size)
-    throw FormatError(file, "size", "header says " + std::to_string(h.size) + " nodes, data has " + std::to_string(nodes));
+  if (stats.nodes != h.size)
+    throw FormatError(file, "size",
+                      "header says " + std::to_string(h.size) + " nodes, data has " + std::to_string(stats.nodes));
   if (pos != bytes.size())
     throw FormatError(file, "data", std::to_string(bytes.size() - pos) + " trailing bytes after the node stream");
+  if (stats.occupied_voxels > max_occupied_voxels)
+    throw FormatError(file, "data",
+                      "describes " + std::to_string(stats.occupied_voxels) + " occupied voxels, more than the limit " +
+                          std::to_string(max_occupied_voxels));
+  if (empty_root) return VoxelMap(h.resolution);
 
   auto tree = std::make_unique<octomap::OcTree>(h.resolution);
   if (h.size > 0) {

@@ -1,8 +1,8 @@
 // libFuzzer target for the OctoMap (.bt / .ot) reader of M3D, VoxelMap::parse().
 //
-// The whole input is the file. Only qaview::Error may escape; a parsed map must survive a save to
-// its format and a parse of the result with the same leaves, and iterating its occupied voxels
-// must agree with occupied_count().
+// The whole input is the file, parsed with a limit of 2^20 occupied voxels. Only qaview::Error may
+// escape; a parsed map must respect the limit, iterating its occupied voxels must agree with
+// occupied_count(), and it must survive a save to its format and a parse of the result.
 
 #include <cstddef>
 #include <cstdint>
@@ -22,17 +22,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   std::optional<qaview::world::VoxelMap> map;
   try {
-    map.emplace(qaview::world::VoxelMap::parse(bytes, "fuzz.bt"));
+    map.emplace(qaview::world::VoxelMap::parse(bytes, "fuzz.bt", std::uint64_t{1} << 20));  // bounded work
   } catch (const qaview::Error&) {
     return 0;
   }
-  // Bound the work of the checks: a few bytes can describe one huge pruned leaf.
   const std::size_t count = map->occupied_count();
-  if (count <= (1u << 16)) {
-    std::size_t visited = 0;
-    map->for_each_occupied([&](const octomap::OcTreeKey&, const Eigen::Vector3d&) { ++visited; });
-    if (visited != count) std::abort();
-  }
+  if (count > (std::size_t{1} << 20)) std::abort();  // the limit holds
+  std::size_t visited = 0;
+  map->for_each_occupied([&](const octomap::OcTreeKey&, const Eigen::Vector3d&) { ++visited; });
+  if (visited != count) std::abort();
   const bool binary = bytes.rfind("# Octomap OcTree binary file", 0) == 0;
   const auto path = std::filesystem::temp_directory_path() /
                     ("qaview-fuzz-octomap-" + std::to_string(::getpid()) + (binary ? ".bt" : ".ot"));

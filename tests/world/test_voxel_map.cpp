@@ -181,6 +181,21 @@ TEST_CASE("VoxelMap refuses garbage, empty, truncated and missing files", "[voxe
   nan_value.replace(nan_value.find("data\n") + 5, sizeof(float), reinterpret_cast<const char*>(&nan), sizeof(float));
   format_error("nan.ot", nan_value, "non-finite");
 
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize 2\nres 0.05\ndata\n";
+  format_error("childless.bt", header + std::string("\x03\x00\x00\x00", 4), "inner node without children");
+  // Child 0 of the root an occupied leaf (code 01): one block of 2^45 voxels, over the limit.
+  format_error("universe.bt", header + std::string("\x02\x00", 2), "more than the limit");
+  CHECK_THROWS_WITH(VoxelMap::load(dir / "good.bt", 9), Contains("describes 10 occupied voxels"));
+  CHECK(VoxelMap::load(dir / "good.bt", 10).occupied_count() == 10);
+  CHECK(VoxelMap::load(dir / "good.ot", 10).occupied_count() == 10);
+  CHECK_THROWS_WITH(VoxelMap::load(dir / "good.ot", 9), Contains("more than the limit 9"));
+  // A root without children (octomap writes one for a tree emptied by deletions) is an empty map.
+  spit(dir / "root-only.bt", "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.05\ndata\n" + std::string(2, '\0'));
+  CHECK(VoxelMap::load(dir / "root-only.bt").bounds().empty());
+  // parse() reads the same bytes from memory.
+  CHECK(VoxelMap::parse(bt, "mem.bt").occupied_count() == 10);
+  CHECK_THROWS_WITH(VoxelMap::parse("junk", "mem.bt"), Contains("mem.bt"));
+
   CHECK_THROWS_AS(VoxelMap::load(dir / "missing.bt"), qaview::IoError);
   CHECK_THROWS_WITH(VoxelMap::load(dir / "missing.bt"), Contains("missing.bt"));
 }

@@ -2,6 +2,7 @@
 /// @file
 /// M3D: the dynamic 3D map, a thin wrapper over octomap::OcTree (0.05 m by default).
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -64,9 +65,14 @@ public:
   /// bad file never reaches octomap. Throws IoError for a missing or unreadable file and
   /// FormatError naming the file for a file that is not an OcTree (`not an OcTree: ColorOcTree`),
   /// empty, garbage or truncated.
-  static VoxelMap load(const std::filesystem::path& path);
+  /// A file whose occupied leaves cover more than `max_occupied_voxels` finest voxels (a few
+  /// bytes can describe a huge occupied block) is refused before anything is allocated.
+  static VoxelMap load(const std::filesystem::path& path, std::uint64_t max_occupied_voxels = kMaxOccupiedVoxels);
   /// The same for the bytes of a `.bt` / `.ot` file held in memory; `source` names it in errors.
-  static VoxelMap parse(std::string_view bytes, const std::string& source = "<bytes>");
+  static VoxelMap parse(std::string_view bytes, const std::string& source = "<bytes>",
+                        std::uint64_t max_occupied_voxels = kMaxOccupiedVoxels);
+  /// Default limit of load(): 10^9 voxels (125 000 m³ at 0.05 m).
+  static constexpr std::uint64_t kMaxOccupiedVoxels = 1'000'000'000;
   /// Saves as `.bt` (maximum-likelihood binary) or `.ot` (full log-odds) depending on the
   /// extension (case-insensitive), atomically. Throws InvalidArgument for another extension and
   /// IoError when writing fails.
