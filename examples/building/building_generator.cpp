@@ -138,6 +138,7 @@ public:
   std::vector<TargetPrior> targets;
   std::vector<Structure> structures;
   std::vector<DoorRecord> doors;
+  std::vector<world::LocationEntry> added_locations;  // knowledge-base entries of tiles >= 1
   /// Per location: where a person sits (first entry = the desk chair of an office).
   std::map<std::string, Vector2d> seats;
 
@@ -215,10 +216,6 @@ private:
     return locations.back();
   }
 
-public:
-  std::vector<world::LocationEntry> added_locations;
-
-private:
   void target(const std::string& symbol, Vector2d at, double sigma, double weight) {
     TargetPrior t;
     t.target = symbol;
@@ -518,7 +515,10 @@ std::string BuildingOptions::validate() const {
 }
 
 Building generate_building(const world::KnowledgeBaseContents& tables, const BuildingOptions& options) {
-  if (const auto why = options.validate(); !why.empty()) throw InvalidArgument("BuildingOptions::" + why, "invalid");
+  if (const auto why = options.validate(); !why.empty()) {
+    const auto colon = why.find(": ");
+    throw InvalidArgument("BuildingOptions::" + why.substr(0, colon), why.substr(colon + 2));
+  }
   Building b;
   b.tiles = options.scale;
   std::tie(b.tiles_x, b.tiles_y) = grid_of(options.scale);
