@@ -71,6 +71,7 @@ struct Relation {
   const Chunk* state = nullptr;         // G as a state
   std::vector<const Chunk*> loc_pps;    // L as prepositional phrases
   const NounPhrase* location_np = nullptr;  // L as a noun phrase
+  std::vector<const NounPhrase*> location_alternatives;  // "check the library and the cafeteria"
   bool whole_building = false;          // a search, not a look
   bool default_office = false;          // only a person: look in their office
   bool past = false;
@@ -170,6 +171,24 @@ QuestionParser::Impl::Impl(const world::KnowledgeBase& kb, ParserOptions opts) :
     Name sym = detail::make_name(t.symbol);
     if (!sym.tokens.empty()) info.names.push_back(std::move(sym));
     targets.push_back(std::move(info));
+  }
+  // English synonyms of the state names of D ("being used" for "in use"), unless already a name.
+  std::set<std::string> target_names;
+  for (const auto& t : targets)
+    for (const auto& n : t.names) target_names.insert(n.joined);
+  for (const auto& [phrase, synonym] : detail::kStateSynonyms) {
+    const Name extra = detail::make_name(std::string(phrase));
+    if (target_names.contains(extra.joined)) continue;
+    for (auto& t : targets) {
+      if (t.kind != world::TargetKind::State) continue;
+      const bool has = std::any_of(t.names.begin(), t.names.end(), [&](const Name& n) { return n.joined == synonym; });
+      if (!has) continue;
+      t.names.push_back(extra);
+      state_phrases.push_back(extra.tokens);
+      for (const auto& w : extra.tokens) state_words.insert(w);
+      target_names.insert(extra.joined);
+      break;
+    }
   }
   for (const auto& p : contents.people) {
     PersonInfo info;
@@ -570,6 +589,11 @@ std::optional<Relation> QuestionParser::Impl::match_imperative(const std::vector
   for (std::size_t i = b; i < c.size(); ++i) {
     const Chunk* k = c[i];
     if (k->type == CT::NP && !object && k->np.kind != NounPhrase::Kind::Pron) object = &k->np;
+    else if (k->type == CT::Conj && object && !sought && r.loc_pps.empty() && i + 1 < c.size() &&
+             c[i + 1]->type == CT::NP && c[i + 1]->np.kind == NounPhrase::Kind::Content) {
+      r.location_alternatives.push_back(&c[i + 1]->np);
+      ++i;
+    }
     else if (k->type == CT::NP && k->np.kind == NounPhrase::Kind::Pron) continue;  // "tell me", "for me"
     else if (k->type == CT::Prep && k->word == "for" && i + 1 < c.size() && c[i + 1]->type == CT::NP) {
       if (c[i + 1]->np.kind != NounPhrase::Kind::Pron) sought = &c[i + 1]->np;
@@ -688,7 +712,10 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
       if (pps_to_end(i + 3, r)) return r;
       return std::nullopt;
     }
-    if ((t0 == CT::Do || t0 == CT::Have) && type(i) == CT::NP && type(i + 1) == CT::Verb) {
+    // A participle that is also a state name ("used") acts as the verb after has / did + subject.
+    const bool verb_next = type(i + 1) == CT::Verb || (type(i + 1) == CT::State && c[i + 1]->state.size() == 1 &&
+                                                       c[i + 1]->state[0].ends_with("ed"));
+    if ((t0 == CT::Do || t0 == CT::Have) && type(i) == CT::NP && verb_next) {
       // "did someone leave medication in the drug room", "has anyone dropped off a parcel at L"
       std::size_t j = i + 2;
       if (type(j) == CT::Particle) ++j;
@@ -697,6 +724,13 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
         r.target = &c[j]->np;
         if (pps_to_end(j + 1, r)) return r;
         r.loc_pps.clear();
+        if (rest_is_particles(j + 1) && c[j]->np.kind == NounPhrase::Kind::Content) {
+          r.name = "presence";  // "has anyone used the phone booth", "did someone enter the lab"
+          if (t0 == CT::Have) r.past = true;  // an activity before now: retrospective
+          r.target = &c[i]->np;
+          r.location_np = &c[j]->np;
+          return r;
+        }
       }
     }
     if (t0 == CT::Do && type(i) == CT::NP && (type(i + 1) == CT::Verb || type(i + 1) == CT::FrameVerb)) {
@@ -710,6 +744,12 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
       r.name = "presence";
       r.target = &c[i]->np;
       if (pps_to_end(i + 2, r)) return r;
+      if (rest_is_particles(i + 2)) {  // "has Kwame come in yet?": about now, at their office
+        r.name = "person";
+        r.default_office = true;
+        r.past = false;
+        return r;
+      }
       return std::nullopt;
     }
     if (t0 != CT::Be) return std::nullopt;
@@ -733,6 +773,8 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
     }
     if (type(i) != CT::NP) return std::nullopt;
     const Chunk* subject = c[i];
+    // "is Kwame or Ben in room 202": a coordinated subject; the first names the target kind.
+    while (type(i + 1) == CT::Conj && type(i + 2) == CT::NP) i += 2;
     if (subject->np.kind == NounPhrase::Kind::Pron && subject->np.pron != "he" && subject->np.pron != "she" &&
         subject->np.pron != "they")
       return std::nullopt;  // "is it raining", "are you ok"
@@ -742,7 +784,9 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
       r.name = "state";
       r.state = c[j];
       r.location_np = &subject->np;
-      if (rest_is_particles(j + 1)) return r;
+      std::size_t k = j + 1;
+      while (type(k) == CT::LocPP && c[k]->word == "by") ++k;  // "occupied by anyone": the agent
+      if (rest_is_particles(k)) return r;
       if (pps_to_end(j + 1, r)) {  // "is anyone busy in the lab" → the PP is the location
         r.location_np = nullptr;
         r.target = &subject->np;
@@ -920,7 +964,7 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
     ++v;
   }
   if (!verb.empty() && verb != "go" && verb != "tell" && verb != "know" && verb != "let" && verb != "want" &&
-      verb != "need" && verb != "ask" && verb != "say" && verb != "show" && verb != "make" && verb != "try" &&
+      verb != "need" && verb != "ask" && verb != "say" && verb != "make" && verb != "try" &&
       verb != "wonder" && verb != "mind") {
     // Back up to the last verb so particles and prepositions after it stay with the object.
     std::size_t b = i;
@@ -1038,7 +1082,12 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
       fail(out, Verdict::UnresolvedPronoun, "'" + np.pron + "' refers to nobody named in the question");
       return false;
     }
-    const auto toks = np_tokens(np);
+    auto toks = np_tokens(np);
+    // "a free chair": the attributive state word does not name the object.
+    std::vector<std::string> content;
+    for (const auto& w : toks)
+      if (!state_words.contains(w)) content.push_back(w);
+    if (!content.empty() && content.size() < toks.size()) toks = content;
     persons = ground_people(toks);
     const auto objs = ground_targets(toks, false);
     if (!persons.empty()) tgt.push_back({"person", persons.front().d});
@@ -1062,11 +1111,7 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     return;
   }
   if (rel.state) {
-    auto st = ground_targets(rel.state->state, true);
-    for (const auto& [phrase, synonym] : detail::kStateSynonyms) {
-      if (!st.empty()) break;
-      if (detail::join(rel.state->state) == phrase) st = ground_targets(detail::make_name(std::string(synonym)).tokens, true);
-    }
+    const auto st = ground_targets(rel.state->state, true);
     if (st.empty()) {
       fail(out, Verdict::UnknownTarget, "no state in the knowledge base matches '" + detail::join(rel.state->state) + "'");
       return;
@@ -1135,7 +1180,14 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
         unresolved_word = np.poss_pronoun;
         return locs;
       }
-      for (const auto& p : top_persons()) phrases.push_back(owner_phrase(people[p.index].full.tokens));
+      const auto top = top_persons();
+      if (generic_head && std::none_of(top.begin(), top.end(), [&](const Candidate& p) {
+            return people[p.index].office.has_value();
+          })) {
+        no_office = true;  // "Is Anna in her office?" and D knows no office of hers
+        return locs;
+      }
+      for (const auto& p : top) phrases.push_back(owner_phrase(people[p.index].full.tokens));
     } else if (!np.poss_pronoun.empty() && np.poss_pronoun != "its") {
       unresolved = true;  // my / your / our: the robot does not know who is asking
       unresolved_word = np.poss_pronoun;
@@ -1222,6 +1274,7 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
       }
       groups.push_back(ground_np_location(trimmed));
     }
+    for (const NounPhrase* alt : rel.location_alternatives) groups.push_back(ground_np_location(*alt));
   }
   // Several PPs: alternatives of a coordinated PP are separate locations; otherwise the
   // best-grounded PP wins (the others are modifiers such as "on the second floor").

@@ -108,7 +108,17 @@ double token_sim(const Name& x, std::size_t i, const Name& y, std::size_t k) {
   if (x.tok32[i] == y.tok32[k]) return 1.0;
   if (x.digits[i] || y.digits[k]) return 0.0;  // room numbers must match exactly
   if (x.sing32[i] == y.sing32[k]) return 1.0;
-  const double s = std::max(sim32(x.tok32[i], y.tok32[k]), sim32(x.sing32[i], y.sing32[k]));
+  const std::u32string& a = x.tok32[i];
+  const std::u32string& b = y.tok32[k];
+  double s = std::max(sim32(a, b), sim32(x.sing32[i], y.sing32[k]));
+  // In short words one substituted letter makes another word ("cake" / "cafe", "tom" / "tim"):
+  // only an adjacent swap counts as a typo there.
+  if (std::max(a.size(), b.size()) <= 4 && a.size() == b.size()) {
+    std::u32string sa = a, sb = b;
+    std::sort(sa.begin(), sa.end());
+    std::sort(sb.begin(), sb.end());
+    if (sa != sb) s = std::min(s, 0.6);
+  }
   return s < 0.5 ? 0.0 : s;
 }
 
@@ -221,7 +231,9 @@ double SimilarityCache::get(std::size_t i, const Name& name, std::size_t k) {
 double phrase_similarity(const Name& phrase, const Name& name, double beta, SimilarityCache& cache) {
   if (phrase.tokens.empty() || name.tokens.empty()) return 0.0;
   double whole = 0.0;
-  if (!phrase.any_digit && !name.any_digit) whole = whole_sim(phrase.joined32, name.joined32);
+  // One word against one word: the token similarity says it all (and knows about short words).
+  if (!phrase.any_digit && !name.any_digit && (phrase.tokens.size() > 1 || name.tokens.size() > 1))
+    whole = whole_sim(phrase.joined32, name.joined32);
   else if (phrase.joined32 == name.joined32) whole = 1.0;
   if (whole >= 1.0) return 1.0;
   // Soft precision over phrase tokens, soft recall over name tokens, IDF-weighted.

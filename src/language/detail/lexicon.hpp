@@ -73,7 +73,7 @@ inline constexpr LexEntry kLexicon[] = {
     {"why", Cls::Wh}, {"which", Cls::Wh}, {"whose", Cls::Wh}, {"whom", Cls::Wh}, {"where's", Cls::Wh},
     {"who's", Cls::Wh}, {"what's", Cls::Wh},
     {"in", Cls::LocPrep}, {"at", Cls::LocPrep}, {"inside", Cls::LocPrep}, {"on", Cls::LocPrep},
-    {"within", Cls::LocPrep}, {"into", Cls::LocPrep}, {"near", Cls::LocPrep}, {"by", Cls::Prep},
+    {"within", Cls::LocPrep}, {"into", Cls::LocPrep}, {"near", Cls::LocPrep}, {"by", Cls::LocPrep},
     {"outside", Cls::LocPrep},
     {"of", Cls::Prep}, {"for", Cls::Prep}, {"from", Cls::Prep}, {"with", Cls::Prep}, {"about", Cls::Prep},
     {"to", Cls::Prep}, {"than", Cls::Prep}, {"like", Cls::Prep}, {"over", Cls::Prep}, {"after", Cls::Prep},
@@ -146,11 +146,11 @@ inline constexpr std::string_view kTitles[] = {"dr", "dr.", "prof", "prof.", "pr
 /// ("being used" → "in use"). Pairs (phrase, synonym).
 inline constexpr std::pair<std::string_view, std::string_view> kStateSynonyms[] = {
     {"being used", "in use"}, {"used", "in use"}, {"in use", "occupied"}, {"being used", "occupied"},
-    {"used", "occupied"}, {"busy", "occupied"}, {"taken", "occupied"}, {"occupied", "in use"},
-    {"occupied", "busy"}, {"full", "occupied"}, {"vacant", "empty"}, {"free", "empty"}, {"available", "free"},
-    {"available", "empty"}, {"unoccupied", "empty"}, {"empty", "free"}, {"unlocked", "open"},
-    {"opened", "open"}, {"shut", "closed"}, {"locked", "closed"}, {"closed", "shut"}, {"lit", "lights on"},
-    {"bright", "lights on"}, {"dark", "lights off"}};
+    {"busy", "occupied"}, {"taken", "occupied"}, {"occupied", "in use"}, {"occupied", "busy"},
+    {"crowded", "occupied"}, {"full", "occupied"}, {"vacant", "empty"}, {"free", "empty"},
+    {"available", "free"}, {"available", "empty"}, {"unoccupied", "empty"}, {"empty", "free"},
+    {"deserted", "empty"}, {"unlocked", "open"}, {"opened", "open"}, {"shut", "closed"}, {"locked", "closed"},
+    {"closed", "shut"}, {"lit", "lights on"}, {"illuminated", "lights on"}, {"dark", "lights off"}};
 
 /// Preferred corrections of a misspelt closed-class word, most common first.
 inline constexpr std::string_view kCorrectable[] = {
