@@ -14,8 +14,8 @@
 // char)(99·ratio): 0..99 | | raw | round(255·shade) if in 0..100, else -1; negate ignored | (unsigned char) channel
 // mean, negated if `negate`, wrapped into int8 |
 //
-// ROS 1 is emulated on decoded colours: SDL's palette indices (palette PNGs, 1/2/4-bit grey)
-// are not reproduced.
+// ROS 1 is emulated on decoded colours: SDL's palette indices (palette PNGs) and its colour key
+// for a grey/RGB tRNS chunk (SDL keeps no alpha channel there) are not reproduced.
 
 #include "qaview/world/occupancy_map.hpp"
 
