@@ -21,7 +21,7 @@ add_test(NAME examples_embed_installed
           -DBUILD_TYPE=$<CONFIG> -DGENERATOR=${CMAKE_GENERATOR} -DSANITIZE=${QAVIEW_SANITIZE}
           -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_installed.cmake)
-set_tests_properties(examples_embed_installed PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(examples_embed_installed PROPERTIES TIMEOUT 600)
 
 # The README's main job on the example building: generate it, then qaview-info with PNG and prior.
 if(TARGET qaview-make-building AND TARGET qaview-info)
