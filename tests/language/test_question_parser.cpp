@@ -64,6 +64,10 @@ TEST_CASE("presence template: is P in L, is anyone in L") {
   expect_top("Anyone in the pantry?", "kitchen", "person");
   expect_top("Is somebody using the boardroom?", "meeting", "person");
   expect_top("Did someone leave a stapler in the lab?", "lab", "stapler");
+  expect_top("Is Ada or Bruno in the boardroom?", "meeting", "person");
+  expect_top("Is someone by the mailroom?", "mail", "person");
+  CHECK(expect_top("Has anyone used the boardroom today?", "meeting", "person").tense == Tense::Past);
+  CHECK(expect_top("Has Bruno come in yet?", "r11", "person").tense == Tense::Present);
 }
 
 TEST_CASE("state template: is L occupied / open / in use") {
@@ -73,6 +77,10 @@ TEST_CASE("state template: is L occupied / open / in use") {
   expect_top("Is the boardroom in use?", "meeting", "occupied");
   expect_top("Is the boardroom being used?", "meeting", "occupied");  // English synonym of "in use"
   expect_top("Does the kitchen have snacks?", "kitchen", "food");
+  expect_top("Is the boardroom occupied by anyone?", "meeting", "occupied");
+  expect_top("Is the pantry vacant?", "kitchen", "empty");  // English synonyms of D's state names
+  expect_top("Is the lab unlocked?", "lab", "door_open");
+  expect_top("Is there a free stapler in the lab?", "lab", "stapler");  // attributive state word
 }
 
 TEST_CASE("imperative and polite forms") {
@@ -146,6 +154,9 @@ TEST_CASE("out of scope: the whole building and several locations") {
   REQUIRE(k.verdict == Verdict::SeveralLocations);
   REQUIRE(k.descriptors.size() == 2);
   CHECK(k.descriptors[1].descriptor() == world::Descriptor{"meeting", "food"});
+  const ParseResult c = parser().parse("Check the lab and the kitchen.");
+  REQUIRE(c.verdict == Verdict::SeveralLocations);
+  CHECK(c.descriptors.size() == 2);
 }
 
 TEST_CASE("questions that are not information-checking") {
@@ -156,6 +167,10 @@ TEST_CASE("questions that are not information-checking") {
   CHECK(verdict_of("Is there a giraffe in the kitchen?") == Verdict::UnknownTarget);
   CHECK(verdict_of("Is there food in the garage?") == Verdict::UnknownLocation);
   CHECK(verdict_of("Is there food?") == Verdict::UnknownLocation);
+  // One substituted letter in a short word is another word, not a typo ("lap" is not "lab").
+  CHECK(verdict_of("Is Ada in the lap?") == Verdict::UnknownLocation);
+  CHECK(verdict_of("Is Ava in?") == Verdict::UnknownTarget);
+  CHECK(verdict_of("Is Cleo in her office?") == Verdict::NoOffice);
 }
 
 TEST_CASE("bad input never throws and gives a reason") {
