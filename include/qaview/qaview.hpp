@@ -17,3 +17,7 @@
 #include "qaview/world/voxel_map.hpp"
 #include "qaview/world/world.hpp"
 #include "qaview/topology/topological_map.hpp"
+#include "qaview/language/corpus.hpp"
+#include "qaview/language/question_parser.hpp"
+#include "qaview/language/similarity.hpp"
+#include "qaview/language/text.hpp"
