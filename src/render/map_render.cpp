@@ -25,6 +25,32 @@ std::uint64_t fnv1a(std::string_view s) noexcept {
   return h;
 }
 
+/// 3 × 5 glyphs, rows top to bottom, 3 bits per row (most significant = left column).
+struct Glyph {
+  char c;
+  std::array<std::uint8_t, 5> rows;
+};
+constexpr std::array<Glyph, 40> kFont{{
+    {'A', {2, 5, 7, 5, 5}}, {'B', {6, 5, 6, 5, 6}}, {'C', {3, 4, 4, 4, 3}}, {'D', {6, 5, 5, 5, 6}},
+    {'E', {7, 4, 6, 4, 7}}, {'F', {7, 4, 6, 4, 4}}, {'G', {3, 4, 5, 5, 3}}, {'H', {5, 5, 7, 5, 5}},
+    {'I', {7, 2, 2, 2, 7}}, {'J', {1, 1, 1, 5, 2}}, {'K', {5, 5, 6, 5, 5}}, {'L', {4, 4, 4, 4, 7}},
+    {'M', {5, 7, 7, 5, 5}}, {'N', {6, 5, 5, 5, 5}}, {'O', {2, 5, 5, 5, 2}}, {'P', {6, 5, 6, 4, 4}},
+    {'Q', {2, 5, 5, 6, 3}}, {'R', {6, 5, 6, 5, 5}}, {'S', {3, 4, 2, 1, 6}}, {'T', {7, 2, 2, 2, 2}},
+    {'U', {5, 5, 5, 5, 7}}, {'V', {5, 5, 5, 5, 2}}, {'W', {5, 5, 7, 7, 5}}, {'X', {5, 5, 2, 5, 5}},
+    {'Y', {5, 5, 2, 2, 2}}, {'Z', {7, 1, 2, 4, 7}}, {'0', {7, 5, 5, 5, 7}}, {'1', {2, 6, 2, 2, 7}},
+    {'2', {6, 1, 2, 4, 7}}, {'3', {6, 1, 2, 1, 6}}, {'4', {5, 5, 7, 1, 1}}, {'5', {7, 4, 6, 1, 6}},
+    {'6', {3, 4, 7, 5, 7}}, {'7', {7, 1, 2, 2, 2}}, {'8', {7, 5, 7, 5, 7}}, {'9', {7, 5, 7, 1, 6}},
+    {'_', {0, 0, 0, 0, 7}}, {'-', {0, 0, 7, 0, 0}}, {'.', {0, 0, 0, 0, 2}}, {' ', {0, 0, 0, 0, 0}},
+}};
+constexpr Glyph kUnknownGlyph{'?', {6, 1, 2, 0, 2}};
+
+const Glyph& glyph(char c) noexcept {
+  if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  for (const auto& g : kFont)
+    if (g.c == c) return g;
+  return kUnknownGlyph;
+}
+
 }  // namespace
 
 MapView::MapView(const world::MapGeometry& geometry, int scale) : geometry_(geometry), scale_(scale) {
@@ -111,6 +137,24 @@ void fill_polygon(Image& image, const MapView& view, const world::Polygon& polyg
 void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, double radius_px, Rgb colour) {
   const auto q = drawing_coords(view, p);
   image.disc(q.x(), q.y(), radius_px, colour);
+}
+
+void draw_text(Image& image, int x, int y, std::string_view text, Rgb colour, int scale) {
+  if (scale < 1) throw InvalidArgument("draw_text scale", "must be >= 1 (got " + std::to_string(scale) + ")");
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const Glyph& g = glyph(text[i]);
+    const int x0 = x + static_cast<int>(i) * 4 * scale;
+    for (int row = 0; row < 5; ++row)
+      for (int col = 0; col < 3; ++col) {
+        if (!(g.rows[row] & (4 >> col))) continue;
+        for (int dy = 0; dy < scale; ++dy)
+          for (int dx = 0; dx < scale; ++dx) image.set(x0 + col * scale + dx, y + row * scale + dy, colour);
+      }
+  }
+}
+
+int text_width(std::string_view text, int scale) noexcept {
+  return text.empty() ? 0 : (4 * static_cast<int>(text.size()) - 1) * scale;
 }
 
 Rgb palette(std::size_t i) noexcept {
@@ -211,6 +255,21 @@ void draw_semantics(Image& image, const MapView& view, const world::SemanticMap&
         draw_point(image, view, *t.point, style.target_radius_px, c);
       }
       if (t.polygon) draw_outline(image, view, *t.polygon, c, 1);
+    }
+  }
+  if (style.labels) {
+    for (const auto& l : semantics.locations) {
+      const world::BoundingBox box = world::bounding_box(l.area);
+      if (box.empty()) continue;
+      const Eigen::Vector2d centre = 0.5 * (box.min + box.max);
+      if (!world::contains(l.area, centre)) continue;
+      const int w = text_width(l.id, style.label_scale), h = text_height(style.label_scale);
+      const double box_w = (box.max.x() - box.min.x()) * view.pixels_per_metre();
+      const double box_h = (box.max.y() - box.min.y()) * view.pixels_per_metre();
+      if (w + 2 > box_w || h + 2 > box_h) continue;
+      const Eigen::Vector2d p = view.to_pixel(centre);
+      draw_text(image, static_cast<int>(std::lround(p.x() - w / 2.0)), static_cast<int>(std::lround(p.y() - h / 2.0)),
+                l.id, darker(category_colour(l.category), 0.45), style.label_scale);
     }
   }
 }

@@ -134,3 +134,23 @@ TEST_CASE("draw_semantics tints locations and colours doors by state", "[render]
   CHECK(img.at(2, 3) != render::OccupancyStyle{}.free);  // tinted
   CHECK(img.at(2, 3) != style.door_closed);
 }
+
+TEST_CASE("draw_text renders the 3 x 5 font at its top-left corner", "[render]") {
+  render::Image img(20, 10, {0, 0, 0});
+  render::draw_text(img, 1, 2, "i", {255, 255, 255});  // lower case drawn as 'I': 3 + 1 + 1 + 1 + 3 pixels
+  CHECK(count(img, {255, 255, 255}) == 9);
+  CHECK(img.at(1, 2) == render::Rgb{255, 255, 255});  // top bar starts at (1, 2)
+  CHECK(img.at(2, 4) == render::Rgb{255, 255, 255});  // stem in the middle column
+  CHECK(img.at(1, 4) == render::Rgb{0, 0, 0});
+  render::Image big(20, 12, {0, 0, 0});
+  render::draw_text(big, 0, 0, "I", {1, 1, 1}, 2);
+  CHECK(count(big, {1, 1, 1}) == 36);
+  CHECK(render::text_width("AB") == 7);
+  CHECK(render::text_width("AB", 2) == 14);
+  CHECK(render::text_width("") == 0);
+  CHECK(render::text_height(3) == 15);
+  render::Image q(4, 5, {0, 0, 0});
+  render::draw_text(q, 0, 0, "#", {7, 7, 7});  // unknown characters draw '?'
+  CHECK(count(q, {7, 7, 7}) == 5);
+  CHECK_THROWS_AS(render::draw_text(q, 0, 0, "A", {1, 1, 1}, 0), InvalidArgument);
+}

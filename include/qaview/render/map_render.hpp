@@ -79,6 +79,14 @@ void fill_polygon(Image& image, const MapView& view, const world::Polygon& polyg
 /// Draws a filled disc of `radius_px` pixels at a map-frame point.
 void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, double radius_px, Rgb colour);
 
+/// Draws `text` in a 3 × 5-pixel capital font (letters, digits, `_`, `-`, `.`, space; anything
+/// else as `?`), each glyph scaled by `scale` ≥ 1, with its top-left corner at pixel (x, y).
+void draw_text(Image& image, int x, int y, std::string_view text, Rgb colour, int scale = 1);
+/// Width in pixels of draw_text()'s rendering of `text` (4 · scale per glyph, less the last gap).
+int text_width(std::string_view text, int scale = 1) noexcept;
+/// Height in pixels of draw_text()'s rendering (5 · scale).
+inline int text_height(int scale = 1) noexcept { return 5 * scale; }
+
 /// The i-th colour of a fixed palette of well-separated, saturated colours (cycles after 12).
 Rgb palette(std::size_t i) noexcept;
 /// A colour for a location category (`office`, `lab`, `kitchen`, `corridor`, ...): fixed for the
@@ -96,6 +104,8 @@ struct SemanticStyle {
   int structure_thickness = 3;      ///< windows and doors, pixels
   double target_radius_px = 3.0;    ///< target Gaussian centres, pixels
   bool locations = true, structures = true, targets = true;
+  bool labels = true;               ///< location ids at their centres, where they fit
+  int label_scale = 1;              ///< glyph scale of the labels (1 = 3 × 5 pixels)
   Rgb wall{90, 90, 110};            ///< `wall` structures (thin)
   Rgb window{0, 190, 255};          ///< `window` structures
   Rgb door_open{0, 170, 0};         ///< `door` structures, state open
@@ -105,7 +115,9 @@ struct SemanticStyle {
 
 /// Draws a semantic map over a rendered map: location areas tinted with their category colour and
 /// outlined in a darker shade, then furniture, walls, windows and doors, then target priors
-/// (Gaussian centres as dots, uniform polygons outlined) in their target colour.
+/// (Gaussian centres as dots, uniform polygons outlined) in their target colour, then each
+/// location's id centred on its bounding box when the label fits inside the box and its centre
+/// lies in the location.
 void draw_semantics(Image& image, const MapView& view, const world::SemanticMap& semantics,
                     const SemanticStyle& style = {});
 
