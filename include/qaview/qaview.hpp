@@ -21,3 +21,7 @@
 #include "qaview/language/question_parser.hpp"
 #include "qaview/language/similarity.hpp"
 #include "qaview/language/text.hpp"
+#include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/ray_caster.hpp"
+#include "qaview/visibility/score_figure.hpp"
+#include "qaview/visibility/viewpoint_scorer.hpp"
