@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
 
   // Growth with building size on the example generator.
   json scaling = json::array();
-  std::printf("\nscaling on the example floor generator (prior M3D, places every 1.5 m on free cells, 12 yaws)\n");
+  std::printf("\nscaling on the example floor generator (prior M3D, places every 3 m on free cells, 12 yaws)\n");
 #if defined(QAVIEW_HAVE_EXAMPLE_BUILDING)
   const fs::path tables_dir(QAVIEW_EXAMPLE_DATA_DIR);
   const auto tables = world::read_knowledge_base_csv(tables_dir / "people.csv", tables_dir / "locations.csv",
@@ -327,7 +327,7 @@ int main(int argc, char** argv) {
     const world::VoxelMap prior = world::build_prior(building.map, building.semantics);
     const auto& g = building.map.geometry();
     std::vector<topology::Viewpoint> vs;
-    const int step = std::max(1, static_cast<int>(std::lround(1.5 / g.resolution)));
+    const int step = std::max(1, static_cast<int>(std::lround(3.0 / g.resolution)));
     const int clear = static_cast<int>(std::ceil(0.3 / g.resolution));
     int id = 1, place = 1;
     for (int cy = clear; cy < g.height - clear; cy += step)

@@ -52,7 +52,7 @@ render::Image render_score_figure(const world::OccupancyMap& map, const ScoreRes
   if (auto why = options.validate(); !why.empty()) throw InvalidArgument("ScoreFigureOptions::" + why, "invalid");
   if (map.width() == 0 || map.height() == 0) throw InvalidArgument("map", "is empty");
   int scale = options.scale;
-  if (scale == 0) scale = std::clamp(1600 / std::max(map.width(), map.height()), 1, 8);
+  if (scale == 0) scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);
   const render::MapView view(map.geometry(), scale);
   render::Image image = render::render_occupancy(map, view);
   if (region)
