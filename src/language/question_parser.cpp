@@ -834,6 +834,14 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
     }
     return std::nullopt;
   }
+  if (t0 == CT::State && type(b + 1) == CT::Be) {  // (whether) the lights are on in L
+    r.past = c[b + 1]->past;
+    r.name = "state";
+    r.clause_label = "S";
+    r.state = c[b];
+    if (pps_to_end(b + 2, r)) return r;
+    return std::nullopt;
+  }
   if (t0 == CT::Wh) {
     const std::string& w = c[b]->word;
     r.clause_label = "SBARQ";
@@ -1158,6 +1166,7 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
   bool building = false;
   bool person_place = false;
   bool no_office = false;
+  std::string no_office_person;
   auto ground_np_location = [&](const NounPhrase& np) -> std::vector<Loc> {
     std::vector<Loc> locs;
     std::vector<std::string> head = np.head;
@@ -1185,6 +1194,11 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
             return people[p.index].office.has_value();
           })) {
         no_office = true;  // "Is Anna in her office?" and D knows no office of hers
+        no_office_person = people[top.front().index].name;
+        return locs;
+      }
+      if (generic_head) {  // "his office": the office of the person meant, as D assigns it
+        offices_of(top, locs);
         return locs;
       }
       for (const auto& p : top) phrases.push_back(owner_phrase(people[p.index].full.tokens));
@@ -1195,8 +1209,15 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     } else if (!np.possessor.empty()) {
       const auto owners = ground_people(np.possessor);
       if (!owners.empty() && generic_head) {
+        std::vector<Candidate> top;
         for (const auto& o : owners)
-          if (o.d >= owners.front().d - 0.05) phrases.push_back(owner_phrase(people[o.index].full.tokens));
+          if (o.d >= owners.front().d - 0.05) top.push_back(o);
+        if (persons.empty()) persons = top;  // antecedent for later pronouns and messages
+        if (!offices_of(top, locs)) {
+          no_office = true;
+          no_office_person = people[top.front().index].name;
+        }
+        return locs;
       } else {
         phrases.push_back(owner_phrase(np.possessor));
       }
@@ -1214,6 +1235,7 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
           person_place = true;
           if (offices_of(top_persons(), locs)) return locs;
           no_office = true;
+          no_office_person = people[as_person.front().index].name;
           return locs;
         }
       }
@@ -1316,7 +1338,7 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     if (!g.empty()) grounded.push_back(std::move(g));
   if (grounded.empty()) {
     if (no_office) {
-      fail(out, Verdict::NoOffice, "the knowledge base has no office for " + people[persons.front().index].name);
+      fail(out, Verdict::NoOffice, "the knowledge base has no office for " + no_office_person);
     } else if (building) {
       fail(out, Verdict::WholeBuilding, "searching the whole building is out of scope for a single viewpoint");
     } else if (unresolved) {
@@ -1537,6 +1559,8 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
     int best_rank = -1;
     std::string tree_inner;
     for (std::size_t s = 0; s < sentences.size(); ++s) {
+      // "… or not?": a dangling conjunction at the end carries nothing.
+      while (!sentences[s].empty() && sentences[s].back()->type == CT::Conj) sentences[s].pop_back();
       if (sentences[s].empty()) continue;
       auto rel = im.match(sentences[s], anywhere);
       std::vector<const Chunk*> tail;

@@ -171,6 +171,9 @@ TEST_CASE("questions that are not information-checking") {
   CHECK(verdict_of("Is Ada in the lap?") == Verdict::UnknownLocation);
   CHECK(verdict_of("Is Ava in?") == Verdict::UnknownTarget);
   CHECK(verdict_of("Is Cleo in her office?") == Verdict::NoOffice);
+  CHECK(verdict_of("Is Cleo's office open?") == Verdict::NoOffice);
+  CHECK(verdict_of("Is there food at Cleo's?") == Verdict::NoOffice);
+  CHECK(verdict_of("Could you check on Cleo?") == Verdict::NoOffice);
 }
 
 TEST_CASE("bad input never throws and gives a reason") {
