@@ -12,7 +12,10 @@
 /// - `structure` (IMDF: opening for doors/windows, fixture for furniture): LineString or Polygon;
 ///   `structure` = wall | window | door | furniture; optional `height_m`; `state` open|closed
 ///   for doors (default open); optional `class` for furniture (e.g. `desk`, `whiteboard`).
-/// The full format is documented in the README ("Semantic map (MS)").
+/// Geometry is validated on load (closed simple rings, holes strictly inside and disjoint, finite
+/// coordinates of at most kMaxCoordinateM) and normalised (outer ring CCW, holes CW). Names follow
+/// IMDF where it has them (location = IMDF unit, categories from IMDF unit categories).
+/// The full format, and the IMDF mapping, is documented in the README ("Semantic map (MS)").
 
 #include <filesystem>
 #include <optional>
