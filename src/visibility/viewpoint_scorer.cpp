@@ -53,6 +53,7 @@ struct Scratch {
   std::vector<int> column_of;
   std::vector<std::vector<PackedKey>> by_column;
   std::vector<PackedKey> keys;
+  std::vector<PackedKey> tmp;
   detail::SeenSet seen;
 };
 
@@ -227,9 +228,10 @@ struct ViewpointScorer::Impl {
     }
   }
 
-  /// Casts a unit; calls f(view index, sorted unique hit keys) for each of its viewpoints inside the map.
+  /// Casts a unit; calls f(view index, distinct hit keys) for each of its viewpoints inside the
+  /// map; the keys are sorted when `sorted`.
   template <class F>
-  std::size_t cast_unit(const Unit& u, Scratch& s, F&& f) const {
+  std::size_t cast_unit(const Unit& u, Scratch& s, bool sorted, F&& f) const {
     const double range = camera.max_range_m;
     if (!u.panoramic) {
       const std::size_t vi = u.views[0];
@@ -239,7 +241,7 @@ struct ViewpointScorer::Impl {
       caster->cast(s.rays, range, s.hits);
       s.keys.clear();
       distinct_hits(s.hits.data(), s.hits.size(), s);
-      std::sort(s.keys.begin(), s.keys.end());
+      if (sorted) detail::radix_sort(s.keys, s.tmp);
       f(vi, s.keys);
       return s.rays.size();
     }
@@ -261,7 +263,7 @@ struct ViewpointScorer::Impl {
         for (PackedKey p : s.by_column[static_cast<std::size_t>(c)])
           if (s.seen.insert(p)) s.keys.push_back(p);
       }
-      std::sort(s.keys.begin(), s.keys.end());
+      if (sorted) detail::radix_sort(s.keys, s.tmp);
       f(u.views[k], s.keys);
     }
     return s.rays.size();
@@ -340,7 +342,7 @@ struct ViewpointScorer::Impl {
       l.clear();
       l.reserve(keys.size());
       for (PackedKey p : keys) l.push_back(key_to_id.find(p));
-      std::sort(l.begin(), l.end());
+      if (!std::is_sorted(l.begin(), l.end())) std::sort(l.begin(), l.end());
       l.shrink_to_fit();
     }
   }
@@ -366,7 +368,7 @@ struct ViewpointScorer::Impl {
     tbb::enumerable_thread_specific<Scratch> scratch;
     parallel(which.size(), [&](std::size_t k) {
       progress.throw_if_cancelled();
-      unit_rays[k] = cast_unit(units[which[k]], scratch.local(), [&](std::size_t vi, const std::vector<PackedKey>& keys) {
+      unit_rays[k] = cast_unit(units[which[k]], scratch.local(), true, [&](std::size_t vi, const std::vector<PackedKey>& keys) {
         per_unit[k].emplace_back(vi, keys);
       });
     });
@@ -414,7 +416,7 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
     for (const Unit& u : m.units) {
       if (std::find(u.views.begin(), u.views.end(), viewpoint_index) == u.views.end()) continue;
       Scratch s;
-      m.cast_unit(u, s, [&](std::size_t vi, const std::vector<PackedKey>& k) {
+      m.cast_unit(u, s, true, [&](std::size_t vi, const std::vector<PackedKey>& k) {
         if (vi == viewpoint_index) keys = k;
       });
       break;
@@ -437,11 +439,23 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   m.key_to_id = KeyTable(16);
   m.id_keys.clear();
   m.lists.assign(m.views.size(), {});
-  // Ids in key order over the union, so that lists are compact and windows narrow.
+  // Ids in key order over the union of the visible voxels: lists sorted by key are then sorted
+  // by id, and the ids of a region's voxels form a narrow window.
+  KeyTable seen(1 << 16);
   std::vector<PackedKey> all_keys;
-  for (const auto& [vi, keys] : fresh) all_keys.insert(all_keys.end(), keys.begin(), keys.end());
-  sort_unique(all_keys);
+  for (const auto& [vi, keys] : fresh)
+    for (PackedKey p : keys)
+      if (!seen.contains(p)) {
+        seen.insert(p, 0);
+        all_keys.push_back(p);
+      }
+  std::vector<PackedKey> tmp;
+  detail::radix_sort(all_keys, tmp);
   m.key_to_id = KeyTable(all_keys.size());
+  for (PackedKey p : all_keys) {
+    m.key_to_id.insert(p, static_cast<std::uint32_t>(m.id_keys.size()));
+    m.id_keys.push_back(p);
+  }
   m.store_lists(fresh);
   m.indexed = true;
   m.index_stats = {};
@@ -584,7 +598,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
       tbb::enumerable_thread_specific<Scratch> scratch;
       m.parallel(which.size(), [&](std::size_t k) {
         progress.throw_if_cancelled();
-        unit_rays[k] = m.cast_unit(m.units[which[k]], scratch.local(), [&](std::size_t vi, const std::vector<PackedKey>& keys) {
+        unit_rays[k] = m.cast_unit(m.units[which[k]], scratch.local(), false, [&](std::size_t vi, const std::vector<PackedKey>& keys) {
           std::int64_t s = 0;
           std::size_t c = 0;
           for (PackedKey p : keys) {

@@ -110,6 +110,24 @@ private:
   std::size_t size_ = 0;
 };
 
+/// Sorts packed keys ascending (LSD radix sort on the 48 key bits, 8 bits per pass, passes
+/// where every key has the same digit skipped); `tmp` is scratch space.
+inline void radix_sort(std::vector<PackedKey>& keys, std::vector<PackedKey>& tmp) {
+  if (keys.size() < 64) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  tmp.resize(keys.size());
+  for (int shift = 0; shift < 48; shift += 8) {
+    std::size_t count[257] = {};
+    for (PackedKey k : keys) ++count[((k >> shift) & 0xFF) + 1];
+    if (count[((keys[0] >> shift) & 0xFF) + 1] == keys.size()) continue;  // all the same digit
+    for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+    for (PackedKey k : keys) tmp[count[(k >> shift) & 0xFF]++] = k;
+    keys.swap(tmp);
+  }
+}
+
 /// A reusable set of packed keys for de-duplicating one viewpoint's hits: begin() empties it in
 /// O(1) (generation stamps), insert() reports whether the key is new.
 class SeenSet {
