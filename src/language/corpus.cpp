@@ -22,7 +22,8 @@ std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const st
   std::vector<CorpusEntry> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     const auto& e = j[i];
-    const std::string at = "[" + std::to_string(i) + "]";
+    std::string at = "[";  // (appends: GCC 12 warns falsely on "[" + to_string(i))
+    at.append(std::to_string(i)).append("]");
     if (!e.is_object()) throw FormatError(name, at, "must be an object");
     for (auto it = e.begin(); it != e.end(); ++it)
       if (it.key() != "q" && it.key() != "valid" && it.key() != "expect" && it.key() != "tense" && it.key() != "note")

@@ -21,7 +21,10 @@ language::CorpusEvaluation evaluate(const std::filesystem::path& kb_dir, const s
 
 void require_quality(const language::CorpusEvaluation& ev, std::size_t min_questions) {
   std::string misses;
-  for (const auto& m : ev.misses) misses += "[" + std::to_string(m.index) + "] " + m.question + " -> " + m.what + "\n";
+  for (const auto& m : ev.misses) {
+    misses.append("[").append(std::to_string(m.index)).append("] ").append(m.question);
+    misses.append(" -> ").append(m.what).append("\n");
+  }
   INFO(language::format_evaluation(ev) << misses);
   REQUIRE(ev.questions >= min_questions);
   CHECK(ev.accuracy() >= 0.95);
