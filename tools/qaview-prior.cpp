@@ -27,7 +27,7 @@ int prior_main(int argc, char** argv) {
   std::string world_path, out;
   std::uint64_t seed = 0;
   options.add_options()("help,h", "show this help")("world", po::value(&world_path)->required(),
-                                                     "the world manifest (world.yaml)")(
+                                                    "the world manifest (world.yaml)")(
       "out", po::value(&out)->required(), "the OctoMap to write: .bt (binary) or .ot (full), replaced atomically")(
       "seed", po::value(&seed)->default_value(0), "seed of the object size/height samples");
   po::variables_map vm;

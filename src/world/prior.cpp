@@ -1,8 +1,8 @@
 #include "qaview/world/prior.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <random>
@@ -194,7 +194,7 @@ std::uint16_t compact3(std::uint64_t a) {
 /// inside; the octree's voxel grid is anchored at the origin), then sets them occupied in octree
 /// (Morton) order, so that consecutive insertions share their path from the root.
 class VoxelWriter {
-public:
+ public:
   explicit VoxelWriter(octomap::OcTree& tree) : tree_(tree), res_(tree.getResolution()) {}
 
   /// Key range [lo, hi) of voxels whose centre coordinate lies in [a, b), clipped to the octree.
@@ -231,7 +231,7 @@ public:
     codes_.clear();
   }
 
-private:
+ private:
   static constexpr double kKeyOffset = 32768.0;  // key of the voxel [0, res) on each axis
   octomap::OcTree& tree_;
   double res_;
@@ -266,9 +266,15 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
       if (s.kind != kind) continue;
       double h = 0.0;
       switch (kind) {
-        case StructureKind::Wall: h = s.height_m.value_or(options.wall_height_m); break;
-        case StructureKind::Window: h = s.height_m.value_or(options.window_height_m); break;
-        default: h = s.open ? options.open_door_height_m : s.height_m.value_or(options.closed_door_height_m); break;
+        case StructureKind::Wall:
+          h = s.height_m.value_or(options.wall_height_m);
+          break;
+        case StructureKind::Window:
+          h = s.height_m.value_or(options.window_height_m);
+          break;
+        default:
+          h = s.open ? options.open_door_height_m : s.height_m.value_or(options.closed_door_height_m);
+          break;
       }
       for (const Eigen::Vector2i& c : structure_cells(grid, s)) {
         double& t = top[grid.index(c.x(), c.y())];

@@ -100,8 +100,9 @@ Header parse_header(std::string_view bytes, const std::string& file) {
   } else if (line == kFullFirstLine) {
     h.binary = false;
   } else {
-    throw FormatError(file, "line 1",
-                      std::string("not an OctoMap file (expected '") + kBinaryFirstLine + "' or '" + kFullFirstLine + "')");
+    throw FormatError(
+        file, "line 1",
+        std::string("not an OctoMap file (expected '") + kBinaryFirstLine + "' or '" + kFullFirstLine + "')");
   }
   bool have_size = false, have_res = false;
   while (true) {
@@ -143,12 +144,14 @@ Header parse_header(std::string_view bytes, const std::string& file) {
 
 /// What a walk over a node stream found.
 struct StreamStats {
-  std::size_t nodes = 0;               ///< nodes, root included
-  std::uint64_t occupied_voxels = 0;   ///< finest voxels covered by occupied leaves (< 2^49)
+  std::size_t nodes = 0;              ///< nodes, root included
+  std::uint64_t occupied_voxels = 0;  ///< finest voxels covered by occupied leaves (< 2^49)
 };
 
 /// Finest voxels covered by a leaf at `depth`.
-std::uint64_t voxels_at(unsigned depth) { return std::uint64_t{1} << (3 * (kTreeDepth - depth)); }
+std::uint64_t voxels_at(unsigned depth) {
+  return std::uint64_t{1} << (3 * (kTreeDepth - depth));
+}
 
 /// Walks a .bt node stream (2 bytes of child codes per inner node, depth first) without building
 /// anything. An inner node (code 11) must have children.
@@ -186,8 +189,7 @@ void walk_full(std::string_view bytes, std::size_t& pos, unsigned depth, const s
     throw FormatError(file, "data", "truncated node stream at byte " + std::to_string(pos));
   float value = 0.0f;
   std::memcpy(&value, bytes.data() + pos, sizeof(float));
-  if (!std::isfinite(value))
-    throw FormatError(file, "data", "non-finite log-odds at byte " + std::to_string(pos));
+  if (!std::isfinite(value)) throw FormatError(file, "data", "non-finite log-odds at byte " + std::to_string(pos));
   const std::bitset<8> children(static_cast<unsigned char>(bytes[pos + sizeof(float)]));
   pos += sizeof(float) + 1;
   ++s.nodes;
@@ -238,7 +240,8 @@ void write_full_node(std::ostream& out, const octomap::OcTree& tree, const octom
 
 std::string lower_extension(const std::filesystem::path& path) {
   auto ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -254,7 +257,8 @@ std::string format_resolution(double r) {
 
 VoxelMap::VoxelMap(double resolution) {
   if (!std::isfinite(resolution) || resolution <= 0.0)
-    throw InvalidArgument("VoxelMap::resolution", "must be a finite number > 0 (got " + std::to_string(resolution) + ")");
+    throw InvalidArgument("VoxelMap::resolution",
+                          "must be a finite number > 0 (got " + std::to_string(resolution) + ")");
   tree_ = std::make_unique<octomap::OcTree>(resolution);
 }
 
@@ -336,7 +340,9 @@ void VoxelMap::save(const std::filesystem::path& path) const {
   });
 }
 
-double VoxelMap::resolution() const noexcept { return tree_->getResolution(); }
+double VoxelMap::resolution() const noexcept {
+  return tree_->getResolution();
+}
 
 Eigen::Vector3d VoxelMap::center(const octomap::OcTreeKey& key) const noexcept {
   return {tree_->keyToCoord(key[0]), tree_->keyToCoord(key[1]), tree_->keyToCoord(key[2])};

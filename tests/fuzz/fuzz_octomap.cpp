@@ -4,6 +4,7 @@
 // escape; a parsed map must respect the limit, iterating its occupied voxels must agree with
 // occupied_count(), and it must survive a save to its format and a parse of the result.
 
+#include <unistd.h>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -13,7 +14,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <unistd.h>
 
 #include "qaview/core/error.hpp"
 #include "qaview/world/voxel_map.hpp"

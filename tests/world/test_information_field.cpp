@@ -53,10 +53,10 @@ TEST_CASE("information field: explicit target cells spread over each column", "[
   const MapGeometry g = grid(4, 2, 0.05);
   const Location l = square("l", 0.0, 0.0, 0.1, 0.1);
   VoxelMap m(0.05);
-  column(m, 0.025, 0.025, 40);      // cell (0, 0): a 2 m wall
-  column(m, 0.075, 0.025, 10);      // cell (1, 0)
-  column(m, 0.025, 0.075, 1, 1.0);  // cell (0, 1): one voxel, but t has no mass there
-  column(m, 0.125, 0.025, 5);       // cell (2, 0): outside l
+  column(m, 0.025, 0.025, 40);                   // cell (0, 0): a 2 m wall
+  column(m, 0.075, 0.025, 10);                   // cell (1, 0)
+  column(m, 0.025, 0.075, 1, 1.0);               // cell (0, 1): one voxel, but t has no mass there
+  column(m, 0.125, 0.025, 5);                    // cell (2, 0): outside l
   m.set_occupied(V3(0.075, 0.075, 0.5), false);  // cell (1, 1): free only
   std::vector<double> t(g.size(), 0.0);
   t[g.index(0, 0)] = 0.2;

@@ -218,10 +218,10 @@ TEST_CASE("prior: which Point targets become objects", "[prior]") {
     s.targets.push_back(t);
   };
   // Each box is 2 × 2 voxels wide (side 0.1 m, centred off the voxel grid) and 2 voxels high.
-  point("food", V2(0.03, 0.23));     // its class: z [0.2, 0.3)
-  point("umbrella", V2(0.18, 0.23)); // no class: `default`, z [0, 0.1)
-  point("person", V2(0.18, 0.08));   // people are not objects
-  point("busy", V2(0.08, 0.08));     // a state, once the knowledge base says so
+  point("food", V2(0.03, 0.23));      // its class: z [0.2, 0.3)
+  point("umbrella", V2(0.18, 0.23));  // no class: `default`, z [0, 0.1)
+  point("person", V2(0.18, 0.08));    // people are not objects
+  point("busy", V2(0.08, 0.08));      // a state, once the knowledge base says so
   double bottom = 0;
   const VoxelMap with_busy = build_prior(tiny_map(), s, o);
   CHECK(column(with_busy, 0, 4, &bottom) == 2);

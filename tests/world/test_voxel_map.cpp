@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <set>
 #include <tuple>
@@ -17,11 +17,11 @@
 #include "qaview/world/voxel_map.hpp"
 #include "test_support.hpp"
 
+using Catch::Matchers::Contains;
 using qaview::world::Box3;
 using qaview::world::VoxelMap;
 using qaview::world::VoxelState;
 using qaview::world::VoxelUpdate;
-using Catch::Matchers::Contains;
 using V = Eigen::Vector3d;
 
 namespace {
@@ -190,7 +190,8 @@ TEST_CASE("VoxelMap refuses garbage, empty, truncated and missing files", "[voxe
   CHECK(VoxelMap::load(dir / "good.ot", 10).occupied_count() == 10);
   CHECK_THROWS_WITH(VoxelMap::load(dir / "good.ot", 9), Contains("more than the limit 9"));
   // A root without children (octomap writes one for a tree emptied by deletions) is an empty map.
-  spit(dir / "root-only.bt", "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.05\ndata\n" + std::string(2, '\0'));
+  spit(dir / "root-only.bt",
+       "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.05\ndata\n" + std::string(2, '\0'));
   CHECK(VoxelMap::load(dir / "root-only.bt").bounds().empty());
   // parse() reads the same bytes from memory.
   CHECK(VoxelMap::parse(bt, "mem.bt").occupied_count() == 10);
@@ -242,8 +243,7 @@ TEST_CASE("VoxelMap insert_point_cloud reports the changed voxels", "[voxel_map]
   CHECK(m.state(V(0.25, 0.05, 0.05)) == VoxelState::Occupied);
 
   // Two points along -y, one beyond the 0.5 m max range: only free space up to the range.
-  const VoxelUpdate ranged =
-      m.insert_point_cloud({V(0.05, -0.25, 0.05), V(0.05, -1.05, 0.05)}, origin, 0.5);
+  const VoxelUpdate ranged = m.insert_point_cloud({V(0.05, -0.25, 0.05), V(0.05, -1.05, 0.05)}, origin, 0.5);
   // Near ray: voxels y ∈ [-0.1,0), [-0.2,-0.1) free, [-0.3,-0.2) occupied (the origin voxel is
   // already free). Far ray, cut at y = -0.45: voxels down to [-0.4,-0.3) free; [-0.3,-0.2) stays
   // occupied because end points win over free cells.
@@ -280,7 +280,8 @@ TEST_CASE("VoxelMap for_each_occupied expands pruned leaves", "[voxel_map]") {
   m.set_occupied(V(3.05, 0.05, 0.05), false);  // free voxels are not visited
   m.octree().prune();
   unsigned min_depth = 16;
-  for (auto it = m.octree().begin_leafs(); it != m.octree().end_leafs(); ++it) min_depth = std::min(min_depth, it.getDepth());
+  for (auto it = m.octree().begin_leafs(); it != m.octree().end_leafs(); ++it)
+    min_depth = std::min(min_depth, it.getDepth());
   REQUIRE(min_depth == 14);
 
   CHECK(occupied_keys(m) == expected);

@@ -18,12 +18,12 @@ namespace qaview::world {
 /// independently per object and clamped: heights and elevations to >= 0, sizes to >= one voxel;
 /// an object spans [elevation, max(height, elevation + one voxel)] above the floor.
 struct ObjectClassPrior {
-  double height_mean_m = 0.75;   ///< top of the object above the floor
-  double height_sigma_m = 0.05;
-  double size_mean_m = 0.5;      ///< side of the object's square footprint (Point targets)
-  double size_sigma_m = 0.1;
-  double elevation_mean_m = 0.0; ///< bottom of the object above the floor
-  double elevation_sigma_m = 0.0;
+  double height_mean_m = 0.75;     ///< top of the object above the floor
+  double height_sigma_m = 0.05;    ///< its standard deviation
+  double size_mean_m = 0.5;        ///< side of the object's square footprint (Point targets)
+  double size_sigma_m = 0.1;       ///< its standard deviation
+  double elevation_mean_m = 0.0;   ///< bottom of the object above the floor
+  double elevation_sigma_m = 0.0;  ///< its standard deviation
 };
 
 /// Options of build_prior(). Defaults are the paper's.
@@ -47,13 +47,13 @@ struct PriorOptions {
   double floor_z_m = 0.0;             ///< z of the floor
   double resolution_m = 0.05;         ///< voxel side of the built M3D, metres
   /// Per-class Gaussians for furniture and object targets; `default` is used for unknown classes.
-  /// The defaults are documented in prior.cpp (desk, table, chair, shelf, whiteboard, sofa,
+  /// The defaults are documented in prior.cpp and the README, "3D prior" (desk, table, chair, shelf, whiteboard, sofa,
   /// counter, printer, fridge, stapler, food, mail, package, laptop, default).
   std::map<std::string, ObjectClassPrior> classes = default_object_classes();
   /// Point-target symbols that are not objects and stay out of the prior (see
   /// add_non_object_targets() to take them from a knowledge base).
   std::set<std::string> non_object_targets = {"person", "people", "any"};
-  std::uint64_t seed = 0;             ///< seed of the size/height samples (std::mt19937_64; deterministic)
+  std::uint64_t seed = 0;  ///< seed of the size/height samples (std::mt19937_64; deterministic)
 
   /// The documented default class table.
   static std::map<std::string, ObjectClassPrior> default_object_classes();
