@@ -176,8 +176,9 @@ QuestionParser::Impl::Impl(const world::KnowledgeBase& kb, ParserOptions opts) :
   std::set<std::string> target_names;
   for (const auto& t : targets)
     for (const auto& n : t.names) target_names.insert(n.joined);
-  for (const auto& [phrase, synonym] : detail::kStateSynonyms) {
-    const Name extra = detail::make_name(std::string(phrase));
+  for (const auto& pair : detail::kStateSynonyms) {
+    const std::string_view synonym = pair.second;  // (not a structured binding: captured below)
+    const Name extra = detail::make_name(std::string(pair.first));
     if (target_names.contains(extra.joined)) continue;
     for (auto& t : targets) {
       if (t.kind != world::TargetKind::State) continue;
