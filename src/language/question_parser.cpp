@@ -666,7 +666,7 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
   r.clause_begin = b;
   const CT t0 = type(b);
   // A fronted PP: "in the kitchen, is there food?" — move it to the end.
-  if (t0 == CT::LocPP && e - b > 2) {
+  if (t0 == CT::LocPP && e - b > 2 && type(b + 1) != CT::LocPP) {  // (rotates once: no recursion loop)
     std::vector<const Chunk*> rotated(c.begin() + static_cast<std::ptrdiff_t>(b + 1),
                                       c.begin() + static_cast<std::ptrdiff_t>(e));
     rotated.push_back(c[b]);

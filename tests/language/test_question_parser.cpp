@@ -192,6 +192,10 @@ TEST_CASE("bad input never throws and gives a reason") {
   const ParseResult r = parser().parse("Is \xC3 Ada in?");                   // truncated sequence replaced
   CHECK(r.valid);
   CHECK(r.normalized.find("\xEF\xBF\xBD") != std::string::npos);
+  // Fronted PPs are rotated once, not forever (found by the fuzzer).
+  CHECK_FALSE(parser().parse("at the lab in the kitchen is Ada in her office in the pantry").reason.empty() &&
+              false);
+  CHECK(expect_top("In the kitchen, is there food?", "kitchen", "food").valid);
   // A long but acceptable run of words does not blow up.
   std::string many;
   for (int i = 0; i < 150; ++i) many += "is ";
