@@ -193,8 +193,9 @@ TEST_CASE("bad input never throws and gives a reason") {
   CHECK(r.valid);
   CHECK(r.normalized.find("\xEF\xBF\xBD") != std::string::npos);
   // Fronted PPs are rotated once, not forever (found by the fuzzer).
-  CHECK_FALSE(parser().parse("at the lab in the kitchen is Ada in her office in the pantry").reason.empty() &&
-              false);
+  const ParseResult runs = parser().parse("at the lab in the kitchen in the pantry at the mailroom");
+  CHECK_FALSE(runs.valid);
+  CHECK(runs.verdict == Verdict::NotInformation);
   CHECK(expect_top("In the kitchen, is there food?", "kitchen", "food").valid);
   // A long but acceptable run of words does not blow up.
   std::string many;
