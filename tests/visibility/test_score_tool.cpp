@@ -2,6 +2,8 @@
 // output file on failure.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
