@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     po::variables_map vm;
     if (!tools::parse_command_line(argc, argv, desc, vm)) return tools::kOk;
     const world::World w = world::load_world(world_path);
-    const world::VoxelMap prior = world::build_prior(w.map, w.semantics, prior_options);
+    const world::VoxelMap prior = world::build_prior(w, prior_options);
     print_summary(std::cout, w, prior);
     if (!png.empty()) {
       const render::MapView view(w.map.geometry(), png_scale);

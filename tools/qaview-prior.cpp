@@ -36,8 +36,7 @@ int prior_main(int argc, char** argv) {
   const World world = load_world(world_path);
   PriorOptions prior;
   prior.seed = seed;
-  add_non_object_targets(prior, world.knowledge);  // only targets of kind `object` become objects
-  const VoxelMap voxels = build_prior(world.map, world.semantics, prior);
+  const VoxelMap voxels = build_prior(world, prior);  // only targets of kind `object` become objects
   voxels.save(out);
 
   const Box3 b = voxels.bounds();

@@ -115,7 +115,7 @@ int score_main(int argc, char** argv) {
   else if (w->manifest.octomap)
     voxels = world::VoxelMap::load(*w->manifest.octomap);
   else
-    voxels = world::build_prior(w->map, w->semantics);
+    voxels = world::build_prior(*w);
   // M2D (picture, columns of the field).
   world::OccupancyMap map;
   if (!map_path.empty())

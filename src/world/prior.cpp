@@ -245,6 +245,11 @@ void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledg
     if (t.kind != TargetKind::Object) options.non_object_targets.insert(t.symbol);
 }
 
+VoxelMap build_prior(const World& world, PriorOptions options) {
+  add_non_object_targets(options, world.knowledge);
+  return build_prior(world.map, world.semantics, options);
+}
+
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
   if (const auto reason = options.validate(); !reason.empty()) {
     const auto colon = reason.find(": ");

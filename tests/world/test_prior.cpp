@@ -241,6 +241,13 @@ TEST_CASE("prior: which Point targets become objects", "[prior]") {
   const VoxelMap without_busy = build_prior(tiny_map(), s, o);
   CHECK(column(without_busy, 2, 2) == 0);
   CHECK(without_busy.occupied_count() == 80 + 8 + 8);
+
+  // The World overload applies the knowledge base's kinds by itself.
+  o.non_object_targets = PriorOptions{}.non_object_targets;
+  const World world{WorldManifest{}, tiny_map(), s, KnowledgeBase::from_contents(kb)};
+  const VoxelMap from_world = build_prior(world, o);
+  CHECK(column(from_world, 2, 2) == 0);
+  CHECK(from_world.occupied_count() == without_busy.occupied_count());
 }
 
 TEST_CASE("prior: deterministic for a seed, different across seeds", "[prior]") {

@@ -11,6 +11,7 @@
 #include "qaview/world/occupancy_map.hpp"
 #include "qaview/world/semantic_map.hpp"
 #include "qaview/world/voxel_map.hpp"
+#include "qaview/world/world.hpp"
 
 namespace qaview::world {
 
@@ -72,5 +73,9 @@ void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledg
 /// deterministic for a given options.seed. The tree is pruned. Throws InvalidArgument on invalid
 /// options.
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options = {});
+
+/// Builds M3D from a loaded world: as above, with the knowledge base's person and state targets
+/// excluded from the objects (add_non_object_targets()), which is what a world's prior should be.
+VoxelMap build_prior(const World& world, PriorOptions options = {});
 
 }  // namespace qaview::world
