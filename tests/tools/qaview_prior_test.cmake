@@ -4,6 +4,7 @@
 # exit codes of usage and input errors (no file left behind).
 # Arguments: -DQAVIEW_PRIOR=<tool> -DQAVIEW_KB=<qaview-kb> -DWORK_DIR=<scratch folder, recreated>
 cmake_minimum_required(VERSION 3.16)
+include("${CMAKE_CURRENT_LIST_DIR}/../support/tool_test.cmake")
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
 
@@ -28,23 +29,8 @@ if(NOT rc EQUAL 0)
 endif()
 file(WRITE "${WORK_DIR}/world.yaml" "map: tiny.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\n")
 
-function(run_tool expected)
-  execute_process(COMMAND "${QAVIEW_PRIOR}" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr)
-  if(NOT rc STREQUAL "${expected}")
-    message(FATAL_ERROR "qaview-prior ${ARGN}: exit code ${rc}, expected ${expected}\nstdout:\n${stdout}\nstderr:\n${stderr}")
-  endif()
-  set(out "${stdout}" PARENT_SCOPE)
-  set(err "${stderr}" PARENT_SCOPE)
-endfunction()
-
-function(expect_matches text regex)
-  if(NOT text MATCHES "${regex}")
-    message(FATAL_ERROR "expected to match '${regex}':\n${text}")
-  endif()
-endfunction()
-
 # Walls, door and a desk: 280 voxels + 4 desk columns of 0.75 ± 0.03 m (12..18 voxels each).
-run_tool(0 --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/a.bt" --seed 3)
+qaview_run(0 "${QAVIEW_PRIOR}" --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/a.bt" --seed 3)
 expect_matches("${out}" "^wrote [^\n]*a.bt: ([0-9]+) occupied voxels of 0.05 m, bounds x \\[0.00, 0.25\\] y \\[0.00, 0.25\\] z \\[0.00, 2.00\\] m\n$")
 string(REGEX MATCH "([0-9]+) occupied" count "${out}")
 set(count "${CMAKE_MATCH_1}")
@@ -56,20 +42,20 @@ if(NOT rest EQUAL 0 OR per_column LESS 12 OR per_column GREATER 18)
 endif()
 
 # The same seed writes the same file; .ot works too.
-run_tool(0 --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/b.bt" --seed 3)
+qaview_run(0 "${QAVIEW_PRIOR}" --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/b.bt" --seed 3)
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK_DIR}/a.bt" "${WORK_DIR}/b.bt" RESULT_VARIABLE same)
 if(NOT same EQUAL 0)
   message(FATAL_ERROR "the same seed gave different files")
 endif()
-run_tool(0 --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/a.ot" --seed 3)
+qaview_run(0 "${QAVIEW_PRIOR}" --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/a.ot" --seed 3)
 expect_matches("${out}" "a.ot: ${count} occupied voxels")
 
 # Errors: missing option (2), bad extension and missing world (1), and no output file.
-run_tool(2 --out "${WORK_DIR}/c.bt")
-run_tool(2 --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/c.bt" --seed minus-one)
-run_tool(1 --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/c.txt")
+qaview_run(2 "${QAVIEW_PRIOR}" --out "${WORK_DIR}/c.bt")
+qaview_run(2 "${QAVIEW_PRIOR}" --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/c.bt" --seed minus-one)
+qaview_run(1 "${QAVIEW_PRIOR}" --world "${WORK_DIR}/world.yaml" --out "${WORK_DIR}/c.txt")
 expect_matches("${err}" "extension must be .bt or .ot")
-run_tool(1 --world "${WORK_DIR}/missing.yaml" --out "${WORK_DIR}/c.bt")
+qaview_run(1 "${QAVIEW_PRIOR}" --world "${WORK_DIR}/missing.yaml" --out "${WORK_DIR}/c.bt")
 expect_matches("${err}" "missing.yaml")
 foreach(f c.bt c.txt)
   if(EXISTS "${WORK_DIR}/${f}")
