@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_support.hpp"
 #include "naive_sampler.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/topology/topomap_builder.hpp"
@@ -33,18 +34,13 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace qaview;
-using clock_type = std::chrono::steady_clock;
+using clock_type = bench::Clock;
 
 namespace {
 
-double since(clock_type::time_point t) { return std::chrono::duration<double>(clock_type::now() - t).count(); }
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? 0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::cpu_now;
+using bench::median;
+using bench::since;
 
 json stats_json(const topology::TopologyStats& s) {
   return {{"places", s.places},
@@ -103,12 +99,8 @@ int main(int argc, char** argv) {
   }
   json out;
   std::printf("qaview topology benchmark (%u hardware threads; load average at start: ", std::thread::hardware_concurrency());
-  if (std::ifstream la("/proc/loadavg"); la) {
-    std::string l1;
-    la >> l1;
-    std::printf("%s", l1.c_str());
-    out["load_average_1min_at_start"] = std::atof(l1.c_str());
-  }
+  out["load_average_1min_at_start"] = bench::load_average();
+  std::printf("%.2f", bench::load_average());
   std::printf(")\n\n");
 
   const fs::path map_yaml = data / "real-floor4.yaml";

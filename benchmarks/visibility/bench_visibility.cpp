@@ -17,6 +17,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "bench_support.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/topology/topological_map.hpp"
 #include "qaview/visibility/camera_rays.hpp"
@@ -36,27 +37,14 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace qaview;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
 
 namespace {
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
-
-double load_average() {
-  double l[3] = {0, 0, 0};
-  return getloadavg(l, 3) > 0 ? l[0] : -1;
-}
+using bench::load_average;
+using bench::median;
+using bench::peak_rss_mb;
+using bench::since;
 
 /// Casts every viewpoint's camera rays with `caster` on `threads` threads (0 = all); returns seconds.
 double cast_all(const visibility::RayCaster& caster, const std::vector<topology::Viewpoint>& views,
