@@ -69,6 +69,6 @@ int main(int argc, char** argv) {
         std::cout << "  " << std::fixed << std::setprecision(3) << d.score << "  (" << d.location << ", " << d.target
                   << ")\n";
     }
-    return r.valid ? tools::kOk : 3;
+    return r.valid ? tools::kOk : tools::kNotAQuestion;
   });
 }

@@ -1,11 +1,12 @@
 // qaview-score: score the viewpoints of a saved map for a descriptor (location, target).
 //
-//   qaview-score --world W.yaml --location L [--target T] [--topomap T.yaml] [--top K]
+//   qaview-score --world W.yaml (--location L [--target T] | --question "Q") [--topomap T.yaml] [--top K]
 //                [--json OUT.json] [--png OUT.png] [--panoramic] [--backend embree|octomap]
 //   qaview-score --octomap M.bt --region REGION.yaml|REGION.geojson --topomap T.yaml [--map M2D.yaml] ...
 //
 // Exit codes: 0 = scored (including "all scores are 0" statuses, said on stderr), 1 = error or no
-// usable viewpoint (nothing written), 2 = bad usage.
+// usable viewpoint (nothing written), 2 = bad usage, 3 = --question is not a question one viewpoint
+// can answer (nothing written).
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -17,6 +18,7 @@
 
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/language/question_parser.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/topology/topological_map.hpp"
 #include "qaview/topology/topomap_builder.hpp"
@@ -73,7 +75,8 @@ world::Location read_region(const fs::path& path, const std::string& location_id
 
 int score_main(int argc, char** argv) {
   po::options_description options("qaview-score: score the viewpoints of a saved map for a descriptor (location, target)");
-  std::string world_path, octomap_path, region_path, topomap_path, map_path, location, target, json_out, png_out, backend;
+  std::string world_path, octomap_path, region_path, topomap_path, map_path, location, target, json_out, png_out, backend,
+      question;
   int top = 10, threads = 0;
   bool panoramic = false, progress = false, ignore_unknown = true;
   options.add_options()("help,h", "show this help")
@@ -84,6 +87,7 @@ int score_main(int argc, char** argv) {
       ("topomap", po::value(&topomap_path), "topological map (YAML, or qaview JSON); default: the world's, else generated")
       ("location", po::value(&location), "location symbol l (with --world), or the region's id")
       ("target", po::value(&target)->default_value("any"), "target symbol t ('any' = uniform)")
+      ("question", po::value(&question), "a question (with --world): its best descriptor replaces --location/--target")
       ("top", po::value(&top)->default_value(10), "print the K best viewpoints")
       ("json", po::value(&json_out), "write every viewpoint's score, v*, timing and ray counts as JSON")
       ("png", po::value(&png_out), "write the picture: map, arrows coloured by score, v*'s field of view, region")
@@ -96,7 +100,11 @@ int score_main(int argc, char** argv) {
   if (!tools::parse_command_line(argc, argv, options, vm)) return tools::kOk;
   if (world_path.empty() && octomap_path.empty()) throw po::error("give --world or --octomap");
   if (world_path.empty() && region_path.empty()) throw po::error("--octomap needs --region");
-  if (!world_path.empty() && region_path.empty() && location.empty()) throw po::error("--world needs --location (or --region)");
+  if (!question.empty() && world_path.empty()) throw po::error("--question needs --world (its knowledge base)");
+  if (!question.empty() && (!location.empty() || !region_path.empty()))
+    throw po::error("--question replaces --location/--region: give one or the other");
+  if (!world_path.empty() && region_path.empty() && location.empty() && question.empty())
+    throw po::error("--world needs --location, --region or --question");
   if (top < 0) throw po::error("--top must be >= 0");
   if (backend != "embree" && backend != "octomap") throw po::error("--backend must be embree or octomap");
   const Progress report = tools::stderr_progress(tools::progress_wanted(progress));
@@ -107,6 +115,18 @@ int score_main(int argc, char** argv) {
   if (!world_path.empty()) {
     w = world::load_world(world_path);
     camera = w->manifest.camera;
+  }
+  if (!question.empty()) {
+    const auto parsed = language::QuestionParser(w->knowledge).parse(question);
+    if (!parsed.valid) {
+      std::cerr << "qaview-score: not a question one viewpoint can answer (" << language::to_string(parsed.verdict)
+                << "): " << parsed.reason << " (nothing written)\n";
+      return tools::kNotAQuestion;
+    }
+    location = parsed.descriptors.front().location;
+    target = parsed.descriptors.front().target;
+    std::cerr << "qaview-score: \"" << question << "\" -> (" << location << ", " << target << "), P = "
+              << parsed.descriptors.front().score << (parsed.retrospective() ? ", past tense" : "") << "\n";
   }
   // M3D.
   std::optional<world::VoxelMap> voxels;

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
@@ -12,6 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "qaview/topology/topological_map.hpp"
+#include "qaview/world/knowledge_base.hpp"
+#include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/semantic_map.hpp"
 #include "scenes.hpp"
 #include "test_support.hpp"
 
@@ -122,4 +126,75 @@ TEST_CASE("qaview-score: statuses, errors and exit codes, nothing half-written")
   CHECK(run("--octomap " + empty.string() + " --region " + f.region.string() + " --topomap " + f.topomap.string() +
             outputs) == 1);
   CHECK_FALSE(fs::exists(json));
+}
+
+namespace {
+
+// A world of two rooms, a wall at x = 2 m with a door |y| < 0.5 m, and Anna Kim's office (the back
+// room, x > 2.1 m) with a person prior in it; the Files scene's places stand in the front room.
+fs::path write_two_room_world(const fs::path& dir) {
+  world::MapGeometry g;
+  g.width = 120;
+  g.height = 60;
+  g.resolution = 0.05;
+  g.origin = {-1.5, -1.5};
+  world::OccupancyMap map(g, world::kFreeValue);
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const Eigen::Vector2d c = g.cell_center(cx, cy);
+      const bool border = cx == 0 || cy == 0 || cx == g.width - 1 || cy == g.height - 1;
+      const bool wall = c.x() > 2.0 && c.x() < 2.1 && std::abs(c.y()) > 0.5;
+      if (border || wall) map.set_value(cx, cy, world::kOccupiedValue);
+    }
+  world::save_occupancy_map(map, dir / "map.yaml");
+  world::SemanticMap semantics;
+  world::Location back;
+  back.id = "backroom";
+  back.names = {"back room"};
+  back.category = "office";
+  back.area = {world::Polygon{{{2.1, -1.5}, {4.5, -1.5}, {4.5, 1.5}, {2.1, 1.5}}, {}}};  // its walls included
+  semantics.locations.push_back(back);
+  world::TargetPrior person;
+  person.target = "person";
+  person.point = Eigen::Vector2d(3.5, 0.0);
+  person.sigma_m = 0.4;
+  semantics.targets.push_back(person);
+  world::save_semantic_map(semantics, dir / "map.geojson");
+  world::KnowledgeBaseContents kb;
+  kb.locations = {{"backroom", "office", {"back room"}}};
+  kb.targets = {{"person", world::TargetKind::Person, {"person", "someone"}}};
+  kb.people = {{"Anna Kim", {"Anna"}, "backroom"}};
+  world::write_knowledge_base(kb, dir / "kb.sqlite");
+  std::ofstream(dir / "world.yaml") << "map: map.yaml\nsemantics: map.geojson\nknowledge: kb.sqlite\n";
+  return dir / "world.yaml";
+}
+
+}  // namespace
+
+TEST_CASE("qaview-score --question scores the parsed descriptor, and a non-question writes nothing") {
+  if (!tool_built()) return;
+  Files f;
+  const auto world_yaml = write_two_room_world(f.dir.path());
+  const auto json = f.dir / "q.json";
+  const std::string common = " --world " + world_yaml.string() + " --topomap " + f.topomap.string() + " --json " +
+                             json.string();
+  REQUIRE(run(common + " --question \"Is Anna Kim in her office?\"") == 0);
+  const auto j = read_json(json);
+  CHECK(j["location"] == "backroom");
+  CHECK(j["target"] == "person");
+  CHECK(j["status"] == "ok");
+  // The back room lies towards +x: the best view faces it, and views facing -x see none of it.
+  CHECK(std::cos(j["best"]["theta"].get<double>()) > 0.5);
+  int facing_away = 0;
+  for (const auto& v : j["viewpoints"])
+    if (std::cos(v["theta"].get<double>()) < -0.9) {
+      ++facing_away;
+      CHECK(v["score"].get<double>() == 0.0);
+    }
+  CHECK(facing_away == 2);
+  fs::remove(json);
+  CHECK(run(common + " --question \"Where is Anna Kim?\"") == 3);
+  CHECK_FALSE(fs::exists(json));
+  CHECK(run(common + " --question \"Is Anna in?\" --location backroom") == 2);
+  CHECK(run(" --octomap " + f.octomap.string() + " --question \"Is Anna in?\"") == 2);
 }

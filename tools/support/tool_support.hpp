@@ -11,7 +11,12 @@
 namespace qaview::tools {
 
 /// Exit codes shared by every tool.
-enum ExitCode : int { kOk = 0, kError = 1, kUsage = 2 };
+enum ExitCode : int {
+  kOk = 0,
+  kError = 1,
+  kUsage = 2,
+  kNotAQuestion = 3,  ///< the text is not a question one viewpoint can answer (qaview-parse, qaview-score)
+};
 
 /// Runs `body` and maps exceptions to exit codes: qaview::Error → 1 (message on stderr, prefixed
 /// with the tool name), bad options → 2 (with the usage hint), anything else → 1.
