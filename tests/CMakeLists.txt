@@ -16,7 +16,8 @@ function(qaview_add_test name)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
   qaview_set_warnings(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 600)
+  # --warn NoTests: a test whose name filter matches no case fails instead of passing silently.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endfunction()
 
 # qaview_add_real_data_test(<name> <sources>...): as above, on ../shared/data; every test case
@@ -28,7 +29,7 @@ function(qaview_add_real_data_test name)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
   qaview_set_warnings(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endfunction()
 
 # Every tests/<module>/test_<name>.cpp is a unit-test executable test_<module>_<name>, and every

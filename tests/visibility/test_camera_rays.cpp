@@ -37,7 +37,7 @@ TEST_CASE("default grid: 100 × 100 rays, edges included, in 4 × 4 tiles") {
   for (const auto& r : rays) CHECK(r.direction.norm() == Approx(1.0));
 }
 
-TEST_CASE("a single ray per axis looks straight ahead; pitch shifts rows") {
+TEST_CASE("a single ray per axis looks straight ahead, pitch shifts rows") {
   world::CameraParameters cam;
   cam.rays_h = 1;
   cam.rays_v = 1;

@@ -119,7 +119,7 @@ TEST_CASE("door open/closed: the score is the number of distinct back-wall voxel
   }
 }
 
-TEST_CASE("unreachable viewpoints score 0; unknown ids are rejected") {
+TEST_CASE("unreachable viewpoints score 0, unknown ids are rejected") {
   const auto tree = door_scene(false).tree();
   const auto field = back_wall_field(tree);
   ViewpointScorer scorer(tree, views_at({{0.013, 0.021}, {0.5, -0.3}}, 4), small_camera());

@@ -199,7 +199,7 @@ TEST_CASE("negate makes dark pixels free", "[occupancy_map]") {
 
 // ------------------------------------------------------------------ scale
 
-TEST_CASE("scale mode maps in-between shades linearly (nav2: rint(100 ratio); ROS 1: 99 ratio truncated)",
+TEST_CASE("scale mode maps in-between shades linearly (nav2: rint(100 ratio), ROS 1: 99 ratio truncated)",
           "[occupancy_map]") {
   TempDir dir;
   // occupied 0.65, free 0.2: ratio = (occ - 0.2) / 0.45.
@@ -225,7 +225,7 @@ TEST_CASE("scale mode maps in-between shades linearly (nav2: rint(100 ratio); RO
 
 // ------------------------------------------------------------------ raw
 
-TEST_CASE("raw mode keeps the pixel value (nav2: 0..100 else -1; ROS 1: the byte, negated, wrapped)",
+TEST_CASE("raw mode keeps the pixel value (nav2: 0..100 else -1, ROS 1: the byte, negated, wrapped)",
           "[occupancy_map]") {
   TempDir dir;
   const std::vector<int> px = {0, 37, 100, 101, 255, 205};

@@ -181,7 +181,7 @@ TEST_CASE("a Gaussian prior peaks at its cell, sums to 1 and falls off as exp(-d
   CHECK(at == Approx(1.0 / (z * z)));
 }
 
-TEST_CASE("priors mix by weight; polygons are uniform over their cells", "[rasterize][distribution]") {
+TEST_CASE("priors mix by weight, polygons are uniform over their cells", "[rasterize][distribution]") {
   const MapGeometry g = make_grid(40, 40, 0.5, Vector2d(0, 0));
   SemanticMap s;
   s.targets.push_back(gaussian("food", Vector2d(5.25, 5.25), 0.4, 3.0));
