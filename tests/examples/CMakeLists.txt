@@ -23,10 +23,10 @@ add_test(NAME examples_embed_installed
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_installed.cmake)
 set_tests_properties(examples_embed_installed PROPERTIES TIMEOUT 600)
 
-# The README's main job on the example building: generate it, then qaview-info with PNG and prior.
-if(TARGET qaview-make-building AND TARGET qaview-info)
+# The README's main job on the example building (cmake/scripts/main-job.sh), outputs checked.
+if(TARGET qaview-make-building AND TARGET qaview-info AND TARGET qaview-topomap AND TARGET qaview-parse AND TARGET qaview-score)
   add_test(NAME examples_main_job
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job.sh $<TARGET_FILE:qaview-make-building>
-            $<TARGET_FILE:qaview-info> ${CMAKE_CURRENT_BINARY_DIR}/main-job)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/main-job)
   set_tests_properties(examples_main_job PROPERTIES TIMEOUT 600)
 endif()

@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
-# The README's main job on the example building, as cmake/scripts/example.sh runs it:
-# main_job.sh <qaview-make-building> <qaview-info> <work dir>
+# The README's main job on the example building: runs cmake/scripts/main-job.sh (what
+# cmake/scripts/example.sh runs) and checks its outputs.
+# main_job.sh <project source dir> <build dir> <work dir>
 set -euo pipefail
-make_building=$1 info=$2 work=$3
+source_dir=$1 build=$2 work=$3
+make_building="$build/examples/qaview-make-building" info="$build/tools/qaview-info"
 rm -rf "$work"
-"$make_building" --out "$work/building" --seed 1
+bash "$source_dir/cmake/scripts/main-job.sh" "$build" "$work" "Is there food in the kitchen?"
 for f in floor.yaml floor.pgm floor.geojson knowledge.sqlite world.yaml truth.bt truth.json; do
   [[ -s "$work/building/$f" ]] || { echo "main_job: $f missing or empty" >&2; exit 1; }
 done
-"$info" --world "$work/building/world.yaml" --png "$work/world.png" --prior "$work/prior.bt" >"$work/summary.txt"
-cat "$work/summary.txt"
-[[ -s "$work/world.png" && -s "$work/prior.bt" ]] || { echo "main_job: world.png or prior.bt missing" >&2; exit 1; }
+for f in world.png prior.bt topomap.yaml topomap.png answer.json answer.png; do
+  [[ -s "$work/$f" ]] || { echo "main_job: $f missing or empty" >&2; exit 1; }
+done
+grep -q '"location": *"kitchen"' "$work/answer.json" || { echo "main_job: the answer is not about the kitchen" >&2; exit 1; }
+grep -q '"target": *"food"' "$work/answer.json" || { echo "main_job: the answer is not about food" >&2; exit 1; }
 grep -q "^locations  42 " "$work/summary.txt" || { echo "main_job: expected 42 locations" >&2; exit 1; }
 grep -q "people (19 with an office)" "$work/summary.txt" || { echo "main_job: expected 19 people with an office" >&2; exit 1; }
 # Bad usage exits 2, a missing world 1.
