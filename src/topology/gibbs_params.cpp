@@ -7,20 +7,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include "qaview/core/error.hpp"
+#include "core/detail/text_input.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
 
 namespace qaview::topology {
 
 GibbsOptions load_gibbs_params(const std::filesystem::path& path, GibbsOptions o) {
   const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw IoError(file, "cannot open parameter file");
-  } catch (const YAML::Exception& e) {
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), e.msg);
-  }
+  const YAML::Node root = qaview::detail::load_yaml_file(path);
   if (root.IsNull()) return o;
   if (!root.IsMap()) throw FormatError(file, "document", "must be a mapping of parameter names to numbers");
   for (const auto& kv : root) {

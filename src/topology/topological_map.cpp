@@ -13,6 +13,7 @@
 
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "core/detail/text_input.hpp"
 
 namespace qaview::topology {
 
@@ -137,14 +138,7 @@ std::string text(const std::string& s) {
 
 TopologicalMap load_topological_map(const std::filesystem::path& path) {
   const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw IoError(file, "cannot open topological map");
-  } catch (const YAML::Exception& e) {
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), e.msg);
-  }
+  const YAML::Node root = qaview::detail::load_yaml_file(path);
   return parse(root, file);
 }
 

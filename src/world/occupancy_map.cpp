@@ -19,7 +19,6 @@
 
 #include "qaview/world/occupancy_map.hpp"
 
-#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -33,6 +32,7 @@
 
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "core/detail/text_input.hpp"
 #include "world/detail/image_io.hpp"
 
 namespace qaview::world {
@@ -86,14 +86,7 @@ struct ParsedYaml {
 };
 
 ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(std::string(text));
-  } catch (const YAML::DeepRecursion& e) {  // yaml-cpp 0.7 words it "bad file"
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: nested too deeply");
-  } catch (const YAML::Exception& e) {
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
-  }
+  const YAML::Node doc = qaview::detail::parse_yaml(std::string(text), file);
   if (!doc.IsMap()) throw FormatError(file, "document", "must be a YAML mapping of map_server keys");
 
   ParsedYaml out;

@@ -11,6 +11,7 @@
 
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "core/detail/text_input.hpp"
 #include "world/detail/polygon_validation.hpp"
 
 namespace qaview::world {
@@ -393,15 +394,6 @@ json structure_json(const Structure& s) {
   return feature_json(std::move(geometry), std::move(properties));
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string(), "cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(path.string(), "read failed");
-  return std::move(text).str();
-}
-
 }  // namespace
 
 std::string_view structure_kind_name(StructureKind kind) noexcept {
@@ -444,7 +436,7 @@ SemanticMap parse_semantic_map(std::string_view geojson, const std::string& sour
 }
 
 SemanticMap load_semantic_map(const std::filesystem::path& path) {
-  return parse_semantic_map(read_file(path), path.string());
+  return parse_semantic_map(qaview::detail::read_text_file(path), path.string());
 }
 
 std::string format_semantic_map(const SemanticMap& map) {
@@ -519,14 +511,8 @@ double region_coordinate(const Context& ctx, const YAML::Node& node, const std::
 }  // namespace
 
 Location load_region_yaml(const std::filesystem::path& path, std::string id) {
-  const std::string text = read_file(path);
   const std::string source = path.string();
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw FormatError(source, "line " + std::to_string(e.mark.line + 1), "invalid YAML: " + e.msg);
-  }
+  const YAML::Node doc = qaview::detail::load_yaml_file(path);
   try {
     if (!doc.IsMap()) Context{source, "document"}.fail("expected a mapping with key 'coordinates'");
     for (const auto& entry : doc) {

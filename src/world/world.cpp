@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "qaview/core/error.hpp"
+#include "core/detail/text_input.hpp"
 
 namespace qaview::world {
 namespace {
@@ -105,29 +106,11 @@ fs::path read_path(const YAML::Node& value, const std::string& key, const fs::pa
   return (p.is_absolute() ? p : base / p).lexically_normal();
 }
 
-YAML::Node parse_yaml(const fs::path& path) {
-  const std::string file = path.string();
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError(file, "file not found");
-  if (!fs::is_regular_file(path, ec)) throw IoError(file, "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(file, "cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(file, "read failed");
-  try {
-    return YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1),
-                      "invalid YAML: " + e.msg);
-  }
-}
-
 }  // namespace
 
 WorldManifest load_world_manifest(const std::filesystem::path& path) {
   const std::string file = path.string();
-  const YAML::Node root = parse_yaml(path);
+  const YAML::Node root = qaview::detail::load_yaml_file(path);
   if (!root.IsMap())
     throw FormatError(file, "document", std::string("must be a mapping with the keys ") + kTopKeys);
   const fs::path base = fs::absolute(path).parent_path();
