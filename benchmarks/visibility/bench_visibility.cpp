@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <nlohmann/json.hpp>
 
 #include "bench_support.hpp"
 #include "qaview/core/atomic_file.hpp"
@@ -93,8 +93,10 @@ Deviation deviation(const visibility::ScoreResult& ref, const visibility::ScoreR
   }
   d.compared = rel.size();
   if (!rel.empty()) {
-    d.within_1pct = static_cast<double>(std::count_if(rel.begin(), rel.end(), [](double r) { return r <= 0.01; })) / rel.size();
-    d.within_5pct = static_cast<double>(std::count_if(rel.begin(), rel.end(), [](double r) { return r <= 0.05; })) / rel.size();
+    d.within_1pct =
+        static_cast<double>(std::count_if(rel.begin(), rel.end(), [](double r) { return r <= 0.01; })) / rel.size();
+    d.within_5pct =
+        static_cast<double>(std::count_if(rel.begin(), rel.end(), [](double r) { return r <= 0.05; })) / rel.size();
     std::sort(rel.begin(), rel.end());
     d.median_rel = rel[rel.size() / 2];
     d.p99_rel = rel[std::min(rel.size() - 1, rel.size() * 99 / 100)];
@@ -106,7 +108,7 @@ Deviation deviation(const visibility::ScoreResult& ref, const visibility::ScoreR
 
 json deviation_json(const Deviation& d) {
   return {{"viewpoints_compared", d.compared}, {"within_1pct", d.within_1pct}, {"within_5pct", d.within_5pct},
-          {"median_rel", d.median_rel},         {"p99_rel", d.p99_rel},         {"max_rel", d.max_rel},
+          {"median_rel", d.median_rel},        {"p99_rel", d.p99_rel},         {"max_rel", d.max_rel},
           {"same_best", d.same_best}};
 }
 
@@ -115,16 +117,25 @@ json deviation_json(const Deviation& d) {
 int main(int argc, char** argv) {
   std::size_t castray_every = 25;
   int repeats = 5;
+  bool scaling_run = true;
   std::string json_out;
   fs::path data = fs::path(QAVIEW_SOURCE_DIR).parent_path() / "shared" / "data" / "uw-cse";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--castray-every" && i + 1 < argc) castray_every = std::stoul(argv[++i]);
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::stoi(argv[++i]);
-    else if (a == "--json" && i + 1 < argc) json_out = argv[++i];
-    else if (a == "--data" && i + 1 < argc) data = argv[++i];
+    if (a == "--castray-every" && i + 1 < argc)
+      castray_every = std::stoul(argv[++i]);
+    else if (a == "--repeats" && i + 1 < argc)
+      repeats = std::stoi(argv[++i]);
+    else if (a == "--json" && i + 1 < argc)
+      json_out = argv[++i];
+    else if (a == "--data" && i + 1 < argc)
+      data = argv[++i];
+    else if (a == "--no-scaling")
+      scaling_run = false;
     else {
-      std::fprintf(stderr, "usage: bench_visibility [--castray-every N] [--repeats N] [--json OUT.json] [--data DIR]\n");
+      std::fprintf(stderr,
+                   "usage: bench_visibility [--castray-every N] [--repeats N] [--json OUT.json] [--data DIR] "
+                   "[--no-scaling]\n");
       return 2;
     }
   }
@@ -146,12 +157,18 @@ int main(int argc, char** argv) {
   const double load_s = since(t_load);
   const std::size_t rays_per_view = static_cast<std::size_t>(camera.rays_h) * camera.rays_v;
   const double all_rays = static_cast<double>(views.size() * rays_per_view);
-  std::printf("workload: real-floor4_corridor-model.bt (%zu occupied voxels), %zu viewpoints, %zu rays each, "
-              "CSE491 (%zu voxels with P > 0), target any; load %.3f s; load average %.1f\n",
-              voxels.occupied_count(), views.size(), rays_per_view, field.voxels.size(), load_s, load_average());
-  out["workload"] = {{"octomap", "real-floor4_corridor-model.bt"}, {"topomap", "real-floor4_corridor-topo.yaml"},
-                     {"viewpoints", views.size()}, {"rays_per_viewpoint", rays_per_view}, {"location", "CSE491"},
-                     {"target", "any"}, {"field_voxels", field.voxels.size()}, {"load_s", load_s}};
+  std::printf(
+      "workload: real-floor4_corridor-model.bt (%zu occupied voxels), %zu viewpoints, %zu rays each, "
+      "CSE491 (%zu voxels with P > 0), target any; load %.3f s; load average %.1f\n",
+      voxels.occupied_count(), views.size(), rays_per_view, field.voxels.size(), load_s, load_average());
+  out["workload"] = {{"octomap", "real-floor4_corridor-model.bt"},
+                     {"topomap", "real-floor4_corridor-topo.yaml"},
+                     {"viewpoints", views.size()},
+                     {"rays_per_viewpoint", rays_per_view},
+                     {"location", "CSE491"},
+                     {"target", "any"},
+                     {"field_voxels", field.voxels.size()},
+                     {"load_s", load_s}};
 
   // Embree caster: mesh and BVH.
   std::vector<double> build_times;
@@ -162,15 +179,20 @@ int main(int argc, char** argv) {
     build_times.push_back(since(t));
   }
   const auto& ms = embree->stats();
-  std::printf("\nembree mesh: %zu occupied voxels, %zu exposed faces -> %zu rectangles = %zu triangles "
-              "(%.1fx fewer than per-face); mesh %.3f s, BVH %.3f s, total %.3f s (median of 3); %.1f MB\n",
-              ms.occupied_voxels, ms.exposed_faces, ms.rectangles, ms.triangles,
-              2.0 * static_cast<double>(ms.exposed_faces) / static_cast<double>(ms.triangles), ms.mesh_seconds,
-              ms.build_seconds, median(build_times), ms.memory_bytes / 1e6);
-  out["embree_mesh"] = {{"occupied_voxels", ms.occupied_voxels}, {"exposed_faces", ms.exposed_faces},
-                        {"rectangles", ms.rectangles},         {"triangles", ms.triangles},
-                        {"mesh_s", ms.mesh_seconds},           {"bvh_s", ms.build_seconds},
-                        {"total_s", median(build_times)},      {"memory_mb", ms.memory_bytes / 1e6}};
+  std::printf(
+      "\nembree mesh: %zu occupied voxels, %zu exposed faces -> %zu rectangles = %zu triangles "
+      "(%.1fx fewer than per-face); mesh %.3f s, BVH %.3f s, total %.3f s (median of 3); %.1f MB\n",
+      ms.occupied_voxels, ms.exposed_faces, ms.rectangles, ms.triangles,
+      2.0 * static_cast<double>(ms.exposed_faces) / static_cast<double>(ms.triangles), ms.mesh_seconds,
+      ms.build_seconds, median(build_times), ms.memory_bytes / 1e6);
+  out["embree_mesh"] = {{"occupied_voxels", ms.occupied_voxels},
+                        {"exposed_faces", ms.exposed_faces},
+                        {"rectangles", ms.rectangles},
+                        {"triangles", ms.triangles},
+                        {"mesh_s", ms.mesh_seconds},
+                        {"bvh_s", ms.build_seconds},
+                        {"total_s", median(build_times)},
+                        {"memory_mb", ms.memory_bytes / 1e6}};
 
   // Baseline: castRay on a sample of viewpoints, one thread, extrapolated.
   const visibility::OctomapRayCaster octo(voxels.octree());
@@ -180,8 +202,10 @@ int main(int argc, char** argv) {
   const double octo_ms_per_view = 1e3 * octo_s / static_cast<double>(sample);
   const double octo_total = octo_ms_per_view * 1e-3 * static_cast<double>(views.size());
   const double octo_rays_s = static_cast<double>(sample * rays_per_view) / octo_s;
-  std::printf("\nbaseline castRay (1 thread, %zu of %zu viewpoints, extrapolated): %.2f ms/viewpoint, %.3f Mrays/s, "
-              "all viewpoints %.1f s\n", sample, views.size(), octo_ms_per_view, octo_rays_s / 1e6, octo_total);
+  std::printf(
+      "\nbaseline castRay (1 thread, %zu of %zu viewpoints, extrapolated): %.2f ms/viewpoint, %.3f Mrays/s, "
+      "all viewpoints %.1f s\n",
+      sample, views.size(), octo_ms_per_view, octo_rays_s / 1e6, octo_total);
   // Agreement of the hit voxels on the sample.
   cast_all(*embree, views, camera, 0, castray_every, &embree_hits);
   std::size_t same = 0, total = 0;
@@ -194,8 +218,11 @@ int main(int argc, char** argv) {
     }
   const double agreement = static_cast<double>(same) / static_cast<double>(total);
   std::printf("embree vs castRay hit voxel: identical on %zu / %zu rays = %.4f %%\n", same, total, 100 * agreement);
-  out["castray"] = {{"threads", 1}, {"sample_viewpoints", sample}, {"ms_per_viewpoint", octo_ms_per_view},
-                    {"rays_per_s", octo_rays_s}, {"extrapolated_total_s", octo_total}};
+  out["castray"] = {{"threads", 1},
+                    {"sample_viewpoints", sample},
+                    {"ms_per_viewpoint", octo_ms_per_view},
+                    {"rays_per_s", octo_rays_s},
+                    {"extrapolated_total_s", octo_total}};
   out["agreement"] = {{"rays", total}, {"identical", same}, {"fraction", agreement}};
 
   // Embree casting only.
@@ -207,8 +234,11 @@ int main(int argc, char** argv) {
     const double s = median(t);
     std::printf("  %d thread(s): %.3f s, %.1f Mrays/s, %.3f ms/viewpoint, %.0fx castRay\n", threads, s,
                 all_rays / s / 1e6, 1e3 * s / views.size(), octo_total / s);
-    cast_json.push_back({{"threads", threads}, {"total_s", s}, {"rays_per_s", all_rays / s},
-                         {"ms_per_viewpoint", 1e3 * s / views.size()}, {"ratio_to_castray", octo_total / s}});
+    cast_json.push_back({{"threads", threads},
+                         {"total_s", s},
+                         {"rays_per_s", all_rays / s},
+                         {"ms_per_viewpoint", 1e3 * s / views.size()},
+                         {"ratio_to_castray", octo_total / s}});
   }
   out["embree_cast"] = cast_json;
 
@@ -231,25 +261,32 @@ int main(int argc, char** argv) {
         t.push_back(r.stats.seconds);
       }
       const double s = median(t);
-      std::printf("  %-9s %-10s: %.3f s (%zu viewpoints cast, %zu rays, %.1f Mrays/s), %.0fx castRay; caster build %.3f s; "
-                  "v* = %d (score %.4g)\n",
-                  panoramic ? "panoramic" : "default", prune ? "pruned" : "all", s, r.stats.viewpoints_cast,
-                  r.stats.rays_cast, r.stats.rays_cast / s / 1e6, octo_total / s, construct_s,
-                  r.best ? r.best->viewpoint_id : -1, r.best ? r.best->score : 0.0);
-      scorer_json.push_back({{"panoramic", panoramic}, {"prune", prune}, {"score_s", s},
-                             {"viewpoints_cast", r.stats.viewpoints_cast}, {"rays_cast", r.stats.rays_cast},
-                             {"rays_per_s", r.stats.rays_cast / s}, {"ratio_to_castray", octo_total / s},
-                             {"caster_build_s", construct_s}, {"best", r.best ? r.best->viewpoint_id : -1}});
+      std::printf(
+          "  %-9s %-10s: %.3f s (%zu viewpoints cast, %zu rays, %.1f Mrays/s), %.0fx castRay; caster build %.3f s; "
+          "v* = %d (score %.4g)\n",
+          panoramic ? "panoramic" : "default", prune ? "pruned" : "all", s, r.stats.viewpoints_cast, r.stats.rays_cast,
+          r.stats.rays_cast / s / 1e6, octo_total / s, construct_s, r.best ? r.best->viewpoint_id : -1,
+          r.best ? r.best->score : 0.0);
+      scorer_json.push_back({{"panoramic", panoramic},
+                             {"prune", prune},
+                             {"score_s", s},
+                             {"viewpoints_cast", r.stats.viewpoints_cast},
+                             {"rays_cast", r.stats.rays_cast},
+                             {"rays_per_s", r.stats.rays_cast / s},
+                             {"ratio_to_castray", octo_total / s},
+                             {"caster_build_s", construct_s},
+                             {"best", r.best ? r.best->viewpoint_id : -1}});
       if (!prune && !panoramic) reference = r;
       if (!prune && panoramic) panoramic_result = r;
     }
   }
   out["scorer"] = scorer_json;
   const Deviation dev = deviation(*reference, *panoramic_result);
-  std::printf("panoramic vs default scores (%zu viewpoints with a score): within 1 %%: %.1f %%, within 5 %%: %.1f %%, "
-              "median %.2f %%, p99 %.2f %%, max %.2f %% relative; same v*: %s\n",
-              dev.compared, 100 * dev.within_1pct, 100 * dev.within_5pct, 100 * dev.median_rel, 100 * dev.p99_rel,
-              100 * dev.max_rel, dev.same_best ? "yes" : "no");
+  std::printf(
+      "panoramic vs default scores (%zu viewpoints with a score): within 1 %%: %.1f %%, within 5 %%: %.1f %%, "
+      "median %.2f %%, p99 %.2f %%, max %.2f %% relative; same v*: %s\n",
+      dev.compared, 100 * dev.within_1pct, 100 * dev.within_5pct, 100 * dev.median_rel, 100 * dev.p99_rel,
+      100 * dev.max_rel, dev.same_best ? "yes" : "no");
   out["panoramic_deviation"] = deviation_json(dev);
 
   // The visibility index: build, questions, incremental update.
@@ -262,12 +299,16 @@ int main(int argc, char** argv) {
     q.push_back(answer.stats.seconds);
   }
   const Deviation idx_dev = deviation(*reference, answer);
-  std::printf("\nvisibility index: build %.3f s (%zu rays), %zu entries over %zu voxels, %.1f MB; "
-              "question %.3f ms (median of 20), identical to direct: %s\n",
-              is.build_seconds, is.rays_cast, is.entries, is.voxels, is.memory_bytes / 1e6, 1e3 * median(q),
-              idx_dev.max_rel == 0 && idx_dev.same_best ? "yes" : "no");
-  out["index"] = {{"build_s", is.build_seconds}, {"entries", is.entries}, {"voxels", is.voxels},
-                  {"memory_mb", is.memory_bytes / 1e6}, {"question_ms", 1e3 * median(q)},
+  std::printf(
+      "\nvisibility index: build %.3f s (%zu rays), %zu entries over %zu voxels, %.1f MB; "
+      "question %.3f ms (median of 20), identical to direct: %s\n",
+      is.build_seconds, is.rays_cast, is.entries, is.voxels, is.memory_bytes / 1e6, 1e3 * median(q),
+      idx_dev.max_rel == 0 && idx_dev.same_best ? "yes" : "no");
+  out["index"] = {{"build_s", is.build_seconds},
+                  {"entries", is.entries},
+                  {"voxels", is.voxels},
+                  {"memory_mb", is.memory_bytes / 1e6},
+                  {"question_ms", 1e3 * median(q)},
                   {"identical_to_direct", idx_dev.max_rel == 0 && idx_dev.same_best}};
 
   // Incremental: a 1 m × 1 m × 2 m box appears in the corridor next to the region, then goes.
@@ -294,10 +335,11 @@ int main(int argc, char** argv) {
       identical = deviation(a, b).max_rel == 0;
     }
   }
-  std::printf("incremental update, 1 x 1 x 2 m box: %.3f s (caster re-mesh + BVH %.3f s, re-cast %zu viewpoints %.3f s), "
-              "identical to a full rebuild: %s\n",
-              median(up), median(up_caster), recast, median(up_cast), identical ? "yes" : "no");
-  out["incremental"] = {{"box_m", {1.0, 1.0, 2.0}}, {"total_s", median(up)}, {"caster_s", median(up_caster)},
+  std::printf(
+      "incremental update, 1 x 1 x 2 m box: %.3f s (caster re-mesh + BVH %.3f s, re-cast %zu viewpoints %.3f s), "
+      "identical to a full rebuild: %s\n",
+      median(up), median(up_caster), recast, median(up_cast), identical ? "yes" : "no");
+  out["incremental"] = {{"box_m", {1.0, 1.0, 2.0}},  {"total_s", median(up)},       {"caster_s", median(up_caster)},
                         {"cast_s", median(up_cast)}, {"viewpoints_recast", recast}, {"identical_to_full", identical}};
 
   // Growth with building size on the example generator.
@@ -307,8 +349,11 @@ int main(int argc, char** argv) {
   const fs::path tables_dir(QAVIEW_EXAMPLE_DATA_DIR);
   const auto tables = world::read_knowledge_base_csv(tables_dir / "people.csv", tables_dir / "locations.csv",
                                                      tables_dir / "targets.csv");
-  std::printf("  scale  occupied voxels  triangles  viewpoints  caster (s)  score all (s)  ms/viewpoint  index (s)  question (ms)\n");
+  std::printf(
+      "  scale  occupied voxels  triangles  viewpoints  caster (s)  score all (s)  ms/viewpoint  index (s)  question "
+      "(ms)\n");
   for (int scale : {1, 4, 16}) {
+    if (!scaling_run) break;
     examples::BuildingOptions bo;
     bo.scale = scale;
     const auto building = examples::generate_building(tables, bo);
@@ -345,8 +390,12 @@ int main(int argc, char** argv) {
                 dynamic_cast<const visibility::EmbreeRayCaster&>(s.caster()).stats().triangles, vs.size(), caster_s,
                 r.stats.seconds, 1e3 * r.stats.seconds / static_cast<double>(vs.size()), st.build_seconds,
                 1e3 * median(qq));
-    scaling.push_back({{"scale", scale}, {"occupied_voxels", prior.occupied_count()}, {"viewpoints", vs.size()},
-                       {"caster_s", caster_s}, {"score_all_s", r.stats.seconds}, {"index_s", st.build_seconds},
+    scaling.push_back({{"scale", scale},
+                       {"occupied_voxels", prior.occupied_count()},
+                       {"viewpoints", vs.size()},
+                       {"caster_s", caster_s},
+                       {"score_all_s", r.stats.seconds},
+                       {"index_s", st.build_seconds},
                        {"question_ms", 1e3 * median(qq)}});
   }
 #else

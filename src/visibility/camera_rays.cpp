@@ -18,10 +18,13 @@ void for_each_in_tiles(int w, int h, F&& f) {
         for (int i = ti; i < std::min(ti + 4, w); ++i) f(i, j);
 }
 
-double offset(double fov, int n, int i) { return n == 1 ? 0.0 : fov / 2 - fov * i / (n - 1); }
+double offset(double fov, int n, int i) {
+  return n == 1 ? 0.0 : fov / 2 - fov * i / (n - 1);
+}
 
 void check(const world::CameraParameters& camera) {
-  if (auto why = camera.validate(); !why.empty()) throw InvalidArgument("CameraParameters::" + why.substr(0, why.find(':')), why);
+  if (auto why = camera.validate(); !why.empty())
+    throw InvalidArgument("CameraParameters::" + why.substr(0, why.find(':')), why);
 }
 
 }  // namespace
@@ -39,7 +42,8 @@ CameraRayGrid::CameraRayGrid(const world::CameraParameters& camera) : camera_(ca
 
 namespace {
 // Rotates yaw-0 directions by `theta` about z.
-void rotated(const std::vector<Eigen::Vector3d>& dirs, const Eigen::Vector3d& origin, double theta, std::vector<Ray>& out) {
+void rotated(const std::vector<Eigen::Vector3d>& dirs, const Eigen::Vector3d& origin, double theta,
+             std::vector<Ray>& out) {
   out.resize(dirs.size());
   const double c = std::cos(theta), s = std::sin(theta);
   for (std::size_t n = 0; n < dirs.size(); ++n) {
@@ -48,7 +52,31 @@ void rotated(const std::vector<Eigen::Vector3d>& dirs, const Eigen::Vector3d& or
     out[n].direction = Eigen::Vector3d(c * d.x() - s * d.y(), s * d.x() + c * d.y(), d.z());
   }
 }
+// The same rotation, float directions (each computed in double, then rounded once); all of
+// them, or those with the indices `which`.
+Eigen::Vector3f rotated_one(const Eigen::Vector3d& d, double c, double s) {
+  return Eigen::Vector3d(c * d.x() - s * d.y(), s * d.x() + c * d.y(), d.z()).cast<float>();
+}
+void rotated(const std::vector<Eigen::Vector3d>& dirs, double theta, std::vector<Eigen::Vector3f>& out) {
+  out.resize(dirs.size());
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (std::size_t n = 0; n < dirs.size(); ++n) out[n] = rotated_one(dirs[n], c, s);
+}
+void rotated(const std::vector<Eigen::Vector3d>& dirs, double theta, std::span<const std::uint32_t> which,
+             std::vector<Eigen::Vector3f>& out) {
+  out.resize(which.size());
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (std::size_t i = 0; i < which.size(); ++i) out[i] = rotated_one(dirs.at(which[i]), c, s);
+}
 }  // namespace
+
+void CameraRayGrid::directions(double theta, std::vector<Eigen::Vector3f>& out) const {
+  rotated(directions_, theta, out);
+}
+void CameraRayGrid::directions(double theta, std::span<const std::uint32_t> which,
+                               std::vector<Eigen::Vector3f>& out) const {
+  rotated(directions_, theta, which, out);
+}
 
 void CameraRayGrid::rays(double x, double y, double theta, std::vector<Ray>& out) const {
   rotated(directions_, Eigen::Vector3d(x, y, camera_.height_m), theta, out);
@@ -66,14 +94,24 @@ PanoramicRayGrid::PanoramicRayGrid(const world::CameraParameters& camera) : came
   rows_ = camera.rays_v;
   const double vfov = camera.vfov_deg * kDeg;
   for_each_in_tiles(columns_, rows_, [&](int c, int j) {
-    directions_.push_back(direction_of(c * step_, camera.pitch_deg * kDeg + offset(vfov, rows_, j)));
+    offsets_.emplace_back(c * step_, camera.pitch_deg * kDeg + offset(vfov, rows_, j));
+    directions_.push_back(direction_of(offsets_.back().x(), offsets_.back().y()));
     column_.push_back(c);
+    cells_.emplace_back(c, j);
   });
 }
 
 void PanoramicRayGrid::rays(double x, double y, double base, std::vector<Ray>& out, std::vector<int>* column_of) const {
   rotated(directions_, Eigen::Vector3d(x, y, camera_.height_m), base, out);
   if (column_of) *column_of = column_;
+}
+
+void PanoramicRayGrid::directions(double base, std::vector<Eigen::Vector3f>& out) const {
+  rotated(directions_, base, out);
+}
+void PanoramicRayGrid::directions(double base, std::span<const std::uint32_t> which,
+                                  std::vector<Eigen::Vector3f>& out) const {
+  rotated(directions_, base, which, out);
 }
 
 int PanoramicRayGrid::column_for(double base, double theta) const noexcept {

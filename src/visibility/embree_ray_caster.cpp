@@ -1,11 +1,12 @@
 // The fast ray caster: Embree 3 over greedy-meshed exposed voxel faces.
 //
-// Every finest occupied voxel face whose neighbour voxel is not occupied is exposed. Exposed
-// faces of one direction (axis, sign) and one slice are merged into maximal rectangles (greedy:
-// grow along u, then along v), never across a chunk border in x/y so that an update re-meshes
-// few chunks. Each rectangle becomes one Embree quad; a hit maps back to its voxel: the axis key
-// is the rectangle's slice (the owning voxel's), the two in-plane keys come from the hit point,
-// clamped to the rectangle.
+// The occupied voxels are kept as chunked column bitsets (detail::VoxelChunks). Exposed faces of
+// one direction and one slice are merged into maximal rectangles, never across a chunk border in
+// x/y. Each chunk's rectangles are one Embree quad geometry of a dynamic (two-level) scene, so an
+// update rebuilds only the touched chunks' BVHs and the top level. A hit maps back to its voxel:
+// the axis key is the rectangle's slice (the owning voxel's); the in-plane keys come from the
+// point where the ray meets the rectangle's plane, which is the same for coplanar neighbours, so
+// a ray through their shared edge gets the same voxel whichever rectangle Embree reports.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,123 +19,32 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/visibility/ray_caster.hpp"
-#include "visibility/detail/key_table.hpp"
-#include "visibility/detail/occupied_voxels.hpp"
+#include "visibility/detail/voxel_chunks.hpp"
 
 namespace qaview::visibility {
 namespace {
 
-using detail::KeyTable;
-using detail::PackedKey;
+using detail::ChunkId;
+using detail::other_axes;
+using detail::Rect;
 
 constexpr int kKeyOffset = 32768;  // octomap's tree_max_val for depth 16
 
-/// A merged rectangle of exposed faces: direction (axis, sign), owning voxels' key on `axis`,
-/// in-plane key ranges [u0, u1] × [v0, v1] (u, v = the other axes in increasing order).
-struct Rect {
-  std::uint8_t axis = 0;
-  std::uint8_t positive = 0;  // face normal points to +axis
-  std::uint16_t slice = 0;
-  std::uint16_t u0 = 0, u1 = 0, v0 = 0, v1 = 0;
-};
-
-struct Chunk {
-  std::vector<PackedKey> voxels;  // sorted
-  std::vector<Rect> rects;
-};
-
-inline unsigned key_of(PackedKey p, int axis) noexcept {
-  return static_cast<unsigned>((p >> (32 - 16 * axis)) & 0xFFFF);
-}
-
-void other_axes(int axis, int& u, int& v) noexcept {
-  u = axis == 0 ? 1 : 0;
-  v = axis == 2 ? 1 : 2;
-}
-
-// Greedy-meshes one chunk's voxels (neighbour occupancy from `occupied`).
-std::vector<Rect> mesh_chunk(const std::vector<PackedKey>& voxels, const KeyTable& occupied, std::size_t& faces) {
-  std::vector<Rect> rects;
-  struct Face {
-    unsigned slice, v, u;
-    bool operator<(const Face& o) const noexcept {
-      return slice != o.slice ? slice < o.slice : (v != o.v ? v < o.v : u < o.u);
-    }
-  };
-  std::vector<Face> list;
-  std::vector<std::int32_t> grid;
-  std::vector<std::uint8_t> used;
-  for (int axis = 0; axis < 3; ++axis) {
-    int ua = 0, va = 0;
-    other_axes(axis, ua, va);
-    for (int positive = 0; positive < 2; ++positive) {
-      list.clear();
-      for (PackedKey p : voxels) {
-        unsigned k[3] = {key_of(p, 0), key_of(p, 1), key_of(p, 2)};
-        const unsigned own = k[axis];
-        if (positive ? own == 0xFFFF : own == 0) continue;  // never at the key-space border in practice
-        k[axis] = positive ? own + 1 : own - 1;
-        if (occupied.contains(detail::pack(k[0], k[1], k[2]))) continue;
-        list.push_back({own, k[va], k[ua]});
-      }
-      faces += list.size();
-      std::sort(list.begin(), list.end());
-      for (std::size_t b = 0; b < list.size();) {
-        std::size_t e = b;
-        while (e < list.size() && list[e].slice == list[b].slice) ++e;
-        unsigned umin = list[b].u, umax = list[b].u;
-        const unsigned vmin = list[b].v, vmax = list[e - 1].v;
-        for (std::size_t i = b; i < e; ++i) {
-          umin = std::min(umin, list[i].u);
-          umax = std::max(umax, list[i].u);
-        }
-        const std::size_t w = umax - umin + 1, h = vmax - vmin + 1;
-        grid.assign(w * h, -1);
-        used.assign(w * h, 0);
-        for (std::size_t i = b; i < e; ++i) grid[(list[i].v - vmin) * w + (list[i].u - umin)] = 1;
-        for (std::size_t i = b; i < e; ++i) {
-          const std::size_t cu = list[i].u - umin, cv = list[i].v - vmin;
-          if (used[cv * w + cu]) continue;
-          std::size_t ue = cu;
-          while (ue + 1 < w && grid[cv * w + ue + 1] > 0 && !used[cv * w + ue + 1]) ++ue;
-          std::size_t ve = cv;
-          while (ve + 1 < h) {
-            bool ok = true;
-            for (std::size_t x = cu; x <= ue && ok; ++x) ok = grid[(ve + 1) * w + x] > 0 && !used[(ve + 1) * w + x];
-            if (!ok) break;
-            ++ve;
-          }
-          for (std::size_t y = cv; y <= ve; ++y)
-            for (std::size_t x = cu; x <= ue; ++x) used[y * w + x] = 1;
-          Rect r;
-          r.axis = static_cast<std::uint8_t>(axis);
-          r.positive = static_cast<std::uint8_t>(positive);
-          r.slice = static_cast<std::uint16_t>(list[b].slice);
-          r.u0 = static_cast<std::uint16_t>(umin + cu);
-          r.u1 = static_cast<std::uint16_t>(umin + ue);
-          r.v0 = static_cast<std::uint16_t>(vmin + cv);
-          r.v1 = static_cast<std::uint16_t>(vmin + ve);
-          rects.push_back(r);
-        }
-        b = e;
-      }
-    }
-  }
-  return rects;
-}
-
 RTCBuildQuality to_rtc(EmbreeBuildQuality q) {
   switch (q) {
-    case EmbreeBuildQuality::Low: return RTC_BUILD_QUALITY_LOW;
-    case EmbreeBuildQuality::Medium: return RTC_BUILD_QUALITY_MEDIUM;
-    case EmbreeBuildQuality::High: return RTC_BUILD_QUALITY_HIGH;
+    case EmbreeBuildQuality::Low:
+      return RTC_BUILD_QUALITY_LOW;
+    case EmbreeBuildQuality::Medium:
+      return RTC_BUILD_QUALITY_MEDIUM;
+    case EmbreeBuildQuality::High:
+      return RTC_BUILD_QUALITY_HIGH;
   }
   return RTC_BUILD_QUALITY_MEDIUM;
 }
 
 // Sets flush-to-zero and denormals-are-zero for the lifetime of the object, then restores.
 class FlushToZero {
-public:
+ public:
   FlushToZero() : ftz_(_MM_GET_FLUSH_ZERO_MODE()), daz_(_MM_GET_DENORMALS_ZERO_MODE()) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
@@ -146,7 +56,7 @@ public:
   FlushToZero(const FlushToZero&) = delete;
   FlushToZero& operator=(const FlushToZero&) = delete;
 
-private:
+ private:
   unsigned ftz_, daz_;
 };
 
@@ -154,10 +64,36 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void check_cast_args(std::size_t rays, std::size_t hits, double max_range_m) {
+  if (hits != rays)
+    throw InvalidArgument("hits",
+                          "must have one entry per ray (" + std::to_string(rays) + "), got " + std::to_string(hits));
+  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
+}
+
+/// One chunk's Embree geometry and the buffers it shares with Embree (which must outlive it).
+struct ChunkGeometry {
+  std::vector<Rect> rects;      // quad id = index
+  std::vector<float> vertices;  // 4 corners per quad, padded by 16 bytes
+  std::vector<std::uint32_t> indices;
+  unsigned geom_id = RTC_INVALID_GEOMETRY_ID;
+};
+
 }  // namespace
 
+void RayCaster::cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions,
+                          double max_range_m, std::span<RayHit> hits) const {
+  std::vector<Ray> rays(directions.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    rays[i].origin = origin.cast<double>();
+    rays[i].direction = directions[i].cast<double>();
+  }
+  cast(rays, max_range_m, hits);
+}
+
 std::string EmbreeOptions::validate() const {
-  if (chunk_voxels < 1) return "chunk_voxels: must be >= 1 (got " + std::to_string(chunk_voxels) + ")";
+  if (chunk_voxels < 1 || chunk_voxels > 64)
+    return "chunk_voxels: must be in [1, 64] (got " + std::to_string(chunk_voxels) + ")";
   return {};
 }
 
@@ -165,12 +101,11 @@ struct EmbreeRayCaster::Impl {
   RayCastOptions options;
   EmbreeOptions embree;
   double resolution = 0.05;
-  KeyTable occupied;                    // every occupied voxel
-  std::map<std::uint32_t, Chunk> chunks;  // chunk id (cx << 16 | cy) → voxels and rectangles
-  std::vector<Rect> rects;              // all rectangles, quad id = index
-  // Embree's shared buffers: must outlive the scene; vertices padded by 16 bytes.
-  std::vector<float> vertices;
-  std::vector<std::uint32_t> indices;
+  double inv_resolution = 20;
+  detail::VoxelChunks voxels;
+  std::map<ChunkId, ChunkGeometry> geometries;
+  std::vector<const ChunkGeometry*> by_geom_id;  // Embree geometry id → chunk geometry
+  std::vector<ChunkGeometry> retired;            // detached; buffers kept until the next commit
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   EmbreeMeshStats stats;
@@ -183,65 +118,227 @@ struct EmbreeRayCaster::Impl {
     device = nullptr;
   }
 
-  std::uint32_t chunk_of(PackedKey p) const noexcept {
-    const auto c = static_cast<unsigned>(embree.chunk_voxels);
-    return ((key_of(p, 0) / c) << 16) | (key_of(p, 1) / c);
-  }
-
   void check_device(const char* what) const {
     const RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE) throw Error(std::string("Embree error ") + std::to_string(static_cast<int>(e)) + " in " + what);
+    if (e != RTC_ERROR_NONE)
+      throw Error(std::string("Embree error ") + std::to_string(static_cast<int>(e)) + " in " + what);
   }
 
-  void remesh(Chunk& c, std::size_t& faces) { c.rects = mesh_chunk(c.voxels, occupied, faces); }
-
-  void rebuild_scene() {
+  /// Builds the scene from scratch over `tree`.
+  void build(const octomap::OcTree& tree) {
     const auto t0 = std::chrono::steady_clock::now();
-    rects.clear();
-    for (const auto& [id, c] : chunks) rects.insert(rects.end(), c.rects.begin(), c.rects.end());
-    vertices.assign(rects.size() * 12 + 4, 0.0f);  // +4 floats: Embree may read 16 bytes past the last vertex
-    indices.resize(rects.size() * 4);
+    if (scene) rtcReleaseScene(scene);
+    geometries.clear();
+    by_geom_id.clear();
+    voxels = detail::VoxelChunks(tree, embree.chunk_voxels);
+    scene = rtcNewScene(device);
+    rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC |
+                                                       (embree.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE)));
+    // The top level over the chunks' BVHs: Low (Morton) builds in ~1 ms instead of ~11 ms for
+    // High on the corridor model, at the same ray speed (measured); the chunks use `quality`.
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    std::size_t faces = 0;
+    for (ChunkId id : voxels.ids()) attach(id, faces);
+    stats.exposed_faces = faces;
+    stats.mesh_seconds = seconds_since(t0);
+    commit();
+  }
+
+  /// Meshes chunk `id` and attaches its geometry (replacing the old one); nothing when empty.
+  void attach(ChunkId id, std::size_t& faces) {
+    auto old = geometries.find(id);
+    if (old != geometries.end()) {
+      rtcDetachGeometry(scene, old->second.geom_id);
+      by_geom_id[old->second.geom_id] = nullptr;
+      retired.push_back(std::move(old->second));
+      geometries.erase(old);
+    }
+    std::vector<Rect> rects = voxels.mesh(id, faces);
+    if (rects.empty()) return;
+    ChunkGeometry& c = geometries[id];
+    c.rects = std::move(rects);
+    c.vertices.assign(c.rects.size() * 12 + 4, 0.0f);  // +4 floats: Embree may read 16 bytes past the last vertex
+    c.indices.resize(c.rects.size() * 4);
     const double res = resolution;
-    for (std::size_t i = 0; i < rects.size(); ++i) {
-      const Rect& r = rects[i];
+    for (std::size_t i = 0; i < c.rects.size(); ++i) {
+      const Rect& r = c.rects[i];
       int ua = 0, va = 0;
       other_axes(r.axis, ua, va);
       const double plane = (static_cast<double>(r.slice) - kKeyOffset + (r.positive ? 1 : 0)) * res;
-      const double u0 = (static_cast<double>(r.u0) - kKeyOffset) * res, u1 = (static_cast<double>(r.u1) + 1 - kKeyOffset) * res;
-      const double v0 = (static_cast<double>(r.v0) - kKeyOffset) * res, v1 = (static_cast<double>(r.v1) + 1 - kKeyOffset) * res;
+      const double u0 = (static_cast<double>(r.u0) - kKeyOffset) * res,
+                   u1 = (static_cast<double>(r.u1) + 1 - kKeyOffset) * res;
+      const double v0 = (static_cast<double>(r.v0) - kKeyOffset) * res,
+                   v1 = (static_cast<double>(r.v1) + 1 - kKeyOffset) * res;
       const double corners[4][2] = {{u0, v0}, {u1, v0}, {u1, v1}, {u0, v1}};
-      for (int c = 0; c < 4; ++c) {
-        float* p = &vertices[i * 12 + static_cast<std::size_t>(c) * 3];
+      for (int k = 0; k < 4; ++k) {
+        float* p = &c.vertices[i * 12 + static_cast<std::size_t>(k) * 3];
         p[r.axis] = static_cast<float>(plane);
-        p[ua] = static_cast<float>(corners[c][0]);
-        p[va] = static_cast<float>(corners[c][1]);
+        p[ua] = static_cast<float>(corners[k][0]);
+        p[va] = static_cast<float>(corners[k][1]);
       }
-      for (std::uint32_t c = 0; c < 4; ++c) indices[i * 4 + c] = static_cast<std::uint32_t>(i * 4 + c);
+      for (std::uint32_t k = 0; k < 4; ++k) c.indices[i * 4 + k] = static_cast<std::uint32_t>(i * 4 + k);
     }
-    if (scene) rtcReleaseScene(scene);
-    scene = rtcNewScene(device);
-    rtcSetSceneFlags(scene, embree.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
-    rtcSetSceneBuildQuality(scene, to_rtc(embree.quality));
-    if (!rects.empty()) {
-      RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
-      rtcSetGeometryBuildQuality(g, to_rtc(embree.quality));
-      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices.data(), 0, 3 * sizeof(float),
-                                 rects.size() * 4);
-      rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, indices.data(), 0,
-                                 4 * sizeof(std::uint32_t), rects.size());
-      rtcCommitGeometry(g);
-      rtcAttachGeometry(scene, g);
-      rtcReleaseGeometry(g);
-    }
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+    rtcSetGeometryBuildQuality(g, to_rtc(embree.quality));
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, c.vertices.data(), 0, 3 * sizeof(float),
+                               c.rects.size() * 4);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, c.indices.data(), 0,
+                               4 * sizeof(std::uint32_t), c.rects.size());
+    rtcCommitGeometry(g);
+    c.geom_id = rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    check_device("rtcAttachGeometry");
+    if (c.geom_id >= by_geom_id.size()) by_geom_id.resize(c.geom_id + 1, nullptr);
+    by_geom_id[c.geom_id] = &c;
+  }
+
+  void commit() {
+    const auto t0 = std::chrono::steady_clock::now();
     rtcCommitScene(scene);
     check_device("rtcCommitScene");
-    stats.rectangles = rects.size();
-    stats.triangles = 2 * rects.size();
+    retired.clear();
     stats.build_seconds = seconds_since(t0);
-    std::size_t mem = occupied.memory_bytes() + rects.capacity() * sizeof(Rect) + vertices.capacity() * sizeof(float) +
-                      indices.capacity() * sizeof(std::uint32_t);
-    for (const auto& [id, c] : chunks) mem += c.voxels.capacity() * sizeof(PackedKey) + c.rects.capacity() * sizeof(Rect);
+    stats.occupied_voxels = voxels.occupied_count();
+    stats.chunks = geometries.size();
+    stats.rectangles = 0;
+    std::size_t mem = voxels.memory_bytes() + by_geom_id.capacity() * sizeof(void*);
+    for (const auto& [id, c] : geometries) {
+      stats.rectangles += c.rects.size();
+      mem += c.rects.capacity() * sizeof(Rect) + c.vertices.capacity() * sizeof(float) +
+             c.indices.capacity() * sizeof(std::uint32_t);
+    }
+    stats.triangles = 2 * stats.rectangles;
     stats.memory_bytes = mem;
+  }
+
+  /// The voxel a ray (origin o, direction d, as traced) hit on rectangle r at distance t.
+  octomap::OcTreeKey hit_voxel(const Rect& r, const double o[3], const double d[3], double t) const {
+    int ua = 0, va = 0;
+    other_axes(r.axis, ua, va);
+    // Where the ray meets the rectangle's plane (the same for every rectangle of that plane).
+    const double plane = (static_cast<double>(r.slice) - kKeyOffset + (r.positive ? 1 : 0)) * resolution;
+    if (d[r.axis] > 1e-12 || d[r.axis] < -1e-12) t = (plane - o[r.axis]) / d[r.axis];
+    int ku = floor_key((o[ua] + t * d[ua]) * inv_resolution);
+    int kv = floor_key((o[va] + t * d[va]) * inv_resolution);
+    // On the rectangle's border the point may name the neighbouring voxel; keep it when that
+    // voxel owns an exposed face of this plane too (a coplanar neighbour), else clamp.
+    if (ku < r.u0 || ku > r.u1 || kv < r.v0 || kv > r.v1) {
+      unsigned k[3], n[3];
+      k[r.axis] = r.slice;
+      k[ua] = static_cast<unsigned>(std::clamp(ku, 0, 0xFFFF));
+      k[va] = static_cast<unsigned>(std::clamp(kv, 0, 0xFFFF));
+      n[0] = k[0], n[1] = k[1], n[2] = k[2];
+      n[r.axis] = r.positive ? k[r.axis] + 1 : k[r.axis] - 1;
+      if (!(voxels.occupied(k[0], k[1], k[2]) && !voxels.occupied(n[0], n[1], n[2]))) {
+        ku = std::clamp(ku, static_cast<int>(r.u0), static_cast<int>(r.u1));
+        kv = std::clamp(kv, static_cast<int>(r.v0), static_cast<int>(r.v1));
+      }
+    }
+    octomap::key_type k[3];
+    k[r.axis] = r.slice;
+    k[ua] = static_cast<octomap::key_type>(ku);
+    k[va] = static_cast<octomap::key_type>(kv);
+    return octomap::OcTreeKey(k[0], k[1], k[2]);
+  }
+
+  /// floor(v) + the key offset, as octomap's coordToKey, without a libm call.
+  static int floor_key(double v) noexcept {
+    if (!(v > -1e6 && v < 1e6)) v = v > 0 ? 1e6 : -1e6;  // far outside the key range (and NaN): no UB
+    const int q = static_cast<int>(v);
+    return (q > v ? q - 1 : q) + kKeyOffset;
+  }
+
+  /// The occupied voxel containing point o, if any.
+  bool origin_voxel(const double o[3], octomap::OcTreeKey& key) const {
+    int k[3];
+    for (int a = 0; a < 3; ++a) {
+      k[a] = floor_key(o[a] * inv_resolution);
+      if (k[a] < 0 || k[a] > 0xFFFF) return false;
+    }
+    if (!voxels.occupied(static_cast<unsigned>(k[0]), static_cast<unsigned>(k[1]), static_cast<unsigned>(k[2])))
+      return false;
+    key = octomap::OcTreeKey(static_cast<octomap::key_type>(k[0]), static_cast<octomap::key_type>(k[1]),
+                             static_cast<octomap::key_type>(k[2]));
+    return true;
+  }
+
+  /// Traces n rays in packets of 16. `load(i, org, dir)` gives ray i (floats); `same_origin`
+  /// says every ray starts at load(0)'s origin (one origin test instead of one per ray).
+  template <class Load>
+  void trace(std::size_t n, Load&& load, bool same_origin, double max_range_m, RayHit* hits) const {
+    const FlushToZero ftz;
+    const double res = resolution;
+    const double range2 = max_range_m * max_range_m;
+    // Embree finds the first surface; castRay cuts on the hit voxel's centre distance, which may
+    // exceed the surface distance by up to half a voxel diagonal.
+    const double half_diagonal = res * 0.87;
+    const float tfar = static_cast<float>(max_range_m + half_diagonal + 1e-4);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[16];
+    float org[3], dir[3];
+    // Origin-in-occupied-voxel test, cached on the origin.
+    float last[3] = {NAN, NAN, NAN};
+    bool inside_occupied = false;
+    octomap::OcTreeKey origin_key;
+    for (std::size_t i = 0; i < 16; ++i) {
+      packet.ray.tnear[i] = 0.0f;
+      packet.ray.time[i] = 0.0f;
+      packet.ray.mask[i] = 0xFFFFFFFFu;
+      packet.ray.id[i] = static_cast<unsigned>(i);
+      packet.ray.flags[i] = 0;
+      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    for (std::size_t base = 0; base < n; base += 16) {
+      const std::size_t m = std::min<std::size_t>(16, n - base);
+      for (std::size_t i = 0; i < 16; ++i) {
+        load(base + std::min(i, m - 1), org, dir);
+        valid[i] = i < m ? -1 : 0;
+        packet.ray.org_x[i] = org[0];
+        packet.ray.org_y[i] = org[1];
+        packet.ray.org_z[i] = org[2];
+        packet.ray.dir_x[i] = dir[0];
+        packet.ray.dir_y[i] = dir[1];
+        packet.ray.dir_z[i] = dir[2];
+        packet.ray.tfar[i] = tfar;
+        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      if (!geometries.empty()) rtcIntersect16(valid, scene, &context, &packet);
+      for (std::size_t i = 0; i < m; ++i) {
+        RayHit h;
+        const double o[3] = {packet.ray.org_x[i], packet.ray.org_y[i], packet.ray.org_z[i]};
+        if (!(same_origin && base + i > 0) &&
+            (packet.ray.org_x[i] != last[0] || packet.ray.org_y[i] != last[1] || packet.ray.org_z[i] != last[2])) {
+          last[0] = packet.ray.org_x[i], last[1] = packet.ray.org_y[i], last[2] = packet.ray.org_z[i];
+          inside_occupied = origin_voxel(o, origin_key);
+        }
+        if (inside_occupied) {
+          h.hit = true;
+          h.key = origin_key;
+        } else if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+          const Rect& r = by_geom_id[packet.hit.geomID[i]]->rects[packet.hit.primID[i]];
+          const double d[3] = {packet.ray.dir_x[i], packet.ray.dir_y[i], packet.ray.dir_z[i]};
+          const double t = packet.ray.tfar[i];
+          const octomap::OcTreeKey k = hit_voxel(r, o, d, t);
+          bool in_range = t + half_diagonal < max_range_m;
+          if (!in_range) {
+            double d2 = 0;
+            for (int a = 0; a < 3; ++a) {
+              const double c = (static_cast<double>(k[a]) - kKeyOffset + 0.5) * res - o[a];
+              d2 += c * c;
+            }
+            in_range = d2 <= range2;
+          }
+          if (in_range) {
+            h.hit = true;
+            h.key = k;
+          }
+        }
+        hits[base + i] = h;
+      }
+    }
   }
 };
 
@@ -255,162 +352,70 @@ EmbreeRayCaster::EmbreeRayCaster(const octomap::OcTree& tree, RayCastOptions opt
   impl_->options = options;
   impl_->embree = embree;
   impl_->resolution = tree.getResolution();
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto voxels = detail::occupied_voxels(tree);
-  impl_->occupied = KeyTable(voxels.size());
-  for (std::size_t i = 0; i < voxels.size(); ++i) {
-    impl_->occupied.insert(voxels[i], 1);
-    impl_->chunks[impl_->chunk_of(voxels[i])].voxels.push_back(voxels[i]);
-  }
-  std::size_t faces = 0;
-  for (auto& [id, c] : impl_->chunks) impl_->remesh(c, faces);
-  impl_->stats.occupied_voxels = voxels.size();
-  impl_->stats.exposed_faces = faces;
-  impl_->stats.mesh_seconds = seconds_since(t0);
+  impl_->inv_resolution = 1.0 / tree.getResolution();
   impl_->device = rtcNewDevice(nullptr);
   if (!impl_->device) throw Error("Embree: rtcNewDevice failed");
-  impl_->rebuild_scene();
+  impl_->build(tree);
 }
 
 EmbreeRayCaster::~EmbreeRayCaster() = default;
 EmbreeRayCaster::EmbreeRayCaster(EmbreeRayCaster&&) noexcept = default;
 EmbreeRayCaster& EmbreeRayCaster::operator=(EmbreeRayCaster&&) noexcept = default;
 
-const EmbreeMeshStats& EmbreeRayCaster::stats() const noexcept { return impl_->stats; }
+const EmbreeMeshStats& EmbreeRayCaster::stats() const noexcept {
+  return impl_->stats;
+}
 
 void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d& changed_min,
                              const Eigen::Vector3d& changed_max) {
   if ((changed_min.array() > changed_max.array()).any()) return;
-  if (tree.getResolution() != impl_->resolution)
-    throw InvalidArgument("tree", "resolution differs from the caster's");
+  if (tree.getResolution() != impl_->resolution) throw InvalidArgument("tree", "resolution differs from the caster's");
+  Impl& m = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto c = static_cast<unsigned>(impl_->embree.chunk_voxels);
   // Chunks overlapping the box grown by one voxel (a neighbour's change alters exposure).
-  const double res = impl_->resolution;
+  const double res = m.resolution;
   auto to_key = [&](double v) {
     const double k = std::floor(v / res) + kKeyOffset;
     return static_cast<unsigned>(std::clamp(k, 0.0, 65535.0));
   };
   const unsigned kx0 = to_key(changed_min.x() - res), kx1 = to_key(changed_max.x() + res);
   const unsigned ky0 = to_key(changed_min.y() - res), ky1 = to_key(changed_max.y() + res);
-  std::size_t faces = 0;
-  for (unsigned cx = kx0 / c; cx <= kx1 / c; ++cx) {
-    for (unsigned cy = ky0 / c; cy <= ky1 / c; ++cy) {
-      const std::uint32_t id = (cx << 16) | cy;
-      auto it = impl_->chunks.find(id);
-      if (it != impl_->chunks.end()) {
-        for (PackedKey p : it->second.voxels) impl_->occupied.erase(p);
-        impl_->chunks.erase(it);
-      }
-      const octomap::OcTreeKey lo(static_cast<octomap::key_type>(cx * c), static_cast<octomap::key_type>(cy * c), 0);
-      const octomap::OcTreeKey hi(static_cast<octomap::key_type>(std::min(cx * c + c - 1, 65535u)),
-                                  static_cast<octomap::key_type>(std::min(cy * c + c - 1, 65535u)), 0xFFFF);
-      auto voxels = detail::occupied_voxels(tree, lo, hi);
-      if (voxels.empty()) continue;
-      for (PackedKey p : voxels) impl_->occupied.insert(p, 1);
-      impl_->chunks[id].voxels = std::move(voxels);
-    }
+  std::vector<ChunkId> touched;
+  if (!m.voxels.reload(tree, kx0, kx1, ky0, ky1, touched)) {
+    m.build(tree);  // a voxel outside the z range: start over
+    return;
   }
-  // Re-mesh the touched chunks and their neighbours' border faces (neighbour chunks too).
-  for (unsigned cx = (kx0 / c == 0 ? 0 : kx0 / c - 1); cx <= kx1 / c + 1; ++cx)
-    for (unsigned cy = (ky0 / c == 0 ? 0 : ky0 / c - 1); cy <= ky1 / c + 1; ++cy) {
-      auto it = impl_->chunks.find((cx << 16) | cy);
-      if (it != impl_->chunks.end()) impl_->remesh(it->second, faces);
-    }
-  std::size_t total_faces = 0, total_voxels = 0;
-  for (const auto& [id, ch] : impl_->chunks) total_voxels += ch.voxels.size();
-  (void)total_faces;
-  impl_->stats.occupied_voxels = total_voxels;
-  impl_->stats.mesh_seconds = seconds_since(t0);
-  impl_->rebuild_scene();
+  std::size_t faces = 0;
+  for (ChunkId id : touched) m.attach(id, faces);
+  m.stats.mesh_seconds = seconds_since(t0);
+  m.commit();
 }
 
 void EmbreeRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const {
-  if (hits.size() != rays.size())
-    throw InvalidArgument("hits", "must have one entry per ray (" + std::to_string(rays.size()) + "), got " +
-                                      std::to_string(hits.size()));
-  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
-  const Impl& m = *impl_;
-  const FlushToZero ftz;
-  const double res = m.resolution;
-  const double range2 = max_range_m * max_range_m;
-  // Embree finds the first surface; castRay cuts on the hit voxel's centre distance, which may
-  // exceed the surface distance by up to half a voxel diagonal.
-  const float tfar = static_cast<float>(max_range_m + res * 0.87 + 1e-4);
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
-  auto coord_key = [res](double v) { return static_cast<int>(std::floor(v / res)) + kKeyOffset; };
-  PackedKey last_origin = KeyTable::kEmpty;
-  bool last_origin_occupied = false;
-  for (std::size_t base = 0; base < rays.size(); base += 16) {
-    const std::size_t n = std::min<std::size_t>(16, rays.size() - base);
-    for (std::size_t i = 0; i < 16; ++i) {
-      const Ray& r = rays[base + std::min(i, n - 1)];
-      valid[i] = i < n ? -1 : 0;
-      packet.ray.org_x[i] = static_cast<float>(r.origin.x());
-      packet.ray.org_y[i] = static_cast<float>(r.origin.y());
-      packet.ray.org_z[i] = static_cast<float>(r.origin.z());
-      packet.ray.dir_x[i] = static_cast<float>(r.direction.x());
-      packet.ray.dir_y[i] = static_cast<float>(r.direction.y());
-      packet.ray.dir_z[i] = static_cast<float>(r.direction.z());
-      packet.ray.tnear[i] = 0.0f;
-      packet.ray.tfar[i] = tfar;
-      packet.ray.time[i] = 0.0f;
-      packet.ray.mask[i] = 0xFFFFFFFFu;
-      packet.ray.id[i] = static_cast<unsigned>(i);
-      packet.ray.flags[i] = 0;
-      packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-    }
-    if (!m.rects.empty()) rtcIntersect16(valid, m.scene, &context, &packet);
-    for (std::size_t i = 0; i < n; ++i) {
-      RayHit h;
-      // Origin and direction as castRay sees them (float).
-      const double ox = packet.ray.org_x[i], oy = packet.ray.org_y[i], oz = packet.ray.org_z[i];
-      const int okx = coord_key(ox), oky = coord_key(oy), okz = coord_key(oz);
-      if (okx >= 0 && oky >= 0 && okz >= 0 && okx <= 0xFFFF && oky <= 0xFFFF && okz <= 0xFFFF) {
-        const PackedKey ok = detail::pack(static_cast<unsigned>(okx), static_cast<unsigned>(oky), static_cast<unsigned>(okz));
-        if (ok != last_origin) {
-          last_origin = ok;
-          last_origin_occupied = m.occupied.contains(ok);
-        }
-        if (last_origin_occupied) {
-          h.hit = true;
-          h.key = detail::unpack(ok);
-          hits[base + i] = h;
-          continue;
-        }
-      }
-      if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
-        const Rect& r = m.rects[packet.hit.primID[i]];
-        const double t = packet.ray.tfar[i];
-        const double p[3] = {ox + t * static_cast<double>(packet.ray.dir_x[i]), oy + t * static_cast<double>(packet.ray.dir_y[i]),
-                             oz + t * static_cast<double>(packet.ray.dir_z[i])};
-        int ua = 0, va = 0;
-        other_axes(r.axis, ua, va);
-        unsigned k[3];
-        k[r.axis] = r.slice;
-        k[ua] = static_cast<unsigned>(std::clamp(coord_key(p[ua]), static_cast<int>(r.u0), static_cast<int>(r.u1)));
-        k[va] = static_cast<unsigned>(std::clamp(coord_key(p[va]), static_cast<int>(r.v0), static_cast<int>(r.v1)));
-        double d2 = 0;
-        const double o[3] = {ox, oy, oz};
+  check_cast_args(rays.size(), hits.size(), max_range_m);
+  impl_->trace(
+      rays.size(),
+      [&](std::size_t i, float* o, float* d) {
+        const Ray& r = rays[i];
         for (int a = 0; a < 3; ++a) {
-          const double c = (static_cast<double>(k[a]) - kKeyOffset + 0.5) * res - o[a];
-          d2 += c * c;
+          o[a] = static_cast<float>(r.origin[a]);
+          d[a] = static_cast<float>(r.direction[a]);
         }
-        if (d2 <= range2) {
-          h.hit = true;
-          h.key = octomap::OcTreeKey(static_cast<octomap::key_type>(k[0]), static_cast<octomap::key_type>(k[1]),
-                                     static_cast<octomap::key_type>(k[2]));
-        }
-      }
-      hits[base + i] = h;
-    }
-  }
+      },
+      false, max_range_m, hits.data());
+}
+
+void EmbreeRayCaster::cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions,
+                                double max_range_m, std::span<RayHit> hits) const {
+  check_cast_args(directions.size(), hits.size(), max_range_m);
+  impl_->trace(
+      directions.size(),
+      [&](std::size_t i, float* o, float* d) {
+        const Eigen::Vector3f& r = directions[i];
+        o[0] = origin.x(), o[1] = origin.y(), o[2] = origin.z();
+        d[0] = r.x(), d[1] = r.y(), d[2] = r.z();
+      },
+      true, max_range_m, hits.data());
 }
 
 }  // namespace qaview::visibility

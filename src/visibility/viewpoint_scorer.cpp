@@ -31,12 +31,31 @@ using Clock = std::chrono::steady_clock;
 constexpr double kFixedScale = 1099511627776.0;  // 2^40
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double wrap_pi(double a) {
   a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
   if (a < 0) a += 2 * std::numbers::pi;
   return a - std::numbers::pi;
+}
+
+/// The azimuths under which a box's footprint is seen from `o` (outside it): the centre's,
+/// and the corners' relative to it (lo <= 0 <= hi, radians).
+struct AzimuthSpan {
+  double centre, lo, hi;
+};
+AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) {
+  AzimuthSpan a{std::atan2(0.5 * (box.min.y() + box.max.y()) - o.y(), 0.5 * (box.min.x() + box.max.x()) - o.x()), 1e9,
+                -1e9};
+  for (int k = 0; k < 4; ++k) {
+    const double px = (k & 1 ? box.max.x() : box.min.x()) - o.x(), py = (k & 2 ? box.max.y() : box.min.y()) - o.y();
+    const double rel = wrap_pi(std::atan2(py, px) - a.centre);
+    a.lo = std::min(a.lo, rel);
+    a.hi = std::max(a.hi, rel);
+  }
+  return a;
 }
 
 /// A unit of casting: one viewpoint, or one place's panorama shared by several viewpoints.
@@ -48,25 +67,30 @@ struct Unit {
 };
 
 struct Scratch {
-  std::vector<Ray> rays;
+  std::vector<Eigen::Vector3f> dirs, sub_dirs;
   std::vector<RayHit> hits;
-  std::vector<int> column_of;
   std::vector<std::vector<PackedKey>> by_column;
-  std::vector<PackedKey> keys;
-  std::vector<PackedKey> tmp;
+  std::vector<PackedKey> keys, tmp;
   detail::SeenSet seen;
 };
 
-/// The distinct keys of `hits`, sorted, into `keys`.
-void distinct_hits(const RayHit* hits, std::size_t n, Scratch& s) {
-  s.seen.begin(n);
-  PackedKey last = KeyTable::kEmpty;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!hits[i].hit) continue;
-    const PackedKey p = detail::pack(hits[i].key);
-    if (p == last) continue;
-    last = p;
-    if (s.seen.insert(p)) s.keys.push_back(p);
+/// A viewpoint's visible voxels with the number of rays that hit each, sorted by key.
+struct KeyCounts {
+  std::vector<PackedKey> keys;
+  std::vector<std::uint32_t> counts;
+};
+
+/// Sorts `keys` (hits with repetitions) and run-length encodes them into `out`.
+void count_keys(std::vector<PackedKey>& keys, std::vector<PackedKey>& tmp, KeyCounts& out) {
+  detail::radix_sort(keys, tmp);
+  out.keys.clear();
+  out.counts.clear();
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    out.keys.push_back(keys[i]);
+    out.counts.push_back(static_cast<std::uint32_t>(j - i));
+    i = j;
   }
 }
 
@@ -123,11 +147,16 @@ std::string ScorerOptions::validate() const {
 
 std::string to_string(ScoreStatus status) {
   switch (status) {
-    case ScoreStatus::Ok: return "ok";
-    case ScoreStatus::EmptyField: return "empty_field";
-    case ScoreStatus::NothingVisible: return "nothing_visible";
-    case ScoreStatus::NoViewpoints: return "no_viewpoints";
-    case ScoreStatus::NoViewpointInsideMap: return "no_viewpoint_inside_map";
+    case ScoreStatus::Ok:
+      return "ok";
+    case ScoreStatus::EmptyField:
+      return "empty_field";
+    case ScoreStatus::NothingVisible:
+      return "nothing_visible";
+    case ScoreStatus::NoViewpoints:
+      return "no_viewpoints";
+    case ScoreStatus::NoViewpointInsideMap:
+      return "no_viewpoint_inside_map";
   }
   return "unknown";
 }
@@ -143,14 +172,18 @@ struct ViewpointScorer::Impl {
   std::optional<PanoramicRayGrid> pano;
   std::vector<std::uint8_t> reachable;
   std::vector<std::uint8_t> inside;
+  world::Box3 bounds;  // the tree's metric bounds when `inside` was computed (empty: empty tree)
   std::unordered_map<int, std::size_t> index_of;
   std::vector<Unit> units;
   // The visibility index.
   bool indexed = false;
   KeyTable key_to_id{16};
   std::vector<PackedKey> id_keys;
-  std::vector<std::vector<std::uint32_t>> lists;  // per viewpoint, sorted ids
+  std::vector<std::vector<std::uint32_t>> lists;   // per viewpoint, sorted ids
+  std::vector<std::vector<std::uint32_t>> counts;  // per viewpoint, rays hitting each listed voxel
   VisibilityIndexStats index_stats;
+  // Yaw offset (from the view's yaw or the panorama's base) of each column, pitch of each row.
+  std::vector<double> column_yaw, row_pitch;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), grid(c) {
@@ -171,19 +204,40 @@ struct ViewpointScorer::Impl {
     }
     compute_inside();
     make_units();
+    const auto& offs = pano ? pano->offsets() : grid.offsets();
+    const auto& cells = pano ? pano->cells() : grid.cells();
+    for (std::size_t n = 0; n < offs.size(); ++n) {
+      const auto col = static_cast<std::size_t>(cells[n].x()), row = static_cast<std::size_t>(cells[n].y());
+      if (col >= column_yaw.size()) column_yaw.resize(col + 1);
+      if (row >= row_pitch.size()) row_pitch.resize(row + 1);
+      column_yaw[col] = offs[n].x();
+      row_pitch[row] = offs[n].y();
+    }
   }
 
+  /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
   void compute_inside() {
     inside.assign(views.size(), 0);
+    bounds = world::Box3{};
     if (tree->size() == 0) return;
     double x0, y0, z0, x1, y1, z1;
     tree->getMetricMin(x0, y0, z0);
     tree->getMetricMax(x1, y1, z1);
+    bounds.min = {x0, y0, z0};
+    bounds.max = {x1, y1, z1};
     for (std::size_t i = 0; i < views.size(); ++i) {
       const auto& v = views[i];
       inside[i] = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.theta) && v.x >= x0 && v.x <= x1 &&
                   v.y >= y0 && v.y <= y1;
     }
+  }
+
+  /// After a change inside `changed`: the bounds can only have grown past it (updates set
+  /// voxels, they do not delete nodes), so they are recomputed only when it reaches outside.
+  void update_inside(const world::Box3& changed) {
+    const bool within = !bounds.empty() && (changed.min.array() >= bounds.min.array()).all() &&
+                        (changed.max.array() <= bounds.max.array()).all();
+    if (!within) compute_inside();
   }
 
   void make_units() {
@@ -228,45 +282,78 @@ struct ViewpointScorer::Impl {
     }
   }
 
-  /// Casts a unit; calls f(view index, distinct hit keys) for each of its viewpoints inside the
-  /// map; the keys are sorted when `sorted`.
-  template <class F>
-  std::size_t cast_unit(const Unit& u, Scratch& s, bool sorted, F&& f) const {
-    const double range = camera.max_range_m;
-    if (!u.panoramic) {
-      const std::size_t vi = u.views[0];
-      if (!inside[vi]) return 0;
-      grid.rays(views[vi].x, views[vi].y, views[vi].theta, s.rays);
-      s.hits.resize(s.rays.size());
-      caster->cast(s.rays, range, s.hits);
-      s.keys.clear();
-      distinct_hits(s.hits.data(), s.hits.size(), s);
-      if (sorted) detail::radix_sort(s.keys, s.tmp);
-      f(vi, s.keys);
-      return s.rays.size();
-    }
-    if (!inside[u.views[0]]) return 0;
-    pano->rays(u.x, u.y, u.base, s.rays, &s.column_of);
-    s.hits.resize(s.rays.size());
-    caster->cast(s.rays, range, s.hits);
+  /// Fills s.dirs with the unit's ray directions; returns their common origin.
+  Eigen::Vector3f unit_rays(const Unit& u, Scratch& s) const {
+    if (u.panoramic)
+      pano->directions(u.base, s.dirs);
+    else
+      grid.directions(views[u.views[0]].theta, s.dirs);
+    return grid.origin(u.x, u.y);
+  }
+
+  /// The column of ray n of a panoramic unit is within view k's window.
+  bool in_window(const Unit& u, std::size_t k, int column) const {
     const int nc = pano->columns();
+    int d = std::abs(column - u.columns[k]) % nc;
+    d = std::min(d, nc - d);
+    return d <= pano->half_width();
+  }
+
+  /// Casts every ray of a unit into s.hits; the number of rays (0 when outside the map).
+  std::size_t cast_unit(const Unit& u, Scratch& s) const {
+    if (!inside[u.views[0]]) return 0;
+    const Eigen::Vector3f origin = unit_rays(u, s);
+    s.hits.resize(s.dirs.size());
+    caster->cast_from(origin, s.dirs, camera.max_range_m, s.hits);
+    return s.dirs.size();
+  }
+
+  /// After cast_unit: calls f(k, keys) for each view k of the unit with the hit keys of its
+  /// rays that pass `keep`, repeated once per ray.
+  template <class Keep, class F>
+  void for_each_view_hits(const Unit& u, Scratch& s, Keep&& keep, F&& f) const {
+    if (!u.panoramic) {
+      s.keys.clear();
+      for (const RayHit& h : s.hits)
+        if (h.hit) {
+          const PackedKey p = detail::pack(h.key);
+          if (keep(p)) s.keys.push_back(p);
+        }
+      f(std::size_t{0}, s.keys);
+      return;
+    }
+    const int nc = pano->columns();
+    const auto& column_of = pano->column_of();
     s.by_column.resize(static_cast<std::size_t>(nc));
     for (auto& c : s.by_column) c.clear();
     for (std::size_t n = 0; n < s.hits.size(); ++n)
-      if (s.hits[n].hit) s.by_column[static_cast<std::size_t>(s.column_of[n])].push_back(detail::pack(s.hits[n].key));
+      if (s.hits[n].hit) {
+        const PackedKey p = detail::pack(s.hits[n].key);
+        if (keep(p)) s.by_column[static_cast<std::size_t>(column_of[n])].push_back(p);
+      }
     const int hw = pano->half_width();
     for (std::size_t k = 0; k < u.views.size(); ++k) {
       s.keys.clear();
-      s.seen.begin(static_cast<std::size_t>(2 * hw + 1) * static_cast<std::size_t>(pano->rows()));
       for (int d = -hw; d <= hw; ++d) {
-        const int c = ((u.columns[k] + d) % nc + nc) % nc;
-        for (PackedKey p : s.by_column[static_cast<std::size_t>(c)])
-          if (s.seen.insert(p)) s.keys.push_back(p);
+        const auto& c = s.by_column[static_cast<std::size_t>(((u.columns[k] + d) % nc + nc) % nc)];
+        s.keys.insert(s.keys.end(), c.begin(), c.end());
       }
-      if (sorted) detail::radix_sort(s.keys, s.tmp);
-      f(u.views[k], s.keys);
+      f(k, s.keys);
     }
-    return s.rays.size();
+  }
+
+  /// Casts a unit and returns each of its views' visible voxels with ray counts.
+  std::size_t cast_counts(const Unit& u, Scratch& s, std::vector<std::pair<std::size_t, KeyCounts>>& out) const {
+    const std::size_t rays = cast_unit(u, s);
+    if (rays == 0) return 0;
+    for_each_view_hits(
+        u, s, [](PackedKey) { return true; },
+        [&](std::size_t k, std::vector<PackedKey>& keys) {
+          KeyCounts kc;
+          count_keys(keys, s.tmp, kc);
+          out.emplace_back(u.views[k], std::move(kc));
+        });
+    return rays;
   }
 
   /// Runs body(i) for i in [0, n) on the configured number of threads.
@@ -308,15 +395,7 @@ struct ViewpointScorer::Impl {
     const Eigen::Vector3d nearest = o.cwiseMax(box.min).cwiseMin(box.max);
     if ((nearest - o).norm() > camera.max_range_m + 1e-3) return false;
     if (o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y()) return true;
-    const double cx = 0.5 * (box.min.x() + box.max.x()) - o.x(), cy = 0.5 * (box.min.y() + box.max.y()) - o.y();
-    const double ac = std::atan2(cy, cx);
-    double lo = 1e9, hi = -1e9;
-    for (int k = 0; k < 4; ++k) {
-      const double px = (k & 1 ? box.max.x() : box.min.x()) - o.x(), py = (k & 2 ? box.max.y() : box.min.y()) - o.y();
-      const double rel = wrap_pi(std::atan2(py, px) - ac);
-      lo = std::min(lo, rel);
-      hi = std::max(hi, rel);
-    }
+    const auto [ac, lo, hi] = azimuth_span(o, box);
     const double h = camera.hfov_deg * kDeg / 2 + 1e-6;
     const double c = wrap_pi(ac - v.theta);
     for (int k = -1; k <= 1; ++k) {
@@ -326,33 +405,47 @@ struct ViewpointScorer::Impl {
     return false;
   }
 
-  void store_lists(const std::vector<std::pair<std::size_t, std::vector<PackedKey>>>& fresh) {
-    // New voxels get ids in key order, after the existing ones (deterministic).
+  /// Replaces the index entries of the given views; voxels new to the index get ids in key
+  /// order after the existing ones (deterministic).
+  void store_lists(std::vector<std::pair<std::size_t, KeyCounts>>& fresh) {
     std::vector<PackedKey> novel;
-    for (const auto& [vi, keys] : fresh)
-      for (PackedKey p : keys)
+    for (const auto& [vi, kc] : fresh)
+      for (PackedKey p : kc.keys)
         if (!key_to_id.contains(p)) novel.push_back(p);
+    add_ids(novel);
+    parallel(fresh.size(), [&](std::size_t f) {
+      const auto& [vi, kc] = fresh[f];
+      auto& l = lists[vi];
+      auto& c = counts[vi];
+      l.resize(kc.keys.size());
+      for (std::size_t i = 0; i < l.size(); ++i) l[i] = key_to_id.find(kc.keys[i]);
+      c = kc.counts;
+      sort_by_id(l, c);
+    });
+  }
+
+  void add_ids(std::vector<PackedKey>& novel) {
     sort_unique(novel);
     for (PackedKey p : novel) {
       key_to_id.insert(p, static_cast<std::uint32_t>(id_keys.size()));
       id_keys.push_back(p);
     }
-    for (const auto& [vi, keys] : fresh) {
-      auto& l = lists[vi];
-      l.clear();
-      l.reserve(keys.size());
-      for (PackedKey p : keys) l.push_back(key_to_id.find(p));
-      if (!std::is_sorted(l.begin(), l.end())) std::sort(l.begin(), l.end());
-      l.shrink_to_fit();
-    }
+  }
+
+  static void sort_by_id(std::vector<std::uint32_t>& ids, std::vector<std::uint32_t>& c) {
+    if (std::is_sorted(ids.begin(), ids.end())) return;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> z(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) z[i] = {ids[i], c[i]};
+    std::sort(z.begin(), z.end());
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = z[i].first, c[i] = z[i].second;
   }
 
   void refresh_index_stats() {
     std::size_t entries = 0, mem = key_to_id.memory_bytes() + id_keys.capacity() * sizeof(PackedKey) +
-                                   lists.capacity() * sizeof(lists[0]);
-    for (const auto& l : lists) {
-      entries += l.size();
-      mem += l.capacity() * sizeof(std::uint32_t);
+                                   (lists.capacity() + counts.capacity()) * sizeof(lists[0]);
+    for (std::size_t i = 0; i < lists.size(); ++i) {
+      entries += lists[i].size();
+      mem += (lists[i].capacity() + counts[i].capacity()) * sizeof(std::uint32_t);
     }
     index_stats.viewpoints = views.size();
     index_stats.entries = entries;
@@ -360,23 +453,125 @@ struct ViewpointScorer::Impl {
     index_stats.memory_bytes = mem;
   }
 
-  /// Casts the given units and returns the fresh sorted key lists of their viewpoints.
-  std::vector<std::pair<std::size_t, std::vector<PackedKey>>> cast_units(const std::vector<std::size_t>& which,
-                                                                         std::size_t& rays, const Progress& progress) const {
-    std::vector<std::vector<std::pair<std::size_t, std::vector<PackedKey>>>> per_unit(which.size());
+  /// Casts the given units and returns their views' visible voxels with ray counts.
+  std::vector<std::pair<std::size_t, KeyCounts>> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
+                                                            const Progress& progress) const {
+    std::vector<std::vector<std::pair<std::size_t, KeyCounts>>> per_unit(which.size());
     std::vector<std::size_t> unit_rays(which.size(), 0);
     tbb::enumerable_thread_specific<Scratch> scratch;
     parallel(which.size(), [&](std::size_t k) {
       progress.throw_if_cancelled();
-      unit_rays[k] = cast_unit(units[which[k]], scratch.local(), true, [&](std::size_t vi, const std::vector<PackedKey>& keys) {
-        per_unit[k].emplace_back(vi, keys);
-      });
+      unit_rays[k] = cast_counts(units[which[k]], scratch.local(), per_unit[k]);
     });
-    std::vector<std::pair<std::size_t, std::vector<PackedKey>>> out;
+    std::vector<std::pair<std::size_t, KeyCounts>> out;
     for (auto& u : per_unit)
       for (auto& e : u) out.push_back(std::move(e));
     for (std::size_t r : unit_rays) rays += r;
     return out;
+  }
+
+  /// Indices of the rays of unit u that can pass through `box`: those whose column lies within
+  /// the box's azimuth interval and whose row lies within its elevation interval, seen from the
+  /// camera (a superset; re-casting a ray that misses the box changes nothing).
+  void rays_through(const Unit& u, const world::Box3& box, std::vector<std::uint32_t>& out) const {
+    out.clear();
+    const auto& cells = pano ? pano->cells() : grid.cells();
+    const Eigen::Vector3d o = grid.origin(u.x, u.y).cast<double>();
+    const double yaw0 = u.panoramic ? u.base : views[u.views[0]].theta;
+    const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
+    constexpr double kEps = 1e-4;  // float directions vs their exact angles
+    std::vector<std::uint8_t> col_ok(column_yaw.size(), 1), row_ok(row_pitch.size(), 1);
+    const double dmin = std::hypot(std::max({box.min.x() - o.x(), 0.0, o.x() - box.max.x()}),
+                                   std::max({box.min.y() - o.y(), 0.0, o.y() - box.max.y()}));
+    const double dmax = std::hypot(std::max(std::abs(box.min.x() - o.x()), std::abs(box.max.x() - o.x())),
+                                   std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
+    const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
+    const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
+    for (std::size_t r = 0; r < row_pitch.size(); ++r)
+      row_ok[r] = row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps;
+    if (!over) {
+      const auto [ac, lo, hi] = azimuth_span(o, box);
+      for (std::size_t c = 0; c < column_yaw.size(); ++c) {
+        const double rel = wrap_pi(yaw0 + column_yaw[c] - ac);
+        col_ok[c] = rel >= lo - kEps && rel <= hi + kEps;
+      }
+    }
+    for (std::size_t n = 0; n < cells.size(); ++n)
+      if (col_ok[static_cast<std::size_t>(cells[n].x())] && row_ok[static_cast<std::size_t>(cells[n].y())])
+        out.push_back(static_cast<std::uint32_t>(n));
+  }
+
+  /// Per-ray part of an incremental update of one unit: the selected rays and their hits
+  /// before and after the change.
+  struct RayDelta {
+    std::vector<std::uint32_t> rays;
+    std::vector<RayHit> before, after;
+  };
+
+  void cast_selected(const Unit& u, Scratch& s, const std::vector<std::uint32_t>& rays,
+                     std::vector<RayHit>& hits) const {
+    const Eigen::Vector3f origin = grid.origin(u.x, u.y);
+    if (u.panoramic)
+      pano->directions(u.base, rays, s.sub_dirs);
+    else
+      grid.directions(views[u.views[0]].theta, rays, s.sub_dirs);
+    hits.resize(rays.size());
+    if (!rays.empty()) caster->cast_from(origin, s.sub_dirs, camera.max_range_m, hits);
+  }
+
+  /// The net change of ray counts per voxel for each view of a unit, from its re-cast rays:
+  /// (view index, sorted (key, net delta) with net != 0).
+  std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>> net_deltas(const Unit& u,
+                                                                                          const RayDelta& d) const {
+    std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>> out;
+    std::vector<std::uint64_t> code;  // key << 1 | (1 = a ray now hits it, 0 = a ray no longer does)
+    for (std::size_t k = 0; k < u.views.size(); ++k) {
+      code.clear();
+      for (std::size_t i = 0; i < d.rays.size(); ++i) {
+        const RayHit &a = d.before[i], &b = d.after[i];
+        if (a.hit == b.hit && (!a.hit || a.key == b.key)) continue;
+        if (u.panoramic && !in_window(u, k, pano->column_of()[d.rays[i]])) continue;
+        if (a.hit) code.push_back(detail::pack(a.key) << 1);
+        if (b.hit) code.push_back(detail::pack(b.key) << 1 | 1);
+      }
+      if (code.empty()) continue;
+      std::sort(code.begin(), code.end());
+      std::vector<std::pair<PackedKey, long>> net;
+      for (std::size_t i = 0; i < code.size();) {
+        const PackedKey key = code[i] >> 1;
+        long n = 0;
+        for (; i < code.size() && code[i] >> 1 == key; ++i) n += (code[i] & 1) ? 1 : -1;
+        if (n != 0) net.emplace_back(key, n);
+      }
+      if (!net.empty()) out.emplace_back(u.views[k], std::move(net));
+    }
+    return out;
+  }
+
+  /// Merges a view's net deltas (keys already have ids) into its entries; false when an entry
+  /// would go negative (then the view's unit is re-cast whole).
+  bool merge(std::size_t vi, const std::vector<std::pair<PackedKey, long>>& net) {
+    std::vector<std::pair<std::uint32_t, long>> by_id;
+    by_id.reserve(net.size());
+    for (const auto& [p, n] : net) by_id.emplace_back(key_to_id.find(p), n);
+    std::sort(by_id.begin(), by_id.end());
+    auto& l = lists[vi];
+    auto& c = counts[vi];
+    std::vector<std::uint32_t> nl, nc;
+    nl.reserve(l.size() + by_id.size());
+    nc.reserve(l.size() + by_id.size());
+    std::size_t i = 0;
+    for (const auto& [id, delta] : by_id) {
+      for (; i < l.size() && l[i] < id; ++i) nl.push_back(l[i]), nc.push_back(c[i]);
+      long n = delta;
+      if (i < l.size() && l[i] == id) n += c[i++];
+      if (n < 0) return false;
+      if (n > 0) nl.push_back(id), nc.push_back(static_cast<std::uint32_t>(n));
+    }
+    for (; i < l.size(); ++i) nl.push_back(l[i]), nc.push_back(c[i]);
+    l = std::move(nl);
+    c = std::move(nc);
+    return true;
   }
 };
 
@@ -387,20 +582,30 @@ ViewpointScorer::~ViewpointScorer() = default;
 ViewpointScorer::ViewpointScorer(ViewpointScorer&&) noexcept = default;
 ViewpointScorer& ViewpointScorer::operator=(ViewpointScorer&&) noexcept = default;
 
-const std::vector<topology::Viewpoint>& ViewpointScorer::viewpoints() const noexcept { return impl_->views; }
-const RayCaster& ViewpointScorer::caster() const noexcept { return *impl_->caster; }
-bool ViewpointScorer::has_index() const noexcept { return impl_->indexed; }
-const VisibilityIndexStats& ViewpointScorer::index_stats() const noexcept { return impl_->index_stats; }
+const std::vector<topology::Viewpoint>& ViewpointScorer::viewpoints() const noexcept {
+  return impl_->views;
+}
+const RayCaster& ViewpointScorer::caster() const noexcept {
+  return *impl_->caster;
+}
+bool ViewpointScorer::has_index() const noexcept {
+  return impl_->indexed;
+}
+const VisibilityIndexStats& ViewpointScorer::index_stats() const noexcept {
+  return impl_->index_stats;
+}
 
 void ViewpointScorer::set_reachable(int viewpoint_id, bool reachable) {
   const auto it = impl_->index_of.find(viewpoint_id);
-  if (it == impl_->index_of.end()) throw InvalidArgument("viewpoint_id", "no viewpoint " + std::to_string(viewpoint_id));
+  if (it == impl_->index_of.end())
+    throw InvalidArgument("viewpoint_id", "no viewpoint " + std::to_string(viewpoint_id));
   impl_->reachable[it->second] = reachable ? 1 : 0;
 }
 
 bool ViewpointScorer::reachable(int viewpoint_id) const {
   const auto it = impl_->index_of.find(viewpoint_id);
-  if (it == impl_->index_of.end()) throw InvalidArgument("viewpoint_id", "no viewpoint " + std::to_string(viewpoint_id));
+  if (it == impl_->index_of.end())
+    throw InvalidArgument("viewpoint_id", "no viewpoint " + std::to_string(viewpoint_id));
   return impl_->reachable[it->second] != 0;
 }
 
@@ -414,11 +619,16 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
     std::sort(keys.begin(), keys.end());
   } else {
     for (const Unit& u : m.units) {
-      if (std::find(u.views.begin(), u.views.end(), viewpoint_index) == u.views.end()) continue;
+      const auto it = std::find(u.views.begin(), u.views.end(), viewpoint_index);
+      if (it == u.views.end()) continue;
       Scratch s;
-      m.cast_unit(u, s, true, [&](std::size_t vi, const std::vector<PackedKey>& k) {
-        if (vi == viewpoint_index) keys = k;
-      });
+      if (m.cast_unit(u, s) == 0) break;
+      m.for_each_view_hits(
+          u, s, [](PackedKey) { return true; },
+          [&](std::size_t k, const std::vector<PackedKey>& hits) {
+            if (u.views[k] == viewpoint_index) keys = hits;
+          });
+      sort_unique(keys);
       break;
     }
   }
@@ -436,26 +646,17 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   std::size_t rays = 0;
   auto fresh = m.cast_units(all, rays, progress);
-  m.key_to_id = KeyTable(16);
-  m.id_keys.clear();
-  m.lists.assign(m.views.size(), {});
   // Ids in key order over the union of the visible voxels: lists sorted by key are then sorted
   // by id, and the ids of a region's voxels form a narrow window.
-  KeyTable seen(1 << 16);
-  std::vector<PackedKey> all_keys;
-  for (const auto& [vi, keys] : fresh)
-    for (PackedKey p : keys)
-      if (!seen.contains(p)) {
-        seen.insert(p, 0);
-        all_keys.push_back(p);
-      }
-  std::vector<PackedKey> tmp;
+  std::vector<PackedKey> all_keys, tmp;
+  for (const auto& [vi, kc] : fresh) all_keys.insert(all_keys.end(), kc.keys.begin(), kc.keys.end());
   detail::radix_sort(all_keys, tmp);
+  all_keys.erase(std::unique(all_keys.begin(), all_keys.end()), all_keys.end());
   m.key_to_id = KeyTable(all_keys.size());
-  for (PackedKey p : all_keys) {
-    m.key_to_id.insert(p, static_cast<std::uint32_t>(m.id_keys.size()));
-    m.id_keys.push_back(p);
-  }
+  m.id_keys.clear();
+  m.lists.assign(m.views.size(), {});
+  m.counts.assign(m.views.size(), {});
+  m.add_ids(all_keys);
   m.store_lists(fresh);
   m.indexed = true;
   m.index_stats = {};
@@ -471,36 +672,77 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   IndexUpdateStats st;
   if (changed.empty()) return st;
   const auto t0 = Clock::now();
-  if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
-  st.caster_seconds = seconds_since(t0);
   if (!m.indexed) {
-    m.compute_inside();
-    st.seconds = seconds_since(t0);
+    if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
+    m.update_inside(changed);
+    st.caster_seconds = st.seconds = seconds_since(t0);
     return st;
   }
-  const auto old_inside = m.inside;
-  m.compute_inside();
+  // Any face that changed lies within one voxel of the changed voxels.
   world::Box3 grown = changed;
   const double res = m.tree->getResolution();
-  grown.min.array() -= res;
-  grown.max.array() += res;
-  std::vector<std::size_t> which;
+  grown.min.array() -= res + 1e-6;
+  grown.max.array() += res + 1e-6;
+  const auto old_inside = m.inside;
+  m.update_inside(changed);
+  std::vector<std::size_t> whole, per_ray;  // units re-cast whole / ray by ray
   for (std::size_t u = 0; u < m.units.size(); ++u) {
-    bool hit = false;
-    for (std::size_t vi : m.units[u].views)
-      hit = hit || old_inside[vi] != m.inside[vi] || (m.inside[vi] && m.may_see(vi, grown));
-    if (hit) which.push_back(u);
+    bool moved = false, sees = false;
+    for (std::size_t vi : m.units[u].views) {
+      moved = moved || old_inside[vi] != m.inside[vi];
+      sees = sees || (m.inside[vi] && m.may_see(vi, grown));
+    }
+    // The OctoMap caster reads the live tree: it cannot cast "before", so its units go whole.
+    if (moved || (sees && !m.embree))
+      whole.push_back(u);
+    else if (sees)
+      per_ray.push_back(u);
   }
+  std::vector<Impl::RayDelta> deltas(per_ray.size());
+  tbb::enumerable_thread_specific<Scratch> scratch;
   const auto t1 = Clock::now();
+  m.parallel(per_ray.size(), [&](std::size_t k) {
+    const Unit& u = m.units[per_ray[k]];
+    m.rays_through(u, grown, deltas[k].rays);
+    m.cast_selected(u, scratch.local(), deltas[k].rays, deltas[k].before);
+  });
+  double cast_s = seconds_since(t1);
+  const auto tc = Clock::now();
+  if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
+  st.caster_seconds = seconds_since(tc);
+  const auto t2 = Clock::now();
+  m.parallel(per_ray.size(), [&](std::size_t k) {
+    m.cast_selected(m.units[per_ray[k]], scratch.local(), deltas[k].rays, deltas[k].after);
+  });
+  // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
+  std::vector<std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>>> nets(per_ray.size());
+  m.parallel(per_ray.size(), [&](std::size_t k) { nets[k] = m.net_deltas(m.units[per_ray[k]], deltas[k]); });
+  std::vector<PackedKey> novel;
+  for (const auto& unit_nets : nets)
+    for (const auto& [vi, net] : unit_nets)
+      for (const auto& [p, n] : net)
+        if (n > 0 && !m.key_to_id.contains(p)) novel.push_back(p);
+  m.add_ids(novel);
+  std::vector<std::uint8_t> failed(per_ray.size(), 0);
+  m.parallel(per_ray.size(), [&](std::size_t k) {
+    for (const auto& [vi, net] : nets[k])
+      if (!m.merge(vi, net)) failed[k] = 1;
+  });
   std::size_t rays = 0;
-  auto fresh = m.cast_units(which, rays, {});
-  for (std::size_t u : which)
+  for (std::size_t k = 0; k < per_ray.size(); ++k) {
+    rays += 2 * deltas[k].rays.size();
+    if (failed[k]) whole.push_back(per_ray[k]);
+  }
+  auto fresh = m.cast_units(whole, rays, {});
+  for (std::size_t u : whole)
     for (std::size_t vi : m.units[u].views)
-      if (!m.inside[vi]) m.lists[vi].clear();
+      if (!m.inside[vi]) m.lists[vi].clear(), m.counts[vi].clear();
   m.store_lists(fresh);
   m.refresh_index_stats();
-  st.cast_seconds = seconds_since(t1);
-  for (std::size_t u : which) st.viewpoints_recast += m.units[u].views.size();
+  cast_s += seconds_since(t2);
+  st.cast_seconds = cast_s;
+  for (std::size_t u : per_ray) st.viewpoints_recast += m.units[u].views.size();
+  for (std::size_t u : whole) st.viewpoints_recast += m.units[u].views.size();
   st.rays_cast = rays;
   st.seconds = seconds_since(t0);
   return st;
@@ -598,19 +840,27 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
       tbb::enumerable_thread_specific<Scratch> scratch;
       m.parallel(which.size(), [&](std::size_t k) {
         progress.throw_if_cancelled();
-        unit_rays[k] = m.cast_unit(m.units[which[k]], scratch.local(), false, [&](std::size_t vi, const std::vector<PackedKey>& keys) {
-          std::int64_t s = 0;
-          std::size_t c = 0;
-          for (PackedKey p : keys) {
-            if (!f.in_box(p)) continue;
-            const std::uint32_t j = f.table.find(p);
-            if (j == KeyTable::kNone) continue;
-            s += f.fixed[j];
-            ++c;
-          }
-          sums[vi] = s;
-          counts[vi] = c;
-        });
+        const Unit& u = m.units[which[k]];
+        Scratch& sc = scratch.local();
+        unit_rays[k] = m.cast_unit(u, sc);
+        if (unit_rays[k] == 0) return;
+        // Only hits inside the field's key box can carry weight: de-duplicate just those.
+        m.for_each_view_hits(
+            u, sc, [&](PackedKey p) { return f.in_box(p); },
+            [&](std::size_t j, const std::vector<PackedKey>& keys) {
+              std::int64_t sum = 0;
+              std::size_t c = 0;
+              sc.seen.begin(keys.size());
+              for (PackedKey p : keys) {
+                if (!sc.seen.insert(p)) continue;
+                const std::uint32_t w = f.table.find(p);
+                if (w == KeyTable::kNone) continue;
+                sum += f.fixed[w];
+                ++c;
+              }
+              sums[u.views[j]] = sum;
+              counts[u.views[j]] = c;
+            });
       });
       for (std::size_t r : unit_rays) st.rays_cast += r;
       for (std::size_t u : which) st.viewpoints_cast += m.units[u].views.size();

@@ -11,9 +11,9 @@
 #include "scenes.hpp"
 
 using namespace qaview;
+using Eigen::Vector3d;
 using visibility::Ray;
 using visibility::RayHit;
-using Eigen::Vector3d;
 
 namespace {
 
@@ -74,8 +74,8 @@ TEST_CASE("closed box room: every ray hits a wall, as computed analytically") {
   // voxel layer x in [4.0, 4.1); straight up hits the ceiling's lowest layer.
   const auto tree = scene.tree();
   visibility::EmbreeRayCaster embree(tree);
-  const std::vector<Ray> rays = {{{1.537, 1.291, 1.31}, {1, 0, 0}}, {{1.537, 1.291, 1.31}, {0, 0, 1}},
-                                 {{1.537, 1.291, 1.31}, {-1, 0, 0}}};
+  const std::vector<Ray> rays = {
+      {{1.537, 1.291, 1.31}, {1, 0, 0}}, {{1.537, 1.291, 1.31}, {0, 0, 1}}, {{1.537, 1.291, 1.31}, {-1, 0, 0}}};
   std::vector<RayHit> hits(rays.size());
   embree.cast(rays, kRange, hits);
   CHECK(hits[0].hit);
@@ -93,7 +93,7 @@ TEST_CASE("wall with a window sill at 0.85 m: low rays stop at the sill, others 
   test::Scene s;
   s.add({2.0, -3.0, 0.0}, {2.1, 3.0, 0.85});  // wall below the window: top at 0.85 m... (voxel grid 0.05)
   s.res = 0.05;
-  s.add({4.0, -3.0, 0.0}, {4.1, 3.0, 2.5});   // back wall
+  s.add({4.0, -3.0, 0.0}, {4.1, 3.0, 2.5});  // back wall
   check_against_analytic(s, camera_rays(0.013, 0.021, 0.0, [] {
                            world::CameraParameters c;
                            return c;
@@ -226,8 +226,85 @@ TEST_CASE("update() equals a fresh caster after voxels change") {
     std::vector<RayHit> a(rays.size()), b(rays.size());
     embree.cast(rays, kRange, a);
     fresh.cast(rays, kRange, b);
-    for (std::size_t i = 0; i < rays.size(); ++i) REQUIRE((a[i].hit == b[i].hit && (!a[i].hit || a[i].key == b[i].key)));
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      REQUIRE((a[i].hit == b[i].hit && (!a[i].hit || a[i].key == b[i].key)));
   }
+}
+
+TEST_CASE("the hit voxel does not depend on how faces were merged, even on rectangle edges") {
+  // chunk_voxels = 1 cuts every wall into 1-voxel-wide rectangles, so many rays meet the shared
+  // edge of two coplanar rectangles; the voxel must be the one the default mesh gives.
+  test::Scene s = closed_room();
+  s.add({1.0, 1.0, 0.0}, {1.3, 2.0, 1.2});  // a table block with edges on voxel boundaries
+  const auto tree = s.tree();
+  visibility::EmbreeOptions one;
+  one.chunk_voxels = 1;
+  visibility::EmbreeRayCaster merged(tree), split(tree, {}, one);
+  CHECK(split.stats().rectangles > 4 * merged.stats().rectangles);
+  // Rays through voxel corners and edges: from voxel-boundary origins along lattice directions.
+  std::vector<Ray> rays;
+  for (int a = -8; a <= 8; ++a)
+    for (int b = -4; b <= 4; ++b) {
+      rays.push_back({Vector3d(2.0, 1.5, 1.3), Vector3d(1.0, 0.1 * a, 0.1 * b).normalized()});
+      rays.push_back({Vector3d(2.0, 1.5, 1.3), Vector3d(-1.0, 0.1 * a, 0.1 * b).normalized()});
+      rays.push_back({Vector3d(2.0, 1.5, 1.3), Vector3d(0.1 * a, 1.0, 0.1 * b).normalized()});
+    }
+  for (double theta : {0.0, 0.7, 2.1, 3.9}) {
+    const auto cam = camera_rays(1.537, 1.291, theta);
+    rays.insert(rays.end(), cam.begin(), cam.end());
+  }
+  std::vector<RayHit> a(rays.size()), b(rays.size());
+  merged.cast(rays, kRange, a);
+  split.cast(rays, kRange, b);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    INFO("ray " << i << " dir " << rays[i].direction.transpose() << " merged " << a[i].key[0] << " " << a[i].key[1]
+                << " " << a[i].key[2] << " split " << b[i].key[0] << " " << b[i].key[1] << " " << b[i].key[2]);
+    REQUIRE(a[i].hit);
+    REQUIRE((b[i].hit && a[i].key == b[i].key));
+  }
+}
+
+TEST_CASE("cast_from (one origin, float directions) equals cast on the same rays") {
+  const auto tree = closed_room().tree();
+  visibility::EmbreeRayCaster embree(tree);
+  visibility::OctomapRayCaster octo(tree);
+  const visibility::CameraRayGrid grid{world::CameraParameters{}};
+  std::vector<Eigen::Vector3f> dirs;
+  grid.directions(0.9, dirs);
+  const Eigen::Vector3f origin = grid.origin(1.537, 1.291);
+  std::vector<Ray> rays(dirs.size());
+  for (std::size_t i = 0; i < dirs.size(); ++i) rays[i] = {origin.cast<double>(), dirs[i].cast<double>()};
+  for (const visibility::RayCaster* c :
+       {static_cast<const visibility::RayCaster*>(&embree), static_cast<const visibility::RayCaster*>(&octo)}) {
+    std::vector<RayHit> a(rays.size()), b(rays.size());
+    c->cast(rays, kRange, a);
+    c->cast_from(origin, dirs, kRange, b);
+    INFO(c->name());
+    for (std::size_t i = 0; i < rays.size(); ++i)
+      REQUIRE((a[i].hit == b[i].hit && (!a[i].hit || a[i].key == b[i].key)));
+  }
+  // A subset of the grid's directions is the same rays.
+  const std::vector<std::uint32_t> which = {0, 17, 4242, 9999};
+  std::vector<Eigen::Vector3f> some;
+  grid.directions(0.9, which, some);
+  REQUIRE(some.size() == which.size());
+  for (std::size_t i = 0; i < which.size(); ++i) CHECK(some[i] == dirs[which[i]]);
+}
+
+TEST_CASE("update() above the meshed height range rebuilds and still equals a fresh caster") {
+  auto tree = closed_room().tree();
+  visibility::EmbreeRayCaster embree(tree);
+  // A beam 2 m above the ceiling: outside the column bitsets' z range.
+  for (double x = 0.05; x < 4.0; x += 0.1) tree.updateNode(octomap::point3d(x, 1.55f, 4.75f), true);
+  embree.update(tree, {0.0, 1.5, 4.7}, {4.0, 1.6, 4.8});
+  visibility::EmbreeRayCaster fresh(tree);
+  CHECK(embree.stats().occupied_voxels == fresh.stats().occupied_voxels);
+  CHECK(embree.stats().rectangles == fresh.stats().rectangles);
+  const std::vector<Ray> up = {{{2.02, 1.53, 3.0}, {0, 0, 1}}};  // from above the ceiling
+  std::vector<RayHit> h(1);
+  embree.cast(up, kRange, h);
+  REQUIRE(h[0].hit);
+  CHECK(h[0].key == key_at(0.1, 2.05, 1.55, 4.75));
 }
 
 TEST_CASE("bad input: sizes, range, unknown space, empty tree") {
@@ -243,6 +320,8 @@ TEST_CASE("bad input: sizes, range, unknown space, empty tree") {
   CHECK_THROWS_AS(visibility::EmbreeRayCaster(tree, visibility::RayCastOptions{false}), InvalidArgument);
   visibility::EmbreeOptions bad;
   bad.chunk_voxels = 0;
+  CHECK_THROWS_AS(visibility::EmbreeRayCaster(tree, {}, bad), InvalidArgument);
+  bad.chunk_voxels = 65;  // a chunk row must fit one 64-bit word
   CHECK_THROWS_AS(visibility::EmbreeRayCaster(tree, {}, bad), InvalidArgument);
   // Unknown space: transparent by default, a stop without hit when not ignored (OctoMap only).
   CHECK(visibility::make_ray_caster(tree, visibility::RayCasterBackend::Embree, {false})->name() == "octomap");

@@ -3,6 +3,8 @@
 /// The camera's ray grid: which rays a viewpoint casts (the paper's model).
 
 #include <cmath>
+#include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,7 +21,7 @@ namespace qaview::visibility {
 /// yaw and pitch. Directions are stored in 4 × 4 tiles (i fastest within a tile, tiles row by
 /// row; partial tiles at the right and bottom edges) so that each group of 16 rays is coherent.
 class CameraRayGrid {
-public:
+ public:
   /// Throws InvalidArgument naming the field when `camera` is invalid (CameraParameters::validate).
   explicit CameraRayGrid(const world::CameraParameters& camera);
 
@@ -33,10 +35,17 @@ public:
   /// Fills `rays` (resized to size()) with the rays of a camera at map-frame position
   /// (x, y, height_m) looking at yaw `theta` (radians, counter-clockwise from +x).
   void rays(double x, double y, double theta, std::vector<Ray>& rays) const;
+  /// The same rays as origin + float directions, for RayCaster::cast_from (the fast path).
+  Eigen::Vector3f origin(double x, double y) const noexcept {
+    return Eigen::Vector3d(x, y, camera_.height_m).cast<float>();
+  }
+  void directions(double theta, std::vector<Eigen::Vector3f>& directions) const;
+  /// Only the rays with the given indices (tile order), in that order.
+  void directions(double theta, std::span<const std::uint32_t> which, std::vector<Eigen::Vector3f>& directions) const;
 
   const world::CameraParameters& camera() const noexcept { return camera_; }
 
-private:
+ private:
   world::CameraParameters camera_;
   std::vector<Eigen::Vector2d> offsets_;
   std::vector<Eigen::Vector2i> cells_;
@@ -53,10 +62,10 @@ inline Eigen::Vector3d direction_of(double yaw, double pitch) noexcept {
 /// column spacing), the default rows; a viewpoint at yaw θ = base + m·2π/yaws uses the columns
 /// whose azimuth lies within ±HFOV/2 of θ. Changes the ray set slightly (see the README).
 class PanoramicRayGrid {
-public:
+ public:
   explicit PanoramicRayGrid(const world::CameraParameters& camera);
 
-  double column_step() const noexcept { return step_; }   ///< radians between columns
+  double column_step() const noexcept { return step_; }    ///< radians between columns
   int columns() const noexcept { return columns_; }        ///< columns all around
   int rows() const noexcept { return rows_; }              ///< rays per column
   int half_width() const noexcept { return half_width_; }  ///< a view uses columns c−half_width .. c+half_width
@@ -65,17 +74,27 @@ public:
   /// Fills `rays` with the panorama at (x, y, height_m), column 0 at azimuth `base`; ray order
   /// is 4 × 4 tiles of (column, row); `column_of[n]` receives the column of the n-th ray.
   void rays(double x, double y, double base, std::vector<Ray>& rays, std::vector<int>* column_of = nullptr) const;
+  /// The same rays as float directions (origin: CameraRayGrid::origin); column of each: column_of().
+  void directions(double base, std::vector<Eigen::Vector3f>& directions) const;
+  void directions(double base, std::span<const std::uint32_t> which, std::vector<Eigen::Vector3f>& directions) const;
+  const std::vector<int>& column_of() const noexcept { return column_; }
+  /// Azimuth offset from `base` and pitch (radians) of the n-th ray in tile order.
+  const std::vector<Eigen::Vector2d>& offsets() const noexcept { return offsets_; }
+  /// Column and row of the n-th ray in tile order.
+  const std::vector<Eigen::Vector2i>& cells() const noexcept { return cells_; }
 
   /// The column index nearest azimuth `theta` when `theta − base` is a multiple of the column
   /// step within 1e-6 rad (then the view can use the panorama), else −1.
   int column_for(double base, double theta) const noexcept;
 
-private:
+ private:
   world::CameraParameters camera_;
   double step_ = 0;
   int columns_ = 0, rows_ = 0, half_width_ = 0;
   std::vector<Eigen::Vector3d> directions_;  // tile order, column 0 at azimuth 0
   std::vector<int> column_;                  // column of each ray in tile order
+  std::vector<Eigen::Vector2d> offsets_;
+  std::vector<Eigen::Vector2i> cells_;
 };
 
 }  // namespace qaview::visibility

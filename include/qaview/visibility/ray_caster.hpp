@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include <Eigen/Core>
 #include <octomap/OcTree.h>
+#include <Eigen/Core>
 
 namespace qaview::visibility {
 
@@ -23,7 +23,7 @@ struct Ray {
 /// The outcome of one ray: the key of the first occupied voxel it meets, if any.
 struct RayHit {
   octomap::OcTreeKey key{0, 0, 0};  ///< finest-resolution voxel key; meaningful only when `hit`
-  bool hit = false;        ///< false: no occupied voxel within range (or stopped by unknown space)
+  bool hit = false;                 ///< false: no occupied voxel within range (or stopped by unknown space)
 };
 
 /// Options shared by every ray caster.
@@ -42,7 +42,7 @@ struct RayCastOptions {
 /// (no hit); a ray starting in an occupied voxel hits that voxel. Implementations are
 /// thread-safe for concurrent cast() calls.
 class RayCaster {
-public:
+ public:
   virtual ~RayCaster() = default;
   /// A short name for reports, e.g. "embree" or "octomap".
   virtual std::string_view name() const noexcept = 0;
@@ -51,17 +51,22 @@ public:
   /// 16 is coherent (e.g. a 4 × 4 tile of a camera grid). Throws InvalidArgument on a size
   /// mismatch or a range <= 0.
   virtual void cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const = 0;
+  /// Casts rays that share one origin (a camera's): the same results as cast() on the rays
+  /// (origin, directions[i]), which are unit vectors. The default calls cast(); the Embree caster
+  /// overrides it with a faster path (one origin test, float rays as Embree takes them).
+  virtual void cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions, double max_range_m,
+                         std::span<RayHit> hits) const;
 };
 
 /// The reference caster: octomap::OcTree::castRay per ray. Keeps a reference to `tree`,
 /// which must outlive it and must not change while it is used.
 class OctomapRayCaster final : public RayCaster {
-public:
+ public:
   explicit OctomapRayCaster(const octomap::OcTree& tree, RayCastOptions options = {});
   std::string_view name() const noexcept override { return "octomap"; }
   void cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const override;
 
-private:
+ private:
   const octomap::OcTree* tree_;
   RayCastOptions options_;
 };
@@ -71,10 +76,14 @@ enum class EmbreeBuildQuality { Low, Medium, High };
 
 /// Options of EmbreeRayCaster.
 struct EmbreeOptions {
-  EmbreeBuildQuality quality = EmbreeBuildQuality::High;  ///< BVH quality (High: slower build, faster rays)
-  bool robust = false;  ///< RTC_SCENE_FLAG_ROBUST (watertight, slower); the mesh is watertight by construction
-  int chunk_voxels = 64;  ///< rectangles never cross chunk borders of this many voxels in x and y (>= 1),
-                          ///< so that an update re-meshes only the chunks it touches
+  EmbreeBuildQuality quality = EmbreeBuildQuality::High;  ///< the chunks' BVH quality (High: slower build, faster rays)
+  /// RTC_SCENE_FLAG_ROBUST: watertight traversal, so no ray slips through the shared edge of two
+  /// rectangles (measured ~2 % slower on the corridor model).
+  bool robust = true;
+  /// Rectangles never cross chunk borders of this many voxels in x and y (1..64). Each chunk is
+  /// one Embree geometry of a two-level (dynamic) scene, so an update re-meshes and rebuilds only
+  /// the chunks it touches, plus the top level.
+  int chunk_voxels = 64;
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
 };
@@ -85,8 +94,9 @@ struct EmbreeMeshStats {
   std::size_t exposed_faces = 0;    ///< voxel faces whose neighbour is not occupied
   std::size_t rectangles = 0;       ///< maximal coplanar rectangles after merging
   std::size_t triangles = 0;        ///< 2 per rectangle
-  double mesh_seconds = 0;          ///< time to extract and merge the faces
-  double build_seconds = 0;         ///< time of the BVH build (rtcCommitScene)
+  std::size_t chunks = 0;           ///< non-empty chunks = Embree geometries
+  double mesh_seconds = 0;          ///< time to read the voxels, extract and merge the faces (last build or update)
+  double build_seconds = 0;         ///< time of the BVH build (rtcCommitScene; last build or update)
   std::size_t memory_bytes = 0;     ///< geometry buffers and voxel tables (not the BVH)
 };
 
@@ -97,7 +107,7 @@ struct EmbreeMeshStats {
 /// Only `ignore_unknown = true` is supported (InvalidArgument otherwise). The caster takes a
 /// snapshot of the occupied voxels: call update() after the octree changed.
 class EmbreeRayCaster final : public RayCaster {
-public:
+ public:
   explicit EmbreeRayCaster(const octomap::OcTree& tree, RayCastOptions options = {}, EmbreeOptions embree = {});
   ~EmbreeRayCaster() override;
   EmbreeRayCaster(EmbreeRayCaster&&) noexcept;
@@ -105,16 +115,19 @@ public:
 
   std::string_view name() const noexcept override { return "embree"; }
   void cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const override;
+  void cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions, double max_range_m,
+                 std::span<RayHit> hits) const override;
 
   /// Re-reads the occupied voxels of `tree` inside `changed_min`..`changed_max` (map frame,
-  /// metres; the chunks overlapping that box are re-meshed) and rebuilds the BVH. The result is
-  /// identical to constructing a new caster from `tree`. Not thread-safe with cast().
+  /// metres; the chunks overlapping that box grown by one voxel are re-meshed and their BVHs
+  /// rebuilt, then the top level). The mesh is identical to constructing a new caster from
+  /// `tree`. Not thread-safe with cast().
   void update(const octomap::OcTree& tree, const Eigen::Vector3d& changed_min, const Eigen::Vector3d& changed_max);
 
   /// Statistics of the current mesh.
   const EmbreeMeshStats& stats() const noexcept;
 
-private:
+ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
