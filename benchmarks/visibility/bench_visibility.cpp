@@ -46,7 +46,8 @@ using bench::median;
 using bench::peak_rss_mb;
 using bench::since;
 
-/// Casts every viewpoint's camera rays with `caster` on `threads` threads (0 = all); returns seconds.
+/// Casts every viewpoint's camera rays with `caster` on `threads` threads (0 = all), through the
+/// camera path the scorer uses (RayCaster::cast_from); returns seconds.
 double cast_all(const visibility::RayCaster& caster, const std::vector<topology::Viewpoint>& views,
                 const world::CameraParameters& camera, int threads, std::size_t every = 1,
                 std::vector<std::vector<visibility::RayHit>>* keep = nullptr) {
@@ -58,12 +59,12 @@ double cast_all(const visibility::RayCaster& caster, const std::vector<topology:
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, which.size(), [&](std::size_t k) {
-      thread_local std::vector<visibility::Ray> rays;
+      thread_local std::vector<Eigen::Vector3f> directions;
       thread_local std::vector<visibility::RayHit> hits;
       const auto& v = views[which[k]];
-      grid.rays(v.x, v.y, v.theta, rays);
-      hits.resize(rays.size());
-      caster.cast(rays, camera.max_range_m, hits);
+      grid.directions(v.theta, directions);
+      hits.resize(directions.size());
+      caster.cast_from(grid.origin(v.x, v.y), directions, camera.max_range_m, hits);
       if (keep) (*keep)[k] = hits;
     });
   });
@@ -317,7 +318,7 @@ int main(int argc, char** argv) {
   box.min = lo;
   box.max = lo + Eigen::Vector3d(1.0, 1.0, 2.0);
   std::vector<double> up, up_caster, up_cast;
-  std::size_t recast = 0;
+  std::size_t recast = 0, recast_rays = 0;
   bool identical = true;
   for (int k = 0; k < 4; ++k) {
     const bool add = k % 2 == 0;
@@ -329,6 +330,7 @@ int main(int argc, char** argv) {
     up_caster.push_back(st.caster_seconds);
     up_cast.push_back(st.cast_seconds);
     recast = st.viewpoints_recast;
+    recast_rays = st.rays_cast;
     if (k == 0) {
       visibility::ViewpointScorer full(voxels, views, camera);
       const auto a = full.score(field), b = indexed.score(field);
@@ -336,11 +338,12 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "incremental update, 1 x 1 x 2 m box: %.3f s (caster re-mesh + BVH %.3f s, re-cast %zu viewpoints %.3f s), "
-      "identical to a full rebuild: %s\n",
-      median(up), median(up_caster), recast, median(up_cast), identical ? "yes" : "no");
-  out["incremental"] = {{"box_m", {1.0, 1.0, 2.0}},  {"total_s", median(up)},       {"caster_s", median(up_caster)},
-                        {"cast_s", median(up_cast)}, {"viewpoints_recast", recast}, {"identical_to_full", identical}};
+      "incremental update, 1 x 1 x 2 m box: %.4f s (caster re-mesh + BVH %.4f s; %zu viewpoints see the box: %zu of "
+      "their rays cast before and after the change, %.4f s), identical to a full rebuild: %s\n",
+      median(up), median(up_caster), recast, recast_rays, median(up_cast), identical ? "yes" : "no");
+  out["incremental"] = {{"box_m", {1.0, 1.0, 2.0}},      {"total_s", median(up)},       {"caster_s", median(up_caster)},
+                        {"cast_s", median(up_cast)},     {"viewpoints_recast", recast}, {"rays_cast", recast_rays},
+                        {"identical_to_full", identical}};
 
   // Growth with building size on the example generator.
   json scaling = json::array();

@@ -407,12 +407,15 @@ struct ViewpointScorer::Impl {
 
   /// Replaces the index entries of the given views; voxels new to the index get ids in key
   /// order after the existing ones (deterministic).
-  void store_lists(std::vector<std::pair<std::size_t, KeyCounts>>& fresh) {
-    std::vector<PackedKey> novel;
-    for (const auto& [vi, kc] : fresh)
-      for (PackedKey p : kc.keys)
-        if (!key_to_id.contains(p)) novel.push_back(p);
-    add_ids(novel);
+  /// `known`: every key already has an id (skips the scan for new voxels).
+  void store_lists(std::vector<std::pair<std::size_t, KeyCounts>>& fresh, bool known = false) {
+    if (!known) {
+      std::vector<PackedKey> novel;
+      for (const auto& [vi, kc] : fresh)
+        for (PackedKey p : kc.keys)
+          if (!key_to_id.contains(p)) novel.push_back(p);
+      add_ids(novel);
+    }
     parallel(fresh.size(), [&](std::size_t f) {
       const auto& [vi, kc] = fresh[f];
       auto& l = lists[vi];
@@ -657,7 +660,7 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   m.lists.assign(m.views.size(), {});
   m.counts.assign(m.views.size(), {});
   m.add_ids(all_keys);
-  m.store_lists(fresh);
+  m.store_lists(fresh, true);
   m.indexed = true;
   m.index_stats = {};
   m.refresh_index_stats();

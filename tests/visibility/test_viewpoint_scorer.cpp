@@ -218,7 +218,11 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
 }
 
 TEST_CASE("incremental updates equal full rebuilds on random changes") {
-  for (bool panoramic : {false, true}) {
+  // Embree re-casts only the rays through the change (default and panoramic rays); the OctoMap
+  // caster reads the live tree, so it re-casts the affected viewpoints whole.
+  for (int variant = 0; variant < 3; ++variant) {
+    const bool panoramic = variant == 1;
+    const auto backend = variant == 2 ? visibility::RayCasterBackend::Octomap : visibility::RayCasterBackend::Embree;
     std::mt19937_64 rng(panoramic ? 11 : 5);
     test::Scene scene;
     scene.res = 0.1;
@@ -231,6 +235,7 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
     const auto views = views_at({{-1.5, -1.5}, {1.5, -1.5}, {0.2, 0.3}, {-1.2, 1.8}, {1.7, 1.1}}, 12);
     visibility::ScorerOptions o;
     o.panoramic = panoramic;
+    o.backend = backend;
     o.embree.chunk_voxels = 16;
     ViewpointScorer inc(tree, views, small_camera(), o);
     inc.build_index();
@@ -271,7 +276,7 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
       const auto st = inc.update(changed);
       ViewpointScorer full(tree, views, small_camera(), o);
       full.build_index();
-      INFO("round " << round << " panoramic " << panoramic);
+      INFO("round " << round << " variant " << variant);
       CHECK(st.viewpoints_recast <= views.size());
       for (std::size_t i = 0; i < views.size(); ++i) REQUIRE(inc.visible_voxels(i) == full.visible_voxels(i));
       world::InformationField field;
@@ -301,6 +306,10 @@ TEST_CASE("an update far from every viewpoint's view re-casts nothing") {
   const auto st = s.update(b);
   CHECK(st.viewpoints_recast >= 1);
   CHECK(st.viewpoints_recast <= 3);
+  // Only the rays that can pass through the 0.1 m box, cast before and after the change.
+  const std::size_t per_view = static_cast<std::size_t>(small_camera().rays_h * small_camera().rays_v);
+  CHECK(st.rays_cast > 0);
+  CHECK(st.rays_cast < st.viewpoints_recast * per_view / 4);
 }
 
 TEST_CASE("panoramic scores stay close to the default ones") {

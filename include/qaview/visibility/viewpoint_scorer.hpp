@@ -91,16 +91,16 @@ struct ScoreResult {
 struct VisibilityIndexStats {
   std::size_t viewpoints = 0;
   std::size_t entries = 0;        ///< Σ over viewpoints of the distinct visible voxels
-  std::size_t voxels = 0;         ///< distinct voxels visible from some viewpoint
-  std::size_t memory_bytes = 0;   ///< lists + key table
+  std::size_t voxels = 0;         ///< voxels with an id: visible from some viewpoint at build time or since
+  std::size_t memory_bytes = 0;   ///< lists, ray counts and key table
   std::size_t rays_cast = 0;
   double build_seconds = 0;
 };
 
 /// What an incremental update did.
 struct IndexUpdateStats {
-  std::size_t viewpoints_recast = 0;
-  std::size_t rays_cast = 0;
+  std::size_t viewpoints_recast = 0;  ///< viewpoints whose view can reach the changed box
+  std::size_t rays_cast = 0;          ///< rays cast (with Embree: each selected ray twice, before and after)
   double caster_seconds = 0;  ///< re-meshing + BVH rebuild
   double cast_seconds = 0;    ///< re-casting the affected viewpoints
   double seconds = 0;         ///< total
@@ -142,8 +142,8 @@ public:
   /// The distinct voxels visible from one viewpoint (by index in viewpoints()), sorted by key.
   std::vector<octomap::OcTreeKey> visible_voxels(std::size_t viewpoint_index) const;
 
-  /// Builds the visibility index (per viewpoint, its sorted visible-voxel ids) by casting
-  /// every viewpoint once; later score() calls use it.
+  /// Builds the visibility index (per viewpoint, its sorted visible-voxel ids and how many rays
+  /// hit each) by casting every viewpoint once; later score() calls use it.
   const VisibilityIndexStats& build_index(const Progress& progress = {});
   /// True after build_index().
   bool has_index() const noexcept;
@@ -151,8 +151,11 @@ public:
   const VisibilityIndexStats& index_stats() const noexcept;
 
   /// The octree changed inside `changed` (map frame, voxel bounds, e.g. VoxelUpdate::changed):
-  /// updates the caster and re-casts the indexed viewpoints whose rays can pass through the box.
-  /// Without an index only the caster is updated. An empty box does nothing.
+  /// updates the caster and the index. With Embree only the rays that can pass through the box
+  /// are cast, before and after the caster update, and the net change merged; with the OctoMap
+  /// caster (which reads the live tree) the viewpoints that can see the box are re-cast whole.
+  /// The result equals a full rebuild. Without an index only the caster is updated. An empty box
+  /// does nothing.
   IndexUpdateStats update(const world::Box3& changed);
 
   /// The caster in use.
