@@ -182,8 +182,21 @@ struct ViewpointScorer::Impl {
   std::vector<std::vector<std::uint32_t>> lists;   // per viewpoint, sorted ids
   std::vector<std::vector<std::uint32_t>> counts;  // per viewpoint, rays hitting each listed voxel
   VisibilityIndexStats index_stats;
-  // Yaw offset (from the view's yaw or the panorama's base) of each column, pitch of each row.
-  std::vector<double> column_yaw, row_pitch;
+  /// Yaw offset (from the view's yaw or the panorama's base) of each column, pitch of each row.
+  struct GridAngles {
+    std::vector<double> column_yaw, row_pitch;
+    GridAngles() = default;
+    GridAngles(const std::vector<Eigen::Vector2d>& offsets, const std::vector<Eigen::Vector2i>& cells) {
+      for (std::size_t n = 0; n < offsets.size(); ++n) {
+        const auto col = static_cast<std::size_t>(cells[n].x()), row = static_cast<std::size_t>(cells[n].y());
+        if (col >= column_yaw.size()) column_yaw.resize(col + 1);
+        if (row >= row_pitch.size()) row_pitch.resize(row + 1);
+        column_yaw[col] = offsets[n].x();
+        row_pitch[row] = offsets[n].y();
+      }
+    }
+  };
+  GridAngles grid_angles, pano_angles;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), grid(c) {
@@ -204,15 +217,8 @@ struct ViewpointScorer::Impl {
     }
     compute_inside();
     make_units();
-    const auto& offs = pano ? pano->offsets() : grid.offsets();
-    const auto& cells = pano ? pano->cells() : grid.cells();
-    for (std::size_t n = 0; n < offs.size(); ++n) {
-      const auto col = static_cast<std::size_t>(cells[n].x()), row = static_cast<std::size_t>(cells[n].y());
-      if (col >= column_yaw.size()) column_yaw.resize(col + 1);
-      if (row >= row_pitch.size()) row_pitch.resize(row + 1);
-      column_yaw[col] = offs[n].x();
-      row_pitch[row] = offs[n].y();
-    }
+    grid_angles = GridAngles(grid.offsets(), grid.cells());
+    if (pano) pano_angles = GridAngles(pano->offsets(), pano->cells());
   }
 
   /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
@@ -478,7 +484,9 @@ struct ViewpointScorer::Impl {
   /// camera (a superset; re-casting a ray that misses the box changes nothing).
   void rays_through(const Unit& u, const world::Box3& box, std::vector<std::uint32_t>& out) const {
     out.clear();
-    const auto& cells = pano ? pano->cells() : grid.cells();
+    // A view off its place's column lattice (in panoramic mode) casts the default grid.
+    const auto& cells = u.panoramic ? pano->cells() : grid.cells();
+    const auto& [column_yaw, row_pitch] = u.panoramic ? pano_angles : grid_angles;
     const Eigen::Vector3d o = grid.origin(u.x, u.y).cast<double>();
     const double yaw0 = u.panoramic ? u.base : views[u.views[0]].theta;
     const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();

@@ -232,7 +232,8 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
     scene.add({-3.0, -3.0, 0.0}, {3.0, -2.9, 2.5});
     scene.add({-3.0, 2.9, 0.0}, {3.0, 3.0, 2.5});
     auto tree = scene.tree();
-    const auto views = views_at({{-1.5, -1.5}, {1.5, -1.5}, {0.2, 0.3}, {-1.2, 1.8}, {1.7, 1.1}}, 12);
+    auto views = views_at({{-1.5, -1.5}, {1.5, -1.5}, {0.2, 0.3}, {-1.2, 1.8}, {1.7, 1.1}}, 12);
+    views.push_back({1000, 1, -1.5, -1.5, 0.1});  // off the place's panoramic column lattice: cast alone
     visibility::ScorerOptions o;
     o.panoramic = panoramic;
     o.backend = backend;
