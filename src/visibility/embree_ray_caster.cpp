@@ -44,7 +44,7 @@ RTCBuildQuality to_rtc(EmbreeBuildQuality q) {
 
 // Sets flush-to-zero and denormals-are-zero for the lifetime of the object, then restores.
 class FlushToZero {
- public:
+public:
   FlushToZero() : ftz_(_MM_GET_FLUSH_ZERO_MODE()), daz_(_MM_GET_DENORMALS_ZERO_MODE()) {
     _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
     _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
@@ -56,7 +56,7 @@ class FlushToZero {
   FlushToZero(const FlushToZero&) = delete;
   FlushToZero& operator=(const FlushToZero&) = delete;
 
- private:
+private:
   unsigned ftz_, daz_;
 };
 

@@ -21,7 +21,7 @@ namespace qaview::visibility {
 /// yaw and pitch. Directions are stored in 4 × 4 tiles (i fastest within a tile, tiles row by
 /// row; partial tiles at the right and bottom edges) so that each group of 16 rays is coherent.
 class CameraRayGrid {
- public:
+public:
   /// Throws InvalidArgument naming the field when `camera` is invalid (CameraParameters::validate).
   explicit CameraRayGrid(const world::CameraParameters& camera);
 
@@ -45,7 +45,7 @@ class CameraRayGrid {
 
   const world::CameraParameters& camera() const noexcept { return camera_; }
 
- private:
+private:
   world::CameraParameters camera_;
   std::vector<Eigen::Vector2d> offsets_;
   std::vector<Eigen::Vector2i> cells_;
@@ -62,7 +62,7 @@ inline Eigen::Vector3d direction_of(double yaw, double pitch) noexcept {
 /// column spacing), the default rows; a viewpoint at yaw θ = base + m·2π/yaws uses the columns
 /// whose azimuth lies within ±HFOV/2 of θ. Changes the ray set slightly (see the README).
 class PanoramicRayGrid {
- public:
+public:
   explicit PanoramicRayGrid(const world::CameraParameters& camera);
 
   double column_step() const noexcept { return step_; }    ///< radians between columns
@@ -87,7 +87,7 @@ class PanoramicRayGrid {
   /// step within 1e-6 rad (then the view can use the panorama), else −1.
   int column_for(double base, double theta) const noexcept;
 
- private:
+private:
   world::CameraParameters camera_;
   double step_ = 0;
   int columns_ = 0, rows_ = 0, half_width_ = 0;

@@ -42,7 +42,7 @@ struct RayCastOptions {
 /// (no hit); a ray starting in an occupied voxel hits that voxel. Implementations are
 /// thread-safe for concurrent cast() calls.
 class RayCaster {
- public:
+public:
   virtual ~RayCaster() = default;
   /// A short name for reports, e.g. "embree" or "octomap".
   virtual std::string_view name() const noexcept = 0;
@@ -61,12 +61,12 @@ class RayCaster {
 /// The reference caster: octomap::OcTree::castRay per ray. Keeps a reference to `tree`,
 /// which must outlive it and must not change while it is used.
 class OctomapRayCaster final : public RayCaster {
- public:
+public:
   explicit OctomapRayCaster(const octomap::OcTree& tree, RayCastOptions options = {});
   std::string_view name() const noexcept override { return "octomap"; }
   void cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const override;
 
- private:
+private:
   const octomap::OcTree* tree_;
   RayCastOptions options_;
 };
@@ -107,7 +107,7 @@ struct EmbreeMeshStats {
 /// Only `ignore_unknown = true` is supported (InvalidArgument otherwise). The caster takes a
 /// snapshot of the occupied voxels: call update() after the octree changed.
 class EmbreeRayCaster final : public RayCaster {
- public:
+public:
   explicit EmbreeRayCaster(const octomap::OcTree& tree, RayCastOptions options = {}, EmbreeOptions embree = {});
   ~EmbreeRayCaster() override;
   EmbreeRayCaster(EmbreeRayCaster&&) noexcept;
@@ -127,7 +127,7 @@ class EmbreeRayCaster final : public RayCaster {
   /// Statistics of the current mesh.
   const EmbreeMeshStats& stats() const noexcept;
 
- private:
+private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -34,7 +34,7 @@ inline void other_axes(int axis, int& u, int& v) noexcept {
 using ChunkId = std::uint32_t;
 
 class VoxelChunks {
- public:
+public:
   VoxelChunks() = default;
   /// Reads every occupied leaf of `tree` (coarse leaves expanded to the finest voxels).
   /// `chunk_voxels` in [1, 64].
@@ -61,7 +61,7 @@ class VoxelChunks {
   std::size_t occupied_count() const noexcept;
   std::size_t memory_bytes() const noexcept;
 
- private:
+private:
   struct Chunk {
     std::vector<std::uint64_t> bits;  // column (x − x0) + (y − y0) · C, then `words` words
     std::size_t count = 0;            // occupied voxels
