@@ -81,16 +81,6 @@ struct ChunkGeometry {
 
 }  // namespace
 
-void RayCaster::cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions,
-                          double max_range_m, std::span<RayHit> hits) const {
-  std::vector<Ray> rays(directions.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    rays[i].origin = origin.cast<double>();
-    rays[i].direction = directions[i].cast<double>();
-  }
-  cast(rays, max_range_m, hits);
-}
-
 std::string EmbreeOptions::validate() const {
   if (chunk_voxels < 1 || chunk_voxels > 64)
     return "chunk_voxels: must be in [1, 64] (got " + std::to_string(chunk_voxels) + ")";

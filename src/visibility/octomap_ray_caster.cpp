@@ -31,11 +31,4 @@ void OctomapRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::
   }
 }
 
-std::unique_ptr<RayCaster> make_ray_caster(const octomap::OcTree& tree, RayCasterBackend backend,
-                                           RayCastOptions options) {
-  if (backend == RayCasterBackend::Embree && options.ignore_unknown)
-    return std::make_unique<EmbreeRayCaster>(tree, options);
-  return std::make_unique<OctomapRayCaster>(tree, options);
-}
-
 }  // namespace qaview::visibility
