@@ -154,7 +154,7 @@ struct EmbreeRayCaster::Impl {
       const Rect& r = c.rects[i];
       int ua = 0, va = 0;
       other_axes(r.axis, ua, va);
-      const double plane = (static_cast<double>(r.slice) - kKeyOffset + (r.positive ? 1 : 0)) * res;
+      const double plane = plane_of(r);
       const double u0 = (static_cast<double>(r.u0) - kKeyOffset) * res,
                    u1 = (static_cast<double>(r.u1) + 1 - kKeyOffset) * res;
       const double v0 = (static_cast<double>(r.v0) - kKeyOffset) * res,
@@ -201,12 +201,17 @@ struct EmbreeRayCaster::Impl {
     stats.memory_bytes = mem;
   }
 
+  /// The coordinate of rectangle r's plane on its normal axis, metres.
+  double plane_of(const Rect& r) const noexcept {
+    return (static_cast<double>(r.slice) - kKeyOffset + (r.positive ? 1 : 0)) * resolution;
+  }
+
   /// The voxel a ray (origin o, direction d, as traced) hit on rectangle r at distance t.
   octomap::OcTreeKey hit_voxel(const Rect& r, const double o[3], const double d[3], double t) const {
     int ua = 0, va = 0;
     other_axes(r.axis, ua, va);
     // Where the ray meets the rectangle's plane (the same for every rectangle of that plane).
-    const double plane = (static_cast<double>(r.slice) - kKeyOffset + (r.positive ? 1 : 0)) * resolution;
+    const double plane = plane_of(r);
     if (d[r.axis] > 1e-12 || d[r.axis] < -1e-12) t = (plane - o[r.axis]) / d[r.axis];
     int ku = floor_key((o[ua] + t * d[ua]) * inv_resolution);
     int kv = floor_key((o[va] + t * d[va]) * inv_resolution);
