@@ -76,6 +76,7 @@ struct ChunkGeometry {
   std::vector<Rect> rects;      // quad id = index
   std::vector<float> vertices;  // 4 corners per quad, padded by 16 bytes
   std::vector<std::uint32_t> indices;
+  std::size_t faces = 0;  // exposed voxel faces merged into `rects`
   unsigned geom_id = RTC_INVALID_GEOMETRY_ID;
 };
 
@@ -127,15 +128,13 @@ struct EmbreeRayCaster::Impl {
     // The top level over the chunks' BVHs: Low (Morton) builds in ~1 ms instead of ~11 ms for
     // High on the corridor model, at the same ray speed (measured); the chunks use `quality`.
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
-    std::size_t faces = 0;
-    for (ChunkId id : voxels.ids()) attach(id, faces);
-    stats.exposed_faces = faces;
+    for (ChunkId id : voxels.ids()) attach(id);
     stats.mesh_seconds = seconds_since(t0);
     commit();
   }
 
   /// Meshes chunk `id` and attaches its geometry (replacing the old one); nothing when empty.
-  void attach(ChunkId id, std::size_t& faces) {
+  void attach(ChunkId id) {
     auto old = geometries.find(id);
     if (old != geometries.end()) {
       rtcDetachGeometry(scene, old->second.geom_id);
@@ -143,9 +142,11 @@ struct EmbreeRayCaster::Impl {
       retired.push_back(std::move(old->second));
       geometries.erase(old);
     }
+    std::size_t faces = 0;
     std::vector<Rect> rects = voxels.mesh(id, faces);
     if (rects.empty()) return;
     ChunkGeometry& c = geometries[id];
+    c.faces = faces;
     c.rects = std::move(rects);
     c.vertices.assign(c.rects.size() * 12 + 4, 0.0f);  // +4 floats: Embree may read 16 bytes past the last vertex
     c.indices.resize(c.rects.size() * 4);
@@ -191,9 +192,11 @@ struct EmbreeRayCaster::Impl {
     stats.occupied_voxels = voxels.occupied_count();
     stats.chunks = geometries.size();
     stats.rectangles = 0;
+    stats.exposed_faces = 0;
     std::size_t mem = voxels.memory_bytes() + by_geom_id.capacity() * sizeof(void*);
     for (const auto& [id, c] : geometries) {
       stats.rectangles += c.rects.size();
+      stats.exposed_faces += c.faces;
       mem += c.rects.capacity() * sizeof(Rect) + c.vertices.capacity() * sizeof(float) +
              c.indices.capacity() * sizeof(std::uint32_t);
     }
@@ -380,8 +383,7 @@ void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d&
     m.build(tree);  // a voxel outside the z range: start over
     return;
   }
-  std::size_t faces = 0;
-  for (ChunkId id : touched) m.attach(id, faces);
+  for (ChunkId id : touched) m.attach(id);
   m.stats.mesh_seconds = seconds_since(t0);
   m.commit();
 }

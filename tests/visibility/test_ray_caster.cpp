@@ -220,6 +220,7 @@ TEST_CASE("update() equals a fresh caster after voxels change") {
   embree.update(tree, {1.0, 1.0, 0.0}, {4.2, 2.1, 2.5});
   visibility::EmbreeRayCaster fresh(tree, {}, opt);
   CHECK(embree.stats().rectangles == fresh.stats().rectangles);
+  CHECK(embree.stats().exposed_faces == fresh.stats().exposed_faces);
   CHECK(embree.stats().occupied_voxels == fresh.stats().occupied_voxels);
   for (double theta : {0.0, 1.0, 2.0, 3.0}) {
     const auto rays = camera_rays(1.537, 1.291, theta);
