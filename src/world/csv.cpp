@@ -1,9 +1,7 @@
 #include "world/detail/csv.hpp"
 
-#include <fstream>
-#include <sstream>
-#include <system_error>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/error.hpp"
 
 namespace qaview::world::detail {
@@ -112,15 +110,7 @@ std::vector<CsvRecord> parse_csv(std::string_view text, const std::string& sourc
 }
 
 std::vector<CsvRecord> read_csv_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError(path.string(), "file not found");
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path.string(), "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string(), "cannot open for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw IoError(path.string(), "read failed");
-  return parse_csv(text.str(), path.string());
+  return parse_csv(qaview::detail::read_text_file(path), path.string());
 }
 
 }  // namespace qaview::world::detail

@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "world/detail/knowledge_base_rules.hpp"
@@ -528,9 +529,7 @@ std::string database_locate(const KnowledgeBaseContents& c, KbTable table, std::
 
 KnowledgeBase KnowledgeBase::open(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError(file, "file not found");
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(file, "not a regular file");
+  qaview::detail::require_regular_file(path);
   {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IoError(file, "cannot open for reading");
@@ -541,6 +540,7 @@ KnowledgeBase KnowledgeBase::open(const std::filesystem::path& path) {
                         std::string_view("SQLite format 3\0", 16))
       throw FormatError(file, "file header", "not a SQLite 3 database");
     if (got < header.size()) throw FormatError(file, "file header", "truncated SQLite database");
+    std::error_code ec;
     check_database_size(header, std::filesystem::file_size(path, ec), file);
   }
   sqlite3* raw = nullptr;

@@ -6,8 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -15,6 +13,7 @@
 
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "core/detail/text_input.hpp"
 
 // OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
 // writers writeBinaryData) print to stderr from inside liboctomap. The library never prints, so
@@ -64,17 +63,6 @@ struct Header {
   double resolution = 0.0;
   std::size_t data_offset = 0;  ///< byte offset of the node stream
 };
-
-std::string read_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError(path.string(), "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path.string(), "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string(), "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(path.string(), "read failed");
-  return bytes;
-}
 
 /// Parses the header the way octomap writes it: first line, then `id`, `size`, `res` and `data`
 /// lines (comment lines start with '#'). Unknown keys and malformed values are errors.
@@ -271,7 +259,7 @@ VoxelMap& VoxelMap::operator=(VoxelMap&&) noexcept = default;
 VoxelMap::~VoxelMap() = default;
 
 VoxelMap VoxelMap::load(const std::filesystem::path& path, std::uint64_t max_occupied_voxels) {
-  return parse(read_file(path), path.string(), max_occupied_voxels);
+  return parse(qaview::detail::read_text_file(path), path.string(), max_occupied_voxels);
 }
 
 VoxelMap VoxelMap::parse(std::string_view bytes, const std::string& file, std::uint64_t max_occupied_voxels) {

@@ -8,11 +8,15 @@
 
 namespace qaview::detail {
 
+void require_regular_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError(path.string(), "file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path.string(), "not a regular file");
+}
+
 std::string read_text_file(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw IoError(file, "file not found");
-  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(file, "not a regular file");
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(file, "cannot open for reading");
   std::ostringstream text;

@@ -10,6 +10,9 @@
 
 namespace qaview::detail {
 
+/// Throws IoError naming the file when `path` is missing or not a regular file.
+void require_regular_file(const std::filesystem::path& path);
+
 /// The whole file as bytes. Throws IoError naming the file when it is missing, not a regular
 /// file, or unreadable.
 std::string read_text_file(const std::filesystem::path& path);
