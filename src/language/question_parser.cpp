@@ -132,7 +132,12 @@ struct QuestionParser::Impl {
   std::optional<Relation> match_imperative(const std::vector<const Chunk*>& c, std::size_t b,
                                            const std::string& verb) const;
 
-  // Grounding.
+  // Grounding: the entries whose best name matches the phrase at least `min_similarity`, best
+  // first (ties by `key`); the three kinds differ only in weights, beta, threshold and filter.
+  template <class Entry, class Keep, class Key>
+  std::vector<Candidate> ground(const std::vector<std::string>& tokens, const detail::TokenWeights& weights,
+                                const std::vector<Entry>& entries, double beta, double min_similarity, Keep&& keep,
+                                Key&& key) const;
   std::vector<Candidate> ground_locations(const std::vector<std::string>& tokens) const;
   std::vector<Candidate> ground_people(const std::vector<std::string>& tokens) const;
   std::vector<Candidate> ground_targets(const std::vector<std::string>& tokens, bool states_only) const;
@@ -992,57 +997,45 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
 // ---------------------------------------------------------------------------------------------
 // Grounding
 
-std::vector<Candidate> QuestionParser::Impl::ground_locations(const std::vector<std::string>& tokens) const {
+template <class Entry, class Keep, class Key>
+std::vector<Candidate> QuestionParser::Impl::ground(const std::vector<std::string>& tokens,
+                                                    const detail::TokenWeights& weights,
+                                                    const std::vector<Entry>& entries, double beta,
+                                                    double min_similarity, Keep&& keep, Key&& key) const {
   std::vector<Candidate> out;
   if (tokens.empty()) return out;
   Name phrase = detail::make_phrase(tokens);
-  location_weights.apply(phrase);
+  weights.apply(phrase);
   detail::SimilarityCache cache(phrase, vocabulary);
-  for (std::size_t l = 0; l < locations.size(); ++l) {
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (!keep(entries[i])) continue;
     double best = 0.0;
-    for (const Name& n : locations[l].names) best = std::max(best, detail::phrase_similarity(phrase, n, kBeta, cache));
-    if (best >= options.min_location_similarity) out.push_back({l, best});
+    for (const Name& n : entries[i].names) best = std::max(best, detail::phrase_similarity(phrase, n, beta, cache));
+    if (best >= min_similarity) out.push_back({i, best});
   }
   std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
-    return a.d != b.d ? a.d > b.d : locations[a.index].symbol < locations[b.index].symbol;
+    return a.d != b.d ? a.d > b.d : key(entries[a.index]) < key(entries[b.index]);
   });
   return out;
 }
 
+std::vector<Candidate> QuestionParser::Impl::ground_locations(const std::vector<std::string>& tokens) const {
+  return ground(tokens, location_weights, locations, kBeta, options.min_location_similarity,
+                [](const LocationInfo&) { return true; },
+                [](const LocationInfo& l) -> const std::string& { return l.symbol; });
+}
+
 std::vector<Candidate> QuestionParser::Impl::ground_people(const std::vector<std::string>& tokens) const {
-  std::vector<Candidate> out;
-  if (tokens.empty()) return out;
-  Name phrase = detail::make_phrase(tokens);
-  person_weights.apply(phrase);
-  detail::SimilarityCache cache(phrase, vocabulary);
-  for (std::size_t p = 0; p < people.size(); ++p) {
-    double best = 0.0;
-    for (const Name& n : people[p].names) best = std::max(best, detail::phrase_similarity(phrase, n, 1.0, cache));
-    if (best >= options.min_target_similarity) out.push_back({p, best});
-  }
-  std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
-    return a.d != b.d ? a.d > b.d : people[a.index].name < people[b.index].name;
-  });
-  return out;
+  return ground(tokens, person_weights, people, 1.0, options.min_target_similarity,
+                [](const PersonInfo&) { return true; },
+                [](const PersonInfo& p) -> const std::string& { return p.name; });
 }
 
 std::vector<Candidate> QuestionParser::Impl::ground_targets(const std::vector<std::string>& tokens,
                                                             bool states_only) const {
-  std::vector<Candidate> out;
-  if (tokens.empty()) return out;
-  Name phrase = detail::make_phrase(tokens);
-  target_weights.apply(phrase);
-  detail::SimilarityCache cache(phrase, vocabulary);
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    if (states_only && targets[t].kind != world::TargetKind::State) continue;
-    double best = 0.0;
-    for (const Name& n : targets[t].names) best = std::max(best, detail::phrase_similarity(phrase, n, 1.0, cache));
-    if (best >= options.min_target_similarity) out.push_back({t, best});
-  }
-  std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
-    return a.d != b.d ? a.d > b.d : targets[a.index].symbol < targets[b.index].symbol;
-  });
-  return out;
+  return ground(tokens, target_weights, targets, 1.0, options.min_target_similarity,
+                [&](const TargetInfo& t) { return !states_only || t.kind == world::TargetKind::State; },
+                [](const TargetInfo& t) -> const std::string& { return t.symbol; });
 }
 
 namespace {
