@@ -96,14 +96,12 @@ PanoramicRayGrid::PanoramicRayGrid(const world::CameraParameters& camera) : came
   for_each_in_tiles(columns_, rows_, [&](int c, int j) {
     offsets_.emplace_back(c * step_, camera.pitch_deg * kDeg + offset(vfov, rows_, j));
     directions_.push_back(direction_of(offsets_.back().x(), offsets_.back().y()));
-    column_.push_back(c);
     cells_.emplace_back(c, j);
   });
 }
 
-void PanoramicRayGrid::rays(double x, double y, double base, std::vector<Ray>& out, std::vector<int>* column_of) const {
+void PanoramicRayGrid::rays(double x, double y, double base, std::vector<Ray>& out) const {
   rotated(directions_, Eigen::Vector3d(x, y, camera_.height_m), base, out);
-  if (column_of) *column_of = column_;
 }
 
 void PanoramicRayGrid::directions(double base, std::vector<Eigen::Vector3f>& out) const {

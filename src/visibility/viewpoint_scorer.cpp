@@ -329,13 +329,13 @@ struct ViewpointScorer::Impl {
       return;
     }
     const int nc = pano->columns();
-    const auto& column_of = pano->column_of();
+    const auto& cells = pano->cells();
     s.by_column.resize(static_cast<std::size_t>(nc));
     for (auto& c : s.by_column) c.clear();
     for (std::size_t n = 0; n < s.hits.size(); ++n)
       if (s.hits[n].hit) {
         const PackedKey p = detail::pack(s.hits[n].key);
-        if (keep(p)) s.by_column[static_cast<std::size_t>(column_of[n])].push_back(p);
+        if (keep(p)) s.by_column[static_cast<std::size_t>(cells[n].x())].push_back(p);
       }
     const int hw = pano->half_width();
     for (std::size_t k = 0; k < u.views.size(); ++k) {
@@ -541,7 +541,7 @@ struct ViewpointScorer::Impl {
       for (std::size_t i = 0; i < d.rays.size(); ++i) {
         const RayHit &a = d.before[i], &b = d.after[i];
         if (a.hit == b.hit && (!a.hit || a.key == b.key)) continue;
-        if (u.panoramic && !in_window(u, k, pano->column_of()[d.rays[i]])) continue;
+        if (u.panoramic && !in_window(u, k, pano->cells()[d.rays[i]].x())) continue;
         if (a.hit) code.push_back(detail::pack(a.key) << 1);
         if (b.hit) code.push_back(detail::pack(b.key) << 1 | 1);
       }

@@ -84,12 +84,12 @@ TEST_CASE("panoramic grid: a column step dividing 30°, 372 columns, 101 per vie
   CHECK(pano.column_for(0.3, 0.3 - std::numbers::pi / 6) == 372 - 31);
   CHECK(pano.column_for(0.3, 0.31) == -1);
   std::vector<visibility::Ray> rays;
-  std::vector<int> columns;
-  pano.rays(0, 0, 0.3, rays, &columns);
+  pano.rays(0, 0, 0.3, rays);
+  const auto& cells = pano.cells();
   REQUIRE(rays.size() == 37200);
   for (std::size_t n = 0; n < rays.size(); n += 97) {
     const double az = std::atan2(rays[n].direction.y(), rays[n].direction.x());
-    const double expected = std::remainder(0.3 + columns[n] * pano.column_step(), 2 * std::numbers::pi);
+    const double expected = std::remainder(0.3 + cells[n].x() * pano.column_step(), 2 * std::numbers::pi);
     CHECK(std::remainder(az - expected, 2 * std::numbers::pi) == Approx(0.0).margin(1e-9));
   }
 }

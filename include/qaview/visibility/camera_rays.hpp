@@ -72,12 +72,11 @@ public:
   std::size_t size() const noexcept { return static_cast<std::size_t>(columns_) * rows_; }
 
   /// Fills `rays` with the panorama at (x, y, height_m), column 0 at azimuth `base`; ray order
-  /// is 4 × 4 tiles of (column, row); `column_of[n]` receives the column of the n-th ray.
-  void rays(double x, double y, double base, std::vector<Ray>& rays, std::vector<int>* column_of = nullptr) const;
-  /// The same rays as float directions (origin: CameraRayGrid::origin); column of each: column_of().
+  /// is 4 × 4 tiles of (column, row), the n-th ray in column cells()[n].x().
+  void rays(double x, double y, double base, std::vector<Ray>& rays) const;
+  /// The same rays as float directions (origin: CameraRayGrid::origin).
   void directions(double base, std::vector<Eigen::Vector3f>& directions) const;
   void directions(double base, std::span<const std::uint32_t> which, std::vector<Eigen::Vector3f>& directions) const;
-  const std::vector<int>& column_of() const noexcept { return column_; }
   /// Azimuth offset from `base` and pitch (radians) of the n-th ray in tile order.
   const std::vector<Eigen::Vector2d>& offsets() const noexcept { return offsets_; }
   /// Column and row of the n-th ray in tile order.
@@ -92,7 +91,6 @@ private:
   double step_ = 0;
   int columns_ = 0, rows_ = 0, half_width_ = 0;
   std::vector<Eigen::Vector3d> directions_;  // tile order, column 0 at azimuth 0
-  std::vector<int> column_;                  // column of each ray in tile order
   std::vector<Eigen::Vector2d> offsets_;
   std::vector<Eigen::Vector2i> cells_;
 };
