@@ -411,9 +411,9 @@ struct ViewpointScorer::Impl {
     return false;
   }
 
-  /// Replaces the index entries of the given views, moving their counts out of `fresh`; voxels
-  /// new to the index get ids in key order after the existing ones (deterministic). `known`:
-  /// every key already has an id (skips the scan for new voxels).
+  /// Replaces the index entries of the given views; voxels new to the index get ids in key
+  /// order after the existing ones (deterministic).
+  /// `known`: every key already has an id (skips the scan for new voxels).
   void store_lists(std::vector<std::pair<std::size_t, KeyCounts>>& fresh, bool known = false) {
     if (!known) {
       std::vector<PackedKey> novel;
@@ -423,12 +423,12 @@ struct ViewpointScorer::Impl {
       add_ids(novel);
     }
     parallel(fresh.size(), [&](std::size_t f) {
-      auto& [vi, kc] = fresh[f];
+      const auto& [vi, kc] = fresh[f];
       auto& l = lists[vi];
       auto& c = counts[vi];
       l.resize(kc.keys.size());
       for (std::size_t i = 0; i < l.size(); ++i) l[i] = key_to_id.find(kc.keys[i]);
-      c = std::move(kc.counts);  // `fresh` is consumed
+      c = kc.counts;
       sort_by_id(l, c);
     });
   }
