@@ -428,7 +428,7 @@ struct ViewpointScorer::Impl {
       auto& c = counts[vi];
       l.resize(kc.keys.size());
       for (std::size_t i = 0; i < l.size(); ++i) l[i] = key_to_id.find(kc.keys[i]);
-      c = kc.counts;
+      c = kc.counts;  // a copy on purpose: exact capacity (moving kept the grown one, +8 MB)
       sort_by_id(l, c);
     });
   }
