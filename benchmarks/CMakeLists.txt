@@ -1,5 +1,5 @@
 # Benchmarks: separate executables that print figures and JSON; never run by ctest.
-# Run with cmake/scripts/bench.sh (Release build).
+# Run each from a Release build; benchmarks/<module>/README.md says how and holds the figures.
 function(qaview_add_benchmark name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE qaview::qaview)
@@ -9,7 +9,5 @@ function(qaview_add_benchmark name)
 endfunction()
 
 foreach(module topology visibility language)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+  add_subdirectory(${module})
 endforeach()

@@ -6,7 +6,7 @@
 #   topology/    places and viewpoints by Gibbs sampling
 #   visibility/  ray casting and viewpoint scoring
 #   language/    questions to descriptors z = (l, t)
-#   execution/   drive, update, re-score; memory of past images
+#   execution/   the robot interfaces and the closed loop over them
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
 set_target_properties(qaview PROPERTIES
@@ -23,7 +23,5 @@ target_link_libraries(qaview
 qaview_set_warnings(qaview)
 
 foreach(module core render world topology visibility language execution)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-  endif()
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()

@@ -32,22 +32,9 @@ function(qaview_add_real_data_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endfunction()
 
-# Every tests/<module>/test_<name>.cpp is a unit-test executable test_<module>_<name>, and every
-# tests/<module>/real_<name>.cpp a real-data test executable. A module folder may add a
-# CMakeLists.txt for anything else (e.g. tests that run the tools).
-foreach(module core render world topology visibility language execution tools examples)
-  file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
-  foreach(src ${unit_tests})
-    get_filename_component(stem ${src} NAME_WE)
-    string(REPLACE "test_" "" stem ${stem})
-    qaview_add_test(test_${module}_${stem} ${src})
-  endforeach()
-  file(GLOB real_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/real_*.cpp)
-  foreach(src ${real_tests})
-    get_filename_component(stem ${src} NAME_WE)
-    qaview_add_real_data_test(${module}_${stem} ${src})
-  endforeach()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
+# One folder per module; each lists its test executables explicitly:
+#   qaview_add_test(test_<module>_<name> test_<name>.cpp)        unit tests
+#   qaview_add_real_data_test(<module>_real_<name> real_<name>.cpp)   tests on ../shared/data
+foreach(module render world topology visibility language execution tools examples)
+  add_subdirectory(${module})
 endforeach()

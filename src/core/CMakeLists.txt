@@ -1,3 +1,7 @@
-# Sources of the core module (every .cpp in this folder and its detail/ subfolder).
-file(GLOB qaview_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp ${CMAKE_CURRENT_LIST_DIR}/detail/*.cpp)
-target_sources(qaview PRIVATE ${qaview_core_sources})
+# Sources of the core module (errors, progress/cancel, atomic file output). List every file: a typo fails the build.
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/atomic_file.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/progress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/validation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/text_input.cpp
+)

@@ -1,3 +1,4 @@
-# Sources of the execution module (every .cpp in this folder and its detail/ subfolder).
-file(GLOB qaview_execution_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp ${CMAKE_CURRENT_LIST_DIR}/detail/*.cpp)
-target_sources(qaview PRIVATE ${qaview_execution_sources})
+# Sources of the execution module (the robot interfaces and the closed loop over them).
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/robot.cpp
+)

@@ -1,3 +1,9 @@
-# Sources of the language module (every .cpp in this folder and its detail/ subfolder).
-file(GLOB qaview_language_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp ${CMAKE_CURRENT_LIST_DIR}/detail/*.cpp)
-target_sources(qaview PRIVATE ${qaview_language_sources})
+# Sources of the language module (questions to descriptors z = (l, t)). List every file: a typo fails the build.
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/corpus.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/json.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/question_parser.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/similarity.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/text.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/grounding.cpp
+)

@@ -1,3 +1,10 @@
-# Sources of the visibility module (every .cpp in this folder and its detail/ subfolder).
-file(GLOB qaview_visibility_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*.cpp ${CMAKE_CURRENT_LIST_DIR}/detail/*.cpp)
-target_sources(qaview PRIVATE ${qaview_visibility_sources})
+# Sources of the visibility module (ray casting and viewpoint scoring). List every file: a typo fails the build.
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/camera_rays.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/embree_ray_caster.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/octomap_ray_caster.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ray_caster.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/score_figure.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/viewpoint_scorer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/voxel_chunks.cpp
+)

@@ -1,3 +1,6 @@
+# Tests of the examples module.
+qaview_add_test(test_examples_building test_building.cpp)
+
 # Tests of the examples: the example building (test_building.cpp, linked with its generator) and
 # the installed-package test (examples/embed built against `cmake --install` of this build).
 if(TARGET test_examples_building)

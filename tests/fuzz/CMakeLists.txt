@@ -1,12 +1,10 @@
-# libFuzzer targets: every fuzz_<name>.cpp here (clang only). Seeds in corpus/<name>/.
+# libFuzzer targets (clang only), one per parser. Seeds in corpus/<name>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(STATUS "qaview: fuzz targets need clang; skipped with ${CMAKE_CXX_COMPILER_ID}")
   return()
 endif()
-file(GLOB fuzzers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
-foreach(src ${fuzzers})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+foreach(name fuzz_geojson fuzz_map_yaml fuzz_octomap fuzz_parse)
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE qaview::qaview)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)

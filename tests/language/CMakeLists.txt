@@ -1,3 +1,8 @@
+# Tests of the language module.
+qaview_add_test(test_language_corpus test_corpus.cpp)
+qaview_add_test(test_language_question_parser test_question_parser.cpp)
+qaview_add_test(test_language_text test_text.cpp)
+
 # Extra tests of the language module: the qaview-parse tool.
 if(TARGET qaview-parse AND TARGET qaview-kb)
   add_test(NAME tools_qaview_parse

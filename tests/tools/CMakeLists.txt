@@ -1,19 +1,15 @@
-# Tests that run the built qaview-* tools. Each tool keeps its tests in its own delimited block.
+# Tests that run the built qaview-* tools (skipped when QAVIEW_BUILD_TOOLS is OFF).
 
-# --- qaview-kb (helper "kb") --------------------------------------------------------------------
 if(TARGET qaview-kb)
   add_test(NAME tools_qaview_kb
     COMMAND ${CMAKE_COMMAND} -DQAVIEW_KB=$<TARGET_FILE:qaview-kb> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-kb
             -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_kb_test.cmake)
   set_tests_properties(tools_qaview_kb PROPERTIES TIMEOUT 120)
 endif()
-# --- end qaview-kb ------------------------------------------------------------------------------
 
-# --- qaview-prior (helper "world3d") ------------------------------------------------------------
 if(TARGET qaview-prior AND TARGET qaview-kb)
   add_test(NAME tools_qaview_prior
     COMMAND ${CMAKE_COMMAND} -DQAVIEW_PRIOR=$<TARGET_FILE:qaview-prior> -DQAVIEW_KB=$<TARGET_FILE:qaview-kb>
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-prior -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_prior_test.cmake)
   set_tests_properties(tools_qaview_prior PROPERTIES TIMEOUT 120)
 endif()
-# --- end qaview-prior ---------------------------------------------------------------------------

@@ -1,3 +1,12 @@
+# Tests of the topology module.
+qaview_add_test(test_topology_distance_fields test_distance_fields.cpp)
+qaview_add_test(test_topology_gibbs_sampler test_gibbs_sampler.cpp)
+qaview_add_test(test_topology_potentials test_potentials.cpp)
+qaview_add_test(test_topology_topological_map test_topological_map.cpp)
+qaview_add_test(test_topology_topomap test_topomap.cpp)
+qaview_add_real_data_test(topology_real_topological_map real_topological_map.cpp)
+qaview_add_real_data_test(topology_real_topomap real_topomap.cpp)
+
 # qaview-topomap end to end on a small map: every output is written, and a failing run writes none.
 if(TARGET qaview-topomap)
   add_test(NAME tool_qaview_topomap

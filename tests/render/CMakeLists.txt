@@ -1,0 +1,3 @@
+# Tests of the render module.
+qaview_add_test(test_render_map_render test_map_render.cpp)
+
