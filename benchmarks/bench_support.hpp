@@ -14,10 +14,14 @@ namespace qaview::bench {
 using Clock = std::chrono::steady_clock;
 
 /// Wall seconds since `t`.
-inline double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+inline double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 /// Process CPU seconds (all threads).
-inline double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+inline double cpu_now() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
 
 /// Median (mean of the middle two for an even count); 0 for no values.
 inline double median(std::vector<double> v) {

@@ -35,9 +35,15 @@ void print_summary(std::ostream& os, const world::World& w, const world::VoxelMa
   std::size_t free = 0, occupied = 0, unknown = 0;
   for (int cy = 0; cy < m.height(); ++cy)
     for (int cx = 0; cx < m.width(); ++cx) switch (m.state(cx, cy)) {
-        case world::CellState::Free: ++free; break;
-        case world::CellState::Occupied: ++occupied; break;
-        case world::CellState::Unknown: ++unknown; break;
+        case world::CellState::Free:
+          ++free;
+          break;
+        case world::CellState::Occupied:
+          ++occupied;
+          break;
+        case world::CellState::Unknown:
+          ++unknown;
+          break;
       }
   const auto& g = m.geometry();
   os << std::fixed << std::setprecision(2);
@@ -51,15 +57,16 @@ void print_summary(std::ostream& os, const world::World& w, const world::VoxelMa
   os << "locations  " << w.semantics.locations.size() << " in " << by_category.size()
      << " categories (PNG tint colour)\n";
   for (const auto& [category, ids] : by_category)
-    os << "  " << std::left << std::setw(11) << category << std::right << hex(render::category_colour(category))
-       << "  " << ids.size() << ": " << join(ids, ", ") << "\n";
+    os << "  " << std::left << std::setw(11) << category << std::right << hex(render::category_colour(category)) << "  "
+       << ids.size() << ": " << join(ids, ", ") << "\n";
   for (const auto& l : w.semantics.locations)
     os << "  " << std::left << std::setw(18) << l.id << std::right << join(l.names, "; ")
        << (l.accessible ? "" : "  (not accessible)") << "\n";
   std::map<std::string, int> priors;
   for (const auto& t : w.semantics.targets) ++priors[t.target];
   os << "targets    " << w.semantics.targets.size() << " priors of " << priors.size() << " symbols (PNG dot colour)\n";
-  for (const auto& [t, n] : priors) os << "  " << std::left << std::setw(14) << t << std::right << hex(render::target_colour(t)) << "  " << n << "\n";
+  for (const auto& [t, n] : priors)
+    os << "  " << std::left << std::setw(14) << t << std::right << hex(render::target_colour(t)) << "  " << n << "\n";
   std::map<world::StructureKind, int> structures;
   int closed = 0;
   for (const auto& s : w.semantics.structures) {

@@ -28,8 +28,8 @@ std::string joined(const std::vector<std::string>& items) {
 int import_command(int argc, char** argv) {
   po::options_description options("qaview-kb import: build a knowledge base from CSV files");
   std::string people, locations, targets, out;
-  options.add_options()("help,h", "show this help")(
-      "people", po::value(&people)->required(), "people.csv: name,aliases,office (aliases separated by ';')")(
+  options.add_options()("help,h", "show this help")("people", po::value(&people)->required(),
+                                                    "people.csv: name,aliases,office (aliases separated by ';')")(
       "locations", po::value(&locations)->required(), "locations.csv: symbol,category,names (names separated by ';')")(
       "targets", po::value(&targets)->required(),
       "targets.csv: symbol,kind,names (kind person|object|state, names separated by ';')")(

@@ -20,14 +20,14 @@ using namespace qaview;
 int main(int argc, char** argv) {
   return tools::run("qaview-parse", [&]() -> int {
     po::options_description opts("qaview-parse: parse a question into descriptors z = (location, target)");
-    opts.add_options()("help,h", "show this help")
-        ("world", po::value<std::string>(), "world manifest (its knowledge base is used)")
-        ("kb", po::value<std::string>(), "knowledge base (SQLite, see qaview-kb)")
-        ("csv", po::value<std::string>(), "folder with people.csv, locations.csv, targets.csv")
-        ("json", po::bool_switch(), "print the result as JSON")
-        ("eval", po::value<std::string>(), "evaluate a labelled corpus (JSON) and print the metrics")
-        ("misses", po::bool_switch(), "with --eval: also list the questions got wrong")
-        ("question", po::value<std::string>(), "the question (positional)");
+    opts.add_options()("help,h", "show this help")("world", po::value<std::string>(),
+                                                   "world manifest (its knowledge base is used)")(
+        "kb", po::value<std::string>(), "knowledge base (SQLite, see qaview-kb)")(
+        "csv", po::value<std::string>(), "folder with people.csv, locations.csv, targets.csv")(
+        "json", po::bool_switch(), "print the result as JSON")(
+        "eval", po::value<std::string>(), "evaluate a labelled corpus (JSON) and print the metrics")(
+        "misses", po::bool_switch(), "with --eval: also list the questions got wrong")(
+        "question", po::value<std::string>(), "the question (positional)");
     po::positional_options_description pos;
     pos.add("question", 1);
     po::variables_map vm;
@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
       const auto ev = language::evaluate_corpus(parser, corpus);
       std::cout << language::format_evaluation(ev);
       if (vm["misses"].as<bool>())
-        for (const auto& m : ev.misses) std::cout << "  [" << m.index << "] " << m.question << "  →  " << m.what << "\n";
+        for (const auto& m : ev.misses)
+          std::cout << "  [" << m.index << "] " << m.question << "  →  " << m.what << "\n";
       return tools::kOk;
     }
     const auto r = parser.parse(vm["question"].as<std::string>());

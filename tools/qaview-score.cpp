@@ -38,12 +38,21 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 nlohmann::json viewpoint_json(const visibility::ViewpointScore& v) {
-  return {{"viewpoint_id", v.viewpoint_id}, {"place_id", v.place_id}, {"x", v.x},           {"y", v.y},
-          {"theta", v.theta},               {"score", v.score},       {"visible", v.visible}, {"reachable", v.reachable},
-          {"inside_map", v.inside_map},     {"pruned", v.pruned}};
+  return {{"viewpoint_id", v.viewpoint_id},
+          {"place_id", v.place_id},
+          {"x", v.x},
+          {"y", v.y},
+          {"theta", v.theta},
+          {"score", v.score},
+          {"visible", v.visible},
+          {"reachable", v.reachable},
+          {"inside_map", v.inside_map},
+          {"pruned", v.pruned}};
 }
 
 topology::TopologicalMap read_topomap(const fs::path& path) {
@@ -74,28 +83,34 @@ world::Location read_region(const fs::path& path, const std::string& location_id
 }
 
 int score_main(int argc, char** argv) {
-  po::options_description options("qaview-score: score the viewpoints of a saved map for a descriptor (location, target)");
-  std::string world_path, octomap_path, region_path, topomap_path, map_path, location, target, json_out, png_out, backend,
-      question;
+  po::options_description options(
+      "qaview-score: score the viewpoints of a saved map for a descriptor (location, target)");
+  std::string world_path, octomap_path, region_path, topomap_path, map_path, location, target, json_out, png_out,
+      backend, question;
   int top = 10, threads = 0;
   bool panoramic = false, progress = false, ignore_unknown = true;
-  options.add_options()("help,h", "show this help")
-      ("world", po::value(&world_path), "world manifest (map, semantics, knowledge base; its octomap or the prior)")
-      ("octomap", po::value(&octomap_path), "an OctoMap (.bt/.ot) to score on (with --region for the location)")
-      ("region", po::value(&region_path), "the location: the original's coordinates YAML or a GeoJSON semantic map")
-      ("map", po::value(&map_path), "2D map YAML for the picture and the columns (default: the world's, or projected from the octomap)")
-      ("topomap", po::value(&topomap_path), "topological map (YAML, or qaview JSON); default: the world's, else generated")
-      ("location", po::value(&location), "location symbol l (with --world), or the region's id")
-      ("target", po::value(&target)->default_value("any"), "target symbol t ('any' = uniform)")
-      ("question", po::value(&question), "a question (with --world): its best descriptor replaces --location/--target")
-      ("top", po::value(&top)->default_value(10), "print the K best viewpoints")
-      ("json", po::value(&json_out), "write every viewpoint's score, v*, timing and ray counts as JSON")
-      ("png", po::value(&png_out), "write the picture: map, arrows coloured by score, v*'s field of view, region")
-      ("panoramic", po::bool_switch(&panoramic), "cast one panoramic ray set per place (faster, slightly different rays)")
-      ("backend", po::value(&backend)->default_value("embree"), "ray caster: embree (fast) or octomap (castRay reference)")
-      ("ignore-unknown", po::value(&ignore_unknown)->default_value(true), "unknown space is transparent (false needs --backend octomap)")
-      ("threads", po::value(&threads)->default_value(0), "worker threads, 0 = all cores")
-      ("progress", po::bool_switch(&progress), "show progress on stderr");
+  options.add_options()("help,h", "show this help")(
+      "world", po::value(&world_path), "world manifest (map, semantics, knowledge base; its octomap or the prior)")(
+      "octomap", po::value(&octomap_path), "an OctoMap (.bt/.ot) to score on (with --region for the location)")(
+      "region", po::value(&region_path), "the location: the original's coordinates YAML or a GeoJSON semantic map")(
+      "map", po::value(&map_path),
+      "2D map YAML for the picture and the columns (default: the world's, or projected from the octomap)")(
+      "topomap", po::value(&topomap_path),
+      "topological map (YAML, or qaview JSON); default: the world's, else generated")(
+      "location", po::value(&location), "location symbol l (with --world), or the region's id")(
+      "target", po::value(&target)->default_value("any"), "target symbol t ('any' = uniform)")(
+      "question", po::value(&question), "a question (with --world): its best descriptor replaces --location/--target")(
+      "top", po::value(&top)->default_value(10), "print the K best viewpoints")(
+      "json", po::value(&json_out), "write every viewpoint's score, v*, timing and ray counts as JSON")(
+      "png", po::value(&png_out), "write the picture: map, arrows coloured by score, v*'s field of view, region")(
+      "panoramic", po::bool_switch(&panoramic),
+      "cast one panoramic ray set per place (faster, slightly different rays)")(
+      "backend", po::value(&backend)->default_value("embree"),
+      "ray caster: embree (fast) or octomap (castRay reference)")(
+      "ignore-unknown", po::value(&ignore_unknown)->default_value(true),
+      "unknown space is transparent (false needs --backend octomap)")("threads", po::value(&threads)->default_value(0),
+                                                                      "worker threads, 0 = all cores")(
+      "progress", po::bool_switch(&progress), "show progress on stderr");
   po::variables_map vm;
   if (!tools::parse_command_line(argc, argv, options, vm)) return tools::kOk;
   if (world_path.empty() && octomap_path.empty()) throw po::error("give --world or --octomap");
@@ -125,8 +140,9 @@ int score_main(int argc, char** argv) {
     }
     location = parsed.descriptors.front().location;
     target = parsed.descriptors.front().target;
-    std::cerr << "qaview-score: \"" << question << "\" -> (" << location << ", " << target << "), P = "
-              << parsed.descriptors.front().score << (parsed.retrospective() ? ", past tense" : "") << "\n";
+    std::cerr << "qaview-score: \"" << question << "\" -> (" << location << ", " << target
+              << "), P = " << parsed.descriptors.front().score << (parsed.retrospective() ? ", past tense" : "")
+              << "\n";
   }
   // M3D.
   std::optional<world::VoxelMap> voxels;
@@ -205,10 +221,9 @@ int score_main(int argc, char** argv) {
             << " s, total " << total_s << " s\n";
   for (int k = 0; k < top && k < static_cast<int>(result.ranked.size()); ++k) {
     const auto& v = result.ranked[static_cast<std::size_t>(k)];
-    std::cout << std::setw(3) << k + 1 << ". viewpoint " << v.viewpoint_id << " (place " << v.place_id << ") x "
-              << v.x << " y " << v.y << " theta " << v.theta << ": score " << std::defaultfloat << std::setprecision(6)
-              << v.score << std::fixed << std::setprecision(4) << ", " << v.visible
-              << " voxels\n";
+    std::cout << std::setw(3) << k + 1 << ". viewpoint " << v.viewpoint_id << " (place " << v.place_id << ") x " << v.x
+              << " y " << v.y << " theta " << v.theta << ": score " << std::defaultfloat << std::setprecision(6)
+              << v.score << std::fixed << std::setprecision(4) << ", " << v.visible << " voxels\n";
   }
 
   if (!json_out.empty()) {
@@ -222,15 +237,21 @@ int score_main(int argc, char** argv) {
     for (const auto& v : result.ranked) j["viewpoints"].push_back(viewpoint_json(v));
     j["places"] = nlohmann::json::array();
     for (const auto& p : result.places)
-      j["places"].push_back({{"place_id", p.place_id}, {"best_viewpoint_id", p.best_viewpoint_id},
-                             {"best_score", p.best_score}, {"total_score", p.total_score}, {"viewpoints", p.viewpoints}});
+      j["places"].push_back({{"place_id", p.place_id},
+                             {"best_viewpoint_id", p.best_viewpoint_id},
+                             {"best_score", p.best_score},
+                             {"total_score", p.total_score},
+                             {"viewpoints", p.viewpoints}});
     j["field"] = {{"voxels", field.voxels.size()}, {"total_weight", field.total_weight}};
     j["rays"] = {{"cast", result.stats.rays_cast},
                  {"per_viewpoint", static_cast<std::size_t>(camera.rays_h) * static_cast<std::size_t>(camera.rays_v)},
                  {"viewpoints_cast", result.stats.viewpoints_cast},
                  {"viewpoints_pruned", result.stats.viewpoints_pruned}};
-    j["timing"] = {{"load_s", load_s}, {"caster_s", caster_s}, {"score_s", result.stats.seconds},
-                   {"cast_s", result.stats.cast_seconds}, {"total_s", total_s}};
+    j["timing"] = {{"load_s", load_s},
+                   {"caster_s", caster_s},
+                   {"score_s", result.stats.seconds},
+                   {"cast_s", result.stats.cast_seconds},
+                   {"total_s", total_s}};
     j["options"] = {{"backend", backend}, {"panoramic", panoramic}, {"ignore_unknown", ignore_unknown}};
     write_text_atomically(json_out, j.dump(1) + "\n");
   }

@@ -14,10 +14,10 @@
 #include "qaview/core/error.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
+#include "qaview/topology/topology_stats.hpp"
 #include "qaview/topology/topomap_builder.hpp"
 #include "qaview/topology/topomap_io.hpp"
 #include "qaview/topology/topomap_render.hpp"
-#include "qaview/topology/topology_stats.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "tool_support.hpp"
 
@@ -28,7 +28,9 @@ using namespace qaview;
 namespace {
 
 std::atomic<bool> g_cancel{false};
-extern "C" void on_signal(int) { g_cancel.store(true); }
+extern "C" void on_signal(int) {
+  g_cancel.store(true);
+}
 
 Eigen::Vector2d parse_point(const std::string& s) {
   std::istringstream in(s);
@@ -84,12 +86,15 @@ int main(int argc, char** argv) {
         "               [--json F.json] [--geojson F.geojson] [--png F.png] [--stats] [--progress]\n"
         "qaview-topomap --map MAP.yaml --topomap TOPO.yaml --stats [--params P.yaml]\n"
         "Builds the topological map of an occupancy map by Gibbs sampling (or checks an existing one).\nOptions");
-    desc.add_options()("help,h", "show this help")("map", po::value(&map_path)->required(), "occupancy map (map_server YAML)")(
+    desc.add_options()("help,h", "show this help")("map", po::value(&map_path)->required(),
+                                                   "occupancy map (map_server YAML)")(
         "params", po::value(&params_path), "parameter file (the original system's keys, e.g. min_obstacle_dist)")(
-        "seed", po::value<std::uint64_t>(), "random seed (default 1)")("sweeps", po::value<int>(), "Gibbs sweeps (default 100)")(
+        "seed", po::value<std::uint64_t>(), "random seed (default 1)")("sweeps", po::value<int>(),
+                                                                       "Gibbs sweeps (default 100)")(
         "burn-in", po::value<int>(), "sweeps before the best sample is tracked (default 10)")(
-        "start", po::value(&start), "robot start X,Y in map-frame metres: only the free space connected to it gets places "
-                                    "(default: the largest free-space component)")(
+        "start", po::value(&start),
+        "robot start X,Y in map-frame metres: only the free space connected to it gets places "
+        "(default: the largest free-space component)")(
         "threads", po::value<int>(), "worker threads (default: all cores; the result does not depend on it)")(
         "views", po::value<int>(), "viewpoints per place (default 12, yaw every 30 degrees)")(
         "id", po::value(&options.id), "map id written to the output (default: the map file's stem)")(
@@ -99,7 +104,8 @@ int main(int argc, char** argv) {
         "png-scale", po::value(&png_scale)->default_value(png_scale), "pixels per map cell in the PNG")(
         "no-skeleton", po::bool_switch(&no_skeleton), "do not draw the Voronoi skeleton in the PNG")(
         "png-edges", po::bool_switch(&png_edges), "draw the adjacency in the PNG")(
-        "topomap", po::value(&topomap_path), "check this existing topological map instead of building one (with --stats)")(
+        "topomap", po::value(&topomap_path),
+        "check this existing topological map instead of building one (with --stats)")(
         "stats", po::bool_switch(&stats), "print place count, nearest-neighbour distances, coverage and violations")(
         "progress", po::bool_switch(&progress), "show progress on stderr even when it is not a terminal");
     po::variables_map vm;
@@ -149,10 +155,12 @@ int main(int argc, char** argv) {
     report.throw_if_cancelled();
     outputs.commit();
 
-    std::fprintf(stderr, "qaview-topomap: %zu places, %zu edges, %zu candidate cells, best sweep %d, %.3f s "
+    std::fprintf(stderr,
+                 "qaview-topomap: %zu places, %zu edges, %zu candidate cells, best sweep %d, %.3f s "
                  "(fields %.3f, potentials %.3f, sampling %.3f, map %.3f)\n",
                  r.map.places.size(), r.map.edges.size(), r.sample.candidate_cells, r.sample.best_sweep + 1,
-                 r.timings.total_s(), r.timings.fields_s, r.timings.potentials_s, r.timings.sampling_s, r.timings.map_s);
+                 r.timings.total_s(), r.timings.fields_s, r.timings.potentials_s, r.timings.sampling_s,
+                 r.timings.map_s);
     if (stats) std::cout << topology::format_stats(topology::compute_stats(r.map, map, stats_options));
     return tools::kOk;
   });

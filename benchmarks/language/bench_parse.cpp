@@ -2,11 +2,11 @@
 // construction), compared in the same run with CMU link-grammar on the same questions.
 // Prints figures and writes JSON (--json OUT.json, default bench_parse.json).
 #include <algorithm>
-#include <ctime>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -34,7 +34,9 @@ double thread_cpu_ms() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -105,8 +107,10 @@ int main(int argc, char** argv) {
   int repeats = 20;
   std::string out = "bench_parse.json";
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--repeats") repeats = std::max(1, std::atoi(argv[i + 1]));
-    else if (std::string(argv[i]) == "--json") out = argv[i + 1];
+    if (std::string(argv[i]) == "--repeats")
+      repeats = std::max(1, std::atoi(argv[i + 1]));
+    else if (std::string(argv[i]) == "--json")
+      out = argv[i + 1];
   }
   const std::string data = QAVIEW_EXAMPLE_DATA_DIR;
   const auto corpus = language::read_question_corpus(QAVIEW_CORPUS);
@@ -140,11 +144,13 @@ int main(int argc, char** argv) {
   const double best_pass = percentile(passes, 0.0);
   const auto ev = language::evaluate_corpus(parser, corpus);
 
-  std::printf("qaview-parse benchmark: %zu questions (development corpus), %d repeats, one thread\n", qs.size(), repeats);
+  std::printf("qaview-parse benchmark: %zu questions (development corpus), %d repeats, one thread\n", qs.size(),
+              repeats);
   std::printf("  construction (KB from CSV + parser): %.2f ms\n", construct_ms);
-  std::printf("  QuestionParser: %.4f ms/question, %.0f questions/s (thread CPU time, median pass; best pass %.4f ms;"
-              " wall clock %.4f ms)\n",
-              ms_per_q, 1000.0 / ms_per_q, best_pass, wall_ms_per_q);
+  std::printf(
+      "  QuestionParser: %.4f ms/question, %.0f questions/s (thread CPU time, median pass; best pass %.4f ms;"
+      " wall clock %.4f ms)\n",
+      ms_per_q, 1000.0 / ms_per_q, best_pass, wall_ms_per_q);
   std::printf("    per question (best of the passes): p50 %.4f ms, p95 %.4f ms, max %.4f ms\n", percentile(per_q, 0.5),
               percentile(per_q, 0.95), percentile(per_q, 1.0));
   std::printf("  quality: accuracy %.1f %%, precision %.1f %%, recall %.1f %%, descriptor accuracy %.1f %%\n",
@@ -175,7 +181,8 @@ int main(int argc, char** argv) {
     std::printf("    linkage found %.1f %%, complete (no null words) %.1f %%, with a guessed/unknown word %.1f %%\n",
                 100 * static_cast<double>(lg.with_linkage) / n, 100 * static_cast<double>(lg.complete) / n,
                 100 * static_cast<double>(lg.guessed) / n);
-    std::printf("  ratio: QuestionParser is %.1fx faster than link-grammar per question\n", lg.ms_per_question / ms_per_q);
+    std::printf("  ratio: QuestionParser is %.1fx faster than link-grammar per question\n",
+                lg.ms_per_question / ms_per_q);
     j["link_grammar"] = {{"construct_ms", lg.construct_ms},
                          {"ms_per_question", lg.ms_per_question},
                          {"questions_per_second", 1000.0 / lg.ms_per_question},

@@ -22,8 +22,8 @@
 #include "bench_support.hpp"
 #include "naive_sampler.hpp"
 #include "qaview/core/atomic_file.hpp"
-#include "qaview/topology/topomap_builder.hpp"
 #include "qaview/topology/topology_stats.hpp"
+#include "qaview/topology/topomap_builder.hpp"
 #include "qaview/world/occupancy_map.hpp"
 
 #if defined(QAVIEW_HAVE_EXAMPLE_BUILDING)
@@ -55,8 +55,9 @@ json stats_json(const topology::TopologyStats& s) {
 }
 
 void print_stats(const char* who, const topology::TopologyStats& s) {
-  std::printf("  %-9s %6zu %10.3f %12.3f %10.4f %11.4f  (%zu clearance, %zu spacing)\n", who, s.places, s.min_nn_distance_m,
-              s.median_nn_distance_m, s.coverage, s.violation_fraction, s.clearance_violations, s.spacing_violations);
+  std::printf("  %-9s %6zu %10.3f %12.3f %10.4f %11.4f  (%zu clearance, %zu spacing)\n", who, s.places,
+              s.min_nn_distance_m, s.median_nn_distance_m, s.coverage, s.violation_fraction, s.clearance_violations,
+              s.spacing_violations);
 }
 
 /// Complete maps `repeats` times: wall seconds (min, median), CPU seconds (median) and the last result.
@@ -88,17 +89,22 @@ int main(int argc, char** argv) {
   fs::path data = fs::path(QAVIEW_SOURCE_DIR).parent_path() / "shared" / "data" / "uw-cse";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--naive-sweeps" && i + 1 < argc) naive_sweeps = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
-    else if (a == "--data" && i + 1 < argc) data = argv[++i];
+    if (a == "--naive-sweeps" && i + 1 < argc)
+      naive_sweeps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--repeats" && i + 1 < argc)
+      repeats = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--json" && i + 1 < argc)
+      json_path = argv[++i];
+    else if (a == "--data" && i + 1 < argc)
+      data = argv[++i];
     else {
       std::fprintf(stderr, "usage: bench_topology [--naive-sweeps N] [--repeats N] [--json OUT.json] [--data DIR]\n");
       return 2;
     }
   }
   json out;
-  std::printf("qaview topology benchmark (%u hardware threads; load average at start: ", std::thread::hardware_concurrency());
+  std::printf("qaview topology benchmark (%u hardware threads; load average at start: ",
+              std::thread::hardware_concurrency());
   out["load_average_1min_at_start"] = bench::load_average();
   std::printf("%.2f", bench::load_average());
   std::printf(")\n\n");
@@ -146,23 +152,32 @@ int main(int argc, char** argv) {
     std::printf("  library, all threads      %.6f s  (median of %d runs of %d sweeps)  ratio %.0fx\n", lib, repeats,
                 o.gibbs.sweeps, naive.seconds_per_sweep / lib);
     std::printf("  library, 1 thread         %.6f s  ratio %.0fx\n", lib1, naive.seconds_per_sweep / lib1);
-    out["real_floor4"]["sweep"] = {{"naive_s", naive.seconds_per_sweep},   {"naive_sweeps", naive_sweeps},
-                                   {"library_s", lib},                     {"library_1thread_s", lib1},
-                                   {"ratio", naive.seconds_per_sweep / lib}, {"ratio_1thread", naive.seconds_per_sweep / lib1},
-                                   {"sweeps", o.gibbs.sweeps},             {"candidate_cells", sample.candidate_cells},
+    out["real_floor4"]["sweep"] = {{"naive_s", naive.seconds_per_sweep},
+                                   {"naive_sweeps", naive_sweeps},
+                                   {"library_s", lib},
+                                   {"library_1thread_s", lib1},
+                                   {"ratio", naive.seconds_per_sweep / lib},
+                                   {"ratio_1thread", naive.seconds_per_sweep / lib1},
+                                   {"sweeps", o.gibbs.sweeps},
+                                   {"candidate_cells", sample.candidate_cells},
                                    {"cells", map.geometry().size()}};
 
     const Timed t = time_complete(map, o, repeats);
     const auto& tm = t.last.timings;
     std::printf("\ncomplete map (fields + skeleton + potentials + %d sweeps + viewpoints + adjacency), %d runs\n",
                 o.gibbs.sweeps, repeats);
-    std::printf("  wall %.3f s median, %.3f s min; CPU %.3f s median (last run: fields %.3f, potentials %.3f, "
-                "sampling %.3f, map %.3f)\n",
-                t.wall_median, t.wall_min, t.cpu_median, tm.fields_s, tm.potentials_s, tm.sampling_s, tm.map_s);
-    out["real_floor4"]["complete"] = {{"wall_median_s", t.wall_median}, {"wall_min_s", t.wall_min},
-                                      {"cpu_median_s", t.cpu_median},   {"fields_s", tm.fields_s},
-                                      {"potentials_s", tm.potentials_s}, {"sampling_s", tm.sampling_s},
-                                      {"map_s", tm.map_s},              {"edges", t.last.map.edges.size()}};
+    std::printf(
+        "  wall %.3f s median, %.3f s min; CPU %.3f s median (last run: fields %.3f, potentials %.3f, "
+        "sampling %.3f, map %.3f)\n",
+        t.wall_median, t.wall_min, t.cpu_median, tm.fields_s, tm.potentials_s, tm.sampling_s, tm.map_s);
+    out["real_floor4"]["complete"] = {{"wall_median_s", t.wall_median},
+                                      {"wall_min_s", t.wall_min},
+                                      {"cpu_median_s", t.cpu_median},
+                                      {"fields_s", tm.fields_s},
+                                      {"potentials_s", tm.potentials_s},
+                                      {"sampling_s", tm.sampling_s},
+                                      {"map_s", tm.map_s},
+                                      {"edges", t.last.map.edges.size()}};
 
     topology::StatsOptions so;
     so.robot_radius_m = o.gibbs.potentials.robot_radius_m;

@@ -23,8 +23,8 @@ using world::Structure;
 using world::StructureKind;
 using world::TargetPrior;
 
-constexpr double kExteriorHalf = 0.1;  // half thickness of exterior walls, metres
-constexpr double kInteriorHalf = 0.05; // half thickness of interior walls, metres
+constexpr double kExteriorHalf = 0.1;   // half thickness of exterior walls, metres
+constexpr double kInteriorHalf = 0.05;  // half thickness of interior walls, metres
 
 /// An axis-aligned rectangle in tile-local metres.
 struct Rect {
@@ -43,8 +43,8 @@ enum class Side { Bottom, Top };
 
 /// A room of the tile: its wall rectangle (wall centrelines) and its opening.
 struct RoomSpec {
-  std::string base;     // symbol in the first tile
-  int number = 0;       // office number (101 ...), 0 for other rooms
+  std::string base;  // symbol in the first tile
+  int number = 0;    // office number (101 ...), 0 for other rooms
   Rect rect;
   Side door_side = Side::Top;
   double door_a = 0, door_b = 0;  // opening along x
@@ -117,7 +117,9 @@ std::vector<WallSpec> tile_walls() {
   return w;
 }
 
-double door_wall_y(const RoomSpec& r) { return r.door_side == Side::Top ? r.rect.y1 : r.rect.y0; }
+double door_wall_y(const RoomSpec& r) {
+  return r.door_side == Side::Top ? r.rect.y1 : r.rect.y0;
+}
 
 /// Inner rectangle of a room (inside the wall faces).
 Rect inner(const Rect& r) {
@@ -166,7 +168,9 @@ private:
   std::vector<Cut> wall_gaps_;  // openings and windows: wall structures are split there
 
   Vector2d p(double x, double y) const { return o_ + Vector2d(x, y); }
-  Polygon poly(const Rect& r) const { return rect_polygon({r.x0 + o_.x(), r.y0 + o_.y(), r.x1 + o_.x(), r.y1 + o_.y()}); }
+  Polygon poly(const Rect& r) const {
+    return rect_polygon({r.x0 + o_.x(), r.y0 + o_.y(), r.x1 + o_.x(), r.y1 + o_.y()});
+  }
 
   void exterior() {
     const Vector2d c00{0, 0}, c10{kTileWidth, 0}, c11{kTileWidth, kTileHeight}, c01{0, kTileHeight};
@@ -255,8 +259,10 @@ private:
       structures.push_back(d);
       doors.push_back({d.id, id, p(room.door_a, y), p(room.door_b, y)});
     }
-    if (room.number) office(room, id, in);
-    else furnish(room.base, id, in);
+    if (room.number)
+      office(room, id, in);
+    else
+      furnish(room.base, id, in);
   }
 
   void office(const RoomSpec& room, const std::string& id, const Rect& in) {
@@ -356,7 +362,8 @@ private:
     Polygon south;  // strip with the stub down to the south wall
     south.outer = {{xw, 4.45}, {cx0, 4.45}, {cx0, ys}, {cx1, ys}, {cx1, 4.45}, {xe, 4.45}, {xe, 6.55}, {xw, 6.55}};
     Polygon north;  // strip with the stub up to the north wall
-    north.outer = {{xw, 17.45}, {xe, 17.45}, {xe, 19.55}, {cx1, 19.55}, {cx1, yn}, {cx0, yn}, {cx0, 19.55}, {xw, 19.55}};
+    north.outer = {{xw, 17.45}, {xe, 17.45}, {xe, 19.55},  {cx1, 19.55},
+                   {cx1, yn},   {cx0, yn},   {cx0, 19.55}, {xw, 19.55}};
     for (auto* poly_ptr : {&south, &north})
       for (auto& v : poly_ptr->outer) v += o_;
     location("corridor_south", symbol("corridor_south"), {south});
@@ -439,8 +446,10 @@ void fill_band(world::OccupancyMap& map, const Vector2d& a, const Vector2d& b, d
                std::int8_t value) {
   const double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());
   const double y0 = std::min(a.y(), b.y()), y1 = std::max(a.y(), b.y());
-  if (y1 - y0 < 1e-9) fill(map, x0 - extend, y0 - half, x1 + extend, y1 + half, value);
-  else fill(map, x0 - half, y0 - extend, x1 + half, y1 + extend, value);
+  if (y1 - y0 < 1e-9)
+    fill(map, x0 - extend, y0 - half, x1 + extend, y1 + half, value);
+  else
+    fill(map, x0 - half, y0 - extend, x1 + half, y1 + extend, value);
 }
 
 /// The tiles' grid: columns × rows for K tiles, as square as possible.
@@ -477,12 +486,15 @@ void make_truth(Building& b, const std::map<std::string, Vector2d>& seats, const
   for (std::size_t i = 0; i < staff.size(); ++i) {
     const Vector2d seat = seats.at(*staff[i]->office);
     const double jx = jitter(rng), jy = jitter(rng);
-    if (present[i]) truth.people_present.push_back({staff[i]->name, *staff[i]->office, seat + Vector2d(jx, jy), 1.7});
-    else truth.people_absent.push_back(staff[i]->name);
+    if (present[i])
+      truth.people_present.push_back({staff[i]->name, *staff[i]->office, seat + Vector2d(jx, jy), 1.7});
+    else
+      truth.people_absent.push_back(staff[i]->name);
   }
   // People without an office in the breakout area; a visitor in the kitchen.
   for (const auto& p : b.knowledge.people)
-    if (!p.office && u(rng) < 0.5) truth.people_present.push_back({p.name, "breakout_area", seats.at("breakout_area"), 1.7});
+    if (!p.office && u(rng) < 0.5)
+      truth.people_present.push_back({p.name, "breakout_area", seats.at("breakout_area"), 1.7});
   if (u(rng) < 0.5) truth.people_present.push_back({"", "kitchen", seats.at("kitchen"), 1.65});
   // Objects of the first tile that the prior models (Point targets of a class of its table):
   // each present with probability 1/2.
@@ -648,16 +660,24 @@ std::string ground_truth_json(const Building& building) {
   json doors = json::array();
   const std::set<std::string> closed(building.truth.closed_doors.begin(), building.truth.closed_doors.end());
   for (const auto& d : building.doors)
-    doors.push_back({{"id", d.id}, {"location", d.location}, {"state", closed.count(d.id) ? "closed" : "open"},
-                     {"prior_state", "open"}, {"line", json::array({xy(d.a), xy(d.b)})}});
+    doors.push_back({{"id", d.id},
+                     {"location", d.location},
+                     {"state", closed.count(d.id) ? "closed" : "open"},
+                     {"prior_state", "open"},
+                     {"line", json::array({xy(d.a), xy(d.b)})}});
   json present = json::array();
   for (const auto& p : building.truth.people_present)
-    present.push_back({{"name", p.person}, {"location", p.location}, {"center", xy(p.center)},
+    present.push_back({{"name", p.person},
+                       {"location", p.location},
+                       {"center", xy(p.center)},
                        {"size_m", json::array({0.4, 0.4, p.height_m})}});
   json objects = json::array();
   for (const auto& o : building.truth.objects)
-    objects.push_back({{"object", o.object}, {"location", o.location}, {"center", xy(o.center)},
-                       {"present", o.present}, {"in_prior", o.in_prior}});
+    objects.push_back({{"object", o.object},
+                       {"location", o.location},
+                       {"center", xy(o.center)},
+                       {"present", o.present},
+                       {"in_prior", o.in_prior}});
   json j = {{"format", "qaview-ground-truth"},
             {"version", 1},
             {"frame", "map"},

@@ -49,11 +49,11 @@ inline constexpr double kTileHeight = 24.0;
 
 /// Options of generate_building().
 struct BuildingOptions {
-  std::uint64_t seed = 1;               ///< seed of the ground truth (doors, people, objects)
-  int scale = 1;                        ///< area multiplier K ≥ 1: number of 40 × 24 m tiles
-  double resolution_m = 0.05;           ///< M2D cell size, metres (must divide 0.05 m geometry: 0.05)
-  double door_closed_probability = 0.3; ///< per door, in the ground truth
-  double person_present_probability = 0.55; ///< per person with an office, in the ground truth
+  std::uint64_t seed = 1;                    ///< seed of the ground truth (doors, people, objects)
+  int scale = 1;                             ///< area multiplier K ≥ 1: number of 40 × 24 m tiles
+  double resolution_m = 0.05;                ///< M2D cell size, metres (must divide 0.05 m geometry: 0.05)
+  double door_closed_probability = 0.3;      ///< per door, in the ground truth
+  double person_present_probability = 0.55;  ///< per person with an office, in the ground truth
 
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
@@ -68,34 +68,34 @@ struct DoorRecord {
 
 /// A person standing or sitting somewhere in the ground truth: a 0.4 × 0.4 m box.
 struct PersonPresence {
-  std::string person;        ///< full name (empty for a visitor who is not in the knowledge base)
-  std::string location;      ///< location symbol
-  Eigen::Vector2d center;    ///< box centre, map frame, metres
-  double height_m = 1.7;     ///< box top above the floor
+  std::string person;      ///< full name (empty for a visitor who is not in the knowledge base)
+  std::string location;    ///< location symbol
+  Eigen::Vector2d center;  ///< box centre, map frame, metres
+  double height_m = 1.7;   ///< box top above the floor
 };
 
 /// An object of the ground truth: present where the prior expects it, absent, or added.
 struct ObjectPresence {
-  std::string object;        ///< target symbol or furniture class (e.g. `stapler`, `whiteboard`)
-  std::string location;      ///< location symbol
-  Eigen::Vector2d center;    ///< map frame, metres
-  bool present = true;       ///< false: the prior has it there but the truth does not
-  bool in_prior = true;      ///< false: an addition the prior knows nothing about
+  std::string object;      ///< target symbol or furniture class (e.g. `stapler`, `whiteboard`)
+  std::string location;    ///< location symbol
+  Eigen::Vector2d center;  ///< map frame, metres
+  bool present = true;     ///< false: the prior has it there but the truth does not
+  bool in_prior = true;    ///< false: an addition the prior knows nothing about
 };
 
 /// How the ground truth differs from the prior (written to truth.json).
 struct GroundTruth {
-  std::vector<std::string> closed_doors;        ///< door ids closed in the truth (open in the prior)
-  std::vector<PersonPresence> people_present;   ///< people in the building
-  std::vector<std::string> people_absent;       ///< people with an office who are not in
-  std::vector<ObjectPresence> objects;          ///< objects present / absent / added
+  std::vector<std::string> closed_doors;       ///< door ids closed in the truth (open in the prior)
+  std::vector<PersonPresence> people_present;  ///< people in the building
+  std::vector<std::string> people_absent;      ///< people with an office who are not in
+  std::vector<ObjectPresence> objects;         ///< objects present / absent / added
 };
 
 /// The generated floor: W = (M2D, MS, D) and the ground-truth differences.
 struct Building {
-  int tiles = 1;          ///< number of tiles (= options.scale)
-  int tiles_x = 1;        ///< grid columns
-  int tiles_y = 1;        ///< grid rows
+  int tiles = 1;    ///< number of tiles (= options.scale)
+  int tiles_x = 1;  ///< grid columns
+  int tiles_y = 1;  ///< grid rows
   world::OccupancyMap map;
   world::SemanticMap semantics;
   world::KnowledgeBaseContents knowledge;

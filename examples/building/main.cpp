@@ -16,17 +16,16 @@ int main(int argc, char** argv) {
         "qaview-make-building --out DIR [--seed N] [--scale K]\n"
         "Writes the example office floor into DIR: floor.yaml + floor.pgm, floor.geojson,\n"
         "knowledge.sqlite, world.yaml, and the ground truth truth.bt + truth.json.\nOptions");
-    desc.add_options()("help,h", "show this help")(
-        "out", po::value(&out)->required(), "output folder (created if needed)")(
+    desc.add_options()("help,h", "show this help")("out", po::value(&out)->required(),
+                                                   "output folder (created if needed)")(
         "seed", po::value(&options.seed)->default_value(options.seed), "seed of the ground truth and the prior")(
-        "scale", po::value(&options.scale)->default_value(options.scale),
-        "area multiplier K (K tiles of 40 m x 24 m)")(
+        "scale", po::value(&options.scale)->default_value(options.scale), "area multiplier K (K tiles of 40 m x 24 m)")(
         "data", po::value(&data)->default_value(data), "folder with people.csv, locations.csv, targets.csv");
     po::variables_map vm;
     if (!qaview::tools::parse_command_line(argc, argv, desc, vm)) return qaview::tools::kOk;
     const std::filesystem::path dir(data);
-    const auto tables = qaview::world::read_knowledge_base_csv(dir / "people.csv", dir / "locations.csv",
-                                                               dir / "targets.csv");
+    const auto tables =
+        qaview::world::read_knowledge_base_csv(dir / "people.csv", dir / "locations.csv", dir / "targets.csv");
     const auto building = qaview::examples::generate_building(tables, options);
     qaview::world::PriorOptions prior;
     prior.seed = options.seed;

@@ -31,7 +31,8 @@ std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const st
     CorpusEntry entry;
     if (!e.contains("q") || !e["q"].is_string()) throw FormatError(name, at + ".q", "must be a string");
     entry.question = e["q"].get<std::string>();
-    if (!e.contains("valid") || !e["valid"].is_boolean()) throw FormatError(name, at + ".valid", "must be true or false");
+    if (!e.contains("valid") || !e["valid"].is_boolean())
+      throw FormatError(name, at + ".valid", "must be true or false");
     entry.valid = e["valid"].get<bool>();
     if (e.contains("expect")) {
       const auto& x = e["expect"];
@@ -48,9 +49,12 @@ std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const st
     if (e.contains("tense") && !e["tense"].is_null()) {
       if (!e["tense"].is_string()) throw FormatError(name, at + ".tense", "must be \"present\", \"past\" or null");
       const auto t = e["tense"].get<std::string>();
-      if (t == "present") entry.tense = Tense::Present;
-      else if (t == "past") entry.tense = Tense::Past;
-      else throw FormatError(name, at + ".tense", "must be \"present\", \"past\" or null (got '" + t + "')");
+      if (t == "present")
+        entry.tense = Tense::Present;
+      else if (t == "past")
+        entry.tense = Tense::Past;
+      else
+        throw FormatError(name, at + ".tense", "must be \"present\", \"past\" or null (got '" + t + "')");
     }
     out.push_back(std::move(entry));
   }
@@ -95,14 +99,17 @@ CorpusEvaluation evaluate_corpus(const QuestionParser& parser, const std::vector
     if (e.valid && r.valid) {
       ++ev.true_positives;
       const auto& top = r.descriptors.front().descriptor();
-      if (std::find(e.expect.begin(), e.expect.end(), top) != e.expect.end()) ++ev.descriptor_correct;
+      if (std::find(e.expect.begin(), e.expect.end(), top) != e.expect.end())
+        ++ev.descriptor_correct;
       else
         miss("descriptor (" + top.location + ", " + top.target + "), expected (" + e.expect.front().location + ", " +
              e.expect.front().target + ")");
       if (e.tense) {
         ++ev.tense_labelled;
-        if (*e.tense == r.tense) ++ev.tense_correct;
-        else miss("tense " + std::string(to_string(r.tense)));
+        if (*e.tense == r.tense)
+          ++ev.tense_correct;
+        else
+          miss("tense " + std::string(to_string(r.tense)));
       }
     } else if (!e.valid && !r.valid) {
       ++ev.true_negatives;

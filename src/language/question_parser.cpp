@@ -38,17 +38,38 @@ bool alphabetic_ascii(const std::string& s) {
 // ---------------------------------------------------------------------------------------------
 // Chunks
 
-enum class CT { Be, Do, Have, Modal, There, Wh, NP, LocPP, Prep, Comp, Conj, FrameVerb, Verb, Particle, State,
-                Punct, Adverb, Intj, Neg, Being, Other };
+enum class CT {
+  Be,
+  Do,
+  Have,
+  Modal,
+  There,
+  Wh,
+  NP,
+  LocPP,
+  Prep,
+  Comp,
+  Conj,
+  FrameVerb,
+  Verb,
+  Particle,
+  State,
+  Punct,
+  Adverb,
+  Intj,
+  Neg,
+  Being,
+  Other
+};
 
 struct NounPhrase {
   std::vector<std::string> head;       // content keys
   std::vector<std::string> possessor;  // "mike" in "mike's office" / "the office of mike"
   std::string poss_pronoun;            // his / her / their / my / your / our / its
   enum class Kind { Content, PersonPron, ThingPron, Pron } kind = Kind::Content;
-  std::string pron;                    // Pron: the pronoun
-  bool possessive_only = false;        // "at mike's"
-  bool determiner = false;             // starts with a determiner ("the kitchen big")
+  std::string pron;              // Pron: the pronoun
+  bool possessive_only = false;  // "at mike's"
+  bool determiner = false;       // starts with a determiner ("the kitchen big")
   bool plural_person = false;
 };
 
@@ -57,9 +78,9 @@ struct Chunk {
   std::size_t begin = 0, end = 0;  // token span [begin, end)
   std::string word;                // key of the first token
   bool past = false;
-  NounPhrase np;                   // NP, or the object of a LocPP
+  NounPhrase np;                         // NP, or the object of a LocPP
   std::vector<NounPhrase> alternatives;  // LocPP: further coordinated objects ("or in his office")
-  std::vector<std::string> state;  // State: the state words
+  std::vector<std::string> state;        // State: the state words
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -67,16 +88,16 @@ struct Chunk {
 
 struct Relation {
   std::string name;
-  const NounPhrase* target = nullptr;   // G as a noun phrase
-  const Chunk* state = nullptr;         // G as a state
-  std::vector<const Chunk*> loc_pps;    // L as prepositional phrases
-  const NounPhrase* location_np = nullptr;  // L as a noun phrase
+  const NounPhrase* target = nullptr;                    // G as a noun phrase
+  const Chunk* state = nullptr;                          // G as a state
+  std::vector<const Chunk*> loc_pps;                     // L as prepositional phrases
+  const NounPhrase* location_np = nullptr;               // L as a noun phrase
   std::vector<const NounPhrase*> location_alternatives;  // "check the library and the cafeteria"
-  bool whole_building = false;          // a search, not a look
-  bool default_office = false;          // only a person: look in their office
+  bool whole_building = false;                           // a search, not a look
+  bool default_office = false;                           // only a person: look in their office
   bool past = false;
   std::string clause_label = "SQ";
-  std::size_t clause_begin = 0;         // index into the filtered chunk list
+  std::size_t clause_begin = 0;  // index into the filtered chunk list
 };
 
 struct Candidate {
@@ -115,7 +136,7 @@ struct QuestionParser::Impl {
   detail::TokenWeights location_weights, target_weights, person_weights;
   detail::Vocabulary vocabulary;  // distinct tokens of every name above
   std::unordered_map<std::string, std::pair<Cls, bool>> lexicon;
-  std::unordered_set<std::string> kb_vocabulary;   // tokens of all names in D
+  std::unordered_set<std::string> kb_vocabulary;  // tokens of all names in D
   std::unordered_set<std::string> person_tokens;
   std::unordered_set<std::string> location_vocabulary;
   static constexpr double kBeta = 1.5;  // recall weight of the soft F-measure
@@ -318,8 +339,7 @@ void QuestionParser::Impl::tag(std::vector<Token>& tokens, std::vector<Cls>& cls
   }
   // Context: KB words used as nouns ("the robot lab", "print room"), "'s", "her", "there", "that".
   auto content_at = [&](std::size_t j) {
-    return j < tokens.size() && tokens[j].kind == TokenKind::Word &&
-           (cls[j] == Cls::Unknown || cls[j] == Cls::Number);
+    return j < tokens.size() && tokens[j].kind == TokenKind::Word && (cls[j] == Cls::Unknown || cls[j] == Cls::Number);
   };
   for (std::size_t i = 0; i < tokens.size(); ++i) {
     if (tokens[i].kind != TokenKind::Word) continue;
@@ -369,8 +389,9 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
   const std::size_t n = tokens.size();
   auto is_word = [&](std::size_t j) { return j < n && tokens[j].kind == TokenKind::Word; };
   auto is_content = [&](std::size_t j) {
-    return is_word(j) && (cls[j] == Cls::Unknown || cls[j] == Cls::Number || cls[j] == Cls::PersonPron ||
-                          cls[j] == Cls::ThingPron) && tokens[j].key != "'s";
+    return is_word(j) &&
+           (cls[j] == Cls::Unknown || cls[j] == Cls::Number || cls[j] == Cls::PersonPron || cls[j] == Cls::ThingPron) &&
+           tokens[j].key != "'s";
   };
   auto np_start = [&](std::size_t j) {
     return is_word(j) && (is_content(j) || cls[j] == Cls::Det || cls[j] == Cls::PossPron || cls[j] == Cls::Pron);
@@ -385,8 +406,10 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
       return j + 1;
     }
     while (is_word(j) && (cls[j] == Cls::Det || cls[j] == Cls::PossPron)) {
-      if (cls[j] == Cls::PossPron) np.poss_pronoun = tokens[j].key;
-      else np.determiner = true;
+      if (cls[j] == Cls::PossPron)
+        np.poss_pronoun = tokens[j].key;
+      else
+        np.determiner = true;
       ++j;
     }
     std::size_t content = 0;
@@ -410,16 +433,19 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
         }
         break;
       }
-      if (cls[j] == Cls::PersonPron) np.kind = NounPhrase::Kind::PersonPron;
-      else if (cls[j] == Cls::ThingPron) np.kind = NounPhrase::Kind::ThingPron;
-      else np.kind = NounPhrase::Kind::Content;
+      if (cls[j] == Cls::PersonPron)
+        np.kind = NounPhrase::Kind::PersonPron;
+      else if (cls[j] == Cls::ThingPron)
+        np.kind = NounPhrase::Kind::ThingPron;
+      else
+        np.kind = NounPhrase::Kind::Content;
       np.head.push_back(tokens[j].key);
       ++content;
       ++j;
     }
     // "something to eat": an infinitival modifier of an indefinite pronoun.
-    if (content == 1 && np.kind != NounPhrase::Kind::Content && is_word(j) && tokens[j].key == "to" &&
-        is_word(j + 1) && (cls[j + 1] == Cls::Verb || cls[j + 1] == Cls::Unknown)) {
+    if (content == 1 && np.kind != NounPhrase::Kind::Content && is_word(j) && tokens[j].key == "to" && is_word(j + 1) &&
+        (cls[j + 1] == Cls::Verb || cls[j + 1] == Cls::Unknown)) {
       np.head.push_back(tokens[j].key);
       np.head.push_back(tokens[j + 1].key);
       np.kind = NounPhrase::Kind::Content;
@@ -536,10 +562,18 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
     }
     c.past = past[i];
     switch (k) {
-      case Cls::Be: c.type = CT::Be; break;
-      case Cls::Do: c.type = CT::Do; break;
-      case Cls::Have: c.type = CT::Have; break;
-      case Cls::Modal: c.type = CT::Modal; break;
+      case Cls::Be:
+        c.type = CT::Be;
+        break;
+      case Cls::Do:
+        c.type = CT::Do;
+        break;
+      case Cls::Have:
+        c.type = CT::Have;
+        break;
+      case Cls::Modal:
+        c.type = CT::Modal;
+        break;
       case Cls::There: {
         const bool next_be = is_word(i + 1) && (cls[i + 1] == Cls::Be || tokens[i + 1].key == "'s");
         const bool prev_aux = i > 0 && (cls[i - 1] == Cls::Be || cls[i - 1] == Cls::Being);
@@ -548,17 +582,39 @@ std::vector<Chunk> QuestionParser::Impl::chunk(const std::vector<Token>& tokens,
                      : CT::Particle;
         break;
       }
-      case Cls::Wh: c.type = CT::Wh; break;
-      case Cls::Prep: c.type = CT::Prep; break;
-      case Cls::Comp: c.type = CT::Comp; break;
-      case Cls::Conj: c.type = CT::Conj; break;
-      case Cls::FrameVerb: c.type = CT::FrameVerb; break;
-      case Cls::Verb: c.type = CT::Verb; break;
-      case Cls::Particle: c.type = CT::Particle; break;
-      case Cls::Adverb: c.type = CT::Adverb; break;
-      case Cls::Intj: c.type = CT::Intj; break;
-      case Cls::Neg: c.type = CT::Neg; break;
-      case Cls::Being: c.type = CT::Being; break;
+      case Cls::Wh:
+        c.type = CT::Wh;
+        break;
+      case Cls::Prep:
+        c.type = CT::Prep;
+        break;
+      case Cls::Comp:
+        c.type = CT::Comp;
+        break;
+      case Cls::Conj:
+        c.type = CT::Conj;
+        break;
+      case Cls::FrameVerb:
+        c.type = CT::FrameVerb;
+        break;
+      case Cls::Verb:
+        c.type = CT::Verb;
+        break;
+      case Cls::Particle:
+        c.type = CT::Particle;
+        break;
+      case Cls::Adverb:
+        c.type = CT::Adverb;
+        break;
+      case Cls::Intj:
+        c.type = CT::Intj;
+        break;
+      case Cls::Neg:
+        c.type = CT::Neg;
+        break;
+      case Cls::Being:
+        c.type = CT::Being;
+        break;
       default:
         c.type = tokens[i].key == "'s" ? CT::Be : CT::Other;
         break;
@@ -594,21 +650,27 @@ std::optional<Relation> QuestionParser::Impl::match_imperative(const std::vector
   const NounPhrase* sought = nullptr;
   for (std::size_t i = b; i < c.size(); ++i) {
     const Chunk* k = c[i];
-    if (k->type == CT::NP && !object && k->np.kind != NounPhrase::Kind::Pron) object = &k->np;
+    if (k->type == CT::NP && !object && k->np.kind != NounPhrase::Kind::Pron)
+      object = &k->np;
     else if (k->type == CT::Conj && object && !sought && r.loc_pps.empty() && i + 1 < c.size() &&
              c[i + 1]->type == CT::NP && c[i + 1]->np.kind == NounPhrase::Kind::Content) {
       r.location_alternatives.push_back(&c[i + 1]->np);
       ++i;
-    }
-    else if (k->type == CT::NP && k->np.kind == NounPhrase::Kind::Pron) continue;  // "tell me", "for me"
+    } else if (k->type == CT::NP && k->np.kind == NounPhrase::Kind::Pron)
+      continue;  // "tell me", "for me"
     else if (k->type == CT::Prep && k->word == "for" && i + 1 < c.size() && c[i + 1]->type == CT::NP) {
       if (c[i + 1]->np.kind != NounPhrase::Kind::Pron) sought = &c[i + 1]->np;
       ++i;
-    } else if (k->type == CT::LocPP) r.loc_pps.push_back(k);
-    else if (k->type == CT::Particle || k->type == CT::Adverb || k->type == CT::Being) continue;
-    else if (k->type == CT::Prep && (k->word == "at" || k->word == "to")) continue;
-    else if (k->type == CT::State && object) r.state = k;
-    else return std::nullopt;
+    } else if (k->type == CT::LocPP)
+      r.loc_pps.push_back(k);
+    else if (k->type == CT::Particle || k->type == CT::Adverb || k->type == CT::Being)
+      continue;
+    else if (k->type == CT::Prep && (k->word == "at" || k->word == "to"))
+      continue;
+    else if (k->type == CT::State && object)
+      r.state = k;
+    else
+      return std::nullopt;
   }
   const bool search = verb == "find" || verb == "search" || verb == "finding";
   if (!r.loc_pps.empty()) {
@@ -654,16 +716,21 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
       i += modifier(i) ? 2 : 1;
     if (i >= e || type(i) != CT::LocPP) return false;
     for (; i < e; ++i) {
-      if (type(i) == CT::LocPP) r.loc_pps.push_back(c[i]);
-      else if (modifier(i)) ++i;
-      else if (type(i) != CT::Particle && type(i) != CT::Adverb) return false;
+      if (type(i) == CT::LocPP)
+        r.loc_pps.push_back(c[i]);
+      else if (modifier(i))
+        ++i;
+      else if (type(i) != CT::Particle && type(i) != CT::Adverb)
+        return false;
     }
     return true;
   };
   auto rest_is_particles = [&](std::size_t i) {
     for (; i < e; ++i) {
-      if (modifier(i)) ++i;
-      else if (type(i) != CT::Particle && type(i) != CT::Adverb && type(i) != CT::Being) return false;
+      if (modifier(i))
+        ++i;
+      else if (type(i) != CT::Particle && type(i) != CT::Adverb && type(i) != CT::Being)
+        return false;
     }
     return true;
   };
@@ -731,7 +798,7 @@ std::optional<Relation> QuestionParser::Impl::match_clause(const std::vector<con
         if (pps_to_end(j + 1, r)) return r;
         r.loc_pps.clear();
         if (rest_is_particles(j + 1) && c[j]->np.kind == NounPhrase::Kind::Content) {
-          r.name = "presence";  // "has anyone used the phone booth", "did someone enter the lab"
+          r.name = "presence";                // "has anyone used the phone booth", "did someone enter the lab"
           if (t0 == CT::Have) r.past = true;  // an activity before now: retrospective
           r.target = &c[i]->np;
           r.location_np = &c[j]->np;
@@ -933,8 +1000,9 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
   // pronouns and verbs of checking ("could you please check whether …", "I wonder if …").
   auto frame_like = [](const Chunk* k) {
     return k->type == CT::Modal || (k->type == CT::NP && k->np.kind == NounPhrase::Kind::Pron) ||
-           k->type == CT::FrameVerb || k->type == CT::Do || k->type == CT::Be || k->type == CT::Have || k->type == CT::Particle ||
-           k->type == CT::Conj || k->type == CT::Prep || k->type == CT::Verb || k->type == CT::Being;
+           k->type == CT::FrameVerb || k->type == CT::Do || k->type == CT::Be || k->type == CT::Have ||
+           k->type == CT::Particle || k->type == CT::Conj || k->type == CT::Prep || k->type == CT::Verb ||
+           k->type == CT::Being;
   };
   for (std::size_t k = 0; k < c.size() && k < 12; ++k) {
     if (c[k]->type == CT::Comp || (c[k]->type == CT::Wh && k > 0)) {
@@ -970,16 +1038,16 @@ std::optional<Relation> QuestionParser::Impl::match(const std::vector<const Chun
     ++i;
   std::string verb;
   std::size_t v = i;
-  while (v < c.size() && (c[v]->type == CT::FrameVerb || c[v]->type == CT::Conj ||
-                          (c[v]->type == CT::Prep && c[v]->word == "to") ||
-                          (c[v]->type == CT::NP && c[v]->np.kind == NounPhrase::Kind::Pron && !verb.empty()) ||
-                          (c[v]->type == CT::Particle && !verb.empty()))) {
+  while (v < c.size() &&
+         (c[v]->type == CT::FrameVerb || c[v]->type == CT::Conj || (c[v]->type == CT::Prep && c[v]->word == "to") ||
+          (c[v]->type == CT::NP && c[v]->np.kind == NounPhrase::Kind::Pron && !verb.empty()) ||
+          (c[v]->type == CT::Particle && !verb.empty()))) {
     if (c[v]->type == CT::FrameVerb) verb = c[v]->word;
     ++v;
   }
   if (!verb.empty() && verb != "go" && verb != "tell" && verb != "know" && verb != "let" && verb != "want" &&
-      verb != "need" && verb != "ask" && verb != "say" && verb != "make" && verb != "try" &&
-      verb != "wonder" && verb != "mind") {
+      verb != "need" && verb != "ask" && verb != "say" && verb != "make" && verb != "try" && verb != "wonder" &&
+      verb != "mind") {
     // Back up to the last verb so particles and prepositions after it stay with the object.
     std::size_t b = i;
     for (std::size_t k = i; k < v; ++k)
@@ -1020,22 +1088,23 @@ std::vector<Candidate> QuestionParser::Impl::ground(const std::vector<std::strin
 }
 
 std::vector<Candidate> QuestionParser::Impl::ground_locations(const std::vector<std::string>& tokens) const {
-  return ground(tokens, location_weights, locations, kBeta, options.min_location_similarity,
-                [](const LocationInfo&) { return true; },
-                [](const LocationInfo& l) -> const std::string& { return l.symbol; });
+  return ground(
+      tokens, location_weights, locations, kBeta, options.min_location_similarity,
+      [](const LocationInfo&) { return true; }, [](const LocationInfo& l) -> const std::string& { return l.symbol; });
 }
 
 std::vector<Candidate> QuestionParser::Impl::ground_people(const std::vector<std::string>& tokens) const {
-  return ground(tokens, person_weights, people, 1.0, options.min_target_similarity,
-                [](const PersonInfo&) { return true; },
-                [](const PersonInfo& p) -> const std::string& { return p.name; });
+  return ground(
+      tokens, person_weights, people, 1.0, options.min_target_similarity, [](const PersonInfo&) { return true; },
+      [](const PersonInfo& p) -> const std::string& { return p.name; });
 }
 
 std::vector<Candidate> QuestionParser::Impl::ground_targets(const std::vector<std::string>& tokens,
                                                             bool states_only) const {
-  return ground(tokens, target_weights, targets, 1.0, options.min_target_similarity,
-                [&](const TargetInfo& t) { return !states_only || t.kind == world::TargetKind::State; },
-                [](const TargetInfo& t) -> const std::string& { return t.symbol; });
+  return ground(
+      tokens, target_weights, targets, 1.0, options.min_target_similarity,
+      [&](const TargetInfo& t) { return !states_only || t.kind == world::TargetKind::State; },
+      [](const TargetInfo& t) -> const std::string& { return t.symbol; });
 }
 
 namespace {
@@ -1096,8 +1165,10 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     for (const auto& o : objs) {
       const auto& sym = targets[o.index].symbol;
       auto it = std::find_if(tgt.begin(), tgt.end(), [&](const Target& t) { return t.symbol == sym; });
-      if (it == tgt.end()) tgt.push_back({sym, o.d});
-      else it->d = std::max(it->d, o.d);
+      if (it == tgt.end())
+        tgt.push_back({sym, o.d});
+      else
+        it->d = std::max(it->d, o.d);
     }
     if (tgt.empty()) {
       fail(out, Verdict::UnknownTarget, "no person or target in the knowledge base matches '" + np_text(np) + "'");
@@ -1109,13 +1180,15 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     // "Is the kitchen big?": a described thing, not a person whose office we could look into.
     if (rel.default_office && rel.target->determiner && out.verdict == Verdict::UnknownTarget)
       fail(out, Verdict::NotInformation,
-           "not an information-checking question: '" + np_text(*rel.target) + "' is not a person, and no state of D is asked");
+           "not an information-checking question: '" + np_text(*rel.target) +
+               "' is not a person, and no state of D is asked");
     return;
   }
   if (rel.state) {
     const auto st = ground_targets(rel.state->state, true);
     if (st.empty()) {
-      fail(out, Verdict::UnknownTarget, "no state in the knowledge base matches '" + detail::join(rel.state->state) + "'");
+      fail(out, Verdict::UnknownTarget,
+           "no state in the knowledge base matches '" + detail::join(rel.state->state) + "'");
       return;
     }
     for (const auto& s : st) tgt.push_back({targets[s.index].symbol, s.d});
@@ -1165,16 +1238,17 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     std::vector<Loc> locs;
     std::vector<std::string> head = np.head;
     if (np.possessive_only || (head.empty() && !np.possessor.empty())) head = {"office"};
-    const bool generic_head =
-        !head.empty() && std::all_of(head.begin(), head.end(), [](const std::string& w) {
-          return contains(detail::kOfficeHeads, w);
-        });
+    const bool generic_head = !head.empty() && std::all_of(head.begin(), head.end(), [](const std::string& w) {
+      return contains(detail::kOfficeHeads, w);
+    });
     std::vector<std::vector<std::string>> phrases;
     const bool third_person = np.poss_pronoun == "his" || np.poss_pronoun == "her" || np.poss_pronoun == "their";
     auto owner_phrase = [&](const std::vector<std::string>& owner) {
       std::vector<std::string> p = owner;
-      if (generic_head) p.push_back("office");
-      else p.insert(p.end(), head.begin(), head.end());
+      if (generic_head)
+        p.push_back("office");
+      else
+        p.insert(p.end(), head.begin(), head.end());
       return p;
     };
     if (third_person) {
@@ -1184,9 +1258,8 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
         return locs;
       }
       const auto top = top_persons();
-      if (generic_head && std::none_of(top.begin(), top.end(), [&](const Candidate& p) {
-            return people[p.index].office.has_value();
-          })) {
+      if (generic_head && std::none_of(top.begin(), top.end(),
+                                       [&](const Candidate& p) { return people[p.index].office.has_value(); })) {
         no_office = true;  // "Is Anna in her office?" and D knows no office of hers
         no_office_person = people[top.front().index].name;
         return locs;
@@ -1238,12 +1311,13 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     for (const auto& ph : phrases) {
       for (const auto& cand : ground_locations(ph)) {
         auto it = std::find_if(locs.begin(), locs.end(), [&](const Loc& x) { return x.index == cand.index; });
-        if (it == locs.end()) locs.push_back({cand.index, cand.d});
-        else it->d = std::max(it->d, cand.d);
+        if (it == locs.end())
+          locs.push_back({cand.index, cand.d});
+        else
+          it->d = std::max(it->d, cand.d);
       }
-      const bool has_building_word = std::any_of(ph.begin(), ph.end(), [](const std::string& w) {
-        return contains(detail::kBuildingWords, w);
-      });
+      const bool has_building_word =
+          std::any_of(ph.begin(), ph.end(), [](const std::string& w) { return contains(detail::kBuildingWords, w); });
       if (has_building_word && (locs.empty() || locs.front().d < 0.9)) building = true;
     }
     std::stable_sort(locs.begin(), locs.end(), [](const Loc& a, const Loc& b) { return a.d > b.d; });
@@ -1318,8 +1392,9 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
     }
     std::vector<Loc> off;
     if (!offices_of(top_persons(), off)) {
-      fail(out, Verdict::NoOffice, "the knowledge base has no office for " + people[persons.front().index].name +
-                                       "; searching the whole building is out of scope");
+      fail(out, Verdict::NoOffice,
+           "the knowledge base has no office for " + people[persons.front().index].name +
+               "; searching the whole building is out of scope");
       return;
     }
     groups.push_back(off);
@@ -1369,9 +1444,8 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
   if (grounded.size() > 1 && distinct.size() > 1) {
     for (const auto& g : grounded) {
       auto ds = descriptors_of(g);
-      if (!ds.empty() && std::none_of(all.begin(), all.end(), [&](const ScoredDescriptor& x) {
-            return x.location == ds.front().location;
-          }))
+      if (!ds.empty() && std::none_of(all.begin(), all.end(),
+                                      [&](const ScoredDescriptor& x) { return x.location == ds.front().location; }))
         all.push_back(ds.front());
     }
     double sum = 0.0;
@@ -1401,40 +1475,60 @@ void QuestionParser::Impl::resolve(const Relation& rel, ParseResult& out) const 
 namespace {
 
 std::string penn_tag(const Token& t, Cls c, bool past, bool person, bool state) {
-  if (t.kind == TokenKind::Punctuation) return t.text == "," ? "," : (t.text == "?" || t.text == "." || t.text == "!") ? "." : ":";
+  if (t.kind == TokenKind::Punctuation)
+    return t.text == "," ? "," : (t.text == "?" || t.text == "." || t.text == "!") ? "." : ":";
   if (t.kind == TokenKind::Symbol) return "SYM";
   if (t.key == "'s" && c == Cls::Unknown) return "POS";
   switch (c) {
-    case Cls::Det: return "DT";
-    case Cls::PossPron: return "PRP$";
-    case Cls::Pron: return "PRP";
+    case Cls::Det:
+      return "DT";
+    case Cls::PossPron:
+      return "PRP$";
+    case Cls::Pron:
+      return "PRP";
     case Cls::PersonPron:
-    case Cls::ThingPron: return "NN";
+    case Cls::ThingPron:
+      return "NN";
     case Cls::Be:
     case Cls::Do:
-    case Cls::Have: return past ? "VBD" : "VBZ";
-    case Cls::Modal: return "MD";
-    case Cls::There: return "EX";
-    case Cls::Wh: return (t.key == "who" || t.key == "what" || t.key == "whom") ? "WP" : "WRB";
+    case Cls::Have:
+      return past ? "VBD" : "VBZ";
+    case Cls::Modal:
+      return "MD";
+    case Cls::There:
+      return "EX";
+    case Cls::Wh:
+      return (t.key == "who" || t.key == "what" || t.key == "whom") ? "WP" : "WRB";
     case Cls::LocPrep:
     case Cls::Prep:
-    case Cls::Comp: return t.key == "to" ? "TO" : "IN";
-    case Cls::Conj: return "CC";
+    case Cls::Comp:
+      return t.key == "to" ? "TO" : "IN";
+    case Cls::Conj:
+      return "CC";
     case Cls::FrameVerb:
-    case Cls::Verb: return t.key.ends_with("ing") ? "VBG" : past ? "VBD" : "VB";
-    case Cls::Particle: return "RP";
+    case Cls::Verb:
+      return t.key.ends_with("ing") ? "VBG" : past ? "VBD" : "VB";
+    case Cls::Particle:
+      return "RP";
     case Cls::Adverb:
-    case Cls::Neg: return "RB";
-    case Cls::Intj: return "UH";
-    case Cls::Being: return past ? "VBN" : "VBG";
-    case Cls::Number: return "CD";
-    case Cls::Unknown: break;
+    case Cls::Neg:
+      return "RB";
+    case Cls::Intj:
+      return "UH";
+    case Cls::Being:
+      return past ? "VBN" : "VBG";
+    case Cls::Number:
+      return "CD";
+    case Cls::Unknown:
+      break;
   }
   if (state) return "JJ";
   return person ? "NNP" : "NN";
 }
 
-std::string leaf(const Token& t) { return "(" + t.tag + " " + t.text + ")"; }
+std::string leaf(const Token& t) {
+  return "(" + t.tag + " " + t.text + ")";
+}
 
 std::string render_chunk(const Chunk& c, const std::vector<Token>& tokens) {
   std::string inner;
@@ -1444,8 +1538,10 @@ std::string render_chunk(const Chunk& c, const std::vector<Token>& tokens) {
     inner += leaf(tokens[k]);
   }
   switch (c.type) {
-    case CT::NP: return "(NP " + inner + ")";
-    case CT::State: return "(ADJP " + inner + ")";
+    case CT::NP:
+      return "(NP " + inner + ")";
+    case CT::State:
+      return "(ADJP " + inner + ")";
     case CT::LocPP: {
       // (PP (IN in) (NP …)) with coordinated parts kept flat inside.
       std::string s = "(PP " + leaf(tokens[c.begin]) + " (NP";
@@ -1455,7 +1551,8 @@ std::string render_chunk(const Chunk& c, const std::vector<Token>& tokens) {
     }
     case CT::Adverb:
       return c.end - c.begin > 1 ? "(ADVP " + inner + ")" : inner;
-    default: return inner;
+    default:
+      return inner;
   }
 }
 
@@ -1471,13 +1568,14 @@ QuestionParser::QuestionParser(QuestionParser&&) noexcept = default;
 QuestionParser& QuestionParser::operator=(QuestionParser&&) noexcept = default;
 QuestionParser::~QuestionParser() = default;
 
-const ParserOptions& QuestionParser::options() const noexcept { return impl_->options; }
+const ParserOptions& QuestionParser::options() const noexcept {
+  return impl_->options;
+}
 
 std::string ParserOptions::validate() const {
   if (!(min_location_similarity > 0.0 && min_location_similarity <= 1.0))
     return "min_location_similarity: must be in (0, 1]";
-  if (!(min_target_similarity > 0.0 && min_target_similarity <= 1.0))
-    return "min_target_similarity: must be in (0, 1]";
+  if (!(min_target_similarity > 0.0 && min_target_similarity <= 1.0)) return "min_target_similarity: must be in (0, 1]";
   if (max_input_bytes == 0) return "max_input_bytes: must be > 0";
   if (max_descriptors == 0) return "max_descriptors: must be > 0";
   return {};
@@ -1488,8 +1586,9 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
   try {
     const Impl& im = *impl_;
     if (text.size() > im.options.max_input_bytes) {
-      fail(out, Verdict::TooLong, "the question is " + std::to_string(text.size()) + " bytes long; at most " +
-                                      std::to_string(im.options.max_input_bytes) + " are accepted");
+      fail(out, Verdict::TooLong,
+           "the question is " + std::to_string(text.size()) + " bytes long; at most " +
+               std::to_string(im.options.max_input_bytes) + " are accepted");
       return out;
     }
     const NormalizedText norm = normalize_text(text);
@@ -1510,8 +1609,8 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
       if (c.type == CT::State)
         for (std::size_t k = c.begin; k < c.end; ++k)
           if (cls[k] != Cls::Det) out.tokens[k].tag = "JJ";
-    const bool any_word = std::any_of(out.tokens.begin(), out.tokens.end(),
-                                      [](const Token& t) { return t.kind == TokenKind::Word; });
+    const bool any_word =
+        std::any_of(out.tokens.begin(), out.tokens.end(), [](const Token& t) { return t.kind == TokenKind::Word; });
     if (!any_word) {
       fail(out, Verdict::Empty,
            norm.replaced > 0 ? "no words (only invalid UTF-8 bytes, replaced)" : "no words in the question");
@@ -1590,8 +1689,8 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
                      ")" + (frame.empty() ? "" : ")") + ")";
       if (attempt.valid) return attempt;
       const int rank = attempt.verdict == Verdict::SeveralLocations || attempt.verdict == Verdict::WholeBuilding ? 3
-                       : attempt.verdict == Verdict::NotInformation                                             ? 1
-                                                                                                                : 2;
+                       : attempt.verdict == Verdict::NotInformation                                              ? 1
+                                                                                                                 : 2;
       if (rank > best_rank) {
         best_rank = rank;
         best_failure = std::move(attempt);
@@ -1619,21 +1718,34 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
   }
 }
 
-std::string_view to_string(Tense tense) noexcept { return tense == Tense::Past ? "past" : "present"; }
+std::string_view to_string(Tense tense) noexcept {
+  return tense == Tense::Past ? "past" : "present";
+}
 
 std::string_view to_string(Verdict v) noexcept {
   switch (v) {
-    case Verdict::Valid: return "valid";
-    case Verdict::Empty: return "empty";
-    case Verdict::TooLong: return "too-long";
-    case Verdict::NotInformation: return "not-information";
-    case Verdict::UnknownLocation: return "unknown-location";
-    case Verdict::UnknownTarget: return "unknown-target";
-    case Verdict::UnresolvedPronoun: return "unresolved-pronoun";
-    case Verdict::NoOffice: return "no-office";
-    case Verdict::WholeBuilding: return "whole-building";
-    case Verdict::SeveralLocations: return "several-locations";
-    case Verdict::NoKnowledge: return "no-knowledge";
+    case Verdict::Valid:
+      return "valid";
+    case Verdict::Empty:
+      return "empty";
+    case Verdict::TooLong:
+      return "too-long";
+    case Verdict::NotInformation:
+      return "not-information";
+    case Verdict::UnknownLocation:
+      return "unknown-location";
+    case Verdict::UnknownTarget:
+      return "unknown-target";
+    case Verdict::UnresolvedPronoun:
+      return "unresolved-pronoun";
+    case Verdict::NoOffice:
+      return "no-office";
+    case Verdict::WholeBuilding:
+      return "whole-building";
+    case Verdict::SeveralLocations:
+      return "several-locations";
+    case Verdict::NoKnowledge:
+      return "no-knowledge";
   }
   return "unknown";
 }

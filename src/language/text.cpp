@@ -84,8 +84,12 @@ void append(U16& s, UChar32 c) {
   }
 }
 
-bool is_apostrophe(UChar32 c) { return c == '\'' || c == 0x2019 || c == 0x2018 || c == 0x02BC || c == 0x0060; }
-bool is_dash(UChar32 c) { return c == '-' || c == 0x2010 || c == 0x2011 || c == 0x2012 || c == 0x2013; }
+bool is_apostrophe(UChar32 c) {
+  return c == '\'' || c == 0x2019 || c == 0x2018 || c == 0x02BC || c == 0x0060;
+}
+bool is_dash(UChar32 c) {
+  return c == '-' || c == 0x2010 || c == 0x2011 || c == 0x2012 || c == 0x2013;
+}
 bool is_word_char(UChar32 c) {
   return u_isalnum(c) || u_charType(c) == U_NON_SPACING_MARK || u_charType(c) == U_COMBINING_SPACING_MARK;
 }

@@ -68,17 +68,15 @@ Image Image::scaled(int factor) const {
   if (factor < 1) throw InvalidArgument("Image::scaled factor", "must be >= 1");
   Image out(width_ * factor, height_ * factor);
   for (int y = 0; y < out.height_; ++y)
-    for (int x = 0; x < out.width_; ++x) out.pixels_[static_cast<std::size_t>(y) * out.width_ + x] = at(x / factor, y / factor);
+    for (int x = 0; x < out.width_; ++x)
+      out.pixels_[static_cast<std::size_t>(y) * out.width_ + x] = at(x / factor, y / factor);
   return out;
 }
 
 Rgb colormap(double v) {
   // Five anchor colours of matplotlib's viridis, linearly interpolated.
-  static constexpr std::array<std::array<double, 3>, 5> kAnchors{{{68, 1, 84},
-                                                                  {59, 82, 139},
-                                                                  {33, 145, 140},
-                                                                  {94, 201, 98},
-                                                                  {253, 231, 37}}};
+  static constexpr std::array<std::array<double, 3>, 5> kAnchors{
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
   if (!std::isfinite(v)) v = 0;
   v = std::clamp(v, 0.0, 1.0) * (kAnchors.size() - 1);
   const auto i = std::min<std::size_t>(static_cast<std::size_t>(v), kAnchors.size() - 2);

@@ -87,8 +87,10 @@ Image render_occupancy(const world::OccupancyMap& map, const MapView& view, cons
     for (int cx = 0; cx < map.width(); ++cx) {
       const int v = map.value(cx, cy);
       Rgb c = style.unknown;
-      if (v == world::kFreeValue) c = style.free;
-      else if (v >= world::kOccupiedValue) c = style.occupied;
+      if (v == world::kFreeValue)
+        c = style.free;
+      else if (v >= world::kOccupiedValue)
+        c = style.occupied;
       else if (v > 0) {
         const double t = v / 100.0;
         c = {mix(style.free.r, style.occupied.r, t), mix(style.free.g, style.occupied.g, t),
@@ -126,7 +128,8 @@ void fill_polygon(Image& image, const MapView& view, const world::Polygon& polyg
   const world::BoundingBox box = world::bounding_box(polygon);
   if (box.empty()) return;
   const Eigen::Vector2d a = view.to_pixel({box.min.x(), box.max.y()}), b = view.to_pixel({box.max.x(), box.min.y()});
-  const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))), y0 = std::max(0, static_cast<int>(std::floor(a.y())));
+  const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))),
+            y0 = std::max(0, static_cast<int>(std::floor(a.y())));
   const int x1 = std::min(image.width() - 1, static_cast<int>(std::ceil(b.x())));
   const int y1 = std::min(image.height() - 1, static_cast<int>(std::ceil(b.y())));
   for (int y = y0; y <= y1; ++y)
@@ -189,28 +192,28 @@ Rgb lookup_colour(const std::array<NamedColour, N>& table, std::string_view name
 
 Rgb category_colour(std::string_view category) noexcept {
   static constexpr std::array<NamedColour, 9> kFixed{{{"office", {31, 119, 180}},
-                                                     {"lab", {214, 39, 40}},
-                                                     {"conference", {148, 103, 189}},
-                                                     {"kitchen", {255, 127, 14}},
-                                                     {"lounge", {44, 160, 44}},
-                                                     {"printer", {140, 86, 75}},
-                                                     {"mail", {227, 119, 194}},
-                                                     {"reception", {188, 189, 34}},
-                                                     {"corridor", {160, 160, 160}}}};
+                                                      {"lab", {214, 39, 40}},
+                                                      {"conference", {148, 103, 189}},
+                                                      {"kitchen", {255, 127, 14}},
+                                                      {"lounge", {44, 160, 44}},
+                                                      {"printer", {140, 86, 75}},
+                                                      {"mail", {227, 119, 194}},
+                                                      {"reception", {188, 189, 34}},
+                                                      {"corridor", {160, 160, 160}}}};
   return lookup_colour(kFixed, category, 0);
 }
 
 Rgb target_colour(std::string_view target) noexcept {
   static constexpr std::array<NamedColour, 10> kFixed{{{"person", {230, 0, 126}},
-                                                      {"food", {255, 140, 0}},
-                                                      {"mail", {0, 120, 255}},
-                                                      {"stapler", {120, 0, 200}},
-                                                      {"package", {150, 90, 20}},
-                                                      {"laptop", {255, 215, 0}},
-                                                      {"coffee", {100, 50, 20}},
-                                                      {"whiteboard", {0, 200, 200}},
-                                                      {"umbrella", {0, 150, 80}},
-                                                      {"printer_paper", {170, 170, 255}}}};
+                                                       {"food", {255, 140, 0}},
+                                                       {"mail", {0, 120, 255}},
+                                                       {"stapler", {120, 0, 200}},
+                                                       {"package", {150, 90, 20}},
+                                                       {"laptop", {255, 215, 0}},
+                                                       {"coffee", {100, 50, 20}},
+                                                       {"whiteboard", {0, 200, 200}},
+                                                       {"umbrella", {0, 150, 80}},
+                                                       {"printer_paper", {170, 170, 255}}}};
   return lookup_colour(kFixed, target, 3);
 }
 
@@ -220,25 +223,33 @@ Rgb darker(Rgb c, double factor) noexcept {
   return {f(c.r), f(c.g), f(c.b)};
 }
 
-void draw_semantics(Image& image, const MapView& view, const world::SemanticMap& semantics, const SemanticStyle& style) {
+void draw_semantics(Image& image, const MapView& view, const world::SemanticMap& semantics,
+                    const SemanticStyle& style) {
   if (style.locations) {
     for (const auto& l : semantics.locations)
       for (const auto& p : l.area) fill_polygon(image, view, p, category_colour(l.category), style.location_alpha);
     for (const auto& l : semantics.locations)
-      for (const auto& p : l.area) draw_outline(image, view, p, darker(category_colour(l.category), 0.6), style.outline_thickness);
+      for (const auto& p : l.area)
+        draw_outline(image, view, p, darker(category_colour(l.category), 0.6), style.outline_thickness);
   }
   if (style.structures) {
     for (const auto& s : semantics.structures) {
       Rgb c = style.wall;
       int thickness = 1;
       switch (s.kind) {
-        case world::StructureKind::Wall: break;
-        case world::StructureKind::Window: c = style.window; thickness = style.structure_thickness; break;
+        case world::StructureKind::Wall:
+          break;
+        case world::StructureKind::Window:
+          c = style.window;
+          thickness = style.structure_thickness;
+          break;
         case world::StructureKind::Door:
           c = s.open ? style.door_open : style.door_closed;
           thickness = style.structure_thickness;
           break;
-        case world::StructureKind::Furniture: c = style.furniture; break;
+        case world::StructureKind::Furniture:
+          c = style.furniture;
+          break;
       }
       if (s.line) draw_polyline(image, view, *s.line, c, thickness);
       if (s.polygon) {

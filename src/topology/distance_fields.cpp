@@ -18,9 +18,11 @@ namespace qaview::topology {
 
 std::string SkeletonOptions::validate() const {
   if (!std::isfinite(min_voronoi_dist_m) || min_voronoi_dist_m < 0)
-    return "SkeletonOptions::min_voronoi_dist_m: must be finite and >= 0 (got " + std::to_string(min_voronoi_dist_m) + ")";
+    return "SkeletonOptions::min_voronoi_dist_m: must be finite and >= 0 (got " + std::to_string(min_voronoi_dist_m) +
+           ")";
   if (!std::isfinite(min_spur_length_m) || min_spur_length_m < 0)
-    return "SkeletonOptions::min_spur_length_m: must be finite and >= 0 (got " + std::to_string(min_spur_length_m) + ")";
+    return "SkeletonOptions::min_spur_length_m: must be finite and >= 0 (got " + std::to_string(min_spur_length_m) +
+           ")";
   return {};
 }
 
@@ -133,7 +135,8 @@ void edt(int width, int height, const std::vector<std::uint8_t>& sites, bool bor
         g[x + 1] = r == kNone ? kInf : double(r - y) * (r - y);
       }
       const double* gp = g.data() + 1;
-      lower_envelope(lo, hi, [gp](int x) { return gp[x]; }, width, d.data(), arg.data(), v, z);
+      lower_envelope(
+          lo, hi, [gp](int x) { return gp[x]; }, width, d.data(), arg.data(), v, z);
       if (out.squared) std::copy(d.begin(), d.end(), out.squared + base);
       if (out.metres)
         for (std::size_t x = 0; x < w; ++x) out.metres[base + x] = static_cast<float>(std::sqrt(d[x]) * out.resolution);
@@ -165,7 +168,8 @@ SquaredDistanceTransform squared_distance_transform(int width, int height, const
   if (with_nearest) detail::assign_buffer(out.nearest_x, n, kNone);
   if (n == 0) return out;
   std::vector<std::int32_t> rows;
-  edt(width, height, sites, border_is_site, {out.squared_distance.data(), nullptr, 1, with_nearest ? out.nearest_x.data() : nullptr}, rows);
+  edt(width, height, sites, border_is_site,
+      {out.squared_distance.data(), nullptr, 1, with_nearest ? out.nearest_x.data() : nullptr}, rows);
   if (with_nearest) out.nearest_y = std::move(rows);
   return out;
 }
@@ -180,7 +184,9 @@ constexpr std::array<int, 8> kDy{1, 1, 0, -1, -1, -1, 0, 1};
 struct Grid {
   int w, h;
   std::vector<std::uint8_t>& m;
-  bool at(int x, int y) const { return x >= 0 && y >= 0 && x < w && y < h && m[std::size_t(y) * std::size_t(w) + std::size_t(x)]; }
+  bool at(int x, int y) const {
+    return x >= 0 && y >= 0 && x < w && y < h && m[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+  }
   std::array<bool, 8> ring(int x, int y) const {
     std::array<bool, 8> r{};
     for (int k = 0; k < 8; ++k) r[std::size_t(k)] = at(x + kDx[std::size_t(k)], y + kDy[std::size_t(k)]);
@@ -188,7 +194,9 @@ struct Grid {
   }
 };
 
-int count(const std::array<bool, 8>& r) { return static_cast<int>(std::count(r.begin(), r.end(), true)); }
+int count(const std::array<bool, 8>& r) {
+  return static_cast<int>(std::count(r.begin(), r.end(), true));
+}
 int transitions(const std::array<bool, 8>& r) {
   int t = 0;
   for (std::size_t k = 0; k < 8; ++k) t += (!r[k] && r[(k + 1) % 8]) ? 1 : 0;
@@ -279,7 +287,8 @@ std::vector<float> obstacle_distance_field(const world::OccupancyMap& map) {
   const auto obstacle = obstacle_mask(map);
   std::vector<float> d = detail::make_buffer<float>(obstacle.size());
   std::vector<std::int32_t> rows;
-  if (!obstacle.empty()) edt(map.width(), map.height(), obstacle, true, {nullptr, d.data(), map.resolution(), nullptr}, rows);
+  if (!obstacle.empty())
+    edt(map.width(), map.height(), obstacle, true, {nullptr, d.data(), map.resolution(), nullptr}, rows);
   return d;
 }
 
@@ -302,7 +311,10 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   // cells² from the metres (equal distances stay equal, so ridge ties are kept).
   const float* d_o = f.obstacle_distance.data();
   const double min_d = options.min_voronoi_dist_m;
-  const auto d2 = [&](std::size_t i) { const double c = d_o[i] / res; return c * c; };
+  const auto d2 = [&](std::size_t i) {
+    const double c = d_o[i] / res;
+    return c * c;
+  };
   const auto eligible = [&](std::size_t i) { return !f.obstacle[i] && d_o[i] > min_d; };
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 32), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
@@ -311,7 +323,8 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
         if (!eligible(i)) continue;
         const double di = d2(i);
         // Each unordered pair is examined from both cells; a cell only flags itself.
-        for (const auto& [nx, ny] : {std::pair{x + 1, y}, std::pair{x - 1, y}, std::pair{x, y + 1}, std::pair{x, y - 1}}) {
+        for (const auto& [nx, ny] :
+             {std::pair{x + 1, y}, std::pair{x - 1, y}, std::pair{x, y + 1}, std::pair{x, y - 1}}) {
           if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
           const std::size_t j = std::size_t(ny) * std::size_t(w) + std::size_t(nx);
           if (!eligible(j)) continue;

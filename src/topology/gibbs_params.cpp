@@ -6,8 +6,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "qaview/core/error.hpp"
 #include "core/detail/text_input.hpp"
+#include "qaview/core/error.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
 
 namespace qaview::topology {
@@ -35,18 +35,30 @@ GibbsOptions load_gibbs_params(const std::filesystem::path& path, GibbsOptions o
       if (v != std::floor(v) || std::abs(v) > 9.0e15) throw FormatError(file, where, "must be an integer");
       return v;
     };
-    if (key == "min_obstacle_dist") o.potentials.robot_radius_m = number();
-    else if (key == "optimal_view_dist") o.potentials.view_distance_m = number();
-    else if (key == "min_voronoi_dist") o.skeleton.min_voronoi_dist_m = number();
-    else if (key == "obstacle_cost_scaling") o.potentials.obstacle_scaling = number();
-    else if (key == "view_cost_scaling") o.potentials.view_scaling = number();
-    else if (key == "center_cost_scaling") o.potentials.center_scaling = number();
-    else if (key == "obstacle_cost_weight" || key == "view_cost_weight" || key == "center_cost_weight") number();
-    else if (key == "neighbourhood_radius") o.neighbourhood_radius_m = number();
-    else if (key == "empty_potential") o.empty_potential = number();
-    else if (key == "min_spur_length") o.skeleton.min_spur_length_m = number();
-    else if (key == "sweeps") o.sweeps = static_cast<int>(std::clamp(integer(), -1.0, 1e9));
-    else if (key == "burn_in") o.burn_in = static_cast<int>(std::clamp(integer(), -1.0, 1e9));
+    if (key == "min_obstacle_dist")
+      o.potentials.robot_radius_m = number();
+    else if (key == "optimal_view_dist")
+      o.potentials.view_distance_m = number();
+    else if (key == "min_voronoi_dist")
+      o.skeleton.min_voronoi_dist_m = number();
+    else if (key == "obstacle_cost_scaling")
+      o.potentials.obstacle_scaling = number();
+    else if (key == "view_cost_scaling")
+      o.potentials.view_scaling = number();
+    else if (key == "center_cost_scaling")
+      o.potentials.center_scaling = number();
+    else if (key == "obstacle_cost_weight" || key == "view_cost_weight" || key == "center_cost_weight")
+      number();
+    else if (key == "neighbourhood_radius")
+      o.neighbourhood_radius_m = number();
+    else if (key == "empty_potential")
+      o.empty_potential = number();
+    else if (key == "min_spur_length")
+      o.skeleton.min_spur_length_m = number();
+    else if (key == "sweeps")
+      o.sweeps = static_cast<int>(std::clamp(integer(), -1.0, 1e9));
+    else if (key == "burn_in")
+      o.burn_in = static_cast<int>(std::clamp(integer(), -1.0, 1e9));
     else if (key == "seed") {
       const double v = integer();
       if (v < 0) throw FormatError(file, where, "must be >= 0");

@@ -25,7 +25,8 @@ std::string GibbsOptions::validate() const {
   if (std::string why = potentials.validate(); !why.empty()) return why;
   if (std::string why = skeleton.validate(); !why.empty()) return why;
   if (!std::isfinite(neighbourhood_radius_m) || neighbourhood_radius_m <= 0)
-    return "GibbsOptions::neighbourhood_radius_m: must be finite and > 0 (got " + std::to_string(neighbourhood_radius_m) + ")";
+    return "GibbsOptions::neighbourhood_radius_m: must be finite and > 0 (got " +
+           std::to_string(neighbourhood_radius_m) + ")";
   if (!std::isfinite(empty_potential) || empty_potential <= 0)
     return "GibbsOptions::empty_potential: must be finite and > 0 (got " + std::to_string(empty_potential) + ")";
   if (sweeps <= 0) return "GibbsOptions::sweeps: must be > 0 (got " + std::to_string(sweeps) + ")";
@@ -63,7 +64,9 @@ std::uint64_t splitmix64(std::uint64_t x) {
 }
 
 /// Uniform double in [0, 1) from 53 random bits.
-double uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
 }  // namespace
 
@@ -116,21 +119,24 @@ std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const P
     const Eigen::Vector2i c = g.world_to_cell(p);
     if (!g.contains(c.x(), c.y())) throw InvalidArgument("GibbsOptions::seed_point", at + " is outside the map");
     const std::size_t i = g.index(c.x(), c.y());
-    if (fields.obstacle[i]) throw InvalidArgument("GibbsOptions::seed_point", at + " is on an occupied or unknown cell");
+    if (fields.obstacle[i])
+      throw InvalidArgument("GibbsOptions::seed_point", at + " is on an occupied or unknown cell");
     chosen = label[i];
     if (candidates_of[static_cast<std::size_t>(chosen)] == 0)
       throw InvalidArgument("GibbsOptions::seed_point", "no cell of the free space connected to " + at +
                                                             " is farther than " + std::to_string(r) +
                                                             " m from obstacles (goodness is 0 everywhere there)");
   } else {
-    chosen = static_cast<std::int32_t>(std::max_element(candidates_of.begin(), candidates_of.end()) - candidates_of.begin());
+    chosen =
+        static_cast<std::int32_t>(std::max_element(candidates_of.begin(), candidates_of.end()) - candidates_of.begin());
   }
   std::vector<std::uint8_t> region = detail::make_buffer<std::uint8_t>(n);
   for (std::size_t i = 0; i < n; ++i) region[i] = (label[i] == chosen && potentials.goodness[i] > 0) ? 1 : 0;
   return region;
 }
 
-double log_posterior(const PotentialMaps& potentials, const std::vector<std::size_t>& places, const GibbsOptions& options) {
+double log_posterior(const PotentialMaps& potentials, const std::vector<std::size_t>& places,
+                     const GibbsOptions& options) {
   require_valid(options);
   const world::MapGeometry& g = potentials.geometry;
   const double r2 = std::pow(options.neighbourhood_radius_m / g.resolution, 2) - 1e-6;
@@ -139,9 +145,11 @@ double log_posterior(const PotentialMaps& potentials, const std::vector<std::siz
     const double phi = potentials.goodness.at(places[a]);
     if (!(phi > 0)) return -std::numeric_limits<double>::infinity();
     sum += std::log(phi / options.empty_potential);
-    const auto ax = static_cast<double>(places[a] % std::size_t(g.width)), ay = static_cast<double>(places[a] / std::size_t(g.width));
+    const auto ax = static_cast<double>(places[a] % std::size_t(g.width)),
+               ay = static_cast<double>(places[a] / std::size_t(g.width));
     for (std::size_t b = a + 1; b < places.size(); ++b) {
-      const auto bx = static_cast<double>(places[b] % std::size_t(g.width)), by = static_cast<double>(places[b] / std::size_t(g.width));
+      const auto bx = static_cast<double>(places[b] % std::size_t(g.width)),
+                 by = static_cast<double>(places[b] / std::size_t(g.width));
       if ((ax - bx) * (ax - bx) + (ay - by) * (ay - by) < r2) return -std::numeric_limits<double>::infinity();
     }
   }
@@ -184,7 +192,8 @@ public:
               const double phi = potentials.goodness[c];
               if (!(phi > 0)) throw InvalidArgument("region", "contains a cell with goodness 0");
               const std::size_t pc = (std::size_t(y) + std::size_t(pad_)) * pw_ + std::size_t(x) + std::size_t(pad_);
-              if (padded_.size() >= std::size_t(std::numeric_limits<std::int32_t>::max())) throw InvalidArgument("region", "too many candidate cells");
+              if (padded_.size() >= std::size_t(std::numeric_limits<std::int32_t>::max()))
+                throw InvalidArgument("region", "too many candidate cells");
               candidate_of_[pc] = static_cast<std::int32_t>(padded_.size());
               padded_.push_back(pc);
               prob_.push_back(phi / (phi + o.empty_potential));
@@ -220,9 +229,10 @@ public:
     for (int colour = 0; colour < 4; ++colour) {
       const std::size_t end = colour_end_[std::size_t(colour)];
       arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t t = r.begin(); t < r.end(); ++t) sweep_tile(tiles_[t]);
-        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, 1),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                            for (std::size_t t = r.begin(); t < r.end(); ++t) sweep_tile(tiles_[t]);
+                          });
       });
       for (std::size_t t = begin; t < end; ++t) {  // fixed order: the sum does not depend on threads
         log_posterior_ += tiles_[t].delta;
@@ -256,8 +266,10 @@ private:
   void set_active(std::size_t k, bool on) {
     std::atomic_ref<std::uint64_t> word(active_[k / 64]);
     const std::uint64_t bit = std::uint64_t{1} << (k % 64);
-    if (on) word.fetch_or(bit, std::memory_order_relaxed);
-    else word.fetch_and(~bit, std::memory_order_relaxed);
+    if (on)
+      word.fetch_or(bit, std::memory_order_relaxed);
+    else
+      word.fetch_and(~bit, std::memory_order_relaxed);
   }
 
   /// Adds `by` (±1) place at padded cell `pc` to the counts, keeping the active set.

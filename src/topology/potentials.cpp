@@ -23,11 +23,10 @@ std::string check(const char* name, double v, bool strictly_positive) {
 }  // namespace
 
 std::string PotentialOptions::validate() const {
-  for (const std::string& why : {check("robot_radius_m", robot_radius_m, true),
-                                 check("obstacle_scaling", obstacle_scaling, true),
-                                 check("view_distance_m", view_distance_m, false),
-                                 check("view_scaling", view_scaling, false),
-                                 check("center_scaling", center_scaling, false)})
+  for (const std::string& why :
+       {check("robot_radius_m", robot_radius_m, true), check("obstacle_scaling", obstacle_scaling, true),
+        check("view_distance_m", view_distance_m, false), check("view_scaling", view_scaling, false),
+        check("center_scaling", center_scaling, false)})
     if (!why.empty()) return why;
   return {};
 }
@@ -39,7 +38,9 @@ double obstacle_potential(double d, const PotentialOptions& o) {
   return 1.0 - std::exp(-o.obstacle_scaling * (d - o.robot_radius_m));
 }
 
-double view_potential(double d, const PotentialOptions& o) { return std::exp(-o.view_scaling * std::abs(d - o.view_distance_m)); }
+double view_potential(double d, const PotentialOptions& o) {
+  return std::exp(-o.view_scaling * std::abs(d - o.view_distance_m));
+}
 
 double center_potential(double d, const PotentialOptions& o) {
   if (std::isinf(d)) return 0.0;

@@ -11,9 +11,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
-#include "core/detail/text_input.hpp"
 
 namespace qaview::topology {
 
@@ -37,8 +37,9 @@ struct Reader {
     try {
       return n.as<T>();
     } catch (const YAML::Exception&) {
-      throw FormatError(file, at, "not a valid " + std::string(std::is_integral_v<T> ? "integer" : "number") +
-                                      " ('" + n.Scalar() + "')");
+      throw FormatError(
+          file, at,
+          "not a valid " + std::string(std::is_integral_v<T> ? "integer" : "number") + " ('" + n.Scalar() + "')");
     }
   }
 
@@ -80,7 +81,8 @@ TopologicalMap parse(const YAML::Node& root, const std::string& file) {
       if (!vn.IsMap()) throw FormatError(file, vw, "must be a mapping");
       Viewpoint v;
       v.id = r.scalar<int>(vn, "id", vw);
-      if (!view_ids.insert(v.id).second) throw FormatError(file, vw + ".id", "duplicate view id " + std::to_string(v.id));
+      if (!view_ids.insert(v.id).second)
+        throw FormatError(file, vw + ".id", "duplicate view id " + std::to_string(v.id));
       v.place_id = place.id;
       v.x = r.finite(vn, "x", vw);
       v.y = r.finite(vn, "y", vw);
@@ -158,7 +160,8 @@ void save_topological_map(const TopologicalMap& map, const std::filesystem::path
   if (!map.edges.empty()) {
     out += "edges:\n";
     for (const Edge& e : map.edges)
-      out += "  - {a: " + std::to_string(e.a) + ", b: " + std::to_string(e.b) + ", length: " + number(e.length_m) + "}\n";
+      out +=
+          "  - {a: " + std::to_string(e.a) + ", b: " + std::to_string(e.b) + ", length: " + number(e.length_m) + "}\n";
   }
   write_text_atomically(path, out);
 }

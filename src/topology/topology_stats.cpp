@@ -8,9 +8,9 @@
 #include <limits>
 
 #include "qaview/core/error.hpp"
+#include "qaview/topology/distance_fields.hpp"
 #include "topology/detail/buffers.hpp"
 #include "topology/detail/validation.hpp"
-#include "qaview/topology/distance_fields.hpp"
 
 namespace qaview::topology {
 
@@ -85,13 +85,14 @@ TopologyStats compute_stats(const TopologicalMap& topomap, const world::Occupanc
 
 std::string format_stats(const TopologyStats& s) {
   char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "places: %zu\n"
-                "nearest-neighbour distance: min %.3f m, median %.3f m\n"
-                "coverage: %.4f (%zu of %zu free cells farther than r from obstacles lie near a place)\n"
-                "violations: %zu places (%.4f): %zu closer than r to an obstacle, %zu closer than the spacing to another place\n",
-                s.places, s.min_nn_distance_m, s.median_nn_distance_m, s.coverage, s.covered_cells, s.coverable_cells,
-                s.violating_places, s.violation_fraction, s.clearance_violations, s.spacing_violations);
+  std::snprintf(
+      buf, sizeof buf,
+      "places: %zu\n"
+      "nearest-neighbour distance: min %.3f m, median %.3f m\n"
+      "coverage: %.4f (%zu of %zu free cells farther than r from obstacles lie near a place)\n"
+      "violations: %zu places (%.4f): %zu closer than r to an obstacle, %zu closer than the spacing to another place\n",
+      s.places, s.min_nn_distance_m, s.median_nn_distance_m, s.coverage, s.covered_cells, s.coverable_cells,
+      s.violating_places, s.violation_fraction, s.clearance_violations, s.spacing_violations);
   return buf;
 }
 

@@ -15,7 +15,8 @@ namespace qaview::topology {
 
 std::string TopomapOptions::validate() const {
   if (std::string why = gibbs.validate(); !why.empty()) return why;
-  if (views_per_place <= 0) return "TopomapOptions::views_per_place: must be > 0 (got " + std::to_string(views_per_place) + ")";
+  if (views_per_place <= 0)
+    return "TopomapOptions::views_per_place: must be > 0 (got " + std::to_string(views_per_place) + ")";
   if (!std::isfinite(max_edge_length_m) || max_edge_length_m <= 0)
     return "TopomapOptions::max_edge_length_m: must be finite and > 0 (got " + std::to_string(max_edge_length_m) + ")";
   return {};
@@ -70,11 +71,14 @@ bool line_of_sight(const world::OccupancyMap& map, const Eigen::Vector2d& a, con
   return true;
 }
 
-std::vector<Edge> connect_places(const std::vector<Place>& places, const world::OccupancyMap& map, double max_length_m) {
-  if (!(max_length_m > 0) || !std::isfinite(max_length_m)) throw InvalidArgument("max_length_m", "must be finite and > 0");
+std::vector<Edge> connect_places(const std::vector<Place>& places, const world::OccupancyMap& map,
+                                 double max_length_m) {
+  if (!(max_length_m > 0) || !std::isfinite(max_length_m))
+    throw InvalidArgument("max_length_m", "must be finite and > 0");
   // Buckets of side max_length_m: candidates are in the 3 × 3 buckets around a place.
   const auto key = [&](const Eigen::Vector2d& p) {
-    return Eigen::Vector2i(static_cast<int>(std::floor(p.x() / max_length_m)), static_cast<int>(std::floor(p.y() / max_length_m)));
+    return Eigen::Vector2i(static_cast<int>(std::floor(p.x() / max_length_m)),
+                           static_cast<int>(std::floor(p.y() / max_length_m)));
   };
   const auto hash = [](const Eigen::Vector2i& k) { return (std::int64_t(k.x()) << 32) ^ std::uint32_t(k.y()); };
   std::unordered_map<std::int64_t, std::vector<std::size_t>> buckets;
@@ -95,14 +99,18 @@ std::vector<Edge> connect_places(const std::vector<Place>& places, const world::
         edges.push_back({places[i].id, places[j].id, len});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
+  std::sort(edges.begin(), edges.end(),
+            [](const Edge& a, const Edge& b) { return a.a != b.a ? a.a < b.a : a.b < b.b; });
   return edges;
 }
 
-TopomapResult build_topological_map(const world::OccupancyMap& map, const TopomapOptions& options, const Progress& progress) {
+TopomapResult build_topological_map(const world::OccupancyMap& map, const TopomapOptions& options,
+                                    const Progress& progress) {
   detail::throw_if_invalid(options.validate());
   using clock = std::chrono::steady_clock;
-  const auto seconds = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  const auto seconds = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
   TopomapResult r;
   progress("distance fields", 0.0);
   auto t0 = clock::now();

@@ -39,19 +39,24 @@ TopologicalMap from_json(const std::string& text, const std::string& file) {
     throw FormatError(file, "byte " + std::to_string(e.byte), e.what());
   }
   const auto number = [&](const json& o, const char* key, const std::string& where) {
-    if (!o.is_object() || !o.contains(key) || !o[key].is_number()) throw FormatError(file, where + "." + key, "missing or not a number");
+    if (!o.is_object() || !o.contains(key) || !o[key].is_number())
+      throw FormatError(file, where + "." + key, "missing or not a number");
     const double v = o[key].get<double>();
     if (!std::isfinite(v)) throw FormatError(file, where + "." + key, "must be finite");
     return v;
   };
   const auto integer = [&](const json& o, const char* key, const std::string& where) {
-    if (!o.is_object() || !o.contains(key) || !o[key].is_number_integer()) throw FormatError(file, where + "." + key, "missing or not an integer");
+    if (!o.is_object() || !o.contains(key) || !o[key].is_number_integer())
+      throw FormatError(file, where + "." + key, "missing or not an integer");
     return o[key].get<int>();
   };
-  if (!doc.is_object() || !doc.contains("places") || !doc["places"].is_array()) throw FormatError(file, "places", "missing or not an array");
+  if (!doc.is_object() || !doc.contains("places") || !doc["places"].is_array())
+    throw FormatError(file, "places", "missing or not an array");
   TopologicalMap m;
   if (doc.contains("id") && doc["id"].is_string()) m.id = doc["id"].get<std::string>();
-  m.metric_map_id = doc.contains("metric_map_id") && doc["metric_map_id"].is_string() ? doc["metric_map_id"].get<std::string>() : m.id;
+  m.metric_map_id = doc.contains("metric_map_id") && doc["metric_map_id"].is_string()
+                        ? doc["metric_map_id"].get<std::string>()
+                        : m.id;
   for (std::size_t i = 0; i < doc["places"].size(); ++i) {
     const json& pj = doc["places"][i];
     const std::string where = "places[" + std::to_string(i) + "]";
@@ -63,7 +68,8 @@ TopologicalMap from_json(const std::string& text, const std::string& file) {
       for (std::size_t k = 0; k < pj["views"].size(); ++k) {
         const std::string vw = where + ".views[" + std::to_string(k) + "]";
         const json& vj = pj["views"][k];
-        p.views.push_back({integer(vj, "id", vw), p.id, number(vj, "x", vw), number(vj, "y", vw), number(vj, "theta", vw)});
+        p.views.push_back(
+            {integer(vj, "id", vw), p.id, number(vj, "x", vw), number(vj, "y", vw), number(vj, "theta", vw)});
       }
     }
     m.places.push_back(std::move(p));
@@ -94,7 +100,8 @@ std::string to_route_geojson(const TopologicalMap& map) {
   }
   const auto position = [&](int id) {
     const auto it = std::find_if(map.places.begin(), map.places.end(), [&](const Place& p) { return p.id == id; });
-    if (it == map.places.end()) throw InvalidArgument("map.edges", "edge refers to unknown place id " + std::to_string(id));
+    if (it == map.places.end())
+      throw InvalidArgument("map.edges", "edge refers to unknown place id " + std::to_string(id));
     return it->position;
   };
   int edge_id = max_id;
@@ -104,12 +111,17 @@ std::string to_route_geojson(const TopologicalMap& map) {
       features.push_back(
           {{"type", "Feature"},
            {"properties",
-            {{"id", ++edge_id}, {"startid", from}, {"endid", to}, {"cost", e.length_m}, {"overridable", true},
+            {{"id", ++edge_id},
+             {"startid", from},
+             {"endid", to},
+             {"cost", e.length_m},
+             {"overridable", true},
              {"metadata", {{"length_m", e.length_m}}}}},
            {"geometry", {{"type", "MultiLineString"}, {"coordinates", {{{pf.x(), pf.y()}, {pt.x(), pt.y()}}}}}}});
     }
   }
-  const json doc = {{"type", "FeatureCollection"}, {"name", map.id}, {"frame", "map"}, {"features", std::move(features)}};
+  const json doc = {
+      {"type", "FeatureCollection"}, {"name", map.id}, {"frame", "map"}, {"features", std::move(features)}};
   return doc.dump(1) + "\n";
 }
 

@@ -8,8 +8,8 @@
 
 namespace qaview::topology {
 
-render::Image render_topology(const world::OccupancyMap& map, const PotentialMaps& potentials, const TopologicalMap& topomap,
-                              const DistanceFields* fields, const RenderOptions& o) {
+render::Image render_topology(const world::OccupancyMap& map, const PotentialMaps& potentials,
+                              const TopologicalMap& topomap, const DistanceFields* fields, const RenderOptions& o) {
   if (o.scale < 1) throw InvalidArgument("RenderOptions::scale", "must be >= 1");
   const world::MapGeometry& g = map.geometry();
   if (potentials.goodness.size() != g.size()) throw InvalidArgument("potentials", "do not match the map");
@@ -19,9 +19,15 @@ render::Image render_topology(const world::OccupancyMap& map, const PotentialMap
       const std::size_t i = g.index(cx, cy);
       render::Rgb c{255, 255, 255};
       switch (map.state(cx, cy)) {
-        case world::CellState::Occupied: c = {0, 0, 0}; break;
-        case world::CellState::Unknown: c = {160, 160, 160}; break;
-        case world::CellState::Free: c = {255, 255, 255}; break;
+        case world::CellState::Occupied:
+          c = {0, 0, 0};
+          break;
+        case world::CellState::Unknown:
+          c = {160, 160, 160};
+          break;
+        case world::CellState::Free:
+          c = {255, 255, 255};
+          break;
       }
       if (potentials.goodness[i] > 0) c = render::colormap(potentials.goodness[i]);
       if (o.draw_skeleton && fields && fields->skeleton.size() == g.size() && fields->skeleton[i]) c = {230, 230, 230};
@@ -35,8 +41,10 @@ render::Image render_topology(const world::OccupancyMap& map, const PotentialMap
   };
   if (o.draw_edges) {
     for (const Edge& e : topomap.edges) {
-      const auto a = std::find_if(topomap.places.begin(), topomap.places.end(), [&](const Place& p) { return p.id == e.a; });
-      const auto b = std::find_if(topomap.places.begin(), topomap.places.end(), [&](const Place& p) { return p.id == e.b; });
+      const auto a =
+          std::find_if(topomap.places.begin(), topomap.places.end(), [&](const Place& p) { return p.id == e.a; });
+      const auto b =
+          std::find_if(topomap.places.begin(), topomap.places.end(), [&](const Place& p) { return p.id == e.b; });
       if (a == topomap.places.end() || b == topomap.places.end()) continue;
       const Eigen::Vector2d pa = px(a->position), pb = px(b->position);
       img.line(pa.x(), pa.y(), pb.x(), pb.y(), {255, 140, 0}, std::max(1, o.scale / 2));

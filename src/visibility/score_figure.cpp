@@ -75,7 +75,9 @@ render::Image render_score_figure(const world::OccupancyMap& map, const ScoreRes
     const double h = camera.hfov_deg * std::numbers::pi / 360;
     const auto p = view.to_pixel({b.x, b.y});
     for (double side : {-1.0, 1.0}) {
-      const Eigen::Vector2d end = Eigen::Vector2d(b.x, b.y) + options.fov_length_m * Eigen::Vector2d(std::cos(b.theta + side * h), std::sin(b.theta + side * h));
+      const Eigen::Vector2d end =
+          Eigen::Vector2d(b.x, b.y) +
+          options.fov_length_m * Eigen::Vector2d(std::cos(b.theta + side * h), std::sin(b.theta + side * h));
       const auto q = view.to_pixel(end);
       image.line(p.x(), p.y(), q.x(), q.y(), options.fov, 2);
     }

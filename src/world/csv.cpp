@@ -1,6 +1,5 @@
 #include "world/detail/csv.hpp"
 
-
 #include "core/detail/text_input.hpp"
 #include "qaview/core/error.hpp"
 
@@ -8,9 +7,13 @@ namespace qaview::world::detail {
 namespace {
 
 /// A UTF-8 continuation byte (10xxxxxx) does not start a new column.
-bool is_continuation(char c) noexcept { return (static_cast<unsigned char>(c) & 0xC0U) == 0x80U; }
+bool is_continuation(char c) noexcept {
+  return (static_cast<unsigned char>(c) & 0xC0U) == 0x80U;
+}
 
-bool is_line_break(char c) noexcept { return c == '\n' || c == '\r'; }
+bool is_line_break(char c) noexcept {
+  return c == '\n' || c == '\r';
+}
 
 /// Scans text with a running line / column.
 class Cursor {

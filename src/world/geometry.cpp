@@ -19,8 +19,7 @@ void BoundingBox::extend(const Eigen::Vector2d& p) noexcept {
 
 bool BoundingBox::intersects(const BoundingBox& other) const noexcept {
   if (empty() || other.empty()) return false;
-  return min.x() <= other.max.x() && other.min.x() <= max.x() && min.y() <= other.max.y() &&
-         other.min.y() <= max.y();
+  return min.x() <= other.max.x() && other.min.x() <= max.x() && min.y() <= other.max.y() && other.min.y() <= max.y();
 }
 
 double signed_area(const Ring& ring) noexcept {
@@ -120,7 +119,9 @@ BoundingBox bounding_box(const std::vector<Eigen::Vector2d>& points) noexcept {
   return box;
 }
 
-BoundingBox bounding_box(const Polygon& polygon) noexcept { return bounding_box(polygon.outer); }
+BoundingBox bounding_box(const Polygon& polygon) noexcept {
+  return bounding_box(polygon.outer);
+}
 
 BoundingBox bounding_box(const MultiPolygon& polygons) noexcept {
   BoundingBox box;

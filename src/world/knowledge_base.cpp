@@ -24,9 +24,12 @@ namespace qaview::world {
 
 std::string_view to_string(TargetKind kind) noexcept {
   switch (kind) {
-    case TargetKind::Person: return "person";
-    case TargetKind::Object: return "object";
-    case TargetKind::State: return "state";
+    case TargetKind::Person:
+      return "person";
+    case TargetKind::Object:
+      return "object";
+    case TargetKind::State:
+      return "state";
   }
   return "unknown";
 }
@@ -40,8 +43,12 @@ std::optional<TargetKind> target_kind_from_string(std::string_view name) noexcep
 namespace detail {
 namespace {
 
-bool is_space(char c) noexcept { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
-bool is_control(char c) noexcept { return static_cast<unsigned char>(c) < 0x20U || c == 0x7F; }
+bool is_space(char c) noexcept {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+bool is_control(char c) noexcept {
+  return static_cast<unsigned char>(c) < 0x20U || c == 0x7F;
+}
 
 std::string fold_case(std::string_view text) {
   std::string out(text);
@@ -88,8 +95,7 @@ std::optional<KbProblem> check_names(KbTable table, std::size_t index, int colum
     if (auto why = name_problem(names[j]); !why.empty()) return KbProblem{table, index, column, field, why};
     const auto [it, inserted] = seen.emplace(fold_case(names[j]), index);
     if (inserted) continue;
-    if (it->second == index)
-      return KbProblem{table, index, column, field, in_quotes(names[j]) + " is listed twice"};
+    if (it->second == index) return KbProblem{table, index, column, field, in_quotes(names[j]) + " is listed twice"};
     return KbProblem{table, index, column, field,
                      "duplicate " + in_quotes(names[j]) + " (also of " + std::string(entry_noun) + " " +
                          entry_label(it->second) + ", " + locate(table, it->second) + ")"};
@@ -127,9 +133,12 @@ std::string_view kb_trim(std::string_view text) noexcept {
 
 std::string_view kb_table_name(KbTable table) noexcept {
   switch (table) {
-    case KbTable::Locations: return "locations";
-    case KbTable::Targets: return "targets";
-    case KbTable::People: return "people";
+    case KbTable::Locations:
+      return "locations";
+    case KbTable::Targets:
+      return "targets";
+    case KbTable::People:
+      return "people";
   }
   return "unknown";
 }
@@ -190,8 +199,7 @@ std::string contents_locate(KbTable table, std::size_t index) {
 }
 
 void sort_contents(KnowledgeBaseContents& c) {
-  std::sort(c.locations.begin(), c.locations.end(),
-            [](const auto& a, const auto& b) { return a.symbol < b.symbol; });
+  std::sort(c.locations.begin(), c.locations.end(), [](const auto& a, const auto& b) { return a.symbol < b.symbol; });
   std::sort(c.targets.begin(), c.targets.end(), [](const auto& a, const auto& b) { return a.symbol < b.symbol; });
   std::sort(c.people.begin(), c.people.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
 }
@@ -231,16 +239,26 @@ KnowledgeBase KnowledgeBase::from_contents(KnowledgeBaseContents contents) {
   return KnowledgeBase(std::move(impl));
 }
 
-const std::vector<LocationEntry>& KnowledgeBase::locations() const noexcept { return impl_->contents.locations; }
-const std::vector<TargetEntry>& KnowledgeBase::targets() const noexcept { return impl_->contents.targets; }
-const std::vector<Person>& KnowledgeBase::people() const noexcept { return impl_->contents.people; }
-const KnowledgeBaseContents& KnowledgeBase::contents() const noexcept { return impl_->contents; }
+const std::vector<LocationEntry>& KnowledgeBase::locations() const noexcept {
+  return impl_->contents.locations;
+}
+const std::vector<TargetEntry>& KnowledgeBase::targets() const noexcept {
+  return impl_->contents.targets;
+}
+const std::vector<Person>& KnowledgeBase::people() const noexcept {
+  return impl_->contents.people;
+}
+const KnowledgeBaseContents& KnowledgeBase::contents() const noexcept {
+  return impl_->contents;
+}
 
 const LocationEntry* KnowledgeBase::find_location(std::string_view symbol) const noexcept {
-  return find_sorted(impl_->contents.locations, symbol, [](const LocationEntry& e) -> const std::string& { return e.symbol; });
+  return find_sorted(impl_->contents.locations, symbol,
+                     [](const LocationEntry& e) -> const std::string& { return e.symbol; });
 }
 const TargetEntry* KnowledgeBase::find_target(std::string_view symbol) const noexcept {
-  return find_sorted(impl_->contents.targets, symbol, [](const TargetEntry& e) -> const std::string& { return e.symbol; });
+  return find_sorted(impl_->contents.targets, symbol,
+                     [](const TargetEntry& e) -> const std::string& { return e.symbol; });
 }
 const Person* KnowledgeBase::find_person(std::string_view name) const noexcept {
   return find_sorted(impl_->contents.people, name, [](const Person& p) -> const std::string& { return p.name; });
@@ -328,7 +346,9 @@ private:
   const SqlFailure& fail_;
 };
 
-void execute(sqlite3* db, const char* sql, const SqlFailure& fail) { Statement(db, sql, fail).run(); }
+void execute(sqlite3* db, const char* sql, const SqlFailure& fail) {
+  Statement(db, sql, fail).run();
+}
 
 void write_database(const KnowledgeBaseContents& c, const std::filesystem::path& tmp, const SqlFailure& fail) {
   sqlite3* raw = nullptr;
@@ -518,9 +538,12 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
 /// `table people, name 'Mike Chung'`: where a consistency problem sits in a database.
 std::string database_locate(const KnowledgeBaseContents& c, KbTable table, std::size_t index) {
   switch (table) {
-    case KbTable::Locations: return "table locations, symbol '" + c.locations[index].symbol + "'";
-    case KbTable::Targets: return "table targets, symbol '" + c.targets[index].symbol + "'";
-    case KbTable::People: return "table people, name '" + c.people[index].name + "'";
+    case KbTable::Locations:
+      return "table locations, symbol '" + c.locations[index].symbol + "'";
+    case KbTable::Targets:
+      return "table targets, symbol '" + c.targets[index].symbol + "'";
+    case KbTable::People:
+      return "table people, name '" + c.people[index].name + "'";
   }
   return "database";
 }
@@ -536,8 +559,8 @@ KnowledgeBase KnowledgeBase::open(const std::filesystem::path& path) {
     std::array<unsigned char, 100> header{};
     in.read(reinterpret_cast<char*>(header.data()), header.size());
     const auto got = static_cast<std::size_t>(in.gcount());
-    if (got < 16 || std::string_view(reinterpret_cast<const char*>(header.data()), 16) !=
-                        std::string_view("SQLite format 3\0", 16))
+    if (got < 16 ||
+        std::string_view(reinterpret_cast<const char*>(header.data()), 16) != std::string_view("SQLite format 3\0", 16))
       throw FormatError(file, "file header", "not a SQLite 3 database");
     if (got < header.size()) throw FormatError(file, "file header", "truncated SQLite database");
     std::error_code ec;
@@ -546,11 +569,12 @@ KnowledgeBase KnowledgeBase::open(const std::filesystem::path& path) {
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(file_uri(path).c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   DbHandle db(raw);
-  if (rc != SQLITE_OK) throw IoError(file, std::string("cannot open: ") + (raw ? sqlite3_errmsg(raw) : "out of memory"));
+  if (rc != SQLITE_OK)
+    throw IoError(file, std::string("cannot open: ") + (raw ? sqlite3_errmsg(raw) : "out of memory"));
   KnowledgeBaseContents contents = read_database(db.get(), file);
   db.reset();
-  if (const auto problem = detail::find_kb_problem(
-          contents, [&](KbTable t, std::size_t i) { return database_locate(contents, t, i); }))
+  if (const auto problem =
+          detail::find_kb_problem(contents, [&](KbTable t, std::size_t i) { return database_locate(contents, t, i); }))
     throw FormatError(file, database_locate(contents, problem->table, problem->index),
                       problem->field + ": " + problem->message);
   return from_contents(std::move(contents));

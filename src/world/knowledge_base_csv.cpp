@@ -12,8 +12,8 @@
 namespace qaview::world {
 namespace {
 
-using detail::CsvRecord;
 using detail::csv_position;
+using detail::CsvRecord;
 using Header = std::array<std::string_view, 3>;
 
 constexpr Header kLocationsHeader = {"symbol", "category", "names"};
@@ -100,15 +100,17 @@ KnowledgeBaseContents read_knowledge_base_csv(const std::filesystem::path& peopl
 
   const auto table_of = [&](detail::KbTable t) -> const CsvTable& {
     switch (t) {
-      case detail::KbTable::Locations: return locations;
-      case detail::KbTable::Targets: return targets;
-      case detail::KbTable::People: break;
+      case detail::KbTable::Locations:
+        return locations;
+      case detail::KbTable::Targets:
+        return targets;
+      case detail::KbTable::People:
+        break;
     }
     return people;
   };
-  const auto problem = detail::find_kb_problem(contents, [&](detail::KbTable t, std::size_t i) {
-    return "line " + std::to_string(table_of(t).rows[i].line);
-  });
+  const auto problem = detail::find_kb_problem(
+      contents, [&](detail::KbTable t, std::size_t i) { return "line " + std::to_string(table_of(t).rows[i].line); });
   if (problem) {
     const CsvTable& table = table_of(problem->table);
     const auto& field = table.rows[problem->index].fields[static_cast<std::size_t>(problem->column)];

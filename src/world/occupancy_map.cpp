@@ -30,9 +30,9 @@
 #include <optional>
 #include <system_error>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
-#include "core/detail/text_input.hpp"
 #include "world/detail/image_io.hpp"
 
 namespace qaview::world {

@@ -194,7 +194,7 @@ std::uint16_t compact3(std::uint64_t a) {
 /// inside; the octree's voxel grid is anchored at the origin), then sets them occupied in octree
 /// (Morton) order, so that consecutive insertions share their path from the root.
 class VoxelWriter {
- public:
+public:
   explicit VoxelWriter(octomap::OcTree& tree) : tree_(tree), res_(tree.getResolution()) {}
 
   /// Key range [lo, hi) of voxels whose centre coordinate lies in [a, b), clipped to the octree.
@@ -231,7 +231,7 @@ class VoxelWriter {
     codes_.clear();
   }
 
- private:
+private:
   static constexpr double kKeyOffset = 32768.0;  // key of the voxel [0, res) on each axis
   octomap::OcTree& tree_;
   double res_;

@@ -18,7 +18,8 @@ void check_grid(const MapGeometry& grid) {
     throw InvalidArgument("grid", "width and height must be > 0 (got " + std::to_string(grid.width) + " x " +
                                       std::to_string(grid.height) + ")");
   }
-  if (!std::isfinite(grid.resolution) || grid.resolution <= 0.0) throw InvalidArgument("grid.resolution", "must be > 0 and finite");
+  if (!std::isfinite(grid.resolution) || grid.resolution <= 0.0)
+    throw InvalidArgument("grid.resolution", "must be > 0 and finite");
   if (!grid.origin.allFinite()) throw InvalidArgument("grid.origin", "must be finite");
 }
 
@@ -94,7 +95,8 @@ void fill(const MapGeometry& grid, const Polygon& polygon, std::vector<std::uint
 void add_uniform(const MapGeometry& grid, const Polygon& polygon, double weight, std::vector<double>& p) {
   constexpr Index kAll = static_cast<Index>(1) << 60;
   double total = 0.0;
-  scan_polygon(grid, polygon, -kAll, kAll, -kAll, kAll, [&](Index, Index b, Index e) { total += static_cast<double>(e - b); });
+  scan_polygon(grid, polygon, -kAll, kAll, -kAll, kAll,
+               [&](Index, Index b, Index e) { total += static_cast<double>(e - b); });
   if (total == 0.0) {
     Eigen::Vector2d c = Eigen::Vector2d::Zero();
     for (const Eigen::Vector2d& v : polygon.outer) c += v;
@@ -138,8 +140,8 @@ Axis gaussian_axis(double origin, double res, int count, double mu, double sigma
   if (hi - lo <= kExactWindow) {
     for (Index i = lo; i < hi; ++i) axis.normaliser += g(i);
   } else {  // a Gaussian far wider than the map: the sum is the integral to within 1e-6
-    axis.normaliser = std::exp(d_min * d_min / (2.0 * sigma * sigma)) * sigma / res * std::sqrt(2.0 * std::numbers::pi) *
-                      std::erf(kTruncation / std::numbers::sqrt2);
+    axis.normaliser = std::exp(d_min * d_min / (2.0 * sigma * sigma)) * sigma / res *
+                      std::sqrt(2.0 * std::numbers::pi) * std::erf(kTruncation / std::numbers::sqrt2);
   }
   axis.value.assign(static_cast<std::size_t>(count), 0.0);
   axis.begin = static_cast<int>(std::clamp<Index>(lo, 0, count));
@@ -148,7 +150,8 @@ Axis gaussian_axis(double origin, double res, int count, double mu, double sigma
   return axis;
 }
 
-void add_gaussian(const MapGeometry& grid, const Eigen::Vector2d& mu, double sigma, double weight, std::vector<double>& p) {
+void add_gaussian(const MapGeometry& grid, const Eigen::Vector2d& mu, double sigma, double weight,
+                  std::vector<double>& p) {
   const Axis ax = gaussian_axis(grid.origin.x(), grid.resolution, grid.width, mu.x(), sigma);
   const Axis ay = gaussian_axis(grid.origin.y(), grid.resolution, grid.height, mu.y(), sigma);
   const double scale = weight / (ax.normaliser * ay.normaliser);
@@ -183,7 +186,8 @@ std::vector<Eigen::Vector2i> cells_inside(const MapGeometry& grid, const MultiPo
   return cells;
 }
 
-std::vector<double> target_distribution(const MapGeometry& grid, const SemanticMap& semantics, std::string_view target) {
+std::vector<double> target_distribution(const MapGeometry& grid, const SemanticMap& semantics,
+                                        std::string_view target) {
   check_grid(grid);
   if (target == "any") return std::vector<double>(grid.size(), 1.0 / static_cast<double>(grid.size()));
   std::vector<double> p(grid.size(), 0.0);
@@ -192,18 +196,21 @@ std::vector<double> target_distribution(const MapGeometry& grid, const SemanticM
     if (prior.target != target) continue;
     any_prior = true;
     if (!(prior.weight > 0.0) || !std::isfinite(prior.weight)) {
-      throw InvalidArgument("semantics.targets.weight", "must be > 0 and finite for target '" + std::string(target) + "'");
+      throw InvalidArgument("semantics.targets.weight",
+                            "must be > 0 and finite for target '" + std::string(target) + "'");
     }
     if (prior.point) {
       if (!(prior.sigma_m > 0.0) || !std::isfinite(prior.sigma_m)) {
-        throw InvalidArgument("semantics.targets.sigma_m", "must be > 0 and finite for target '" + std::string(target) + "'");
+        throw InvalidArgument("semantics.targets.sigma_m",
+                              "must be > 0 and finite for target '" + std::string(target) + "'");
       }
       add_gaussian(grid, *prior.point, prior.sigma_m, prior.weight, p);
     } else if (prior.polygon) {
       add_uniform(grid, *prior.polygon, prior.weight, p);
     }
   }
-  if (!any_prior) throw InvalidArgument("target", "no prior for target '" + std::string(target) + "' in the semantic map");
+  if (!any_prior)
+    throw InvalidArgument("target", "no prior for target '" + std::string(target) + "' in the semantic map");
   double sum = 0.0;
   for (double v : p) sum += v;
   if (!(sum > 0.0) || !std::isfinite(sum)) {

@@ -6,12 +6,12 @@
 #include <map>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
-#include "core/detail/text_input.hpp"
 #include "world/detail/polygon_validation.hpp"
 
 namespace qaview::world {
@@ -100,7 +100,8 @@ Polygon read_polygon(const Context& ctx, const json& value, const std::string& k
   if (!value.is_array() || value.empty()) ctx.fail(key + ": a Polygon needs an array of rings (outer ring first)");
   Polygon polygon;
   polygon.outer = read_ring(ctx, value[0], key + "[0]");
-  for (std::size_t i = 1; i < value.size(); ++i) polygon.holes.push_back(read_ring(ctx, value[i], key + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 1; i < value.size(); ++i)
+    polygon.holes.push_back(read_ring(ctx, value[i], key + "[" + std::to_string(i) + "]"));
   if (const std::string why = detail::polygon_problem(polygon); !why.empty()) ctx.fail(key + ": " + why);
   normalize_orientation(polygon);
   return polygon;
@@ -109,7 +110,8 @@ Polygon read_polygon(const Context& ctx, const json& value, const std::string& k
 MultiPolygon read_multipolygon(const Context& ctx, const json& value, const std::string& key) {
   if (!value.is_array() || value.empty()) ctx.fail(key + ": a MultiPolygon needs an array of polygons");
   MultiPolygon polygons;
-  for (std::size_t i = 0; i < value.size(); ++i) polygons.push_back(read_polygon(ctx, value[i], key + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < value.size(); ++i)
+    polygons.push_back(read_polygon(ctx, value[i], key + "[" + std::to_string(i) + "]"));
   if (const std::string why = detail::multipolygon_problem(polygons); !why.empty()) ctx.fail(key + ": " + why);
   return polygons;
 }
@@ -120,7 +122,7 @@ LineString read_linestring(const Context& ctx, const json& value, const std::str
   return line;
 }
 
-const std::vector<std::string_view> kGeometryTypes = {"Point", "MultiPoint", "LineString", "MultiLineString",
+const std::vector<std::string_view> kGeometryTypes = {"Point",   "MultiPoint",   "LineString",        "MultiLineString",
                                                       "Polygon", "MultiPolygon", "GeometryCollection"};
 
 /// The geometry's type after checking it is a known GeoJSON type that `kind` accepts.
@@ -171,7 +173,8 @@ public:
     if (!v.is_number()) ctx_.fail(member(key) + ": must be a number, got " + shown(v));
     const double d = v.get<double>();
     if (!std::isfinite(d) || d <= 0.0 || d > kMaxCoordinateM) {
-      ctx_.fail(member(key) + ": must be a finite number > 0 and <= " + format_number(kMaxCoordinateM) + " (got " + shown(v) + ")");
+      ctx_.fail(member(key) + ": must be a finite number > 0 and <= " + format_number(kMaxCoordinateM) + " (got " +
+                shown(v) + ")");
     }
     return d;
   }
@@ -189,7 +192,8 @@ public:
     if (!v.is_array()) ctx_.fail(member(key) + ": must be an array of strings, got " + shown(v));
     std::vector<std::string> out;
     for (std::size_t i = 0; i < v.size(); ++i) {
-      if (!v[i].is_string()) ctx_.fail(member(key) + "[" + std::to_string(i) + "]: must be a string, got " + shown(v[i]));
+      if (!v[i].is_string())
+        ctx_.fail(member(key) + "[" + std::to_string(i) + "]: must be a string, got " + shown(v[i]));
       out.push_back(v[i].get<std::string>());
     }
     return out;
@@ -241,25 +245,35 @@ Structure read_structure(const Context& ctx, const json& geometry, const Propert
   Structure s;
   s.id = std::move(id);
   const std::string kind = props.required_symbol("structure");
-  if (kind == "wall") s.kind = StructureKind::Wall;
-  else if (kind == "window") s.kind = StructureKind::Window;
-  else if (kind == "door") s.kind = StructureKind::Door;
-  else if (kind == "furniture") s.kind = StructureKind::Furniture;
-  else ctx.fail("properties.structure: unknown structure " + in_quotes(kind) + " (wall, window, door or furniture)");
+  if (kind == "wall")
+    s.kind = StructureKind::Wall;
+  else if (kind == "window")
+    s.kind = StructureKind::Window;
+  else if (kind == "door")
+    s.kind = StructureKind::Door;
+  else if (kind == "furniture")
+    s.kind = StructureKind::Furniture;
+  else
+    ctx.fail("properties.structure: unknown structure " + in_quotes(kind) + " (wall, window, door or furniture)");
   s.height_m = props.positive("height_m");
   if (const auto state = props.string("state")) {
     if (s.kind != StructureKind::Door) ctx.fail("properties.state: only doors have a state");
-    if (*state == "open") s.open = true;
-    else if (*state == "closed") s.open = false;
-    else ctx.fail("properties.state: must be 'open' or 'closed', got " + in_quotes(*state));
+    if (*state == "open")
+      s.open = true;
+    else if (*state == "closed")
+      s.open = false;
+    else
+      ctx.fail("properties.state: must be 'open' or 'closed', got " + in_quotes(*state));
   }
   if (const auto cls = props.string("class")) {
     if (s.kind != StructureKind::Furniture) ctx.fail("properties.class: only furniture has a class");
     s.object_class = *cls;
   }
   const std::string type = geometry_type(ctx, geometry, "structure", {"LineString", "Polygon"});
-  if (type == "LineString") s.line = read_linestring(ctx, geometry["coordinates"], "geometry.coordinates");
-  else s.polygon = read_polygon(ctx, geometry["coordinates"], "geometry.coordinates");
+  if (type == "LineString")
+    s.line = read_linestring(ctx, geometry["coordinates"], "geometry.coordinates");
+  else
+    s.polygon = read_polygon(ctx, geometry["coordinates"], "geometry.coordinates");
   return s;
 }
 
@@ -333,7 +347,9 @@ SemanticMap parse_document(const json& doc, const std::string& source) {
 
 // ---- writing -----------------------------------------------------------------------------------
 
-json position_json(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
+json position_json(const Eigen::Vector2d& p) {
+  return json::array({p.x(), p.y()});
+}
 
 json ring_json(const Ring& ring) {
   json out = json::array();
@@ -361,8 +377,9 @@ json location_json(const Location& l) {
     for (const Polygon& p : l.area) polygons.push_back(polygon_json(p));
     geometry = {{"type", "MultiPolygon"}, {"coordinates", std::move(polygons)}};
   }
-  return feature_json(std::move(geometry), {{"kind", "location"}, {"id", l.id}, {"names", l.names},
-                                            {"category", l.category}, {"accessible", l.accessible}});
+  return feature_json(
+      std::move(geometry),
+      {{"kind", "location"}, {"id", l.id}, {"names", l.names}, {"category", l.category}, {"accessible", l.accessible}});
 }
 
 json target_json(const TargetPrior& t) {
@@ -398,10 +415,14 @@ json structure_json(const Structure& s) {
 
 std::string_view structure_kind_name(StructureKind kind) noexcept {
   switch (kind) {
-    case StructureKind::Wall: return "wall";
-    case StructureKind::Window: return "window";
-    case StructureKind::Door: return "door";
-    case StructureKind::Furniture: return "furniture";
+    case StructureKind::Wall:
+      return "wall";
+    case StructureKind::Window:
+      return "window";
+    case StructureKind::Door:
+      return "door";
+    case StructureKind::Furniture:
+      return "furniture";
   }
   return "wall";
 }
@@ -494,7 +515,8 @@ void check_inside(const SemanticMap& map, const MapGeometry& grid, const std::st
   for (std::size_t i = 0; i < map.structures.size(); ++i) {
     const Structure& s = map.structures[i];
     const bool inside = (s.line && intersects(*s.line, extent)) || (s.polygon && intersects(*s.polygon, extent));
-    if (!inside) outside("structures[" + std::to_string(i) + "]" + (s.id.empty() ? "" : " (id " + in_quotes(s.id) + ")"));
+    if (!inside)
+      outside("structures[" + std::to_string(i) + "]" + (s.id.empty() ? "" : " (id " + in_quotes(s.id) + ")"));
   }
 }
 
@@ -517,9 +539,11 @@ Location load_region_yaml(const std::filesystem::path& path, std::string id) {
     if (!doc.IsMap()) Context{source, "document"}.fail("expected a mapping with key 'coordinates'");
     for (const auto& entry : doc) {
       const std::string key = entry.first.as<std::string>();
-      if (key != "coordinates" && key != "type") Context{source, "key '" + key + "'"}.fail("unknown key (coordinates, type)");
+      if (key != "coordinates" && key != "type")
+        Context{source, "key '" + key + "'"}.fail("unknown key (coordinates, type)");
     }
-    if (const YAML::Node type = doc["type"]; type && !type.IsScalar()) Context{source, "key 'type'"}.fail("must be a string");
+    if (const YAML::Node type = doc["type"]; type && !type.IsScalar())
+      Context{source, "key 'type'"}.fail("must be a string");
     const YAML::Node coordinates = doc["coordinates"];
     const Context ctx{source, "key 'coordinates'"};
     if (!coordinates) ctx.fail("missing");

@@ -11,9 +11,9 @@
 #include <string_view>
 #include <utility>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
-#include "core/detail/text_input.hpp"
 
 // OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
 // writers writeBinaryData) print to stderr from inside liboctomap. The library never prints, so

@@ -11,8 +11,8 @@
 #include <variant>
 #include <vector>
 
-#include "qaview/core/error.hpp"
 #include "core/detail/text_input.hpp"
+#include "qaview/core/error.hpp"
 
 namespace qaview::world {
 namespace {
@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 
 constexpr const char* kTopKeys = "map, semantics, knowledge, octomap, topomap, camera, robot";
 
-std::string key_where(const std::string& key) { return "key '" + key + "'"; }
+std::string key_where(const std::string& key) {
+  return "key '" + key + "'";
+}
 
 /// One numeric field of a parameter struct, by name.
 template <class Params>
@@ -32,10 +34,10 @@ struct ParamField {
 
 const std::vector<ParamField<CameraParameters>>& camera_fields() {
   static const std::vector<ParamField<CameraParameters>> fields = {
-      {"height_m", &CameraParameters::height_m},       {"hfov_deg", &CameraParameters::hfov_deg},
-      {"vfov_deg", &CameraParameters::vfov_deg},       {"rays_h", &CameraParameters::rays_h},
-      {"rays_v", &CameraParameters::rays_v},           {"max_range_m", &CameraParameters::max_range_m},
-      {"pitch_deg", &CameraParameters::pitch_deg},     {"yaws", &CameraParameters::yaws},
+      {"height_m", &CameraParameters::height_m},   {"hfov_deg", &CameraParameters::hfov_deg},
+      {"vfov_deg", &CameraParameters::vfov_deg},   {"rays_h", &CameraParameters::rays_h},
+      {"rays_v", &CameraParameters::rays_v},       {"max_range_m", &CameraParameters::max_range_m},
+      {"pitch_deg", &CameraParameters::pitch_deg}, {"yaws", &CameraParameters::yaws},
   };
   return fields;
 }
@@ -67,8 +69,8 @@ void read_parameters(const YAML::Node& node, const std::string& section, const s
                      Params& params, const std::string& file) {
   if (node.IsNull()) return;  // `camera:` alone keeps the defaults
   if (!node.IsMap())
-    throw FormatError(file, key_where(section), "must be a mapping of parameters, e.g. {" +
-                                                    std::string(fields.front().name) + ": ...}");
+    throw FormatError(file, key_where(section),
+                      "must be a mapping of parameters, e.g. {" + std::string(fields.front().name) + ": ...}");
   for (const auto& [key, value] : mapping_entries(node, file, section + ".")) {
     const std::string where = key_where(section + "." + key);
     const ParamField<Params>* field = nullptr;
@@ -87,8 +89,8 @@ void read_parameters(const YAML::Node& node, const std::string& section, const s
         params.*std::get<double Params::*>(field->member) = value.template as<double>();
     } catch (const YAML::Exception&) {
       const bool integer = std::holds_alternative<int Params::*>(field->member);
-      throw FormatError(file, where, std::string(integer ? "must be an integer" : "must be a number") + " (got '" +
-                                         text + "')");
+      throw FormatError(file, where,
+                        std::string(integer ? "must be an integer" : "must be a number") + " (got '" + text + "')");
     }
   }
   if (const std::string reason = params.validate(); !reason.empty()) {
@@ -111,8 +113,7 @@ fs::path read_path(const YAML::Node& value, const std::string& key, const fs::pa
 WorldManifest load_world_manifest(const std::filesystem::path& path) {
   const std::string file = path.string();
   const YAML::Node root = qaview::detail::load_yaml_file(path);
-  if (!root.IsMap())
-    throw FormatError(file, "document", std::string("must be a mapping with the keys ") + kTopKeys);
+  if (!root.IsMap()) throw FormatError(file, "document", std::string("must be a mapping with the keys ") + kTopKeys);
   const fs::path base = fs::absolute(path).parent_path();
 
   WorldManifest manifest;

@@ -87,9 +87,9 @@ TEST_CASE("the floor is about 40 m x 24 m with walls, free inside and unknown ou
   CHECK(m.height() * m.resolution() == Approx(26.0));
   CHECK(cell_at(m, {-0.5, -0.5}) == world::CellState::Unknown);
   CHECK(cell_at(m, {40.5, 12.0}) == world::CellState::Unknown);
-  CHECK(cell_at(m, {19.1, 12.0}) == world::CellState::Free);          // central corridor
-  CHECK(cell_at(m, {0.02, 12.0}) == world::CellState::Occupied);      // exterior wall
-  CHECK(cell_at(m, {3.0, 2.0}) == world::CellState::Occupied);        // partition cse101 | cse102
+  CHECK(cell_at(m, {19.1, 12.0}) == world::CellState::Free);      // central corridor
+  CHECK(cell_at(m, {0.02, 12.0}) == world::CellState::Occupied);  // exterior wall
+  CHECK(cell_at(m, {3.0, 2.0}) == world::CellState::Occupied);    // partition cse101 | cse102
   // Exterior walls 0.2 m, interior 0.1 m: count the occupied cells across them.
   int exterior = 0, interior = 0;
   for (double x = -0.2; x < 0.3; x += 0.05) exterior += cell_at(m, {x + 0.025, 10.0}) == world::CellState::Occupied;
@@ -220,7 +220,8 @@ TEST_CASE("the tables and the layout must name the same locations", "[examples]"
   t.locations.push_back({"cse999", "office", {"room 999"}});
   CHECK_THROWS_AS(examples::generate_building(t), qaview::InvalidArgument);
   auto u = tables();
-  u.locations.erase(std::find_if(u.locations.begin(), u.locations.end(), [](const auto& l) { return l.symbol == "kitchen"; }));
+  u.locations.erase(
+      std::find_if(u.locations.begin(), u.locations.end(), [](const auto& l) { return l.symbol == "kitchen"; }));
   CHECK_THROWS_AS(examples::generate_building(u), qaview::InvalidArgument);
   examples::BuildingOptions bad;
   bad.scale = 0;
@@ -236,7 +237,8 @@ TEST_CASE("the same seed writes identical files, another seed another truth", "[
   prior.seed = 7;
   examples::write_building(examples::generate_building(tables(), options), a.path(), prior);
   examples::write_building(examples::generate_building(tables(), options), b.path(), prior);
-  for (const char* f : {"floor.yaml", "floor.pgm", "floor.geojson", "knowledge.sqlite", "world.yaml", "truth.bt", "truth.json"}) {
+  for (const char* f :
+       {"floor.yaml", "floor.pgm", "floor.geojson", "knowledge.sqlite", "world.yaml", "truth.bt", "truth.json"}) {
     INFO(f);
     const auto x = slurp(a / f);
     CHECK(!x.empty());

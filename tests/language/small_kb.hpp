@@ -8,12 +8,9 @@ namespace qaview::test {
 inline world::KnowledgeBaseContents small_kb_contents() {
   world::KnowledgeBaseContents kb;
   kb.locations = {
-      {"r10", "office", {"room 10", "office 10"}},
-      {"r11", "office", {"room 11", "office 11"}},
-      {"lab", "lab", {"the lab", "workshop"}},
-      {"kitchen", "kitchen", {"kitchen", "pantry"}},
-      {"mail", "mail", {"mail room", "mailroom"}},
-      {"meeting", "conference", {"meeting room", "boardroom"}},
+      {"r10", "office", {"room 10", "office 10"}}, {"r11", "office", {"room 11", "office 11"}},
+      {"lab", "lab", {"the lab", "workshop"}},     {"kitchen", "kitchen", {"kitchen", "pantry"}},
+      {"mail", "mail", {"mail room", "mailroom"}}, {"meeting", "conference", {"meeting room", "boardroom"}},
   };
   kb.targets = {
       {"person", world::TargetKind::Person, {"person", "someone", "anyone"}},
@@ -32,6 +29,8 @@ inline world::KnowledgeBaseContents small_kb_contents() {
   return kb;
 }
 
-inline world::KnowledgeBase small_kb() { return world::KnowledgeBase::from_contents(small_kb_contents()); }
+inline world::KnowledgeBase small_kb() {
+  return world::KnowledgeBase::from_contents(small_kb_contents());
+}
 
 }  // namespace qaview::test

@@ -45,7 +45,8 @@ TEST_CASE("development corpus on the example building: every metric >= 95 %") {
 }
 
 TEST_CASE("held-out corpus on a made-up institute floor: every metric >= 95 %") {
-  require_quality(evaluate(kSource / "examples/corpus/heldout", kSource / "examples/corpus/heldout/questions.json"), 40);
+  require_quality(evaluate(kSource / "examples/corpus/heldout", kSource / "examples/corpus/heldout/questions.json"),
+                  40);
 }
 
 TEST_CASE("held-out corpus on a made-up clinic: every metric >= 95 %") {
@@ -97,6 +98,6 @@ TEST_CASE("corpus format errors name the entry and key") {
   CHECK(where("[{\"q\": \"x\", \"valid\": false, \"expect\": [[\"a\"]]}]") == "[0].expect[0]");
   CHECK(where("[{\"q\": \"x\", \"valid\": false, \"tense\": \"future\"}]") == "[0].tense");
   CHECK(where("[{\"q\": \"x\", \"valid\": false, \"colour\": 1}]") == "[0].colour");
-  CHECK(where("[{\"q\": ") .find("byte") == 0);
+  CHECK(where("[{\"q\": ").find("byte") == 0);
   CHECK_THROWS_AS(language::read_question_corpus("/nonexistent/corpus.json"), IoError);
 }

@@ -161,8 +161,8 @@ TEST_CASE("out of scope: the whole building and several locations") {
 
 TEST_CASE("questions that are not information-checking") {
   for (const char* q : {"What time is it?", "Tell me a joke.", "How are you?", "Go to the kitchen.",
-                        "Open the door please.", "Who is Ada Quist?", "Is it raining?", "Hello!",
-                        "Is Ada a professor?", "Is the kitchen big?", "Can you bring me a coffee?"})
+                        "Open the door please.", "Who is Ada Quist?", "Is it raining?", "Hello!", "Is Ada a professor?",
+                        "Is the kitchen big?", "Can you bring me a coffee?"})
     CHECK(verdict_of(q) == Verdict::NotInformation);
   CHECK(verdict_of("Is there a giraffe in the kitchen?") == Verdict::UnknownTarget);
   CHECK(verdict_of("Is there food in the garage?") == Verdict::UnknownLocation);
@@ -181,15 +181,15 @@ TEST_CASE("bad input never throws and gives a reason") {
   CHECK(verdict_of("   \t\n  ") == Verdict::Empty);
   CHECK(verdict_of("?!...") == Verdict::Empty);
   CHECK(verdict_of("\xF0\x9F\x98\x80\xF0\x9F\x98\x80") == Verdict::Empty);  // emoji only
-  CHECK(verdict_of("\xff\xfe\xfd") == Verdict::Empty);                    // invalid UTF-8 only
+  CHECK(verdict_of("\xff\xfe\xfd") == Verdict::Empty);                      // invalid UTF-8 only
   CHECK(verdict_of(std::string(100 * 1024, 'a')) == Verdict::TooLong);
   std::string nul_inside = "Is Ada";
   nul_inside += '\0';
   nul_inside += " in?";
-  CHECK(parser().parse(nul_inside).valid);                                   // control chars are spaces
+  CHECK(parser().parse(nul_inside).valid);  // control chars are spaces
   CHECK(parser().parse("Is\x01 Ada\x1b in\t?").valid);
-  CHECK(parser().parse("Is Ada in? \xF0\x9F\x98\x80").valid);                 // emoji ignored
-  const ParseResult r = parser().parse("Is \xC3 Ada in?");                   // truncated sequence replaced
+  CHECK(parser().parse("Is Ada in? \xF0\x9F\x98\x80").valid);  // emoji ignored
+  const ParseResult r = parser().parse("Is \xC3 Ada in?");     // truncated sequence replaced
   CHECK(r.valid);
   CHECK(r.normalized.find("\xEF\xBF\xBD") != std::string::npos);
   // Fronted PPs are rotated once, not forever (found by the fuzzer).

@@ -11,15 +11,24 @@ TEST_CASE("normalize_text: NFC and case folding") {
   CHECK(normalize_text("Jose\xCC\x81").text == "jos\xC3\xA9");
   CHECK(normalize_text("Jos\xC3\xA9").text == "jos\xC3\xA9");
   CHECK(normalize_text("\xC3\x89LENA").text == "\xC3\xA9lena");  // ÉLENA → élena
-  CHECK(normalize_text("Stra\xC3\x9F" "e").text == "strasse");      // full case folding of ß
+  CHECK(normalize_text("Stra\xC3\x9F"
+                       "e")
+            .text == "strasse");  // full case folding of ß
   CHECK(normalize_text("IS THE LAB OPEN").text == "is the lab open");
 }
 
 TEST_CASE("normalize_text: invalid UTF-8 and control characters") {
-  const NormalizedText bad = normalize_text("a\xFF" "b\xC3");
+  const NormalizedText bad = normalize_text(
+      "a\xFF"
+      "b\xC3");
   CHECK(bad.replaced == 2);
-  CHECK(bad.text == "a\xEF\xBF\xBD" "b\xEF\xBF\xBD");
-  const NormalizedText ctl = normalize_text("a\x01" "b\x1B" "c");
+  CHECK(bad.text ==
+        "a\xEF\xBF\xBD"
+        "b\xEF\xBF\xBD");
+  const NormalizedText ctl = normalize_text(
+      "a\x01"
+      "b\x1B"
+      "c");
   CHECK(ctl.controls == 2);
   CHECK(ctl.text == "a b c");
   CHECK(normalize_text("").text.empty());
@@ -28,7 +37,8 @@ TEST_CASE("normalize_text: invalid UTF-8 and control characters") {
 TEST_CASE("matching_key strips accents and maps typographic marks") {
   CHECK(matching_key("jos\xC3\xA9") == "jose");
   CHECK(matching_key("\xC3\xA1lvarez") == "alvarez");
-  CHECK(matching_key("o\xE2\x80\x99" "brien") == "o'brien");
+  CHECK(matching_key("o\xE2\x80\x99"
+                     "brien") == "o'brien");
 }
 
 TEST_CASE("tokenize: words, possessives, punctuation, symbols") {
@@ -43,7 +53,8 @@ TEST_CASE("tokenize: words, possessives, punctuation, symbols") {
   const auto o = tokenize(normalize_text("James O'Brien, room 101.5 e-mail students' lounge").text);
   std::vector<std::string> words;
   for (const auto& x : o) words.push_back(x.text);
-  CHECK(words == std::vector<std::string>{"james", "o'brien", ",", "room", "101.5", "e-mail", "students", "'s", "lounge"});
+  CHECK(words ==
+        std::vector<std::string>{"james", "o'brien", ",", "room", "101.5", "e-mail", "students", "'s", "lounge"});
   CHECK(tokenize("").empty());
 }
 

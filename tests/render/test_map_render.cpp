@@ -47,7 +47,7 @@ TEST_CASE("render_occupancy draws one block per cell in map_server greys", "[ren
   world::OccupancyMap map(small_grid(), world::kFreeValue);
   map.set_value(0, 0, world::kOccupiedValue);  // bottom-left cell
   map.set_value(1, 0, world::kUnknownValue);
-  map.set_value(3, 2, 50);                     // top-right cell, `scale` value
+  map.set_value(3, 2, 50);  // top-right cell, `scale` value
   const render::MapView view(map.geometry(), 2);
   const auto img = render::render_occupancy(map, view);
   REQUIRE(img.width() == 8);

@@ -22,7 +22,9 @@ inline std::optional<std::filesystem::path> shared_data_dir() {
 }
 
 /// The real-data folder; only call from tests built with qaview_add_real_data_test.
-inline std::filesystem::path uw_cse() { return expected_shared_data_dir(); }
+inline std::filesystem::path uw_cse() {
+  return expected_shared_data_dir();
+}
 
 /// A fresh temporary folder, removed when the object goes out of scope.
 class TempDir {

@@ -10,7 +10,8 @@
 using namespace qaview::topology;
 
 TEST_CASE("the original real-floor4 topological maps load with 12 views per place") {
-  for (const auto& [name, count] : {std::pair{"real-floor4-topo.yaml", 337}, std::pair{"real-floor4_corridor-topo.yaml", 191}}) {
+  for (const auto& [name, count] :
+       {std::pair{"real-floor4-topo.yaml", 337}, std::pair{"real-floor4_corridor-topo.yaml", 191}}) {
     INFO(name);
     const TopologicalMap m = load_topological_map(qaview::test::uw_cse() / name);
     CHECK(m.id == "real-floor4");

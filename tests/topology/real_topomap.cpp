@@ -3,8 +3,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "qaview/topology/topomap_builder.hpp"
 #include "qaview/topology/topology_stats.hpp"
+#include "qaview/topology/topomap_builder.hpp"
 #include "test_support.hpp"
 
 using namespace qaview;

@@ -83,7 +83,7 @@ TEST_CASE("obstacle distance treats unknown cells and the map border as obstacle
   CHECK(f.obstacle[g.index(4, 2)] == 1);
   CHECK(f.obstacle_distance[g.index(4, 2)] == 0.0f);
   CHECK(f.obstacle_distance[g.index(3, 2)] == Approx(0.1));
-  CHECK(f.obstacle_distance[g.index(0, 2)] == Approx(0.1));                 // the border at x = -1
+  CHECK(f.obstacle_distance[g.index(0, 2)] == Approx(0.1));  // the border at x = -1
   CHECK(f.obstacle_distance[g.index(2, 2)] == Approx(0.2));
   CHECK(f.obstacle_distance[g.index(2, 1)] == Approx(std::min(0.2, std::hypot(0.2, 0.1))));
 }
@@ -100,8 +100,10 @@ TEST_CASE("the skeleton of a straight corridor is its centre line") {
   for (int y = 0; y < m.height(); ++y)
     for (int x = 0; x < m.width(); ++x) {
       if (!f.skeleton[m.geometry().index(x, y)]) continue;
-      if (y == centre) ++on_centre;
-      else if (x > 20 && x < 180) ++off_centre_middle;
+      if (y == centre)
+        ++on_centre;
+      else if (x > 20 && x < 180)
+        ++off_centre_middle;
     }
   CHECK(off_centre_middle == 0);
   // Every centre cell away from the closed ends is on the skeleton.

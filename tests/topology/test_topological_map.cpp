@@ -12,7 +12,9 @@ using namespace qaview;
 using namespace qaview::topology;
 
 namespace {
-void write(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
+void write(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream(p) << s;
+}
 
 std::string error_of(const std::filesystem::path& p) {
   try {
@@ -97,7 +99,9 @@ TEST_CASE("save then load gives the same map, bit for bit") {
 
 TEST_CASE("malformed topological maps name the file and the place or view at fault") {
   test::TempDir dir;
-  write(dir / "a.yaml", "id: x\nplaces:\n  - id: 1\n    views:\n      - {id: 1, x: 0, y: 0, theta: 0}\n  - id: 2\n    views:\n      - {id: 2, x: 1, theta: 0}\n");
+  write(dir / "a.yaml",
+        "id: x\nplaces:\n  - id: 1\n    views:\n      - {id: 1, x: 0, y: 0, theta: 0}\n  - id: 2\n    views:\n      - "
+        "{id: 2, x: 1, theta: 0}\n");
   const std::string a = error_of(dir / "a.yaml");
   CHECK(a.find("a.yaml") != std::string::npos);
   CHECK(a.find("places[1].views[0].y") != std::string::npos);
@@ -111,7 +115,9 @@ TEST_CASE("malformed topological maps name the file and the place or view at fau
   write(dir / "d.yaml", "id: x\n");
   CHECK(error_of(dir / "d.yaml").find("places") != std::string::npos);
 
-  write(dir / "e.yaml", "id: x\nplaces:\n  - id: 1\n    views:\n      - {id: 1, x: 0, y: 0, theta: 0}\n  - id: 1\n    views:\n      - {id: 2, x: 0, y: 0, theta: 0}\n");
+  write(dir / "e.yaml",
+        "id: x\nplaces:\n  - id: 1\n    views:\n      - {id: 1, x: 0, y: 0, theta: 0}\n  - id: 1\n    views:\n      - "
+        "{id: 2, x: 0, y: 0, theta: 0}\n");
   CHECK(error_of(dir / "e.yaml").find("places[1].id") != std::string::npos);
 
   write(dir / "f.yaml", "id: x\nplaces: [\n");

@@ -10,10 +10,10 @@
 
 #include "office_map.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/topology/topology_stats.hpp"
 #include "qaview/topology/topomap_builder.hpp"
 #include "qaview/topology/topomap_io.hpp"
 #include "qaview/topology/topomap_render.hpp"
-#include "qaview/topology/topology_stats.hpp"
 #include "test_support.hpp"
 
 using namespace qaview;
@@ -60,7 +60,8 @@ TEST_CASE("a built map has places with 12 viewpoints every 30 degrees and visibl
     const Place& p = t.places[i];
     CHECK(p.id == int(i) + 1);
     const std::size_t c = r.sample.places[i];
-    CHECK(p.position == map.geometry().cell_center(int(c % std::size_t(map.width())), int(c / std::size_t(map.width()))));
+    CHECK(p.position ==
+          map.geometry().cell_center(int(c % std::size_t(map.width())), int(c / std::size_t(map.width()))));
     REQUIRE(p.views.size() == 12);
     for (std::size_t k = 0; k < 12; ++k) {
       CHECK(p.views[k].place_id == p.id);
@@ -101,8 +102,8 @@ TEST_CASE("line of sight stops at walls and unknown cells") {
 TEST_CASE("statistics of hand-placed maps") {
   world::OccupancyMap m = open_map(10);
   TopologicalMap t;
-  t.places = {place_at(1, 2, 2), place_at(2, 3, 2), place_at(3, 2, 4.5), place_at(4, 0.1, 5), place_at(5, 7, 7),
-              place_at(6, 7.5, 7.4)};
+  t.places = {place_at(1, 2, 2),   place_at(2, 3, 2), place_at(3, 2, 4.5),
+              place_at(4, 0.1, 5), place_at(5, 7, 7), place_at(6, 7.5, 7.4)};
   const TopologyStats s = compute_stats(t, m);
   CHECK(s.places == 6);
   // NN: 1, 1, 2.5, √(1.9² + 0.5²) = 1.9647, √(0.5² + 0.4²) = 0.6403 (twice).
@@ -189,7 +190,7 @@ TEST_CASE("the picture shows the goodness, the obstacles and the places") {
   CHECK(img.width() == 2 * map.width());
   CHECK(img.height() == 2 * map.height());
   CHECK(img.at(2 * 5, 2 * (map.height() - 1 - 5)) == render::Rgb{0, 0, 0});  // the outer wall
-  CHECK(img.at(0, 0) == render::Rgb{160, 160, 160});                          // unknown
+  CHECK(img.at(0, 0) == render::Rgb{160, 160, 160});                         // unknown
   const Place& p = r.map.places.front();
   const Eigen::Vector2d q = (p.position - map.geometry().origin) / map.resolution();
   CHECK(img.at(int(q.x() * 2), int((map.height() - q.y()) * 2)) == render::Rgb{230, 20, 20});

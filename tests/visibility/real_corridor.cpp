@@ -82,7 +82,8 @@ TEST_CASE("corridor: Embree and castRay scores agree within 1 % and give the sam
   // (44 viewpoints of 2292 see a voxel of CSE491).
   std::vector<topology::Viewpoint> subset;
   std::vector<int> ids;
-  for (std::size_t k = 0; k < embree.ranked.size() && ids.size() < 12; ++k) ids.push_back(embree.ranked[k].viewpoint_id);
+  for (std::size_t k = 0; k < embree.ranked.size() && ids.size() < 12; ++k)
+    ids.push_back(embree.ranked[k].viewpoint_id);
   for (std::size_t k = 13; k < embree.ranked.size() && ids.size() < 24; k += 2)
     if (embree.ranked[k].score > 0) ids.push_back(embree.ranked[k].viewpoint_id);
   for (const auto& v : c.views)

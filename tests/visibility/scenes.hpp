@@ -7,8 +7,8 @@
 #include <set>
 #include <vector>
 
-#include <Eigen/Core>
 #include <octomap/OcTree.h>
+#include <Eigen/Core>
 
 #include "qaview/visibility/ray_caster.hpp"
 

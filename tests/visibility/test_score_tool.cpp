@@ -54,7 +54,8 @@ struct Files {
       place.id = p + 1;
       place.position = {0.013 + p * 0.5, 0.021};
       for (int k = 0; k < 12; ++k)
-        place.views.push_back({p * 12 + k + 1, p + 1, place.position.x(), place.position.y(), k * std::numbers::pi / 6});
+        place.views.push_back(
+            {p * 12 + k + 1, p + 1, place.position.x(), place.position.y(), k * std::numbers::pi / 6});
       t.places.push_back(place);
     }
     topology::save_topological_map(t, topomap);
@@ -81,8 +82,8 @@ TEST_CASE("qaview-score writes the JSON and the picture for an octomap and a reg
   if (!tool_built()) return;
   Files f;
   const auto json = f.dir / "out.json", png = f.dir / "out.png";
-  REQUIRE(run("--octomap " + f.octomap.string() + " --region " + f.region.string() + " --topomap " + f.topomap.string() +
-              " --json " + json.string() + " --png " + png.string()) == 0);
+  REQUIRE(run("--octomap " + f.octomap.string() + " --region " + f.region.string() + " --topomap " +
+              f.topomap.string() + " --json " + json.string() + " --png " + png.string()) == 0);
   const auto j = read_json(json);
   CHECK(j["status"] == "ok");
   CHECK(j["viewpoints"].size() == 24);
@@ -176,8 +177,8 @@ TEST_CASE("qaview-score --question scores the parsed descriptor, and a non-quest
   Files f;
   const auto world_yaml = write_two_room_world(f.dir.path());
   const auto json = f.dir / "q.json";
-  const std::string common = " --world " + world_yaml.string() + " --topomap " + f.topomap.string() + " --json " +
-                             json.string();
+  const std::string common =
+      " --world " + world_yaml.string() + " --topomap " + f.topomap.string() + " --json " + json.string();
   REQUIRE(run(common + " --question \"Is Anna Kim in her office?\"") == 0);
   const auto j = read_json(json);
   CHECK(j["location"] == "backroom");

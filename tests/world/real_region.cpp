@@ -18,7 +18,7 @@ namespace {
 // Expected figures computed independently of qaview, with a few lines of Python over the
 // vertices of CSE491-region.yaml (shoelace formula; PNPOLY at every cell centre of the
 // corridor map's grid: origin (-47.5, -30.5), 0.05 m, 1280 x 1100 cells).
-constexpr double kPolygonArea = 80.772365746276;   // m²
+constexpr double kPolygonArea = 80.772365746276;         // m²
 constexpr double kPolygonPerimeter = 36.18482403032689;  // m
 constexpr std::size_t kIndependentCellCount = 32305;
 
@@ -29,7 +29,7 @@ TEST_CASE("the CSE491 region's cell mask area matches its polygon area", "[real]
   const Location region = load_region_yaml(data / "CSE491-region.yaml");
   CHECK(region.id == "CSE491-region");
   REQUIRE(region.area.size() == 1);
-  CHECK(region.area[0].outer.size() == 8);  // the repeated closing vertex is dropped
+  CHECK(region.area[0].outer.size() == 8);         // the repeated closing vertex is dropped
   CHECK(signed_area(region.area[0].outer) > 0.0);  // counter-clockwise
   CHECK(area(region.area) == Approx(kPolygonArea).epsilon(1e-12));
   CHECK(perimeter(region.area) == Approx(kPolygonPerimeter).epsilon(1e-12));

@@ -89,10 +89,10 @@ TEST_CASE("csv: records and fields know their line and column") {
 }
 
 TEST_CASE("csv: malformed quoting is a FormatError naming file, line and column") {
-  CHECK(error_where("a,b\nx,y\"z\n") == "line 2, column 4");         // quote inside an unquoted field
-  CHECK(error_where("a,b\n\"x\"y,z\n") == "line 2, column 4");       // text after the closing quote
+  CHECK(error_where("a,b\nx,y\"z\n") == "line 2, column 4");                  // quote inside an unquoted field
+  CHECK(error_where("a,b\n\"x\"y,z\n") == "line 2, column 4");                // text after the closing quote
   CHECK(error_where("a,b\nc,\"never closed\nmore\n") == "line 2, column 3");  // at the opening quote
-  CHECK(error_where("\"a\" ,b\n") == "line 1, column 4");            // a space after the closing quote
+  CHECK(error_where("\"a\" ,b\n") == "line 1, column 4");                     // a space after the closing quote
 }
 
 TEST_CASE("csv: read_csv_file reads a file and reports a missing one as IoError") {

@@ -265,7 +265,8 @@ TEST_CASE("kb: inconsistent contents are rejected naming the entry") {
     SECTION(c.name) {
       KnowledgeBaseContents contents = sample_contents();
       c.damage(contents);
-      CHECK_THAT(contents.validate(), Catch::StartsWith(c.parameter.substr(std::string("contents.").size()) + ": ") && Catch::Contains(c.what));
+      CHECK_THAT(contents.validate(), Catch::StartsWith(c.parameter.substr(std::string("contents.").size()) + ": ") &&
+                                          Catch::Contains(c.what));
       try {
         KnowledgeBase::from_contents(contents);
         FAIL("no InvalidArgument");
@@ -406,7 +407,8 @@ TEST_CASE("kb sqlite: SQLite files that are not qaview knowledge bases are Forma
        "PRAGMA ignore_check_constraints = ON; UPDATE targets SET kind = 'thing' WHERE symbol = 'stapler';",
        "table targets", "target 'stapler': unknown kind 'thing'"},
       {"rows breaking the consistency rules", true,
-       "UPDATE assignments SET location = 'nowhere' WHERE person = (SELECT id FROM people WHERE name = 'José Álvarez');",
+       "UPDATE assignments SET location = 'nowhere' WHERE person = (SELECT id FROM people WHERE name = 'José "
+       "Álvarez');",
        "table people, name 'José Álvarez'", "office: 'nowhere' is not a location"},
       {"a NULL where text belongs", true,
        "CREATE TABLE t AS SELECT * FROM location_names; DROP TABLE location_names; "

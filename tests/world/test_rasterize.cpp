@@ -42,7 +42,9 @@ std::set<std::pair<int, int>> cells_of(const MapGeometry& g, const std::vector<s
   return cells;
 }
 
-double sum(const std::vector<double>& p) { return std::accumulate(p.begin(), p.end(), 0.0); }
+double sum(const std::vector<double>& p) {
+  return std::accumulate(p.begin(), p.end(), 0.0);
+}
 
 TargetPrior gaussian(std::string target, Vector2d mu, double sigma, double weight = 1.0) {
   TargetPrior t;
@@ -61,7 +63,9 @@ TargetPrior uniform(std::string target, Polygon p, double weight = 1.0) {
   return t;
 }
 
-Polygon box(double x0, double y0, double x1, double y1) { return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}}; }
+Polygon box(double x0, double y0, double x1, double y1) {
+  return Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
 
 }  // namespace
 
@@ -185,7 +189,7 @@ TEST_CASE("priors mix by weight, polygons are uniform over their cells", "[raste
   const MapGeometry g = make_grid(40, 40, 0.5, Vector2d(0, 0));
   SemanticMap s;
   s.targets.push_back(gaussian("food", Vector2d(5.25, 5.25), 0.4, 3.0));
-  s.targets.push_back(uniform("food", box(12, 12, 14, 13)));  // 4 x 2 = 8 cells
+  s.targets.push_back(uniform("food", box(12, 12, 14, 13)));   // 4 x 2 = 8 cells
   s.targets.push_back(gaussian("mail", Vector2d(1, 1), 0.4));  // another target: ignored
   const auto p = target_distribution(g, s, "food");
   CHECK(sum(p) == Approx(1.0));

@@ -29,10 +29,14 @@ std::string collection(const std::vector<std::string>& features) {
   return text + "]}";
 }
 
-std::string polygon(const std::string& rings) { return R"({"type": "Polygon", "coordinates": [)" + rings + "]}"; }
+std::string polygon(const std::string& rings) {
+  return R"({"type": "Polygon", "coordinates": [)" + rings + "]}";
+}
 
 /// A valid first feature, so that the feature under test is features[1].
-std::string first() { return feature(R"("kind": "location", "id": "hall")", kSquare); }
+std::string first() {
+  return feature(R"("kind": "location", "id": "hall")", kSquare);
+}
 
 /// Parses `text` as `floor.geojson` and requires a FormatError whose message holds every fragment.
 void require_error(const std::string& text, const std::vector<std::string>& fragments) {
@@ -70,7 +74,8 @@ TEST_CASE("a full semantic map parses with its properties and defaults", "[seman
               R"({"type": "LineString", "coordinates": [[4,1],[4,2]]})"),
       feature(R"("kind": "structure", "structure": "furniture", "class": "desk", "height_m": 0.75)", kSquare),
       feature(R"("kind": "structure", "structure": "door")", R"({"type": "LineString", "coordinates": [[0,1],[0,2]]})"),
-      feature(R"("kind": "structure", "structure": "wall")", R"({"type": "LineString", "coordinates": [[0,0],[0,0],[9,0]]})"),
+      feature(R"("kind": "structure", "structure": "wall")",
+              R"({"type": "LineString", "coordinates": [[0,0],[0,0],[9,0]]})"),
   });
   const SemanticMap map = parse_semantic_map(text);
   REQUIRE(map.locations.size() == 2);
@@ -100,8 +105,8 @@ TEST_CASE("a full semantic map parses with its properties and defaults", "[seman
   CHECK(map.targets[0].weight == 2.0);
   CHECK(map.targets[1].polygon);
   CHECK_FALSE(map.targets[1].point);
-  CHECK(map.targets[1].weight == 1.0);  // default
-  CHECK(map.targets[2].sigma_m == 0.5);  // default
+  CHECK(map.targets[1].weight == 1.0);             // default
+  CHECK(map.targets[2].sigma_m == 0.5);            // default
   CHECK(*map.targets[2].point == Vector2d(3, 3));  // z ignored
 
   CHECK(map.structures[0].kind == StructureKind::Door);
@@ -132,9 +137,9 @@ TEST_CASE("the feature's GeoJSON id is the symbol when properties.id is absent",
 
 TEST_CASE("rings of either orientation are normalised to outer CCW, holes CW", "[semantic_map]") {
   // Outer ring clockwise, hole counter-clockwise: the reverse of the normal form.
-  const std::string text = collection({feature(
-      R"("kind": "location", "id": "room")",
-      polygon(R"([[0,0],[0,10],[10,10],[10,0],[0,0]], [[2,2],[4,2],[4,4],[2,4],[2,2]])"))});
+  const std::string text =
+      collection({feature(R"("kind": "location", "id": "room")",
+                          polygon(R"([[0,0],[0,10],[10,10],[10,0],[0,0]], [[2,2],[4,2],[4,4],[2,4],[2,2]])"))});
   const SemanticMap map = parse_semantic_map(text);
   const Polygon& p = map.locations.at(0).area.at(0);
   CHECK(signed_area(p.outer) == 100.0);
@@ -145,16 +150,17 @@ TEST_CASE("rings of either orientation are normalised to outer CCW, holes CW", "
   CHECK(p.holes[0] == Ring{{2, 2}, {2, 4}, {4, 4}, {4, 2}});
 
   // Already-normal input is left as it is.
-  const std::string normal = collection({feature(
-      R"("kind": "location", "id": "room")",
-      polygon(R"([[0,0],[10,0],[10,10],[0,10],[0,0]], [[2,2],[2,4],[4,4],[4,2],[2,2]])"))});
+  const std::string normal =
+      collection({feature(R"("kind": "location", "id": "room")",
+                          polygon(R"([[0,0],[10,0],[10,10],[0,10],[0,0]], [[2,2],[2,4],[4,4],[4,2],[2,2]])"))});
   CHECK(parse_semantic_map(normal).locations.at(0).area.at(0) == p);
 }
 
 TEST_CASE("holes are subtracted from the area and from contains()", "[semantic_map]") {
   const std::string text = collection({feature(
       R"("kind": "location", "id": "atrium")",
-      polygon(R"([[0,0],[10,0],[10,6],[0,6],[0,0]], [[1,1],[3,1],[3,3],[1,3],[1,1]], [[6,1],[9,1],[9,5],[6,5],[6,1]])"))});
+      polygon(
+          R"([[0,0],[10,0],[10,6],[0,6],[0,0]], [[1,1],[3,1],[3,3],[1,3],[1,1]], [[6,1],[9,1],[9,5],[6,5],[6,1]])"))});
   const Location l = parse_semantic_map(text).locations.at(0);
   CHECK(area(l.area) == 60.0 - 4.0 - 12.0);
   CHECK(perimeter(l.area) == 32.0 + 8.0 + 14.0);
@@ -173,10 +179,12 @@ TEST_CASE("document-level errors name the file and the member", "[semantic_map][
   require_error(R"({"type": "FeatureCollection", "frame": "map"})", {"features"});
   require_error(R"({"type": "FeatureCollection", "frame": "map", "features": {}})", {"features", "not an array"});
   // JSON cannot hold NaN or infinity: such literals, and numbers that overflow a double, are JSON errors.
-  require_error(collection({feature(R"("kind": "target", "target": "x")", R"({"type": "Point", "coordinates": [NaN, 0]})")}),
-                {"invalid JSON"});
-  require_error(collection({feature(R"("kind": "target", "target": "x")", R"({"type": "Point", "coordinates": [1e400, 0]})")}),
-                {"invalid JSON"});
+  require_error(
+      collection({feature(R"("kind": "target", "target": "x")", R"({"type": "Point", "coordinates": [NaN, 0]})")}),
+      {"invalid JSON"});
+  require_error(
+      collection({feature(R"("kind": "target", "target": "x")", R"({"type": "Point", "coordinates": [1e400, 0]})")}),
+      {"invalid JSON"});
   CHECK(parse_semantic_map(R"({"type": "FeatureCollection", "frame": "map", "features": []})").locations.empty());
 }
 
@@ -191,14 +199,17 @@ TEST_CASE("feature errors name features[i] and the feature id", "[semantic_map][
                           {"id 'room'", "hole 0", "self-intersects"});
   }
   SECTION("unknown geometry type") {
-    require_feature_error(feature(R"("kind": "location", "id": "round")", R"({"type": "Circle", "coordinates": [0, 0]})"),
-                          {"id 'round'", "unknown geometry type 'Circle'"});
+    require_feature_error(
+        feature(R"("kind": "location", "id": "round")", R"({"type": "Circle", "coordinates": [0, 0]})"),
+        {"id 'round'", "unknown geometry type 'Circle'"});
   }
   SECTION("geometry type not allowed for the kind") {
-    require_feature_error(feature(R"("kind": "location", "id": "line")", R"({"type": "LineString", "coordinates": [[0,0],[1,1]]})"),
-                          {"id 'line'", "Polygon or MultiPolygon"});
-    require_feature_error(feature(R"("kind": "structure", "structure": "wall")", R"({"type": "Point", "coordinates": [0,0]})"),
-                          {"LineString or Polygon"});
+    require_feature_error(
+        feature(R"("kind": "location", "id": "line")", R"({"type": "LineString", "coordinates": [[0,0],[1,1]]})"),
+        {"id 'line'", "Polygon or MultiPolygon"});
+    require_feature_error(
+        feature(R"("kind": "structure", "structure": "wall")", R"({"type": "Point", "coordinates": [0,0]})"),
+        {"LineString or Polygon"});
   }
   SECTION("unknown or missing kind") {
     require_feature_error(feature(R"("kind": "room", "id": "r1")", kSquare), {"id 'r1'", "unknown kind 'room'"});
@@ -220,16 +231,20 @@ TEST_CASE("feature errors name features[i] and the feature id", "[semantic_map][
   }
   SECTION("hole outside, crossing, overlapping or inside another hole") {
     const std::string outer = "[[0,0],[10,0],[10,10],[0,10],[0,0]]";
-    require_feature_error(feature(R"("kind": "location", "id": "h1")", polygon(outer + ", [[20,20],[21,20],[21,21],[20,20]]")),
-                          {"id 'h1'", "hole 0 lies outside"});
-    require_feature_error(feature(R"("kind": "location", "id": "h2")", polygon(outer + ", [[8,8],[12,8],[12,9],[8,8]]")),
-                          {"id 'h2'", "hole 0 touches or crosses the outer ring"});
-    require_feature_error(feature(R"("kind": "location", "id": "h3")",
-                                  polygon(outer + ", [[1,1],[5,1],[5,5],[1,5],[1,1]], [[4,4],[6,4],[6,6],[4,6],[4,4]]")),
-                          {"id 'h3'", "hole 1 touches or crosses hole 0"});
-    require_feature_error(feature(R"("kind": "location", "id": "h4")",
-                                  polygon(outer + ", [[1,1],[8,1],[8,8],[1,8],[1,1]], [[3,3],[4,3],[4,4],[3,4],[3,3]]")),
-                          {"id 'h4'", "hole 1 lies inside hole 0"});
+    require_feature_error(
+        feature(R"("kind": "location", "id": "h1")", polygon(outer + ", [[20,20],[21,20],[21,21],[20,20]]")),
+        {"id 'h1'", "hole 0 lies outside"});
+    require_feature_error(
+        feature(R"("kind": "location", "id": "h2")", polygon(outer + ", [[8,8],[12,8],[12,9],[8,8]]")),
+        {"id 'h2'", "hole 0 touches or crosses the outer ring"});
+    require_feature_error(
+        feature(R"("kind": "location", "id": "h3")",
+                polygon(outer + ", [[1,1],[5,1],[5,5],[1,5],[1,1]], [[4,4],[6,4],[6,6],[4,6],[4,4]]")),
+        {"id 'h3'", "hole 1 touches or crosses hole 0"});
+    require_feature_error(
+        feature(R"("kind": "location", "id": "h4")",
+                polygon(outer + ", [[1,1],[8,1],[8,8],[1,8],[1,1]], [[3,3],[4,3],[4,4],[3,4],[3,3]]")),
+        {"id 'h4'", "hole 1 lies inside hole 0"});
   }
   SECTION("overlapping polygons of a MultiPolygon") {
     require_feature_error(feature(R"("kind": "location", "id": "mp")",
@@ -248,35 +263,46 @@ TEST_CASE("feature errors name features[i] and the feature id", "[semantic_map][
                           {"id 'str'", "not a number"});
     require_feature_error(feature(R"("kind": "target", "target": "t")", R"({"type": "Point", "coordinates": [1]})"),
                           {"position must be an array"});
-    require_feature_error(feature(R"("kind": "target", "target": "t")", R"({"type": "Point", "coordinates": [1, 2, 3, 4]})"),
-                          {"position must be an array"});
-    require_feature_error(feature(R"("kind": "target", "target": "t")", R"({"type": "Point"})"), {"coordinates: missing"});
+    require_feature_error(
+        feature(R"("kind": "target", "target": "t")", R"({"type": "Point", "coordinates": [1, 2, 3, 4]})"),
+        {"position must be an array"});
+    require_feature_error(feature(R"("kind": "target", "target": "t")", R"({"type": "Point"})"),
+                          {"coordinates: missing"});
   }
   SECTION("location ids") {
-    require_feature_error(feature(R"("kind": "location", "id": "hall")", kSquare), {"duplicate location id 'hall'", "features[0]"});
+    require_feature_error(feature(R"("kind": "location", "id": "hall")", kSquare),
+                          {"duplicate location id 'hall'", "features[0]"});
     require_feature_error(feature(R"("kind": "location")", kSquare), {"needs a non-empty id"});
     require_feature_error(feature(R"("kind": "location", "id": 5)", kSquare), {"properties.id", "must be a string"});
     require_feature_error(feature(R"("kind": "location", "id": "n", "names": "one")", kSquare), {"id 'n'", "names"});
-    require_feature_error(feature(R"("kind": "location", "id": "a", "accessible": "yes")", kSquare), {"id 'a'", "accessible"});
+    require_feature_error(feature(R"("kind": "location", "id": "a", "accessible": "yes")", kSquare),
+                          {"id 'a'", "accessible"});
   }
   SECTION("target properties") {
     const std::string point = R"({"type": "Point", "coordinates": [1, 1]})";
     require_feature_error(feature(R"("kind": "target", "target": "person", "sigma_m": 0)", point), {"sigma_m", "> 0"});
     require_feature_error(feature(R"("kind": "target", "target": "person", "sigma_m": -1)", point), {"sigma_m", "> 0"});
     require_feature_error(feature(R"("kind": "target", "target": "person", "weight": 0)", point), {"weight", "> 0"});
-    require_feature_error(feature(R"("kind": "target", "target": "person", "weight": "2")", point), {"weight", "number"});
+    require_feature_error(feature(R"("kind": "target", "target": "person", "weight": "2")", point),
+                          {"weight", "number"});
     require_feature_error(feature(R"("kind": "target", "target": "any")", point), {"reserved"});
     require_feature_error(feature(R"("kind": "target")", point), {"properties.target", "missing"});
-    require_feature_error(feature(R"("kind": "target", "target": "food", "sigma_m": 1)", kSquare), {"Point targets only"});
+    require_feature_error(feature(R"("kind": "target", "target": "food", "sigma_m": 1)", kSquare),
+                          {"Point targets only"});
   }
   SECTION("structure properties") {
     const std::string line = R"({"type": "LineString", "coordinates": [[0,0],[1,0]]})";
-    require_feature_error(feature(R"("kind": "structure", "structure": "stairs", "id": "s1")", line), {"id 's1'", "unknown structure 'stairs'"});
-    require_feature_error(feature(R"("kind": "structure", "structure": "wall", "state": "open")", line), {"only doors"});
-    require_feature_error(feature(R"("kind": "structure", "structure": "door", "state": "ajar")", line), {"'open' or 'closed'"});
+    require_feature_error(feature(R"("kind": "structure", "structure": "stairs", "id": "s1")", line),
+                          {"id 's1'", "unknown structure 'stairs'"});
+    require_feature_error(feature(R"("kind": "structure", "structure": "wall", "state": "open")", line),
+                          {"only doors"});
+    require_feature_error(feature(R"("kind": "structure", "structure": "door", "state": "ajar")", line),
+                          {"'open' or 'closed'"});
     require_feature_error(feature(R"("kind": "structure", "structure": "wall", "height_m": -2)", line), {"height_m"});
-    require_feature_error(feature(R"("kind": "structure", "structure": "door", "class": "desk")", line), {"only furniture"});
-    require_feature_error(feature(R"("kind": "structure", "structure": "wall")", R"({"type": "LineString", "coordinates": [[0,0],[0,0]]})"),
+    require_feature_error(feature(R"("kind": "structure", "structure": "door", "class": "desk")", line),
+                          {"only furniture"});
+    require_feature_error(feature(R"("kind": "structure", "structure": "wall")",
+                                  R"({"type": "LineString", "coordinates": [[0,0],[0,0]]})"),
                           {"2 distinct positions"});
   }
   SECTION("malformed features") {
@@ -301,7 +327,8 @@ TEST_CASE("save then load gives the same map", "[semantic_map][round_trip]") {
       feature(R"("kind": "structure", "structure": "door", "state": "closed", "id": "d1", "height_m": 2.1)",
               R"({"type": "LineString", "coordinates": [[4,1],[4,2]]})"),
       feature(R"("kind": "structure", "structure": "furniture", "class": "whiteboard")", kSquare),
-      feature(R"("kind": "structure", "structure": "window")", R"({"type": "LineString", "coordinates": [[0,0],[3,0],[3,1]]})"),
+      feature(R"("kind": "structure", "structure": "window")",
+              R"({"type": "LineString", "coordinates": [[0,0],[3,0],[3,1]]})"),
   });
   const SemanticMap original = parse_semantic_map(text);
   qaview::test::TempDir dir;
@@ -346,7 +373,8 @@ TEST_CASE("a missing GeoJSON file is an IoError naming it", "[semantic_map][erro
 TEST_CASE("load errors name the file path", "[semantic_map][errors]") {
   qaview::test::TempDir dir;
   const auto path = dir / "broken.geojson";
-  std::ofstream(path) << collection({feature(R"("kind": "location", "id": "bowtie")", polygon("[[0,0],[4,4],[4,0],[0,4],[0,0]]"))});
+  std::ofstream(path) << collection(
+      {feature(R"("kind": "location", "id": "bowtie")", polygon("[[0,0],[4,4],[4,0],[0,4],[0,0]]"))});
   try {
     (void)load_semantic_map(path);
     FAIL("no error");
@@ -380,7 +408,8 @@ void require_region_error(const std::string& text, const std::string& fragment) 
 TEST_CASE("the original single-region YAML loads as a normalised location", "[semantic_map][region]") {
   qaview::test::TempDir dir;
   // Clockwise, closing vertex repeated, as the original files are.
-  const auto path = write_region(dir, "coordinates:\n- [0, 0]\n- [0, 3]\n- [2, 3]\n- [2, 0]\n- [0, 0]\ntype: dimension\n");
+  const auto path =
+      write_region(dir, "coordinates:\n- [0, 0]\n- [0, 3]\n- [2, 3]\n- [2, 0]\n- [0, 0]\ntype: dimension\n");
   const Location l = load_region_yaml(path);
   CHECK(l.id == "room7-region");
   CHECK(l.accessible);
@@ -419,7 +448,8 @@ TEST_CASE("check_inside accepts overlapping annotations and names one outside th
       feature(R"("kind": "location", "id": "half_in")", polygon("[[4,0],[8,0],[8,1],[4,1],[4,0]]")),
       feature(R"("kind": "location", "id": "around")", polygon("[[-9,-9],[9,-9],[9,9],[-9,9],[-9,-9]]")),
       feature(R"("kind": "target", "target": "person", "sigma_m": 1)", R"({"type": "Point", "coordinates": [8, 0]})"),
-      feature(R"("kind": "structure", "structure": "wall")", R"({"type": "LineString", "coordinates": [[-6,0],[6,0]]})"),
+      feature(R"("kind": "structure", "structure": "wall")",
+              R"({"type": "LineString", "coordinates": [[-6,0],[6,0]]})"),
   });
   CHECK_NOTHROW(check_inside(parse_semantic_map(inside), grid, "floor.geojson"));
 
@@ -436,11 +466,14 @@ TEST_CASE("check_inside accepts overlapping annotations and names one outside th
   require_outside(feature(R"("kind": "location", "id": "annex")", polygon("[[6,0],[8,0],[8,1],[6,1],[6,0]]")),
                   "locations[0] (id 'annex')");
   // A donut whose hole holds the whole map does not overlap it.
-  require_outside(feature(R"("kind": "location", "id": "ring")",
-                          polygon("[[-50,-50],[50,-50],[50,50],[-50,50],[-50,-50]], [[-20,-20],[-20,20],[20,20],[20,-20],[-20,-20]]")),
-                  "locations[0] (id 'ring')");
-  require_outside(feature(R"("kind": "target", "target": "mail", "sigma_m": 0.5)", R"({"type": "Point", "coordinates": [7.1, 0]})"),
-                  "targets[0] (target 'mail')");
+  require_outside(
+      feature(
+          R"("kind": "location", "id": "ring")",
+          polygon("[[-50,-50],[50,-50],[50,50],[-50,50],[-50,-50]], [[-20,-20],[-20,20],[20,20],[20,-20],[-20,-20]]")),
+      "locations[0] (id 'ring')");
+  require_outside(
+      feature(R"("kind": "target", "target": "mail", "sigma_m": 0.5)", R"({"type": "Point", "coordinates": [7.1, 0]})"),
+      "targets[0] (target 'mail')");
   require_outside(feature(R"("kind": "structure", "structure": "door", "id": "d9")",
                           R"({"type": "LineString", "coordinates": [[6,4],[5.5,5]]})"),
                   "structures[0] (id 'd9')");

@@ -93,12 +93,14 @@ TEST_CASE("world manifest: every key, paths relative to the manifest") {
              "map: maps/floor.yaml\n"
              "semantics: ./floor.geojson\n"
              "knowledge: ../shared/kb.sqlite\n"
-             "octomap: " + (dir / "prior.bt").string() + "\n"
-             "topomap: topo.yaml\n"
-             "camera: {height_m: 1.2, hfov_deg: 90, vfov_deg: 60.5, rays_h: 64, rays_v: 48,\n"
-             "         max_range_m: 10, pitch_deg: -5, yaws: 8}\n"
-             "robot:\n"
-             "  radius_m: 0.25\n");
+             "octomap: " +
+                 (dir / "prior.bt").string() +
+                 "\n"
+                 "topomap: topo.yaml\n"
+                 "camera: {height_m: 1.2, hfov_deg: 90, vfov_deg: 60.5, rays_h: 64, rays_v: 48,\n"
+                 "         max_range_m: 10, pitch_deg: -5, yaws: 8}\n"
+                 "robot:\n"
+                 "  radius_m: 0.25\n");
   const WorldManifest m = load_world_manifest(manifest);
   const fs::path site = fs::absolute(dir.path() / "site");
   CHECK(m.map == site / "maps" / "floor.yaml");
@@ -121,8 +123,12 @@ TEST_CASE("world manifest: every key, paths relative to the manifest") {
 
 TEST_CASE("world manifest: optional keys default to the paper's values") {
   qaview::test::TempDir dir;
-  SECTION("absent") { write_file(dir / "world.yaml", kMinimal); }
-  SECTION("empty values") { write_file(dir / "world.yaml", kMinimal + "octomap: ~\ntopomap:\ncamera:\nrobot: {}\n"); }
+  SECTION("absent") {
+    write_file(dir / "world.yaml", kMinimal);
+  }
+  SECTION("empty values") {
+    write_file(dir / "world.yaml", kMinimal + "octomap: ~\ntopomap:\ncamera:\nrobot: {}\n");
+  }
   SECTION("some camera values") {
     write_file(dir / "world.yaml", kMinimal + "camera: {yaws: 12, rays_h: 100}\n");
   }
@@ -158,17 +164,20 @@ TEST_CASE("world manifest: errors name the file and the key") {
       {"path not a string", "map: [a, b]\nsemantics: a.geojson\nknowledge: kb.sqlite\n", "key 'map'", "must be a path"},
       {"empty path", "map: ''\nsemantics: a.geojson\nknowledge: kb.sqlite\n", "key 'map'", "must be a path"},
       {"required path null", "map:\nsemantics: a.geojson\nknowledge: kb.sqlite\n", "key 'map'", "must be a path"},
-      {"unknown camera key", kMinimal + "camera: {fov: 90}\n", "key 'camera.fov'", "unknown key (expected one of height_m"},
+      {"unknown camera key", kMinimal + "camera: {fov: 90}\n", "key 'camera.fov'",
+       "unknown key (expected one of height_m"},
       {"camera not a mapping", kMinimal + "camera: [1, 2]\n", "key 'camera'", "must be a mapping"},
       {"hfov 180", kMinimal + "camera: {hfov_deg: 180}\n", "key 'camera.hfov_deg'", "must be in (0, 180) (got 180)"},
       {"hfov 0", kMinimal + "camera: {hfov_deg: 0}\n", "key 'camera.hfov_deg'", "must be in (0, 180)"},
       {"vfov negative", kMinimal + "camera: {vfov_deg: -10}\n", "key 'camera.vfov_deg'", "must be in (0, 180)"},
       {"rays 0", kMinimal + "camera: {rays_h: 0}\n", "key 'camera.rays_h'", "must be >= 1"},
-      {"rays fractional", kMinimal + "camera: {rays_v: 1.5}\n", "key 'camera.rays_v'", "must be an integer (got '1.5')"},
+      {"rays fractional", kMinimal + "camera: {rays_v: 1.5}\n", "key 'camera.rays_v'",
+       "must be an integer (got '1.5')"},
       {"range 0", kMinimal + "camera: {max_range_m: 0}\n", "key 'camera.max_range_m'", "must be finite and > 0"},
       {"height nan", kMinimal + "camera: {height_m: .nan}\n", "key 'camera.height_m'", "must be finite"},
       {"yaws 0", kMinimal + "camera: {yaws: 0}\n", "key 'camera.yaws'", "must be >= 1"},
-      {"not a number", kMinimal + "camera: {hfov_deg: wide}\n", "key 'camera.hfov_deg'", "must be a number (got 'wide')"},
+      {"not a number", kMinimal + "camera: {hfov_deg: wide}\n", "key 'camera.hfov_deg'",
+       "must be a number (got 'wide')"},
       {"camera value a list", kMinimal + "camera: {hfov_deg: [90]}\n", "key 'camera.hfov_deg'", "must be a number"},
       {"duplicate camera key", kMinimal + "camera: {yaws: 4, yaws: 8}\n", "key 'camera.yaws'", "given twice"},
       {"robot radius 0", kMinimal + "robot: {radius_m: 0}\n", "key 'robot.radius_m'", "must be finite and > 0"},
@@ -222,7 +231,8 @@ struct TinyWorld {
     kb.locations = {{"cse101", "office", {"room 101"}}};
     kb.people = {{"Anna Kim", {"Anna"}, std::string("cse101")}};
     write_knowledge_base(kb, dir / "world/kb.sqlite");
-    write_file(manifest, "map: maps/floor.yaml\nsemantics: floor.geojson\nknowledge: kb.sqlite\nrobot: {radius_m: 0.2}\n");
+    write_file(manifest,
+               "map: maps/floor.yaml\nsemantics: floor.geojson\nknowledge: kb.sqlite\nrobot: {radius_m: 0.2}\n");
   }
 };
 

@@ -46,7 +46,9 @@ bool parse_command_line(int argc, char** argv, const po::options_description& op
   return true;
 }
 
-bool progress_wanted(bool forced) { return forced || ::isatty(STDERR_FILENO) == 1; }
+bool progress_wanted(bool forced) {
+  return forced || ::isatty(STDERR_FILENO) == 1;
+}
 
 Progress stderr_progress(bool enabled) {
   Progress p;

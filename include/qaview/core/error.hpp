@@ -18,8 +18,7 @@ public:
 /// A file could not be read or written (missing, unreadable, no space, ...).
 class IoError : public Error {
 public:
-  IoError(std::string path, const std::string& what)
-      : Error(path + ": " + what), path_(std::move(path)) {}
+  IoError(std::string path, const std::string& what) : Error(path + ": " + what), path_(std::move(path)) {}
   /// The file at fault.
   const std::string& path() const noexcept { return path_; }
 

@@ -37,18 +37,18 @@ std::vector<CorpusEntry> parse_question_corpus(const std::string& json, const st
 
 /// One question the parser got wrong.
 struct CorpusMiss {
-  std::size_t index = 0;     ///< entry index in the corpus
+  std::size_t index = 0;  ///< entry index in the corpus
   std::string question;
-  std::string what;          ///< "false negative: …", "descriptor …", "tense …"
+  std::string what;  ///< "false negative: …", "descriptor …", "tense …"
 };
 
 /// The paper's metrics over a corpus ("positive" = a valid information-checking question).
 struct CorpusEvaluation {
   std::size_t questions = 0;
   std::size_t true_positives = 0, true_negatives = 0, false_positives = 0, false_negatives = 0;
-  std::size_t descriptor_correct = 0;  ///< top-1 z in `expect`, among the true positives
+  std::size_t descriptor_correct = 0;                 ///< top-1 z in `expect`, among the true positives
   std::size_t tense_labelled = 0, tense_correct = 0;  ///< among the true positives with a tense label
-  double seconds = 0.0;                ///< wall time spent in parse()
+  double seconds = 0.0;                               ///< wall time spent in parse()
   std::vector<CorpusMiss> misses;
 
   double accuracy() const noexcept;             ///< (TP + TN) / questions

@@ -35,9 +35,9 @@ enum class Verdict {
 
 /// One descriptor z = (l, t) with its probability P(z | q).
 struct ScoredDescriptor {
-  std::string location;  ///< location symbol l of D
-  std::string target;    ///< target symbol t of D, `person` for people, `any` when none is named
-  double score = 0.0;    ///< P(z | q), the descriptors of one result sum to 1
+  std::string location;     ///< location symbol l of D
+  std::string target;       ///< target symbol t of D, `person` for people, `any` when none is named
+  double score = 0.0;       ///< P(z | q), the descriptors of one result sum to 1
   double similarity = 0.0;  ///< the unnormalised template score d(L, A(l)) + d(G, B(t)), in [0, 2]
   /// The world-model descriptor consumed by the information field and the scorer.
   world::Descriptor descriptor() const { return world::Descriptor{location, target}; }
@@ -45,15 +45,15 @@ struct ScoredDescriptor {
 
 /// The outcome of QuestionParser::parse.
 struct ParseResult {
-  bool valid = false;           ///< true iff verdict == Verdict::Valid
+  bool valid = false;  ///< true iff verdict == Verdict::Valid
   Verdict verdict = Verdict::Empty;
-  std::string reason;           ///< human-readable reason (empty when valid)
+  std::string reason;  ///< human-readable reason (empty when valid)
   Tense tense = Tense::Present;
   std::vector<ScoredDescriptor> descriptors;  ///< best first; for SeveralLocations one per location
-  std::vector<Token> tokens;    ///< tokens with their part-of-speech tags
-  std::string tree;             ///< phrase-structure parse, Penn bracket notation
-  std::string relation;         ///< name of the relation template that fired (e.g. `existential`)
-  std::string normalized;       ///< the normalised text (NFC, case-folded)
+  std::vector<Token> tokens;                  ///< tokens with their part-of-speech tags
+  std::string tree;                           ///< phrase-structure parse, Penn bracket notation
+  std::string relation;                       ///< name of the relation template that fired (e.g. `existential`)
+  std::string normalized;                     ///< the normalised text (NFC, case-folded)
   /// Past-tense questions are answered from recorded data.
   bool retrospective() const noexcept { return tense == Tense::Past; }
 };

@@ -12,9 +12,9 @@ namespace qaview::language {
 
 /// A question after normalisation.
 struct NormalizedText {
-  std::string text;           ///< NFC, case-folded (Unicode full folding), UTF-8; controls replaced by spaces
-  std::size_t replaced = 0;   ///< invalid UTF-8 sequences replaced by U+FFFD
-  std::size_t controls = 0;   ///< control characters replaced by a space
+  std::string text;          ///< NFC, case-folded (Unicode full folding), UTF-8; controls replaced by spaces
+  std::size_t replaced = 0;  ///< invalid UTF-8 sequences replaced by U+FFFD
+  std::size_t controls = 0;  ///< control characters replaced by a space
 };
 
 /// Normalises raw bytes: invalid UTF-8 sequences become U+FFFD (counted), control characters
@@ -35,10 +35,10 @@ enum class TokenKind {
 
 /// One token of a question.
 struct Token {
-  std::string text;        ///< normalised (NFC, case-folded) surface form
-  std::string key;         ///< matching key (see matching_key)
+  std::string text;  ///< normalised (NFC, case-folded) surface form
+  std::string key;   ///< matching key (see matching_key)
   TokenKind kind = TokenKind::Word;
-  std::string tag;         ///< part-of-speech tag (Penn Treebank names), filled by the parser
+  std::string tag;  ///< part-of-speech tag (Penn Treebank names), filled by the parser
 };
 
 /// Splits normalised text into tokens. A possessive or contracted "'s" / "s'" becomes its own

@@ -85,7 +85,9 @@ void draw_text(Image& image, int x, int y, std::string_view text, Rgb colour, in
 /// Width in pixels of draw_text()'s rendering of `text` (4 · scale per glyph, less the last gap).
 int text_width(std::string_view text, int scale = 1) noexcept;
 /// Height in pixels of draw_text()'s rendering (5 · scale).
-inline int text_height(int scale = 1) noexcept { return 5 * scale; }
+inline int text_height(int scale = 1) noexcept {
+  return 5 * scale;
+}
 
 /// The i-th colour of a fixed palette of well-separated, saturated colours (cycles after 12).
 Rgb palette(std::size_t i) noexcept;
@@ -99,18 +101,18 @@ Rgb darker(Rgb c, double factor) noexcept;
 
 /// What draw_semantics() draws, and how.
 struct SemanticStyle {
-  double location_alpha = 0.35;     ///< tint opacity of location areas, [0, 1]
-  int outline_thickness = 1;        ///< location outlines, pixels
-  int structure_thickness = 3;      ///< windows and doors, pixels
-  double target_radius_px = 3.0;    ///< target Gaussian centres, pixels
+  double location_alpha = 0.35;   ///< tint opacity of location areas, [0, 1]
+  int outline_thickness = 1;      ///< location outlines, pixels
+  int structure_thickness = 3;    ///< windows and doors, pixels
+  double target_radius_px = 3.0;  ///< target Gaussian centres, pixels
   bool locations = true, structures = true, targets = true;
-  bool labels = true;               ///< location ids at their centres, where they fit
-  int label_scale = 1;              ///< glyph scale of the labels (1 = 3 × 5 pixels)
-  Rgb wall{90, 90, 110};            ///< `wall` structures (thin)
-  Rgb window{0, 190, 255};          ///< `window` structures
-  Rgb door_open{0, 170, 0};         ///< `door` structures, state open
-  Rgb door_closed{220, 0, 0};       ///< `door` structures, state closed
-  Rgb furniture{150, 100, 50};      ///< furniture outlines
+  bool labels = true;           ///< location ids at their centres, where they fit
+  int label_scale = 1;          ///< glyph scale of the labels (1 = 3 × 5 pixels)
+  Rgb wall{90, 90, 110};        ///< `wall` structures (thin)
+  Rgb window{0, 190, 255};      ///< `window` structures
+  Rgb door_open{0, 170, 0};     ///< `door` structures, state open
+  Rgb door_closed{220, 0, 0};   ///< `door` structures, state closed
+  Rgb furniture{150, 100, 50};  ///< furniture outlines
 };
 
 /// Draws a semantic map over a rendered map: location areas tinted with their category colour and

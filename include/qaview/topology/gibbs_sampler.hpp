@@ -15,12 +15,12 @@
 /// changes, and the log-posterior is updated by the local change. A candidate with another place
 /// within the radius has P(N_i = 1) = 0 and draws nothing, so its visit is a no-op: a bit set of
 /// the other ("active") candidates, kept with the counts, lets a sweep visit only those, in the
-/// same order, for the same chain. A sweep costs O(candidates / 64 + active + changes × radius²). Sweeps use several threads through a colouring: the
-/// map is cut into square tiles of side ≥ 2 × radius coloured in a 2 × 2 checkerboard; tiles of one
-/// colour are farther apart than the radius (their cells are conditionally independent and their
-/// count updates do not overlap), so they are updated in parallel and the chain is still an exact
-/// systematic-scan Gibbs sampler. Each tile draws from its own std::mt19937_64 stream derived from
-/// the seed, so the result depends on the seed only, not on the number of threads.
+/// same order, for the same chain. A sweep costs O(candidates / 64 + active + changes × radius²). Sweeps use several
+/// threads through a colouring: the map is cut into square tiles of side ≥ 2 × radius coloured in a 2 × 2 checkerboard;
+/// tiles of one colour are farther apart than the radius (their cells are conditionally independent and their count
+/// updates do not overlap), so they are updated in parallel and the chain is still an exact systematic-scan Gibbs
+/// sampler. Each tile draws from its own std::mt19937_64 stream derived from the seed, so the result depends on the
+/// seed only, not on the number of threads.
 
 #include <cstdint>
 #include <filesystem>
@@ -38,8 +38,8 @@ namespace qaview::topology {
 
 /// Options of the place sampler. Defaults are the paper's / original system's values.
 struct GibbsOptions {
-  PotentialOptions potentials;  ///< φO, φV, φC parameters
-  SkeletonOptions skeleton;     ///< Voronoi skeleton for φC
+  PotentialOptions potentials;          ///< φO, φV, φC parameters
+  SkeletonOptions skeleton;             ///< Voronoi skeleton for φC
   double neighbourhood_radius_m = 1.0;  ///< φR: minimum distance between places, metres, > 0
   double empty_potential = 0.01;        ///< φ0 = φ(N_i = 0), > 0 (the original's scoring constant)
   int sweeps = 100;                     ///< Gibbs sweeps over the candidate cells, > 0
@@ -69,9 +69,9 @@ struct SampleResult {
   std::vector<std::size_t> places;
   /// Log-posterior of the best sample relative to the empty map: Σ_places log(φG_i / φ0).
   double log_posterior = 0;
-  int best_sweep = -1;                     ///< sweep (0-based) that produced the best sample
-  std::vector<double> log_posterior_trace; ///< log-posterior after each sweep
-  std::size_t candidate_cells = 0;         ///< cells swept (φG > 0 and in the seed's free space)
+  int best_sweep = -1;                      ///< sweep (0-based) that produced the best sample
+  std::vector<double> log_posterior_trace;  ///< log-posterior after each sweep
+  std::size_t candidate_cells = 0;          ///< cells swept (φG > 0 and in the seed's free space)
 };
 
 /// The cells that may hold a place: φG > 0 and inside the free-space component (4-connected free
@@ -90,6 +90,7 @@ SampleResult sample_places(const PotentialMaps& potentials, const std::vector<st
 
 /// Log-posterior of a set of place cells relative to the empty map, computed from scratch:
 /// Σ log(φG_i / φ0), or -inf when two places are closer than the radius or a place has φG = 0.
-double log_posterior(const PotentialMaps& potentials, const std::vector<std::size_t>& places, const GibbsOptions& options);
+double log_posterior(const PotentialMaps& potentials, const std::vector<std::size_t>& places,
+                     const GibbsOptions& options);
 
 }  // namespace qaview::topology

@@ -12,10 +12,10 @@ namespace qaview::topology {
 
 /// A camera pose candidate: a place and a yaw. Map frame, metres and radians.
 struct Viewpoint {
-  int id = 0;          ///< unique within the map
-  int place_id = 0;    ///< the place it belongs to
-  double x = 0, y = 0; ///< map-frame position of the robot, metres
-  double theta = 0;    ///< yaw, radians, counter-clockwise from +x
+  int id = 0;           ///< unique within the map
+  int place_id = 0;     ///< the place it belongs to
+  double x = 0, y = 0;  ///< map-frame position of the robot, metres
+  double theta = 0;     ///< yaw, radians, counter-clockwise from +x
 };
 
 /// A place: a position with its viewpoints.

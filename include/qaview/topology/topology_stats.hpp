@@ -30,17 +30,18 @@ struct TopologyStats {
   std::size_t coverable_cells = 0;
   /// Of those, the cells whose centre is within coverage_radius_m of a place.
   std::size_t covered_cells = 0;
-  double coverage = 0;                    ///< covered_cells / coverable_cells (0 when none)
-  std::size_t clearance_violations = 0;   ///< places outside the map, on a non-free cell, or with d_O < r
-  std::size_t spacing_violations = 0;     ///< places with another place closer than min_spacing_m
-  std::size_t violating_places = 0;       ///< places violating either
-  double violation_fraction = 0;          ///< violating_places / places (0 without places)
+  double coverage = 0;                   ///< covered_cells / coverable_cells (0 when none)
+  std::size_t clearance_violations = 0;  ///< places outside the map, on a non-free cell, or with d_O < r
+  std::size_t spacing_violations = 0;    ///< places with another place closer than min_spacing_m
+  std::size_t violating_places = 0;      ///< places violating either
+  double violation_fraction = 0;         ///< violating_places / places (0 without places)
 };
 
 /// Computes the statistics of `topomap` on `map` (a place's d_O is that of the cell containing
 /// it; distances between places are exact). Throws InvalidArgument naming the field of invalid
 /// options.
-TopologyStats compute_stats(const TopologicalMap& topomap, const world::OccupancyMap& map, const StatsOptions& options = {});
+TopologyStats compute_stats(const TopologicalMap& topomap, const world::OccupancyMap& map,
+                            const StatsOptions& options = {});
 
 /// The statistics as human-readable lines ("places: 337", ...).
 std::string format_stats(const TopologyStats& stats);

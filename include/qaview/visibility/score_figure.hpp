@@ -23,9 +23,9 @@ world::OccupancyMap project_octree(const octomap::OcTree& tree, double min_z_m =
 
 /// Options of render_score_figure().
 struct ScoreFigureOptions {
-  int scale = 0;                 ///< pixels per map cell, 0 = automatic (longest side about 1600 px)
-  double arrow_length_m = 0.45;  ///< viewpoint arrows, metres
-  double fov_length_m = 4.0;     ///< length of the best viewpoint's field-of-view lines, metres
+  int scale = 0;                    ///< pixels per map cell, 0 = automatic (longest side about 1600 px)
+  double arrow_length_m = 0.45;     ///< viewpoint arrows, metres
+  double fov_length_m = 4.0;        ///< length of the best viewpoint's field-of-view lines, metres
   render::Rgb region{220, 0, 220};  ///< region outline
   render::Rgb fov{230, 0, 0};       ///< field-of-view lines
   bool crop = true;                 ///< crop to the viewpoints and the region ...

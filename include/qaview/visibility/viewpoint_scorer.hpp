@@ -72,27 +72,27 @@ struct ScoreStats {
   std::size_t viewpoints_cast = 0;  ///< viewpoints whose rays were cast in this call
   std::size_t viewpoints_pruned = 0;
   std::size_t rays_cast = 0;
-  bool used_index = false;          ///< answered from the visibility index by sparse sums
-  double seconds = 0;               ///< wall time of the call
-  double cast_seconds = 0;          ///< of which ray casting (wall time of the parallel part)
+  bool used_index = false;  ///< answered from the visibility index by sparse sums
+  double seconds = 0;       ///< wall time of the call
+  double cast_seconds = 0;  ///< of which ray casting (wall time of the parallel part)
 };
 
 /// The answer for one descriptor.
 struct ScoreResult {
   ScoreStatus status = ScoreStatus::Ok;
-  std::string message;                  ///< human-readable explanation of the status
-  std::vector<ViewpointScore> ranked;   ///< every viewpoint, best first (ties: lower id first)
-  std::vector<PlaceScore> places;       ///< best place first
-  std::optional<ViewpointScore> best;   ///< v*, absent when every score is 0
+  std::string message;                 ///< human-readable explanation of the status
+  std::vector<ViewpointScore> ranked;  ///< every viewpoint, best first (ties: lower id first)
+  std::vector<PlaceScore> places;      ///< best place first
+  std::optional<ViewpointScore> best;  ///< v*, absent when every score is 0
   ScoreStats stats;
 };
 
 /// Size and cost of the visibility index.
 struct VisibilityIndexStats {
   std::size_t viewpoints = 0;
-  std::size_t entries = 0;        ///< Σ over viewpoints of the distinct visible voxels
-  std::size_t voxels = 0;         ///< voxels with an id: visible from some viewpoint at build time or since
-  std::size_t memory_bytes = 0;   ///< lists, ray counts and key table
+  std::size_t entries = 0;       ///< Σ over viewpoints of the distinct visible voxels
+  std::size_t voxels = 0;        ///< voxels with an id: visible from some viewpoint at build time or since
+  std::size_t memory_bytes = 0;  ///< lists, ray counts and key table
   std::size_t rays_cast = 0;
   double build_seconds = 0;
 };
@@ -101,9 +101,9 @@ struct VisibilityIndexStats {
 struct IndexUpdateStats {
   std::size_t viewpoints_recast = 0;  ///< viewpoints whose view can reach the changed box
   std::size_t rays_cast = 0;          ///< rays cast (with Embree: each selected ray twice, before and after)
-  double caster_seconds = 0;  ///< re-meshing + BVH rebuild
-  double cast_seconds = 0;    ///< re-casting the affected viewpoints
-  double seconds = 0;         ///< total
+  double caster_seconds = 0;          ///< re-meshing + BVH rebuild
+  double cast_seconds = 0;            ///< re-casting the affected viewpoints
+  double seconds = 0;                 ///< total
 };
 
 /// Scores candidate viewpoints against information fields on one voxel map.

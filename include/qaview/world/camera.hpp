@@ -8,14 +8,14 @@ namespace qaview::world {
 
 /// The robot's camera model used to score viewpoints.
 struct CameraParameters {
-  double height_m = 1.31;           ///< camera centre above the floor, metres
-  double hfov_deg = 97.0;           ///< horizontal field of view, degrees, in (0, 180)
-  double vfov_deg = 79.0;           ///< vertical field of view, degrees, in (0, 180)
-  int rays_h = 100;                 ///< rays across the horizontal field of view, >= 1
-  int rays_v = 100;                 ///< rays across the vertical field of view, >= 1
-  double max_range_m = 15.0;        ///< maximum ray length, metres, > 0
-  double pitch_deg = 0.0;           ///< camera pitch, degrees (positive looks up)
-  int yaws = 12;                    ///< viewpoints per place (yaw every 360°/yaws), >= 1
+  double height_m = 1.31;     ///< camera centre above the floor, metres
+  double hfov_deg = 97.0;     ///< horizontal field of view, degrees, in (0, 180)
+  double vfov_deg = 79.0;     ///< vertical field of view, degrees, in (0, 180)
+  int rays_h = 100;           ///< rays across the horizontal field of view, >= 1
+  int rays_v = 100;           ///< rays across the vertical field of view, >= 1
+  double max_range_m = 15.0;  ///< maximum ray length, metres, > 0
+  double pitch_deg = 0.0;     ///< camera pitch, degrees (positive looks up)
+  int yaws = 12;              ///< viewpoints per place (yaw every 360°/yaws), >= 1
 
   /// Empty when valid, else the reason naming the field (e.g. "hfov_deg: must be in (0, 180)").
   std::string validate() const;

@@ -31,8 +31,8 @@ using LineString = std::vector<Eigen::Vector2d>;
 
 /// An axis-aligned box in map-frame metres; empty when min > max on an axis.
 struct BoundingBox {
-  Eigen::Vector2d min{1.0, 1.0};   ///< lower-left corner
-  Eigen::Vector2d max{-1.0, -1.0}; ///< upper-right corner
+  Eigen::Vector2d min{1.0, 1.0};    ///< lower-left corner
+  Eigen::Vector2d max{-1.0, -1.0};  ///< upper-right corner
   /// True when the box holds no point.
   bool empty() const noexcept { return min.x() > max.x() || min.y() > max.y(); }
   /// Grows the box to include `p`.

@@ -26,9 +26,9 @@
 /// Consistency rules (checked by every way in: CSV import, from_contents, write, open):
 /// symbols are non-empty without white space or control characters and unique (exactly);
 /// names and aliases are non-empty, without control characters or leading/trailing white space,
-/// and (being list items in the CSV files) without `;`; location names are unique over all locations, target names over all targets, person
-/// names over all people, aliases within one person (all compared ignoring ASCII case); an
-/// office is the symbol of a location. Two people may share an alias (e.g. "Mike").
+/// and (being list items in the CSV files) without `;`; location names are unique over all locations, target names over
+/// all targets, person names over all people, aliases within one person (all compared ignoring ASCII case); an office
+/// is the symbol of a location. Two people may share an alias (e.g. "Mike").
 
 #include <filesystem>
 #include <memory>
@@ -53,7 +53,7 @@ struct LocationEntry {
 
 /// A target symbol and its names and synonyms.
 struct TargetEntry {
-  std::string symbol;              ///< e.g. `food`
+  std::string symbol;  ///< e.g. `food`
   TargetKind kind = TargetKind::Object;
   std::vector<std::string> names;  ///< e.g. {"food", "snacks", "pizza"}
 
@@ -62,9 +62,9 @@ struct TargetEntry {
 
 /// A person with aliases and assignments to locations.
 struct Person {
-  std::string name;                  ///< full name, e.g. "Mike Chung"
-  std::vector<std::string> aliases;  ///< e.g. {"Mike", "Michael"}
-  std::optional<std::string> office; ///< location symbol of the `office` assignment, if any
+  std::string name;                   ///< full name, e.g. "Mike Chung"
+  std::vector<std::string> aliases;   ///< e.g. {"Mike", "Michael"}
+  std::optional<std::string> office;  ///< location symbol of the `office` assignment, if any
 
   bool operator==(const Person&) const = default;
 };

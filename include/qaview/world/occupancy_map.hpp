@@ -92,7 +92,7 @@ struct MapLoadOptions {
 /// 0..100 in `scale` and `raw` mode (with MapServerFlavor::Ros1, `raw` gives the byte 0..255
 /// wrapped into int8, so 128..255 read as negative, i.e. unknown).
 class OccupancyMap {
- public:
+public:
   OccupancyMap() = default;
   /// A map of the given geometry with every cell set to `fill`.
   explicit OccupancyMap(MapGeometry geometry, std::int8_t fill = kUnknownValue);
@@ -118,7 +118,7 @@ class OccupancyMap {
   const MapMetadata& metadata() const noexcept { return metadata_; }
   void set_metadata(MapMetadata m) { metadata_ = std::move(m); }
 
- private:
+private:
   MapGeometry geometry_;
   MapMetadata metadata_;
   std::vector<std::int8_t> values_;

@@ -37,7 +37,6 @@ std::vector<Eigen::Vector2i> cells_inside(const MapGeometry& grid, const MultiPo
 ///   cell holding its vertex mean.
 /// `target == "any"` gives the uniform distribution over all cells. Throws InvalidArgument when
 /// the target has no prior, all its mass falls outside the map, or the grid is invalid.
-std::vector<double> target_distribution(const MapGeometry& grid, const SemanticMap& semantics,
-                                        std::string_view target);
+std::vector<double> target_distribution(const MapGeometry& grid, const SemanticMap& semantics, std::string_view target);
 
 }  // namespace qaview::world

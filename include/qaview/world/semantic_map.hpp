@@ -40,8 +40,8 @@ struct Location {
 
 /// Where a target symbol (person, food, stapler, ...) is likely to be.
 struct TargetPrior {
-  std::string target;  ///< target symbol t
-  double weight = 1.0; ///< relative weight among the priors of the same target, > 0
+  std::string target;   ///< target symbol t
+  double weight = 1.0;  ///< relative weight among the priors of the same target, > 0
   /// Either a 2D Gaussian (point + sigma_m) ...
   std::optional<Eigen::Vector2d> point;
   double sigma_m = 0.5;  ///< standard deviation in metres, > 0 (Gaussian form only)
@@ -56,12 +56,12 @@ enum class StructureKind { Wall, Window, Door, Furniture };
 /// A wall, window, door or piece of furniture.
 struct Structure {
   StructureKind kind = StructureKind::Wall;
-  std::string id;                      ///< feature id if any
-  std::string object_class;            ///< furniture class (`desk`, `table`, `whiteboard`, ...); may be empty
-  std::optional<double> height_m;      ///< explicit height; default from the prior's class table
-  bool open = true;                    ///< doors: `state` = open (true) or closed
-  std::optional<LineString> line;      ///< LineString geometry ...
-  std::optional<Polygon> polygon;      ///< ... or Polygon geometry
+  std::string id;                  ///< feature id if any
+  std::string object_class;        ///< furniture class (`desk`, `table`, `whiteboard`, ...); may be empty
+  std::optional<double> height_m;  ///< explicit height; default from the prior's class table
+  bool open = true;                ///< doors: `state` = open (true) or closed
+  std::optional<LineString> line;  ///< LineString geometry ...
+  std::optional<Polygon> polygon;  ///< ... or Polygon geometry
   friend bool operator==(const Structure&, const Structure&) = default;
 };
 

@@ -50,7 +50,7 @@ struct VoxelUpdate {
 
 /// The 3D occupancy map. Move-only; owns its octree.
 class VoxelMap {
- public:
+public:
   /// An empty map (everything unknown) with the given resolution in metres.
   explicit VoxelMap(double resolution = 0.05);
   /// Takes ownership of an existing octree.
@@ -117,7 +117,7 @@ class VoxelMap {
   const octomap::OcTree& octree() const noexcept { return *tree_; }
   octomap::OcTree& octree() noexcept { return *tree_; }
 
- private:
+private:
   std::unique_ptr<octomap::OcTree> tree_;
 };
 

@@ -38,6 +38,8 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   }
 }
 
-YAML::Node load_yaml_file(const std::filesystem::path& path) { return parse_yaml(read_text_file(path), path.string()); }
+YAML::Node load_yaml_file(const std::filesystem::path& path) {
+  return parse_yaml(read_text_file(path), path.string());
+}
 
 }  // namespace qaview::detail

@@ -27,7 +27,9 @@ std::u32string decode_utf8(std::string_view s) {
 
 namespace {
 
-std::u32string decode(const std::string& s) { return decode_utf8(s); }
+std::u32string decode(const std::string& s) {
+  return decode_utf8(s);
+}
 
 bool has_digit(const std::string& s) {
   return std::any_of(s.begin(), s.end(), [](unsigned char c) { return c >= '0' && c <= '9'; });
@@ -234,7 +236,8 @@ double phrase_similarity(const Name& phrase, const Name& name, double beta, Simi
   // One word against one word: the token similarity says it all (and knows about short words).
   if (!phrase.any_digit && !name.any_digit && (phrase.tokens.size() > 1 || name.tokens.size() > 1))
     whole = whole_sim(phrase.joined32, name.joined32);
-  else if (phrase.joined32 == name.joined32) whole = 1.0;
+  else if (phrase.joined32 == name.joined32)
+    whole = 1.0;
   if (whole >= 1.0) return 1.0;
   // Soft precision over phrase tokens, soft recall over name tokens, IDF-weighted.
   double p_num = 0.0, p_den = 0.0, r_num = 0.0, r_den = 0.0;

@@ -20,7 +20,7 @@ struct Name {
   std::vector<bool> digits;            // token contains a digit (must match exactly)
   std::vector<double> weights;         // token weights (filled by TokenWeights::apply)
   std::u32string joined32;
-  std::vector<int> ids;                // ids in a Vocabulary (names of D), -1 for others
+  std::vector<int> ids;  // ids in a Vocabulary (names of D), -1 for others
   bool any_digit = false;
 };
 

@@ -9,30 +9,30 @@ namespace qaview::language::detail {
 
 /// Word classes of the question grammar (mapped to Penn Treebank tags for output).
 enum class Cls {
-  Unknown,   // content word: noun by default
-  Det,       // the, a, any, some, many
-  PossPron,  // his, her, their, my, your, our, its
-  Pron,      // i, you, he, she, it, we, they, me, him, them, us
+  Unknown,     // content word: noun by default
+  Det,         // the, a, any, some, many
+  PossPron,    // his, her, their, my, your, our, its
+  Pron,        // i, you, he, she, it, we, they, me, him, them, us
   PersonPron,  // anyone, someone, somebody, people ...
   ThingPron,   // anything, something
-  Be,        // is, are, was, were, am, be, isn't ...
-  Do,        // do, does, did
-  Have,      // has, have, had
-  Modal,     // can, could, would, will ...
-  There,     // existential there (resolved in context)
-  Wh,        // where, who, what, how, when, why, which
-  LocPrep,   // in, at, inside, on, within, into, near, by
-  Prep,      // of, for, from, with, about, to, than
-  Comp,      // if, whether
-  Conj,      // and, or
-  FrameVerb, // check, see, look, tell, know ... (introduce an embedded check)
-  Verb,      // other verbs: come, use, work, sit ...
-  Particle,  // here, around, present, back, available? (default-location particles)
-  Adverb,    // please, now, currently, still, also, just ...
-  Intj,      // hi, hello, hey, ok, thanks, um
-  Neg,       // not, n't
-  Being,     // being, been (auxiliary participles)
-  Number     // digits
+  Be,          // is, are, was, were, am, be, isn't ...
+  Do,          // do, does, did
+  Have,        // has, have, had
+  Modal,       // can, could, would, will ...
+  There,       // existential there (resolved in context)
+  Wh,          // where, who, what, how, when, why, which
+  LocPrep,     // in, at, inside, on, within, into, near, by
+  Prep,        // of, for, from, with, about, to, than
+  Comp,        // if, whether
+  Conj,        // and, or
+  FrameVerb,   // check, see, look, tell, know ... (introduce an embedded check)
+  Verb,        // other verbs: come, use, work, sit ...
+  Particle,    // here, around, present, back, available? (default-location particles)
+  Adverb,      // please, now, currently, still, also, just ...
+  Intj,        // hi, hello, hey, ok, thanks, um
+  Neg,         // not, n't
+  Being,       // being, been (auxiliary participles)
+  Number       // digits
 };
 
 struct LexEntry {
@@ -42,6 +42,7 @@ struct LexEntry {
 };
 
 /// The closed-class lexicon (alphabetical order not required).
+// clang-format off
 inline constexpr LexEntry kLexicon[] = {
     {"the", Cls::Det}, {"a", Cls::Det}, {"an", Cls::Det}, {"any", Cls::Det}, {"some", Cls::Det},
     {"this", Cls::Det}, {"that", Cls::Det}, {"these", Cls::Det}, {"those", Cls::Det}, {"many", Cls::Det},
@@ -123,40 +124,43 @@ inline constexpr LexEntry kLexicon[] = {
     {"not", Cls::Neg}, {"n't", Cls::Neg},
     {"being", Cls::Being}, {"been", Cls::Being, true},
 };
+// clang-format on
 
 /// Heads of time phrases: a "locative" PP over one of these is temporal ("at the moment").
 inline constexpr std::string_view kTimeWords[] = {
-    "moment", "minute", "minutes", "now", "today", "morning", "afternoon", "evening", "night", "week",
-    "weekend", "monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday", "hour",
-    "hours", "time", "noon", "o'clock", "pm", "while", "tomorrow", "yesterday", "day", "second"};
+    "moment",  "minute", "minutes", "now",       "today",    "morning",  "afternoon", "evening", "night", "week",
+    "weekend", "monday", "tuesday", "wednesday", "thursday", "friday",   "saturday",  "sunday",  "hour",  "hours",
+    "time",    "noon",   "o'clock", "pm",        "while",    "tomorrow", "yesterday", "day",     "second"};
 
 /// Words that name the whole building rather than a location in it.
-inline constexpr std::string_view kBuildingWords[] = {"building", "floor", "premises", "campus", "department",
-                                                      "house", "place", "anywhere", "somewhere", "everywhere"};
+inline constexpr std::string_view kBuildingWords[] = {"building", "floor", "premises", "campus",    "department",
+                                                      "house",    "place", "anywhere", "somewhere", "everywhere"};
 
 /// Generic heads that mean "this person's place" when a person is mentioned ("in the office").
-inline constexpr std::string_view kOfficeHeads[] = {"office", "desk", "cubicle", "room", "workplace", "workspace",
-                                                    "place"};
+inline constexpr std::string_view kOfficeHeads[] = {"office",    "desk",      "cubicle", "room",
+                                                    "workplace", "workspace", "place"};
 
 /// Title words dropped from person names ("Dr. Chung").
-inline constexpr std::string_view kTitles[] = {"dr", "dr.", "prof", "prof.", "professor", "mr", "mr.", "mrs",
-                                               "mrs.", "ms", "ms.", "miss", "sir", "madam"};
+inline constexpr std::string_view kTitles[] = {"dr",  "dr.",  "prof", "prof.", "professor", "mr",  "mr.",
+                                               "mrs", "mrs.", "ms",   "ms.",   "miss",      "sir", "madam"};
 
 /// English synonyms of state phrases, tried when a state phrase matches no name in D
 /// ("being used" → "in use"). Pairs (phrase, synonym).
 inline constexpr std::pair<std::string_view, std::string_view> kStateSynonyms[] = {
-    {"being used", "in use"}, {"used", "in use"}, {"in use", "occupied"}, {"being used", "occupied"},
-    {"busy", "occupied"}, {"taken", "occupied"}, {"occupied", "in use"}, {"occupied", "busy"},
-    {"crowded", "occupied"}, {"full", "occupied"}, {"vacant", "empty"}, {"free", "empty"},
-    {"available", "free"}, {"available", "empty"}, {"unoccupied", "empty"}, {"empty", "free"},
-    {"deserted", "empty"}, {"unlocked", "open"}, {"opened", "open"}, {"shut", "closed"}, {"locked", "closed"},
-    {"closed", "shut"}, {"lit", "lights on"}, {"illuminated", "lights on"}, {"dark", "lights off"}};
+    {"being used", "in use"}, {"used", "in use"},     {"in use", "occupied"},  {"being used", "occupied"},
+    {"busy", "occupied"},     {"taken", "occupied"},  {"occupied", "in use"},  {"occupied", "busy"},
+    {"crowded", "occupied"},  {"full", "occupied"},   {"vacant", "empty"},     {"free", "empty"},
+    {"available", "free"},    {"available", "empty"}, {"unoccupied", "empty"}, {"empty", "free"},
+    {"deserted", "empty"},    {"unlocked", "open"},   {"opened", "open"},      {"shut", "closed"},
+    {"locked", "closed"},     {"closed", "shut"},     {"lit", "lights on"},    {"illuminated", "lights on"},
+    {"dark", "lights off"}};
 
 /// Preferred corrections of a misspelt closed-class word, most common first.
 inline constexpr std::string_view kCorrectable[] = {
-    "the", "there", "is", "are", "was", "were", "anyone", "anybody", "someone", "somebody", "people",
-    "his", "her", "their", "in", "at", "inside", "any", "some", "check", "could", "would", "please",
-    "whether", "where", "what", "who", "does", "have", "has", "been", "being", "can", "you", "see",
-    "look", "tell", "know", "office", "and", "into", "currently", "right", "now", "if"};
+    "the",      "there",  "is",     "are",   "was",    "were",      "anyone", "anybody", "someone",
+    "somebody", "people", "his",    "her",   "their",  "in",        "at",     "inside",  "any",
+    "some",     "check",  "could",  "would", "please", "whether",   "where",  "what",    "who",
+    "does",     "have",   "has",    "been",  "being",  "can",       "you",    "see",     "look",
+    "tell",     "know",   "office", "and",   "into",   "currently", "right",  "now",     "if"};
 
 }  // namespace qaview::language::detail

@@ -41,8 +41,10 @@ std::vector<T> make_buffer(std::size_t n, const T& value = T{}) {
 /// Replaces the contents of `v` with `n` copies of `value` (huge-page advised, see make_buffer).
 template <class T>
 void assign_buffer(std::vector<T>& v, std::size_t n, const T& value = T{}) {
-  if (v.capacity() < n) v = make_buffer(n, value);
-  else v.assign(n, value);
+  if (v.capacity() < n)
+    v = make_buffer(n, value);
+  else
+    v.assign(n, value);
 }
 
 }  // namespace qaview::topology::detail

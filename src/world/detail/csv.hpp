@@ -21,8 +21,8 @@ namespace qaview::world::detail {
 
 /// One field and where it starts in the file.
 struct CsvField {
-  std::string value;     ///< unescaped text
-  std::size_t line = 0;  ///< 1-based line of its first character (of its opening quote if quoted)
+  std::string value;       ///< unescaped text
+  std::size_t line = 0;    ///< 1-based line of its first character (of its opening quote if quoted)
   std::size_t column = 0;  ///< 1-based column (in UTF-8 code points, BOM not counted)
 };
 

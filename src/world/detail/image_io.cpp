@@ -33,7 +33,7 @@ bool is_pnm_space(std::uint8_t c) noexcept {
 
 /// Cursor over PGM text: skips whitespace and '#' comments, reads unsigned decimals.
 class PgmCursor {
- public:
+public:
   PgmCursor(std::span<const std::uint8_t> bytes, std::size_t pos) : bytes_(bytes), pos_(pos) {}
 
   /// Skips whitespace and comments; false at the end of the data.
@@ -72,7 +72,7 @@ class PgmCursor {
 
   std::size_t pos() const noexcept { return pos_; }
 
- private:
+private:
   std::span<const std::uint8_t> bytes_;
   std::size_t pos_;
 };
@@ -202,7 +202,7 @@ void png_on_warning(png_structp, png_const_charp) {}  // the library never print
 
 /// Owns the libpng read structures.
 class PngReader {
- public:
+public:
   explicit PngReader(std::span<const std::uint8_t> bytes) {
     source_.data = bytes.data();
     source_.size = bytes.size();
@@ -221,7 +221,7 @@ class PngReader {
   PngSource* source() noexcept { return &source_; }
   const char* error() const noexcept { return error_.text; }
 
- private:
+private:
   PngSource source_;
   PngErrorText error_;
   png_structp png_ = nullptr;

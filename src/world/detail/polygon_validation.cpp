@@ -52,7 +52,8 @@ std::optional<std::pair<std::size_t, std::size_t>> first_contact(const std::vect
     std::erase_if(active, [&](const Edge* a) { return a->xmax < e.xmin; });
     for (const Edge* a : active) {
       if (a->ring == e.ring || a->ymax < e.ymin || e.ymax < a->ymin) continue;
-      if (CGAL::do_intersect(a->segment, e.segment)) return std::make_pair(std::min(a->ring, e.ring), std::max(a->ring, e.ring));
+      if (CGAL::do_intersect(a->segment, e.segment))
+        return std::make_pair(std::min(a->ring, e.ring), std::max(a->ring, e.ring));
     }
     active.push_back(&e);
   }
@@ -71,7 +72,9 @@ bool inside_polygon(const Polygon& polygon, const Eigen::Vector2d& p) {
   return std::none_of(polygon.holes.begin(), polygon.holes.end(), [&](const Ring& h) { return inside_ring(h, p); });
 }
 
-std::string ring_name(std::size_t ring) { return ring == 0 ? "the outer ring" : "hole " + std::to_string(ring - 1); }
+std::string ring_name(std::size_t ring) {
+  return ring == 0 ? "the outer ring" : "hole " + std::to_string(ring - 1);
+}
 
 std::string checked(const auto& check) {
   try {
@@ -88,9 +91,8 @@ std::string ring_problem(const Ring& ring) {
     if (ring.size() < 3) return "a ring needs at least 3 distinct vertices (got " + std::to_string(ring.size()) + ")";
     const std::vector<Point> points = to_cgal(ring);
     if (CGAL::is_simple_2(points.begin(), points.end(), Kernel())) return {};
-    const bool collinear = std::all_of(points.begin() + 2, points.end(), [&](const Point& p) {
-      return CGAL::collinear(points[0], points[1], p);
-    });
+    const bool collinear = std::all_of(points.begin() + 2, points.end(),
+                                       [&](const Point& p) { return CGAL::collinear(points[0], points[1], p); });
     if (collinear) return "the ring has zero area (all vertices collinear)";
     return "the ring is not simple (it self-intersects)";
   });
@@ -100,7 +102,8 @@ std::string polygon_problem(const Polygon& polygon) {
   return checked([&]() -> std::string {
     if (std::string why = ring_problem(polygon.outer); !why.empty()) return "outer ring: " + why;
     for (std::size_t h = 0; h < polygon.holes.size(); ++h) {
-      if (std::string why = ring_problem(polygon.holes[h]); !why.empty()) return "hole " + std::to_string(h) + ": " + why;
+      if (std::string why = ring_problem(polygon.holes[h]); !why.empty())
+        return "hole " + std::to_string(h) + ": " + why;
     }
     if (polygon.holes.empty()) return {};
     std::vector<const Ring*> rings{&polygon.outer};
@@ -110,7 +113,8 @@ std::string polygon_problem(const Polygon& polygon) {
              " (holes must lie strictly inside the outer ring and be disjoint)";
     }
     for (std::size_t h = 0; h < polygon.holes.size(); ++h) {
-      if (!inside_ring(polygon.outer, polygon.holes[h][0])) return "hole " + std::to_string(h) + " lies outside the outer ring";
+      if (!inside_ring(polygon.outer, polygon.holes[h][0]))
+        return "hole " + std::to_string(h) + " lies outside the outer ring";
       for (std::size_t k = 0; k < polygon.holes.size(); ++k) {
         if (k != h && inside_ring(polygon.holes[k], polygon.holes[h][0])) {
           return "hole " + std::to_string(h) + " lies inside hole " + std::to_string(k) + " (holes must not overlap)";
@@ -125,7 +129,8 @@ std::string multipolygon_problem(const MultiPolygon& polygons) {
   return checked([&]() -> std::string {
     if (polygons.empty()) return "a MultiPolygon needs at least one polygon";
     for (std::size_t i = 0; i < polygons.size(); ++i) {
-      if (std::string why = polygon_problem(polygons[i]); !why.empty()) return "polygon " + std::to_string(i) + ": " + why;
+      if (std::string why = polygon_problem(polygons[i]); !why.empty())
+        return "polygon " + std::to_string(i) + ": " + why;
     }
     if (polygons.size() == 1) return {};
     std::vector<const Ring*> rings;
