@@ -1,52 +1,30 @@
 #include "qaview/core/atomic_file.hpp"
 
 #include <fstream>
-#include <random>
 #include <string>
-#include <system_error>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/output_set.hpp"
 
 namespace qaview {
-namespace {
-
-std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
-  // Unique per call without global state: a random suffix from the OS entropy source.
-  std::random_device rd;
-  const auto suffix = std::to_string(rd()) + std::to_string(rd());
-  auto tmp = path;
-  tmp += ".tmp-" + suffix;
-  return tmp;
-}
-
-}  // namespace
 
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(const std::filesystem::path& tmp)>& write) {
-  const auto tmp = temporary_sibling(path);
-  try {
-    write(tmp);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError(path.string(), "cannot replace file: " + ec.message());
-  }
+  OutputSet outputs;
+  outputs.add(path, write);
+  outputs.commit();
+}
+
+void write_text_file(const std::filesystem::path& path, std::string_view contents) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw IoError(path.string(), "cannot open for writing");
+  out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  out.close();
+  if (!out) throw IoError(path.string(), "write failed");
 }
 
 void write_text_atomically(const std::filesystem::path& path, std::string_view contents) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw IoError(path.string(), "cannot open for writing");
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.close();
-    if (!out) throw IoError(path.string(), "write failed");
-  });
+  write_atomically(path, [&](const std::filesystem::path& tmp) { write_text_file(tmp, contents); });
 }
 
 }  // namespace qaview

@@ -16,6 +16,10 @@ namespace qaview {
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(const std::filesystem::path& tmp)>& write);
 
+/// Writes `contents` to `path` (not atomically: for a writer of write_atomically() or OutputSet,
+/// which give it a temporary path). Throws IoError naming `path` when it cannot be written.
+void write_text_file(const std::filesystem::path& path, std::string_view contents);
+
 /// Writes `contents` to `path` atomically (see write_atomically).
 void write_text_atomically(const std::filesystem::path& path, std::string_view contents);
 

@@ -1,0 +1,54 @@
+// The typed errors, the validation struct, and the small shared helpers of core.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "qaview/core/angles.hpp"
+#include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
+#include "qaview/core/validation.hpp"
+
+using namespace qaview;
+
+TEST_CASE("errors name the file, the place and the parameter") {
+  const FormatError f("map.yaml", "key 'resolution'", "must be > 0 (got -1)");
+  CHECK(std::string(f.what()) == "map.yaml: key 'resolution': must be > 0 (got -1)");
+  CHECK(f.path() == "map.yaml");
+  CHECK(f.where() == "key 'resolution'");
+  const IoError io("x.bt", "file not found");
+  CHECK(std::string(io.what()) == "x.bt: file not found");
+  CHECK(io.path() == "x.bt");
+  const InvalidArgument a("GibbsOptions::sweeps", "must be > 0");
+  CHECK(a.parameter() == "GibbsOptions::sweeps");
+  // Every one is a qaview::Error.
+  CHECK_THROWS_AS(throw Cancelled(), Error);
+  CHECK_THROWS_AS(throw f, Error);
+}
+
+TEST_CASE("Validation carries the field and the reason, throw_if_invalid names Owner::field") {
+  CHECK_NOTHROW(throw_if_invalid(std::nullopt, "Opts"));
+  const Validation v = invalid("sweeps", "must be > 0 (got 0)");
+  REQUIRE(v);
+  CHECK(v->message() == "sweeps: must be > 0 (got 0)");
+  const Validation n = nested("gibbs", v);
+  CHECK(n->field == "gibbs.sweeps");
+  CHECK_FALSE(nested("gibbs", std::nullopt));
+  try {
+    throw_if_invalid(n, "TopomapOptions");
+    FAIL("must throw");
+  } catch (const InvalidArgument& e) {
+    CHECK(e.parameter() == "TopomapOptions::gibbs.sweeps");
+    CHECK(std::string(e.what()) == "TopomapOptions::gibbs.sweeps: must be > 0 (got 0)");
+  }
+}
+
+TEST_CASE("join, radians and wrap_pi") {
+  CHECK(join({"a", "b", "c"}, ", ") == "a, b, c");
+  CHECK(join({}, ", ").empty());
+  CHECK(join({"x"}) == "x");
+  CHECK(radians(180) == Approx(std::numbers::pi));
+  CHECK(wrap_pi(3 * std::numbers::pi) == Approx(-std::numbers::pi));
+  CHECK(wrap_pi(-0.5) == Approx(-0.5));
+  CHECK(wrap_pi(2 * std::numbers::pi + 0.25) == Approx(0.25));
+}
