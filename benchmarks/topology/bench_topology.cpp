@@ -119,9 +119,9 @@ int main(int argc, char** argv) {
     const world::OccupancyMap map = world::load_occupancy_map(map_yaml);
     topology::TopomapOptions o;
     o.gibbs = topology::load_gibbs_params(params);
-    o.gibbs.seed_point = Eigen::Vector2d(0, 0);  // as the original's run
+    o.gibbs.start_point = Eigen::Vector2d(0, 0);  // as the original's run
     o.id = "real-floor4";
-    std::printf("real-floor4: %d x %d = %zu cells, original's parameters, seed point (0, 0), seed %llu\n", map.width(),
+    std::printf("real-floor4: %d x %d = %zu cells, original's parameters, start point (0, 0), seed %llu\n", map.width(),
                 map.height(), map.geometry().size(), static_cast<unsigned long long>(o.gibbs.seed));
 
     // Fields and potentials once, then the two samplers on the same candidates, seed and model.

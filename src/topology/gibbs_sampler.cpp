@@ -33,7 +33,7 @@ std::string GibbsOptions::validate() const {
   if (burn_in < 0 || burn_in >= sweeps)
     return "GibbsOptions::burn_in: must be in [0, sweeps) (got " + std::to_string(burn_in) + ", sweeps " +
            std::to_string(sweeps) + ")";
-  if (seed_point && !seed_point->allFinite()) return "GibbsOptions::seed_point: must be finite";
+  if (start_point && !start_point->allFinite()) return "GibbsOptions::start_point: must be finite";
   if (threads < 0) return "GibbsOptions::threads: must be >= 0 (got " + std::to_string(threads) + ")";
   return {};
 }
@@ -111,21 +111,21 @@ std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const P
     throw InvalidArgument("PotentialOptions::robot_radius_m",
                           "no free cell of the map is farther than " + std::to_string(r) + " m from obstacles");
   std::int32_t chosen = 0;
-  if (options.seed_point) {
-    const Eigen::Vector2d p = *options.seed_point;
+  if (options.start_point) {
+    const Eigen::Vector2d p = *options.start_point;
     char buf[96];
     std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
     const std::string at = buf;
     const Eigen::Vector2i c = g.world_to_cell(p);
-    if (!g.contains(c.x(), c.y())) throw InvalidArgument("GibbsOptions::seed_point", at + " is outside the map");
+    if (!g.contains(c.x(), c.y())) throw InvalidArgument("GibbsOptions::start_point", at + " is outside the map");
     const std::size_t i = g.index(c.x(), c.y());
     if (fields.obstacle[i])
-      throw InvalidArgument("GibbsOptions::seed_point", at + " is on an occupied or unknown cell");
+      throw InvalidArgument("GibbsOptions::start_point", at + " is on an occupied or unknown cell");
     chosen = label[i];
     if (candidates_of[static_cast<std::size_t>(chosen)] == 0)
-      throw InvalidArgument("GibbsOptions::seed_point", "no cell of the free space connected to " + at +
-                                                            " is farther than " + std::to_string(r) +
-                                                            " m from obstacles (goodness is 0 everywhere there)");
+      throw InvalidArgument("GibbsOptions::start_point", "no cell of the free space connected to " + at +
+                                                             " is farther than " + std::to_string(r) +
+                                                             " m from obstacles (goodness is 0 everywhere there)");
   } else {
     chosen =
         static_cast<std::int32_t>(std::max_element(candidates_of.begin(), candidates_of.end()) - candidates_of.begin());

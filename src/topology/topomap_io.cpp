@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 
@@ -123,6 +124,11 @@ std::string to_route_geojson(const TopologicalMap& map) {
   const json doc = {
       {"type", "FeatureCollection"}, {"name", map.id}, {"frame", "map"}, {"features", std::move(features)}};
   return doc.dump(1) + "\n";
+}
+
+TopologicalMap read_topological_map(const std::filesystem::path& path) {
+  if (path.extension() == ".json") return from_json(qaview::detail::read_text_file(path), path.string());
+  return load_topological_map(path);
 }
 
 void save_topological_map_json(const TopologicalMap& map, const std::filesystem::path& path) {

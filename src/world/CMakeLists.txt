@@ -7,6 +7,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base_csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/occupancy_map.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/octree_projection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/prior.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rasterize.cpp
   ${CMAKE_CURRENT_LIST_DIR}/semantic_map.cpp

@@ -569,4 +569,18 @@ Location load_region_yaml(const std::filesystem::path& path, std::string id) {
   }
 }
 
+Location load_region(const std::filesystem::path& path, const std::string& id) {
+  const auto ext = path.extension().string();
+  if (ext != ".geojson" && ext != ".json") return load_region_yaml(path, id);
+  const SemanticMap semantics = load_semantic_map(path);
+  if (!id.empty()) {
+    if (const Location* l = semantics.find_location(id)) return *l;
+    throw InvalidArgument("location", "no location '" + id + "' in " + path.string());
+  }
+  if (semantics.locations.size() != 1)
+    throw InvalidArgument(
+        "location", path.string() + " has " + std::to_string(semantics.locations.size()) + " locations: name one");
+  return semantics.locations.front();
+}
+
 }  // namespace qaview::world

@@ -14,7 +14,7 @@ namespace {
 TopomapOptions original_options() {
   TopomapOptions o;
   o.gibbs = load_gibbs_params(test::uw_cse() / "real-floor4-topo-params.yaml");
-  o.gibbs.seed_point = Eigen::Vector2d(0, 0);
+  o.gibbs.start_point = Eigen::Vector2d(0, 0);
   o.id = "real-floor4";
   return o;
 }

@@ -39,11 +39,11 @@ if(NOT rc EQUAL 0 OR NOT out2 STREQUAL out)
   message(FATAL_ERROR "--topomap --stats differs (${rc}): '${out2}' vs '${out}' ${err}")
 endif()
 
-# A seed point in the wall fails with the parameter named, and writes nothing.
+# A start point in the wall fails with the parameter named, and writes nothing.
 execute_process(COMMAND ${TOOL} --map ${WORK}/room.yaml --start 0.05,0.05 --out ${WORK}/bad.yaml --png ${WORK}/bad.png
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "seed_point")
-  message(FATAL_ERROR "a bad seed point should fail naming seed_point (${rc}): ${err}")
+if(rc EQUAL 0 OR NOT err MATCHES "start_point")
+  message(FATAL_ERROR "a bad start point should fail naming start_point (${rc}): ${err}")
 endif()
 file(GLOB left ${WORK}/bad*)
 if(left)

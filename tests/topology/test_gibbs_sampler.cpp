@@ -116,7 +116,7 @@ TEST_CASE("the same seed gives the same places, whatever the number of threads")
   CHECK(other.places != one.places);
 }
 
-TEST_CASE("the candidate region is the free space connected to the seed point") {
+TEST_CASE("the candidate region is the free space connected to the start point") {
   GibbsOptions o = quick();
   Setup s(o);
   const auto& g = s.map.geometry();
@@ -129,7 +129,7 @@ TEST_CASE("the candidate region is the free space connected to the seed point") 
     for (int x = door_x; x < door_x + 20; ++x) closed.set_value(x, y, world::kOccupiedValue);
   const DistanceFields f = compute_distance_fields(closed, o.skeleton);
   const PotentialMaps p = compute_potentials(f, o.potentials);
-  o.seed_point = g.cell_center(xa + 40, 4 + 2 + 40);
+  o.start_point = g.cell_center(xa + 40, 4 + 2 + 40);
   const auto room = candidate_region(f, p, o);
   std::size_t inside = 0, outside = 0;
   for (int y = 0; y < g.height; ++y)
@@ -139,8 +139,8 @@ TEST_CASE("the candidate region is the free space connected to the seed point") 
     }
   CHECK(inside > 0);
   CHECK(outside == 0);
-  // Without a seed point the largest component (corridor and the other rooms) is chosen.
-  o.seed_point.reset();
+  // Without a start point the largest component (corridor and the other rooms) is chosen.
+  o.start_point.reset();
   const auto largest = candidate_region(f, p, o);
   CHECK(largest[g.index(xa + 40, 46)] == 0);
   CHECK(largest[g.index(100, 100)] == 1);
@@ -150,13 +150,13 @@ TEST_CASE("bad seeds and options are errors naming the parameter") {
   GibbsOptions o = quick();
   const Setup s(o);
   const auto& g = s.map.geometry();
-  o.seed_point = Eigen::Vector2d(-50, 0);
-  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::seed_point");
-  o.seed_point = g.cell_center(5, 5);  // on the outer wall
-  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::seed_point");
-  o.seed_point = g.cell_center(1, 1);  // unknown
-  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::seed_point");
-  o.seed_point.reset();
+  o.start_point = Eigen::Vector2d(-50, 0);
+  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::start_point");
+  o.start_point = g.cell_center(5, 5);  // on the outer wall
+  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::start_point");
+  o.start_point = g.cell_center(1, 1);  // unknown
+  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::start_point");
+  o.start_point.reset();
   // A robot too large for every room and the corridor: no candidate cell anywhere.
   GibbsOptions big = o;
   big.potentials.robot_radius_m = 3.0;
@@ -170,9 +170,9 @@ TEST_CASE("bad seeds and options are errors naming the parameter") {
     for (int x = 100; x < 200; ++x) closet.set_value(x, y, world::kFreeValue);
   const DistanceFields cf = compute_distance_fields(closet, o.skeleton);
   const PotentialMaps cp = compute_potentials(cf, o.potentials);
-  o.seed_point = g.cell_center(30, 14);
-  CHECK(parameter_of([&] { candidate_region(cf, cp, o); }) == "GibbsOptions::seed_point");
-  o.seed_point.reset();
+  o.start_point = g.cell_center(30, 14);
+  CHECK(parameter_of([&] { candidate_region(cf, cp, o); }) == "GibbsOptions::start_point");
+  o.start_point.reset();
 
   GibbsOptions bad = quick();
   bad.sweeps = 0;

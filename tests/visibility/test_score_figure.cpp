@@ -1,4 +1,4 @@
-// The octree projection used as a 2D background and the Fig. 4 picture.
+// The Fig. 4 picture.
 #include <catch2/catch.hpp>
 
 #include "qaview/core/error.hpp"
@@ -7,22 +7,6 @@
 #include "scenes.hpp"
 
 using namespace qaview;
-
-TEST_CASE("project_octree: occupied columns between 0.1 and 2.0 m, the floor alone is free") {
-  test::Scene s;
-  s.add({0.0, 0.0, -0.1}, {1.0, 1.0, 0.0});  // floor
-  s.add({0.5, 0.0, 0.0}, {0.6, 1.0, 1.0});   // a wall at x 0.5..0.6
-  const auto tree = s.tree();
-  const auto map = visibility::project_octree(tree);
-  REQUIRE(map.width() == 10);
-  REQUIRE(map.height() == 10);
-  CHECK(map.geometry().origin.x() == Catch::Detail::Approx(0.0).margin(1e-9));
-  for (int cy = 0; cy < 10; ++cy)
-    for (int cx = 0; cx < 10; ++cx)
-      CHECK(map.state(cx, cy) == (cx == 5 ? world::CellState::Occupied : world::CellState::Free));
-  CHECK_THROWS_AS(visibility::project_octree(tree, 1.0, 0.5), InvalidArgument);
-  CHECK(visibility::project_octree(octomap::OcTree(0.1)).width() == 0);
-}
 
 TEST_CASE("render_score_figure: arrows, v*'s field of view, the region") {
   world::MapGeometry g;

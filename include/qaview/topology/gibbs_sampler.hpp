@@ -47,7 +47,7 @@ struct GibbsOptions {
   std::uint64_t seed = 1;               ///< random seed; same seed → same places
   /// Robot start position, map-frame metres: only the free space connected to it gets places.
   /// Unset: the free-space component with the most candidate cells.
-  std::optional<Eigen::Vector2d> seed_point;
+  std::optional<Eigen::Vector2d> start_point;
   int threads = 0;  ///< worker threads for the sweeps, >= 0 (0 = all cores); does not change the result
 
   /// Empty when valid, else the reason naming the field (e.g. `GibbsOptions::sweeps: must be > 0`).
@@ -75,8 +75,8 @@ struct SampleResult {
 };
 
 /// The cells that may hold a place: φG > 0 and inside the free-space component (4-connected free
-/// cells) of `options.seed_point`, or of the component with the most such cells when unset.
-/// Throws InvalidArgument naming `GibbsOptions::seed_point` when the seed is outside the map, on
+/// cells) of `options.start_point`, or of the component with the most such cells when unset.
+/// Throws InvalidArgument naming `GibbsOptions::start_point` when the seed is outside the map, on
 /// a non-free cell, or its free space has no cell with φG > 0, and naming
 /// `PotentialOptions::robot_radius_m` when no free cell of the map is farther than r from obstacles.
 std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const PotentialMaps& potentials,

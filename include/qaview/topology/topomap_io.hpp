@@ -26,6 +26,11 @@ TopologicalMap from_json(const std::string& text, const std::string& file = "<st
 /// not WGS84.
 std::string to_route_geojson(const TopologicalMap& map);
 
+/// Reads a topological map by its extension: `.json` is qaview's JSON (from_json()), anything else
+/// the YAML of load_topological_map(). Throws IoError (missing, not a regular file, unreadable)
+/// and FormatError naming the file and the element at fault.
+TopologicalMap read_topological_map(const std::filesystem::path& path);
+
 /// Writes to_json() to `path`, atomically.
 void save_topological_map_json(const TopologicalMap& map, const std::filesystem::path& path);
 /// Writes to_route_geojson() to `path`, atomically.

@@ -14,13 +14,6 @@
 
 namespace qaview::visibility {
 
-/// A 2D background for an octree without a 2D map: one cell per voxel column over the octree's
-/// xy bounds; a column is occupied when it holds an occupied voxel reaching into [min_z_m,
-/// max_z_m] (metres; the default skips the floor), free otherwise (models such as the original
-/// system's hold occupied voxels only, so free and unknown cannot be told apart). Throws
-/// InvalidArgument when min_z_m > max_z_m; an empty octree gives an empty map.
-world::OccupancyMap project_octree(const octomap::OcTree& tree, double min_z_m = 0.1, double max_z_m = 2.0);
-
 /// Options of render_score_figure().
 struct ScoreFigureOptions {
   int scale = 0;                    ///< pixels per map cell, 0 = automatic (longest side about 1600 px)

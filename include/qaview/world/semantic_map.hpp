@@ -117,4 +117,10 @@ void check_inside(const SemanticMap& map, const MapGeometry& grid, const std::st
 /// FormatError naming the file and the key or `coordinates[i]` at fault, IoError.
 Location load_region_yaml(const std::filesystem::path& path, std::string id = {});
 
+/// Reads one location from a region file, by extension: a GeoJSON semantic map (`.geojson`,
+/// `.json`: its location `id`, or its only location when `id` is empty) or the original system's
+/// region YAML (load_region_yaml(), named `id`). Throws InvalidArgument naming `location` when the
+/// GeoJSON has no location `id`, or several and no `id`; FormatError / IoError as the loaders.
+Location load_region(const std::filesystem::path& path, const std::string& id = {});
+
 }  // namespace qaview::world
