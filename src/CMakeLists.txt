@@ -6,6 +6,7 @@
 #   topology/    places and viewpoints by Gibbs sampling
 #   visibility/  ray casting and viewpoint scoring
 #   language/    questions to descriptors z = (l, t)
+#   pipeline/    question → descriptors → fields → scores: one call
 #   execution/   the robot interfaces and the closed loop over them
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
@@ -22,6 +23,6 @@ target_link_libraries(qaview
   PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc)
 qaview_set_warnings(qaview)
 
-foreach(module core render world topology visibility language execution)
+foreach(module core render world topology visibility language pipeline execution)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()

@@ -32,9 +32,22 @@ function(qaview_add_real_data_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endfunction()
 
+# qaview_link_example_building(<target>): the example building generator for a test (the library
+# examples/building builds, or its sources when QAVIEW_BUILD_EXAMPLES is OFF), with its data folder.
+function(qaview_link_example_building target)
+  if(TARGET qaview_example_building)
+    target_link_libraries(${target} PRIVATE qaview_example_building)
+  else()
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/building)
+    target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)
+  endif()
+  target_compile_definitions(${target} PRIVATE QAVIEW_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/building/data")
+endfunction()
+
 # One folder per module; each lists its test executables explicitly:
 #   qaview_add_test(test_<module>_<name> test_<name>.cpp)        unit tests
 #   qaview_add_real_data_test(<module>_real_<name> real_<name>.cpp)   tests on ../shared/data
-foreach(module render world topology visibility language execution tools examples)
+foreach(module core render world topology visibility language pipeline execution tools examples)
   add_subdirectory(${module})
 endforeach()

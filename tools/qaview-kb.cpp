@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "qaview/core/strings.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "tool_support.hpp"
 
@@ -18,12 +19,6 @@ constexpr const char* kUsage =
     "usage: qaview-kb import --people people.csv --locations locations.csv --targets targets.csv --out kb.sqlite\n"
     "       qaview-kb list --kb kb.sqlite\n"
     "(qaview-kb <command> --help for the options of a command)";
-
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : "; ") + item;
-  return out;
-}
 
 int import_command(int argc, char** argv) {
   po::options_description options("qaview-kb import: build a knowledge base from CSV files");
@@ -54,13 +49,13 @@ int list_command(int argc, char** argv) {
   const KnowledgeBase kb = KnowledgeBase::open(path);
   std::cout << "locations (" << kb.locations().size() << "):\n";
   for (const auto& l : kb.locations())
-    std::cout << "  " << l.symbol << "  [" << l.category << "]  " << joined(l.names) << "\n";
+    std::cout << "  " << l.symbol << "  [" << l.category << "]  " << qaview::join(l.names, "; ") << "\n";
   std::cout << "targets (" << kb.targets().size() << "):\n";
   for (const auto& t : kb.targets())
-    std::cout << "  " << t.symbol << "  [" << to_string(t.kind) << "]  " << joined(t.names) << "\n";
+    std::cout << "  " << t.symbol << "  [" << to_string(t.kind) << "]  " << qaview::join(t.names, "; ") << "\n";
   std::cout << "people (" << kb.people().size() << "):\n";
   for (const auto& p : kb.people()) {
-    std::cout << "  " << p.name << "  aliases: " << (p.aliases.empty() ? "-" : joined(p.aliases))
+    std::cout << "  " << p.name << "  aliases: " << (p.aliases.empty() ? "-" : qaview::join(p.aliases, "; "))
               << "  office: " << p.office.value_or("-") << "\n";
   }
   return qaview::tools::kOk;

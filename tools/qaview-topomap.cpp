@@ -1,17 +1,11 @@
 // qaview-topomap: builds the topological map (places and viewpoints) of an occupancy map by Gibbs
 // sampling, writes it as YAML (and JSON, nav2 route GeoJSON, a PNG), and prints its statistics.
 // With --topomap it checks an existing map instead.
-#include <atomic>
-#include <csignal>
 #include <cstdio>
-#include <filesystem>
-#include <functional>
 #include <iostream>
-#include <sstream>
 #include <string>
-#include <vector>
 
-#include "qaview/core/error.hpp"
+#include "qaview/core/output_set.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
 #include "qaview/topology/topology_stats.hpp"
@@ -22,58 +16,7 @@
 #include "tool_support.hpp"
 
 namespace po = boost::program_options;
-namespace fs = std::filesystem;
 using namespace qaview;
-
-namespace {
-
-std::atomic<bool> g_cancel{false};
-extern "C" void on_signal(int) {
-  g_cancel.store(true);
-}
-
-Eigen::Vector2d parse_point(const std::string& s) {
-  std::istringstream in(s);
-  double x = 0, y = 0;
-  char comma = 0;
-  if (!(in >> x >> comma >> y) || comma != ',' || !in.eof())
-    throw po::validation_error(po::validation_error::invalid_option_value, "start", s);
-  return {x, y};
-}
-
-/// Writes every output next to its destination first and renames them all at the end, so that a
-/// failure leaves none of them (and no stale temporary).
-class Outputs {
-public:
-  void add(const std::string& path, std::function<void(const fs::path&)> write) {
-    if (!path.empty()) items_.push_back({path, std::move(write)});
-  }
-  void commit() {
-    std::vector<fs::path> staged;
-    try {
-      for (const auto& item : items_) {
-        const fs::path tmp = fs::path(item.path).concat(".partial");
-        item.write(tmp);
-        staged.push_back(tmp);
-      }
-      for (std::size_t i = 0; i < items_.size(); ++i) fs::rename(staged[i], items_[i].path);
-    } catch (...) {
-      std::error_code ec;
-      for (const auto& p : staged) fs::remove(p, ec);
-      throw;
-    }
-    for (const auto& item : items_) std::cerr << "qaview-topomap: wrote " << item.path << "\n";
-  }
-
-private:
-  struct Item {
-    std::string path;
-    std::function<void(const fs::path&)> write;
-  };
-  std::vector<Item> items_;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   return tools::run("qaview-topomap", [&] {
@@ -118,8 +61,11 @@ int main(int argc, char** argv) {
     if (vm.count("burn-in")) gibbs.burn_in = vm["burn-in"].as<int>();
     if (vm.count("threads")) gibbs.threads = vm["threads"].as<int>();
     if (vm.count("views")) options.views_per_place = vm["views"].as<int>();
-    if (!start.empty()) gibbs.seed_point = parse_point(start);
-    if (options.id.empty()) options.id = fs::path(map_path).stem().string();
+    if (!start.empty()) {
+      const auto xy = tools::parse_numbers(start, 2, "start");
+      gibbs.start_point = Eigen::Vector2d(xy[0], xy[1]);
+    }
+    if (options.id.empty()) options.id = std::filesystem::path(map_path).stem().string();
 
     const world::OccupancyMap map = world::load_occupancy_map(map_path);
     topology::StatsOptions stats_options;
@@ -135,17 +81,14 @@ int main(int argc, char** argv) {
     }
     if (out.empty()) throw po::error("the option '--out' is required when building a map");
 
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    Progress report = tools::stderr_progress(tools::progress_wanted(progress));
-    report.cancel = &g_cancel;
+    const Progress report = tools::tool_progress(progress);
     const topology::TopomapResult r = topology::build_topological_map(map, options, report);
 
-    Outputs outputs;
-    outputs.add(out, [&](const fs::path& p) { topology::save_topological_map(r.map, p); });
-    outputs.add(json, [&](const fs::path& p) { topology::save_topological_map_json(r.map, p); });
-    outputs.add(geojson, [&](const fs::path& p) { topology::save_route_geojson(r.map, p); });
-    outputs.add(png, [&](const fs::path& p) {
+    OutputSet outputs;
+    outputs.add(out, [&](const std::filesystem::path& p) { topology::save_topological_map(r.map, p); });
+    outputs.add(json, [&](const std::filesystem::path& p) { topology::save_topological_map_json(r.map, p); });
+    outputs.add(geojson, [&](const std::filesystem::path& p) { topology::save_route_geojson(r.map, p); });
+    outputs.add(png, [&](const std::filesystem::path& p) {
       topology::RenderOptions ro;
       ro.scale = png_scale;
       ro.draw_skeleton = !no_skeleton;
@@ -154,6 +97,7 @@ int main(int argc, char** argv) {
     });
     report.throw_if_cancelled();
     outputs.commit();
+    for (const auto& p : outputs.paths()) std::cerr << "qaview-topomap: wrote " << p.string() << "\n";
 
     std::fprintf(stderr,
                  "qaview-topomap: %zu places, %zu edges, %zu candidate cells, best sweep %d, %.3f s "

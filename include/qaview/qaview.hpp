@@ -1,16 +1,25 @@
 #pragma once
 /// @file
-/// Umbrella header: everything public in qaview.
+/// Umbrella header: everything public in qaview (tests/core checks that it lists every header).
 
+#include "qaview/core/angles.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/core/output_set.hpp"
 #include "qaview/core/progress.hpp"
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/core/strings.hpp"
+#include "qaview/core/validation.hpp"
+#include "qaview/execution/robot.hpp"
 #include "qaview/language/corpus.hpp"
 #include "qaview/language/question_parser.hpp"
 #include "qaview/language/similarity.hpp"
 #include "qaview/language/text.hpp"
+#include "qaview/pipeline/answer.hpp"
+#include "qaview/pipeline/scene.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/render/map_render.hpp"
+#include "qaview/render/world_summary.hpp"
 #include "qaview/topology/distance_fields.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
 #include "qaview/topology/potentials.hpp"
@@ -28,6 +37,7 @@
 #include "qaview/world/information_field.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/octree_projection.hpp"
 #include "qaview/world/prior.hpp"
 #include "qaview/world/rasterize.hpp"
 #include "qaview/world/semantic_map.hpp"

@@ -2,4 +2,5 @@
 target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/map_render.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/world_summary.cpp
 )

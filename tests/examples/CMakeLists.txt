@@ -3,18 +3,7 @@ qaview_add_test(test_examples_building test_building.cpp)
 
 # Tests of the examples: the example building (test_building.cpp, linked with its generator) and
 # the installed-package test (examples/embed built against `cmake --install` of this build).
-if(TARGET test_examples_building)
-  if(TARGET qaview_example_building)
-    target_link_libraries(test_examples_building PRIVATE qaview_example_building)
-  else()
-    # QAVIEW_BUILD_EXAMPLES=OFF: compile the generator into the test.
-    target_sources(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp)
-    target_include_directories(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building)
-    target_link_libraries(test_examples_building PRIVATE nlohmann_json::nlohmann_json)
-  endif()
-  target_compile_definitions(test_examples_building PRIVATE
-    QAVIEW_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/building/data")
-endif()
+qaview_link_example_building(test_examples_building)
 
 # examples/embed against an installed copy. The sanitizer build passes its flags on, so the
 # consumer links the sanitizer runtimes like the instrumented library.

@@ -2,11 +2,14 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "qaview/core/error.hpp"
@@ -14,6 +17,15 @@
 namespace po = boost::program_options;
 
 namespace qaview::tools {
+namespace {
+
+// The one piece of global state of a tool (never of the library): what the signal handler sets.
+std::atomic<bool> g_cancel{false};
+extern "C" void on_cancel_signal(int) {
+  g_cancel.store(true);
+}
+
+}  // namespace
 
 int run(const char* tool, const std::function<int()>& body) {
   try {
@@ -73,6 +85,35 @@ Progress stderr_progress(bool enabled) {
     std::fflush(stderr);
   };
   return p;
+}
+
+Progress tool_progress(bool forced) {
+  Progress p = stderr_progress(progress_wanted(forced));
+  std::signal(SIGINT, on_cancel_signal);
+  std::signal(SIGTERM, on_cancel_signal);
+  p.cancel = &g_cancel;
+  return p;
+}
+
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const char* option) {
+  std::vector<double> out;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v))
+      throw po::validation_error(po::validation_error::invalid_option_value, option, text);
+    out.push_back(v);
+  }
+  if (out.size() != count || (!text.empty() && text.back() == ','))
+    throw po::validation_error(po::validation_error::invalid_option_value, option, text);
+  return out;
 }
 
 }  // namespace qaview::tools

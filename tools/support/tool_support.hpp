@@ -5,6 +5,7 @@
 #include <boost/program_options.hpp>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "qaview/core/progress.hpp"
 
@@ -34,5 +35,14 @@ Progress stderr_progress(bool enabled);
 
 /// True when progress should be shown: `forced` (the --progress flag) or stderr is a terminal.
 bool progress_wanted(bool forced);
+
+/// The progress of a tool's long work: a bar on stderr when progress_wanted(forced), and a cancel
+/// flag that SIGINT and SIGTERM set (installed by this call), so Ctrl-C stops the work with
+/// qaview::Cancelled and no output is committed.
+Progress tool_progress(bool forced);
+
+/// `count` comma-separated numbers ("X,Y" or "X,Y,THETA"), finite; a boost::program_options
+/// validation_error naming `option` otherwise.
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const char* option);
 
 }  // namespace qaview::tools

@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// A scene: everything a question is scored on — M3D, the 2D map of its columns, the location
+/// annotations and knowledge base (from a world) or one region, the candidate viewpoints, the
+/// camera — loaded from the files a user has, with the defaults the paper uses for what is missing.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "qaview/core/progress.hpp"
+#include "qaview/topology/topological_map.hpp"
+#include "qaview/topology/topomap_builder.hpp"
+#include "qaview/world/camera.hpp"
+#include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/prior.hpp"
+#include "qaview/world/semantic_map.hpp"
+#include "qaview/world/voxel_map.hpp"
+#include "qaview/world/world.hpp"
+
+namespace qaview::pipeline {
+
+/// Where a scene's inputs come from. Give `world`, or `octomap` and `region`; empty paths are
+/// not given. Documented in docs/formats/world-manifest.md.
+struct SceneSources {
+  std::filesystem::path world;    ///< world.yaml: M2D, MS, D, camera and robot; its octomap / topomap if set
+  std::filesystem::path octomap;  ///< M3D (.bt / .ot); replaces the world's octomap or prior
+  std::filesystem::path region;   ///< one location (region YAML or GeoJSON, world::load_region)
+  std::string region_location;    ///< which location of a GeoJSON region (empty: its only one)
+  std::filesystem::path topomap;  ///< viewpoints (YAML or JSON); replaces the world's; else they are built
+  std::filesystem::path map;      ///< M2D for the field's columns and the pictures; default the world's, else
+                                  ///< the octree projected to 2D (world::project_octree)
+};
+
+/// How missing parts are made.
+struct SceneOptions {
+  world::PriorOptions prior;         ///< M3D when neither `octomap` nor the world's octomap is given
+  topology::TopomapOptions topomap;  ///< viewpoints when no topomap is given (views_per_place = camera.yaws)
+};
+
+/// Where M3D came from.
+enum class VoxelSource { Octomap, WorldOctomap, Prior };
+/// Where the viewpoints came from.
+enum class TopomapSource { Topomap, WorldTopomap, Built };
+
+/// `octomap`, `world octomap`, `prior`.
+std::string to_string(VoxelSource source);
+/// `topomap`, `world topomap`, `built`.
+std::string to_string(TopomapSource source);
+
+/// The loaded inputs.
+struct Scene {
+  std::optional<world::World> world;      ///< W = (M2D, MS, D) with its manifest, when a world was given
+  world::VoxelMap voxels;                 ///< M3D
+  world::OccupancyMap map;                ///< M2D for columns and pictures
+  std::optional<world::Location> region;  ///< the location given as a region file, if any
+  topology::TopologicalMap topomap;       ///< the candidate viewpoints
+  world::CameraParameters camera;         ///< the world's camera, or the paper's
+  world::RobotParameters robot;           ///< the world's robot, or the paper's
+  VoxelSource voxel_source = VoxelSource::Prior;
+  TopomapSource topomap_source = TopomapSource::Built;
+  double load_seconds = 0;  ///< wall time of load_scene()
+};
+
+/// Loads a scene: the world (load_world) if given; M3D from `octomap`, else the world's octomap,
+/// else build_prior(world, options.prior); M2D from `map`, else the world's, else project_octree;
+/// the region (world::load_region) if given; the viewpoints from `topomap`, else the world's,
+/// else build_topological_map(M2D, options.topomap) with camera.yaws views per place and the
+/// robot's radius. Progress stages: those of build_topological_map. Throws InvalidArgument when
+/// neither a world nor an octomap + region is given, and the loaders' typed errors (naming the
+/// file and field), Cancelled.
+Scene load_scene(const SceneSources& sources, const SceneOptions& options = {}, const Progress& progress = {});
+
+}  // namespace qaview::pipeline

@@ -1,0 +1,6 @@
+# Sources of the pipeline module (question → descriptors → fields → scores, one call).
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/answer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/answer_json.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene.cpp
+)

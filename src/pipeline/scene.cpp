@@ -1,0 +1,85 @@
+#include "qaview/pipeline/scene.hpp"
+
+#include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/topology/topomap_io.hpp"
+#include "qaview/world/octree_projection.hpp"
+
+namespace qaview::pipeline {
+
+std::string to_string(VoxelSource source) {
+  switch (source) {
+    case VoxelSource::Octomap:
+      return "octomap";
+    case VoxelSource::WorldOctomap:
+      return "world octomap";
+    case VoxelSource::Prior:
+      return "prior";
+  }
+  return "unknown";
+}
+
+std::string to_string(TopomapSource source) {
+  switch (source) {
+    case TopomapSource::Topomap:
+      return "topomap";
+    case TopomapSource::WorldTopomap:
+      return "world topomap";
+    case TopomapSource::Built:
+      return "built";
+  }
+  return "unknown";
+}
+
+Scene load_scene(const SceneSources& sources, const SceneOptions& options, const Progress& progress) {
+  const Stopwatch clock;
+  if (sources.world.empty() && sources.octomap.empty())
+    throw InvalidArgument("SceneSources", "give a world, or an octomap and a region");
+  if (sources.world.empty() && sources.region.empty())
+    throw InvalidArgument("SceneSources::region", "an octomap without a world needs a region (the location)");
+  Scene scene;
+  if (!sources.world.empty()) {
+    scene.world = world::load_world(sources.world);
+    scene.camera = scene.world->manifest.camera;
+    scene.robot = scene.world->manifest.robot;
+  }
+  // M3D.
+  if (!sources.octomap.empty()) {
+    scene.voxels = world::VoxelMap::load(sources.octomap);
+    scene.voxel_source = VoxelSource::Octomap;
+  } else if (scene.world->manifest.octomap) {
+    scene.voxels = world::VoxelMap::load(*scene.world->manifest.octomap);
+    scene.voxel_source = VoxelSource::WorldOctomap;
+  } else {
+    scene.voxels = world::build_prior(*scene.world, options.prior);
+    scene.voxel_source = VoxelSource::Prior;
+  }
+  progress.throw_if_cancelled();
+  // M2D: the columns of the field and the pictures.
+  if (!sources.map.empty())
+    scene.map = world::load_occupancy_map(sources.map);
+  else if (scene.world)
+    scene.map = scene.world->map;
+  else
+    scene.map = world::project_octree(scene.voxels.octree());
+  if (scene.map.width() == 0) throw FormatError(sources.octomap.string(), "octree", "the OctoMap is empty");
+  if (!sources.region.empty()) scene.region = world::load_region(sources.region, sources.region_location);
+  // The candidate viewpoints.
+  if (!sources.topomap.empty()) {
+    scene.topomap = topology::read_topological_map(sources.topomap);
+    scene.topomap_source = TopomapSource::Topomap;
+  } else if (scene.world && scene.world->manifest.topomap) {
+    scene.topomap = topology::read_topological_map(*scene.world->manifest.topomap);
+    scene.topomap_source = TopomapSource::WorldTopomap;
+  } else {
+    topology::TopomapOptions t = options.topomap;
+    t.views_per_place = scene.camera.yaws;
+    t.gibbs.potentials.robot_radius_m = scene.robot.radius_m;
+    scene.topomap = topology::build_topological_map(scene.map, t, progress).map;
+    scene.topomap_source = TopomapSource::Built;
+  }
+  scene.load_seconds = clock.seconds();
+  return scene;
+}
+
+}  // namespace qaview::pipeline
