@@ -515,22 +515,19 @@ void make_truth(Building& b, const std::map<std::string, Vector2d>& seats, const
 
 }  // namespace
 
-std::string BuildingOptions::validate() const {
-  if (scale < 1 || scale > 1024) return "scale: must be in [1, 1024]";
+Validation BuildingOptions::validate() const {
+  if (scale < 1 || scale > 1024) return invalid("scale", "must be in [1, 1024]");
   if (!(resolution_m > 0.0) || std::abs(std::round(0.05 / resolution_m) * resolution_m - 0.05) > 1e-9)
-    return "resolution_m: must divide 0.05 m";
+    return invalid("resolution_m", "must divide 0.05 m");
   if (!(door_closed_probability >= 0.0 && door_closed_probability <= 1.0))
-    return "door_closed_probability: must be in [0, 1]";
+    return invalid("door_closed_probability", "must be in [0, 1]");
   if (!(person_present_probability >= 0.0 && person_present_probability <= 1.0))
-    return "person_present_probability: must be in [0, 1]";
-  return {};
+    return invalid("person_present_probability", "must be in [0, 1]");
+  return std::nullopt;
 }
 
 Building generate_building(const world::KnowledgeBaseContents& tables, const BuildingOptions& options) {
-  if (const auto why = options.validate(); !why.empty()) {
-    const auto colon = why.find(": ");
-    throw InvalidArgument("BuildingOptions::" + why.substr(0, colon), why.substr(colon + 2));
-  }
+  throw_if_invalid(options.validate(), "BuildingOptions");
   Building b;
   b.tiles = options.scale;
   std::tie(b.tiles_x, b.tiles_y) = grid_of(options.scale);

@@ -31,6 +31,7 @@
 #include <filesystem>
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include <Eigen/Core>
 
@@ -55,8 +56,8 @@ struct BuildingOptions {
   double door_closed_probability = 0.3;      ///< per door, in the ground truth
   double person_present_probability = 0.55;  ///< per person with an office, in the ground truth
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// A door of the layout (every room has one; the reception has an open counter instead).

@@ -16,7 +16,13 @@ namespace fs = std::filesystem;
 fs::path temporary_beside(const fs::path& path) {
   std::random_device rd;
   const std::string suffix = std::to_string(rd()) + std::to_string(rd());
-  return path.parent_path() / ("." + path.filename().string() + "." + suffix + ".tmp" + path.extension().string());
+  std::string name(".");
+  name += path.filename().string();
+  name += '.';
+  name += suffix;
+  name += ".tmp";
+  name += path.extension().string();
+  return path.parent_path() / name;
 }
 
 void remove_quietly(const fs::path& p) {

@@ -12,18 +12,15 @@
 
 #include "qaview/core/error.hpp"
 #include "topology/detail/buffers.hpp"
-#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
-std::string SkeletonOptions::validate() const {
+Validation SkeletonOptions::validate() const {
   if (!std::isfinite(min_voronoi_dist_m) || min_voronoi_dist_m < 0)
-    return "SkeletonOptions::min_voronoi_dist_m: must be finite and >= 0 (got " + std::to_string(min_voronoi_dist_m) +
-           ")";
+    return invalid("min_voronoi_dist_m", "must be finite and >= 0 (got " + std::to_string(min_voronoi_dist_m) + ")");
   if (!std::isfinite(min_spur_length_m) || min_spur_length_m < 0)
-    return "SkeletonOptions::min_spur_length_m: must be finite and >= 0 (got " + std::to_string(min_spur_length_m) +
-           ")";
-  return {};
+    return invalid("min_spur_length_m", "must be finite and >= 0 (got " + std::to_string(min_spur_length_m) + ")");
+  return std::nullopt;
 }
 
 namespace {
@@ -293,7 +290,7 @@ std::vector<float> obstacle_distance_field(const world::OccupancyMap& map) {
 }
 
 DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options) {
-  detail::throw_if_invalid(options.validate());
+  throw_if_invalid(options.validate(), "SkeletonOptions");
   DistanceFields f;
   f.geometry = map.geometry();
   const int w = map.width(), h = map.height();

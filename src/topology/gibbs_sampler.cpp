@@ -17,31 +17,30 @@
 
 #include "qaview/core/error.hpp"
 #include "topology/detail/buffers.hpp"
-#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
-std::string GibbsOptions::validate() const {
-  if (std::string why = potentials.validate(); !why.empty()) return why;
-  if (std::string why = skeleton.validate(); !why.empty()) return why;
+Validation GibbsOptions::validate() const {
+  if (auto why = nested("potentials", potentials.validate())) return why;
+  if (auto why = nested("skeleton", skeleton.validate())) return why;
   if (!std::isfinite(neighbourhood_radius_m) || neighbourhood_radius_m <= 0)
-    return "GibbsOptions::neighbourhood_radius_m: must be finite and > 0 (got " +
-           std::to_string(neighbourhood_radius_m) + ")";
+    return invalid("neighbourhood_radius_m",
+                   "must be finite and > 0 (got " + std::to_string(neighbourhood_radius_m) + ")");
   if (!std::isfinite(empty_potential) || empty_potential <= 0)
-    return "GibbsOptions::empty_potential: must be finite and > 0 (got " + std::to_string(empty_potential) + ")";
-  if (sweeps <= 0) return "GibbsOptions::sweeps: must be > 0 (got " + std::to_string(sweeps) + ")";
+    return invalid("empty_potential", "must be finite and > 0 (got " + std::to_string(empty_potential) + ")");
+  if (sweeps <= 0) return invalid("sweeps", "must be > 0 (got " + std::to_string(sweeps) + ")");
   if (burn_in < 0 || burn_in >= sweeps)
-    return "GibbsOptions::burn_in: must be in [0, sweeps) (got " + std::to_string(burn_in) + ", sweeps " +
-           std::to_string(sweeps) + ")";
-  if (start_point && !start_point->allFinite()) return "GibbsOptions::start_point: must be finite";
-  if (threads < 0) return "GibbsOptions::threads: must be >= 0 (got " + std::to_string(threads) + ")";
-  return {};
+    return invalid("burn_in", "must be in [0, sweeps) (got " + std::to_string(burn_in) + ", sweeps " +
+                                  std::to_string(sweeps) + ")");
+  if (start_point && !start_point->allFinite()) return invalid("start_point", "must be finite");
+  if (threads < 0) return invalid("threads", "must be >= 0 (got " + std::to_string(threads) + ")");
+  return std::nullopt;
 }
 
 namespace {
 
 void require_valid(const GibbsOptions& o) {
-  detail::throw_if_invalid(o.validate());
+  throw_if_invalid(o.validate(), "GibbsOptions");
 }
 
 /// Offsets (dx, dy) of the cells closer than the radius (the φR neighbourhood, centre included).

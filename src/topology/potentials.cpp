@@ -9,26 +9,25 @@
 
 #include "qaview/core/error.hpp"
 #include "topology/detail/buffers.hpp"
-#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
 namespace {
-std::string check(const char* name, double v, bool strictly_positive) {
+Validation check(const char* name, double v, bool strictly_positive) {
   if (!std::isfinite(v) || (strictly_positive ? v <= 0 : v < 0))
-    return std::string("PotentialOptions::") + name + ": must be finite and " + (strictly_positive ? "> 0" : ">= 0") +
-           " (got " + std::to_string(v) + ")";
-  return {};
+    return invalid(name, std::string("must be finite and ") + (strictly_positive ? "> 0" : ">= 0") + " (got " +
+                             std::to_string(v) + ")");
+  return std::nullopt;
 }
 }  // namespace
 
-std::string PotentialOptions::validate() const {
-  for (const std::string& why :
+Validation PotentialOptions::validate() const {
+  for (Validation why :
        {check("robot_radius_m", robot_radius_m, true), check("obstacle_scaling", obstacle_scaling, true),
         check("view_distance_m", view_distance_m, false), check("view_scaling", view_scaling, false),
         check("center_scaling", center_scaling, false)})
-    if (!why.empty()) return why;
-  return {};
+    if (why) return why;
+  return std::nullopt;
 }
 
 double obstacle_potential(double d, const PotentialOptions& o) {
@@ -48,7 +47,7 @@ double center_potential(double d, const PotentialOptions& o) {
 }
 
 PotentialMaps compute_potentials(const DistanceFields& fields, const PotentialOptions& options) {
-  detail::throw_if_invalid(options.validate());
+  throw_if_invalid(options.validate(), "PotentialOptions");
   const std::size_t n = fields.geometry.size();
   if (fields.obstacle_distance.size() != n || fields.skeleton_distance.size() != n || fields.obstacle.size() != n)
     throw InvalidArgument("fields", "distance fields do not match their geometry");

@@ -6,12 +6,14 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
 
 #include "core/detail/text_input.hpp"
+#include "core/detail/yaml_fields.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 
@@ -25,36 +27,33 @@ std::vector<Viewpoint> TopologicalMap::viewpoints() const {
 
 namespace {
 
+/// The place's fields with the shared wording (qaview::detail::YamlFields).
 struct Reader {
-  std::string file;
+  detail::YamlFields fields;
 
-  template <class T>
-  T scalar(const YAML::Node& parent, const char* key, const std::string& where) const {
-    const YAML::Node n = parent[key];
-    const std::string at = where.empty() ? std::string("key '") + key + "'" : where + "." + key;
-    if (!n) throw FormatError(file, at, "missing");
-    if (!n.IsScalar()) throw FormatError(file, at, "must be a scalar");
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      throw FormatError(
-          file, at,
-          "not a valid " + std::string(std::is_integral_v<T> ? "integer" : "number") + " ('" + n.Scalar() + "')");
-    }
+  static std::string at(const char* key, const std::string& where) {
+    return where.empty() ? std::string("key '") + key + "'" : where + "." + key;
   }
-
+  YAML::Node child(const YAML::Node& parent, const char* key, const std::string& where) const {
+    return fields.required(parent, key, at(key, where));
+  }
+  int id(const YAML::Node& parent, const char* key, const std::string& where) const {
+    return static_cast<int>(fields.integer(child(parent, key, where), at(key, where), std::numeric_limits<int>::min(),
+                                           std::numeric_limits<int>::max()));
+  }
+  std::string text(const YAML::Node& parent, const char* key, const std::string& where) const {
+    return fields.text(child(parent, key, where), at(key, where));
+  }
   double finite(const YAML::Node& parent, const char* key, const std::string& where) const {
-    const double v = scalar<double>(parent, key, where);
-    if (!std::isfinite(v)) throw FormatError(file, where + "." + key, "must be finite");
-    return v;
+    return fields.number(child(parent, key, where), at(key, where));
   }
 };
 
 TopologicalMap parse(const YAML::Node& root, const std::string& file) {
-  Reader r{file};
+  const Reader r{detail::YamlFields(file)};
   if (!root.IsMap()) throw FormatError(file, "document", "must be a mapping with 'id' and 'places'");
   TopologicalMap map;
-  if (root["id"]) map.id = r.scalar<std::string>(root, "id", "");
+  if (root["id"]) map.id = r.text(root, "id", "");
   const YAML::Node places = root["places"];
   if (!places) throw FormatError(file, "key 'places'", "missing");
   if (!places.IsSequence() && !places.IsNull()) throw FormatError(file, "key 'places'", "must be a list");
@@ -64,11 +63,11 @@ TopologicalMap parse(const YAML::Node& root, const std::string& file) {
     const YAML::Node pn = places[i];
     if (!pn.IsMap()) throw FormatError(file, where, "must be a mapping");
     Place place;
-    place.id = r.scalar<int>(pn, "id", where);
+    place.id = r.id(pn, "id", where);
     if (!place_ids.insert(place.id).second)
       throw FormatError(file, where + ".id", "duplicate place id " + std::to_string(place.id));
     if (pn["metric_map_id"]) {
-      const auto mm = r.scalar<std::string>(pn, "metric_map_id", where);
+      const auto mm = r.text(pn, "metric_map_id", where);
       if (map.metric_map_id.empty()) map.metric_map_id = mm;
     }
     const bool has_xy = pn["x"] || pn["y"];
@@ -80,7 +79,7 @@ TopologicalMap parse(const YAML::Node& root, const std::string& file) {
       const YAML::Node vn = views[j];
       if (!vn.IsMap()) throw FormatError(file, vw, "must be a mapping");
       Viewpoint v;
-      v.id = r.scalar<int>(vn, "id", vw);
+      v.id = r.id(vn, "id", vw);
       if (!view_ids.insert(v.id).second)
         throw FormatError(file, vw + ".id", "duplicate view id " + std::to_string(v.id));
       v.place_id = place.id;
@@ -101,8 +100,8 @@ TopologicalMap parse(const YAML::Node& root, const std::string& file) {
     const std::string where = "edges[" + std::to_string(i) + "]";
     if (!edges[i].IsMap()) throw FormatError(file, where, "must be a mapping");
     Edge e;
-    e.a = r.scalar<int>(edges[i], "a", where);
-    e.b = r.scalar<int>(edges[i], "b", where);
+    e.a = r.id(edges[i], "a", where);
+    e.b = r.id(edges[i], "b", where);
     for (const int id : {e.a, e.b})
       if (!place_ids.count(id)) throw FormatError(file, where, "refers to unknown place id " + std::to_string(id));
     if (edges[i]["length"]) {

@@ -10,20 +10,19 @@
 #include "qaview/core/error.hpp"
 #include "qaview/topology/distance_fields.hpp"
 #include "topology/detail/buffers.hpp"
-#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
-std::string StatsOptions::validate() const {
+Validation StatsOptions::validate() const {
   const auto bad = [](double v) { return !std::isfinite(v) || v <= 0; };
-  if (bad(robot_radius_m)) return "StatsOptions::robot_radius_m: must be finite and > 0";
-  if (bad(min_spacing_m)) return "StatsOptions::min_spacing_m: must be finite and > 0";
-  if (bad(coverage_radius_m)) return "StatsOptions::coverage_radius_m: must be finite and > 0";
-  return {};
+  if (bad(robot_radius_m)) return invalid("robot_radius_m", "must be finite and > 0");
+  if (bad(min_spacing_m)) return invalid("min_spacing_m", "must be finite and > 0");
+  if (bad(coverage_radius_m)) return invalid("coverage_radius_m", "must be finite and > 0");
+  return std::nullopt;
 }
 
 TopologyStats compute_stats(const TopologicalMap& topomap, const world::OccupancyMap& map, const StatsOptions& o) {
-  detail::throw_if_invalid(o.validate());
+  throw_if_invalid(o.validate(), "StatsOptions");
   const world::MapGeometry& g = map.geometry();
   const std::vector<float> d_o = obstacle_distance_field(map);
   const std::vector<Place>& places = topomap.places;

@@ -9,17 +9,16 @@
 #include <unordered_map>
 
 #include "qaview/core/error.hpp"
-#include "topology/detail/validation.hpp"
 
 namespace qaview::topology {
 
-std::string TopomapOptions::validate() const {
-  if (std::string why = gibbs.validate(); !why.empty()) return why;
+Validation TopomapOptions::validate() const {
+  if (auto why = nested("gibbs", gibbs.validate())) return why;
   if (views_per_place <= 0)
-    return "TopomapOptions::views_per_place: must be > 0 (got " + std::to_string(views_per_place) + ")";
+    return invalid("views_per_place", "must be > 0 (got " + std::to_string(views_per_place) + ")");
   if (!std::isfinite(max_edge_length_m) || max_edge_length_m <= 0)
-    return "TopomapOptions::max_edge_length_m: must be finite and > 0 (got " + std::to_string(max_edge_length_m) + ")";
-  return {};
+    return invalid("max_edge_length_m", "must be finite and > 0 (got " + std::to_string(max_edge_length_m) + ")");
+  return std::nullopt;
 }
 
 TopologicalMap make_places(const world::MapGeometry& g, const std::vector<std::size_t>& cells, int views_per_place,
@@ -106,7 +105,7 @@ std::vector<Edge> connect_places(const std::vector<Place>& places, const world::
 
 TopomapResult build_topological_map(const world::OccupancyMap& map, const TopomapOptions& options,
                                     const Progress& progress) {
-  detail::throw_if_invalid(options.validate());
+  throw_if_invalid(options.validate(), "TopomapOptions");
   using clock = std::chrono::steady_clock;
   const auto seconds = [](clock::time_point a, clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();

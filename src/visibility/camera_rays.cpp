@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/validation.hpp"
 
 namespace qaview::visibility {
 namespace {
@@ -23,8 +24,7 @@ double offset(double fov, int n, int i) {
 }
 
 void check(const world::CameraParameters& camera) {
-  if (auto why = camera.validate(); !why.empty())
-    throw InvalidArgument("CameraParameters::" + why.substr(0, why.find(':')), why);
+  throw_if_invalid(camera.validate(), "CameraParameters");
 }
 
 }  // namespace

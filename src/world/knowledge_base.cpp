@@ -213,9 +213,10 @@ const T* find_sorted(const std::vector<T>& items, std::string_view key, Key key_
 
 }  // namespace
 
-std::string KnowledgeBaseContents::validate() const {
-  const auto problem = detail::find_kb_problem(*this, contents_locate);
-  return problem ? contents_where(*problem) + ": " + problem->message : std::string();
+Validation KnowledgeBaseContents::validate() const {
+  if (const auto problem = detail::find_kb_problem(*this, contents_locate))
+    return invalid(contents_where(*problem), problem->message);
+  return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -301,7 +301,7 @@ OccupancyMap build_map(const ParsedYaml& parsed, const detail::DecodedImage& img
 }
 
 void validate_options(const MapLoadOptions& options) {
-  if (const auto reason = options.validate(); !reason.empty()) throw InvalidArgument("options", reason);
+  throw_if_invalid(options.validate(), "MapLoadOptions");
 }
 
 std::vector<std::uint8_t> read_bytes(const std::filesystem::path& path, std::size_t max_bytes) {
@@ -432,10 +432,10 @@ Eigen::Vector2i MapGeometry::world_to_cell(const Eigen::Vector2d& p) const noexc
           saturate_to_int(std::floor((p.y() - origin.y()) / resolution))};
 }
 
-std::string MapLoadOptions::validate() const {
-  if (max_cells == 0) return "max_cells: must be > 0";
-  if (flavor != MapServerFlavor::Nav2 && flavor != MapServerFlavor::Ros1) return "flavor: unknown value";
-  return {};
+Validation MapLoadOptions::validate() const {
+  if (max_cells == 0) return invalid("max_cells", "must be > 0");
+  if (flavor != MapServerFlavor::Nav2 && flavor != MapServerFlavor::Ros1) return invalid("flavor", "unknown value");
+  return std::nullopt;
 }
 
 OccupancyMap::OccupancyMap(MapGeometry geometry, std::int8_t fill) : geometry_(std::move(geometry)) {

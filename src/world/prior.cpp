@@ -60,25 +60,26 @@ std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
   };
 }
 
-std::string PriorOptions::validate() const {
+Validation PriorOptions::validate() const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!non_negative(wall_height_m)) return "PriorOptions::wall_height_m: must be finite and >= 0";
-  if (!non_negative(window_height_m)) return "PriorOptions::window_height_m: must be finite and >= 0";
-  if (!non_negative(closed_door_height_m)) return "PriorOptions::closed_door_height_m: must be finite and >= 0";
-  if (!non_negative(open_door_height_m)) return "PriorOptions::open_door_height_m: must be finite and >= 0";
-  if (!std::isfinite(floor_z_m)) return "PriorOptions::floor_z_m: must be finite";
-  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return "PriorOptions::resolution_m: must be finite and > 0";
-  if (classes.count("default") == 0) return "PriorOptions::classes: must have a 'default' entry";
+  if (!non_negative(wall_height_m)) return invalid("wall_height_m", "must be finite and >= 0");
+  if (!non_negative(window_height_m)) return invalid("window_height_m", "must be finite and >= 0");
+  if (!non_negative(closed_door_height_m)) return invalid("closed_door_height_m", "must be finite and >= 0");
+  if (!non_negative(open_door_height_m)) return invalid("open_door_height_m", "must be finite and >= 0");
+  if (!std::isfinite(floor_z_m)) return invalid("floor_z_m", "must be finite");
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return invalid("resolution_m", "must be finite and > 0");
+  if (classes.count("default") == 0) return invalid("classes", "must have a 'default' entry");
   for (const auto& [name, c] : classes) {
-    const std::string field = "PriorOptions::classes[" + name + "].";
-    if (!non_negative(c.height_mean_m)) return field + "height_mean_m: must be finite and >= 0";
-    if (!non_negative(c.height_sigma_m)) return field + "height_sigma_m: must be finite and >= 0";
-    if (!std::isfinite(c.size_mean_m) || c.size_mean_m <= 0.0) return field + "size_mean_m: must be finite and > 0";
-    if (!non_negative(c.size_sigma_m)) return field + "size_sigma_m: must be finite and >= 0";
-    if (!non_negative(c.elevation_mean_m)) return field + "elevation_mean_m: must be finite and >= 0";
-    if (!non_negative(c.elevation_sigma_m)) return field + "elevation_sigma_m: must be finite and >= 0";
+    const std::string field = "classes[" + name + "].";
+    if (!non_negative(c.height_mean_m)) return invalid(field + "height_mean_m", "must be finite and >= 0");
+    if (!non_negative(c.height_sigma_m)) return invalid(field + "height_sigma_m", "must be finite and >= 0");
+    if (!std::isfinite(c.size_mean_m) || c.size_mean_m <= 0.0)
+      return invalid(field + "size_mean_m", "must be finite and > 0");
+    if (!non_negative(c.size_sigma_m)) return invalid(field + "size_sigma_m", "must be finite and >= 0");
+    if (!non_negative(c.elevation_mean_m)) return invalid(field + "elevation_mean_m", "must be finite and >= 0");
+    if (!non_negative(c.elevation_sigma_m)) return invalid(field + "elevation_sigma_m", "must be finite and >= 0");
   }
-  return {};
+  return std::nullopt;
 }
 
 namespace {
@@ -251,10 +252,7 @@ VoxelMap build_prior(const World& world, PriorOptions options) {
 }
 
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
-  if (const auto reason = options.validate(); !reason.empty()) {
-    const auto colon = reason.find(": ");
-    throw InvalidArgument(reason.substr(0, colon), reason.substr(colon + 2));
-  }
+  throw_if_invalid(options.validate(), "PriorOptions");
   const MapGeometry& grid = map.geometry();
   VoxelMap voxels(options.resolution_m);
   octomap::OcTree& tree = voxels.octree();

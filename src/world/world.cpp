@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -12,18 +13,16 @@
 #include <vector>
 
 #include "core/detail/text_input.hpp"
+#include "core/detail/yaml_fields.hpp"
 #include "qaview/core/error.hpp"
 
 namespace qaview::world {
 namespace {
 
 namespace fs = std::filesystem;
+using detail::key_where;
 
 constexpr const char* kTopKeys = "map, semantics, knowledge, octomap, topomap, camera, robot";
-
-std::string key_where(const std::string& key) {
-  return "key '" + key + "'";
-}
 
 /// One numeric field of a parameter struct, by name.
 template <class Params>
@@ -47,31 +46,14 @@ const std::vector<ParamField<RobotParameters>>& robot_fields() {
   return fields;
 }
 
-/// The keys of a mapping node in order; duplicates are a FormatError (`prefix` is `camera.` etc.).
-std::vector<std::pair<std::string, YAML::Node>> mapping_entries(const YAML::Node& node, const std::string& file,
-                                                                const std::string& prefix) {
-  std::vector<std::pair<std::string, YAML::Node>> entries;
-  std::set<std::string> seen;
-  for (const auto& entry : node) {
-    if (!entry.first.IsScalar())
-      throw FormatError(file, prefix.empty() ? "document" : key_where(prefix.substr(0, prefix.size() - 1)),
-                        "keys must be plain names");
-    const std::string key = entry.first.Scalar();
-    if (!seen.insert(key).second) throw FormatError(file, key_where(prefix + key), "given twice");
-    entries.emplace_back(key, entry.second);
-  }
-  return entries;
-}
-
 /// Reads `section: {field: number, ...}` into `params` and validates it.
 template <class Params>
 void read_parameters(const YAML::Node& node, const std::string& section, const std::vector<ParamField<Params>>& fields,
-                     Params& params, const std::string& file) {
+                     Params& params, const detail::YamlFields& r) {
   if (node.IsNull()) return;  // `camera:` alone keeps the defaults
   if (!node.IsMap())
-    throw FormatError(file, key_where(section),
-                      "must be a mapping of parameters, e.g. {" + std::string(fields.front().name) + ": ...}");
-  for (const auto& [key, value] : mapping_entries(node, file, section + ".")) {
+    r.fail(key_where(section), "must be a mapping of parameters, e.g. {" + std::string(fields.front().name) + ": ...}");
+  for (const auto& [key, value] : r.entries(node, key_where(section), section + ".")) {
     const std::string where = key_where(section + "." + key);
     const ParamField<Params>* field = nullptr;
     std::string expected;
@@ -79,25 +61,14 @@ void read_parameters(const YAML::Node& node, const std::string& section, const s
       if (key == f.name) field = &f;
       expected += (expected.empty() ? "" : ", ") + std::string(f.name);
     }
-    if (!field) throw FormatError(file, where, "unknown key (expected one of " + expected + ")");
-    if (!value.IsScalar()) throw FormatError(file, where, "must be a number");
-    const std::string text = value.Scalar();
-    try {
-      if (std::holds_alternative<int Params::*>(field->member))
-        params.*std::get<int Params::*>(field->member) = value.template as<int>();
-      else
-        params.*std::get<double Params::*>(field->member) = value.template as<double>();
-    } catch (const YAML::Exception&) {
-      const bool integer = std::holds_alternative<int Params::*>(field->member);
-      throw FormatError(file, where,
-                        std::string(integer ? "must be an integer" : "must be a number") + " (got '" + text + "')");
-    }
+    if (!field) r.fail(where, "unknown key (expected one of " + expected + ")");
+    if (std::holds_alternative<int Params::*>(field->member))
+      params.*std::get<int Params::*>(field->member) =
+          static_cast<int>(r.integer(value, where, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+    else
+      params.*std::get<double Params::*>(field->member) = r.number(value, where);
   }
-  if (const std::string reason = params.validate(); !reason.empty()) {
-    const auto colon = reason.find(": ");
-    if (colon == std::string::npos) throw FormatError(file, key_where(section), reason);
-    throw FormatError(file, key_where(section + "." + reason.substr(0, colon)), reason.substr(colon + 2));
-  }
+  if (const Validation why = params.validate()) r.fail(key_where(section + "." + why->field), why->reason);
 }
 
 /// A path value, resolved against the manifest's folder.
@@ -112,13 +83,14 @@ fs::path read_path(const YAML::Node& value, const std::string& key, const fs::pa
 
 WorldManifest load_world_manifest(const std::filesystem::path& path) {
   const std::string file = path.string();
+  const detail::YamlFields r(file);
   const YAML::Node root = qaview::detail::load_yaml_file(path);
   if (!root.IsMap()) throw FormatError(file, "document", std::string("must be a mapping with the keys ") + kTopKeys);
   const fs::path base = fs::absolute(path).parent_path();
 
   WorldManifest manifest;
   bool has_map = false, has_semantics = false, has_knowledge = false;
-  for (const auto& [key, value] : mapping_entries(root, file, "")) {
+  for (const auto& [key, value] : r.entries(root, "document")) {
     if (key == "map") {
       manifest.map = read_path(value, key, base, file);
       has_map = true;
@@ -133,9 +105,9 @@ WorldManifest load_world_manifest(const std::filesystem::path& path) {
     } else if (key == "topomap") {
       if (!value.IsNull()) manifest.topomap = read_path(value, key, base, file);
     } else if (key == "camera") {
-      read_parameters(value, key, camera_fields(), manifest.camera, file);
+      read_parameters(value, key, camera_fields(), manifest.camera, r);
     } else if (key == "robot") {
-      read_parameters(value, key, robot_fields(), manifest.robot, file);
+      read_parameters(value, key, robot_fields(), manifest.robot, r);
     } else {
       throw FormatError(file, key_where(key), std::string("unknown key (expected one of ") + kTopKeys + ")");
     }

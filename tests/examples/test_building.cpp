@@ -226,7 +226,8 @@ TEST_CASE("the tables and the layout must name the same locations", "[examples]"
   examples::BuildingOptions bad;
   bad.scale = 0;
   CHECK_THROWS_AS(examples::generate_building(tables(), bad), qaview::InvalidArgument);
-  CHECK(bad.validate().rfind("scale", 0) == 0);
+  REQUIRE(bad.validate());
+  CHECK(bad.validate()->field == "scale");
 }
 
 TEST_CASE("the same seed writes identical files, another seed another truth", "[examples]") {

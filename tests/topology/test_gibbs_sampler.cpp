@@ -182,7 +182,7 @@ TEST_CASE("bad seeds and options are errors naming the parameter") {
   CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "GibbsOptions::neighbourhood_radius_m");
   bad = quick();
   bad.potentials.robot_radius_m = -1;
-  CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "PotentialOptions::robot_radius_m");
+  CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "GibbsOptions::potentials.robot_radius_m");
   bad = quick();
   bad.burn_in = bad.sweeps;
   CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "GibbsOptions::burn_in");
@@ -234,7 +234,12 @@ TEST_CASE("the original system's parameter file is read into the options") {
   };
   CHECK(error_of("min_obstacle_dist: wide\n").find("key 'min_obstacle_dist'") != std::string::npos);
   CHECK(error_of("min_obstacle_dst: 0.3\n").find("key 'min_obstacle_dst': unknown") != std::string::npos);
-  CHECK(error_of("min_obstacle_dist: -0.3\n").find("robot_radius_m") != std::string::npos);
+  // A value the options refuse names the file's key, not the struct's field.
+  CHECK_THAT(error_of("min_obstacle_dist: -0.3\n"), Catch::Contains("key 'min_obstacle_dist': must be finite and > 0"));
+  CHECK_THAT(error_of("burn_in: 200\n"), Catch::Contains("key 'burn_in': must be in [0, sweeps)"));
+  CHECK_THAT(error_of("sweeps: 2147483648\n"), Catch::Contains("key 'sweeps': must be in [0, 2147483647]"));
+  CHECK_THAT(error_of("seed: -1\n"), Catch::Contains("key 'seed': must be in [0,"));
+  CHECK_THAT(error_of("sweeps: 20\nsweeps: 30\n"), Catch::Contains("key 'sweeps': given twice"));
   CHECK(error_of("sweeps: 2.5\n").find("key 'sweeps'") != std::string::npos);
   CHECK(error_of("[1, 2]\n").find("q.yaml") != std::string::npos);
 }

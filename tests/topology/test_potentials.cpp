@@ -58,14 +58,18 @@ TEST_CASE("potential maps follow the distance fields cell by cell") {
 
 TEST_CASE("invalid potential options name the field") {
   PotentialOptions o;
+  CHECK_FALSE(o.validate());
   o.robot_radius_m = -0.1;
-  CHECK(o.validate().find("robot_radius_m") != std::string::npos);
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "robot_radius_m");
   o = {};
   o.view_scaling = std::nan("");
-  CHECK(o.validate().find("view_scaling") != std::string::npos);
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "view_scaling");
   o = {};
   o.obstacle_scaling = 0;
-  CHECK(o.validate().find("obstacle_scaling") != std::string::npos);
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "obstacle_scaling");
   DistanceFields f;
   f.geometry.width = 1;
   f.geometry.height = 1;

@@ -239,7 +239,7 @@ TEST_CASE("kb: from_contents sorts and finds entries") {
 }
 
 TEST_CASE("kb: inconsistent contents are rejected naming the entry") {
-  CHECK(sample_contents().validate().empty());
+  CHECK_FALSE(sample_contents().validate());
   struct Case {
     const char* name;
     std::function<void(KnowledgeBaseContents&)> damage;
@@ -265,8 +265,10 @@ TEST_CASE("kb: inconsistent contents are rejected naming the entry") {
     SECTION(c.name) {
       KnowledgeBaseContents contents = sample_contents();
       c.damage(contents);
-      CHECK_THAT(contents.validate(), Catch::StartsWith(c.parameter.substr(std::string("contents.").size()) + ": ") &&
-                                          Catch::Contains(c.what));
+      const qaview::Validation why = contents.validate();
+      REQUIRE(why);
+      CHECK(why->field == c.parameter.substr(std::string("contents.").size()));
+      CHECK_THAT(why->reason, Catch::Contains(c.what));
       try {
         KnowledgeBase::from_contents(contents);
         FAIL("no InvalidArgument");

@@ -447,8 +447,9 @@ TEST_CASE("invalid YAML, missing files and bad options", "[occupancy_map][errors
 
   MapLoadOptions zero;
   zero.max_cells = 0;
-  CHECK(!zero.validate().empty());
-  CHECK(MapLoadOptions{}.validate().empty());
+  REQUIRE(zero.validate());
+  CHECK(zero.validate()->field == "max_cells");
+  CHECK_FALSE(MapLoadOptions{}.validate());
   CHECK_THROWS_AS(load_occupancy_map(dir / "map.yaml", zero), InvalidArgument);
 }
 

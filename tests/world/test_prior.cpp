@@ -190,7 +190,7 @@ TEST_CASE("prior: furniture and object targets from the class Gaussians", "[prio
   CHECK(column(v, 0, 4, &bottom) == 2);  // the stapler, on a 0.2 m "table"
   CHECK(bottom == Approx(0.2));
   CHECK(column(v, 1, 4) == 2);
-  CHECK(v.occupied_count() == 80 + 4 * h + 10 + 8);
+  CHECK(v.occupied_count() == static_cast<std::size_t>(80 + 4 * h + 10 + 8));
 
   // Furniture heights follow the Gaussian: over many seeds the mean and spread match.
   double sum = 0, sum2 = 0;
@@ -272,10 +272,11 @@ TEST_CASE("prior: deterministic for a seed, different across seeds", "[prior]") 
 
 TEST_CASE("prior: invalid options name the field", "[prior]") {
   PriorOptions o;
-  CHECK(o.validate().empty());
+  CHECK_FALSE(o.validate());
   CHECK(PriorOptions::default_object_classes().count("whiteboard") == 1);
   o.wall_height_m = -1;
-  CHECK_THAT(o.validate(), Catch::Matchers::Contains("wall_height_m"));
+  REQUIRE(o.validate());
+  CHECK_THAT(o.validate()->field, Catch::Matchers::Contains("wall_height_m"));
   CHECK_THROWS_AS(build_prior(tiny_map(), SemanticMap{}, o), qaview::InvalidArgument);
   try {
     build_prior(tiny_map(), SemanticMap{}, o);
@@ -284,11 +285,14 @@ TEST_CASE("prior: invalid options name the field", "[prior]") {
   }
   o = PriorOptions{};
   o.classes.erase("default");
-  CHECK_THAT(o.validate(), Catch::Matchers::Contains("default"));
+  REQUIRE(o.validate());
+  CHECK_THAT(o.validate()->message(), Catch::Matchers::Contains("default"));
   o = PriorOptions{};
   o.classes["desk"].height_sigma_m = std::nan("");
-  CHECK_THAT(o.validate(), Catch::Matchers::Contains("classes[desk].height_sigma_m"));
+  REQUIRE(o.validate());
+  CHECK_THAT(o.validate()->field, Catch::Matchers::Contains("classes[desk].height_sigma_m"));
   o = PriorOptions{};
   o.resolution_m = 0;
-  CHECK_THAT(o.validate(), Catch::Matchers::Contains("resolution_m"));
+  REQUIRE(o.validate());
+  CHECK_THAT(o.validate()->field, Catch::Matchers::Contains("resolution_m"));
 }

@@ -30,8 +30,8 @@ const std::string kMinimal = "map: floor.yaml\nsemantics: floor.geojson\nknowled
 }  // namespace
 
 TEST_CASE("camera and robot parameters: the paper's defaults are valid, each bound names its field") {
-  CHECK(CameraParameters{}.validate().empty());
-  CHECK(RobotParameters{}.validate().empty());
+  CHECK_FALSE(CameraParameters{}.validate());
+  CHECK_FALSE(RobotParameters{}.validate());
   CHECK(CameraParameters{}.height_m == 1.31);
   CHECK(CameraParameters{}.hfov_deg == 97.0);
   CHECK(CameraParameters{}.vfov_deg == 79.0);
@@ -71,18 +71,21 @@ TEST_CASE("camera and robot parameters: the paper's defaults are valid, each bou
     c.set(camera, c.value);
     INFO("value " << c.value);
     if (std::string(c.reason).empty()) {
-      CHECK(camera.validate().empty());
+      CHECK_FALSE(camera.validate());
     } else {
-      CHECK_THAT(camera.validate(), Catch::StartsWith(c.reason));
+      REQUIRE(camera.validate());
+      CHECK_THAT(camera.validate()->message(), Catch::StartsWith(c.reason));
     }
   }
   RobotParameters robot;
   robot.radius_m = 0.0;
-  CHECK_THAT(robot.validate(), Catch::StartsWith("radius_m: must be finite and > 0"));
+  REQUIRE(robot.validate());
+  CHECK_THAT(robot.validate()->message(), Catch::StartsWith("radius_m: must be finite and > 0"));
   robot.radius_m = nan;
-  CHECK_THAT(robot.validate(), Catch::StartsWith("radius_m:"));
+  REQUIRE(robot.validate());
+  CHECK(robot.validate()->field == "radius_m");
   robot.radius_m = 0.01;
-  CHECK(robot.validate().empty());
+  CHECK_FALSE(robot.validate());
 }
 
 TEST_CASE("world manifest: every key, paths relative to the manifest") {

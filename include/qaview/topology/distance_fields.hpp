@@ -21,6 +21,7 @@
 #include <limits>
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include "qaview/world/occupancy_map.hpp"
 
@@ -34,8 +35,8 @@ struct SkeletonOptions {
   /// Spurs (a branch from an end point to a junction) shorter than this are pruned, metres, >= 0.
   double min_spur_length_m = 1.0;
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// The exact squared Euclidean distance transform of a binary grid.

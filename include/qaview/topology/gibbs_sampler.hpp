@@ -27,6 +27,7 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include <Eigen/Core>
 
@@ -50,8 +51,8 @@ struct GibbsOptions {
   std::optional<Eigen::Vector2d> start_point;
   int threads = 0;  ///< worker threads for the sweeps, >= 0 (0 = all cores); does not change the result
 
-  /// Empty when valid, else the reason naming the field (e.g. `GibbsOptions::sweeps: must be > 0`).
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Reads the original system's parameter file (e.g. real-floor4-topo-params.yaml) over `base`:

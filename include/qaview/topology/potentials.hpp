@@ -13,6 +13,7 @@
 
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include "qaview/topology/distance_fields.hpp"
 
@@ -26,8 +27,8 @@ struct PotentialOptions {
   double view_scaling = 5.0;      ///< β, 1/metres, >= 0 (`view_cost_scaling`)
   double center_scaling = 10.0;   ///< γ, 1/metres, >= 0 (`center_cost_scaling`)
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// φO for an obstacle distance in metres.

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include "qaview/core/validation.hpp"
 
 #include "qaview/topology/topological_map.hpp"
 #include "qaview/world/occupancy_map.hpp"
@@ -17,8 +18,8 @@ struct StatsOptions {
   double min_spacing_m = 1.0;      ///< places closer than this to each other violate spacing, metres, > 0
   double coverage_radius_m = 1.5;  ///< a cell is covered when a place is within this distance, metres, > 0
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Statistics of a topological map (distances in metres).

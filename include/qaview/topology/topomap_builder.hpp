@@ -5,6 +5,7 @@
 
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include "qaview/core/progress.hpp"
 #include "qaview/topology/distance_fields.hpp"
@@ -22,8 +23,8 @@ struct TopomapOptions {
   double max_edge_length_m = 2.5;  ///< places this close (metres, > 0) that see each other are adjacent
   std::string id;                  ///< map id written to the output (e.g. the map file's stem)
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Wall-clock seconds spent in each stage.

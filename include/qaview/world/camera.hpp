@@ -3,6 +3,7 @@
 /// Camera and robot parameters, with the paper's values as defaults.
 
 #include <string>
+#include "qaview/core/validation.hpp"
 
 namespace qaview::world {
 
@@ -17,16 +18,16 @@ struct CameraParameters {
   double pitch_deg = 0.0;     ///< camera pitch, degrees (positive looks up)
   int yaws = 12;              ///< viewpoints per place (yaw every 360°/yaws), >= 1
 
-  /// Empty when valid, else the reason naming the field (e.g. "hfov_deg: must be in (0, 180)").
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// The robot's footprint.
 struct RobotParameters {
   double radius_m = 0.3;  ///< robot radius r, metres, > 0 (minimum clearance of a place)
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 }  // namespace qaview::world

@@ -37,6 +37,8 @@
 #include <string_view>
 #include <vector>
 
+#include "qaview/core/validation.hpp"
+
 namespace qaview::world {
 
 /// Kind of a target symbol.
@@ -75,9 +77,9 @@ struct KnowledgeBaseContents {
   std::vector<TargetEntry> targets;
   std::vector<Person> people;
 
-  /// Empty when the contents follow the consistency rules (see the file comment), else the
-  /// reason naming the entry and field, e.g. `people[2].office: 'cse999' is not a location`.
-  std::string validate() const;
+  /// std::nullopt when the contents follow the consistency rules (see the file comment), else the
+  /// entry and field at fault and why, e.g. `people[2].office`: `'cse999' is not a location`.
+  Validation validate() const;
 
   bool operator==(const KnowledgeBaseContents&) const = default;
 };

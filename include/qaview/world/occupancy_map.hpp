@@ -19,6 +19,8 @@
 
 #include <Eigen/Core>
 
+#include "qaview/core/validation.hpp"
+
 namespace qaview::world {
 
 /// What is known about one cell, after thresholding.
@@ -84,8 +86,8 @@ struct MapLoadOptions {
   /// Pixel interpretation (default nav2).
   MapServerFlavor flavor = MapServerFlavor::Nav2;
 
-  /// Empty when valid, else the reason naming the field (max_cells must be > 0).
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why (max_cells must be > 0).
+  Validation validate() const;
 };
 
 /// M2D: an occupancy grid with nav_msgs/OccupancyGrid values: -1 unknown, 0 free, 100 occupied,

@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include "qaview/core/validation.hpp"
 
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"
@@ -58,8 +59,8 @@ struct PriorOptions {
 
   /// The documented default class table.
   static std::map<std::string, ObjectClassPrior> default_object_classes();
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Adds the knowledge base's `person` and `state` target symbols to options.non_object_targets,
