@@ -14,6 +14,7 @@
 #include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "world/detail/batch_insert.hpp"
 
 // OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
 // writers writeBinaryData) print to stderr from inside liboctomap. The library never prints, so
@@ -361,41 +362,26 @@ void VoxelMap::set_occupied(const Eigen::Vector3d& p, bool occupied) {
   tree_->setNodeValue(*k, occupied ? tree_->getClampingThresMaxLog() : tree_->getClampingThresMinLog());
 }
 
-VoxelUpdate VoxelMap::insert_point_cloud(const std::vector<Eigen::Vector3d>& points,
-                                         const Eigen::Vector3d& sensor_origin, double max_range) {
+VoxelUpdate VoxelMap::insert_point_cloud(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& sensor_origin,
+                                         double max_range, std::span<const Eigen::Vector3f> ground) {
   if (std::isnan(max_range)) throw InvalidArgument("max_range", "must not be NaN");
   if (!key(sensor_origin)) throw InvalidArgument("sensor_origin", "not finite or outside the octree's range");
-  octomap::Pointcloud cloud;
-  cloud.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite()) throw InvalidArgument("points[" + std::to_string(i) + "]", "not finite");
+  for (std::size_t i = 0; i < ground.size(); ++i)
+    if (!ground[i].allFinite()) throw InvalidArgument("ground[" + std::to_string(i) + "]", "not finite");
+  return detail::batch_insert(*tree_, points, ground, sensor_origin, max_range);
+}
+
+VoxelUpdate VoxelMap::insert_point_cloud(const std::vector<Eigen::Vector3d>& points,
+                                         const Eigen::Vector3d& sensor_origin, double max_range) {
+  std::vector<Eigen::Vector3f> as_float;
+  as_float.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) throw InvalidArgument("points[" + std::to_string(i) + "]", "not finite");
-    cloud.push_back(static_cast<float>(points[i].x()), static_cast<float>(points[i].y()),
-                    static_cast<float>(points[i].z()));
+    as_float.push_back(points[i].cast<float>());
   }
-  const octomap::point3d origin(static_cast<float>(sensor_origin.x()), static_cast<float>(sensor_origin.y()),
-                                static_cast<float>(sensor_origin.z()));
-
-  // The same update as OcTree::insertPointCloud, split so that the state of every touched voxel
-  // can be recorded before and after.
-  octomap::KeySet free_cells, occupied_cells;
-  tree_->computeUpdate(cloud, origin, free_cells, occupied_cells, max_range);
-  std::vector<std::pair<octomap::OcTreeKey, VoxelState>> before;
-  before.reserve(free_cells.size() + occupied_cells.size());
-  for (const auto& k : free_cells) before.emplace_back(k, key_state(k));
-  for (const auto& k : occupied_cells) before.emplace_back(k, key_state(k));
-  for (const auto& k : free_cells) tree_->updateNode(k, false);
-  for (const auto& k : occupied_cells) tree_->updateNode(k, true);
-
-  VoxelUpdate update;
-  const double half = 0.5 * resolution();
-  for (const auto& [k, old_state] : before) {
-    if (key_state(k) == old_state) continue;
-    ++update.voxels_changed;
-    const Eigen::Vector3d c = center(k);
-    update.changed.extend(c - Eigen::Vector3d::Constant(half));
-    update.changed.extend(c + Eigen::Vector3d::Constant(half));
-  }
-  return update;
+  return insert_point_cloud(std::span<const Eigen::Vector3f>(as_float), sensor_origin, max_range);
 }
 
 namespace {

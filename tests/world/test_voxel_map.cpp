@@ -255,8 +255,8 @@ TEST_CASE("VoxelMap insert_point_cloud reports the changed voxels", "[voxel_map]
   CHECK(m.state(V(0.05, -0.45, 0.05)) == VoxelState::Unknown);
 
   CHECK_THROWS_AS(m.insert_point_cloud({V(0, std::nan(""), 0)}, origin), qaview::InvalidArgument);
-  CHECK_THROWS_AS(m.insert_point_cloud({}, V(1e9, 0, 0)), qaview::InvalidArgument);
-  CHECK(m.insert_point_cloud({}, origin).changed.empty());
+  CHECK_THROWS_AS(m.insert_point_cloud(std::vector<Eigen::Vector3d>{}, V(1e9, 0, 0)), qaview::InvalidArgument);
+  CHECK(m.insert_point_cloud(std::vector<Eigen::Vector3d>{}, origin).changed.empty());
 }
 
 TEST_CASE("VoxelMap for_each_occupied expands pruned leaves", "[voxel_map]") {

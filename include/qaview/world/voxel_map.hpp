@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,10 @@ struct VoxelUpdate {
   /// (free / occupied / unknown) changed. Empty when nothing changed.
   Box3 changed;
   std::size_t voxels_changed = 0;  ///< number of voxels whose state changed
+  /// Bounding box of the voxels whose occupancy flipped (occupied ↔ free or unknown): the only
+  /// changes that move a ray's first hit (unknown becoming free does not). Within `changed`.
+  Box3 occupancy_changed;
+  std::vector<octomap::OcTreeKey> flipped;  ///< the voxels whose occupancy flipped (finest keys)
 };
 
 /// The 3D occupancy map. Move-only; owns its octree.
@@ -94,10 +99,18 @@ public:
   void set_occupied(const Eigen::Vector3d& p, bool occupied = true);
   /// Inserts a depth point cloud (map-frame points) seen from `sensor_origin`: free space along
   /// each ray, occupied at the end point; points farther than `max_range` (metres, < 0 = no limit)
-  /// only clear space up to the range. Uses octomap's insertPointCloud update (occupied end points
-  /// win over free cells of other rays; each voxel is updated once). Returns the voxels whose
-  /// classified state changed (a voxel inside a pruned node counts on its own). Throws
-  /// InvalidArgument for non-finite points, an origin outside the octree or a NaN max_range.
+  /// only clear space up to the range. The result is exactly octomap's insertPointCloud update
+  /// (discretize off: the same ray keys, occupied end points win over free cells of other rays,
+  /// each voxel updated once with the tree's hit / miss log-odds and clamping), done as one
+  /// batched depth-first pass over the tree (docs/design/m3d-updates.md). Returns the voxels whose
+  /// classified state changed (a voxel inside a pruned node counts on its own) and those whose
+  /// occupancy flipped. Rays to the `ground` points (returns from the floor, which the prior does
+  /// not hold) clear space up to and including the point, as octomap_server inserts its ground
+  /// points. Throws InvalidArgument for non-finite points, an origin outside the octree or a NaN
+  /// max_range.
+  VoxelUpdate insert_point_cloud(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& sensor_origin,
+                                 double max_range = -1.0, std::span<const Eigen::Vector3f> ground = {});
+  /// The same for double-precision points (rounded to float, as octomap's point clouds are).
   VoxelUpdate insert_point_cloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                                  double max_range = -1.0);
   /// Calls `f(key, centre)` for every occupied leaf voxel, at the finest resolution

@@ -1,0 +1,226 @@
+#include "world/detail/batch_insert.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cstdint>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+namespace qaview::world::detail {
+namespace {
+
+constexpr int kDepth = 16;
+
+/// Spreads the 16 bits of v to every third bit (bit i → bit 3i).
+std::uint64_t spread3(std::uint64_t v) noexcept {
+  v &= 0xffff;
+  v = (v | (v << 16)) & 0x0000ff0000ffULL;
+  v = (v | (v << 8)) & 0x00f00f00f00fULL;
+  v = (v | (v << 4)) & 0x0c30c30c30c3ULL;
+  v = (v | (v << 2)) & 0x249249249249ULL;
+  return v;
+}
+
+/// The octree's depth-first order: level by level from the root, child index x + 2y + 4z.
+std::uint64_t morton(const octomap::OcTreeKey& k) noexcept {
+  return spread3(k[0]) | (spread3(k[1]) << 1) | (spread3(k[2]) << 2);
+}
+
+/// Child index of `code` at tree depth d (0 = the root's children).
+unsigned child_at(std::uint64_t code, int d) noexcept {
+  return static_cast<unsigned>((code >> (3 * (kDepth - 1 - d))) & 7u);
+}
+
+struct Item {
+  std::uint64_t code;
+  octomap::OcTreeKey key;
+  bool hit;
+};
+
+VoxelState state_of(float log_odds, float threshold) noexcept {
+  return log_odds >= threshold ? VoxelState::Occupied : VoxelState::Free;
+}
+
+/// The rays of one frame as (key, hit) items, de-duplicated with occupied end points winning.
+std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
+                        std::span<const Eigen::Vector3f> ground, const octomap::point3d& origin, double max_range) {
+  // End of every ray (the point, or the range along it) and what its end point is: 1 a hit,
+  // 0 only the ray's free space (beyond the range), 2 free too (a ground point).
+  const std::size_t n = points.size() + ground.size();
+  std::vector<octomap::point3d> ends(n);
+  std::vector<std::uint8_t> hits(n);
+  octomap::OcTreeKey lo, hi, k;
+  if (!tree.coordToKeyChecked(origin, lo)) return {};
+  hi = lo;
+  const auto grow = [&](const octomap::OcTreeKey& key) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], key[a]);
+      hi[a] = std::max(hi[a], key[a]);
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& q = i < points.size() ? points[i] : ground[i - points.size()];
+    const octomap::point3d p(q.x(), q.y(), q.z());
+    if (max_range < 0.0 || (p - origin).norm() <= max_range) {
+      ends[i] = p;
+      hits[i] = i < points.size() ? 1 : 2;
+    } else {
+      ends[i] = origin + (p - origin).normalized() * static_cast<float>(max_range);
+      hits[i] = 0;
+    }
+    if (tree.coordToKeyChecked(ends[i], k)) grow(k);
+  }
+  // computeRayKeys never leaves the box of its two end keys (ends outside the octree produce no
+  // keys at all), so the box of the origin and the in-range ends holds every key.
+  const std::size_t sx = hi[0] - lo[0] + 1u, sy = hi[1] - lo[1] + 1u, sz = hi[2] - lo[2] + 1u;
+  const std::size_t cells = sx * sy * sz;
+  constexpr std::size_t kMaxGridCells = std::size_t{64} << 20;  // 64 MB of marks; else sort and merge
+  std::vector<Item> items;
+  tbb::enumerable_thread_specific<octomap::KeyRay> rays;
+  if (cells <= kMaxGridCells) {
+    std::vector<std::uint8_t> marks(cells, 0);
+    const auto index = [&](const octomap::OcTreeKey& key) {
+      return (static_cast<std::size_t>(key[2] - lo[2]) * sy + (key[1] - lo[1])) * sx + (key[0] - lo[0]);
+    };
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      octomap::KeyRay& ray = rays.local();
+      octomap::OcTreeKey end_key;
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        if (tree.computeRayKeys(origin, ends[i], ray))
+          for (const auto& key : ray)
+            std::atomic_ref<std::uint8_t>(marks[index(key)]).fetch_or(1, std::memory_order_relaxed);
+        if (hits[i] && tree.coordToKeyChecked(ends[i], end_key))
+          std::atomic_ref<std::uint8_t>(marks[index(end_key)])
+              .fetch_or(hits[i] == 1 ? 2 : 1, std::memory_order_relaxed);
+      }
+    });
+    for (std::size_t z = 0, c = 0; z < sz; ++z)
+      for (std::size_t y = 0; y < sy; ++y)
+        for (std::size_t x = 0; x < sx; ++x, ++c)
+          if (const std::uint8_t m = marks[c]) {
+            const octomap::OcTreeKey key(static_cast<octomap::key_type>(lo[0] + x),
+                                         static_cast<octomap::key_type>(lo[1] + y),
+                                         static_cast<octomap::key_type>(lo[2] + z));
+            items.push_back({morton(key), key, (m & 2) != 0});
+          }
+  } else {
+    // A frame spread over a huge box (no range limit): collect, sort, keep one item per key.
+    for (std::size_t i = 0; i < n; ++i) {
+      octomap::KeyRay& ray = rays.local();
+      if (tree.computeRayKeys(origin, ends[i], ray))
+        for (const auto& key : ray) items.push_back({morton(key), key, false});
+      if (hits[i] && tree.coordToKeyChecked(ends[i], k)) items.push_back({morton(k), k, hits[i] == 1});
+    }
+    std::sort(items.begin(), items.end(),
+              [](const Item& a, const Item& b) { return a.code != b.code ? a.code < b.code : a.hit > b.hit; });
+    items.erase(std::unique(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.code == b.code; }),
+                items.end());
+    return items;
+  }
+  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.code < b.code; });
+  return items;
+}
+
+}  // namespace
+
+VoxelUpdate batch_insert(octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
+                         std::span<const Eigen::Vector3f> ground, const Eigen::Vector3d& origin, double max_range) {
+  const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                           static_cast<float>(origin.z()));
+  const std::vector<Item> items = trace(tree, points, ground, o, max_range);
+  VoxelUpdate update;
+  if (items.empty()) return update;
+
+  const float hit = tree.getProbHitLog(), miss = tree.getProbMissLog();
+  const float lo = tree.getClampingThresMinLog(), hi = tree.getClampingThresMaxLog();
+  const float threshold = tree.getOccupancyThresLog();
+  const double half = 0.5 * tree.getResolution();
+  const auto record = [&](const octomap::OcTreeKey& key, VoxelState before, VoxelState after) {
+    if (before == after) return;
+    const Eigen::Vector3d c(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]), tree.keyToCoord(key[2]));
+    ++update.voxels_changed;
+    update.changed.extend(c - Eigen::Vector3d::Constant(half));
+    update.changed.extend(c + Eigen::Vector3d::Constant(half));
+    if ((before == VoxelState::Occupied) != (after == VoxelState::Occupied)) {
+      update.flipped.push_back(key);
+      update.occupancy_changed.extend(c - Eigen::Vector3d::Constant(half));
+      update.occupancy_changed.extend(c + Eigen::Vector3d::Constant(half));
+    }
+  };
+
+  std::size_t first = 0;
+  if (tree.getRoot() == nullptr) {
+    // An empty tree has no root to descend from: octomap creates it with the first update.
+    const VoxelState before = VoxelState::Unknown;
+    const octomap::OcTreeNode* n = tree.updateNode(items[0].key, items[0].hit ? hit : miss);
+    record(items[0].key, before, state_of(n->getLogOdds(), threshold));
+    first = 1;
+  }
+  struct Level {
+    octomap::OcTreeNode* node;
+    bool created;
+  };
+  Level path[kDepth + 1];
+  path[0] = {tree.getRoot(), false};
+  int valid = 0;  // path[0..valid] are the nodes of the previous item's descent
+  // Leaves the nodes below depth d (prunes them or updates their occupancy from their children).
+  const auto ascend_to = [&](int d) {
+    for (int k = std::min(valid, kDepth - 1); k > d; --k)
+      if (tree.nodeHasChildren(path[k].node) && !tree.pruneNode(path[k].node)) path[k].node->updateOccupancyChildren();
+    valid = std::min(valid, d);
+  };
+  std::uint64_t previous = 0;
+  for (std::size_t i = first; i < items.size(); ++i) {
+    const Item& it = items[i];
+    const float delta = it.hit ? hit : miss;
+    int d = 0;
+    if (i > first) {
+      const std::uint64_t diff = it.code ^ previous;
+      // Levels whose child indices agree: the 48-bit code has 16 groups of 3 bits.
+      d = diff == 0 ? kDepth : (std::countl_zero(diff) - 16) / 3;
+    }
+    previous = it.code;
+    ascend_to(std::min(d, valid));
+    d = valid;
+    bool skipped = false;
+    for (; d < kDepth; ++d) {
+      octomap::OcTreeNode* node = path[d].node;
+      const unsigned pos = child_at(it.code, d);
+      bool created = false;
+      if (!tree.nodeChildExists(node, pos)) {
+        if (!tree.nodeHasChildren(node) && !path[d].created) {
+          // A pruned leaf covers this voxel: nothing changes when it is saturated this way.
+          const float v = node->getLogOdds();
+          if ((delta >= 0 && v >= hi) || (delta <= 0 && v <= lo)) {
+            skipped = true;
+            break;
+          }
+          tree.expandNode(node);
+        } else {
+          tree.createNodeChild(node, pos);
+          created = true;
+        }
+      }
+      path[d + 1] = {tree.getNodeChild(node, pos), created};
+      valid = d + 1;
+    }
+    if (skipped) continue;
+    octomap::OcTreeNode* leaf = path[kDepth].node;
+    const float before = leaf->getLogOdds();
+    const VoxelState was = path[kDepth].created ? VoxelState::Unknown : state_of(before, threshold);
+    if (!path[kDepth].created && ((delta >= 0 && before >= hi) || (delta <= 0 && before <= lo))) continue;
+    float v = before + delta;
+    v = std::clamp(v, lo, hi);
+    leaf->setLogOdds(v);
+    path[kDepth].created = false;  // a second visit (never, keys are unique) would see a known voxel
+    record(it.key, was, state_of(v, threshold));
+  }
+  ascend_to(0);
+  if (tree.nodeHasChildren(path[0].node) && !tree.pruneNode(path[0].node)) path[0].node->updateOccupancyChildren();
+  return update;
+}
+
+}  // namespace qaview::world::detail

@@ -1,0 +1,166 @@
+// The batched depth-frame insert gives exactly octomap's insertPointCloud result: the same
+// classified state for every voxel, on empty and on pruned (prior-like) trees, with and without a
+// range limit, and reports exactly the voxels whose state and occupancy changed.
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <set>
+
+#include "qaview/core/error.hpp"
+#include "qaview/world/voxel_map.hpp"
+
+using namespace qaview::world;
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+
+namespace {
+
+/// A room-like tree: saturated occupied walls and a table, pruned as build_prior leaves it.
+std::unique_ptr<octomap::OcTree> room(double res) {
+  auto tree = std::make_unique<octomap::OcTree>(res);
+  const auto set = [&](double x, double y, double z) {
+    auto* n = tree->updateNode(octomap::point3d(x, y, z), true);
+    n->setLogOdds(tree->getClampingThresMaxLog());
+  };
+  for (double z = res / 2; z < 2.0; z += res)
+    for (double t = res / 2; t < 4.0; t += res) {
+      set(t, 0.025, z);
+      set(t, 3.975, z);
+      set(0.025, t, z);
+      set(3.975, t, z);
+    }
+  for (double x = 1.5 + res / 2; x < 2.3; x += res)
+    for (double y = 1.5 + res / 2; y < 2.3; y += res) set(x, y, 0.725);
+  tree->updateInnerOccupancy();
+  tree->prune();
+  return tree;
+}
+
+/// The state of every finest voxel in the box [-m, 4 + m] x [-m, 4 + m] x [1.25 - m, 1.25 + m]:
+/// every voxel a ray of at most `margin` metres from an origin in the room can reach.
+std::vector<VoxelState> states(const VoxelMap& m, double margin) {
+  std::vector<VoxelState> out;
+  const double r = m.resolution();
+  for (double x = -margin + r / 2; x < 4 + margin; x += r)
+    for (double y = -margin + r / 2; y < 4 + margin; y += r)
+      for (double z = 1.25 - margin + r / 2; z < 1.25 + margin; z += r) out.push_back(m.state({x, y, z}));
+  return out;
+}
+
+std::vector<Vector3f> random_frame(std::mt19937& rng, const Vector3d& origin, int n, float longest) {
+  std::uniform_real_distribution<float> az(-0.6f, 0.6f), el(-0.5f, 0.4f), range(0.2f, longest);
+  const float yaw = std::uniform_real_distribution<float>(-3.1f, 3.1f)(rng);
+  std::vector<Vector3f> pts;
+  for (int i = 0; i < n; ++i) {
+    const float a = yaw + az(rng), e = el(rng), d = range(rng);
+    pts.push_back(origin.cast<float>() +
+                  d * Vector3f(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)));
+  }
+  return pts;
+}
+
+/// Random frames from origins in the room (points up to `longest` metres away), inserted both ways.
+void check_frames(std::unique_ptr<octomap::OcTree> start, double max_range, float longest, unsigned seed) {
+  // Every voxel a ray reaches lies within the reach of the origin.
+  const double margin = (max_range > 0 ? std::min<double>(max_range, longest) : longest) + 0.1;
+  auto copy = std::make_unique<octomap::OcTree>(*start);
+  VoxelMap ours(std::move(start));
+  octomap::OcTree& ref = *copy;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(0.5, 3.5);
+  for (int frame = 0; frame < 12; ++frame) {
+    const Vector3d origin(pos(rng), pos(rng), 1.25);
+    const auto pts = random_frame(rng, origin, 400, longest);
+    // The voxels the frame can touch: octomap's own update sets.
+    octomap::Pointcloud cloud;
+    for (const auto& p : pts) cloud.push_back(p.x(), p.y(), p.z());
+    const octomap::point3d o(origin.x(), origin.y(), origin.z());
+    octomap::KeySet free_keys, occupied_keys;
+    ref.computeUpdate(cloud, o, free_keys, occupied_keys, max_range);
+    std::vector<octomap::OcTreeKey> touched(free_keys.begin(), free_keys.end());
+    touched.insert(touched.end(), occupied_keys.begin(), occupied_keys.end());
+    std::vector<VoxelState> before;
+    for (const auto& k : touched) before.push_back(ours.key_state(k));
+
+    const VoxelUpdate u = ours.insert_point_cloud(pts, origin, max_range);
+    ref.insertPointCloud(cloud, o, max_range);
+    VoxelMap ref_view(std::make_unique<octomap::OcTree>(ref));
+    REQUIRE(states(ours, margin) == states(ref_view, margin));
+    CHECK(ours.occupied_count() == ref_view.occupied_count());
+    // The reported changes are exactly the voxels whose state changed.
+    std::size_t changed = 0, flipped = 0;
+    for (std::size_t i = 0; i < touched.size(); ++i) {
+      const VoxelState after = ours.key_state(touched[i]);
+      REQUIRE(after == ref_view.key_state(touched[i]));
+      changed += before[i] != after;
+      flipped += (before[i] == VoxelState::Occupied) != (after == VoxelState::Occupied);
+    }
+    CHECK(u.voxels_changed == changed);
+    CHECK(u.flipped.size() == flipped);
+    if (flipped > 0) {
+      CHECK_FALSE(u.occupancy_changed.empty());
+      for (const auto& k : u.flipped) {
+        const Vector3d c = ours.center(k);
+        CHECK((c.array() >= u.occupancy_changed.min.array()).all());
+        CHECK((c.array() <= u.occupancy_changed.max.array()).all());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("batched insert equals insertPointCloud on an empty tree") {
+  check_frames(std::make_unique<octomap::OcTree>(0.05), -1.0, 2.0f, 1);
+  check_frames(std::make_unique<octomap::OcTree>(0.1), 2.5, 4.0f, 2);
+}
+
+TEST_CASE("batched insert equals insertPointCloud on a pruned, saturated room") {
+  check_frames(room(0.05), 1.5, 2.5f, 3);
+  check_frames(room(0.05), -1.0, 2.0f, 4);
+}
+
+TEST_CASE("a hit on a saturated wall changes nothing; a saturated object needs several misses to clear") {
+  VoxelMap m(room(0.05));
+  // A ray that ends in the wall (already saturated occupied): the unknown space it crosses becomes
+  // free (59 voxels), the wall does not change, no occupancy flips.
+  const std::vector<Vector3f> wall = {Vector3f(3.975f, 1.025f, 1.275f)};
+  const auto w = m.insert_point_cloud(wall, Vector3d(1.025, 1.025, 1.275), 4.5);
+  CHECK(w.voxels_changed == 59);
+  CHECK(w.flipped.empty());
+  CHECK(w.occupancy_changed.empty());
+  CHECK(m.state({3.975, 1.025, 1.275}) == VoxelState::Occupied);
+  // A ray down through the table top, ending under it: its end point becomes occupied (a flip
+  // from unknown); the saturated table voxel it crosses needs several misses before it is free.
+  const std::vector<Vector3f> through = {Vector3f(1.925f, 1.925f, 0.325f)};
+  const auto v = m.insert_point_cloud(through, Vector3d(1.925, 1.925, 1.275), 4.5);
+  REQUIRE(v.flipped.size() == 1);
+  CHECK(m.state({1.925, 1.925, 0.325}) == VoxelState::Occupied);
+  REQUIRE(m.state({1.925, 1.925, 0.725}) == VoxelState::Occupied);
+  int misses = 1;
+  while (m.state({1.925, 1.925, 0.725}) == VoxelState::Occupied && misses < 20) {
+    m.insert_point_cloud(through, Vector3d(1.925, 1.925, 1.275), 4.5);
+    ++misses;
+  }
+  CHECK(misses > 1);
+  CHECK(misses < 20);
+  CHECK(m.state({1.925, 1.925, 0.725}) == VoxelState::Free);
+}
+
+TEST_CASE("ground points clear space up to and including the point, unless another ray ends there") {
+  VoxelMap m(0.05);
+  const Vector3d origin(0.025, 0.025, 1.275);
+  const std::vector<Vector3f> ground = {Vector3f(1.025f, 0.025f, 0.025f)};
+  const auto u = m.insert_point_cloud({}, origin, 4.5, ground);
+  CHECK(u.flipped.empty());
+  CHECK(m.state({1.025, 0.025, 0.025}) == VoxelState::Free);
+  CHECK(m.state({0.525, 0.025, 0.65}) == VoxelState::Free);  // on the ray
+  // The same voxel as an obstacle end point in the same frame: occupied wins.
+  VoxelMap both(0.05);
+  const std::vector<Vector3f> hit = {Vector3f(1.03f, 0.03f, 0.03f)};
+  const auto v = both.insert_point_cloud(hit, origin, 4.5, ground);
+  CHECK(v.flipped.size() == 1);
+  CHECK(both.state({1.025, 0.025, 0.025}) == VoxelState::Occupied);
+  const std::vector<Vector3f> nan = {Vector3f(std::nanf(""), 0, 0)};
+  CHECK_THROWS_AS(m.insert_point_cloud({}, origin, 4.5, nan), qaview::InvalidArgument);
+}
