@@ -1,10 +1,19 @@
-#Sources of the world module(W = (M2D, MS, D) and M3D).List every file : a typo fails the build.
-target_sources(qaview PRIVATE ${CMAKE_CURRENT_LIST_DIR} / camera.cpp ${CMAKE_CURRENT_LIST_DIR} /
-               csv.cpp ${CMAKE_CURRENT_LIST_DIR} / geometry.cpp ${CMAKE_CURRENT_LIST_DIR} /
-               information_field.cpp ${CMAKE_CURRENT_LIST_DIR} / knowledge_base.cpp ${CMAKE_CURRENT_LIST_DIR} /
-               knowledge_base_csv.cpp ${CMAKE_CURRENT_LIST_DIR} / occupancy_map.cpp ${CMAKE_CURRENT_LIST_DIR} /
-               octree_projection.cpp ${CMAKE_CURRENT_LIST_DIR} / prior.cpp ${CMAKE_CURRENT_LIST_DIR} /
-               rasterize.cpp ${CMAKE_CURRENT_LIST_DIR} / semantic_map.cpp ${CMAKE_CURRENT_LIST_DIR} /
-               voxel_map.cpp ${CMAKE_CURRENT_LIST_DIR} / world.cpp ${CMAKE_CURRENT_LIST_DIR} / detail /
-               batch_insert.cpp ${CMAKE_CURRENT_LIST_DIR} / detail / image_io.cpp ${CMAKE_CURRENT_LIST_DIR} / detail /
-               polygon_validation.cpp)
+# Sources of the world module (W = (M2D, MS, D) and M3D). List every file: a typo fails the build.
+target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/camera.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/geometry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/information_field.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/knowledge_base_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/occupancy_map.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/octree_projection.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/prior.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/rasterize.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/semantic_map.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/voxel_map.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/world.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/batch_insert.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/image_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/polygon_validation.cpp
+)
