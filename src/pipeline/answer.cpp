@@ -7,6 +7,7 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
+#include "qaview/visibility/score_ranking.hpp"
 #include "qaview/world/rasterize.hpp"
 
 namespace qaview::pipeline {
@@ -107,23 +108,9 @@ visibility::ScoreResult combine_scores(const std::vector<visibility::ScoreResult
       }
     }
   }
-  std::sort(scores.begin(), scores.end(), [](const auto& a, const auto& b) {
-    return a.score != b.score ? a.score > b.score : a.viewpoint_id < b.viewpoint_id;
-  });
-  std::unordered_map<int, std::size_t> place_slot;
-  for (const auto& s : scores) {
-    auto [it, fresh] = place_slot.emplace(s.place_id, out.places.size());
-    if (fresh) out.places.push_back({s.place_id, s.viewpoint_id, s.score, 0.0, 0});
-    auto& p = out.places[it->second];
-    ++p.viewpoints;
-    p.total_score += s.score;
-  }
-  std::sort(out.places.begin(), out.places.end(), [](const auto& a, const auto& b) {
-    return a.best_score != b.best_score ? a.best_score > b.best_score : a.place_id < b.place_id;
-  });
   out.ranked = std::move(scores);
-  if (!out.ranked.empty() && out.ranked.front().score > 0) {
-    out.best = out.ranked.front();
+  visibility::rank_scores(out);
+  if (out.best) {
     out.status = visibility::ScoreStatus::Ok;
     out.message = "best viewpoint " + std::to_string(out.best->viewpoint_id) + " (place " +
                   std::to_string(out.best->place_id) + ") over " + std::to_string(results.size()) + " descriptors (" +

@@ -1,0 +1,243 @@
+#include "qaview/execution/live_scorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/visibility/score_ranking.hpp"
+#include "qaview/world/rasterize.hpp"
+
+namespace qaview::execution {
+
+Validation LiveScorerOptions::validate() const {
+  if (const std::string why = scorer.validate(); !why.empty()) {
+    const auto colon = why.find(": ");
+    return invalid("scorer." + why.substr(0, colon), colon == std::string::npos ? why : why.substr(colon + 2));
+  }
+  if (!(std::isfinite(ground_clearance_m) && ground_clearance_m >= 0))
+    return invalid("ground_clearance_m", "must be finite and >= 0 metres");
+  if (!std::isfinite(floor_z_m)) return invalid("floor_z_m", "must be finite");
+  return std::nullopt;
+}
+
+struct LiveScorer::Impl {
+  const pipeline::Scene* scene;
+  world::VoxelMap* m3d;
+  LiveScorerOptions options;
+  std::vector<language::ScoredDescriptor> descriptors;
+  std::vector<world::InformationField> fields;
+  std::vector<std::vector<std::uint8_t>> masks;  // per descriptor: the location's M2D cells
+  std::vector<topology::Viewpoint> all;          // the scene's viewpoints
+  std::vector<topology::Viewpoint> candidates;   // those within range of a location
+  std::unordered_set<int> candidate_ids;
+  std::unordered_set<int> unreachable;  // every viewpoint marked unreachable (candidates or not)
+  std::size_t inaccessible = 0;
+  std::unique_ptr<visibility::ViewpointScorer> scorer;
+
+  const world::Location& location_of(const world::Descriptor& z) const {
+    if (scene->region && (z.location.empty() || z.location == scene->region->id)) return *scene->region;
+    const world::Location* l = scene->world ? scene->world->semantics.find_location(z.location) : nullptr;
+    if (!l) throw InvalidArgument("descriptor", "no location '" + z.location + "' in the scene");
+    return *l;
+  }
+};
+
+namespace {
+
+/// Horizontal distance from p to a 2D box (0 inside).
+double distance_to(const world::BoundingBox& b, const Eigen::Vector2d& p) {
+  const double dx = std::max({b.min.x() - p.x(), 0.0, p.x() - b.max.x()});
+  const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
+LiveScorer::LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d,
+                       std::vector<language::ScoredDescriptor> descriptors, const LiveScorerOptions& options,
+                       const Progress& progress)
+    : impl_(std::make_unique<Impl>()) {
+  throw_if_invalid(options.validate(), "LiveScorerOptions");
+  if (descriptors.empty()) throw InvalidArgument("descriptors", "at least one descriptor is needed");
+  Impl& m = *impl_;
+  m.scene = &scene;
+  m.m3d = &m3d;
+  m.options = options;
+  m.descriptors = std::move(descriptors);
+  m.all = scene.topomap.viewpoints();
+  // Fields and the locations' boxes and cells.
+  std::vector<world::BoundingBox> boxes;
+  for (const auto& d : m.descriptors) {
+    const world::Location& l = m.location_of(d.descriptor());
+    m.fields.push_back(pipeline::scene_field(scene, m3d, d.descriptor()));
+    m.masks.push_back(world::location_mask(scene.map.geometry(), l));
+    boxes.push_back(world::bounding_box(l.area));
+  }
+  // Candidates: a camera farther than the range (horizontally) from every location's box cannot
+  // see any voxel of the fields, now or after any update.
+  const double reach = scene.camera.max_range_m + 1e-3;
+  for (const auto& v : m.all) {
+    bool near = false;
+    for (const auto& b : boxes) near = near || distance_to(b, {v.x, v.y}) <= reach;
+    if (near) {
+      m.candidates.push_back(v);
+      m.candidate_ids.insert(v.id);
+    }
+  }
+  m.scorer = std::make_unique<visibility::ViewpointScorer>(m3d, m.candidates, scene.camera, options.scorer);
+  // Inaccessible locations: looked into from outside, never driven to.
+  if (!options.allow_inaccessible && scene.world)
+    for (const auto& v : m.all)
+      for (const auto& l : scene.world->semantics.locations)
+        if (!l.accessible && world::contains(l.area, Eigen::Vector2d(v.x, v.y))) {
+          set_reachable(v.id, false);
+          ++m.inaccessible;
+          break;
+        }
+  m.scorer->build_index(progress);
+}
+
+LiveScorer::~LiveScorer() = default;
+LiveScorer::LiveScorer(LiveScorer&&) noexcept = default;
+LiveScorer& LiveScorer::operator=(LiveScorer&&) noexcept = default;
+
+FrameIntegration LiveScorer::integrate(const DepthFrame& frame) {
+  Impl& m = *impl_;
+  const Stopwatch total;
+  FrameIntegration out;
+  out.stamp = frame.stamp;
+  if (!frame.origin.allFinite() || !m.m3d->key(frame.origin)) {
+    out.skipped = true;
+    out.dropped_points = frame.points.size();
+    return out;
+  }
+  std::vector<Eigen::Vector3f> obstacles, ground;
+  obstacles.reserve(frame.points.size());
+  const float ground_top = static_cast<float>(m.options.floor_z_m + m.options.ground_clearance_m);
+  for (const auto& p : frame.points) {
+    if (!p.allFinite() || !m.m3d->key(p.cast<double>())) {
+      ++out.dropped_points;
+      continue;
+    }
+    (p.z() < ground_top ? ground : obstacles).push_back(p);
+  }
+  out.points = obstacles.size();
+  out.ground_points = ground.size();
+  const double range = std::isfinite(frame.max_range_m) && frame.max_range_m > 0 ? frame.max_range_m : -1.0;
+  Stopwatch lap;
+  const world::VoxelUpdate u = m.m3d->insert_point_cloud(obstacles, frame.origin, range, ground);
+  out.insert_s = lap.restart();
+  out.voxels_changed = u.voxels_changed;
+  out.voxels_flipped = u.flipped.size();
+  out.flipped = u.occupancy_changed;
+  out.flipped_keys = u.flipped;
+  if (!u.flipped.empty()) {
+    // A field changes only when occupancy flips in its location's columns.
+    const world::MapGeometry& grid = m.scene->map.geometry();
+    for (std::size_t k = 0; k < m.descriptors.size(); ++k) {
+      const bool touched = std::any_of(u.flipped.begin(), u.flipped.end(), [&](const octomap::OcTreeKey& key) {
+        const Eigen::Vector3d c = m.m3d->center(key);
+        const Eigen::Vector2i cell = grid.world_to_cell(c.head<2>());
+        return grid.contains(cell.x(), cell.y()) && m.masks[k][grid.index(cell.x(), cell.y())] != 0;
+      });
+      if (!touched) continue;
+      m.fields[k] = pipeline::scene_field(*m.scene, *m.m3d, m.descriptors[k].descriptor());
+      ++out.fields_recomputed;
+    }
+    out.field_s = lap.restart();
+    out.index = m.scorer->update(u.occupancy_changed);
+    out.update_s = lap.restart();
+  }
+  out.total_s = total.seconds();
+  return out;
+}
+
+visibility::ScoreResult LiveScorer::scores() const {
+  const Impl& m = *impl_;
+  std::vector<visibility::ScoreResult> per_z;
+  std::vector<double> probabilities;
+  for (std::size_t k = 0; k < m.descriptors.size(); ++k) {
+    per_z.push_back(m.scorer->score(m.fields[k]));
+    probabilities.push_back(m.descriptors[k].score);
+  }
+  visibility::ScoreResult out = pipeline::combine_scores(per_z, probabilities, m.options.combination);
+  // The viewpoints out of range of every location: score 0, as pruned.
+  for (const auto& v : m.all) {
+    if (m.candidate_ids.count(v.id)) continue;
+    visibility::ViewpointScore s;
+    s.viewpoint_id = v.id;
+    s.place_id = v.place_id;
+    s.x = v.x;
+    s.y = v.y;
+    s.theta = v.theta;
+    s.reachable = !m.unreachable.count(v.id);
+    s.pruned = true;
+    out.ranked.push_back(s);
+  }
+  out.stats.viewpoints = m.all.size();
+  visibility::rank_scores(out);
+  return out;
+}
+
+void LiveScorer::mark_place_unreachable(int place_id) {
+  for (const auto& v : impl_->all)
+    if (v.place_id == place_id) set_reachable(v.id, false);
+}
+
+void LiveScorer::set_reachable(int viewpoint_id, bool reachable) {
+  Impl& m = *impl_;
+  if (m.candidate_ids.count(viewpoint_id)) {
+    m.scorer->set_reachable(viewpoint_id, reachable);
+  } else if (std::none_of(m.all.begin(), m.all.end(), [&](const auto& v) { return v.id == viewpoint_id; })) {
+    throw InvalidArgument("viewpoint_id", "no viewpoint " + std::to_string(viewpoint_id));
+  }
+  if (reachable)
+    m.unreachable.erase(viewpoint_id);
+  else
+    m.unreachable.insert(viewpoint_id);
+}
+
+bool LiveScorer::reachable(int viewpoint_id) const {
+  const Impl& m = *impl_;
+  if (m.unreachable.count(viewpoint_id)) return false;
+  return std::any_of(m.all.begin(), m.all.end(), [&](const auto& v) { return v.id == viewpoint_id; });
+}
+
+const std::vector<language::ScoredDescriptor>& LiveScorer::descriptors() const noexcept {
+  return impl_->descriptors;
+}
+const std::vector<world::InformationField>& LiveScorer::fields() const noexcept {
+  return impl_->fields;
+}
+const std::vector<topology::Viewpoint>& LiveScorer::candidates() const noexcept {
+  return impl_->candidates;
+}
+std::size_t LiveScorer::inaccessible_viewpoints() const noexcept {
+  return impl_->inaccessible;
+}
+const world::VoxelMap& LiveScorer::voxels() const noexcept {
+  return *impl_->m3d;
+}
+const visibility::VisibilityIndexStats& LiveScorer::index_stats() const {
+  return impl_->scorer->index_stats();
+}
+
+visibility::ScoreResult score_from_scratch(const pipeline::Scene& scene, const world::VoxelMap& m3d,
+                                           const LiveScorer& live, const LiveScorerOptions& options) {
+  const auto all = scene.topomap.viewpoints();
+  visibility::ViewpointScorer scorer(m3d, all, scene.camera, options.scorer);
+  for (const auto& v : all)
+    if (!live.reachable(v.id)) scorer.set_reachable(v.id, false);
+  std::vector<visibility::ScoreResult> per_z;
+  std::vector<double> probabilities;
+  for (const auto& d : live.descriptors()) {
+    per_z.push_back(scorer.score(pipeline::scene_field(scene, m3d, d.descriptor())));
+    probabilities.push_back(d.score);
+  }
+  return pipeline::combine_scores(per_z, probabilities, options.combination);
+}
+
+}  // namespace qaview::execution

@@ -1,0 +1,213 @@
+// The closed loop's logic on a robot double in the example building's true world: it answers,
+// its scores after every frame equal a from-scratch score, and navigation failures, a silent
+// navigator, cancel, bad sensor data and questions it cannot answer end with the right status.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+
+#include "example_world.hpp"
+#include "fake_robot.hpp"
+#include "qaview/core/error.hpp"
+#include "qaview/execution/executor.hpp"
+#include "qaview/execution/live_scorer.hpp"
+
+using namespace qaview;
+using execution::ExecutorStatus;
+
+namespace {
+
+const pipeline::Scene& scene() {
+  static const auto s = [] {
+    pipeline::SceneSources in;
+    in.world = test::example_world_dir() / "world.yaml";
+    return pipeline::load_scene(in);
+  }();
+  return s;
+}
+
+const world::VoxelMap& truth() {
+  static const auto t = world::VoxelMap::load(test::example_world_dir() / "truth.bt");
+  return t;
+}
+
+/// The reception, in the south corridor's east end: a public start.
+const execution::Pose2D kStart{21.0, 5.5, 0.0};
+
+execution::ExecutorOptions quick() {
+  execution::ExecutorOptions o;
+  o.max_time_s = 300;
+  return o;
+}
+
+void check_equal(const visibility::ScoreResult& live, const visibility::ScoreResult& fresh) {
+  REQUIRE(live.ranked.size() == fresh.ranked.size());
+  std::map<int, double> by_id;
+  for (const auto& v : fresh.ranked) by_id[v.viewpoint_id] = v.score;
+  for (const auto& v : live.ranked) REQUIRE(v.score == by_id.at(v.viewpoint_id));  // bit-identical
+  REQUIRE(live.best.has_value() == fresh.best.has_value());
+  if (live.best) CHECK(live.best->viewpoint_id == fresh.best->viewpoint_id);
+}
+
+}  // namespace
+
+TEST_CASE("the loop answers a question about the kitchen on the robot double") {
+  test::FakeRobot robot(truth(), kStart);
+  execution::Executor executor(scene(), quick());
+  std::vector<execution::EventKind> kinds;
+  const auto r = executor.run(pipeline::Query::ask("Is there food in the kitchen?"), robot.robot(),
+                              [&](const execution::ExecutorEvent& e) { kinds.push_back(e.kind); });
+  INFO(r.message);
+  REQUIRE(r.status == ExecutorStatus::Answered);
+  REQUIRE(r.image);
+  CHECK(r.image->image.width() == 64);
+  REQUIRE(r.final_viewpoint);
+  CHECK(r.descriptors.front().location == "kitchen");
+  // The robot is at the answer's viewpoint, facing it, when the image is taken.
+  CHECK(std::hypot(robot.pose.x - r.final_viewpoint->x, robot.pose.y - r.final_viewpoint->y) < 0.01);
+  CHECK(std::abs(std::remainder(robot.pose.theta - r.final_viewpoint->theta, 2 * M_PI)) < 0.01);
+  CHECK(r.timing.frames > 0);
+  CHECK(r.distance_m > 0);
+  CHECK(r.sim_time_s > 0);
+  REQUIRE_FALSE(r.steps.empty());
+  CHECK(r.steps.front().cause == "start");
+  CHECK(kinds.front() == execution::EventKind::Started);
+  CHECK(kinds.back() == execution::EventKind::Finished);
+  CHECK(std::count(kinds.begin(), kinds.end(), execution::EventKind::ImageCaptured) == 1);
+  // The answer is v* of the final scores, which is reachable.
+  REQUIRE(r.final_scores.best);
+  CHECK(r.final_scores.best->viewpoint_id == r.final_viewpoint->viewpoint_id);
+}
+
+TEST_CASE("after every frame the live scores equal a from-scratch score of the current M3D") {
+  // Frames recorded along a drive of the double from the reception to the kitchen, replayed.
+  test::FakeRobot robot(truth(), kStart);
+  robot.frame_period = 0.25;
+  robot.nav.send_goal({14.0, 13.0, 1.57});
+  robot.clock.sleep_until(40.0);
+  REQUIRE(robot.frames.size() > 100);
+  world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene().voxels.octree()));
+  const auto descriptors =
+      pipeline::query_descriptors(scene(), pipeline::Query::ask("Is Mike in his office?"), {});
+  REQUIRE(descriptors.size() == 2);
+  execution::LiveScorer live(scene(), m3d, descriptors);
+  CHECK(live.candidates().size() < scene().topomap.viewpoints().size());
+  std::size_t flipped = 0, checked = 0;
+  for (std::size_t i = 0; i < robot.frames.size(); ++i) {
+    const auto fi = live.integrate(robot.frames[i]);
+    flipped += fi.voxels_flipped;
+    if (i == 60) live.mark_place_unreachable(live.scores().best->place_id);
+    if (fi.voxels_flipped == 0 && i % 10 != 0) continue;
+    check_equal(live.scores(), execution::score_from_scratch(scene(), m3d, live));
+    ++checked;
+  }
+  CHECK(flipped > 100);  // the drive did change the map
+  CHECK(checked > 20);
+}
+
+TEST_CASE("a goal navigation cannot reach marks its place unreachable and the next best becomes the goal") {
+  test::FakeRobot robot(truth(), kStart);
+  std::optional<execution::Pose2D> first;
+  robot.fails = [&](const execution::Pose2D& g) {
+    if (!first) first = g;
+    return std::hypot(g.x - first->x, g.y - first->y) < 1e-6;  // every viewpoint of the first place
+  };
+  execution::Executor executor(scene(), quick());
+  const auto r = executor.run(pipeline::Query::ask("Is there food in the kitchen?"), robot.robot());
+  INFO(r.message);
+  REQUIRE(r.status == ExecutorStatus::Answered);
+  REQUIRE(r.unreachable_places.size() == 1);
+  CHECK(std::hypot(r.final_viewpoint->x - first->x, r.final_viewpoint->y - first->y) > 0.5);
+  const auto failed = std::find_if(r.steps.begin(), r.steps.end(),
+                                   [](const auto& s) { return s.cause.rfind("navigation failed", 0) == 0; });
+  REQUIRE(failed != r.steps.end());
+  CHECK(failed->goal_changed);
+  CHECK(r.goal_changes >= 1);
+}
+
+TEST_CASE("every goal failing ends with unreachable; a silent navigator times out") {
+  SECTION("all fail") {
+    test::FakeRobot robot(truth(), kStart);
+    robot.fails = [](const execution::Pose2D&) { return true; };
+    auto o = quick();
+    execution::Executor executor(scene(), o);
+    const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot());
+    CHECK(r.status == ExecutorStatus::Unreachable);
+    CHECK(r.unreachable_places.size() > 3);
+    CHECK_FALSE(r.image);
+  }
+  SECTION("never reports") {
+    test::FakeRobot robot(truth(), kStart);
+    robot.never_reports = true;
+    auto o = quick();
+    o.navigation_timeout_s = 3;
+    o.max_time_s = 20;
+    execution::Executor executor(scene(), o);
+    const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot());
+    CHECK((r.status == ExecutorStatus::TimeBudget || r.status == ExecutorStatus::Unreachable));
+    CHECK(r.sim_time_s <= 20.2);
+    CHECK(r.unreachable_places.size() >= 3);  // each goal timed out after 3 s
+    CHECK(robot.cancels >= 3);
+  }
+}
+
+TEST_CASE("cancel stops the run within a tick and cancels the goal") {
+  test::FakeRobot robot(truth(), kStart);
+  std::atomic<bool> cancel{false};
+  execution::Executor executor(scene(), quick());
+  double cancelled_at = -1;
+  const auto r = executor.run(
+      pipeline::Query::about({"kitchen", "food"}), robot.robot(),
+      [&](const execution::ExecutorEvent& e) {
+        if (e.kind == execution::EventKind::FrameIntegrated && e.time > 2.0 && !cancel) {
+          cancel = true;
+          cancelled_at = e.time;
+        }
+      },
+      &cancel);
+  CHECK(r.status == ExecutorStatus::Cancelled);
+  CHECK(r.sim_time_s - cancelled_at <= 0.2 + 1e-9);
+  CHECK(robot.cancels == 1);
+}
+
+TEST_CASE("what the loop cannot answer ends with a status, never an exception") {
+  test::FakeRobot robot(truth(), kStart);
+  robot.nan_points = true;
+  execution::Executor executor(scene(), quick());
+  SECTION("not a question") {
+    const auto r = executor.run(pipeline::Query::ask("What time is it?"), robot.robot());
+    CHECK(r.status == ExecutorStatus::NotAQuestion);
+    CHECK(robot.state.goal_id == 0);  // no goal was sent
+  }
+  SECTION("NaN and out-of-range points are dropped") {
+    std::size_t dropped = 0;
+    const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot(),
+                                [&](const execution::ExecutorEvent& e) {
+                                  if (e.frame) dropped += e.frame->dropped_points;
+                                });
+    CHECK(r.status == ExecutorStatus::Answered);
+    CHECK(dropped == 2 * r.timing.frames);
+  }
+  SECTION("no viewpoint within range of the location") {
+    pipeline::SceneSources in;
+    in.world = test::example_world_dir() / "world.yaml";
+    auto far = pipeline::load_scene(in);
+    std::erase_if(far.topomap.places, [](const topology::Place& p) { return p.position.x() < 33; });
+    far.topomap.edges.clear();
+    execution::Executor e2(far, quick());
+    const auto r = e2.run(pipeline::Query::about({"conference_room", "any"}), robot.robot());
+    CHECK(r.status == ExecutorStatus::NothingVisible);
+    CHECK(robot.state.goal_id == 0);
+  }
+  CHECK_THROWS_AS(executor.run(pipeline::Query{}, robot.robot()), InvalidArgument);
+}
+
+TEST_CASE("invalid executor options name the field") {
+  execution::ExecutorOptions o;
+  o.hysteresis = -1;
+  CHECK_THROWS_WITH(execution::Executor(scene(), o), Catch::Contains("ExecutorOptions::hysteresis"));
+  o = {};
+  o.live.ground_clearance_m = std::nan("");
+  CHECK_THROWS_WITH(execution::Executor(scene(), o), Catch::Contains("live.ground_clearance_m"));
+  CHECK(execution::to_string(ExecutorStatus::NothingVisible) == "nothing_visible");
+  CHECK(execution::to_string(execution::EventKind::GoalSent) == "goal_sent");
+}
