@@ -1,9 +1,9 @@
 // ViewpointScorer: ray casting per viewpoint (or per place, panoramic), the visibility index,
 // its incremental update, and the sparse sums that answer a descriptor.
 //
-// Scores are summed in fixed point (weights scaled to 2^40 of the field's largest weight), so a
-// viewpoint's score does not depend on the order its voxels are visited: direct casting, the
-// index, an incrementally updated index and any thread count give bit-identical scores.
+// Scores are summed in fixed point (detail/field_table.hpp), so a viewpoint's score does not
+// depend on the order its voxels are visited: direct casting, the index, an incrementally
+// updated index and any thread count give bit-identical scores.
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
@@ -19,16 +19,17 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/visibility/camera_rays.hpp"
+#include "visibility/detail/field_table.hpp"
 #include "visibility/detail/key_table.hpp"
 
 namespace qaview::visibility {
 namespace {
 
+using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kFixedScale = 1099511627776.0;  // 2^40
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 double seconds_since(Clock::time_point t0) {
@@ -92,47 +93,6 @@ void count_keys(std::vector<PackedKey>& keys, std::vector<PackedKey>& tmp, KeyCo
     out.counts.push_back(static_cast<std::uint32_t>(j - i));
     i = j;
   }
-}
-
-/// The field P(I|x,z) as a lookup table with fixed-point weights.
-struct FieldTable {
-  KeyTable table{16};
-  std::vector<std::int64_t> fixed;
-  double scale = 0;  // score = fixed sum * scale
-  unsigned lo[3] = {0xFFFF, 0xFFFF, 0xFFFF}, hi[3] = {0, 0, 0};
-  bool empty() const noexcept { return fixed.empty(); }
-  bool in_box(PackedKey p) const noexcept {
-    const unsigned k0 = static_cast<unsigned>(p >> 32), k1 = static_cast<unsigned>((p >> 16) & 0xFFFF),
-                   k2 = static_cast<unsigned>(p & 0xFFFF);
-    return k0 >= lo[0] && k0 <= hi[0] && k1 >= lo[1] && k1 <= hi[1] && k2 >= lo[2] && k2 <= hi[2];
-  }
-};
-
-FieldTable make_field_table(const world::InformationField& field) {
-  FieldTable f;
-  double wmax = 0;
-  for (const auto& v : field.voxels)
-    if (v.weight > 0 && std::isfinite(v.weight)) wmax = std::max(wmax, v.weight);
-  if (wmax <= 0) return f;
-  f.table = KeyTable(field.voxels.size());
-  f.scale = wmax / kFixedScale;
-  for (const auto& v : field.voxels) {
-    if (!(v.weight > 0) || !std::isfinite(v.weight)) continue;
-    const PackedKey p = detail::pack(v.key);
-    if (f.table.contains(p)) continue;
-    f.table.insert(p, static_cast<std::uint32_t>(f.fixed.size()));
-    f.fixed.push_back(std::llround(v.weight / wmax * kFixedScale));
-    for (int a = 0; a < 3; ++a) {
-      f.lo[a] = std::min<unsigned>(f.lo[a], v.key[a]);
-      f.hi[a] = std::max<unsigned>(f.hi[a], v.key[a]);
-    }
-  }
-  return f;
-}
-
-void sort_unique(std::vector<PackedKey>& keys) {
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
 }
 
 }  // namespace
@@ -379,20 +339,6 @@ struct ViewpointScorer::Impl {
     }
   }
 
-  /// Distance from the camera of viewpoint i to the field's voxel-centre box, metres.
-  double distance_to_field(std::size_t i, const FieldTable& f) const {
-    const double res = tree->getResolution();
-    const double p[3] = {views[i].x, views[i].y, camera.height_m};
-    double d2 = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double lo = (static_cast<double>(f.lo[a]) - 32768 + 0.5) * res;
-      const double hi = (static_cast<double>(f.hi[a]) - 32768 + 0.5) * res;
-      const double d = p[a] < lo ? lo - p[a] : (p[a] > hi ? p[a] - hi : 0.0);
-      d2 += d * d;
-    }
-    return std::sqrt(d2);
-  }
-
   /// Whether any ray of viewpoint i (any direction of its horizontal field of view, any
   /// pitch, within the range) can pass through the box.
   bool may_see(std::size_t i, const world::Box3& box) const {
@@ -434,7 +380,7 @@ struct ViewpointScorer::Impl {
   }
 
   void add_ids(std::vector<PackedKey>& novel) {
-    sort_unique(novel);
+    detail::sort_unique(novel);
     for (PackedKey p : novel) {
       key_to_id.insert(p, static_cast<std::uint32_t>(id_keys.size()));
       id_keys.push_back(p);
@@ -639,7 +585,7 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
           [&](std::size_t k, const std::vector<PackedKey>& hits) {
             if (u.views[k] == viewpoint_index) keys = hits;
           });
-      sort_unique(keys);
+      detail::sort_unique(keys);
       break;
     }
   }
@@ -776,7 +722,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     scores[i].reachable = m.reachable[i] != 0;
     scores[i].inside_map = m.inside[i] != 0;
   }
-  const FieldTable f = make_field_table(field);
+  const FieldTable f = detail::make_field_table(field);
   const std::size_t inside_count = static_cast<std::size_t>(std::count(m.inside.begin(), m.inside.end(), 1));
   if (m.views.empty()) {
     result.status = ScoreStatus::NoViewpoints;
@@ -799,19 +745,12 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
       std::uint32_t lo = KeyTable::kNone, hi = 0;
       std::vector<std::pair<std::uint32_t, std::int64_t>> ids;
       // Walk the field (small) rather than the index universe.
-      {
-        std::vector<PackedKey> field_keys;
-        field_keys.reserve(f.fixed.size());
-        for (const auto& v : field.voxels)
-          if (v.weight > 0 && std::isfinite(v.weight)) field_keys.push_back(detail::pack(v.key));
-        sort_unique(field_keys);
-        for (PackedKey p : field_keys) {
-          const std::uint32_t id = m.key_to_id.find(p);
-          if (id == KeyTable::kNone) continue;
-          ids.emplace_back(id, f.fixed[f.table.find(p)]);
-          lo = std::min(lo, id);
-          hi = std::max(hi, id);
-        }
+      for (std::size_t slot = 0; slot < f.keys.size(); ++slot) {
+        const std::uint32_t id = m.key_to_id.find(f.keys[slot]);
+        if (id == KeyTable::kNone) continue;
+        ids.emplace_back(id, f.fixed[slot]);
+        lo = std::min(lo, id);
+        hi = std::max(hi, id);
       }
       if (!ids.empty()) {
         std::vector<std::int64_t> w(hi - lo + 1, -1);  // -1: no weight (0 is a valid tiny weight)
@@ -835,11 +774,13 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     } else {
       std::vector<std::size_t> which;
       std::vector<std::uint8_t> pruned(m.views.size(), 0);
+      const double res = m.tree->getResolution();
       for (std::size_t u = 0; u < m.units.size(); ++u) {
         bool needed = false;
         for (std::size_t vi : m.units[u].views) {
           if (!m.inside[vi] || !m.reachable[vi]) continue;
-          if (m.options.prune && m.distance_to_field(vi, f) > m.camera.max_range_m + 1e-3) {
+          const Eigen::Vector3d camera_at(m.views[vi].x, m.views[vi].y, m.camera.height_m);
+          if (m.options.prune && f.distance_to(camera_at, res) > m.camera.max_range_m + 1e-3) {
             pruned[vi] = 1;
             continue;
           }

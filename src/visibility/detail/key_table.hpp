@@ -110,6 +110,12 @@ private:
   std::size_t size_ = 0;
 };
 
+/// Sorts `keys` ascending and removes repetitions.
+inline void sort_unique(std::vector<PackedKey>& keys) {
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+}
+
 /// Sorts packed keys ascending (LSD radix sort on the 48 key bits, 8 bits per pass, passes
 /// where every key has the same digit skipped); `tmp` is scratch space.
 inline void radix_sort(std::vector<PackedKey>& keys, std::vector<PackedKey>& tmp) {
