@@ -21,6 +21,7 @@
 #include "qaview/visibility/camera_rays.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/key_table.hpp"
+#include "visibility/detail/visibility_index.hpp"
 
 namespace qaview::visibility {
 namespace {
@@ -28,6 +29,8 @@ namespace {
 using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
+using detail::ViewDelta;
+using detail::ViewKeyCounts;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -75,26 +78,6 @@ struct Scratch {
   detail::SeenSet seen;
 };
 
-/// A viewpoint's visible voxels with the number of rays that hit each, sorted by key.
-struct KeyCounts {
-  std::vector<PackedKey> keys;
-  std::vector<std::uint32_t> counts;
-};
-
-/// Sorts `keys` (hits with repetitions) and run-length encodes them into `out`.
-void count_keys(std::vector<PackedKey>& keys, std::vector<PackedKey>& tmp, KeyCounts& out) {
-  detail::radix_sort(keys, tmp);
-  out.keys.clear();
-  out.counts.clear();
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j] == keys[i]) ++j;
-    out.keys.push_back(keys[i]);
-    out.counts.push_back(static_cast<std::uint32_t>(j - i));
-    i = j;
-  }
-}
-
 }  // namespace
 
 std::string ScorerOptions::validate() const {
@@ -137,10 +120,7 @@ struct ViewpointScorer::Impl {
   std::vector<Unit> units;
   // The visibility index.
   bool indexed = false;
-  KeyTable key_to_id{16};
-  std::vector<PackedKey> id_keys;
-  std::vector<std::vector<std::uint32_t>> lists;   // per viewpoint, sorted ids
-  std::vector<std::vector<std::uint32_t>> counts;  // per viewpoint, rays hitting each listed voxel
+  detail::VisibilityIndex index;
   VisibilityIndexStats index_stats;
   /// Yaw offset (from the view's yaw or the panorama's base) of each column, pitch of each row.
   struct GridAngles {
@@ -309,15 +289,15 @@ struct ViewpointScorer::Impl {
   }
 
   /// Casts a unit and returns each of its views' visible voxels with ray counts.
-  std::size_t cast_counts(const Unit& u, Scratch& s, std::vector<std::pair<std::size_t, KeyCounts>>& out) const {
+  std::size_t cast_counts(const Unit& u, Scratch& s, std::vector<ViewKeyCounts>& out) const {
     const std::size_t rays = cast_unit(u, s);
     if (rays == 0) return 0;
     for_each_view_hits(
         u, s, [](PackedKey) { return true; },
         [&](std::size_t k, std::vector<PackedKey>& keys) {
-          KeyCounts kc;
-          count_keys(keys, s.tmp, kc);
-          out.emplace_back(u.views[k], std::move(kc));
+          detail::KeyCounts kc;
+          detail::count_keys(keys, s.tmp, kc);
+          out.push_back({u.views[k], std::move(kc)});
         });
     return rays;
   }
@@ -360,65 +340,29 @@ struct ViewpointScorer::Impl {
   /// Replaces the index entries of the given views; voxels new to the index get ids in key
   /// order after the existing ones (deterministic).
   /// `known`: every key already has an id (skips the scan for new voxels).
-  void store_lists(std::vector<std::pair<std::size_t, KeyCounts>>& fresh, bool known = false) {
-    if (!known) {
-      std::vector<PackedKey> novel;
-      for (const auto& [vi, kc] : fresh)
-        for (PackedKey p : kc.keys)
-          if (!key_to_id.contains(p)) novel.push_back(p);
-      add_ids(novel);
-    }
-    parallel(fresh.size(), [&](std::size_t f) {
-      const auto& [vi, kc] = fresh[f];
-      auto& l = lists[vi];
-      auto& c = counts[vi];
-      l.resize(kc.keys.size());
-      for (std::size_t i = 0; i < l.size(); ++i) l[i] = key_to_id.find(kc.keys[i]);
-      c = kc.counts;  // a copy on purpose: exact capacity (moving kept the grown one, +8 MB)
-      sort_by_id(l, c);
-    });
-  }
-
-  void add_ids(std::vector<PackedKey>& novel) {
-    detail::sort_unique(novel);
-    for (PackedKey p : novel) {
-      key_to_id.insert(p, static_cast<std::uint32_t>(id_keys.size()));
-      id_keys.push_back(p);
-    }
-  }
-
-  static void sort_by_id(std::vector<std::uint32_t>& ids, std::vector<std::uint32_t>& c) {
-    if (std::is_sorted(ids.begin(), ids.end())) return;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> z(ids.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) z[i] = {ids[i], c[i]};
-    std::sort(z.begin(), z.end());
-    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = z[i].first, c[i] = z[i].second;
+  void store_lists(const std::vector<ViewKeyCounts>& fresh, bool known = false) {
+    if (!known) index.add_missing_ids(fresh);
+    parallel(fresh.size(), [&](std::size_t f) { index.store(fresh[f].view, fresh[f].hits); });
   }
 
   void refresh_index_stats() {
-    std::size_t entries = 0, mem = key_to_id.memory_bytes() + id_keys.capacity() * sizeof(PackedKey) +
-                                   (lists.capacity() + counts.capacity()) * sizeof(lists[0]);
-    for (std::size_t i = 0; i < lists.size(); ++i) {
-      entries += lists[i].size();
-      mem += (lists[i].capacity() + counts[i].capacity()) * sizeof(std::uint32_t);
-    }
     index_stats.viewpoints = views.size();
-    index_stats.entries = entries;
-    index_stats.voxels = id_keys.size();
-    index_stats.memory_bytes = mem;
+    index_stats.entries = index.entries();
+    index_stats.voxels = index.voxels();
+    index_stats.memory_bytes = index.memory_bytes();
   }
 
   /// Casts the given units and returns their views' visible voxels with ray counts.
-  std::vector<std::pair<std::size_t, KeyCounts>> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
-                                                            const Progress& progress) const {
-    std::vector<std::vector<std::pair<std::size_t, KeyCounts>>> per_unit(which.size());
+  std::vector<ViewKeyCounts> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
+                                        const Progress& progress) const {
+    std::vector<std::vector<ViewKeyCounts>> per_unit(which.size());
     std::vector<std::size_t> unit_rays(which.size(), 0);
     tbb::enumerable_thread_specific<Scratch> scratch;
     parallel(which.size(), [&](std::size_t k) {
       progress.throw_if_cancelled();
       unit_rays[k] = cast_counts(units[which[k]], scratch.local(), per_unit[k]);
     });
-    std::vector<std::pair<std::size_t, KeyCounts>> out;
+    std::vector<ViewKeyCounts> out;
     for (auto& u : per_unit)
       for (auto& e : u) out.push_back(std::move(e));
     for (std::size_t r : unit_rays) rays += r;
@@ -478,9 +422,8 @@ struct ViewpointScorer::Impl {
 
   /// The net change of ray counts per voxel for each view of a unit, from its re-cast rays:
   /// (view index, sorted (key, net delta) with net != 0).
-  std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>> net_deltas(const Unit& u,
-                                                                                          const RayDelta& d) const {
-    std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>> out;
+  std::vector<ViewDelta> net_deltas(const Unit& u, const RayDelta& d) const {
+    std::vector<ViewDelta> out;
     std::vector<std::uint64_t> code;  // key << 1 | (1 = a ray now hits it, 0 = a ray no longer does)
     for (std::size_t k = 0; k < u.views.size(); ++k) {
       code.clear();
@@ -493,42 +436,16 @@ struct ViewpointScorer::Impl {
       }
       if (code.empty()) continue;
       std::sort(code.begin(), code.end());
-      std::vector<std::pair<PackedKey, long>> net;
+      std::vector<detail::KeyDelta> net;
       for (std::size_t i = 0; i < code.size();) {
         const PackedKey key = code[i] >> 1;
         long n = 0;
         for (; i < code.size() && code[i] >> 1 == key; ++i) n += (code[i] & 1) ? 1 : -1;
-        if (n != 0) net.emplace_back(key, n);
+        if (n != 0) net.push_back({key, n});
       }
-      if (!net.empty()) out.emplace_back(u.views[k], std::move(net));
+      if (!net.empty()) out.push_back({u.views[k], std::move(net)});
     }
     return out;
-  }
-
-  /// Merges a view's net deltas (keys already have ids) into its entries; false when an entry
-  /// would go negative (then the view's unit is re-cast whole).
-  bool merge(std::size_t vi, const std::vector<std::pair<PackedKey, long>>& net) {
-    std::vector<std::pair<std::uint32_t, long>> by_id;
-    by_id.reserve(net.size());
-    for (const auto& [p, n] : net) by_id.emplace_back(key_to_id.find(p), n);
-    std::sort(by_id.begin(), by_id.end());
-    auto& l = lists[vi];
-    auto& c = counts[vi];
-    std::vector<std::uint32_t> nl, nc;
-    nl.reserve(l.size() + by_id.size());
-    nc.reserve(l.size() + by_id.size());
-    std::size_t i = 0;
-    for (const auto& [id, delta] : by_id) {
-      for (; i < l.size() && l[i] < id; ++i) nl.push_back(l[i]), nc.push_back(c[i]);
-      long n = delta;
-      if (i < l.size() && l[i] == id) n += c[i++];
-      if (n < 0) return false;
-      if (n > 0) nl.push_back(id), nc.push_back(static_cast<std::uint32_t>(n));
-    }
-    for (; i < l.size(); ++i) nl.push_back(l[i]), nc.push_back(c[i]);
-    l = std::move(nl);
-    c = std::move(nc);
-    return true;
   }
 };
 
@@ -572,8 +489,7 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
     throw InvalidArgument("viewpoint_index", "must be < " + std::to_string(m.views.size()));
   std::vector<PackedKey> keys;
   if (m.indexed) {
-    for (std::uint32_t id : m.lists[viewpoint_index]) keys.push_back(m.id_keys[id]);
-    std::sort(keys.begin(), keys.end());
+    keys = m.index.keys(viewpoint_index);
   } else {
     for (const Unit& u : m.units) {
       const auto it = std::find(u.views.begin(), u.views.end(), viewpoint_index);
@@ -609,11 +525,8 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   for (const auto& [vi, kc] : fresh) all_keys.insert(all_keys.end(), kc.keys.begin(), kc.keys.end());
   detail::radix_sort(all_keys, tmp);
   all_keys.erase(std::unique(all_keys.begin(), all_keys.end()), all_keys.end());
-  m.key_to_id = KeyTable(all_keys.size());
-  m.id_keys.clear();
-  m.lists.assign(m.views.size(), {});
-  m.counts.assign(m.views.size(), {});
-  m.add_ids(all_keys);
+  m.index.reset(m.views.size(), all_keys.size());
+  m.index.add_ids(all_keys);
   m.store_lists(fresh, true);
   m.indexed = true;
   m.index_stats = {};
@@ -672,18 +585,13 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
     m.cast_selected(m.units[per_ray[k]], scratch.local(), deltas[k].rays, deltas[k].after);
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
-  std::vector<std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>>> nets(per_ray.size());
+  std::vector<std::vector<ViewDelta>> nets(per_ray.size());
   m.parallel(per_ray.size(), [&](std::size_t k) { nets[k] = m.net_deltas(m.units[per_ray[k]], deltas[k]); });
-  std::vector<PackedKey> novel;
-  for (const auto& unit_nets : nets)
-    for (const auto& [vi, net] : unit_nets)
-      for (const auto& [p, n] : net)
-        if (n > 0 && !m.key_to_id.contains(p)) novel.push_back(p);
-  m.add_ids(novel);
+  m.index.add_missing_ids(nets);
   std::vector<std::uint8_t> failed(per_ray.size(), 0);
   m.parallel(per_ray.size(), [&](std::size_t k) {
     for (const auto& [vi, net] : nets[k])
-      if (!m.merge(vi, net)) failed[k] = 1;
+      if (!m.index.merge(vi, net)) failed[k] = 1;
   });
   std::size_t rays = 0;
   for (std::size_t k = 0; k < per_ray.size(); ++k) {
@@ -693,7 +601,7 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   auto fresh = m.cast_units(whole, rays, {});
   for (std::size_t u : whole)
     for (std::size_t vi : m.units[u].views)
-      if (!m.inside[vi]) m.lists[vi].clear(), m.counts[vi].clear();
+      if (!m.inside[vi]) m.index.clear(vi);
   m.store_lists(fresh);
   m.refresh_index_stats();
   cast_s += seconds_since(t2);
@@ -741,34 +649,13 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     const auto tc = Clock::now();
     if (m.indexed) {
       st.used_index = true;
-      // Window of ids that carry weight, and their weights.
-      std::uint32_t lo = KeyTable::kNone, hi = 0;
-      std::vector<std::pair<std::uint32_t, std::int64_t>> ids;
-      // Walk the field (small) rather than the index universe.
-      for (std::size_t slot = 0; slot < f.keys.size(); ++slot) {
-        const std::uint32_t id = m.key_to_id.find(f.keys[slot]);
-        if (id == KeyTable::kNone) continue;
-        ids.emplace_back(id, f.fixed[slot]);
-        lo = std::min(lo, id);
-        hi = std::max(hi, id);
-      }
-      if (!ids.empty()) {
-        std::vector<std::int64_t> w(hi - lo + 1, -1);  // -1: no weight (0 is a valid tiny weight)
-        for (const auto& [id, fx] : ids) w[id - lo] = fx;
+      const detail::IdWeights w = m.index.weights(f);
+      if (!w.empty()) {
         m.parallel(m.views.size(), [&](std::size_t i) {
           if (!m.reachable[i] || !m.inside[i]) return;
-          const auto& l = m.lists[i];
-          std::int64_t s = 0;
-          std::size_t c = 0;
-          for (auto it = std::lower_bound(l.begin(), l.end(), lo); it != l.end() && *it <= hi; ++it) {
-            const std::int64_t x = w[*it - lo];
-            if (x >= 0) {
-              s += x;
-              ++c;
-            }
-          }
-          sums[i] = s;
-          counts[i] = c;
+          const detail::IdSum s = m.index.sum(i, w);
+          sums[i] = s.sum;
+          counts[i] = s.voxels;
         });
       }
     } else {

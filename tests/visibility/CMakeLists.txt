@@ -5,5 +5,6 @@ qaview_add_test(test_visibility_ray_caster test_ray_caster.cpp)
 qaview_add_test(test_visibility_score_figure test_score_figure.cpp)
 qaview_add_test(test_visibility_score_tool test_score_tool.cpp)
 qaview_add_test(test_visibility_viewpoint_scorer test_viewpoint_scorer.cpp)
+qaview_add_test(test_visibility_visibility_index test_visibility_index.cpp)
 qaview_add_real_data_test(visibility_real_corridor real_corridor.cpp)
 
