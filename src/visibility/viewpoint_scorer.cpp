@@ -1,9 +1,9 @@
-// ViewpointScorer: ray casting per viewpoint (or per place, panoramic), the visibility index,
-// its incremental update, and the sparse sums that answer a descriptor.
+// ViewpointScorer: ray casting per viewpoint (or per place, panoramic), the visibility index's
+// incremental update, and the orchestration of the sparse sums that answer a descriptor.
 //
-// Scores are summed in fixed point (detail/field_table.hpp), so a viewpoint's score does not
-// depend on the order its voxels are visited: direct casting, the index, an incrementally
-// updated index and any thread count give bit-identical scores.
+// The stages live in private headers: detail/field_table.hpp (the fixed-point field: why every
+// path gives bit-identical scores), detail/visibility_index.hpp (ids, lists, ray counts, merge)
+// and detail/cast_units.hpp (viewpoints grouped by the ray set they share, casting them).
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
@@ -19,6 +19,7 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/visibility/camera_rays.hpp"
+#include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/key_table.hpp"
 #include "visibility/detail/visibility_index.hpp"
@@ -26,6 +27,8 @@
 namespace qaview::visibility {
 namespace {
 
+using detail::CastBuffers;
+using detail::CastUnit;
 using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
@@ -62,22 +65,6 @@ AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) {
   return a;
 }
 
-/// A unit of casting: one viewpoint, or one place's panorama shared by several viewpoints.
-struct Unit {
-  bool panoramic = false;
-  double x = 0, y = 0, base = 0;
-  std::vector<std::size_t> views;  // indices into the viewpoints
-  std::vector<int> columns;        // panoramic: centre column of each view
-};
-
-struct Scratch {
-  std::vector<Eigen::Vector3f> dirs, sub_dirs;
-  std::vector<RayHit> hits;
-  std::vector<std::vector<PackedKey>> by_column;
-  std::vector<PackedKey> keys, tmp;
-  detail::SeenSet seen;
-};
-
 }  // namespace
 
 std::string ScorerOptions::validate() const {
@@ -111,35 +98,18 @@ struct ViewpointScorer::Impl {
   ScorerOptions options;
   std::unique_ptr<RayCaster> caster;
   EmbreeRayCaster* embree = nullptr;  // == caster when the backend is Embree
-  CameraRayGrid grid;
-  std::optional<PanoramicRayGrid> pano;
+  detail::UnitCaster unit_caster;
   std::vector<std::uint8_t> reachable;
   std::vector<std::uint8_t> inside;
   world::Box3 bounds;  // the tree's metric bounds when `inside` was computed (empty: empty tree)
   std::unordered_map<int, std::size_t> index_of;
-  std::vector<Unit> units;
-  // The visibility index.
+  std::vector<CastUnit> units;
   bool indexed = false;
   detail::VisibilityIndex index;
   VisibilityIndexStats index_stats;
-  /// Yaw offset (from the view's yaw or the panorama's base) of each column, pitch of each row.
-  struct GridAngles {
-    std::vector<double> column_yaw, row_pitch;
-    GridAngles() = default;
-    GridAngles(const std::vector<Eigen::Vector2d>& offsets, const std::vector<Eigen::Vector2i>& cells) {
-      for (std::size_t n = 0; n < offsets.size(); ++n) {
-        const auto col = static_cast<std::size_t>(cells[n].x()), row = static_cast<std::size_t>(cells[n].y());
-        if (col >= column_yaw.size()) column_yaw.resize(col + 1);
-        if (row >= row_pitch.size()) row_pitch.resize(row + 1);
-        column_yaw[col] = offsets[n].x();
-        row_pitch[row] = offsets[n].y();
-      }
-    }
-  };
-  GridAngles grid_angles, pano_angles;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
-      : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), grid(c) {
+      : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
     if (auto why = options.validate(); !why.empty())
       throw InvalidArgument("ScorerOptions::" + why.substr(0, why.find(':')), why);
     if (options.backend == RayCasterBackend::Embree) {
@@ -149,16 +119,13 @@ struct ViewpointScorer::Impl {
     } else {
       caster = std::make_unique<OctomapRayCaster>(t, RayCastOptions{options.ignore_unknown});
     }
-    if (options.panoramic) pano.emplace(c);
     reachable.assign(views.size(), 1);
     for (std::size_t i = 0; i < views.size(); ++i) {
       if (!index_of.emplace(views[i].id, i).second)
         throw InvalidArgument("viewpoints", "duplicate viewpoint id " + std::to_string(views[i].id));
     }
     compute_inside();
-    make_units();
-    grid_angles = GridAngles(grid.offsets(), grid.cells());
-    if (pano) pano_angles = GridAngles(pano->offsets(), pano->cells());
+    units = unit_caster.units(views);
   }
 
   /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
@@ -186,120 +153,28 @@ struct ViewpointScorer::Impl {
     if (!within) compute_inside();
   }
 
-  void make_units() {
-    units.clear();
-    if (!pano) {
-      for (std::size_t i = 0; i < views.size(); ++i) {
-        Unit u;
-        u.x = views[i].x;
-        u.y = views[i].y;
-        u.views = {i};
-        units.push_back(std::move(u));
-      }
-      return;
-    }
-    // Group by place (first appearance order); views at the place's position on the column
-    // lattice share its panorama, the others are cast on their own.
-    std::unordered_map<int, std::size_t> unit_of_place;
-    for (std::size_t i = 0; i < views.size(); ++i) {
-      const auto& v = views[i];
-      auto it = unit_of_place.find(v.place_id);
-      if (it == unit_of_place.end()) {
-        Unit u;
-        u.panoramic = true;
-        u.x = v.x;
-        u.y = v.y;
-        u.base = v.theta;
-        it = unit_of_place.emplace(v.place_id, units.size()).first;
-        units.push_back(std::move(u));
-      }
-      Unit& u = units[it->second];
-      const int column = pano->column_for(u.base, v.theta);
-      if (v.x == u.x && v.y == u.y && column >= 0) {
-        u.views.push_back(i);
-        u.columns.push_back(column);
-      } else {
-        Unit single;
-        single.x = v.x;
-        single.y = v.y;
-        single.views = {i};
-        units.push_back(std::move(single));
-      }
-    }
-  }
-
-  /// Fills s.dirs with the unit's ray directions; returns their common origin.
-  Eigen::Vector3f unit_rays(const Unit& u, Scratch& s) const {
-    if (u.panoramic)
-      pano->directions(u.base, s.dirs);
-    else
-      grid.directions(views[u.views[0]].theta, s.dirs);
-    return grid.origin(u.x, u.y);
-  }
-
-  /// The column of ray n of a panoramic unit is within view k's window.
-  bool in_window(const Unit& u, std::size_t k, int column) const {
-    const int nc = pano->columns();
-    int d = std::abs(column - u.columns[k]) % nc;
-    d = std::min(d, nc - d);
-    return d <= pano->half_width();
-  }
-
   /// Casts every ray of a unit into s.hits; the number of rays (0 when outside the map).
-  std::size_t cast_unit(const Unit& u, Scratch& s) const {
-    if (!inside[u.views[0]]) return 0;
-    const Eigen::Vector3f origin = unit_rays(u, s);
-    s.hits.resize(s.dirs.size());
-    caster->cast_from(origin, s.dirs, camera.max_range_m, s.hits);
-    return s.dirs.size();
+  std::size_t cast_unit(const CastUnit& u, CastBuffers& s) const {
+    return inside[u.views[0]] ? unit_caster.cast(*caster, u, s) : 0;
   }
 
-  /// After cast_unit: calls f(k, keys) for each view k of the unit with the hit keys of its
-  /// rays that pass `keep`, repeated once per ray.
-  template <class Keep, class F>
-  void for_each_view_hits(const Unit& u, Scratch& s, Keep&& keep, F&& f) const {
-    if (!u.panoramic) {
-      s.keys.clear();
-      for (const RayHit& h : s.hits)
-        if (h.hit) {
-          const PackedKey p = detail::pack(h.key);
-          if (keep(p)) s.keys.push_back(p);
-        }
-      f(std::size_t{0}, s.keys);
-      return;
-    }
-    const int nc = pano->columns();
-    const auto& cells = pano->cells();
-    s.by_column.resize(static_cast<std::size_t>(nc));
-    for (auto& c : s.by_column) c.clear();
-    for (std::size_t n = 0; n < s.hits.size(); ++n)
-      if (s.hits[n].hit) {
-        const PackedKey p = detail::pack(s.hits[n].key);
-        if (keep(p)) s.by_column[static_cast<std::size_t>(cells[n].x())].push_back(p);
-      }
-    const int hw = pano->half_width();
-    for (std::size_t k = 0; k < u.views.size(); ++k) {
-      s.keys.clear();
-      for (int d = -hw; d <= hw; ++d) {
-        const auto& c = s.by_column[static_cast<std::size_t>(((u.columns[k] + d) % nc + nc) % nc)];
-        s.keys.insert(s.keys.end(), c.begin(), c.end());
-      }
-      f(k, s.keys);
-    }
-  }
-
-  /// Casts a unit and returns each of its views' visible voxels with ray counts.
-  std::size_t cast_counts(const Unit& u, Scratch& s, std::vector<ViewKeyCounts>& out) const {
-    const std::size_t rays = cast_unit(u, s);
-    if (rays == 0) return 0;
-    for_each_view_hits(
-        u, s, [](PackedKey) { return true; },
-        [&](std::size_t k, std::vector<PackedKey>& keys) {
-          detail::KeyCounts kc;
-          detail::count_keys(keys, s.tmp, kc);
-          out.push_back({u.views[k], std::move(kc)});
-        });
-    return rays;
+  /// Casts the given units and returns their views' visible voxels with ray counts.
+  std::vector<ViewKeyCounts> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
+                                        const Progress& progress) const {
+    std::vector<std::vector<ViewKeyCounts>> per_unit(which.size());
+    std::vector<std::size_t> unit_rays(which.size(), 0);
+    tbb::enumerable_thread_specific<CastBuffers> buffers;
+    parallel(which.size(), [&](std::size_t k) {
+      progress.throw_if_cancelled();
+      CastBuffers& s = buffers.local();
+      unit_rays[k] = cast_unit(units[which[k]], s);
+      if (unit_rays[k] > 0) unit_caster.count_hits(units[which[k]], s, per_unit[k]);
+    });
+    std::vector<ViewKeyCounts> out;
+    for (auto& u : per_unit)
+      for (auto& e : u) out.push_back(std::move(e));
+    for (std::size_t r : unit_rays) rays += r;
+    return out;
   }
 
   /// Runs body(i) for i in [0, n) on the configured number of threads.
@@ -337,48 +212,16 @@ struct ViewpointScorer::Impl {
     return false;
   }
 
-  /// Replaces the index entries of the given views; voxels new to the index get ids in key
-  /// order after the existing ones (deterministic).
-  /// `known`: every key already has an id (skips the scan for new voxels).
-  void store_lists(const std::vector<ViewKeyCounts>& fresh, bool known = false) {
-    if (!known) index.add_missing_ids(fresh);
-    parallel(fresh.size(), [&](std::size_t f) { index.store(fresh[f].view, fresh[f].hits); });
-  }
-
-  void refresh_index_stats() {
-    index_stats.viewpoints = views.size();
-    index_stats.entries = index.entries();
-    index_stats.voxels = index.voxels();
-    index_stats.memory_bytes = index.memory_bytes();
-  }
-
-  /// Casts the given units and returns their views' visible voxels with ray counts.
-  std::vector<ViewKeyCounts> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
-                                        const Progress& progress) const {
-    std::vector<std::vector<ViewKeyCounts>> per_unit(which.size());
-    std::vector<std::size_t> unit_rays(which.size(), 0);
-    tbb::enumerable_thread_specific<Scratch> scratch;
-    parallel(which.size(), [&](std::size_t k) {
-      progress.throw_if_cancelled();
-      unit_rays[k] = cast_counts(units[which[k]], scratch.local(), per_unit[k]);
-    });
-    std::vector<ViewKeyCounts> out;
-    for (auto& u : per_unit)
-      for (auto& e : u) out.push_back(std::move(e));
-    for (std::size_t r : unit_rays) rays += r;
-    return out;
-  }
-
   /// Indices of the rays of unit u that can pass through `box`: those whose column lies within
   /// the box's azimuth interval and whose row lies within its elevation interval, seen from the
   /// camera (a superset; re-casting a ray that misses the box changes nothing).
-  void rays_through(const Unit& u, const world::Box3& box, std::vector<std::uint32_t>& out) const {
+  void rays_through(const CastUnit& u, const world::Box3& box, std::vector<std::uint32_t>& out) const {
     out.clear();
     // A view off its place's column lattice (in panoramic mode) casts the default grid.
-    const auto& cells = u.panoramic ? pano->cells() : grid.cells();
-    const auto& [column_yaw, row_pitch] = u.panoramic ? pano_angles : grid_angles;
-    const Eigen::Vector3d o = grid.origin(u.x, u.y).cast<double>();
-    const double yaw0 = u.panoramic ? u.base : views[u.views[0]].theta;
+    const auto& cells = unit_caster.cells(u);
+    const auto& [column_yaw, row_pitch] = unit_caster.angles(u);
+    const Eigen::Vector3d o = unit_caster.origin(u).cast<double>();
+    const double yaw0 = u.yaw;
     const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
     constexpr double kEps = 1e-4;  // float directions vs their exact angles
     std::vector<std::uint8_t> col_ok(column_yaw.size(), 1), row_ok(row_pitch.size(), 1);
@@ -409,28 +252,18 @@ struct ViewpointScorer::Impl {
     std::vector<RayHit> before, after;
   };
 
-  void cast_selected(const Unit& u, Scratch& s, const std::vector<std::uint32_t>& rays,
-                     std::vector<RayHit>& hits) const {
-    const Eigen::Vector3f origin = grid.origin(u.x, u.y);
-    if (u.panoramic)
-      pano->directions(u.base, rays, s.sub_dirs);
-    else
-      grid.directions(views[u.views[0]].theta, rays, s.sub_dirs);
-    hits.resize(rays.size());
-    if (!rays.empty()) caster->cast_from(origin, s.sub_dirs, camera.max_range_m, hits);
-  }
-
   /// The net change of ray counts per voxel for each view of a unit, from its re-cast rays:
   /// (view index, sorted (key, net delta) with net != 0).
-  std::vector<ViewDelta> net_deltas(const Unit& u, const RayDelta& d) const {
+  std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d) const {
     std::vector<ViewDelta> out;
+    const PanoramicRayGrid* pano = unit_caster.panorama();
     std::vector<std::uint64_t> code;  // key << 1 | (1 = a ray now hits it, 0 = a ray no longer does)
     for (std::size_t k = 0; k < u.views.size(); ++k) {
       code.clear();
       for (std::size_t i = 0; i < d.rays.size(); ++i) {
         const RayHit &a = d.before[i], &b = d.after[i];
         if (a.hit == b.hit && (!a.hit || a.key == b.key)) continue;
-        if (u.panoramic && !in_window(u, k, pano->cells()[d.rays[i]].x())) continue;
+        if (u.panoramic && !detail::in_window(u, k, pano->cells()[d.rays[i]].x(), *pano)) continue;
         if (a.hit) code.push_back(detail::pack(a.key) << 1);
         if (b.hit) code.push_back(detail::pack(b.key) << 1 | 1);
       }
@@ -446,6 +279,21 @@ struct ViewpointScorer::Impl {
       if (!net.empty()) out.push_back({u.views[k], std::move(net)});
     }
     return out;
+  }
+
+  /// Replaces the index entries of the given views; voxels new to the index get ids in key
+  /// order after the existing ones (deterministic).
+  /// `known`: every key already has an id (skips the scan for new voxels).
+  void store_lists(const std::vector<ViewKeyCounts>& fresh, bool known = false) {
+    if (!known) index.add_missing_ids(fresh);
+    parallel(fresh.size(), [&](std::size_t f) { index.store(fresh[f].view, fresh[f].hits); });
+  }
+
+  void refresh_index_stats() {
+    index_stats.viewpoints = views.size();
+    index_stats.entries = index.entries();
+    index_stats.voxels = index.voxels();
+    index_stats.memory_bytes = index.memory_bytes();
   }
 };
 
@@ -491,12 +339,12 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
   if (m.indexed) {
     keys = m.index.keys(viewpoint_index);
   } else {
-    for (const Unit& u : m.units) {
+    for (const CastUnit& u : m.units) {
       const auto it = std::find(u.views.begin(), u.views.end(), viewpoint_index);
       if (it == u.views.end()) continue;
-      Scratch s;
+      CastBuffers s;
       if (m.cast_unit(u, s) == 0) break;
-      m.for_each_view_hits(
+      m.unit_caster.for_each_view_hits(
           u, s, [](PackedKey) { return true; },
           [&](std::size_t k, const std::vector<PackedKey>& hits) {
             if (u.views[k] == viewpoint_index) keys = hits;
@@ -569,12 +417,12 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
       per_ray.push_back(u);
   }
   std::vector<Impl::RayDelta> deltas(per_ray.size());
-  tbb::enumerable_thread_specific<Scratch> scratch;
+  tbb::enumerable_thread_specific<CastBuffers> buffers;
   const auto t1 = Clock::now();
   m.parallel(per_ray.size(), [&](std::size_t k) {
-    const Unit& u = m.units[per_ray[k]];
+    const CastUnit& u = m.units[per_ray[k]];
     m.rays_through(u, grown, deltas[k].rays);
-    m.cast_selected(u, scratch.local(), deltas[k].rays, deltas[k].before);
+    m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
   });
   double cast_s = seconds_since(t1);
   const auto tc = Clock::now();
@@ -582,10 +430,10 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   st.caster_seconds = seconds_since(tc);
   const auto t2 = Clock::now();
   m.parallel(per_ray.size(), [&](std::size_t k) {
-    m.cast_selected(m.units[per_ray[k]], scratch.local(), deltas[k].rays, deltas[k].after);
+    m.unit_caster.cast_selected(*m.caster, m.units[per_ray[k]], deltas[k].rays, buffers.local(), deltas[k].after);
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
-  std::vector<std::vector<ViewDelta>> nets(per_ray.size());
+  std::vector<std::vector<detail::ViewDelta>> nets(per_ray.size());
   m.parallel(per_ray.size(), [&](std::size_t k) { nets[k] = m.net_deltas(m.units[per_ray[k]], deltas[k]); });
   m.index.add_missing_ids(nets);
   std::vector<std::uint8_t> failed(per_ray.size(), 0);
@@ -676,15 +524,15 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
         if (needed) which.push_back(u);
       }
       std::vector<std::size_t> unit_rays(which.size(), 0);
-      tbb::enumerable_thread_specific<Scratch> scratch;
+      tbb::enumerable_thread_specific<CastBuffers> buffers;
       m.parallel(which.size(), [&](std::size_t k) {
         progress.throw_if_cancelled();
-        const Unit& u = m.units[which[k]];
-        Scratch& sc = scratch.local();
+        const CastUnit& u = m.units[which[k]];
+        CastBuffers& sc = buffers.local();
         unit_rays[k] = m.cast_unit(u, sc);
         if (unit_rays[k] == 0) return;
         // Only hits inside the field's key box can carry weight: de-duplicate just those.
-        m.for_each_view_hits(
+        m.unit_caster.for_each_view_hits(
             u, sc, [&](PackedKey p) { return f.in_box(p); },
             [&](std::size_t j, const std::vector<PackedKey>& keys) {
               std::int64_t sum = 0;

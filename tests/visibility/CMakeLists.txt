@@ -1,5 +1,6 @@
 # Tests of the visibility module.
 qaview_add_test(test_visibility_camera_rays test_camera_rays.cpp)
+qaview_add_test(test_visibility_cast_units test_cast_units.cpp)
 qaview_add_test(test_visibility_field_table test_field_table.cpp)
 qaview_add_test(test_visibility_ray_caster test_ray_caster.cpp)
 qaview_add_test(test_visibility_score_figure test_score_figure.cpp)

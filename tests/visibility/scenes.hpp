@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "qaview/visibility/ray_caster.hpp"
+#include "qaview/world/camera.hpp"
 
 namespace qaview::test {
 
@@ -83,6 +84,15 @@ struct Scene {
     return k;
   }
 };
+
+/// The default camera with a coarse grid (24 × 20 rays) and an 8 m range: fast scenes.
+inline world::CameraParameters small_camera() {
+  world::CameraParameters c;
+  c.rays_h = 24;
+  c.rays_v = 20;
+  c.max_range_m = 8;
+  return c;
+}
 
 inline bool same(const visibility::RayHit& h, const std::optional<octomap::OcTreeKey>& k) {
   return h.hit == k.has_value() && (!h.hit || h.key == *k);

@@ -54,14 +54,6 @@ std::vector<topology::Viewpoint> views_at(const std::vector<Eigen::Vector2d>& po
   return v;
 }
 
-world::CameraParameters small_camera() {
-  world::CameraParameters c;
-  c.rays_h = 24;
-  c.rays_v = 20;
-  c.max_range_m = 8;
-  return c;
-}
-
 void require_same_scores(const visibility::ScoreResult& a, const visibility::ScoreResult& b) {
   REQUIRE(a.ranked.size() == b.ranked.size());
   for (std::size_t i = 0; i < a.ranked.size(); ++i) {
@@ -122,7 +114,7 @@ TEST_CASE("door open/closed: the score is the number of distinct back-wall voxel
 TEST_CASE("unreachable viewpoints score 0, unknown ids are rejected") {
   const auto tree = door_scene(false).tree();
   const auto field = back_wall_field(tree);
-  ViewpointScorer scorer(tree, views_at({{0.013, 0.021}, {0.5, -0.3}}, 4), small_camera());
+  ViewpointScorer scorer(tree, views_at({{0.013, 0.021}, {0.5, -0.3}}, 4), test::small_camera());
   const auto before = scorer.score(field);
   REQUIRE(before.best);
   const int best = before.best->viewpoint_id;
@@ -148,15 +140,15 @@ TEST_CASE("pruning, the index and thread counts never change a score") {
   const auto views = views_at({{0.013, 0.021}, {1.2, 1.7}, {-1.0, -2.0}, {-20.0, 0.5}, {-25.0, -1.0}}, 6);
   visibility::ScorerOptions no_prune;
   no_prune.prune = false;
-  const auto reference = ViewpointScorer(tree, views, small_camera(), no_prune).score(field);
-  ViewpointScorer pruned(tree, views, small_camera());
+  const auto reference = ViewpointScorer(tree, views, test::small_camera(), no_prune).score(field);
+  ViewpointScorer pruned(tree, views, test::small_camera());
   const auto p = pruned.score(field);
   CHECK(p.stats.viewpoints_pruned == 12);  // the two places 20+ m away, 8 m range
   require_same_scores(reference, p);
   for (int threads : {1, 2, 3}) {
     visibility::ScorerOptions o;
     o.threads = threads;
-    ViewpointScorer s(tree, views, small_camera(), o);
+    ViewpointScorer s(tree, views, test::small_camera(), o);
     require_same_scores(reference, s.score(field));
     s.build_index();
     const auto indexed = s.score(field);
@@ -168,25 +160,25 @@ TEST_CASE("pruning, the index and thread counts never change a score") {
 TEST_CASE("statuses: empty field, no viewpoints, outside the map, empty map") {
   const auto tree = door_scene(false).tree();
   const auto views = views_at({{0.013, 0.021}}, 4);
-  ViewpointScorer scorer(tree, views, small_camera());
+  ViewpointScorer scorer(tree, views, test::small_camera());
   const auto empty = scorer.score(world::InformationField{});
   CHECK(empty.status == ScoreStatus::EmptyField);
   CHECK(empty.message == "no occupied voxel in the region: all scores are 0");
   CHECK(empty.ranked.size() == 4);
   CHECK_FALSE(empty.best);
   const auto field = back_wall_field(tree);
-  CHECK(ViewpointScorer(tree, {}, small_camera()).score(field).status == ScoreStatus::NoViewpoints);
-  const auto outside = ViewpointScorer(tree, views_at({{50, 50}}, 2), small_camera()).score(field);
+  CHECK(ViewpointScorer(tree, {}, test::small_camera()).score(field).status == ScoreStatus::NoViewpoints);
+  const auto outside = ViewpointScorer(tree, views_at({{50, 50}}, 2), test::small_camera()).score(field);
   CHECK(outside.status == ScoreStatus::NoViewpointInsideMap);
   CHECK_FALSE(outside.ranked[0].inside_map);
   // Some outside, some inside: the inside ones are scored, the message says so.
   auto mixed_views = views_at({{0.013, 0.021}}, 1);
   mixed_views.push_back({99, 9, 80.0, 0.0, 0.0});
-  const auto mixed = ViewpointScorer(tree, mixed_views, small_camera()).score(field);
+  const auto mixed = ViewpointScorer(tree, mixed_views, test::small_camera()).score(field);
   CHECK(mixed.status == ScoreStatus::Ok);
   CHECK(mixed.message.find("1 viewpoint(s) outside the map") != std::string::npos);
   octomap::OcTree none(0.05);
-  const auto e = ViewpointScorer(none, views, small_camera()).score(field);
+  const auto e = ViewpointScorer(none, views, test::small_camera()).score(field);
   CHECK(e.status == ScoreStatus::NoViewpointInsideMap);
   CHECK(e.message.find("empty") != std::string::npos);
   CHECK(visibility::to_string(ScoreStatus::EmptyField) == "empty_field");
@@ -206,7 +198,7 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
   CHECK_THROWS_AS(ViewpointScorer(tree, views, cam), InvalidArgument);
   visibility::ScorerOptions o;
   o.threads = -1;
-  CHECK_THROWS_AS(ViewpointScorer(tree, views, small_camera(), o), InvalidArgument);
+  CHECK_THROWS_AS(ViewpointScorer(tree, views, test::small_camera(), o), InvalidArgument);
   o = {};
   o.ignore_unknown = false;
   CHECK_FALSE(o.validate().empty());
@@ -214,7 +206,7 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
   CHECK(o.validate().empty());
   auto dup = views;
   dup[1].id = dup[0].id;
-  CHECK_THROWS_AS(ViewpointScorer(tree, dup, small_camera()), InvalidArgument);
+  CHECK_THROWS_AS(ViewpointScorer(tree, dup, test::small_camera()), InvalidArgument);
 }
 
 TEST_CASE("incremental updates equal full rebuilds on random changes") {
@@ -238,7 +230,7 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
     o.panoramic = panoramic;
     o.backend = backend;
     o.embree.chunk_voxels = 16;
-    ViewpointScorer inc(tree, views, small_camera(), o);
+    ViewpointScorer inc(tree, views, test::small_camera(), o);
     inc.build_index();
     // The field: every voxel of the room, weight by height.
     std::uniform_int_distribution<int> cell(-28, 27), size(1, 8), height(0, 20);
@@ -275,7 +267,7 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
           }
       CHECK_FALSE(changed.empty());
       const auto st = inc.update(changed);
-      ViewpointScorer full(tree, views, small_camera(), o);
+      ViewpointScorer full(tree, views, test::small_camera(), o);
       full.build_index();
       INFO("round " << round << " variant " << variant);
       CHECK(st.viewpoints_recast <= views.size());
@@ -293,7 +285,7 @@ TEST_CASE("an update far from every viewpoint's view re-casts nothing") {
   auto scene = door_scene(false);
   scene.add({-30.0, -3.0, 0.0}, {-29.9, 3.0, 2.5});
   auto tree = scene.tree();
-  ViewpointScorer s(tree, views_at({{0.013, 0.021}}, 4), small_camera());
+  ViewpointScorer s(tree, views_at({{0.013, 0.021}}, 4), test::small_camera());
   s.build_index();
   world::Box3 b;
   b.min = {-29.9, 0, 0};
@@ -308,7 +300,7 @@ TEST_CASE("an update far from every viewpoint's view re-casts nothing") {
   CHECK(st.viewpoints_recast >= 1);
   CHECK(st.viewpoints_recast <= 3);
   // Only the rays that can pass through the 0.1 m box, cast before and after the change.
-  const std::size_t per_view = static_cast<std::size_t>(small_camera().rays_h * small_camera().rays_v);
+  const std::size_t per_view = static_cast<std::size_t>(test::small_camera().rays_h * test::small_camera().rays_v);
   CHECK(st.rays_cast > 0);
   CHECK(st.rays_cast < st.viewpoints_recast * per_view / 4);
 }
