@@ -1,15 +1,15 @@
-// ViewpointScorer: ray casting per viewpoint (or per place, panoramic), the visibility index's
-// incremental update, and the orchestration of the sparse sums that answer a descriptor.
+// ViewpointScorer: ray casting per viewpoint (or per place, panoramic) and the orchestration of
+// the visibility index, its incremental update and the sparse sums that answer a descriptor.
 //
 // The stages live in private headers: detail/field_table.hpp (the fixed-point field: why every
-// path gives bit-identical scores), detail/visibility_index.hpp (ids, lists, ray counts, merge)
-// and detail/cast_units.hpp (viewpoints grouped by the ray set they share, casting them).
+// path gives bit-identical scores), detail/visibility_index.hpp (ids, lists, ray counts, merge),
+// detail/incremental_update.hpp (which viewpoints and rays a change can affect, net deltas) and
+// detail/cast_units.hpp (viewpoints grouped by the ray set they share).
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <unordered_map>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -21,6 +21,7 @@
 #include "qaview/visibility/camera_rays.hpp"
 #include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
+#include "visibility/detail/incremental_update.hpp"
 #include "visibility/detail/key_table.hpp"
 #include "visibility/detail/visibility_index.hpp"
 
@@ -32,37 +33,11 @@ using detail::CastUnit;
 using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
-using detail::ViewDelta;
 using detail::ViewKeyCounts;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double wrap_pi(double a) {
-  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
-  if (a < 0) a += 2 * std::numbers::pi;
-  return a - std::numbers::pi;
-}
-
-/// The azimuths under which a box's footprint is seen from `o` (outside it): the centre's,
-/// and the corners' relative to it (lo <= 0 <= hi, radians).
-struct AzimuthSpan {
-  double centre, lo, hi;
-};
-AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) {
-  AzimuthSpan a{std::atan2(0.5 * (box.min.y() + box.max.y()) - o.y(), 0.5 * (box.min.x() + box.max.x()) - o.x()), 1e9,
-                -1e9};
-  for (int k = 0; k < 4; ++k) {
-    const double px = (k & 1 ? box.max.x() : box.min.x()) - o.x(), py = (k & 2 ? box.max.y() : box.min.y()) - o.y();
-    const double rel = wrap_pi(std::atan2(py, px) - a.centre);
-    a.lo = std::min(a.lo, rel);
-    a.hi = std::max(a.hi, rel);
-  }
-  return a;
 }
 
 }  // namespace
@@ -194,93 +169,6 @@ struct ViewpointScorer::Impl {
     }
   }
 
-  /// Whether any ray of viewpoint i (any direction of its horizontal field of view, any
-  /// pitch, within the range) can pass through the box.
-  bool may_see(std::size_t i, const world::Box3& box) const {
-    const auto& v = views[i];
-    const Eigen::Vector3d o(v.x, v.y, camera.height_m);
-    const Eigen::Vector3d nearest = o.cwiseMax(box.min).cwiseMin(box.max);
-    if ((nearest - o).norm() > camera.max_range_m + 1e-3) return false;
-    if (o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y()) return true;
-    const auto [ac, lo, hi] = azimuth_span(o, box);
-    const double h = camera.hfov_deg * kDeg / 2 + 1e-6;
-    const double c = wrap_pi(ac - v.theta);
-    for (int k = -1; k <= 1; ++k) {
-      const double shift = c + 2 * std::numbers::pi * k;
-      if (shift + lo <= h && shift + hi >= -h) return true;
-    }
-    return false;
-  }
-
-  /// Indices of the rays of unit u that can pass through `box`: those whose column lies within
-  /// the box's azimuth interval and whose row lies within its elevation interval, seen from the
-  /// camera (a superset; re-casting a ray that misses the box changes nothing).
-  void rays_through(const CastUnit& u, const world::Box3& box, std::vector<std::uint32_t>& out) const {
-    out.clear();
-    // A view off its place's column lattice (in panoramic mode) casts the default grid.
-    const auto& cells = unit_caster.cells(u);
-    const auto& [column_yaw, row_pitch] = unit_caster.angles(u);
-    const Eigen::Vector3d o = unit_caster.origin(u).cast<double>();
-    const double yaw0 = u.yaw;
-    const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
-    constexpr double kEps = 1e-4;  // float directions vs their exact angles
-    std::vector<std::uint8_t> col_ok(column_yaw.size(), 1), row_ok(row_pitch.size(), 1);
-    const double dmin = std::hypot(std::max({box.min.x() - o.x(), 0.0, o.x() - box.max.x()}),
-                                   std::max({box.min.y() - o.y(), 0.0, o.y() - box.max.y()}));
-    const double dmax = std::hypot(std::max(std::abs(box.min.x() - o.x()), std::abs(box.max.x() - o.x())),
-                                   std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
-    const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
-    const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
-    for (std::size_t r = 0; r < row_pitch.size(); ++r)
-      row_ok[r] = row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps;
-    if (!over) {
-      const auto [ac, lo, hi] = azimuth_span(o, box);
-      for (std::size_t c = 0; c < column_yaw.size(); ++c) {
-        const double rel = wrap_pi(yaw0 + column_yaw[c] - ac);
-        col_ok[c] = rel >= lo - kEps && rel <= hi + kEps;
-      }
-    }
-    for (std::size_t n = 0; n < cells.size(); ++n)
-      if (col_ok[static_cast<std::size_t>(cells[n].x())] && row_ok[static_cast<std::size_t>(cells[n].y())])
-        out.push_back(static_cast<std::uint32_t>(n));
-  }
-
-  /// Per-ray part of an incremental update of one unit: the selected rays and their hits
-  /// before and after the change.
-  struct RayDelta {
-    std::vector<std::uint32_t> rays;
-    std::vector<RayHit> before, after;
-  };
-
-  /// The net change of ray counts per voxel for each view of a unit, from its re-cast rays:
-  /// (view index, sorted (key, net delta) with net != 0).
-  std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d) const {
-    std::vector<ViewDelta> out;
-    const PanoramicRayGrid* pano = unit_caster.panorama();
-    std::vector<std::uint64_t> code;  // key << 1 | (1 = a ray now hits it, 0 = a ray no longer does)
-    for (std::size_t k = 0; k < u.views.size(); ++k) {
-      code.clear();
-      for (std::size_t i = 0; i < d.rays.size(); ++i) {
-        const RayHit &a = d.before[i], &b = d.after[i];
-        if (a.hit == b.hit && (!a.hit || a.key == b.key)) continue;
-        if (u.panoramic && !detail::in_window(u, k, pano->cells()[d.rays[i]].x(), *pano)) continue;
-        if (a.hit) code.push_back(detail::pack(a.key) << 1);
-        if (b.hit) code.push_back(detail::pack(b.key) << 1 | 1);
-      }
-      if (code.empty()) continue;
-      std::sort(code.begin(), code.end());
-      std::vector<detail::KeyDelta> net;
-      for (std::size_t i = 0; i < code.size();) {
-        const PackedKey key = code[i] >> 1;
-        long n = 0;
-        for (; i < code.size() && code[i] >> 1 == key; ++i) n += (code[i] & 1) ? 1 : -1;
-        if (n != 0) net.push_back({key, n});
-      }
-      if (!net.empty()) out.push_back({u.views[k], std::move(net)});
-    }
-    return out;
-  }
-
   /// Replaces the index entries of the given views; voxels new to the index get ids in key
   /// order after the existing ones (deterministic).
   /// `known`: every key already has an id (skips the scan for new voxels).
@@ -396,32 +284,21 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
     st.caster_seconds = st.seconds = seconds_since(t0);
     return st;
   }
-  // Any face that changed lies within one voxel of the changed voxels.
-  world::Box3 grown = changed;
-  const double res = m.tree->getResolution();
-  grown.min.array() -= res + 1e-6;
-  grown.max.array() += res + 1e-6;
+  const world::Box3 grown = detail::grown_by_a_voxel(changed, m.tree->getResolution());
   const auto old_inside = m.inside;
   m.update_inside(changed);
-  std::vector<std::size_t> whole, per_ray;  // units re-cast whole / ray by ray
-  for (std::size_t u = 0; u < m.units.size(); ++u) {
-    bool moved = false, sees = false;
-    for (std::size_t vi : m.units[u].views) {
-      moved = moved || old_inside[vi] != m.inside[vi];
-      sees = sees || (m.inside[vi] && m.may_see(vi, grown));
-    }
-    // The OctoMap caster reads the live tree: it cannot cast "before", so its units go whole.
-    if (moved || (sees && !m.embree))
-      whole.push_back(u);
-    else if (sees)
-      per_ray.push_back(u);
-  }
-  std::vector<Impl::RayDelta> deltas(per_ray.size());
+  // Units re-cast whole / ray by ray. The OctoMap caster reads the live tree: it cannot cast
+  // "before", so its units go whole.
+  detail::UpdatePlan plan =
+      detail::plan_update(m.units, m.views, m.camera, old_inside, m.inside, grown, m.embree != nullptr);
+  auto& whole = plan.whole;
+  const auto& per_ray = plan.per_ray;
+  std::vector<detail::RayDelta> deltas(per_ray.size());
   tbb::enumerable_thread_specific<CastBuffers> buffers;
   const auto t1 = Clock::now();
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
-    m.rays_through(u, grown, deltas[k].rays);
+    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays);
     m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
   });
   double cast_s = seconds_since(t1);
@@ -434,7 +311,9 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
   std::vector<std::vector<detail::ViewDelta>> nets(per_ray.size());
-  m.parallel(per_ray.size(), [&](std::size_t k) { nets[k] = m.net_deltas(m.units[per_ray[k]], deltas[k]); });
+  m.parallel(per_ray.size(), [&](std::size_t k) {
+    nets[k] = detail::net_deltas(m.units[per_ray[k]], deltas[k], m.unit_caster.panorama());
+  });
   m.index.add_missing_ids(nets);
   std::vector<std::uint8_t> failed(per_ray.size(), 0);
   m.parallel(per_ray.size(), [&](std::size_t k) {

@@ -2,6 +2,7 @@
 qaview_add_test(test_visibility_camera_rays test_camera_rays.cpp)
 qaview_add_test(test_visibility_cast_units test_cast_units.cpp)
 qaview_add_test(test_visibility_field_table test_field_table.cpp)
+qaview_add_test(test_visibility_incremental_update test_incremental_update.cpp)
 qaview_add_test(test_visibility_ray_caster test_ray_caster.cpp)
 qaview_add_test(test_visibility_score_figure test_score_figure.cpp)
 qaview_add_test(test_visibility_score_tool test_score_tool.cpp)

@@ -1,0 +1,75 @@
+#pragma once
+// The geometry of an incremental index update (private): after the map changed inside a box,
+// which viewpoints may see the box, which of their rays pass through it, and the net change of
+// their ray counts from those rays cast before and after the change.
+//
+// Every test is conservative (a superset): re-casting a viewpoint or a ray that misses the box
+// changes nothing, so the updated index equals a full rebuild.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "qaview/topology/topological_map.hpp"
+#include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/ray_caster.hpp"
+#include "qaview/world/camera.hpp"
+#include "qaview/world/voxel_map.hpp"
+#include "visibility/detail/cast_units.hpp"
+#include "visibility/detail/visibility_index.hpp"
+
+namespace qaview::visibility::detail {
+
+/// `a` wrapped into [−π, π), radians.
+double wrap_pi(double a) noexcept;
+
+/// The azimuths under which a box's footprint is seen from `o` (outside it): the centre's, and
+/// the corners' relative to it (lo <= 0 <= hi), radians.
+struct AzimuthSpan {
+  double centre, lo, hi;
+};
+AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) noexcept;
+
+/// Whether any ray of viewpoint `v` (any direction of its horizontal field of view, any pitch,
+/// within the range) can pass through `box` (map frame, metres).
+bool may_see(const topology::Viewpoint& v, const world::CameraParameters& camera, const world::Box3& box) noexcept;
+
+/// `changed` grown by one voxel (+1e-6 m) on every side: any face that changed lies within it.
+world::Box3 grown_by_a_voxel(const world::Box3& changed, double resolution) noexcept;
+
+/// Which units an update re-casts: whole (from scratch) or only their rays through the box.
+struct UpdatePlan {
+  std::vector<std::size_t> whole;    ///< indices of units
+  std::vector<std::size_t> per_ray;  ///< indices of units
+};
+
+/// A unit goes whole when one of its viewpoints moved into or out of the map's bounds
+/// (`was_inside` vs `inside`), or when one may see `box` and `per_ray_possible` is false (the
+/// caster reads the live map: it cannot cast "before"); else per ray when one may see `box`.
+UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<topology::Viewpoint>& views,
+                       const world::CameraParameters& camera, const std::vector<std::uint8_t>& was_inside,
+                       const std::vector<std::uint8_t>& inside, const world::Box3& box, bool per_ray_possible);
+
+/// Indices of the rays of a ray set (per-ray `cells`, per-column/row `angles`, yaws relative to
+/// `yaw0`) from `origin` that can pass through `box`: those whose column lies within the box's
+/// azimuth interval and whose row within its elevation interval (a superset).
+void rays_through(const Eigen::Vector3d& origin, double yaw0, const std::vector<Eigen::Vector2i>& cells,
+                  const RayAngles& angles, const world::Box3& box, std::vector<std::uint32_t>& out);
+
+/// The same for the ray set of unit `u` as `caster` casts it.
+void rays_through(const UnitCaster& caster, const CastUnit& u, const world::Box3& box, std::vector<std::uint32_t>& out);
+
+/// The per-ray part of an update of one unit: the selected rays (indices into its ray set) and
+/// their hits before and after the change.
+struct RayDelta {
+  std::vector<std::uint32_t> rays;
+  std::vector<RayHit> before, after;
+};
+
+/// The net change of ray counts per voxel for each view of unit `u` from its re-cast rays
+/// (views without a change left out). `pano` is needed when `u` is panoramic.
+std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d, const PanoramicRayGrid* pano);
+
+}  // namespace qaview::visibility::detail
