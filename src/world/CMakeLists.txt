@@ -13,5 +13,6 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/voxel_map.cpp
   ${CMAKE_CURRENT_LIST_DIR}/world.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/image_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/map_pixels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/polygon_validation.cpp
 )

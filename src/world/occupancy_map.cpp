@@ -1,21 +1,5 @@
-// M2D: loading and saving map_server occupancy maps.
-//
-// Pixel interpretation follows nav2_map_server's map_io.cpp (loadMapFromFile, Humble..Jazzy,
-// GraphicsMagick with 16-bit quanta) or, with MapServerFlavor::Ros1, ROS 1 map_server's
-// image_loader.cpp (noetic, SDL_image surfaces of 8-bit channels). The differences:
-//
-// | | nav2 | ROS 1 |
-// | --- | --- | --- |
-// | channel values | 16-bit quanta (8-bit v → 257·v), mean truncated to a quantum | 8-bit bytes (16-bit → high byte),
-// mean as double | | grey + alpha | R = G = B = grey, plus alpha | converted to RGBA by SDL_image: same | | alpha in
-// the mean | trinary only | trinary only | | thresholds | occupied_thresh < occ, occ < free_thresh | the same (occ >
-// occ_th, occ < free_th) | | scale, unknown | alpha < max, before the thresholds | alpha == 0 (the last byte: blue for
-// RGB without alpha), between the thresholds only | | scale, in between | rint(100·ratio): 0..100 | (unsigned
-// char)(99·ratio): 0..99 | | raw | round(255·shade) if in 0..100, else -1; negate ignored | (unsigned char) channel
-// mean, negated if `negate`, wrapped into int8 |
-//
-// ROS 1 is emulated on decoded colours: SDL's palette indices (palette PNGs) and its colour key
-// for a grey/RGB tRNS chunk (SDL keeps no alpha channel there) are not reproduced.
+// M2D: loading and saving map_server occupancy maps: the YAML, reading the image, writing both.
+// How pixels become values (nav2 and ROS 1 rules) lives in world/detail/map_pixels.hpp.
 
 #include "qaview/world/occupancy_map.hpp"
 
@@ -34,6 +18,7 @@
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "world/detail/image_io.hpp"
+#include "world/detail/map_pixels.hpp"
 
 namespace qaview::world {
 namespace {
@@ -174,128 +159,13 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
   return out;
 }
 
-// ---------------------------------------------------------------- pixel interpretation
-
-/// One pixel's channel values, as stored by the image (0..maxval).
-struct Pixel {
-  std::array<std::uint32_t, 3> colour{};  // R, G, B (grey repeated)
-  std::uint32_t alpha = 0;
-  bool has_alpha = false;
-};
-
-/// nav2: GraphicsMagick Q16 quanta (MaxRGB = 65535).
-struct Nav2Interpreter {
-  const MapMetadata& m;
-  std::vector<std::uint16_t> quantum;  // sample value → quantum
-
-  Nav2Interpreter(const MapMetadata& meta, std::uint32_t maxval) : m(meta), quantum(maxval + 1) {
-    for (std::uint32_t v = 0; v <= maxval; ++v)
-      quantum[v] = static_cast<std::uint16_t>(maxval == 65535 ? v
-                                              : maxval == 255 ? v * 257
-                                                              : std::lround(v * 65535.0 / maxval));
-  }
-
-  std::int8_t operator()(const Pixel& px) const {
-    double sum = 0.0;
-    int n = 3;
-    for (const auto c : px.colour) sum += quantum[c];
-    if (m.mode == MapMode::Trinary && px.has_alpha) {
-      sum += quantum[px.alpha];  // MaxRGB - opacity, i.e. the alpha quantum
-      n = 4;
-    }
-    // Magick::ColorGray::scaleQuantumToDouble(const Quantum) in Q16: the mean is truncated.
-    const auto mean = static_cast<std::uint16_t>(sum / n);
-    const double shade = static_cast<double>(mean) / 65535.0;
-    const double occ = m.negate ? shade : 1.0 - shade;
-    switch (m.mode) {
-      case MapMode::Trinary:
-        if (m.occupied_thresh < occ) return kOccupiedValue;
-        if (occ < m.free_thresh) return kFreeValue;
-        return kUnknownValue;
-      case MapMode::Scale:
-        if (px.has_alpha && quantum[px.alpha] != 65535) return kUnknownValue;
-        if (m.occupied_thresh < occ) return kOccupiedValue;
-        if (occ < m.free_thresh) return kFreeValue;
-        return static_cast<std::int8_t>(std::rint((occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh) * 100.0));
-      case MapMode::Raw: {
-        const double v = std::round(shade * 255);
-        if (0.0 <= v && v <= 100.0) return static_cast<std::int8_t>(v);
-        return kUnknownValue;
-      }
-    }
-    return kUnknownValue;
-  }
-};
-
-/// ROS 1: SDL surfaces of 8-bit channels.
-struct Ros1Interpreter {
-  const MapMetadata& m;
-  std::uint32_t maxval;
-
-  std::uint32_t byte(std::uint32_t v) const noexcept {
-    if (maxval == 255) return v;
-    if (maxval == 65535) return v >> 8;  // png_set_strip_16
-    return v * 255 / maxval;             // SDL_image's PNM loader scales small maxvals
-  }
-
-  std::int8_t operator()(const Pixel& px, int colour_channels) const {
-    // SDL bytes per pixel: grey 1, grey+alpha 4 (expanded to RGBA), RGB 3, RGBA 4.
-    std::array<std::uint32_t, 4> p{};
-    int n = 0;
-    if (colour_channels == 1 && !px.has_alpha) {
-      p[n++] = byte(px.colour[0]);
-    } else {
-      for (const auto c : px.colour) p[n++] = byte(c);
-      if (px.has_alpha) p[n++] = byte(px.alpha);
-    }
-    const int avg_channels = (m.mode == MapMode::Trinary || !px.has_alpha) ? n : n - 1;
-    int color_sum = 0;
-    for (int k = 0; k < avg_channels; ++k) color_sum += static_cast<int>(p[k]);
-    double color_avg = color_sum / static_cast<double>(avg_channels);
-    const int alpha = n == 1 ? 1 : static_cast<int>(p[n - 1]);
-    if (m.negate) color_avg = 255 - color_avg;
-    if (m.mode == MapMode::Raw) return static_cast<std::int8_t>(static_cast<unsigned char>(color_avg));
-    const double occ = (255 - color_avg) / 255.0;
-    if (occ > m.occupied_thresh) return kOccupiedValue;
-    if (occ < m.free_thresh) return kFreeValue;
-    if (m.mode == MapMode::Trinary || alpha < 1.0) return kUnknownValue;
-    const double ratio = (occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh);
-    return static_cast<std::int8_t>(static_cast<unsigned char>(99 * ratio));
-  }
-};
-
-std::vector<std::int8_t> interpret(const detail::DecodedImage& img, const MapMetadata& meta, MapServerFlavor flavor) {
-  const auto w = static_cast<std::size_t>(img.width);
-  const auto h = static_cast<std::size_t>(img.height);
-  const auto spp = static_cast<std::size_t>(img.samples_per_pixel());
-  std::vector<std::int8_t> values(w * h);
-  const Nav2Interpreter nav2(meta, flavor == MapServerFlavor::Nav2 ? img.maxval : 0);
-  const Ros1Interpreter ros1{meta, img.maxval};
-  Pixel px;
-  px.has_alpha = img.has_alpha;
-  for (std::size_t y = 0; y < h; ++y) {
-    const std::size_t cy = h - 1 - y;  // the image's top row is the map's last row
-    for (std::size_t x = 0; x < w; ++x) {
-      const std::uint16_t* s = img.samples.data() + (y * w + x) * spp;
-      if (img.colour_channels == 1) {
-        px.colour = {s[0], s[0], s[0]};
-      } else {
-        px.colour = {s[0], s[1], s[2]};
-      }
-      if (img.has_alpha) px.alpha = s[img.colour_channels];
-      values[cy * w + x] = flavor == MapServerFlavor::Nav2 ? nav2(px) : ros1(px, img.colour_channels);
-    }
-  }
-  return values;
-}
-
 OccupancyMap build_map(const ParsedYaml& parsed, const detail::DecodedImage& img, MapServerFlavor flavor) {
   MapGeometry g;
   g.width = img.width;
   g.height = img.height;
   g.resolution = parsed.resolution;
   g.origin = parsed.origin;
-  OccupancyMap map(g, interpret(img, parsed.metadata, flavor));
+  OccupancyMap map(g, detail::interpret(img, parsed.metadata, flavor));
   map.set_metadata(parsed.metadata);
   return map;
 }
@@ -370,57 +240,6 @@ const char* mode_name(MapMode m) {
       return "raw";
   }
   return "trinary";
-}
-
-/// The nav2 reading of an 8-bit opaque grey pixel `p` under `meta`.
-std::int8_t nav2_grey(const Nav2Interpreter& nav2, std::uint32_t p) {
-  Pixel px;
-  px.colour = {p, p, p};
-  return nav2(px);
-}
-
-/// Grey value for every occupancy value -1..100 (index v + 1), or nullopt when some value in
-/// `needed` cannot be written in `meta.mode`.
-std::optional<std::array<int, 102>> grey_table(const MapMetadata& meta, const std::array<bool, 102>& needed) {
-  const Nav2Interpreter nav2(meta, 255);
-  std::array<int, 102> table{};
-  table.fill(-1);
-  const auto prefer = [&](int v, int p) {
-    if (nav2_grey(nav2, static_cast<std::uint32_t>(p)) == v) table[static_cast<std::size_t>(v + 1)] = p;
-  };
-  switch (meta.mode) {
-    case MapMode::Trinary:
-      prefer(kFreeValue, 254);
-      prefer(kOccupiedValue, 0);
-      prefer(kUnknownValue, 205);
-      break;
-    case MapMode::Raw:
-      for (int v = 0; v <= 100; ++v) prefer(v, v);
-      prefer(kUnknownValue, 255);
-      break;
-    case MapMode::Scale: {
-      prefer(kFreeValue, 254);
-      prefer(kOccupiedValue, 0);
-      // For the others the grey whose occ is nearest the middle of the value's interval.
-      std::array<double, 102> best{};
-      best.fill(std::numeric_limits<double>::infinity());
-      for (int p = 0; p <= 255; ++p) {
-        const int v = nav2_grey(nav2, static_cast<std::uint32_t>(p));
-        if (v < 1 || v > 99) continue;
-        const double occ = 1.0 - p / 255.0;
-        const double target = meta.free_thresh + v / 100.0 * (meta.occupied_thresh - meta.free_thresh);
-        const auto i = static_cast<std::size_t>(v + 1);
-        if (std::abs(occ - target) < best[i]) {
-          best[i] = std::abs(occ - target);
-          table[i] = p;
-        }
-      }
-      break;
-    }
-  }
-  for (std::size_t i = 0; i < needed.size(); ++i)
-    if (needed[i] && table[i] < 0) return std::nullopt;
-  return table;
 }
 
 }  // namespace
@@ -537,14 +356,14 @@ void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& ya
   std::optional<std::array<int, 102>> table;
   if (!has_between) {
     meta.mode = MapMode::Trinary;
-    table = grey_table(meta, needed);
+    table = detail::grey_table(meta, needed);
   } else if (!has_unknown) {
     meta.mode = MapMode::Scale;
-    table = grey_table(meta, needed);
+    table = detail::grey_table(meta, needed);
   }
   if (!table) {
     meta.mode = MapMode::Raw;
-    table = grey_table(meta, needed);
+    table = detail::grey_table(meta, needed);
   }
 
   const auto w = static_cast<std::size_t>(g.width);

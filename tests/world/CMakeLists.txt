@@ -2,6 +2,7 @@
 qaview_add_test(test_world_csv test_csv.cpp)
 qaview_add_test(test_world_information_field test_information_field.cpp)
 qaview_add_test(test_world_knowledge_base test_knowledge_base.cpp)
+qaview_add_test(test_world_map_pixels test_map_pixels.cpp)
 qaview_add_test(test_world_occupancy_map test_occupancy_map.cpp)
 qaview_add_test(test_world_prior test_prior.cpp)
 qaview_add_test(test_world_rasterize test_rasterize.cpp)
