@@ -4,7 +4,7 @@
 // The stages live in private headers: detail/field_table.hpp (the fixed-point field: why every
 // path gives bit-identical scores), detail/visibility_index.hpp (ids, lists, ray counts, merge),
 // detail/incremental_update.hpp (which viewpoints and rays a change can affect, net deltas) and
-// detail/cast_units.hpp (viewpoints grouped by the ray set they share).
+// detail/cast_units.hpp (viewpoints grouped by the ray set they share, and casting them).
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
@@ -18,7 +18,6 @@
 #include <tbb/task_arena.h>
 
 #include "qaview/core/error.hpp"
-#include "qaview/visibility/camera_rays.hpp"
 #include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/incremental_update.hpp"
