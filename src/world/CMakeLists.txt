@@ -15,5 +15,6 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/world.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/batch_insert.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/image_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/map_pixels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/polygon_validation.cpp
 )

@@ -1,8 +1,12 @@
 # Tests of the visibility module.
 qaview_add_test(test_visibility_camera_rays test_camera_rays.cpp)
+qaview_add_test(test_visibility_cast_units test_cast_units.cpp)
+qaview_add_test(test_visibility_field_table test_field_table.cpp)
+qaview_add_test(test_visibility_incremental_update test_incremental_update.cpp)
 qaview_add_test(test_visibility_ray_caster test_ray_caster.cpp)
 qaview_add_test(test_visibility_score_figure test_score_figure.cpp)
 qaview_add_test(test_visibility_score_tool test_score_tool.cpp)
 qaview_add_test(test_visibility_viewpoint_scorer test_viewpoint_scorer.cpp)
+qaview_add_test(test_visibility_visibility_index test_visibility_index.cpp)
 qaview_add_real_data_test(visibility_real_corridor real_corridor.cpp)
 
