@@ -24,28 +24,44 @@ Validation ExecutorOptions::validate() const {
 
 std::string to_string(ExecutorStatus status) {
   switch (status) {
-  case ExecutorStatus::Answered: return "answered";
-  case ExecutorStatus::NotAQuestion: return "not_a_question";
-  case ExecutorStatus::NothingVisible: return "nothing_visible";
-  case ExecutorStatus::Unreachable: return "unreachable";
-  case ExecutorStatus::TimeBudget: return "time_budget";
-  case ExecutorStatus::DistanceBudget: return "distance_budget";
-  case ExecutorStatus::Cancelled: return "cancelled";
-  case ExecutorStatus::CameraFailed: return "camera_failed";
+    case ExecutorStatus::Answered:
+      return "answered";
+    case ExecutorStatus::NotAQuestion:
+      return "not_a_question";
+    case ExecutorStatus::NothingVisible:
+      return "nothing_visible";
+    case ExecutorStatus::Unreachable:
+      return "unreachable";
+    case ExecutorStatus::TimeBudget:
+      return "time_budget";
+    case ExecutorStatus::DistanceBudget:
+      return "distance_budget";
+    case ExecutorStatus::Cancelled:
+      return "cancelled";
+    case ExecutorStatus::CameraFailed:
+      return "camera_failed";
   }
   return "unknown";
 }
 
 std::string to_string(EventKind kind) {
   switch (kind) {
-  case EventKind::Started: return "started";
-  case EventKind::GoalSent: return "goal_sent";
-  case EventKind::BestChanged: return "best_changed";
-  case EventKind::NavigationFailed: return "navigation_failed";
-  case EventKind::FrameIntegrated: return "frame_integrated";
-  case EventKind::Arrived: return "arrived";
-  case EventKind::ImageCaptured: return "image_captured";
-  case EventKind::Finished: return "finished";
+    case EventKind::Started:
+      return "started";
+    case EventKind::GoalSent:
+      return "goal_sent";
+    case EventKind::BestChanged:
+      return "best_changed";
+    case EventKind::NavigationFailed:
+      return "navigation_failed";
+    case EventKind::FrameIntegrated:
+      return "frame_integrated";
+    case EventKind::Arrived:
+      return "arrived";
+    case EventKind::ImageCaptured:
+      return "image_captured";
+    case EventKind::Finished:
+      return "finished";
   }
   return "unknown";
 }
@@ -142,8 +158,8 @@ ExecutorResult Executor::run(const pipeline::Query& query, Robot robot, const Ev
   r.descriptors = pipeline::query_descriptors(*m.scene, query, o.parser, &r.parse);
   if (r.parse && !r.parse->valid) {
     r.timing.setup_s = setup.seconds();
-    return finish(ExecutorStatus::NotAQuestion, std::string(language::to_string(r.parse->verdict)) + ": " +
-                                                    r.parse->reason);
+    return finish(ExecutorStatus::NotAQuestion,
+                  std::string(language::to_string(r.parse->verdict)) + ": " + r.parse->reason);
   }
   LiveScorer live(*m.scene, m.m3d, r.descriptors, o.live);
   r.timing.setup_s = setup.seconds();
@@ -240,8 +256,9 @@ ExecutorResult Executor::run(const pipeline::Query& query, Robot robot, const Ev
       r.timing.score_s += lap.seconds();
       best = r.final_scores.best;
       r.final_viewpoint = best;
-      ReEstimation step{elapsed(), pose, best ? best->viewpoint_id : -1, best ? best->score : 0.0, goal.viewpoint_id,
-                        false, cause, {}};
+      ReEstimation step{
+          elapsed(), pose, best ? best->viewpoint_id : -1, best ? best->score : 0.0, goal.viewpoint_id, false,
+          cause,     {}};
       if (!best) {
         r.steps.push_back(step);
         robot.navigator.cancel();

@@ -22,8 +22,8 @@ namespace qaview::test {
 struct FakeRobot {
   // Scripted behaviour.
   std::function<bool(const execution::Pose2D& goal)> fails;  ///< goals the navigator fails on ("no path")
-  bool never_reports = false;  ///< the navigator stays active and the robot does not move
-  bool nan_points = false;     ///< every frame also holds a NaN point and one far outside the octree
+  bool never_reports = false;                                ///< the navigator stays active and the robot does not move
+  bool nan_points = false;  ///< every frame also holds a NaN point and one far outside the octree
   double speed = 0.5, turn_rate = 1.0, frame_period = 0.5;
 
   // State.
@@ -117,7 +117,8 @@ struct FakeRobot {
     execution::NavigationState state() const override { return r->state; }
     void cancel() override {
       ++r->cancels;
-      if (r->state.status == execution::NavigationStatus::Active) r->state.status = execution::NavigationStatus::Cancelled;
+      if (r->state.status == execution::NavigationStatus::Active)
+        r->state.status = execution::NavigationStatus::Cancelled;
     }
     execution::Pose2D pose() const override { return r->pose; }
   } nav{this};

@@ -86,8 +86,7 @@ TEST_CASE("after every frame the live scores equal a from-scratch score of the c
   robot.clock.sleep_until(40.0);
   REQUIRE(robot.frames.size() > 100);
   world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene().voxels.octree()));
-  const auto descriptors =
-      pipeline::query_descriptors(scene(), pipeline::Query::ask("Is Mike in his office?"), {});
+  const auto descriptors = pipeline::query_descriptors(scene(), pipeline::Query::ask("Is Mike in his office?"), {});
   REQUIRE(descriptors.size() == 2);
   execution::LiveScorer live(scene(), m3d, descriptors);
   CHECK(live.candidates().size() < scene().topomap.viewpoints().size());

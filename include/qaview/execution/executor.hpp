@@ -33,8 +33,8 @@ struct ExecutorOptions {
   /// Depth frames integrated at v* (after the navigator reports it reached) with v* unchanged
   /// before the image is taken, >= 0.
   int settle_frames = 2;
-  double max_time_s = 900;        ///< time budget (robot clock seconds from the start), > 0
-  double max_distance_m = 2000;   ///< distance budget (metres driven), > 0
+  double max_time_s = 900;       ///< time budget (robot clock seconds from the start), > 0
+  double max_distance_m = 2000;  ///< distance budget (metres driven), > 0
   /// A goal that stays active while the robot moves less than 0.05 m for this long counts as
   /// failed (a navigator that never reports), > 0 seconds.
   double navigation_timeout_s = 60;
@@ -60,14 +60,14 @@ std::string to_string(ExecutorStatus status);
 
 /// What happened, as the loop reports it through the event callback.
 enum class EventKind {
-  Started,          ///< scores computed on the prior; `viewpoint` is the first v*
-  GoalSent,         ///< a goal was sent; `viewpoint` is it, `message` why
-  BestChanged,      ///< re-estimation found another v* (not yet a goal change: hysteresis)
-  NavigationFailed, ///< the navigator failed (or timed out) on the goal; `message` its reason
-  FrameIntegrated,  ///< a depth frame was integrated; `frame` says what it changed
-  Arrived,          ///< the navigator reached the goal; settling frames follow
-  ImageCaptured,    ///< the answer image was taken at `viewpoint`
-  Finished,         ///< the run ended; `message` is the status and its reason
+  Started,           ///< scores computed on the prior; `viewpoint` is the first v*
+  GoalSent,          ///< a goal was sent; `viewpoint` is it, `message` why
+  BestChanged,       ///< re-estimation found another v* (not yet a goal change: hysteresis)
+  NavigationFailed,  ///< the navigator failed (or timed out) on the goal; `message` its reason
+  FrameIntegrated,   ///< a depth frame was integrated; `frame` says what it changed
+  Arrived,           ///< the navigator reached the goal; settling frames follow
+  ImageCaptured,     ///< the answer image was taken at `viewpoint`
+  Finished,          ///< the run ended; `message` is the status and its reason
 };
 
 /// `started`, `goal_sent`, `best_changed`, `navigation_failed`, `frame_integrated`, `arrived`,
@@ -77,8 +77,8 @@ std::string to_string(EventKind kind);
 /// One event of a run.
 struct ExecutorEvent {
   EventKind kind = EventKind::Started;
-  double time = 0;  ///< robot clock seconds since the start of the run
-  Pose2D pose;      ///< the robot's pose then
+  double time = 0;                                      ///< robot clock seconds since the start of the run
+  Pose2D pose;                                          ///< the robot's pose then
   std::optional<visibility::ViewpointScore> viewpoint;  ///< v* or the goal, where it applies
   std::string message;
   const FrameIntegration* frame = nullptr;  ///< FrameIntegrated only (valid during the callback)
@@ -114,17 +114,17 @@ struct ExecutorResult {
   ExecutorStatus status = ExecutorStatus::Cancelled;
   std::string message;  ///< why, for people
   std::string question;
-  std::optional<language::ParseResult> parse;             ///< when a question was asked
-  std::vector<language::ScoredDescriptor> descriptors;    ///< P(z | q) scored
-  std::optional<CameraImage> image;                       ///< the answer (Answered only)
+  std::optional<language::ParseResult> parse;                 ///< when a question was asked
+  std::vector<language::ScoredDescriptor> descriptors;        ///< P(z | q) scored
+  std::optional<CameraImage> image;                           ///< the answer (Answered only)
   std::optional<visibility::ViewpointScore> final_viewpoint;  ///< the last v* (the answer's viewpoint when answered)
-  visibility::ScoreResult final_scores;                   ///< every viewpoint's final score
-  std::vector<Pose2D> path;                               ///< the robot's poses, one per tick it moved
-  double distance_m = 0;                                  ///< metres driven
-  double sim_time_s = 0;                                  ///< robot clock seconds from start to end
-  std::vector<ReEstimation> steps;                        ///< every re-estimation
-  int goal_changes = 0;                                   ///< goals sent after the first
-  std::vector<int> unreachable_places;                    ///< places navigation could not reach
+  visibility::ScoreResult final_scores;                       ///< every viewpoint's final score
+  std::vector<Pose2D> path;                                   ///< the robot's poses, one per tick it moved
+  double distance_m = 0;                                      ///< metres driven
+  double sim_time_s = 0;                                      ///< robot clock seconds from start to end
+  std::vector<ReEstimation> steps;                            ///< every re-estimation
+  int goal_changes = 0;                                       ///< goals sent after the first
+  std::vector<int> unreachable_places;                        ///< places navigation could not reach
   /// Voxels whose occupancy in the final M3D differs from the start M3D (what the robot
   /// discovered: closed doors, objects the prior did not know, absent ones), voxel centres.
   std::vector<Eigen::Vector3d> discovered;

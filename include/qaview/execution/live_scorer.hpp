@@ -36,20 +36,20 @@ struct LiveScorerOptions {
 
 /// What integrating one depth frame did.
 struct FrameIntegration {
-  double stamp = 0;                 ///< the frame's time stamp
-  std::size_t points = 0;           ///< obstacle returns inserted
-  std::size_t ground_points = 0;    ///< floor returns inserted as free space
-  std::size_t dropped_points = 0;   ///< non-finite points and points outside the octree, skipped
-  bool skipped = false;             ///< the whole frame was skipped (its origin is not finite or outside the octree)
-  std::size_t voxels_changed = 0;   ///< voxels whose classified state changed
-  std::size_t voxels_flipped = 0;   ///< of which their occupancy flipped
-  world::Box3 flipped;              ///< box of the flipped voxels
+  double stamp = 0;                ///< the frame's time stamp
+  std::size_t points = 0;          ///< obstacle returns inserted
+  std::size_t ground_points = 0;   ///< floor returns inserted as free space
+  std::size_t dropped_points = 0;  ///< non-finite points and points outside the octree, skipped
+  bool skipped = false;            ///< the whole frame was skipped (its origin is not finite or outside the octree)
+  std::size_t voxels_changed = 0;  ///< voxels whose classified state changed
+  std::size_t voxels_flipped = 0;  ///< of which their occupancy flipped
+  world::Box3 flipped;             ///< box of the flipped voxels
   std::vector<octomap::OcTreeKey> flipped_keys;  ///< the flipped voxels
-  std::size_t fields_recomputed = 0;  ///< descriptors whose field changed
-  visibility::IndexUpdateStats index;  ///< the incremental index update
-  double insert_s = 0;  ///< M3D insert
-  double field_s = 0;   ///< field recomputation
-  double update_s = 0;  ///< index update
+  std::size_t fields_recomputed = 0;             ///< descriptors whose field changed
+  visibility::IndexUpdateStats index;            ///< the incremental index update
+  double insert_s = 0;                           ///< M3D insert
+  double field_s = 0;                            ///< field recomputation
+  double update_s = 0;                           ///< index update
   double total_s = 0;
 };
 
