@@ -1,13 +1,13 @@
 # The one library target, qaview::qaview. Each module folder adds its sources
 # with target_sources() so that the folder tree stays a picture of the API:
-#   core/        errors, progress, atomic file output
-#   render/      PNG images for people to look at
+#   core/        errors, progress, atomic file output, validation, small helpers
+#   render/      PNG images and map pictures for people to look at
 #   world/       W = (M2D, MS, D) and M3D: maps, annotations, knowledge base, voxels
 #   topology/    places and viewpoints by Gibbs sampling
 #   visibility/  ray casting and viewpoint scoring
 #   language/    questions to descriptors z = (l, t)
 #   pipeline/    question → descriptors → fields → scores: one call
-#   execution/   the robot interfaces and the closed loop over them
+#   execution/   the robot interfaces (the closed loop over them is yet to come)
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
 set_target_properties(qaview PROPERTIES

@@ -15,28 +15,8 @@
 
 namespace qaview::world {
 
-// The default class table (metres). `height` is the top of the object above the floor,
-// `elevation` its bottom, `size` the side of the square footprint given to Point targets.
-// Furniture sits on the floor except the whiteboard (hung from 0.8 m); small objects sit on a
-// desk or counter (elevation ≈ their support's height).
-//
-// | class      | height μ | σ    | size μ | σ    | elevation μ | σ    |
-// |------------|---------:|-----:|-------:|-----:|------------:|-----:|
-// | desk       | 0.75     | 0.03 | 1.2    | 0.2  | 0           | 0    |
-// | table      | 0.74     | 0.03 | 1.0    | 0.2  | 0           | 0    |
-// | chair      | 0.90     | 0.05 | 0.5    | 0.05 | 0           | 0    |
-// | shelf      | 1.80     | 0.20 | 0.8    | 0.1  | 0           | 0    |
-// | whiteboard | 2.00     | 0.05 | 1.5    | 0.3  | 0.8         | 0.05 |
-// | sofa       | 0.85     | 0.05 | 1.8    | 0.2  | 0           | 0    |
-// | counter    | 0.90     | 0.02 | 1.0    | 0.2  | 0           | 0    |
-// | printer    | 1.10     | 0.15 | 0.6    | 0.1  | 0           | 0    |
-// | fridge     | 1.75     | 0.10 | 0.7    | 0.05 | 0           | 0    |
-// | stapler    | 0.82     | 0.01 | 0.15   | 0.02 | 0.75        | 0.03 |
-// | food       | 1.05     | 0.05 | 0.3    | 0.05 | 0.90        | 0.05 |
-// | mail       | 0.90     | 0.05 | 0.3    | 0.05 | 0.80        | 0.10 |
-// | package    | 0.40     | 0.10 | 0.4    | 0.1  | 0           | 0    |
-// | laptop     | 0.78     | 0.01 | 0.35   | 0.03 | 0.75        | 0.03 |
-// | default    | 0.75     | 0.05 | 0.5    | 0.1  | 0           | 0    |
+// The default class table (metres): c(top μ, σ, footprint side μ, σ, bottom μ, σ). The table,
+// and what the columns mean, is documented in docs/formats/prior-classes.md.
 std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
   auto c = [](double h, double hs, double s, double ss, double e = 0.0, double es = 0.0) {
     return ObjectClassPrior{h, hs, s, ss, e, es};

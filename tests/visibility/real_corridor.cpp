@@ -142,10 +142,10 @@ TEST_CASE("corridor: the panoramic option stays close to the default grid") {
   REQUIRE(rel.size() >= 30);  // 44 viewpoints see CSE491
   const double median = rel[rel.size() / 2];
   INFO("median relative deviation " << median << ", score-weighted " << moved / total);
-  // Bounds from the measured deviation (README, Benchmarks): the same v*, a median deviation
-  // under 2 %, and under 15 % of the total score moved. The panoramic rays differ (101 columns
-  // 0.968° apart instead of 100 at 0.980°), which matters most for viewpoints that see only a
-  // few voxels of the region.
+  // Bounds from the measured deviation (benchmarks/visibility/README.md): the same v*, a median
+  // deviation under 2 %, and under 15 % of the total score moved. The panoramic rays differ (101
+  // columns 0.968° apart instead of 100 at 0.980°), which matters most for viewpoints that see
+  // only a few voxels of the region.
   CHECK(b.best->viewpoint_id == a.best->viewpoint_id);
   CHECK(median <= 0.02);
   CHECK(moved / total <= 0.15);

@@ -2,27 +2,15 @@
 /// @file
 /// The robot as qaview drives it: a Navigator, a DepthSensor, a Camera and a Clock.
 ///
-/// These four small interfaces are all the closed loop (execution::Executor) needs from a robot
-/// stack. A ROS 2 adapter implements them over nav2 and the sensor topics; qaview::sim implements
-/// them in a simulated building. Frames and units follow REP-103 / REP-105:
+/// These four small interfaces are all a closed loop over a robot needs from its stack (the
+/// executor that runs the loop is yet to come). A simulator or a ROS 2 adapter over nav2
+/// implements them; how a nav2 adapter would map them: docs/design/robot-interfaces.md.
+/// Frames and units follow REP-103 / REP-105:
 /// - every pose and point is in the **map frame** (the frame of M2D, MS and M3D), metres;
 /// - yaw is counter-clockwise from +x, radians;
 /// - a sensor's pose is map ← optical frame: z forward, x right, y down (REP-103 `_optical`);
 /// - time stamps are seconds on the robot's Clock (any epoch, monotonic).
-///
-/// Writing a nav2 adapter (a sketch, see docs/design/robot-interfaces.md):
-/// - Navigator::send_goal → a `NavigateToPose` action goal (frame_id `map`, yaw as quaternion);
-///   state() maps the goal handle's status (ACCEPTED/EXECUTING → Active, SUCCEEDED → Reached,
-///   ABORTED → Failed with the result's error message, CANCELED → Cancelled); pose() looks up
-///   `map → base_link` in tf2.
-/// - DepthSensor::poll pops frames queued by a `sensor_msgs/Image` (depth) subscription, each
-///   back-projected with back_project() and the `map → camera_depth_optical_frame` transform at
-///   the image's stamp.
-/// - Camera::capture returns the latest `sensor_msgs/Image` (rgb8) with its transform.
-/// - Clock: the node's clock (`now()`), and `sleep_until` a rate sleep. Under simulation time
-///   (`use_sim_time`), sleep_until returns when the simulator has advanced to t.
-/// None of the methods may be called from more than one thread at a time; the executor calls
-/// them from the thread that runs it.
+/// None of the methods may be called from more than one thread at a time.
 
 #include <cstdint>
 #include <optional>

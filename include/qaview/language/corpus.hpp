@@ -2,15 +2,9 @@
 /// @file
 /// Labelled question corpora and their evaluation with the paper's metrics.
 ///
-/// Corpus format (JSON, UTF-8): a list of objects
-/// ```json
-/// [{"q": "Is Mike in his office?", "valid": true,
-///   "expect": [["cse101", "person"], ["cse109", "person"]],   // acceptable (l, t), first preferred
-///   "tense": "present"},                                      // "present" | "past" | null
-///  {"q": "What time is it?", "valid": false, "expect": [], "tense": null}]
-/// ```
-/// For a question naming several locations `valid` is false and `expect` may list the separate
-/// descriptors. See the README ("Question corpus").
+/// A corpus is a JSON list of `{"q", "valid", "expect": [[location, target], ...], "tense"}`
+/// objects, the acceptable descriptors first preferred; the format and the corpora of
+/// `examples/corpus/`: docs/formats/question-corpus.md.
 
 #include <cstddef>
 #include <filesystem>

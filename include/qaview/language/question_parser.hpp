@@ -58,7 +58,8 @@ struct ParseResult {
   bool retrospective() const noexcept { return tense == Tense::Past; }
 };
 
-/// Options of the parser (defaults chosen on the development corpus, see the README).
+/// Options of the parser (defaults chosen on the development corpus; the stages that use them:
+/// docs/design/parser-stages.md).
 struct ParserOptions {
   double min_location_similarity = 0.72;  ///< d(L, A_j(l)) needed to ground a location, in (0, 1]
   double min_target_similarity = 0.72;    ///< d(G, B_k(t)) needed to ground a target or person, in (0, 1]
@@ -95,8 +96,9 @@ std::string_view to_string(Tense tense) noexcept;
 /// `unresolved-pronoun`, `no-office`, `whole-building`, `several-locations`, `no-knowledge`.
 std::string_view to_string(Verdict verdict) noexcept;
 
-/// The result as JSON: {"valid", "verdict", "reason", "tense", "relation", "descriptors":
-/// [{"location","target","score"}], "tokens": [{"text","tag"}], "tree"}.
+/// The result as JSON: {"valid", "verdict", "reason", "tense", "retrospective", "relation",
+/// "descriptors": [{"location","target","score"}], "tokens": [{"text","tag"}], "tree"}
+/// (docs/formats/parse-json.md).
 std::string to_json(const ParseResult& result);
 
 }  // namespace qaview::language

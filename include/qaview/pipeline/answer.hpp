@@ -104,12 +104,11 @@ visibility::ScoreResult combine_scores(const std::vector<visibility::ScoreResult
 AnswerResult answer(const Scene& scene, const Query& query, const AnswerOptions& options = {},
                     const Progress& progress = {});
 
-/// The result as JSON: `status`, `message`, `question`, `parse` (language::to_json's object, when
-/// a question was asked), `combination`, `descriptors` ([{location, target, probability,
-/// field_voxels, field_weight, status, best}]), `location` and `target` (of the most probable
-/// descriptor), `best` (v* or null), `viewpoints` (every one, best first: viewpoint_id, place_id,
-/// x, y, theta, score, visible, reachable, inside_map, pruned), `places`, `field`, `rays`,
-/// `timing`, `options`. Documented in docs/formats/score-json.md.
+/// The result as JSON: `valid`, `status` (`not_a_question` when not valid), `message`, `parse`
+/// (language::to_json's object, when a question was asked), `combination`, `descriptors`,
+/// `location`, `target` and `field` (of the most probable descriptor), `best` (v* or null),
+/// `viewpoints` (every one, best first), `places`, `rays`, `timing`, `options`; members sorted
+/// by name. Every member: docs/formats/score-json.md.
 std::string to_json(const AnswerResult& result);
 
 /// The paper's Fig. 4 for the answer: visibility::render_score_figure over the scene's map with

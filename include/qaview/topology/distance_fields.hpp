@@ -4,15 +4,11 @@
 /// nearest obstacle, the Voronoi skeleton (medial axis) of the free space, and the distance d_C to
 /// that skeleton.
 ///
-/// Method: exact Euclidean distance transforms by the separable lower-envelope algorithm of
-/// Felzenszwalb and Huttenlocher ("Distance Transforms of Sampled Functions", 2012), O(cells),
-/// with the nearest-site (feature) transform carried along. A free cell lies on the skeleton when
-/// the nearest obstacle cells of it and of a 4-neighbour are far apart (the two sites subtend at
-/// least 60° seen from the cell: separation ≥ d_O), it is the farther of the two from obstacles,
-/// and it is farther than `min_voronoi_dist_m` from obstacles (obstacles grown by that distance,
-/// as the original system did, so that narrow gaps and wall noise make no branches). The flagged
-/// cells are thinned to one cell (Zhang–Suen) and spurs (branches ending at a junction) shorter
-/// than `min_spur_length_m` are removed.
+/// A free cell lies on the skeleton when the nearest obstacles of it and of a 4-neighbour are far
+/// apart, it is the farther of the two from obstacles, and it is farther than
+/// `min_voronoi_dist_m` from obstacles; the skeleton is thinned to one cell and pruned of spurs
+/// shorter than `min_spur_length_m`. The algorithms (Felzenszwalb–Huttenlocher EDT, Zhang–Suen
+/// thinning): docs/design/topology.md.
 ///
 /// Distances are between cell centres, in metres. Obstacles are occupied AND unknown cells;
 /// everything outside the grid counts as unknown, so the grid border is an obstacle too.

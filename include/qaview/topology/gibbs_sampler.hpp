@@ -5,22 +5,9 @@
 /// where N_i says whether cell i holds a place and φR is a hard exclusion: two places closer than
 /// the neighbourhood radius have probability 0.
 ///
-/// The conditional of one cell given all others is exactly the one of that posterior:
-///   P(N_i = 1 | rest) = 0 if another place is closer than the radius, else φG_i / (φG_i + φ0).
-/// (The original system sampled Bernoulli(φG_i) while scoring with φ0 = 0.01, a sampler
-/// inconsistent with the posterior it maximised.)
-///
-/// Speed: only cells that may hold a place (φG > 0, in the free space connected to the seed) are
-/// candidates; a grid of per-cell counts of places within the radius is updated only when a cell
-/// changes, and the log-posterior is updated by the local change. A candidate with another place
-/// within the radius has P(N_i = 1) = 0 and draws nothing, so its visit is a no-op: a bit set of
-/// the other ("active") candidates, kept with the counts, lets a sweep visit only those, in the
-/// same order, for the same chain. A sweep costs O(candidates / 64 + active + changes × radius²). Sweeps use several
-/// threads through a colouring: the map is cut into square tiles of side ≥ 2 × radius coloured in a 2 × 2 checkerboard;
-/// tiles of one colour are farther apart than the radius (their cells are conditionally independent and their count
-/// updates do not overlap), so they are updated in parallel and the chain is still an exact systematic-scan Gibbs
-/// sampler. Each tile draws from its own std::mt19937_64 stream derived from the seed, so the result depends on the
-/// seed only, not on the number of threads.
+/// The sampler is an exact systematic-scan Gibbs sampler of that posterior, run on several
+/// threads; its result depends on the seed only, not on the number of threads. How it works and
+/// why it is fast: docs/design/topology.md.
 
 #include <cstdint>
 #include <filesystem>

@@ -6,10 +6,8 @@
 /// - φC(d_C) = exp(−γ d_C)                                (central: near the Voronoi skeleton);
 /// - φG = φO · (φC + φV − φC φV)                          (goodness of a place at the cell).
 ///
-/// The paper writes φO = exp(−α (d_O − r)), which is the navigation inflation *cost* of
-/// costmap_2d / nav2 (252 · exp(−α (d − r_inscribed))); a potential that favours safe places is
-/// its complement, 1 − exp(−α (d_O − r)), which qaview uses. α is the navigation stack's
-/// `cost_scaling_factor` (the original system's `obstacle_cost_scaling`).
+/// φO is the complement of the nav2 inflation cost that the paper writes, so that α is nav2's
+/// `cost_scaling_factor` (why: docs/design/topology.md).
 
 #include <string>
 #include <vector>

@@ -43,8 +43,9 @@ struct TopologicalMap {
 };
 
 /// Loads the original system's YAML (`id`, `places: [{id, metric_map_id, views: [{id, x, y,
-/// theta}]}]`), which is also qaview's YAML format (qaview adds an optional `edges` list).
-/// Throws FormatError naming the file and the place/view at fault.
+/// theta}]}]`), which is also qaview's YAML format (qaview adds optional place `x`, `y` and an
+/// `edges` list; docs/formats/topological-map.md). Throws FormatError naming the file and the
+/// place/view at fault.
 TopologicalMap load_topological_map(const std::filesystem::path& path);
 
 /// Writes the YAML format above, atomically.

@@ -11,19 +11,17 @@
 namespace qaview::topology {
 
 /// JSON form of the map: `{"id", "metric_map_id", "frame": "map", "places": [{"id", "x", "y",
-/// "views": [{"id", "x", "y", "theta"}]}], "edges": [{"a", "b", "length"}]}` (metres, radians).
+/// "views": [{"id", "x", "y", "theta"}]}], "edges": [{"a", "b", "length"}]}` (metres, radians;
+/// docs/formats/topological-map.md).
 std::string to_json(const TopologicalMap& map);
 
 /// Parses to_json()'s form back; throws FormatError naming `file` and the element at fault.
 TopologicalMap from_json(const std::string& text, const std::string& file = "<string>");
 
-/// The adjacency as a nav2_route GeoJSON graph: a FeatureCollection whose Point features are the
-/// nodes (`properties: {id, frame: "map", metadata: {place_id}}`, coordinates = the place in
-/// map-frame metres) and whose MultiLineString features are the directed edges (`properties:
-/// {id, startid, endid, cost, overridable, metadata: {length_m}}`, one per direction, cost = length
-/// in metres). Node ids are the place ids and edge ids continue after the largest node id, so all
-/// ids are unique as nav2_route requires. A top-level `"frame": "map"` says the coordinates are
-/// not WGS84.
+/// The adjacency as a nav2_route GeoJSON graph (a top-level `"frame": "map"`): one Point feature
+/// per place (node id = place id) and two MultiLineString features per edge, one per direction,
+/// cost = length in metres, every id unique as nav2_route requires. The feature properties:
+/// docs/formats/topological-map.md.
 std::string to_route_geojson(const TopologicalMap& map);
 
 /// Reads a topological map by its extension: `.json` is qaview's JSON (from_json()), anything else

@@ -60,7 +60,8 @@ inline Eigen::Vector3d direction_of(double yaw, double pitch) noexcept {
 /// The panoramic ray set of one place: columns every `column_step` radians all around
 /// (a step that divides the yaw spacing 2π/yaws, the largest not above the default grid's
 /// column spacing), the default rows; a viewpoint at yaw θ = base + m·2π/yaws uses the columns
-/// whose azimuth lies within ±HFOV/2 of θ. Changes the ray set slightly (see the README).
+/// whose azimuth lies within ±HFOV/2 of θ. Changes the ray set slightly (docs/design/visibility.md,
+/// "Panoramic mode"; the deviation is measured in benchmarks/visibility/README.md).
 class PanoramicRayGrid {
 public:
   explicit PanoramicRayGrid(const world::CameraParameters& camera);

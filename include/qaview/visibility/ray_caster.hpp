@@ -100,12 +100,11 @@ struct EmbreeMeshStats {
   std::size_t memory_bytes = 0;     ///< geometry buffers and voxel tables (not the BVH)
 };
 
-/// The fast caster: an Embree scene of the occupied voxels' exposed faces, merged per axis
-/// slice into maximal rectangles (greedy meshing); a hit maps back to exactly one voxel from the
-/// rectangle it lies on (primitive id → rectangle) and the hit point. Rays are traced in packets
-/// of 16 (rtcIntersect16), with flush-to-zero / denormals-are-zero set for the call.
-/// Only `ignore_unknown = true` is supported (InvalidArgument otherwise). The caster takes a
-/// snapshot of the occupied voxels: call update() after the octree changed.
+/// The fast caster: an Embree scene of the occupied voxels' exposed faces, merged into maximal
+/// rectangles; a hit maps back to exactly one voxel, independent of how the faces were merged.
+/// Rays are traced in packets of 16 (rtcIntersect16). Only `ignore_unknown = true` is supported
+/// (InvalidArgument otherwise). The caster takes a snapshot of the occupied voxels: call update()
+/// after the octree changed. How the mesh and the hit mapping work: docs/design/visibility.md.
 class EmbreeRayCaster final : public RayCaster {
 public:
   explicit EmbreeRayCaster(const octomap::OcTree& tree, RayCastOptions options = {}, EmbreeOptions embree = {});

@@ -2,7 +2,8 @@
 /// @file
 /// Viewpoint scoring: P(I=1 | v, z) = Σ_x P(I=1 | x, z) · P(x | v), where P(x | v) = 1 when
 /// voxel x is the first occupied voxel hit by at least one ray of viewpoint v (each voxel counts
-/// once per viewpoint), and v* = argmax over the candidate viewpoints.
+/// once per viewpoint), and v* = argmax over the candidate viewpoints. How the scores are summed,
+/// indexed and updated: docs/design/visibility.md.
 
 #include <cstddef>
 #include <memory>

@@ -2,33 +2,11 @@
 /// @file
 /// D: the relational knowledge base (SQLite) of locations, targets and people.
 ///
-/// File format (schema version 1; documented in the README, "Knowledge base (D)"):
-/// `PRAGMA user_version = 1` and a table `qaview_meta(key, value)` holding `format = qaview-kb`
-/// and `schema_version = 1` identify the file. Tables:
-///
-///     qaview_meta(key TEXT PRIMARY KEY, value TEXT NOT NULL)
-///     locations(symbol TEXT PRIMARY KEY, category TEXT NOT NULL)
-///     location_names(symbol TEXT NOT NULL REFERENCES locations(symbol), position INTEGER NOT NULL,
-///                    name TEXT NOT NULL, PRIMARY KEY(symbol, position))
-///     targets(symbol TEXT PRIMARY KEY, kind TEXT NOT NULL CHECK(kind IN ('person','object','state')))
-///     target_names(symbol TEXT NOT NULL REFERENCES targets(symbol), position INTEGER NOT NULL,
-///                  name TEXT NOT NULL, PRIMARY KEY(symbol, position))
-///     people(id INTEGER PRIMARY KEY, name TEXT NOT NULL UNIQUE)
-///     person_aliases(person INTEGER NOT NULL REFERENCES people(id), position INTEGER NOT NULL,
-///                    alias TEXT NOT NULL, PRIMARY KEY(person, position))
-///     assignments(person INTEGER NOT NULL REFERENCES people(id), role TEXT NOT NULL,
-///                 location TEXT NOT NULL REFERENCES locations(symbol), PRIMARY KEY(person, role))
-///
-/// `position` keeps the order of names and aliases (the first name is the preferred one). The
-/// only role read back is `office`; rows with other roles are ignored.
-/// A person is a target of kind `person` for the descriptor (instances are not distinguished).
-///
-/// Consistency rules (checked by every way in: CSV import, from_contents, write, open):
-/// symbols are non-empty without white space or control characters and unique (exactly);
-/// names and aliases are non-empty, without control characters or leading/trailing white space,
-/// and (being list items in the CSV files) without `;`; location names are unique over all locations, target names over
-/// all targets, person names over all people, aliases within one person (all compared ignoring ASCII case); an office
-/// is the symbol of a location. Two people may share an alias (e.g. "Mike").
+/// Every way in (CSV import, from_contents, write_knowledge_base, open) checks the same
+/// consistency rules: symbols and names well-formed and unique, names compared ignoring ASCII
+/// case; the list items (location and target names, aliases) without `;`, while a person's full
+/// name may contain it; an office is the symbol of a location. The SQLite schema (version 1),
+/// the rules field by field and the CSV import are specified in docs/formats/knowledge-base.md.
 
 #include <filesystem>
 #include <memory>
@@ -78,7 +56,7 @@ struct KnowledgeBaseContents {
   std::vector<Person> people;
 
   /// std::nullopt when the contents follow the consistency rules (see the file comment), else the
-  /// entry and field at fault and why, e.g. `people[2].office`: `'cse999' is not a location`.
+  /// entry and field at fault and why: field `people[2].office`, reason `'cse999' is not a location`.
   Validation validate() const;
 
   bool operator==(const KnowledgeBaseContents&) const = default;
@@ -131,14 +109,12 @@ private:
 /// file system, and IoError on write failure.
 void write_knowledge_base(const KnowledgeBaseContents& contents, const std::filesystem::path& path);
 
-/// Reads the three CSV files of `qaview-kb import` (RFC 4180, header row required):
-/// people.csv `name,aliases,office` (aliases separated by `;`), locations.csv
-/// `symbol,category,names`, targets.csv `symbol,kind,names` (names separated by `;`, kind
-/// `person|object|state`). Every field and every `;`-separated item is trimmed of surrounding
-/// white space; empty items are dropped; an empty office means none. Throws IoError (missing
-/// file) or FormatError naming the file, line and column at fault (bad quoting, missing or
-/// wrong header, wrong field count, unknown kind, an office that is not a location, a duplicate
-/// symbol or name, ...). Entries keep the files' order.
+/// Reads the three CSV files of `qaview-kb import` (RFC 4180, header row required; the format is
+/// in docs/formats/knowledge-base.md): people.csv `name,aliases,office`, locations.csv
+/// `symbol,category,names`, targets.csv `symbol,kind,names`, lists separated by `;`. Throws
+/// IoError (missing file) or FormatError naming the file, line and column at fault (bad quoting,
+/// missing or wrong header, wrong field count, unknown kind, an office that is not a location, a
+/// duplicate symbol or name, ...). Entries keep the files' order.
 KnowledgeBaseContents read_knowledge_base_csv(const std::filesystem::path& people_csv,
                                               const std::filesystem::path& locations_csv,
                                               const std::filesystem::path& targets_csv);

@@ -76,7 +76,7 @@ struct MapMetadata {
 /// Which map_server's pixel interpretation to use where the two differ.
 enum class MapServerFlavor : std::uint8_t {
   Nav2,  ///< nav2_map_server (ROS 2): the default
-  Ros1,  ///< ROS 1 map_server (see the loader's documentation for the differences)
+  Ros1,  ///< ROS 1 map_server (the differences: docs/formats/occupancy-map.md)
 };
 
 /// Options of load_occupancy_map().
@@ -127,19 +127,10 @@ private:
 };
 
 /// Loads a map_server YAML file and its image (PGM P5/P2, PNG; 8 or 16 bit; grey, RGB, palette,
-/// with or without alpha) and interprets the pixels exactly as nav2_map_server (Humble..Jazzy
-/// `loadMapFromFile`, GraphicsMagick Q16) does:
-/// - shade = mean of the R, G, B quanta (16 bit: an 8-bit sample v is 257·v), truncated to an
-///   integer quantum, / 65535; in `trinary` mode an image with alpha averages the alpha in as a
-///   fourth channel (nav2 "preserves existing behaviour" there); occ = negate ? shade : 1 - shade;
-/// - trinary: occupied_thresh < occ → 100, occ < free_thresh → 0, else -1;
-/// - scale: alpha < max → -1 (whatever the shade), else as trinary at the thresholds, and in
-///   between rint(100 · (occ - free) / (occupied - free)) (0..100, round half to even);
-/// - raw: round(255 · shade) when it is in 0..100, else -1 (`negate` is ignored).
-/// With MapServerFlavor::Ros1 the ROS 1 map_server (noetic `image_loader.cpp`, SDL) rules apply
-/// instead; they are listed in the README's "Occupancy map (M2D)" section: 8-bit channel values,
-/// alpha averaged in only in trinary mode, scale in-between 99·ratio truncated and unknown only
-/// for alpha = 0, raw = the (negated) channel mean truncated to a byte, wrapped into int8.
+/// with or without alpha) and interprets the pixels exactly as nav2_map_server (Humble..Jazzy,
+/// GraphicsMagick Q16) does in the YAML's `mode` (trinary, scale, raw), or as ROS 1 map_server
+/// with MapServerFlavor::Ros1. The rules, mode by mode and flavour by flavour:
+/// docs/formats/occupancy-map.md.
 ///
 /// The YAML keys image, resolution, origin, negate, occupied_thresh and free_thresh are required
 /// and `mode` optional. Throws FormatError naming the YAML (or image) file and the key (or
@@ -161,16 +152,12 @@ OccupancyMap parse_occupancy_map(std::string_view yaml, std::span<const std::uin
 
 /// Writes `yaml_path` and a binary PGM (P5, 8 bit) next to it (same stem, `.pgm`) so that
 /// load_occupancy_map() — and nav2 map_server — load back identical values, geometry and
-/// thresholds. The mode is chosen from the values:
-/// - only -1, 0, 100: `trinary`, 0 → 254, 100 → 0, -1 → 205 (needs free_thresh <= 50/255 and
-///   occupied_thresh < 1, as the defaults; otherwise `raw` is used);
-/// - also values in 1..99 and no -1: `scale`, each value v written as a grey p whose nav2
-///   scale reading rint(100 · ((1 - p/255) - free) / (occupied - free)) is v (when the
-///   thresholds leave some v without such a p, `raw` is used);
-/// - also -1 (which a PGM cannot express in scale mode: it has no alpha): `raw`, v → v, -1 → 255.
-/// negate is written as 0 and the metadata's thresholds as they are. Both files are first
-/// written to temporaries, then renamed (image first). Throws InvalidArgument for an empty map,
-/// invalid thresholds or a value outside -1..100; IoError when a file cannot be written.
+/// thresholds: the mode is `trinary` when the values are only -1, 0, 100, else `scale` or `raw`,
+/// whichever can express them under the metadata's thresholds (the rule:
+/// docs/formats/occupancy-map.md, "Saving"). negate is written as 0 and the thresholds as they
+/// are. Both files are first written to temporaries, then renamed (image first). Throws
+/// InvalidArgument for an empty map, invalid thresholds or a value outside -1..100; IoError when
+/// a file cannot be written.
 void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& yaml_path);
 
 }  // namespace qaview::world

@@ -30,17 +30,12 @@ struct ObjectClassPrior {
 
 /// Options of build_prior(). Defaults are the paper's.
 ///
-/// Precedence per M2D cell column (later rules replace the column, so the more specific
-/// annotation wins): occupied M2D cells and `wall` structures (walls only raise a column) <
-/// `window` structures (the column is cut or raised to the window height: a window is a wall you
-/// can see over, even where the map drew it as occupied) < `door` structures (closed: the closed
-/// door height; open: open_door_height, 0 = the column is cleared, so a door mapped while closed
-/// becomes passable to sight). Furniture and object targets are then added on top (union).
-/// Line geometry marks every cell the line passes through; polygon geometry the cells whose
-/// centres it contains (rasterize.hpp's rule). Objects: `furniture` structures of their class
-/// (or `default`); Point `target` priors of their class (or `default`) unless the symbol is in
-/// `non_object_targets` (people and states are not in the prior); Polygon targets are areas, not
-/// objects, and are skipped.
+/// Per M2D cell the column is set by precedence, the more specific annotation winning: occupied
+/// cells and `wall` structures (walls only raise a column) < `window` structures < `door`
+/// structures (closed: closed_door_height_m; open: open_door_height_m, 0 = the column is
+/// cleared). Furniture and Point targets of object classes are then added on top; targets in
+/// `non_object_targets` and Polygon targets are not objects. The rules in full:
+/// docs/design/prior.md.
 struct PriorOptions {
   double wall_height_m = 2.0;         ///< occupied M2D cells and `wall` structures, metres
   double window_height_m = 0.85;      ///< `window` structures: occupied up to this height
@@ -48,16 +43,15 @@ struct PriorOptions {
   double open_door_height_m = 0.0;    ///< `door` structures with state open (0 = nothing)
   double floor_z_m = 0.0;             ///< z of the floor
   double resolution_m = 0.05;         ///< voxel side of the built M3D, metres
-  /// Per-class Gaussians for furniture and object targets; `default` is used for unknown classes.
-  /// The defaults are documented in prior.cpp and the README, "3D prior" (desk, table, chair, shelf, whiteboard, sofa,
-  /// counter, printer, fridge, stapler, food, mail, package, laptop, default).
+  /// Per-class Gaussians for furniture and object targets; `default` (required) is used for
+  /// unknown classes. The default table: docs/formats/prior-classes.md.
   std::map<std::string, ObjectClassPrior> classes = default_object_classes();
   /// Point-target symbols that are not objects and stay out of the prior (see
   /// add_non_object_targets() to take them from a knowledge base).
   std::set<std::string> non_object_targets = {"person", "people", "any"};
   std::uint64_t seed = 0;  ///< seed of the size/height samples (std::mt19937_64; deterministic)
 
-  /// The documented default class table.
+  /// The default class table (docs/formats/prior-classes.md).
   static std::map<std::string, ObjectClassPrior> default_object_classes();
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;

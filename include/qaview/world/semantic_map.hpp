@@ -2,20 +2,11 @@
 /// @file
 /// MS: semantic annotations of the building, read from GeoJSON in map-frame metres.
 ///
-/// The file is a GeoJSON FeatureCollection with a top-level `"frame": "map"` member (GIS tools
-/// read unlabelled GeoJSON as WGS84, so the frame is required). Each feature has
-/// `properties.kind`:
-/// - `location` (IMDF: unit): Polygon or MultiPolygon; `id` (symbol l), `names`, `category`,
-///   `accessible` (default true: false means the robot may look in but not enter);
-/// - `target`: a Point with `sigma_m` (2D Gaussian) or a Polygon (uniform); `target` (symbol t),
-///   `weight` (default 1);
-/// - `structure` (IMDF: opening for doors/windows, fixture for furniture): LineString or Polygon;
-///   `structure` = wall | window | door | furniture; optional `height_m`; `state` open|closed
-///   for doors (default open); optional `class` for furniture (e.g. `desk`, `whiteboard`).
-/// Geometry is validated on load (closed simple rings, holes strictly inside and disjoint, finite
-/// coordinates of at most kMaxCoordinateM) and normalised (outer ring CCW, holes CW). Names follow
-/// IMDF where it has them (location = IMDF unit, categories from IMDF unit categories).
-/// The full format, and the IMDF mapping, is documented in the README ("Semantic map (MS)").
+/// The file is a GeoJSON FeatureCollection in map-frame metres with a top-level `"frame": "map"`
+/// member (GIS tools read unlabelled GeoJSON as WGS84, so the frame is required); each feature's
+/// `properties.kind` is `location`, `target` or `structure`. Geometry is validated on load and
+/// normalised (outer rings CCW, holes CW). The format, the validation rules and the mapping to
+/// IMDF names: docs/formats/semantic-map.md.
 
 #include <filesystem>
 #include <optional>

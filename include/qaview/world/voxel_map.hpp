@@ -60,13 +60,11 @@ public:
   ~VoxelMap();
 
   /// Loads a `.bt` (binary) or `.ot` (full) OctoMap file, chosen by the file's first line (not its
-  /// name). The header and the whole node stream are validated before octomap reads them (depth
-  /// at most 16, no truncation, node count equal to the header's `size`, finite log-odds), so a
+  /// name). The header and the whole node stream are validated before octomap reads them, so a
   /// bad file never reaches octomap. Throws IoError for a missing or unreadable file and
   /// FormatError naming the file for a file that is not an OcTree (`not an OcTree: ColorOcTree`),
-  /// empty, garbage or truncated.
-  /// A file whose occupied leaves cover more than `max_occupied_voxels` finest voxels (a few
-  /// bytes can describe a huge occupied block) is refused before anything is allocated.
+  /// empty, garbage or truncated, or whose occupied leaves cover more than `max_occupied_voxels`
+  /// finest voxels (refused before anything is allocated). The checks: docs/formats/octomap.md.
   static VoxelMap load(const std::filesystem::path& path, std::uint64_t max_occupied_voxels = kMaxOccupiedVoxels);
   /// The same for the bytes of a `.bt` / `.ot` file held in memory; `source` names it in errors.
   static VoxelMap parse(std::string_view bytes, const std::string& source = "<bytes>",

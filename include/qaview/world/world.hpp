@@ -2,20 +2,10 @@
 /// @file
 /// The world manifest `world.yaml` and the loaded world W (+ M3D).
 ///
-/// ```yaml
-/// map: floor.yaml            # required: map_server YAML (M2D)
-/// semantics: floor.geojson   # required: GeoJSON annotations (MS)
-/// knowledge: floor.sqlite    # required: knowledge base (D)
-/// octomap: prior.bt          # optional: M3D; built from W with the prior when absent
-/// topomap: topo.yaml         # optional: topological map
-/// camera: {height_m: 1.31, hfov_deg: 97, vfov_deg: 79, rays_h: 100, rays_v: 100,
-///          max_range_m: 15, pitch_deg: 0, yaws: 12}
-/// robot: {radius_m: 0.3}
-/// ```
-/// Paths are relative to the manifest's folder (absolute paths are kept). `octomap`, `topomap`,
-/// `camera` and `robot` may be left out or empty (`~`); every camera / robot field is optional
-/// and defaults to the paper's value (CameraParameters, RobotParameters). Documented in the
-/// README ("World manifest").
+/// The manifest names the files of M2D, MS and D (required), of M3D and the topological map
+/// (optional), and the camera and robot parameters (each optional, defaulting to the paper's
+/// values); relative paths are relative to the manifest's folder. Format:
+/// docs/formats/world-manifest.md.
 
 #include <filesystem>
 #include <optional>
