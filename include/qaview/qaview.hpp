@@ -13,6 +13,7 @@
 #include "qaview/execution/executor.hpp"
 #include "qaview/execution/live_scorer.hpp"
 #include "qaview/execution/robot.hpp"
+#include "qaview/execution/trace.hpp"
 #include "qaview/language/corpus.hpp"
 #include "qaview/language/question_parser.hpp"
 #include "qaview/language/similarity.hpp"

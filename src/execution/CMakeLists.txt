@@ -3,4 +3,5 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/executor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/live_scorer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trace.cpp
 )

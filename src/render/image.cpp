@@ -64,6 +64,44 @@ void Image::arrow(double x, double y, double angle, double length, Rgb c, int th
   }
 }
 
+Image Image::resized(int width, int height) const {
+  if (width < 1 || height < 1) throw InvalidArgument("Image::resized", "the size must be >= 1 x 1");
+  Image out(width, height);
+  if (width_ == 0 || height_ == 0) return out;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double sx = std::clamp((x + 0.5) * width_ / width - 0.5, 0.0, width_ - 1.0);
+      const double sy = std::clamp((y + 0.5) * height_ / height - 0.5, 0.0, height_ - 1.0);
+      const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
+      const int x1 = std::min(x0 + 1, width_ - 1), y1 = std::min(y0 + 1, height_ - 1);
+      const double fx = sx - x0, fy = sy - y0;
+      const auto mix = [&](auto channel) {
+        const double top = (1 - fx) * channel(at(x0, y0)) + fx * channel(at(x1, y0));
+        const double bottom = (1 - fx) * channel(at(x0, y1)) + fx * channel(at(x1, y1));
+        return static_cast<std::uint8_t>(std::lround((1 - fy) * top + fy * bottom));
+      };
+      out.set(x, y, {mix([](Rgb c) { return c.r; }), mix([](Rgb c) { return c.g; }), mix([](Rgb c) { return c.b; })});
+    }
+  return out;
+}
+
+Image Image::cropped(int x0, int y0, int x1, int y1) const {
+  x0 = std::max(x0, 0);
+  y0 = std::max(y0, 0);
+  x1 = std::min(x1, width_ - 1);
+  y1 = std::min(y1, height_ - 1);
+  if (x1 < x0 || y1 < y0) return {};
+  Image out(x1 - x0 + 1, y1 - y0 + 1);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) out.set(x - x0, y - y0, at(x, y));
+  return out;
+}
+
+void Image::paste(const Image& other, int x, int y) {
+  for (int j = 0; j < other.height(); ++j)
+    for (int i = 0; i < other.width(); ++i) set(x + i, y + j, other.at(i, j));
+}
+
 Image Image::scaled(int factor) const {
   if (factor < 1) throw InvalidArgument("Image::scaled factor", "must be >= 1");
   Image out(width_ * factor, height_ * factor);

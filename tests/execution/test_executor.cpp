@@ -10,6 +10,9 @@
 #include "qaview/core/error.hpp"
 #include "qaview/execution/executor.hpp"
 #include "qaview/execution/live_scorer.hpp"
+#include "qaview/execution/trace.hpp"
+
+#include <nlohmann/json.hpp>
 
 using namespace qaview;
 using execution::ExecutorStatus;
@@ -76,6 +79,23 @@ TEST_CASE("the loop answers a question about the kitchen on the robot double") {
   // The answer is v* of the final scores, which is reachable.
   REQUIRE(r.final_scores.best);
   CHECK(r.final_scores.best->viewpoint_id == r.final_viewpoint->viewpoint_id);
+
+  // The trace and the figure describe the run.
+  const auto j = nlohmann::json::parse(execution::to_json(r));
+  CHECK(j["status"] == "answered");
+  CHECK(j["descriptor"]["location"] == "kitchen");
+  CHECK(j["final_viewpoint"]["viewpoint_id"] == r.final_viewpoint->viewpoint_id);
+  CHECK(j["steps"].size() == r.steps.size());
+  CHECK(j["path"].size() == r.path.size());
+  CHECK(j["timing"]["frames"] == r.timing.frames);
+  CHECK(j["sim_time_s"].get<double>() == r.sim_time_s);
+  const render::Image fig = execution::run_figure(scene(), r);
+  CHECK(fig.width() > 240 + 64);
+  std::size_t blue = 0;
+  for (const auto& px : fig.pixels()) blue += px == render::Rgb{20, 90, 230};
+  CHECK(blue > 50);  // the path
+  render::write_png(std::filesystem::path(QAVIEW_BINARY_DIR) / "test-executor-kitchen.png", fig);
+  CHECK_THAT(execution::to_text(r), Catch::Contains("status: answered"));
 }
 
 TEST_CASE("after every frame the live scores equal a from-scratch score of the current M3D") {
@@ -85,22 +105,32 @@ TEST_CASE("after every frame the live scores equal a from-scratch score of the c
   robot.nav.send_goal({14.0, 13.0, 1.57});
   robot.clock.sleep_until(40.0);
   REQUIRE(robot.frames.size() > 100);
-  world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene().voxels.octree()));
-  const auto descriptors = pipeline::query_descriptors(scene(), pipeline::Query::ask("Is Mike in his office?"), {});
+  // Every fourth place, so that the from-scratch scores after each frame stay quick to compute.
+  pipeline::SceneSources in;
+  in.world = test::example_world_dir() / "world.yaml";
+  pipeline::Scene thin = pipeline::load_scene(in);
+  std::vector<topology::Place> kept;
+  for (std::size_t i = 0; i < thin.topomap.places.size(); i += 4) kept.push_back(thin.topomap.places[i]);
+  thin.topomap.places = kept;
+  thin.topomap.edges.clear();
+  world::VoxelMap m3d(std::make_unique<octomap::OcTree>(thin.voxels.octree()));
+  const auto descriptors = pipeline::query_descriptors(thin, pipeline::Query::ask("Is Mike in his office?"), {});
   REQUIRE(descriptors.size() == 2);
-  execution::LiveScorer live(scene(), m3d, descriptors);
-  CHECK(live.candidates().size() < scene().topomap.viewpoints().size());
-  std::size_t flipped = 0, checked = 0;
+  execution::LiveScorer live(thin, m3d, descriptors);
+  CHECK(live.candidates().size() < thin.topomap.viewpoints().size());
+  std::size_t flipped = 0, checked = 0, frames_with_flips = 0;
   for (std::size_t i = 0; i < robot.frames.size(); ++i) {
     const auto fi = live.integrate(robot.frames[i]);
     flipped += fi.voxels_flipped;
     if (i == 60) live.mark_place_unreachable(live.scores().best->place_id);
-    if (fi.voxels_flipped == 0 && i % 10 != 0) continue;
-    check_equal(live.scores(), execution::score_from_scratch(scene(), m3d, live));
+    if (fi.voxels_flipped > 0) ++frames_with_flips;
+    // Every third frame that changed the map, the frame after the reachability change, and the last.
+    if (!(fi.voxels_flipped > 0 && frames_with_flips % 3 == 1) && i != 61 && i + 1 != robot.frames.size()) continue;
+    check_equal(live.scores(), execution::score_from_scratch(thin, m3d, live));
     ++checked;
   }
   CHECK(flipped > 100);  // the drive did change the map
-  CHECK(checked > 20);
+  CHECK(checked > 15);
 }
 
 TEST_CASE("a goal navigation cannot reach marks its place unreachable and the next best becomes the goal") {

@@ -44,6 +44,13 @@ public:
   void arrow(double x, double y, double angle, double length, Rgb c, int thickness = 1);
   /// Returns a copy scaled by an integer factor (nearest neighbour).
   Image scaled(int factor) const;
+  /// A copy resized to width × height (> 0) by bilinear interpolation (for thumbnails).
+  Image resized(int width, int height) const;
+  /// The pixels of the rectangle [x0, x1] × [y0, y1], clamped to the image (an empty image when
+  /// nothing of it lies inside).
+  Image cropped(int x0, int y0, int x1, int y1) const;
+  /// Copies `other` with its top-left corner at (x, y); pixels outside this image are dropped.
+  void paste(const Image& other, int x, int y);
 
   /// Raw pixels, row-major, top row first.
   const std::vector<Rgb>& pixels() const noexcept { return pixels_; }

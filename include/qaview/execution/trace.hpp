@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// A run for people and programs: its trace as JSON, and the paper's Fig. 4 for the run.
+
+#include <string>
+
+#include "qaview/execution/executor.hpp"
+#include "qaview/pipeline/scene.hpp"
+#include "qaview/render/image.hpp"
+
+namespace qaview::execution {
+
+/// The run as JSON (docs/formats/trace-json.md): `status`, `message`, `question`, `parse` (when a
+/// question was asked), `descriptor` ({location, target} of the most probable descriptor),
+/// `descriptors` (with probabilities), `final_viewpoint` ({viewpoint_id, place_id, x, y, theta,
+/// score} or null), `sim_time_s`, `distance_m`, `goal_changes`, `unreachable_places`, `steps`
+/// (every re-estimation: time, pose, best and goal viewpoints, score, goal_changed, cause, reason),
+/// `path` ([[x, y, theta], ...]), `discovered` (voxels), `image` ({stamp, camera position} or null)
+/// and `timing` (setup, integration, scoring and wall seconds, frames, milliseconds per frame).
+std::string to_json(const ExecutorResult& result);
+
+/// The paper's Fig. 4 for a run: the map around the robot's path and the location, every
+/// viewpoint as an arrow coloured by its final score, the path driven (blue, from the start
+/// circle), the voxels the robot found changed against its starting M3D (red), the answer
+/// viewpoint's field of view (red lines) and, when there is one, the captured image beside the
+/// map. Throws InvalidArgument for a run that scored nothing (not a question).
+render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& result);
+
+/// Short lines for people: descriptor, status, final viewpoint and score, simulated time and
+/// distance, re-estimations and goal changes with their reasons.
+std::string to_text(const ExecutorResult& result);
+
+}  // namespace qaview::execution

@@ -1,0 +1,167 @@
+#include "qaview/execution/trace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "qaview/core/error.hpp"
+#include "qaview/render/map_render.hpp"
+#include "qaview/visibility/score_figure.hpp"
+
+namespace qaview::execution {
+namespace {
+
+using nlohmann::json;
+
+json viewpoint_json(const visibility::ViewpointScore& v) {
+  return {{"viewpoint_id", v.viewpoint_id},
+          {"place_id", v.place_id},
+          {"x", v.x},
+          {"y", v.y},
+          {"theta", v.theta},
+          {"score", v.score}};
+}
+
+json pose_json(const Pose2D& p) {
+  return json::array({p.x, p.y, p.theta});
+}
+
+}  // namespace
+
+std::string to_json(const ExecutorResult& r) {
+  json j;
+  j["status"] = to_string(r.status);
+  j["message"] = r.message;
+  j["question"] = r.question;
+  if (r.parse) j["parse"] = json::parse(language::to_json(*r.parse));
+  j["descriptor"] = r.descriptors.empty()
+                        ? json(nullptr)
+                        : json{{"location", r.descriptors.front().location}, {"target", r.descriptors.front().target}};
+  j["descriptors"] = json::array();
+  for (const auto& d : r.descriptors)
+    j["descriptors"].push_back({{"location", d.location}, {"target", d.target}, {"probability", d.score}});
+  j["final_viewpoint"] = r.final_viewpoint ? viewpoint_json(*r.final_viewpoint) : json(nullptr);
+  j["sim_time_s"] = r.sim_time_s;
+  j["distance_m"] = r.distance_m;
+  j["goal_changes"] = r.goal_changes;
+  j["unreachable_places"] = r.unreachable_places;
+  j["steps"] = json::array();
+  for (const auto& s : r.steps)
+    j["steps"].push_back({{"time", s.time},
+                          {"pose", pose_json(s.pose)},
+                          {"best_viewpoint_id", s.best_viewpoint_id},
+                          {"best_score", s.best_score},
+                          {"goal_viewpoint_id", s.goal_viewpoint_id},
+                          {"goal_changed", s.goal_changed},
+                          {"cause", s.cause},
+                          {"reason", s.reason}});
+  j["path"] = json::array();
+  for (const auto& p : r.path) j["path"].push_back(pose_json(p));
+  j["discovered"] = json::array();
+  for (const auto& v : r.discovered) j["discovered"].push_back({v.x(), v.y(), v.z()});
+  if (r.image) {
+    const Eigen::Vector3d c = r.image->pose.translation();
+    j["image"] = {{"stamp", r.image->stamp},
+                  {"camera", {c.x(), c.y(), c.z()}},
+                  {"width", r.image->image.width()},
+                  {"height", r.image->image.height()}};
+  } else {
+    j["image"] = nullptr;
+  }
+  const auto& t = r.timing;
+  j["timing"] = {{"setup_s", t.setup_s},
+                 {"integrate_s", t.integrate_s},
+                 {"score_s", t.score_s},
+                 {"wall_s", t.wall_s},
+                 {"frames", t.frames},
+                 {"ms_per_frame", t.frames ? 1000 * t.integrate_s / static_cast<double>(t.frames) : 0.0},
+                 {"sim_seconds_per_wall_second", t.wall_s > 0 ? r.sim_time_s / t.wall_s : 0.0}};
+  return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+std::string to_text(const ExecutorResult& r) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  if (!r.descriptors.empty()) {
+    out << "descriptor";
+    for (const auto& d : r.descriptors) out << " (" << d.location << ", " << d.target << ") P = " << d.score;
+    out << "\n";
+  }
+  out << "status: " << to_string(r.status) << ": " << r.message << "\n";
+  if (r.final_viewpoint)
+    out << "viewpoint " << r.final_viewpoint->viewpoint_id << " (place " << r.final_viewpoint->place_id << ") x "
+        << r.final_viewpoint->x << " y " << r.final_viewpoint->y << " theta " << r.final_viewpoint->theta << ", score "
+        << std::defaultfloat << std::setprecision(6) << r.final_viewpoint->score << std::fixed << std::setprecision(3)
+        << "\n";
+  out << std::setprecision(1) << "simulated " << r.sim_time_s << " s, " << r.distance_m << " m driven, "
+      << r.timing.frames << " depth frames, " << r.steps.size() << " re-estimations, " << r.goal_changes
+      << " goal changes\n";
+  for (const auto& s : r.steps)
+    if (s.goal_changed && s.cause != "start")
+      out << "  t = " << s.time << " s: goal -> viewpoint " << s.goal_viewpoint_id << ": " << s.reason << " ("
+          << s.cause << ")\n";
+  return out.str();
+}
+
+render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& r) {
+  if (r.descriptors.empty()) throw InvalidArgument("result", "the run scored nothing (not a question)");
+  const world::OccupancyMap& map = scene.map;
+  const int scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);
+  visibility::ScoreResult scores = r.final_scores;
+  if (r.final_viewpoint) scores.best = r.final_viewpoint;  // the answer's field of view
+  world::MultiPolygon area;
+  for (const auto& d : r.descriptors) {
+    const world::Location* l = scene.region && scene.region->id == d.location ? &*scene.region
+                               : scene.world ? scene.world->semantics.find_location(d.location)
+                                             : nullptr;
+    if (l) area.insert(area.end(), l->area.begin(), l->area.end());
+  }
+  visibility::ScoreFigureOptions fo;
+  fo.scale = scale;
+  fo.crop = false;
+  render::Image img = visibility::render_score_figure(map, scores, scene.camera, &area, fo);
+  const render::MapView view(map.geometry(), scale);
+  // What the robot found changed (drawn under the path).
+  for (const auto& v : r.discovered)
+    render::draw_point(img, view, v.head<2>(), std::max(1.0, 0.5 * scale), {230, 0, 0});
+  std::vector<Eigen::Vector2d> path;
+  for (const auto& p : r.path) path.emplace_back(p.x, p.y);
+  if (!path.empty()) {
+    render::draw_polyline(img, view, path, {20, 90, 230}, std::max(2, scale / 2));
+    const auto s = view.to_pixel(path.front());
+    for (double rad = 3.0 * scale; rad > 2.0 * scale; rad -= 0.5) img.disc(s.x(), s.y(), rad, {20, 90, 230});
+    img.disc(s.x(), s.y(), 2.0 * scale, {255, 255, 255});
+  }
+  // Crop to the path, the location and the scored viewpoints.
+  double x0 = img.width(), y0 = img.height(), x1 = 0, y1 = 0;
+  const auto extend = [&](const Eigen::Vector2d& w) {
+    const auto p = view.to_pixel(w);
+    x0 = std::min(x0, p.x());
+    y0 = std::min(y0, p.y());
+    x1 = std::max(x1, p.x());
+    y1 = std::max(y1, p.y());
+  };
+  for (const auto& p : path) extend(p);
+  for (const auto& polygon : area)
+    for (const auto& q : polygon.outer) extend(q);
+  for (const auto& v : r.final_scores.ranked)
+    if (v.score > 0) extend({v.x, v.y});
+  const double margin = 2.0 * view.pixels_per_metre();
+  img = img.cropped(static_cast<int>(x0 - margin), static_cast<int>(y0 - margin), static_cast<int>(x1 + margin),
+                    static_cast<int>(y1 + margin));
+  if (!r.image || r.image->image.width() == 0) return img;
+  // The answer beside the map, as tall as the map (at least 240 px).
+  const render::Image& answer = r.image->image;
+  const int h = std::max(240, img.height());
+  const int w = static_cast<int>(std::lround(static_cast<double>(answer.width()) * h / answer.height()));
+  render::Image out(img.width() + 12 + w, std::max(img.height(), h), {255, 255, 255});
+  out.paste(img, 0, 0);
+  out.paste(answer.resized(w, h), img.width() + 12, 0);
+  return out;
+}
+
+}  // namespace qaview::execution
