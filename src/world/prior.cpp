@@ -12,6 +12,7 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/world/rasterize.hpp"
+#include "world/detail/grid_walk.hpp"
 
 namespace qaview::world {
 
@@ -120,31 +121,11 @@ void segment_cells(const MapGeometry& grid, Eigen::Vector2d a, Eigen::Vector2d b
     return Eigen::Vector2i(std::clamp(static_cast<int>(std::floor(u.x())), 0, grid.width - 1),
                            std::clamp(static_cast<int>(std::floor(u.y())), 0, grid.height - 1));
   };
-  Eigen::Vector2i cell = clamp_cell(a);
-  const Eigen::Vector2i last = clamp_cell(b);
-  const Eigen::Vector2d d = b - a;
-  int step[2];
-  double t_max[2], t_delta[2];
-  for (int i = 0; i < 2; ++i) {
-    step[i] = d[i] > 0 ? 1 : (d[i] < 0 ? -1 : 0);
-    if (step[i] == 0) {
-      t_max[i] = t_delta[i] = std::numeric_limits<double>::infinity();
-    } else {
-      const double boundary = step[i] > 0 ? cell[i] + 1.0 : static_cast<double>(cell[i]);
-      t_max[i] = (boundary - a[i]) / d[i];
-      t_delta[i] = 1.0 / std::abs(d[i]);
-    }
-  }
-  out.push_back(cell);
-  // At most |Δx| + |Δy| steps; the bound also guards against rounding at the last cell.
-  const int max_steps = std::abs(last.x() - cell.x()) + std::abs(last.y() - cell.y());
-  for (int n = 0; n < max_steps && cell != last; ++n) {
-    const int i = t_max[0] < t_max[1] ? 0 : 1;
-    cell[i] += step[i];
-    t_max[i] += t_delta[i];
-    if (!grid.contains(cell.x(), cell.y())) break;
-    out.push_back(cell);
-  }
+  detail::walk_grid(a, b, clamp_cell(a), clamp_cell(b), /*supercover=*/false, [&](int cx, int cy) {
+    if (!grid.contains(cx, cy)) return false;
+    out.emplace_back(cx, cy);
+    return true;
+  });
 }
 
 /// The cells of a structure's geometry: lines by traversal, polygons by cell centres.
@@ -195,7 +176,11 @@ std::uint16_t compact3(std::uint64_t a) {
 /// (Morton) order, so that consecutive insertions share their path from the root.
 class VoxelWriter {
 public:
-  explicit VoxelWriter(octomap::OcTree& tree) : tree_(tree), res_(tree.getResolution()) {}
+  VoxelWriter(octomap::OcTree& tree, std::vector<PriorSourceBox>* sources)
+      : tree_(tree), res_(tree.getResolution()), sources_(sources) {}
+
+  /// What the following fill() calls are recorded as (when sources are recorded).
+  void set_source(PriorSource s) { source_ = s; }
 
   /// Key range [lo, hi) of voxels whose centre coordinate lies in [a, b), clipped to the octree.
   std::pair<long, long> range(double a, double b) const {
@@ -207,6 +192,14 @@ public:
     const auto [kx0, kx1] = range(x0, x1);
     const auto [ky0, ky1] = range(y0, y1);
     const auto [kz0, kz1] = range(z0, z1);
+    if (kx0 >= kx1 || ky0 >= ky1 || kz0 >= kz1) return;
+    if (sources_) {
+      PriorSourceBox b;
+      b.min = {static_cast<std::uint16_t>(kx0), static_cast<std::uint16_t>(ky0), static_cast<std::uint16_t>(kz0)};
+      b.max = {static_cast<std::uint32_t>(kx1), static_cast<std::uint32_t>(ky1), static_cast<std::uint32_t>(kz1)};
+      b.source = source_;
+      sources_->push_back(b);
+    }
     for (long kx = kx0; kx < kx1; ++kx)
       for (long ky = ky0; ky < ky1; ++ky)
         for (long kz = kz0; kz < kz1; ++kz)
@@ -236,6 +229,8 @@ private:
   octomap::OcTree& tree_;
   double res_;
   std::vector<std::uint64_t> codes_;
+  std::vector<PriorSourceBox>* sources_;
+  PriorSource source_;
 };
 
 }  // namespace
@@ -250,7 +245,8 @@ VoxelMap build_prior(const World& world, PriorOptions options) {
   return build_prior(world.map, world.semantics, options);
 }
 
-VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
+VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options,
+                     std::vector<PriorSourceBox>* sources) {
   if (const auto reason = options.validate(); !reason.empty()) {
     const auto colon = reason.find(": ");
     throw InvalidArgument(reason.substr(0, colon), reason.substr(colon + 2));
@@ -258,16 +254,20 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
   const MapGeometry& grid = map.geometry();
   VoxelMap voxels(options.resolution_m);
   octomap::OcTree& tree = voxels.octree();
-  VoxelWriter writer(tree);
+  if (sources) sources->clear();
+  VoxelWriter writer(tree, sources);
   const double floor = options.floor_z_m;
 
   // 1. Column tops above the floor per M2D cell (0 = no column), by the precedence rules.
   std::vector<double> top(grid.size(), 0.0);
+  // The structure that set each column's top (index + 1; 0 = the M2D cell), for `sources`.
+  std::vector<std::uint32_t> top_source(sources ? grid.size() : 0, 0);
   for (int cy = 0; cy < grid.height; ++cy)
     for (int cx = 0; cx < grid.width; ++cx)
       if (map.state(cx, cy) == CellState::Occupied) top[grid.index(cx, cy)] = options.wall_height_m;
   for (const StructureKind kind : {StructureKind::Wall, StructureKind::Window, StructureKind::Door}) {
-    for (const Structure& s : semantics.structures) {
+    for (std::size_t si = 0; si < semantics.structures.size(); ++si) {
+      const Structure& s = semantics.structures[si];
       if (s.kind != kind) continue;
       double h = 0.0;
       switch (kind) {
@@ -282,14 +282,23 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
           break;
       }
       for (const Eigen::Vector2i& c : structure_cells(grid, s)) {
-        double& t = top[grid.index(c.x(), c.y())];
+        const std::size_t i = grid.index(c.x(), c.y());
+        double& t = top[i];
+        const bool sets = kind != StructureKind::Wall || h >= t;
         t = kind == StructureKind::Wall ? std::max(t, h) : h;
+        if (sources && sets) top_source[i] = static_cast<std::uint32_t>(si) + 1;
       }
     }
   }
   for (int cy = 0; cy < grid.height; ++cy)
     for (int cx = 0; cx < grid.width; ++cx)
-      if (const double t = top[grid.index(cx, cy)]; t > 0.0) writer.fill_cell(grid, cx, cy, floor, floor + t);
+      if (const double t = top[grid.index(cx, cy)]; t > 0.0) {
+        if (sources) {
+          const std::uint32_t s = top_source[grid.index(cx, cy)];
+          writer.set_source(s == 0 ? PriorSource{} : PriorSource{PriorSource::Kind::Structure, s - 1});
+        }
+        writer.fill_cell(grid, cx, cy, floor, floor + t);
+      }
 
   // 2. Objects, sampled in semantic-map order.
   std::mt19937_64 rng(options.seed);
@@ -304,13 +313,17 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
     const double t = std::max(height.value_or(sampled_top), bottom + res);
     return std::pair{floor + bottom, floor + t};
   };
-  for (const Structure& s : semantics.structures) {
+  for (std::size_t si = 0; si < semantics.structures.size(); ++si) {
+    const Structure& s = semantics.structures[si];
     if (s.kind != StructureKind::Furniture) continue;
+    writer.set_source({PriorSource::Kind::Structure, static_cast<std::uint32_t>(si)});
     const auto [z0, z1] = span(class_of(s.object_class), s.height_m);
     for (const Eigen::Vector2i& c : structure_cells(grid, s)) writer.fill_cell(grid, c.x(), c.y(), z0, z1);
   }
-  for (const TargetPrior& t : semantics.targets) {
+  for (std::size_t ti = 0; ti < semantics.targets.size(); ++ti) {
+    const TargetPrior& t = semantics.targets[ti];
     if (!t.point || options.non_object_targets.count(t.target) != 0) continue;
+    writer.set_source({PriorSource::Kind::Target, static_cast<std::uint32_t>(ti)});
     const ObjectClassPrior& c = class_of(t.target);
     const auto [z0, z1] = span(c, std::nullopt);
     const double side = std::max(res, sample(rng, c.size_mean_m, c.size_sigma_m));

@@ -3,6 +3,8 @@
 // 40 voxels, a 0.85 m window column the 17 voxels whose centres (0.025 + 0.05 k) lie below 0.85.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <map>
 #include <set>
 #include <tuple>
 
@@ -205,6 +207,55 @@ TEST_CASE("prior: furniture and object targets from the class Gaussians", "[prio
   CHECK(std::abs(mean - 0.75) < 0.03);  // voxel quantisation adds at most half a voxel of bias
   CHECK(sd > 0.01);
   CHECK(sd < 0.06);
+}
+
+TEST_CASE("prior: the optional sources say which annotation wrote every voxel", "[prior]") {
+  SemanticMap s;
+  // A closed door over cells (0..4, 0); the map's occupied cells (1, 1) and (3, 2); a desk on
+  // cells (2..3, 3..4) with a stapler target on it (a 0.1 m box over cells (2..3, 3..4)).
+  const LineString bottom_row{V2(0.0125, 0.025), V2(0.2375, 0.025)};
+  s.structures.push_back(line_structure(StructureKind::Door, bottom_row, std::nullopt, false));
+  Structure desk;
+  desk.kind = StructureKind::Furniture;
+  desk.object_class = "desk";
+  desk.polygon = Polygon{{V2(0.1, 0.15), V2(0.2, 0.15), V2(0.2, 0.25), V2(0.1, 0.25)}, {}};
+  s.structures.push_back(desk);
+  TargetPrior stapler;
+  stapler.target = "stapler";
+  stapler.point = V2(0.13, 0.18);
+  s.targets.push_back(stapler);
+  PriorOptions o;
+  o.classes = {{"default", {0.5, 0.0, 0.5, 0.0, 0.0, 0.0}},
+               {"desk", {0.5, 0.0, 1.0, 0.0, 0.0, 0.0}},
+               {"stapler", {0.6, 0.0, 0.1, 0.0, 0.45, 0.0}}};
+  std::vector<PriorSourceBox> sources;
+  const VoxelMap v = build_prior(tiny_map(), s, o, &sources);
+  CHECK(occupied(v) == occupied(build_prior(tiny_map(), s, o)));  // recording changes nothing
+  // Every occupied voxel lies in a box, and every voxel of a box is occupied.
+  std::set<std::tuple<unsigned, unsigned, unsigned>> covered;
+  std::map<std::tuple<unsigned, unsigned, unsigned>, PriorSource> last;
+  for (const auto& b : sources) {
+    REQUIRE(b.min[0] < b.max[0]);
+    for (unsigned x = b.min[0]; x < b.max[0]; ++x)
+      for (unsigned y = b.min[1]; y < b.max[1]; ++y)
+        for (unsigned z = b.min[2]; z < b.max[2]; ++z) {
+          covered.emplace(x, y, z);
+          last[{x, y, z}] = b.source;
+        }
+  }
+  CHECK(covered == occupied(v));
+  auto source_at = [&](double x, double y, double z) {
+    const auto k = *v.key({x, y, z});
+    return last.at({k[0], k[1], k[2]});
+  };
+  CHECK(source_at(0.075, 0.025, 1.0) == PriorSource{PriorSource::Kind::Structure, 0});  // the door
+  CHECK(source_at(0.175, 0.125, 1.0) == PriorSource{});                                 // the map's cell
+  CHECK(source_at(0.175, 0.225, 0.2) == PriorSource{PriorSource::Kind::Structure, 1});  // the desk
+  CHECK(source_at(0.125, 0.175, 0.475) == PriorSource{PriorSource::Kind::Target, 0});   // the stapler, over the desk
+  CHECK(source_at(0.125, 0.175, 0.525) == PriorSource{PriorSource::Kind::Target, 0});   // and above it
+  // The stapler's box starts inside the desk: those voxels are in both, the stapler's box later.
+  CHECK(std::count_if(sources.begin(), sources.end(),
+                      [](const auto& b) { return b.source.kind == PriorSource::Kind::Target; }) == 1);
 }
 
 TEST_CASE("prior: which Point targets become objects", "[prior]") {

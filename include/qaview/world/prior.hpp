@@ -2,10 +2,12 @@
 /// @file
 /// The 3D prior: W → M3D by extrusion, as in the paper.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"
@@ -62,6 +64,26 @@ struct PriorOptions {
   std::string validate() const;
 };
 
+/// Which annotation wrote a box of prior voxels (build_prior()'s optional output).
+struct PriorSource {
+  enum class Kind : std::uint8_t {
+    MapCell,    ///< an occupied M2D cell (no structure set its column)
+    Structure,  ///< semantics.structures[index]: the wall, window or door that set the column, or furniture
+    Target,     ///< semantics.targets[index]: an object target
+  };
+  Kind kind = Kind::MapCell;
+  std::uint32_t index = 0;  ///< index into the semantic map's structures or targets (0 for MapCell)
+  friend bool operator==(const PriorSource&, const PriorSource&) = default;
+};
+
+/// A box of voxel keys the prior filled, and what filled it: keys `min` to `max - 1` on each axis
+/// (finest-resolution octree keys; a box is never empty).
+struct PriorSourceBox {
+  std::array<std::uint16_t, 3> min{0, 0, 0};
+  std::array<std::uint32_t, 3> max{0, 0, 0};  ///< exclusive (may be 65536)
+  PriorSource source;
+};
+
 /// Adds the knowledge base's `person` and `state` target symbols to options.non_object_targets,
 /// so that only targets of kind `object` become objects of the prior.
 void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledge);
@@ -72,7 +94,13 @@ void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledg
 /// Samples are drawn in semantic-map order (structures, then targets), so the result is
 /// deterministic for a given options.seed. The tree is pruned. Throws InvalidArgument on invalid
 /// options.
-VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options = {});
+/// @param[out] sources when given, receives every box of voxels written, in the order written:
+///   first one box per column (the M2D cell or the structure that decided its top), then the
+///   furniture's cells, then the object targets. A voxel can lie in several boxes (an object on a
+///   desk); the later box is the more specific annotation. The union of the boxes is exactly the
+///   set of occupied voxels. Used to label what each voxel is (e.g. the ground truth's labels).
+VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options = {},
+                     std::vector<PriorSourceBox>* sources = nullptr);
 
 /// Builds M3D from a loaded world: as above, with the knowledge base's person and state targets
 /// excluded from the objects (add_non_object_targets()), which is what a world's prior should be.
