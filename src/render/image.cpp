@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
@@ -87,7 +89,13 @@ Rgb colormap(double v) {
   return {ch(0), ch(1), ch(2)};
 }
 
-void write_png(const std::filesystem::path& path, const Image& image) {
+namespace {
+
+/// Writes a PNG of `height` rows atomically; `row(y)` returns the bytes of row y (top first) as
+/// libpng takes them for the given bit depth and colour type.
+template <class RowBytes>
+void write_png_rows(const std::filesystem::path& path, int width, int height, int bit_depth, int colour_type,
+                    RowBytes&& row) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(tmp.c_str(), "wb"), &std::fclose);
     if (!file) throw IoError(path.string(), "cannot open for writing");
@@ -102,16 +110,41 @@ void write_png(const std::filesystem::path& path, const Image& image) {
       throw IoError(path.string(), "PNG write failed");
     }
     png_init_io(png, file.get());
-    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()), static_cast<png_uint_32>(image.height()), 8,
-                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth, colour_type,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
-    const auto* base = reinterpret_cast<const png_byte*>(image.pixels().data());
-    for (int y = 0; y < image.height(); ++y) {
-      png_write_row(png, base + static_cast<std::size_t>(y) * image.width() * 3);
-    }
+    for (int y = 0; y < height; ++y) png_write_row(png, row(y));
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
     if (std::fflush(file.get()) != 0) throw IoError(path.string(), "write failed");
+  });
+}
+
+}  // namespace
+
+void write_png(const std::filesystem::path& path, const Image& image) {
+  const auto* base = reinterpret_cast<const png_byte*>(image.pixels().data());
+  write_png_rows(path, image.width(), image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) {
+    return base + static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width()) * 3;
+  });
+}
+
+void write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> values) {
+  if (width < 1 || height < 1)
+    throw InvalidArgument("write_png16", "the image must be at least 1 x 1 (got " + std::to_string(width) + " x " +
+                                             std::to_string(height) + ")");
+  const std::size_t w = static_cast<std::size_t>(width);
+  if (values.size() != w * static_cast<std::size_t>(height))
+    throw InvalidArgument("write_png16", "has " + std::to_string(values.size()) + " values for " +
+                                             std::to_string(width) + " x " + std::to_string(height) + " pixels");
+  std::vector<png_byte> bytes(2 * w);  // PNG samples are big-endian
+  write_png_rows(path, width, height, 16, PNG_COLOR_TYPE_GRAY, [&](int y) {
+    const std::uint16_t* row = values.data() + static_cast<std::size_t>(y) * w;
+    for (std::size_t x = 0; x < w; ++x) {
+      bytes[2 * x] = static_cast<png_byte>(row[x] >> 8);
+      bytes[2 * x + 1] = static_cast<png_byte>(row[x] & 0xFF);
+    }
+    return bytes.data();
   });
 }
 

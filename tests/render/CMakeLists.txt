@@ -1,3 +1,4 @@
 # Tests of the render module.
 qaview_add_test(test_render_map_render test_map_render.cpp)
 
+qaview_add_test(test_render_png16 test_png16.cpp)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 namespace qaview::render {
@@ -60,5 +61,11 @@ Rgb colormap(double v);
 /// Writes `image` as an 8-bit RGB PNG, atomically (temp file + rename).
 /// Throws qaview::IoError on failure.
 void write_png(const std::filesystem::path& path, const Image& image);
+
+/// Writes a 16-bit greyscale PNG, atomically: `values` row-major, top row first, one per pixel
+/// (e.g. a depth image in millimetres with 0 = no return, or an image of label ids).
+/// Throws qaview::InvalidArgument when the size is < 1 × 1 or values.size() != width · height,
+/// qaview::IoError when writing fails.
+void write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> values);
 
 }  // namespace qaview::render
