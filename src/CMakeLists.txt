@@ -7,6 +7,7 @@
 #   visibility/  ray casting and viewpoint scoring
 #   language/    questions to descriptors z = (l, t)
 #   execution/   the robot interfaces and the closed loop over them
+#   sim/         a simulated robot with depth and colour cameras in a true world
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
 set_target_properties(qaview PROPERTIES
@@ -22,6 +23,6 @@ target_link_libraries(qaview
   PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc)
 qaview_set_warnings(qaview)
 
-foreach(module core render world topology visibility language execution)
+foreach(module core render world topology visibility language execution sim)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()

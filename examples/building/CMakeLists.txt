@@ -1,6 +1,6 @@
 # The example office floor: a small library with the layout (used by the tests and benchmarks)
 # and the thin generator program qaview-make-building (built into <build>/examples/).
-add_library(qaview_example_building STATIC building_generator.cpp)
+add_library(qaview_example_building STATIC building_generator.cpp ground_truth.cpp)
 target_link_libraries(qaview_example_building PUBLIC qaview::qaview PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(qaview_example_building PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(qaview_example_building PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,4 +1,5 @@
 #include "building_generator.hpp"
+#include "building_detail.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -140,6 +141,7 @@ public:
   std::vector<TargetPrior> targets;
   std::vector<Structure> structures;
   std::vector<DoorRecord> doors;
+  std::vector<WindowRecord> windows;
   std::vector<world::LocationEntry> added_locations;  // knowledge-base entries of tiles >= 1
   /// Per location: where a person sits (first entry = the desk chair of an office).
   std::map<std::string, Vector2d> seats;
@@ -383,6 +385,7 @@ private:
       s.height_m = 0.85;
       s.polygon = poly({w[0], 6.6 - kInteriorHalf, w[1], 6.6 + kInteriorHalf});
       structures.push_back(s);
+      windows.push_back({s.id, symbol("robotics_lab"), p(w[0], 6.6), p(w[1], 6.6), 0.85, +1});
       wall_gaps_.push_back({{w[0], 6.6}, {w[1], 6.6}, kInteriorHalf});
     }
   }
@@ -459,60 +462,6 @@ std::pair<int, int> grid_of(int k) {
   return {cols, rows};
 }
 
-void make_truth(Building& b, const std::map<std::string, Vector2d>& seats, const BuildingOptions& options) {
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  auto& truth = b.truth;
-  // Doors: each closed with the given probability; at least one closed, at least one open.
-  std::vector<bool> closed(b.doors.size());
-  for (std::size_t i = 0; i < b.doors.size(); ++i) closed[i] = u(rng) < options.door_closed_probability;
-  if (!b.doors.empty()) {
-    if (std::none_of(closed.begin(), closed.end(), [](bool c) { return c; })) closed[rng() % closed.size()] = true;
-    if (std::all_of(closed.begin(), closed.end(), [](bool c) { return c; })) closed[rng() % closed.size()] = false;
-  }
-  for (std::size_t i = 0; i < b.doors.size(); ++i)
-    if (closed[i]) truth.closed_doors.push_back(b.doors[i].id);
-  // People with an office: at their desk or away; at least one of each.
-  std::vector<const world::Person*> staff;
-  for (const auto& p : b.knowledge.people)
-    if (p.office && seats.count(*p.office)) staff.push_back(&p);
-  std::vector<bool> present(staff.size());
-  for (std::size_t i = 0; i < staff.size(); ++i) present[i] = u(rng) < options.person_present_probability;
-  if (!staff.empty()) {
-    if (std::none_of(present.begin(), present.end(), [](bool c) { return c; })) present[rng() % staff.size()] = true;
-    if (std::all_of(present.begin(), present.end(), [](bool c) { return c; })) present[rng() % staff.size()] = false;
-  }
-  std::uniform_real_distribution<double> jitter(-0.1, 0.1);
-  for (std::size_t i = 0; i < staff.size(); ++i) {
-    const Vector2d seat = seats.at(*staff[i]->office);
-    const double jx = jitter(rng), jy = jitter(rng);
-    if (present[i])
-      truth.people_present.push_back({staff[i]->name, *staff[i]->office, seat + Vector2d(jx, jy), 1.7});
-    else
-      truth.people_absent.push_back(staff[i]->name);
-  }
-  // People without an office in the breakout area; a visitor in the kitchen.
-  for (const auto& p : b.knowledge.people)
-    if (!p.office && u(rng) < 0.5)
-      truth.people_present.push_back({p.name, "breakout_area", seats.at("breakout_area"), 1.7});
-  if (u(rng) < 0.5) truth.people_present.push_back({"", "kitchen", seats.at("kitchen"), 1.65});
-  // Objects of the first tile that the prior models (Point targets of a class of its table):
-  // each present with probability 1/2.
-  const auto classes = world::PriorOptions::default_object_classes();
-  auto location_of = [&](const Vector2d& at) {
-    for (const auto& l : b.semantics.locations)
-      if (world::contains(l.area, at)) return l.id;
-    return std::string();
-  };
-  for (const auto& t : b.semantics.targets) {
-    if (!t.point || !classes.count(t.target) || t.target == "default") continue;
-    if (t.point->x() > kTileWidth || t.point->y() > kTileHeight) continue;
-    truth.objects.push_back({t.target, location_of(*t.point), *t.point, u(rng) < 0.5, true});
-  }
-  // A mobile whiteboard in the breakout area that the prior knows nothing about.
-  truth.objects.push_back({"whiteboard", "breakout_area", {16.1, 7.7}, true, false});
-}
-
 }  // namespace
 
 std::string BuildingOptions::validate() const {
@@ -523,6 +472,10 @@ std::string BuildingOptions::validate() const {
     return "door_closed_probability: must be in [0, 1]";
   if (!(person_present_probability >= 0.0 && person_present_probability <= 1.0))
     return "person_present_probability: must be in [0, 1]";
+  if (!(blinds_down_probability >= 0.0 && blinds_down_probability <= 1.0))
+    return "blinds_down_probability: must be in [0, 1]";
+  if (!(doorway_person_probability >= 0.0 && doorway_person_probability <= 1.0))
+    return "doorway_person_probability: must be in [0, 1]";
   return {};
 }
 
@@ -561,12 +514,18 @@ Building generate_building(const world::KnowledgeBaseContents& tables, const Bui
     for (auto& x : tile.targets) b.semantics.targets.push_back(std::move(x));
     for (auto& s : tile.structures) b.semantics.structures.push_back(std::move(s));
     for (auto& d : tile.doors) b.doors.push_back(std::move(d));
+    for (auto& w : tile.windows) b.windows.push_back(std::move(w));
     for (auto& e : tile.added_locations) b.knowledge.locations.push_back(std::move(e));
   }
   // Every location of the tables must be in the layout.
   for (const auto& l : tables.locations)
     if (!b.semantics.find_location(l.symbol))
       throw InvalidArgument("tables", "location '" + l.symbol + "' is not part of the example layout");
+
+  // The robot keeps to public space unless the private rooms are opened.
+  if (!options.open_private_rooms)
+    for (auto& l : b.semantics.locations)
+      if (l.category == "office" || l.category == "lab" || l.category == "conference") l.accessible = false;
 
   // M2D: interiors free, then walls, then openings.
   for (int t = 0; t < b.tiles; ++t) {
@@ -578,115 +537,8 @@ Building generate_building(const world::KnowledgeBaseContents& tables, const Bui
   for (const auto& tile : tiles)
     for (const auto& c : tile.openings) fill_band(b.map, c.a, c.b, c.half, 0.0, world::kFreeValue);
 
-  make_truth(b, seats, options);
+  detail::draw_ground_truth(b, seats, options);
   return b;
-}
-
-world::VoxelMap build_ground_truth(const Building& building, const world::PriorOptions& prior) {
-  world::SemanticMap semantics = building.semantics;
-  const std::set<std::string> closed(building.truth.closed_doors.begin(), building.truth.closed_doors.end());
-  for (auto& s : semantics.structures)
-    if (s.kind == StructureKind::Door && closed.count(s.id)) s.open = false;
-  world::VoxelMap truth = world::build_prior(building.map, semantics, prior);
-
-  // Absent objects: free the voxels the prior gave them. The prior samples furniture before
-  // object targets, so the prior without object targets has the same walls and furniture and
-  // differs exactly by the objects' voxels; each of those belongs to the nearest object centre.
-  std::vector<const ObjectPresence*> modelled;
-  bool any_absent = false;
-  for (const auto& o : building.truth.objects)
-    if (o.in_prior && prior.classes.count(o.object)) {
-      modelled.push_back(&o);
-      any_absent |= !o.present;
-    }
-  if (any_absent) {
-    // Only the region around the objects matters: crop M2D to it (the structures stay, in order,
-    // so that the furniture samples are the same; outside the crop they cover no cell).
-    world::BoundingBox region;
-    for (const auto* o : modelled) {
-      region.extend(o->center - Vector2d(1.0, 1.0));
-      region.extend(o->center + Vector2d(1.0, 1.0));
-    }
-    const auto& g = building.map.geometry();
-    const Eigen::Vector2i lo = g.world_to_cell(region.min).cwiseMax(0);
-    const Eigen::Vector2i hi = g.world_to_cell(region.max).cwiseMin(Eigen::Vector2i(g.width - 1, g.height - 1));
-    world::MapGeometry cg = g;
-    cg.width = hi.x() - lo.x() + 1;
-    cg.height = hi.y() - lo.y() + 1;
-    cg.origin = g.origin + g.resolution * lo.cast<double>();
-    world::OccupancyMap crop(cg);
-    for (int cy = 0; cy < cg.height; ++cy)
-      for (int cx = 0; cx < cg.width; ++cx) crop.set_value(cx, cy, building.map.value(cx + lo.x(), cy + lo.y()));
-    world::SemanticMap bare = semantics;
-    std::erase_if(bare.targets, [&](const TargetPrior& t) { return t.point && prior.classes.count(t.target); });
-    const world::VoxelMap base = world::build_prior(crop, bare, prior);
-    world::Box3 box;
-    box.min = {region.min.x(), region.min.y(), -1e3};
-    box.max = {region.max.x(), region.max.y(), 1e3};
-    std::vector<Eigen::Vector3d> remove;
-    truth.for_each_occupied_in(box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& c) {
-      if (base.key_state(key) == world::VoxelState::Occupied) return;
-      const ObjectPresence* nearest = nullptr;
-      double best = 1.0;  // metres: objects are far smaller
-      for (const auto* o : modelled) {
-        const double d = (c.head<2>() - o->center).lpNorm<Eigen::Infinity>();
-        if (d < best) best = d, nearest = o;
-      }
-      if (nearest && !nearest->present) remove.push_back(c);
-    });
-    // Marked free (the truth knows the space is empty); octomap's deleteNode asserts on pruned trees.
-    for (const auto& c : remove) truth.set_occupied(c, false);
-  }
-
-  // Additions: people and the breakout whiteboard as occupied boxes.
-  const double res = truth.resolution();
-  auto box = [&](const Vector2d& c, double hx, double hy, double z0, double z1) {
-    for (double x = c.x() - hx + 0.5 * res; x < c.x() + hx; x += res)
-      for (double y = c.y() - hy + 0.5 * res; y < c.y() + hy; y += res)
-        for (double z = prior.floor_z_m + z0 + 0.5 * res; z < prior.floor_z_m + z1; z += res)
-          truth.set_occupied({x, y, z});
-  };
-  for (const auto& p : building.truth.people_present) box(p.center, 0.2, 0.2, 0.0, p.height_m);
-  for (const auto& o : building.truth.objects)
-    if (!o.in_prior && o.object == "whiteboard") box(o.center, 0.9, 0.05, 0.0, 1.9);
-  truth.octree().updateInnerOccupancy();
-  truth.octree().prune();
-  return truth;
-}
-
-std::string ground_truth_json(const Building& building) {
-  using json = nlohmann::ordered_json;
-  auto xy = [](const Vector2d& v) { return json::array({v.x(), v.y()}); };
-  json doors = json::array();
-  const std::set<std::string> closed(building.truth.closed_doors.begin(), building.truth.closed_doors.end());
-  for (const auto& d : building.doors)
-    doors.push_back({{"id", d.id},
-                     {"location", d.location},
-                     {"state", closed.count(d.id) ? "closed" : "open"},
-                     {"prior_state", "open"},
-                     {"line", json::array({xy(d.a), xy(d.b)})}});
-  json present = json::array();
-  for (const auto& p : building.truth.people_present)
-    present.push_back({{"name", p.person},
-                       {"location", p.location},
-                       {"center", xy(p.center)},
-                       {"size_m", json::array({0.4, 0.4, p.height_m})}});
-  json objects = json::array();
-  for (const auto& o : building.truth.objects)
-    objects.push_back({{"object", o.object},
-                       {"location", o.location},
-                       {"center", xy(o.center)},
-                       {"present", o.present},
-                       {"in_prior", o.in_prior}});
-  json j = {{"format", "qaview-ground-truth"},
-            {"version", 1},
-            {"frame", "map"},
-            {"closed_doors", building.truth.closed_doors},
-            {"doors", doors},
-            {"people_present", present},
-            {"people_absent", building.truth.people_absent},
-            {"objects", objects}};
-  return j.dump(2) + "\n";
 }
 
 void write_building(const Building& building, const std::filesystem::path& dir, const world::PriorOptions& prior) {
@@ -706,8 +558,10 @@ void write_building(const Building& building, const std::filesystem::path& dir, 
            << ", pitch_deg: " << cam.pitch_deg << ", yaws: " << cam.yaws << "}\n"
            << "robot: {radius_m: " << robot.radius_m << "}\n";
   write_text_atomically(dir / "world.yaml", manifest.str());
-  build_ground_truth(building, prior).save(dir / "truth.bt");
-  write_text_atomically(dir / "truth.json", ground_truth_json(building));
+  const LabelledTruth truth = build_labelled_truth(building, prior);
+  truth.voxels.save(dir / "truth.bt");
+  truth.labels.save(dir / "truth.labels");
+  write_text_atomically(dir / "truth.json", ground_truth_json(building, prior));
 }
 
 }  // namespace qaview::examples

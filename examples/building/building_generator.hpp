@@ -34,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include "qaview/sim/truth_labels.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "qaview/world/prior.hpp"
@@ -54,6 +55,11 @@ struct BuildingOptions {
   double resolution_m = 0.05;                ///< M2D cell size, metres (must divide 0.05 m geometry: 0.05)
   double door_closed_probability = 0.3;      ///< per door, in the ground truth
   double person_present_probability = 0.55;  ///< per person with an office, in the ground truth
+  double blinds_down_probability = 0.3;      ///< per window: its blinds are down in the ground truth
+  double doorway_person_probability = 0.5;   ///< a visitor stands in one open doorway of the ground truth
+  /// Offices, the robotics lab and the conference room are `accessible: false` (the paper's robot
+  /// kept to public space and looked in through doors and windows); true opens them.
+  bool open_private_rooms = false;
 
   /// Empty when valid, else the reason naming the field.
   std::string validate() const;
@@ -66,12 +72,22 @@ struct DoorRecord {
   Eigen::Vector2d a, b;  ///< ends of the opening on the wall centreline, map frame, metres
 };
 
+/// A window of the layout: an opening above a sill in the wall between a room and a corridor.
+struct WindowRecord {
+  std::string id;        ///< structure id, e.g. `window_1_robotics_lab`
+  std::string location;  ///< location symbol of the room it belongs to
+  Eigen::Vector2d a, b;  ///< ends of the opening on the wall centreline, map frame, metres
+  double sill_m = 0.85;  ///< top of the wall below it, metres above the floor
+  int room_side = 1;     ///< +1: the room lies towards +y of the wall line, -1: towards -y
+};
+
 /// A person standing or sitting somewhere in the ground truth: a 0.4 × 0.4 m box.
 struct PersonPresence {
   std::string person;      ///< full name (empty for a visitor who is not in the knowledge base)
   std::string location;    ///< location symbol
   Eigen::Vector2d center;  ///< box centre, map frame, metres
   double height_m = 1.7;   ///< box top above the floor
+  std::string doorway;     ///< the door whose opening they stand in (empty: not in a doorway)
 };
 
 /// An object of the ground truth: present where the prior expects it, absent, or added.
@@ -81,6 +97,8 @@ struct ObjectPresence {
   Eigen::Vector2d center;  ///< map frame, metres
   bool present = true;     ///< false: the prior has it there but the truth does not
   bool in_prior = true;    ///< false: an addition the prior knows nothing about
+  /// Index of its target prior in Building::semantics.targets (in_prior objects only).
+  std::size_t target = static_cast<std::size_t>(-1);
 };
 
 /// How the ground truth differs from the prior (written to truth.json).
@@ -89,6 +107,7 @@ struct GroundTruth {
   std::vector<PersonPresence> people_present;  ///< people in the building
   std::vector<std::string> people_absent;      ///< people with an office who are not in
   std::vector<ObjectPresence> objects;         ///< objects present / absent / added
+  std::vector<std::string> blinds_down;        ///< window ids whose blinds are down
 };
 
 /// The generated floor: W = (M2D, MS, D) and the ground-truth differences.
@@ -100,7 +119,14 @@ struct Building {
   world::SemanticMap semantics;
   world::KnowledgeBaseContents knowledge;
   std::vector<DoorRecord> doors;
+  std::vector<WindowRecord> windows;
   GroundTruth truth;
+};
+
+/// The ground truth with what each of its voxels is.
+struct LabelledTruth {
+  world::VoxelMap voxels;
+  sim::TruthLabels labels;
 };
 
 /// Generates the floor from the knowledge tables (`tables`: the CSV contents of
@@ -110,14 +136,31 @@ struct Building {
 Building generate_building(const world::KnowledgeBaseContents& tables, const BuildingOptions& options = {});
 
 /// The ground-truth 3D world: build_prior() of the floor with the truth's door states and without
-/// its absent objects, plus the people and added objects as occupied boxes.
+/// its absent objects, plus the people and added objects as occupied boxes, the blinds that are
+/// down (one voxel layer in the window opening, from the sill to the wall's top) and the floor
+/// (one voxel layer just below prior.floor_z_m under every known cell of M2D).
 world::VoxelMap build_ground_truth(const Building& building, const world::PriorOptions& prior = {});
 
-/// truth.json: the GroundTruth as JSON (doors, people, objects), pretty-printed.
-std::string ground_truth_json(const Building& building);
+/// build_ground_truth() with its labels: every occupied voxel gets its class and instance —
+/// `wall` (instance `wall`), `floor` (`floor`), `door` (the door's id), `window_frame` (the wall
+/// under a window: the window's id), `blinds` (`blinds_<window id>`), the furniture's class (its
+/// structure id), `person` (the person's name, `visitor_<location>` or `visitor_<door id>`), the
+/// object's target symbol (`<symbol>_<location>`, `_2` … for repeats), and the added
+/// `whiteboard` (`whiteboard_<location>`).
+LabelledTruth build_labelled_truth(const Building& building, const world::PriorOptions& prior = {});
 
-/// Writes floor.yaml + floor.pgm, floor.geojson, knowledge.sqlite, world.yaml, truth.bt and
-/// truth.json into `dir` (created if needed), each atomically.
+/// The label instance names of the semantic map's object targets (index = target index; empty
+/// for targets that are not objects of the prior): `<symbol>_<location>`, with `_2`, `_3` … for
+/// repeats of the same pair.
+std::vector<std::string> object_instance_names(const Building& building, const world::PriorOptions& prior = {});
+
+/// truth.json: the GroundTruth as JSON (doors, windows and their blinds, people, objects, each
+/// with its label instance), pretty-printed; `prior` names the object instances as the labels do.
+std::string ground_truth_json(const Building& building, const world::PriorOptions& prior = {});
+
+/// Writes floor.yaml + floor.pgm, floor.geojson, knowledge.sqlite, world.yaml, truth.bt,
+/// truth.labels (docs/formats/truth-labels.md) and truth.json into `dir` (created if needed), each
+/// atomically.
 void write_building(const Building& building, const std::filesystem::path& dir, const world::PriorOptions& prior = {});
 
 }  // namespace qaview::examples

@@ -13,14 +13,16 @@ int main(int argc, char** argv) {
     std::string out, data = QAVIEW_EXAMPLE_DATA_DIR;
     qaview::examples::BuildingOptions options;
     po::options_description desc(
-        "qaview-make-building --out DIR [--seed N] [--scale K]\n"
+        "qaview-make-building --out DIR [--seed N] [--scale K] [--open-rooms]\n"
         "Writes the example office floor into DIR: floor.yaml + floor.pgm, floor.geojson,\n"
-        "knowledge.sqlite, world.yaml, and the ground truth truth.bt + truth.json.\nOptions");
+        "knowledge.sqlite, world.yaml, and the ground truth truth.bt + truth.labels + truth.json.\nOptions");
     desc.add_options()("help,h", "show this help")("out", po::value(&out)->required(),
                                                    "output folder (created if needed)")(
         "seed", po::value(&options.seed)->default_value(options.seed), "seed of the ground truth and the prior")(
         "scale", po::value(&options.scale)->default_value(options.scale), "area multiplier K (K tiles of 40 m x 24 m)")(
-        "data", po::value(&data)->default_value(data), "folder with people.csv, locations.csv, targets.csv");
+        "data", po::value(&data)->default_value(data), "folder with people.csv, locations.csv, targets.csv")(
+        "open-rooms", po::bool_switch(&options.open_private_rooms),
+        "make offices, the robotics lab and the conference room accessible (default: the robot keeps to public space)");
     po::variables_map vm;
     if (!qaview::tools::parse_command_line(argc, argv, desc, vm)) return qaview::tools::kOk;
     const std::filesystem::path dir(data);

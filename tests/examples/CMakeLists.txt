@@ -8,7 +8,8 @@ if(TARGET test_examples_building)
     target_link_libraries(test_examples_building PRIVATE qaview_example_building)
   else()
     # QAVIEW_BUILD_EXAMPLES=OFF: compile the generator into the test.
-    target_sources(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp)
+    target_sources(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp
+                                                  ${PROJECT_SOURCE_DIR}/examples/building/ground_truth.cpp)
     target_include_directories(test_examples_building PRIVATE ${PROJECT_SOURCE_DIR}/examples/building)
     target_link_libraries(test_examples_building PRIVATE nlohmann_json::nlohmann_json)
   endif()

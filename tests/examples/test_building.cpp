@@ -10,6 +10,7 @@
 
 #include "building_generator.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/sim/truth_labels.hpp"
 #include "qaview/world/rasterize.hpp"
 #include "qaview/world/world.hpp"
 #include "test_support.hpp"
@@ -75,8 +76,17 @@ TEST_CASE("the example building's files load with the library loaders", "[exampl
   CHECK(w.knowledge.locations().size() == building1().semantics.locations.size());
   const auto truth = world::VoxelMap::load(dir / "truth.bt");
   CHECK(truth.occupied_count() > 0);
+  // The labels beside it name every occupied voxel.
+  const auto labels = sim::TruthLabels::load(dir / "truth.labels");
+  CHECK(labels.resolution() == Approx(truth.resolution()));
+  std::size_t unlabelled = 0;
+  truth.for_each_occupied(
+      [&](const octomap::OcTreeKey& k, const Vector3d&) { unlabelled += labels.instance_at(k) == 0; });
+  CHECK(unlabelled == 0);
+  CHECK(labels.labelled_voxels() == truth.occupied_count());
   const auto j = nlohmann::json::parse(slurp(dir / "truth.json"));
   CHECK(j.at("format") == "qaview-ground-truth");
+  CHECK(j.at("labels") == "truth.labels");
   CHECK(j.at("closed_doors").size() == building1().truth.closed_doors.size());
   CHECK(j.at("people_present").size() == building1().truth.people_present.size());
 }
@@ -237,8 +247,8 @@ TEST_CASE("the same seed writes identical files, another seed another truth", "[
   prior.seed = 7;
   examples::write_building(examples::generate_building(tables(), options), a.path(), prior);
   examples::write_building(examples::generate_building(tables(), options), b.path(), prior);
-  for (const char* f :
-       {"floor.yaml", "floor.pgm", "floor.geojson", "knowledge.sqlite", "world.yaml", "truth.bt", "truth.json"}) {
+  for (const char* f : {"floor.yaml", "floor.pgm", "floor.geojson", "knowledge.sqlite", "world.yaml", "truth.bt",
+                        "truth.labels", "truth.json"}) {
     INFO(f);
     const auto x = slurp(a / f);
     CHECK(!x.empty());
@@ -284,6 +294,9 @@ TEST_CASE("the ground truth differs from the prior as truth.json lists", "[examp
   REQUIRE(!t.people_absent.empty());
   auto occupied = [](const world::VoxelMap& m, const Vector3d& p) { return m.state(p) == world::VoxelState::Occupied; };
   const std::set<std::string> closed(t.closed_doors.begin(), t.closed_doors.end());
+  std::set<std::string> doorways;  // doors a visitor stands in (added with the blinds and the floor)
+  for (const auto& p : t.people_present)
+    if (!p.doorway.empty()) doorways.insert(p.doorway);
   for (const auto& d : b.doors) {
     INFO(d.id);
     const Vector2d mid = 0.5 * (d.a + d.b);
@@ -291,7 +304,7 @@ TEST_CASE("the ground truth differs from the prior as truth.json lists", "[examp
       return occupied(m, {mid.x(), mid.y() - 0.025, 1.0}) || occupied(m, {mid.x(), mid.y() + 0.025, 1.0});
     };
     CHECK(!door_blocked(prior));
-    CHECK(door_blocked(truth) == (closed.count(d.id) == 1));
+    CHECK(door_blocked(truth) == (closed.count(d.id) + doorways.count(d.id) == 1));
   }
   for (const auto& p : t.people_present) {
     INFO(p.person << " in " << p.location);
@@ -334,9 +347,143 @@ TEST_CASE("the ground truth differs from the prior as truth.json lists", "[examp
   // Away from the listed differences the two are the same: walls far from any door.
   CHECK(occupied(truth, {3.0, 2.0, 1.9}));
   CHECK(occupied(prior, {3.0, 2.0, 1.9}));
-  // Under a window the wall stops at the sill, in both.
-  CHECK(occupied(truth, {2.0, 6.575, 0.5}));
-  CHECK(!occupied(truth, {2.0, 6.575, 1.2}));
-  CHECK(!occupied(truth, {2.0, 6.625, 1.2}));
-  CHECK(!occupied(prior, {2.0, 6.625, 1.2}));
+  // Under a window the wall stops at the sill, in both; blinds that are down close the opening
+  // with one voxel layer on the lab's side of the wall line.
+  const std::set<std::string> down(t.blinds_down.begin(), t.blinds_down.end());
+  REQUIRE(b.windows.size() == 3);
+  for (const auto& w : b.windows) {
+    INFO(w.id);
+    const double x = 0.5 * (w.a.x() + w.b.x());
+    CHECK(occupied(truth, {x, 6.575, 0.5}));
+    CHECK(!occupied(truth, {x, 6.575, 1.2}));
+    CHECK(occupied(truth, {x, 6.625, 1.2}) == (down.count(w.id) == 1));
+    CHECK(occupied(truth, {x, 6.625, 1.95}) == (down.count(w.id) == 1));
+    CHECK(!occupied(prior, {x, 6.625, 1.2}));
+  }
+  // The floor: one voxel layer below z = 0 under free and wall cells, nothing under unknown ones.
+  CHECK(occupied(truth, {19.1, 12.0, -0.025}));
+  CHECK(occupied(truth, {3.0, 2.0, -0.025}));
+  CHECK(!occupied(truth, {19.1, 12.0, -0.075}));
+  CHECK(!occupied(truth, {-0.5, -0.5, -0.025}));
+  CHECK(!occupied(prior, {19.1, 12.0, -0.025}));
+}
+
+TEST_CASE("the ground truth's labels say what each voxel is", "[examples]") {
+  const auto& b = building1();
+  world::PriorOptions options;
+  options.seed = 1;
+  const auto truth = examples::build_labelled_truth(b, options);
+  CHECK(truth.voxels.occupied_count() == examples::build_ground_truth(b, options).occupied_count());
+  const auto& labels = truth.labels;
+  std::size_t unlabelled = 0;
+  truth.voxels.for_each_occupied(
+      [&](const octomap::OcTreeKey& k, const Vector3d&) { unlabelled += labels.instance_at(k) == 0; });
+  CHECK(unlabelled == 0);
+  CHECK(labels.labelled_voxels() == truth.voxels.occupied_count());
+  auto what = [&](double x, double y, double z) {
+    const auto k = truth.voxels.key({x, y, z});
+    REQUIRE(k);
+    const auto id = labels.instance_at(*k);
+    return labels.class_name_of(id) + ":" + labels.instances()[id].name;
+  };
+  CHECK(what(3.0, 2.0, 1.9) == "wall:wall");
+  CHECK(what(19.1, 12.0, -0.025) == "floor:floor");
+  CHECK(what(2.0, 6.575, 0.5) == "window_frame:window_1_robotics_lab");
+  const auto j = nlohmann::json::parse(examples::ground_truth_json(b, options));
+  REQUIRE(!b.truth.closed_doors.empty());
+  for (const auto& d : j.at("doors")) {
+    if (d.at("state") != "closed") continue;
+    const double x = 0.5 * (d.at("line")[0][0].get<double>() + d.at("line")[1][0].get<double>());
+    const double y = d.at("line")[0][1].get<double>();
+    // The door's cells are those its line passes through: one row on either side of the line.
+    const double z = 1.0;
+    const double yy = truth.voxels.state({x, y + 0.025, z}) == world::VoxelState::Occupied ? y + 0.025 : y - 0.025;
+    CHECK(what(x, yy, z) == "door:" + d.at("instance").get<std::string>());
+  }
+  for (const auto& p : j.at("people_present")) {
+    const double x = p.at("center")[0], y = p.at("center")[1];
+    CHECK(what(x, y, 1.0) == "person:" + p.at("instance").get<std::string>());
+  }
+  int objects = 0;
+  for (const auto& o : j.at("objects")) {
+    const auto id = labels.find_instance(o.at("instance").get<std::string>());
+    if (!o.at("present")) continue;
+    INFO(o.at("instance"));
+    REQUIRE(id);
+    CHECK(labels.class_name_of(*id) == o.at("object").get<std::string>());
+    ++objects;
+  }
+  CHECK(objects > 0);
+  CHECK(what(1.0, 0.45, 0.3) == "desk:desk_cse101");  // the desk against cse101's south wall
+  // Every instance named in the labels has voxels, except objects that are absent.
+  const auto per = labels.voxels_per_instance();
+  std::set<std::string> absent;
+  for (const auto& o : j.at("objects"))
+    if (!o.at("present")) absent.insert(o.at("instance").get<std::string>());
+  for (std::size_t i = 1; i < per.size(); ++i) {
+    INFO(labels.instances()[i].name);
+    CHECK((per[i] > 0 || absent.count(labels.instances()[i].name)));
+  }
+}
+
+TEST_CASE("blinds and a visitor in a doorway are drawn per seed with their probabilities", "[examples]") {
+  int with_visitor = 0, blinds = 0, windows = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    examples::BuildingOptions o;
+    o.seed = seed;
+    const auto b = examples::generate_building(tables(), o);
+    windows += static_cast<int>(b.windows.size());
+    blinds += static_cast<int>(b.truth.blinds_down.size());
+    const std::set<std::string> closed(b.truth.closed_doors.begin(), b.truth.closed_doors.end());
+    int doorway = 0;
+    for (const auto& p : b.truth.people_present) {
+      if (p.doorway.empty()) continue;
+      ++doorway;
+      INFO("seed " << seed << ": " << p.doorway);
+      CHECK(closed.count(p.doorway) == 0);  // only open doors
+      const auto d = std::find_if(b.doors.begin(), b.doors.end(), [&](const auto& x) { return x.id == p.doorway; });
+      REQUIRE(d != b.doors.end());
+      CHECK((p.center - 0.5 * (d->a + d->b)).norm() < 1e-9);
+      CHECK(p.person.empty());
+    }
+    CHECK(doorway <= 1);
+    with_visitor += doorway;
+    if (seed == 1) {  // the README's figures for --seed 1 stay as they were
+      CHECK(b.truth.closed_doors.size() == 14);
+      CHECK(b.doors.size() == 37);
+      CHECK(std::count_if(b.truth.people_present.begin(), b.truth.people_present.end(),
+                          [](const auto& p) { return p.doorway.empty(); }) == 12);
+    }
+  }
+  // Probabilities 0.5 and 0.3: far outside these bounds is a broken draw (binomial, > 4 sigma).
+  CHECK(with_visitor >= 8);
+  CHECK(with_visitor <= 32);
+  CHECK(blinds >= 16);
+  CHECK(blinds <= 56);
+  CHECK(windows == 120);
+  examples::BuildingOptions never;
+  never.blinds_down_probability = 0;
+  never.doorway_person_probability = 0;
+  const auto quiet = examples::generate_building(tables(), never);
+  CHECK(quiet.truth.blinds_down.empty());
+  CHECK(quiet.truth.closed_doors == building1().truth.closed_doors);  // the other draws do not move
+  examples::BuildingOptions bad;
+  bad.blinds_down_probability = 1.5;
+  CHECK(bad.validate().rfind("blinds_down_probability", 0) == 0);
+}
+
+TEST_CASE("offices, the lab and the conference room are not accessible unless opened", "[examples]") {
+  for (const bool open : {false, true}) {
+    examples::BuildingOptions o;
+    o.open_private_rooms = open;
+    const auto b = examples::generate_building(tables(), o);
+    for (const auto& l : b.semantics.locations) {
+      INFO(l.id << " (" << l.category << ")");
+      const bool is_private = l.category == "office" || l.category == "lab" || l.category == "conference";
+      CHECK(l.accessible == (open || !is_private));
+    }
+    CHECK(b.semantics.find_location("kitchen")->accessible);
+    CHECK(b.semantics.find_location("cse101")->accessible == open);
+    CHECK(b.semantics.find_location("robotics_lab")->accessible == open);
+  }
 }
