@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
@@ -41,36 +42,19 @@ Eigen::Vector2d parse_point(const std::string& s) {
   return {x, y};
 }
 
-/// Writes every output next to its destination first and renames them all at the end, so that a
-/// failure leaves none of them (and no stale temporary).
+/// The outputs, written together at the end (qaview::write_all_atomically): a failure leaves none.
 class Outputs {
 public:
   void add(const std::string& path, std::function<void(const fs::path&)> write) {
     if (!path.empty()) items_.push_back({path, std::move(write)});
   }
   void commit() {
-    std::vector<fs::path> staged;
-    try {
-      for (const auto& item : items_) {
-        const fs::path tmp = fs::path(item.path).concat(".partial");
-        item.write(tmp);
-        staged.push_back(tmp);
-      }
-      for (std::size_t i = 0; i < items_.size(); ++i) fs::rename(staged[i], items_[i].path);
-    } catch (...) {
-      std::error_code ec;
-      for (const auto& p : staged) fs::remove(p, ec);
-      throw;
-    }
-    for (const auto& item : items_) std::cerr << "qaview-topomap: wrote " << item.path << "\n";
+    write_all_atomically(items_);
+    for (const auto& item : items_) std::cerr << "qaview-topomap: wrote " << item.path.string() << "\n";
   }
 
 private:
-  struct Item {
-    std::string path;
-    std::function<void(const fs::path&)> write;
-  };
-  std::vector<Item> items_;
+  std::vector<PendingFile> items_;
 };
 
 }  // namespace

@@ -39,6 +39,28 @@ void write_atomically(const std::filesystem::path& path,
   }
 }
 
+void write_all_atomically(const std::vector<PendingFile>& files) {
+  std::vector<std::filesystem::path> staged;
+  try {
+    for (const auto& f : files) {
+      staged.push_back(temporary_sibling(f.path));
+      f.write(staged.back());
+    }
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& p : staged) std::filesystem::remove(p, ec);
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec;
+    std::filesystem::rename(staged[i], files[i].path, ec);
+    if (ec) {
+      for (std::size_t j = i; j < staged.size(); ++j) std::filesystem::remove(staged[j], ec);
+      throw IoError(files[i].path.string(), "cannot replace file: " + ec.message());
+    }
+  }
+}
+
 void write_text_atomically(const std::filesystem::path& path, std::string_view contents) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string_view>
+#include <vector>
 
 namespace qaview {
 
@@ -18,5 +19,18 @@ void write_atomically(const std::filesystem::path& path,
 
 /// Writes `contents` to `path` atomically (see write_atomically).
 void write_text_atomically(const std::filesystem::path& path, std::string_view contents);
+
+/// One output of write_all_atomically(): its destination and the function that writes it to the
+/// temporary path it is given.
+struct PendingFile {
+  std::filesystem::path path;
+  std::function<void(const std::filesystem::path& tmp)> write;
+};
+
+/// Writes several outputs so that a failure leaves none of them: each is written to a temporary
+/// beside its destination, and only when all succeeded are they renamed into place. When a write
+/// throws, every temporary is removed and the exception propagates; a failed rename throws
+/// qaview::IoError.
+void write_all_atomically(const std::vector<PendingFile>& files);
 
 }  // namespace qaview
