@@ -15,6 +15,7 @@
 #include "qaview/sim/depth_camera.hpp"
 #include "qaview/sim/grid_planner.hpp"
 #include "qaview/sim/rgb_camera.hpp"
+#include "qaview/sim/robot_view.hpp"
 #include "qaview/sim/sim_robot.hpp"
 #include "qaview/sim/simulation.hpp"
 #include "qaview/sim/true_world.hpp"

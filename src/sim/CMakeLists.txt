@@ -9,5 +9,6 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/grid_planner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_robot.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/robot_view.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/pinhole_rays.cpp
 )

@@ -13,3 +13,11 @@ if(TARGET qaview-prior AND TARGET qaview-kb)
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-prior -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_prior_test.cmake)
   set_tests_properties(tools_qaview_prior PROPERTIES TIMEOUT 120)
 endif()
+
+if(TARGET qaview-render AND TARGET qaview-make-building)
+  add_test(NAME tools_qaview_render
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_RENDER=$<TARGET_FILE:qaview-render>
+            -DMAKE_BUILDING=$<TARGET_FILE:qaview-make-building> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-render
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_render_test.cmake)
+  set_tests_properties(tools_qaview_render PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,107 @@
+#include "qaview/sim/robot_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/error.hpp"
+#include "qaview/render/image.hpp"
+#include "qaview/sim/depth_camera.hpp"
+#include "qaview/sim/true_world.hpp"
+#include "qaview/world/world.hpp"
+
+namespace qaview::sim {
+
+Validation RobotViewOptions::validate() const {
+  if (world.empty()) return invalid("world", "is required");
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta))
+    return invalid("pose", "must be finite");
+  if (image.empty() && depth.empty() && label_image.empty())
+    return invalid("image", "nothing to write: give an image, a depth or a label image path");
+  return std::nullopt;
+}
+
+std::string label_legend_json(const LabelImage& labels, const TruthLabels& truth_labels,
+                              const std::string& image_name) {
+  nlohmann::ordered_json entries = nlohmann::ordered_json::object();
+  for (const auto& [id, n] : labels.counts()) {
+    const bool known = id < truth_labels.instances().size();
+    entries[std::to_string(id)] = {{"class", id == 0 ? "none" : truth_labels.class_name_of(id)},
+                                   {"instance", known ? truth_labels.instances()[id].name : ""},
+                                   {"pixels", n}};
+  }
+  nlohmann::ordered_json j = {
+      {"format", "qaview-label-legend"}, {"version", 1}, {"image", image_name}, {"labels", entries}};
+  return j.dump(2) + "\n";
+}
+
+RobotViewSummary render_robot_views(const RobotViewOptions& options) {
+  throw_if_invalid(options.validate(), "RobotViewOptions");
+  const world::World w = world::load_world(options.world);
+  const auto& g = w.map.geometry();
+  const Eigen::Vector2i cell = g.world_to_cell({options.pose.x, options.pose.y});
+  if (!g.contains(cell.x(), cell.y()))
+    throw InvalidArgument("pose", "(" + std::to_string(options.pose.x) + ", " + std::to_string(options.pose.y) +
+                                      ") is outside the map " + w.manifest.map.string());
+  RobotViewSummary summary;
+  summary.truth = options.truth.empty() ? options.world.parent_path() / "truth.bt" : options.truth;
+  const TrueWorld truth = TrueWorld::load(summary.truth, options.labels);
+  if (truth.has_labels())
+    summary.labels = options.labels.empty() ? TrueWorld::sidecar_labels_path(summary.truth) : options.labels;
+
+  // Everything is rendered first, then written together.
+  std::vector<PendingFile> files;
+  std::optional<RgbFrame> frame;
+  std::vector<std::uint16_t> ids, mm;
+  std::string legend;
+  if (!options.image.empty() || !options.label_image.empty()) {
+    const RgbCamera camera(truth, RgbCameraOptions::from_camera(w.manifest.camera));
+    frame = camera.render(options.pose);
+    summary.image_width = frame->camera.image.width();
+    summary.image_height = frame->camera.image.height();
+    const auto& names = truth.labels().instances();
+    for (const auto& [id, n] : frame->labels.counts())
+      summary.visible.push_back(
+          {id, id == 0 ? "none" : truth.labels().class_name_of(id), id < names.size() ? names[id].name : "", n});
+    std::stable_sort(summary.visible.begin(), summary.visible.end(),
+                     [](const auto& a, const auto& b) { return a.pixels > b.pixels; });
+    if (!options.image.empty())
+      files.push_back(
+          {options.image, [&](const std::filesystem::path& tmp) { render::write_png(tmp, frame->camera.image); }});
+    if (!options.label_image.empty()) {
+      ids.resize(frame->labels.instance.size());
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        if (frame->labels.instance[i] > 65535)
+          throw InvalidArgument(
+              "label_image", "instance id " + std::to_string(frame->labels.instance[i]) + " does not fit a 16-bit PNG");
+        ids[i] = static_cast<std::uint16_t>(frame->labels.instance[i]);
+      }
+      files.push_back({options.label_image, [&](const std::filesystem::path& tmp) {
+                         render::write_png16(tmp, frame->labels.width, frame->labels.height, ids);
+                       }});
+      legend = label_legend_json(frame->labels, truth.labels(), options.label_image.filename().string());
+      auto legend_path = options.label_image;
+      legend_path.replace_extension(".json");
+      files.push_back({legend_path, [&](const std::filesystem::path& tmp) { write_text_atomically(tmp, legend); }});
+    }
+  }
+  if (!options.depth.empty()) {
+    const DepthCamera camera(truth);
+    const DepthImage img = camera.render(
+        options.pose, 0.0, options.depth_noise ? std::optional<std::uint64_t>(options.seed) : std::nullopt);
+    summary.depth_width = img.intrinsics.width;
+    summary.depth_height = img.intrinsics.height;
+    summary.depth_returns = img.returns();
+    mm = img.millimetres();
+    files.push_back(
+        {options.depth, [&, width = img.intrinsics.width, height = img.intrinsics.height](
+                            const std::filesystem::path& tmp) { render::write_png16(tmp, width, height, mm); }});
+  }
+  write_all_atomically(files);
+  for (const auto& f : files) summary.written.push_back(f.path);
+  return summary;
+}
+
+}  // namespace qaview::sim
