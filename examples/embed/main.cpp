@@ -1,13 +1,130 @@
 // qaview-embed: uses an installed qaview. Without arguments it builds a small room in memory
-// (M2D, one annotated location, its 3D prior); with a world.yaml it loads that world instead.
-// Prints a few figures and exits 0 when they are as expected.
+// (M2D, one annotated location, its 3D prior) and drives a robot of its own through qaview's
+// robot interfaces; with a world.yaml it loads that world instead. Prints a few figures and
+// exits 0 when they are as expected.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <deque>
 #include <exception>
 #include <numeric>
+#include <optional>
+#include <string>
 
 #include <qaview/qaview.hpp>
 
 namespace {
+
+namespace qe = qaview::execution;
+
+/// A robot of this program's own: it lives on the x axis (y = 0, facing +x), drives at 0.5 m/s,
+/// and a wall stands at x = 5 m. It implements qaview's Navigator, DepthSensor and Camera; its
+/// clock is simulated, so the program runs faster than real time.
+class LineRobot final : public qe::Navigator, public qe::DepthSensor, public qe::Camera {
+public:
+  static constexpr double kWall = 5.0, kRadius = 0.3, kSpeed = 0.5, kFrameEvery = 0.5;
+
+  std::uint64_t send_goal(const qe::Pose2D& goal) override {
+    state_ = {qe::NavigationStatus::Active, state_.goal_id + 1, ""};
+    goal_ = goal.x;
+    if (std::abs(goal.y) > 1e-9 || goal.x + kRadius > kWall) {
+      state_.status = qe::NavigationStatus::Failed;
+      state_.reason =
+          std::abs(goal.y) > 1e-9 ? "the robot only drives along y = 0" : "the wall at x = 5 m is in the way";
+    }
+    return state_.goal_id;
+  }
+  qe::NavigationState state() const override { return state_; }
+  void cancel() override {
+    if (state_.status == qe::NavigationStatus::Active) state_.status = qe::NavigationStatus::Cancelled;
+  }
+  qe::Pose2D pose() const override { return {x_, 0.0, 0.0}; }
+
+  std::optional<qe::DepthFrame> poll() override {
+    if (frames_.empty()) return std::nullopt;
+    auto f = std::move(frames_.front());
+    frames_.pop_front();
+    return f;
+  }
+
+  qe::CameraImage capture() override {
+    qe::CameraImage img;
+    const auto shade = static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - (kWall - x_) / kWall)));
+    img.image = qaview::render::Image(32, 24, {shade, shade, shade});
+    img.pose = qe::camera_pose(pose(), 1.3);
+    img.stamp = t_;
+    return img;
+  }
+
+  /// Moves the world on by dt seconds: drive, and a depth frame of the wall every kFrameEvery.
+  void advance(double dt) {
+    if (state_.status == qe::NavigationStatus::Active) {
+      const double step = std::min(kSpeed * dt, std::abs(goal_ - x_));
+      x_ += goal_ > x_ ? step : -step;
+      if (std::abs(goal_ - x_) < 1e-12) state_.status = qe::NavigationStatus::Reached;
+    }
+    t_ += dt;
+    while (next_frame_ <= t_ + 1e-9) {
+      // An 8 × 6 depth image of the wall straight ahead, back-projected by qaview's helper.
+      const auto k = qe::PinholeIntrinsics::from_fov(8, 6, 58.0, 45.0);
+      std::vector<float> depth(48, static_cast<float>(kWall - x_));
+      frames_.push_back(qe::back_project(depth, k, qe::camera_pose(pose(), 1.25), t_, 0.5, 10.0));
+      next_frame_ += kFrameEvery;
+    }
+  }
+
+private:
+  double x_ = 0, t_ = 0, goal_ = 0, next_frame_ = 0;
+  qe::NavigationState state_;
+  std::deque<qe::DepthFrame> frames_;
+};
+
+/// Its clock: sleeping advances the robot's world in 0.1 s steps.
+class LineClock final : public qe::Clock {
+public:
+  explicit LineClock(LineRobot& robot) : robot_(robot) {}
+  double now() const override { return t_; }
+  void sleep_until(double t) override {
+    while (t_ < t) {
+      const double dt = std::min(0.1, t - t_);
+      robot_.advance(dt);
+      t_ += dt;
+    }
+  }
+
+private:
+  LineRobot& robot_;
+  double t_ = 0;
+};
+
+/// Drives any robot through qaview's interfaces only, as qaview's closed loop does.
+int drive(qe::Robot robot) {
+  robot.navigator.send_goal({3.0, 0.0, 0.0});
+  std::size_t frames = 0, points = 0;
+  double farthest = 0;
+  while (robot.navigator.state().status == qe::NavigationStatus::Active && robot.clock.now() < 60) {
+    robot.clock.sleep_until(robot.clock.now() + 0.25);
+    while (auto f = robot.depth.poll()) {
+      ++frames;
+      points += f->points.size();
+      for (const auto& p : f->points) farthest = std::max(farthest, static_cast<double>(p.x()));
+    }
+  }
+  const bool reached = robot.navigator.state().status == qe::NavigationStatus::Reached;
+  const double t = robot.clock.now(), x = robot.navigator.pose().x;
+  const auto image = robot.camera.capture();
+  robot.navigator.send_goal({6.0, 0.0, 0.0});
+  const auto refused = robot.navigator.state();
+  std::printf(
+      "line robot: %s x = %.2f m at t = %.2f s, %zu depth frames (%zu points, on the wall at x = %.2f m), "
+      "image %d x %d; goal x = 6: %s (%s)\n",
+      reached ? "reached" : "did not reach", x, t, frames, points, farthest, image.image.width(), image.image.height(),
+      qe::to_string(refused.status).c_str(), refused.reason.c_str());
+  const bool ok = reached && std::abs(x - 3.0) < 1e-9 && std::abs(t - 6.0) < 0.3 && frames >= 12 &&
+                  points == frames * 48 && std::abs(farthest - LineRobot::kWall) < 1e-4 &&
+                  refused.status == qe::NavigationStatus::Failed;
+  return ok ? 0 : 1;
+}
 
 int in_memory() {
   using namespace qaview::world;
@@ -47,7 +164,10 @@ int from_file(const char* path) {
 
 int main(int argc, char** argv) {
   try {
-    return argc > 1 ? from_file(argv[1]) : in_memory();
+    if (argc > 1) return from_file(argv[1]);
+    LineRobot robot;
+    LineClock clock(robot);
+    return in_memory() | drive({robot, robot, robot, clock});
   } catch (const std::exception& e) {
     std::fprintf(stderr, "qaview-embed: %s\n", e.what());
     return 1;
