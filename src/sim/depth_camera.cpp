@@ -57,23 +57,25 @@ DepthImage DepthCamera::render(const Eigen::Isometry3d& pose, double stamp,
   img.pose = pose;
   img.stamp = stamp;
   img.depth_m.assign(pixel_.size(), 0.0f);
-  std::vector<SurfaceHit> hits;
   // The noise may carry a return past the range: cast a little farther and cut after the noise.
   const double slack = noise_seed ? 6.0 * options_.noise_sigma_per_m2 * options_.max_range_m * options_.max_range_m : 0;
-  detail::cast_pinhole(*truth_, rays_, pose, options_.max_range_m + slack, hits);
-  const int w = intrinsics_.width;
-  for (std::size_t i = 0; i < hits.size(); ++i) {
-    if (!hits[i].hit) continue;
-    double z = hits[i].distance_m * static_cast<double>(rays_[i].z());  // rays_[i].z(): cos to the optical axis
-    if (noise_seed) z += options_.noise_sigma_per_m2 * z * z * detail::normal_variate(*noise_seed, pixel_[i]);
-    const float d = static_cast<float>(z);
-    // The rule of back_project(): depth >= min range, ray length <= max range.
-    if (!(d > 0) || d < options_.min_range_m) continue;
-    const int u = static_cast<int>(pixel_[i] % static_cast<std::uint32_t>(w)),
-              v = static_cast<int>(pixel_[i] / static_cast<std::uint32_t>(w));
-    if (detail::ray_length(intrinsics_, u, v, d) > options_.max_range_m) continue;
-    img.depth_m[pixel_[i]] = d;
-  }
+  const auto w = static_cast<std::uint32_t>(intrinsics_.width);
+  detail::cast_pinhole(*truth_, rays_, pose, options_.max_range_m + slack,
+                       [&](std::size_t first, std::span<const SurfaceHit> hits, std::span<const Eigen::Vector3f>) {
+                         for (std::size_t k = 0; k < hits.size(); ++k) {
+                           if (!hits[k].hit) continue;
+                           const std::size_t i = first + k;
+                           double z = hits[k].distance_m * static_cast<double>(rays_[i].z());  // z(): cos to the axis
+                           if (noise_seed)
+                             z += options_.noise_sigma_per_m2 * z * z * detail::normal_variate(*noise_seed, pixel_[i]);
+                           const float d = static_cast<float>(z);
+                           // The rule of back_project(): depth >= min range, ray length <= max range.
+                           if (!(d > 0) || d < options_.min_range_m) continue;
+                           const int u = static_cast<int>(pixel_[i] % w), v = static_cast<int>(pixel_[i] / w);
+                           if (detail::ray_length(intrinsics_, u, v, d) > options_.max_range_m) continue;
+                           img.depth_m[pixel_[i]] = d;
+                         }
+                       });
   return img;
 }
 

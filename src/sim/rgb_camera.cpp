@@ -49,8 +49,11 @@ constexpr render::Rgb kSkin{226, 176, 142};
 constexpr render::Rgb kHair{62, 42, 30};
 // clang-format on
 
-render::Rgb scale(render::Rgb c, double f) {
-  auto ch = [f](std::uint8_t v) { return static_cast<std::uint8_t>(std::clamp(std::lround(v * f), 0L, 255L)); };
+/// The colour times a light factor >= 0, rounded, clamped to 255.
+render::Rgb scale(render::Rgb c, float f) {
+  auto ch = [f](std::uint8_t v) {
+    return static_cast<std::uint8_t>(std::min(255.0f, static_cast<float>(v) * f + 0.5f));
+  };
   return {ch(c.r), ch(c.g), ch(c.b)};
 }
 
@@ -121,41 +124,44 @@ RgbFrame RgbCamera::render(const Eigen::Isometry3d& pose, double stamp) const {
   f.labels.instance.assign(n, 0);
   f.labels.class_id.assign(n, 0);
   f.depth_m.assign(n, 0.0f);
-  std::vector<SurfaceHit> hits;
-  detail::cast_pinhole(*truth_, rays_, pose, options_.max_range_m, hits);
-
   const TruthLabels& labels = truth_->labels();
   const auto person = labels.find_class("person");
   const bool labelled = truth_->has_labels();
-  const Eigen::Matrix3d r = pose.linear();
-  const Eigen::Vector3d origin = pose.translation();
-  const double res = truth_->resolution();
-  for (std::size_t i = 0; i < hits.size(); ++i) {
-    const SurfaceHit& hit = hits[i];
-    if (!hit.hit) continue;
-    const std::uint32_t p = pixel_[i];
-    const InstanceId inst = truth_->instance_at(hit.key);
-    const ClassId cls = labels.instances()[inst].class_id;
-    f.labels.instance[p] = inst;
-    f.labels.class_id[p] = cls;
-    f.depth_m[p] = static_cast<float>(hit.distance_m * rays_[i].z());
-    const Eigen::Vector3d dir = (r * rays_[i].cast<double>()).normalized();
-    render::Rgb base = palette_[cls];
-    if (person && cls == *person) {
-      // Height above the floor of the point hit (the voxel's z for a face seen from above).
-      const double z = origin.z() + hit.distance_m * dir.z();
-      base = z < 0.8 ? kTrousers : z < 1.45 ? kShirts[inst % std::size(kShirts)] : z < 1.62 ? kSkin : kHair;
-    } else if (!labelled || cls == 0) {
-      const double z = (static_cast<double>(hit.key[2]) - 32768.0 + 0.5) * res;
-      base = scale(base, 0.75 + 0.25 * std::clamp(z / 2.0, 0.0, 1.0));
-    }
-    const double cos_face = std::abs(dir[hit.normal_axis]);
-    const double light =
-        (options_.ambient + (1.0 - options_.ambient) * cos_face) / (1.0 + hit.distance_m / options_.attenuation_m);
-    const int u = static_cast<int>(p % static_cast<std::uint32_t>(w)),
-              v = static_cast<int>(p / static_cast<std::uint32_t>(w));
-    f.camera.image.set(u, v, scale(base, light));
-  }
+  const float origin_z = static_cast<float>(pose.translation().z());
+  const float res = static_cast<float>(truth_->resolution());
+  const float ambient = static_cast<float>(options_.ambient), attenuation = static_cast<float>(options_.attenuation_m);
+  render::Image& image = f.camera.image;
+  const auto uw = static_cast<std::uint32_t>(w);
+  // Blocks of pixels are cast and shaded in parallel (the result does not depend on it).
+  detail::cast_pinhole(
+      *truth_, rays_, pose, options_.max_range_m,
+      [&](std::size_t first, std::span<const SurfaceHit> hits, std::span<const Eigen::Vector3f> dirs) {
+        for (std::size_t k = 0; k < hits.size(); ++k) {
+          const SurfaceHit& hit = hits[k];
+          if (!hit.hit) continue;
+          const std::size_t i = first + k;
+          const std::uint32_t p = pixel_[i];
+          const InstanceId inst = truth_->instance_at(hit.key);
+          const ClassId cls = labels.instances()[inst].class_id;
+          f.labels.instance[p] = inst;
+          f.labels.class_id[p] = cls;
+          f.depth_m[p] = hit.distance_m * rays_[i].z();
+          const Eigen::Vector3f& dir = dirs[k];
+          render::Rgb base = palette_[cls];
+          float tint = 1.0f;
+          if (person && cls == *person) {
+            // Height above the floor of the point hit.
+            const float z = origin_z + hit.distance_m * dir.z();
+            base = z < 0.8f ? kTrousers : z < 1.45f ? kShirts[inst % std::size(kShirts)] : z < 1.62f ? kSkin : kHair;
+          } else if (!labelled || cls == 0) {
+            const float z = (static_cast<float>(hit.key[2]) - 32768.0f + 0.5f) * res;
+            tint = 0.75f + 0.25f * std::clamp(z / 2.0f, 0.0f, 1.0f);
+          }
+          const float light = tint * (ambient + (1.0f - ambient) * std::abs(dir[hit.normal_axis])) /
+                              (1.0f + hit.distance_m / attenuation);
+          image.set(static_cast<int>(p % uw), static_cast<int>(p / uw), scale(base, light));
+        }
+      });
   return f;
 }
 

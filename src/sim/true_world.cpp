@@ -92,7 +92,7 @@ TrueWorld& TrueWorld::operator=(TrueWorld&&) noexcept = default;
 TrueWorld::~TrueWorld() = default;
 
 void TrueWorld::cast(const Eigen::Vector3d& origin, std::span<const Eigen::Vector3f> directions, double max_range_m,
-                     std::span<SurfaceHit> hits) const {
+                     std::span<SurfaceHit> hits, bool parallel) const {
   if (hits.size() != directions.size())
     throw InvalidArgument("hits", "must have one entry per direction (" + std::to_string(directions.size()) +
                                       "), got " + std::to_string(hits.size()));
@@ -102,7 +102,7 @@ void TrueWorld::cast(const Eigen::Vector3d& origin, std::span<const Eigen::Vecto
   const double cast_range = max_range_m + res;
   const Eigen::Vector3f o = origin.cast<float>();
   const std::size_t blocks = (directions.size() + kBlock - 1) / kBlock;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), [&](const tbb::blocked_range<std::size_t>& r) {
+  auto cast_blocks = [&](const tbb::blocked_range<std::size_t>& r) {
     std::vector<visibility::RayHit> raw;
     for (std::size_t b = r.begin(); b != r.end(); ++b) {
       const std::size_t i0 = b * kBlock, n = std::min(kBlock, directions.size() - i0);
@@ -118,7 +118,11 @@ void TrueWorld::cast(const Eigen::Vector3d& origin, std::span<const Eigen::Vecto
         if (h.distance_m > max_range_m) h = SurfaceHit{};
       }
     }
-  });
+  };
+  if (parallel)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), cast_blocks);
+  else
+    cast_blocks(tbb::blocked_range<std::size_t>(0, blocks));
 }
 
 }  // namespace qaview::sim

@@ -70,11 +70,11 @@ public:
 
   /// Casts rays from `origin` (map frame) along unit `directions` up to `max_range_m` (ray
   /// length, metres) and writes the first surface of each into `hits` (same size): a hit farther
-  /// than the range is no hit. Uses the caster on blocks of rays in parallel; the result does
-  /// not depend on the number of threads. Order directions in coherent groups of 16 for speed.
+  /// than the range is no hit. With `parallel`, blocks of rays are cast on several threads; the
+  /// result does not depend on it. Order directions in coherent groups of 16 for speed.
   /// Throws InvalidArgument on a size mismatch or a range <= 0.
   void cast(const Eigen::Vector3d& origin, std::span<const Eigen::Vector3f> directions, double max_range_m,
-            std::span<SurfaceHit> hits) const;
+            std::span<SurfaceHit> hits, bool parallel = true) const;
 
 private:
   world::VoxelMap voxels_;

@@ -35,15 +35,6 @@ PinholeRays make_pinhole_rays(const execution::PinholeIntrinsics& k) {
   return out;
 }
 
-void cast_pinhole(const TrueWorld& truth, std::span<const Eigen::Vector3f> rays, const Eigen::Isometry3d& pose,
-                  double max_range_m, std::vector<SurfaceHit>& hits) {
-  const Eigen::Matrix3f r = pose.linear().cast<float>();
-  std::vector<Eigen::Vector3f> directions(rays.size());
-  for (std::size_t i = 0; i < directions.size(); ++i) directions[i] = (r * rays[i]).normalized();
-  hits.resize(directions.size());
-  truth.cast(pose.translation(), directions, max_range_m, hits);
-}
-
 double normal_variate(std::uint64_t seed, std::uint64_t index) noexcept {
   const std::uint64_t a = splitmix64(seed ^ splitmix64(2 * index + 1));
   const std::uint64_t b = splitmix64(a ^ 0xD1B54A32D192ED03ull);

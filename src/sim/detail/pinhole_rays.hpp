@@ -3,6 +3,10 @@
 // of 16), cast against the true world from a camera pose; and a counter-based normal variate so
 // that noise depends only on (seed, pixel), never on thread order.
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -29,9 +33,30 @@ Validation validate_pinhole(int width, int height, double hfov_deg, double vfov_
 /// The rays of `k`, tile by tile (4 × 4, row-major tiles; partial tiles at the right and bottom).
 PinholeRays make_pinhole_rays(const execution::PinholeIntrinsics& k);
 
-/// Casts the rays from a camera at `pose` (map ← optical) against `truth`: hits[i] for rays[i].
+/// Rays per block of cast_pinhole() (a multiple of the caster's 16-ray packets).
+inline constexpr std::size_t kPinholeBlock = 1024;
+
+/// Casts the rays from a camera at `pose` (map ← optical) against `truth`, block by block in
+/// parallel: `use(first, hits, directions)` receives the hits of rays[first ..] and their unit
+/// map-frame directions (called concurrently for different blocks; each ray once).
+template <class Use>
 void cast_pinhole(const TrueWorld& truth, std::span<const Eigen::Vector3f> rays, const Eigen::Isometry3d& pose,
-                  double max_range_m, std::vector<SurfaceHit>& hits);
+                  double max_range_m, Use&& use) {
+  const Eigen::Matrix3f r = pose.linear().cast<float>();
+  const std::size_t blocks = (rays.size() + kPinholeBlock - 1) / kPinholeBlock;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<Eigen::Vector3f> directions;
+    std::vector<SurfaceHit> hits;
+    for (std::size_t b = range.begin(); b != range.end(); ++b) {
+      const std::size_t first = b * kPinholeBlock, n = std::min(kPinholeBlock, rays.size() - first);
+      directions.resize(n);
+      hits.resize(n);
+      for (std::size_t i = 0; i < n; ++i) directions[i] = (r * rays[first + i]).normalized();
+      truth.cast(pose.translation(), directions, max_range_m, hits, /*parallel=*/false);
+      use(first, std::span<const SurfaceHit>(hits), std::span<const Eigen::Vector3f>(directions));
+    }
+  });
+}
 
 /// The length of the ray of pixel (u, v) at depth `depth_m`, computed exactly as
 /// execution::back_project() does (so that range cuts agree bit for bit).
