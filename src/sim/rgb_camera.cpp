@@ -124,6 +124,7 @@ RgbFrame RgbCamera::render(const Eigen::Isometry3d& pose, double stamp) const {
   f.labels.instance.assign(n, 0);
   f.labels.class_id.assign(n, 0);
   f.depth_m.assign(n, 0.0f);
+  f.voxels.assign(n, octomap::OcTreeKey(0, 0, 0));
   const TruthLabels& labels = truth_->labels();
   const auto person = labels.find_class("person");
   const bool labelled = truth_->has_labels();
@@ -146,6 +147,7 @@ RgbFrame RgbCamera::render(const Eigen::Isometry3d& pose, double stamp) const {
           f.labels.instance[p] = inst;
           f.labels.class_id[p] = cls;
           f.depth_m[p] = hit.distance_m * rays_[i].z();
+          f.voxels[p] = hit.key;
           const Eigen::Vector3f& dir = dirs[k];
           render::Rgb base = palette_[cls];
           float tint = 1.0f;

@@ -3,6 +3,7 @@
 // world renders in greys; the same pose gives the same image.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "qaview/core/error.hpp"
@@ -27,6 +28,11 @@ test::SimScene doorway_scene(bool closed) {
 }
 
 const execution::Pose2D kPose{0.5, 2.0, 0.0};
+
+/// Pixels that show nothing.
+std::size_t counts_nothing(const sim::RgbFrame& f) {
+  return static_cast<std::size_t>(std::count(f.depth_m.begin(), f.depth_m.end(), 0.0f));
+}
 
 }  // namespace
 
@@ -60,10 +66,14 @@ TEST_CASE("rgb camera: a person in view covers their pixels, behind a closed doo
     red_shirt_or_trousers += c.r != c.g;  // shirts, trousers and skin are coloured, walls near grey
   }
   CHECK(red_shirt_or_trousers == static_cast<int>(seen));
-  // Depth per pixel: the person's face 3.9 m ahead.
-  for (std::size_t i = 0; i < open.labels.instance.size(); ++i)
+  // Depth per pixel: the person's face 3.9 m ahead; the voxel each pixel shows carries its label.
+  std::size_t keyed = 0;
+  for (std::size_t i = 0; i < open.labels.instance.size(); ++i) {
     if (open.labels.instance[i] == person && open.depth_m[i] < 3.95f)
       CHECK(open.depth_m[i] == Approx(3.9).margin(1e-4));
+    if (open.depth_m[i] > 0) keyed += open_truth->instance_at(open.voxels[i]) == open.labels.instance[i];
+  }
+  CHECK(keyed == open.labels.instance.size() - counts_nothing(open));
   // The floor is visible in the lower half, nothing above the walls.
   const auto counts = open.labels.counts();
   CHECK(counts.at(*open_truth->labels().find_instance("floor")) > 30000);

@@ -61,6 +61,9 @@ struct RgbFrame {
   execution::PinholeIntrinsics intrinsics;
   LabelImage labels;           ///< what each pixel shows
   std::vector<float> depth_m;  ///< per pixel, metres along the optical axis, 0 = nothing
+  /// Per pixel, the key of the true voxel it shows (meaningful where depth_m > 0): with the true
+  /// world, what an evaluation needs to weigh what the image shows.
+  std::vector<octomap::OcTreeKey> voxels;
 };
 
 /// The colour of a class (the documented palette, docs/design/sim.md); classes not in it get a
