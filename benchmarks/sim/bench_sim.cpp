@@ -62,6 +62,20 @@ Timing time_it(int repeats, F&& f) {
   return {median(ms), *std::min_element(ms.begin(), ms.end()), median(cpu)};
 }
 
+/// A timing of `n` items per repeat, per item, as JSON.
+json per(const Timing& t, std::size_t n) {
+  const double k = 1.0 / static_cast<double>(n);
+  return {{"median_ms", t.median_ms * k}, {"best_ms", t.min_ms * k}, {"cpu_ms", t.cpu_ms * k}};
+}
+
+/// "1.23 ms (best 1.10, CPU 2.05 ms)" per item.
+std::string describe(const Timing& t, std::size_t n) {
+  const double k = 1.0 / static_cast<double>(n);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.2f ms (best %.2f, CPU %.2f ms)", t.median_ms * k, t.min_ms * k, t.cpu_ms * k);
+  return buf;
+}
+
 /// Drives from one end of the floor to the other (and back to the middle) with the depth camera
 /// at its rate and, when `rgb_hz` > 0, colour images at that rate; returns simulated / wall seconds.
 json drive(const examples::Building& b, std::shared_ptr<const sim::TrueWorld> truth, double rgb_hz) {
@@ -155,16 +169,15 @@ int main(int argc, char** argv) {
     const double e = te.median_ms / kPoses.size(), c = tc.median_ms / kPoses.size();
     out["depth_frame"] = {{"width", 160},
                           {"height", 120},
-                          {"embree_ms", e},
-                          {"castray_ms", c},
+                          {"embree", per(te, kPoses.size())},
+                          {"castray", per(tc, kPoses.size())},
                           {"ratio", c / e},
                           {"target_ms", 5.0},
                           {"met", e <= 5.0},
                           {"pixels_compared", pixels},
                           {"pixels_differing", differ}};
-    std::printf(
-        "depth frame 160 x 120: %.3f ms (castRay %.2f ms, %.0fx); %zu of %zu pixels differ; target <= 5 ms: %s\n", e, c,
-        c / e, differ, pixels, e <= 5.0 ? "met" : "NOT met");
+    std::printf("depth frame 160 x 120: %s (castRay %.2f ms, %.0fx); %zu of %zu pixels differ; target <= 5 ms: %s\n",
+                describe(te, kPoses.size()).c_str(), c, c / e, differ, pixels, e <= 5.0 ? "met" : "NOT met");
   }
 
   // 2. Colour images with labels: all threads, one thread, and castRay on a few poses.
@@ -189,17 +202,23 @@ int main(int argc, char** argv) {
           differ += a.labels.instance[k] != b.labels.instance[k];
       }
     });
-    const double e = all.median_ms / kPoses.size(), e1 = one.median_ms / kPoses.size();
+    const double e = all.median_ms / kPoses.size();
     const double c = (tc.median_ms - e * few) / few;  // the loop also rendered the Embree images
-    out["rgb_image"] = {{"width", 640},         {"height", 480},
-                        {"embree_ms", e},       {"embree_one_thread_ms", e1},
-                        {"castray_ms", c},      {"ratio", c / e},
-                        {"target_ms", 30.0},    {"met", e <= 30.0},
-                        {"castray_poses", few}, {"label_pixels_differing", differ}};
+    out["rgb_image"] = {{"width", 640},
+                        {"height", 480},
+                        {"embree", per(all, kPoses.size())},
+                        {"embree_one_thread", per(one, kPoses.size())},
+                        {"castray_ms", c},
+                        {"ratio", c / e},
+                        {"target_ms", 30.0},
+                        {"met", e <= 30.0},
+                        {"castray_poses", few},
+                        {"label_pixels_differing", differ}};
     std::printf(
-        "rgb image + labels 640 x 480: %.2f ms (%.2f ms on one thread; castRay %.0f ms, %.0fx); %zu label "
-        "pixels differ; target <= 30 ms: %s\n",
-        e, e1, c, c / e, differ, e <= 30.0 ? "met" : "NOT met");
+        "rgb image + labels 640 x 480: %s (one thread: %s; castRay %.0f ms, %.0fx); %zu label pixels "
+        "differ; target <= 30 ms: %s\n",
+        describe(all, kPoses.size()).c_str(), describe(one, kPoses.size()).c_str(), c, c / e, differ,
+        e <= 30.0 ? "met" : "NOT met");
   }
 
   // 3. Path plans across the floor: A* against Dijkstra.
@@ -227,8 +246,8 @@ int main(int argc, char** argv) {
     });
     const double a = ta.median_ms / pairs.size(), d = td.median_ms / pairs.size();
     out["path_plan"] = {{"plans", pairs.size()},
-                        {"astar_ms", a},
-                        {"dijkstra_ms", d},
+                        {"astar", per(ta, pairs.size())},
+                        {"dijkstra", per(td, pairs.size())},
                         {"ratio", d / a},
                         {"astar_expanded", ea / pairs.size()},
                         {"dijkstra_expanded", ed / pairs.size()},
@@ -237,10 +256,10 @@ int main(int argc, char** argv) {
                         {"target_ms", 20.0},
                         {"met", a <= 20.0}};
     std::printf(
-        "path plan across the floor (%zu plans, %.1f m mean): A* %.2f ms (%zu cells), Dijkstra %.2f ms (%zu "
-        "cells), %.1fx; target <= 20 ms: %s\n",
-        pairs.size(), la / pairs.size(), a, ea / pairs.size(), d, ed / pairs.size(), d / a,
-        a <= 20.0 ? "met" : "NOT met");
+        "path plan across the floor (%zu plans, %.1f m mean): A* %s (%zu cells), Dijkstra %.2f ms (%zu cells), "
+        "%.1fx; target <= 20 ms: %s\n",
+        pairs.size(), la / pairs.size(), describe(ta, pairs.size()).c_str(), ea / pairs.size(), d, ed / pairs.size(),
+        d / a, a <= 20.0 ? "met" : "NOT met");
   }
 
   // 4. Simulated seconds per wall second, driving across the floor.

@@ -90,6 +90,9 @@ GridPlanner::GridPlanner(const world::OccupancyMap& map, const world::SemanticMa
   for (std::size_t i = 0; i < n; ++i)
     map_distance_[i] = static_cast<float>(std::min(cap_m_, std::sqrt(edt.squared_distance[i]) * geometry_.resolution));
   distance_ = map_distance_;
+  map_cost_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) map_cost_[i] = cell_cost(map_distance_[i]);
+  cost_ = map_cost_;
   forbidden_.assign(n, 0);
   for (const auto& l : semantics.locations) {
     if (l.accessible) continue;
@@ -101,6 +104,7 @@ GridPlanner::GridPlanner(const world::OccupancyMap& map, const world::SemanticMa
   g_.assign(n, 0);
   parent_.assign(n, 0);
   visit_.assign(n, 0);
+  closed_.assign(n, 0);
 }
 
 bool GridPlanner::clear_cell(std::size_t i, bool map_only) const noexcept {
@@ -145,8 +149,11 @@ void GridPlanner::update_distance(int ox, int oy) {
       const int cx = ox + dx, cy = oy + dy;
       if (!geometry_.contains(cx, cy)) continue;
       const float d = static_cast<float>(res * std::sqrt(static_cast<double>(dx * dx + dy * dy)));
-      float& cur = distance_[geometry_.index(cx, cy)];
-      cur = std::min(cur, d);
+      const std::size_t i = geometry_.index(cx, cy);
+      if (d < distance_[i]) {
+        distance_[i] = d;
+        cost_[i] = cell_cost(d);
+      }
     }
 }
 
@@ -164,10 +171,11 @@ std::size_t GridPlanner::add_obstacles(std::span<const Eigen::Vector2d> points) 
   return added;
 }
 
-double GridPlanner::step_cost(std::size_t i, bool map_only) const noexcept {
-  if (options_.inflation_band_m <= 0 || options_.inflation_cost <= 0) return 1.0;
-  const double d = (map_only ? map_distance_[i] : distance_[i]) - lethal_m_;
-  return 1.0 + options_.inflation_cost * std::max(0.0, 1.0 - d / options_.inflation_band_m);
+float GridPlanner::cell_cost(float distance) const noexcept {
+  if (distance < lethal_m_ - kEps) return 0.0f;  // not traversable
+  if (options_.inflation_band_m <= 0 || options_.inflation_cost <= 0) return 1.0f;
+  const double d = distance - lethal_m_;
+  return static_cast<float>(1.0 + options_.inflation_cost * std::max(0.0, 1.0 - d / options_.inflation_band_m));
 }
 
 bool GridPlanner::segment_over_cells(const Eigen::Vector2d& a, const Eigen::Vector2d& b, bool map_only,
@@ -274,32 +282,49 @@ Plan GridPlanner::plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal
     return out;
   }
 
-  // A* (Dijkstra with weight 0) over 8-connected traversable cells.
-  const double res = geometry_.resolution;
-  const int w = geometry_.width;
+  // A* (Dijkstra with weight 0) over 8-connected traversable cells, on the precomputed costs.
+  const float res = static_cast<float>(geometry_.resolution);
+  const int w = geometry_.width, h = geometry_.height;
   if (++generation_ == 0) {
     std::fill(visit_.begin(), visit_.end(), 0u);
+    std::fill(closed_.begin(), closed_.end(), 0u);
     generation_ = 1;
   }
+  const std::vector<float>& cost = map_only ? map_cost_ : cost_;
   const int gx = static_cast<int>(*g % static_cast<std::size_t>(w)),
             gy = static_cast<int>(*g / static_cast<std::size_t>(w));
-  auto heuristic = [&](std::size_t i) {
-    const int dx = std::abs(static_cast<int>(i % static_cast<std::size_t>(w)) - gx);
-    const int dy = std::abs(static_cast<int>(i / static_cast<std::size_t>(w)) - gy);
-    return options_.heuristic_weight * res * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+  const float hw = static_cast<float>(options_.heuristic_weight) * res, diag = std::sqrt(2.0f) - 1.0f;
+  auto heuristic = [&](int x, int y) {
+    const int dx = std::abs(x - gx), dy = std::abs(y - gy);
+    return hw * (static_cast<float>(std::max(dx, dy)) + diag * static_cast<float>(std::min(dx, dy)));
   };
-  using Entry = std::pair<double, std::uint32_t>;
+  struct Entry {
+    float f;
+    std::uint32_t cell;
+    bool operator>(const Entry& o) const noexcept { return f > o.f; }
+  };
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   g_[*s] = 0;
   visit_[*s] = generation_;
   parent_[*s] = static_cast<std::uint32_t>(*s);
-  open.emplace(heuristic(*s), static_cast<std::uint32_t>(*s));
+  open.push({heuristic(static_cast<int>(*s % static_cast<std::size_t>(w)),
+                       static_cast<int>(*s / static_cast<std::size_t>(w))),
+             static_cast<std::uint32_t>(*s)});
   constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const float half_step[8] = {0.5f * res,
+                              0.5f * res,
+                              0.5f * res,
+                              0.5f * res,
+                              0.5f * res * std::sqrt(2.0f),
+                              0.5f * res * std::sqrt(2.0f),
+                              0.5f * res * std::sqrt(2.0f),
+                              0.5f * res * std::sqrt(2.0f)};
   bool found = false;
   while (!open.empty()) {
-    const auto [f, u] = open.top();
+    const std::uint32_t u = open.top().cell;
     open.pop();
-    if (f > g_[u] + heuristic(u) + 1e-9) continue;  // a stale entry
+    if (closed_[u] == generation_) continue;  // a stale entry
+    closed_[u] = generation_;
     ++out.expanded;
     if (u == *g) {
       found = true;
@@ -307,18 +332,20 @@ Plan GridPlanner::plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal
     }
     const int ux = static_cast<int>(u % static_cast<std::uint32_t>(w)),
               uy = static_cast<int>(u / static_cast<std::uint32_t>(w));
-    const double cu = step_cost(u, map_only);
+    const float cu = cost[u], gu = g_[u];
     for (int k = 0; k < 8; ++k) {
       const int vx = ux + kDx[k], vy = uy + kDy[k];
-      if (!geometry_.contains(vx, vy)) continue;
-      const std::size_t v = geometry_.index(vx, vy);
-      if (!clear_cell(v, map_only) || !allowed(v, start_location)) continue;
-      const double ng = g_[u] + (k < 4 ? res : res * std::sqrt(2.0)) * 0.5 * (cu + step_cost(v, map_only));
+      if (vx < 0 || vy < 0 || vx >= w || vy >= h) continue;
+      const std::size_t v = static_cast<std::size_t>(vy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(vx);
+      const float cv = cost[v];
+      if (cv == 0 || closed_[v] == generation_) continue;  // blocked, or done
+      if (forbidden_[v] != 0 && !allowed(v, start_location)) continue;
+      const float ng = gu + half_step[k] * (cu + cv);
       if (visit_[v] == generation_ && ng >= g_[v]) continue;
       visit_[v] = generation_;
       g_[v] = ng;
       parent_[v] = u;
-      open.emplace(ng + heuristic(v), static_cast<std::uint32_t>(v));
+      open.push({ng + heuristic(vx, vy), static_cast<std::uint32_t>(v)});
     }
   }
   if (!found) {

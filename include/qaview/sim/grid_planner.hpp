@@ -113,7 +113,7 @@ private:
   std::optional<std::size_t> connect(const Eigen::Vector2d& p, double radius, bool map_only, int start_location) const;
   std::optional<std::size_t> nearest_clear(const Eigen::Vector2d& p, double radius, bool map_only,
                                            int start_location) const;
-  double step_cost(std::size_t i, bool map_only) const noexcept;
+  float cell_cost(float distance) const noexcept;
   void update_distance(int ox, int oy);
 
   GridPlannerOptions options_;
@@ -122,12 +122,13 @@ private:
   std::vector<std::uint8_t> seen_;          // seen obstacles
   std::vector<float> map_distance_;         // metres from the cell centre to the nearest M2D obstacle centre (capped)
   std::vector<float> distance_;             // ... to the nearest known (M2D or seen) obstacle centre (capped)
+  std::vector<float> map_cost_, cost_;      // cost per metre of a cell on M2D / on what is known; 0 = not traversable
   std::vector<std::int32_t> forbidden_;     // index + 1 of the inaccessible location owning the cell, 0 = none
   std::vector<std::string> forbidden_ids_;
   double lethal_m_ = 0, cap_m_ = 0;
   // Search buffers, reused.
-  std::vector<double> g_;
-  std::vector<std::uint32_t> parent_, visit_;
+  std::vector<float> g_;
+  std::vector<std::uint32_t> parent_, visit_, closed_;
   std::uint32_t generation_ = 0;
 };
 
