@@ -8,8 +8,19 @@ add_library(qaview_catch_main_real_data OBJECT support/catch_main_real_data.cpp)
 target_link_libraries(qaview_catch_main_real_data PUBLIC Catch2::Catch2)
 target_compile_definitions(qaview_catch_main_real_data PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# ctest splits a discovered test name at ';' into names that match nothing: refuse them.
+function(qaview_check_test_names)
+  foreach(src ${ARGN})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${src} bad REGEX "(TEST_CASE|SECTION)\\(\"[^\"]*;")
+    if(bad)
+      message(FATAL_ERROR "${src}: a test or section name contains ';' (ctest would split it): ${bad}")
+    endif()
+  endforeach()
+endfunction()
+
 # qaview_add_test(<name> <sources>...): a Catch2 test executable, one ctest test per TEST_CASE.
 function(qaview_add_test name)
+  qaview_check_test_names(${ARGN})
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main>)
   target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
@@ -23,6 +34,7 @@ endfunction()
 # qaview_add_real_data_test(<name> <sources>...): as above, on ../shared/data; every test case
 # is reported as skipped, with the reason, when that folder is absent.
 function(qaview_add_real_data_test name)
+  qaview_check_test_names(${ARGN})
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main_real_data>)
   target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
@@ -38,7 +50,8 @@ function(qaview_link_example_building target)
   if(TARGET qaview_example_building)
     target_link_libraries(${target} PRIVATE qaview_example_building)
   else()
-    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp)
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/building/building_generator.cpp
+                                     ${PROJECT_SOURCE_DIR}/examples/building/ground_truth.cpp)
     target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/building)
     target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json)
   endif()
@@ -48,6 +61,6 @@ endfunction()
 # One folder per module; each lists its test executables explicitly:
 #   qaview_add_test(test_<module>_<name> test_<name>.cpp)        unit tests
 #   qaview_add_real_data_test(<module>_real_<name> real_<name>.cpp)   tests on ../shared/data
-foreach(module core render world topology visibility language pipeline execution tools examples)
+foreach(module core render world topology visibility language pipeline execution sim tools examples)
   add_subdirectory(${module})
 endforeach()

@@ -2,3 +2,4 @@
 qaview_add_test(test_render_image test_image.cpp)
 qaview_add_test(test_render_map_render test_map_render.cpp)
 
+qaview_add_test(test_render_png16 test_png16.cpp)
