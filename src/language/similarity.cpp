@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "language/detail/grounding.hpp"
+#include "language/detail/name_similarity.hpp"
 
 namespace qaview::language {
 

@@ -1,6 +1,11 @@
 # Tests of the language module.
+qaview_add_test(test_language_chunker test_chunker.cpp)
 qaview_add_test(test_language_corpus test_corpus.cpp)
+qaview_add_test(test_language_parse_tree test_parse_tree.cpp)
+qaview_add_test(test_language_parser_tables test_parser_tables.cpp)
 qaview_add_test(test_language_question_parser test_question_parser.cpp)
+qaview_add_test(test_language_relation_templates test_relation_templates.cpp)
+qaview_add_test(test_language_resolver test_resolver.cpp)
 qaview_add_test(test_language_text test_text.cpp)
 
 # Extra tests of the language module: the qaview-parse tool.

@@ -2,13 +2,15 @@
 // Closed-class English words and the part-of-speech tags the question grammar uses.
 // Constant tables only (no mutable state).
 
+#include <algorithm>
+#include <iterator>
 #include <string_view>
 #include <utility>
 
 namespace qaview::language::detail {
 
 /// Word classes of the question grammar (mapped to Penn Treebank tags for output).
-enum class Cls {
+enum class WordClass {
   Unknown,     // content word: noun by default
   Det,         // the, a, any, some, many
   PossPron,    // his, her, their, my, your, our, its
@@ -37,92 +39,100 @@ enum class Cls {
 
 struct LexEntry {
   std::string_view word;
-  Cls cls;
+  WordClass word_class;
   bool past = false;  // a past-tense form (was, were, did, had, came ...)
 };
 
 /// The closed-class lexicon (alphabetical order not required).
 // clang-format off
 inline constexpr LexEntry kLexicon[] = {
-    {"the", Cls::Det}, {"a", Cls::Det}, {"an", Cls::Det}, {"any", Cls::Det}, {"some", Cls::Det},
-    {"this", Cls::Det}, {"that", Cls::Det}, {"these", Cls::Det}, {"those", Cls::Det}, {"many", Cls::Det},
-    {"much", Cls::Det}, {"every", Cls::Det}, {"each", Cls::Det}, {"no", Cls::Det}, {"more", Cls::Det},
-    {"his", Cls::PossPron}, {"her", Cls::PossPron}, {"their", Cls::PossPron}, {"my", Cls::PossPron},
-    {"your", Cls::PossPron}, {"our", Cls::PossPron}, {"its", Cls::PossPron},
-    {"i", Cls::Pron}, {"you", Cls::Pron}, {"he", Cls::Pron}, {"she", Cls::Pron}, {"it", Cls::Pron},
-    {"we", Cls::Pron}, {"they", Cls::Pron}, {"me", Cls::Pron}, {"him", Cls::Pron}, {"them", Cls::Pron},
-    {"us", Cls::Pron}, {"u", Cls::Pron}, {"ya", Cls::Pron},
-    {"anyone", Cls::PersonPron}, {"anybody", Cls::PersonPron}, {"someone", Cls::PersonPron},
-    {"somebody", Cls::PersonPron}, {"everyone", Cls::PersonPron}, {"everybody", Cls::PersonPron},
-    {"nobody", Cls::PersonPron}, {"people", Cls::PersonPron}, {"person", Cls::PersonPron},
-    {"persons", Cls::PersonPron}, {"anyone's", Cls::PersonPron},
-    {"anything", Cls::ThingPron}, {"something", Cls::ThingPron}, {"everything", Cls::ThingPron},
-    {"nothing", Cls::ThingPron},
-    {"is", Cls::Be}, {"are", Cls::Be}, {"am", Cls::Be}, {"be", Cls::Be}, {"isn't", Cls::Be},
-    {"aren't", Cls::Be}, {"'m", Cls::Be}, {"'re", Cls::Be}, {"was", Cls::Be, true}, {"were", Cls::Be, true},
-    {"wasn't", Cls::Be, true}, {"weren't", Cls::Be, true}, {"r", Cls::Be},
-    {"do", Cls::Do}, {"does", Cls::Do}, {"did", Cls::Do, true}, {"don't", Cls::Do}, {"doesn't", Cls::Do},
-    {"didn't", Cls::Do, true},
-    {"has", Cls::Have}, {"have", Cls::Have}, {"had", Cls::Have, true}, {"hasn't", Cls::Have},
-    {"haven't", Cls::Have}, {"hadn't", Cls::Have, true},
-    {"can", Cls::Modal}, {"could", Cls::Modal}, {"would", Cls::Modal}, {"will", Cls::Modal},
-    {"may", Cls::Modal}, {"might", Cls::Modal}, {"shall", Cls::Modal}, {"should", Cls::Modal},
-    {"can't", Cls::Modal}, {"cant", Cls::Modal}, {"couldn't", Cls::Modal}, {"won't", Cls::Modal},
-    {"'d", Cls::Modal}, {"'ll", Cls::Modal}, {"pls", Cls::Adverb}, {"plz", Cls::Adverb},
-    {"there", Cls::There}, {"there's", Cls::There},
-    {"where", Cls::Wh}, {"who", Cls::Wh}, {"what", Cls::Wh}, {"how", Cls::Wh}, {"when", Cls::Wh},
-    {"why", Cls::Wh}, {"which", Cls::Wh}, {"whose", Cls::Wh}, {"whom", Cls::Wh}, {"where's", Cls::Wh},
-    {"who's", Cls::Wh}, {"what's", Cls::Wh},
-    {"in", Cls::LocPrep}, {"at", Cls::LocPrep}, {"inside", Cls::LocPrep}, {"on", Cls::LocPrep},
-    {"within", Cls::LocPrep}, {"into", Cls::LocPrep}, {"near", Cls::LocPrep}, {"by", Cls::LocPrep},
-    {"outside", Cls::LocPrep},
-    {"of", Cls::Prep}, {"for", Cls::Prep}, {"from", Cls::Prep}, {"with", Cls::Prep}, {"about", Cls::Prep},
-    {"to", Cls::Prep}, {"than", Cls::Prep}, {"like", Cls::Prep}, {"over", Cls::Prep}, {"after", Cls::Prep},
-    {"before", Cls::Prep, true}, {"since", Cls::Prep}, {"until", Cls::Prep}, {"during", Cls::Prep},
-    {"if", Cls::Comp}, {"whether", Cls::Comp},
-    {"and", Cls::Conj}, {"or", Cls::Conj}, {"but", Cls::Conj}, {"nor", Cls::Conj}, {"&", Cls::Conj},
-    {"check", Cls::FrameVerb}, {"see", Cls::FrameVerb}, {"look", Cls::FrameVerb}, {"tell", Cls::FrameVerb},
-    {"know", Cls::FrameVerb}, {"find", Cls::FrameVerb}, {"verify", Cls::FrameVerb},
-    {"confirm", Cls::FrameVerb}, {"determine", Cls::FrameVerb}, {"figure", Cls::FrameVerb},
-    {"let", Cls::FrameVerb}, {"wonder", Cls::FrameVerb}, {"wondering", Cls::FrameVerb},
-    {"want", Cls::FrameVerb}, {"wanted", Cls::FrameVerb}, {"need", Cls::FrameVerb}, {"mind", Cls::FrameVerb},
-    {"try", Cls::FrameVerb}, {"ask", Cls::FrameVerb}, {"make", Cls::FrameVerb}, {"sure", Cls::FrameVerb},
-    {"inspect", Cls::FrameVerb}, {"show", Cls::FrameVerb}, {"checking", Cls::FrameVerb},
-    {"looking", Cls::FrameVerb}, {"seeing", Cls::FrameVerb}, {"telling", Cls::FrameVerb},
-    {"finding", Cls::FrameVerb}, {"peek", Cls::FrameVerb}, {"glance", Cls::FrameVerb},
-    {"examine", Cls::FrameVerb}, {"scan", Cls::FrameVerb}, {"view", Cls::FrameVerb},
-    {"observe", Cls::FrameVerb}, {"search", Cls::FrameVerb}, {"go", Cls::FrameVerb},
-    {"quickly", Cls::Adverb}, {"kindly", Cls::Adverb}, {"please", Cls::Adverb}, {"out", Cls::Particle},
-    {"notice", Cls::FrameVerb}, {"say", Cls::FrameVerb}, {"wonderin", Cls::FrameVerb},
-    {"come", Cls::Verb}, {"came", Cls::Verb, true}, {"use", Cls::Verb}, {"used", Cls::Verb, true},
-    {"using", Cls::Verb}, {"work", Cls::Verb}, {"working", Cls::Verb}, {"worked", Cls::Verb, true},
-    {"sit", Cls::Verb}, {"sitting", Cls::Verb}, {"sat", Cls::Verb, true}, {"stay", Cls::Verb},
-    {"staying", Cls::Verb}, {"stayed", Cls::Verb, true}, {"wait", Cls::Verb}, {"waiting", Cls::Verb},
-    {"waited", Cls::Verb, true}, {"left", Cls::Verb, true}, {"leave", Cls::Verb}, {"went", Cls::Verb, true},
-    {"arrive", Cls::Verb}, {"arrived", Cls::Verb, true}, {"deliver", Cls::Verb},
-    {"delivered", Cls::Verb, true}, {"dropped", Cls::Verb, true}, {"eat", Cls::Verb},
-    {"eating", Cls::Verb}, {"ate", Cls::Verb, true}, {"meet", Cls::Verb}, {"met", Cls::Verb, true},
-    {"hanging", Cls::Verb}, {"standing", Cls::Verb}, {"lying", Cls::Verb}, {"sitting", Cls::Verb},
-    {"get", Cls::Verb}, {"got", Cls::Verb, true}, {"bring", Cls::Verb}, {"brought", Cls::Verb, true},
-    {"take", Cls::Verb}, {"took", Cls::Verb, true}, {"put", Cls::Verb}, {"print", Cls::Verb},
-    {"turn", Cls::Verb}, {"move", Cls::Verb}, {"drive", Cls::Verb}, {"fetch", Cls::Verb},
-    {"call", Cls::Verb}, {"send", Cls::Verb}, {"give", Cls::Verb}, {"buy", Cls::Verb}, {"think", Cls::Verb},
-    {"left", Cls::Verb, true}, {"seen", Cls::Verb, true}, {"saw", Cls::Verb, true},
-    {"here", Cls::Particle}, {"around", Cls::Particle}, {"present", Cls::Particle}, {"back", Cls::Particle},
-    {"in", Cls::LocPrep}, {"today", Cls::Adverb}, {"now", Cls::Adverb}, {"currently", Cls::Adverb},
-    {"still", Cls::Adverb}, {"also", Cls::Adverb}, {"just", Cls::Adverb}, {"again", Cls::Adverb},
-    {"really", Cls::Adverb}, {"maybe", Cls::Adverb}, {"perhaps", Cls::Adverb}, {"actually", Cls::Adverb},
-    {"ever", Cls::Adverb}, {"right", Cls::Adverb}, {"already", Cls::Adverb}, {"yet", Cls::Adverb},
-    {"yesterday", Cls::Adverb, true}, {"earlier", Cls::Adverb, true}, {"ago", Cls::Adverb, true},
-    {"last", Cls::Adverb, true}, {"previously", Cls::Adverb, true}, {"tonight", Cls::Adverb},
-    {"anywhere", Cls::Adverb}, {"somewhere", Cls::Adverb}, {"everywhere", Cls::Adverb},
-    {"hi", Cls::Intj}, {"hello", Cls::Intj}, {"hey", Cls::Intj}, {"ok", Cls::Intj}, {"okay", Cls::Intj},
-    {"thanks", Cls::Intj}, {"thank", Cls::Intj}, {"um", Cls::Intj}, {"uh", Cls::Intj}, {"so", Cls::Intj},
-    {"well", Cls::Intj}, {"excuse", Cls::Intj}, {"sorry", Cls::Intj}, {"yo", Cls::Intj}, {"hmm", Cls::Intj},
-    {"oh", Cls::Intj}, {"dear", Cls::Intj}, {"robot", Cls::Intj}, {"quick", Cls::Intj},
-    {"question", Cls::Intj},
-    {"not", Cls::Neg}, {"n't", Cls::Neg},
-    {"being", Cls::Being}, {"been", Cls::Being, true},
+    {"the", WordClass::Det}, {"a", WordClass::Det}, {"an", WordClass::Det}, {"any", WordClass::Det},
+    {"some", WordClass::Det}, {"this", WordClass::Det}, {"that", WordClass::Det}, {"these", WordClass::Det},
+    {"those", WordClass::Det}, {"many", WordClass::Det}, {"much", WordClass::Det}, {"every", WordClass::Det},
+    {"each", WordClass::Det}, {"no", WordClass::Det}, {"more", WordClass::Det},
+    {"his", WordClass::PossPron}, {"her", WordClass::PossPron}, {"their", WordClass::PossPron},
+    {"my", WordClass::PossPron}, {"your", WordClass::PossPron}, {"our", WordClass::PossPron},
+    {"its", WordClass::PossPron}, {"i", WordClass::Pron}, {"you", WordClass::Pron}, {"he", WordClass::Pron},
+    {"she", WordClass::Pron}, {"it", WordClass::Pron}, {"we", WordClass::Pron}, {"they", WordClass::Pron},
+    {"me", WordClass::Pron}, {"him", WordClass::Pron}, {"them", WordClass::Pron}, {"us", WordClass::Pron},
+    {"u", WordClass::Pron}, {"ya", WordClass::Pron}, {"anyone", WordClass::PersonPron},
+    {"anybody", WordClass::PersonPron}, {"someone", WordClass::PersonPron}, {"somebody", WordClass::PersonPron},
+    {"everyone", WordClass::PersonPron}, {"everybody", WordClass::PersonPron}, {"nobody", WordClass::PersonPron},
+    {"people", WordClass::PersonPron}, {"person", WordClass::PersonPron}, {"persons", WordClass::PersonPron},
+    {"anyone's", WordClass::PersonPron}, {"anything", WordClass::ThingPron}, {"something", WordClass::ThingPron},
+    {"everything", WordClass::ThingPron}, {"nothing", WordClass::ThingPron},
+    {"is", WordClass::Be}, {"are", WordClass::Be}, {"am", WordClass::Be}, {"be", WordClass::Be},
+    {"isn't", WordClass::Be}, {"aren't", WordClass::Be}, {"'m", WordClass::Be}, {"'re", WordClass::Be},
+    {"was", WordClass::Be, true}, {"were", WordClass::Be, true}, {"wasn't", WordClass::Be, true},
+    {"weren't", WordClass::Be, true}, {"r", WordClass::Be}, {"do", WordClass::Do}, {"does", WordClass::Do},
+    {"did", WordClass::Do, true}, {"don't", WordClass::Do}, {"doesn't", WordClass::Do},
+    {"didn't", WordClass::Do, true}, {"has", WordClass::Have}, {"have", WordClass::Have},
+    {"had", WordClass::Have, true}, {"hasn't", WordClass::Have}, {"haven't", WordClass::Have},
+    {"hadn't", WordClass::Have, true}, {"can", WordClass::Modal}, {"could", WordClass::Modal},
+    {"would", WordClass::Modal}, {"will", WordClass::Modal}, {"may", WordClass::Modal}, {"might", WordClass::Modal},
+    {"shall", WordClass::Modal}, {"should", WordClass::Modal}, {"can't", WordClass::Modal},
+    {"cant", WordClass::Modal}, {"couldn't", WordClass::Modal}, {"won't", WordClass::Modal}, {"'d", WordClass::Modal},
+    {"'ll", WordClass::Modal}, {"pls", WordClass::Adverb}, {"plz", WordClass::Adverb},
+    {"there", WordClass::There}, {"there's", WordClass::There},
+    {"where", WordClass::Wh}, {"who", WordClass::Wh}, {"what", WordClass::Wh}, {"how", WordClass::Wh},
+    {"when", WordClass::Wh}, {"why", WordClass::Wh}, {"which", WordClass::Wh}, {"whose", WordClass::Wh},
+    {"whom", WordClass::Wh}, {"where's", WordClass::Wh}, {"who's", WordClass::Wh}, {"what's", WordClass::Wh},
+    {"in", WordClass::LocPrep}, {"at", WordClass::LocPrep}, {"inside", WordClass::LocPrep},
+    {"on", WordClass::LocPrep}, {"within", WordClass::LocPrep}, {"into", WordClass::LocPrep},
+    {"near", WordClass::LocPrep}, {"by", WordClass::LocPrep}, {"outside", WordClass::LocPrep},
+    {"of", WordClass::Prep}, {"for", WordClass::Prep}, {"from", WordClass::Prep}, {"with", WordClass::Prep},
+    {"about", WordClass::Prep}, {"to", WordClass::Prep}, {"than", WordClass::Prep}, {"like", WordClass::Prep},
+    {"over", WordClass::Prep}, {"after", WordClass::Prep}, {"before", WordClass::Prep, true},
+    {"since", WordClass::Prep}, {"until", WordClass::Prep}, {"during", WordClass::Prep},
+    {"if", WordClass::Comp}, {"whether", WordClass::Comp}, {"and", WordClass::Conj}, {"or", WordClass::Conj},
+    {"but", WordClass::Conj}, {"nor", WordClass::Conj}, {"&", WordClass::Conj},
+    {"check", WordClass::FrameVerb}, {"see", WordClass::FrameVerb}, {"look", WordClass::FrameVerb},
+    {"tell", WordClass::FrameVerb}, {"know", WordClass::FrameVerb}, {"find", WordClass::FrameVerb},
+    {"verify", WordClass::FrameVerb}, {"confirm", WordClass::FrameVerb}, {"determine", WordClass::FrameVerb},
+    {"figure", WordClass::FrameVerb}, {"let", WordClass::FrameVerb}, {"wonder", WordClass::FrameVerb},
+    {"wondering", WordClass::FrameVerb}, {"want", WordClass::FrameVerb}, {"wanted", WordClass::FrameVerb},
+    {"need", WordClass::FrameVerb}, {"mind", WordClass::FrameVerb}, {"try", WordClass::FrameVerb},
+    {"ask", WordClass::FrameVerb}, {"make", WordClass::FrameVerb}, {"sure", WordClass::FrameVerb},
+    {"inspect", WordClass::FrameVerb}, {"show", WordClass::FrameVerb}, {"checking", WordClass::FrameVerb},
+    {"looking", WordClass::FrameVerb}, {"seeing", WordClass::FrameVerb}, {"telling", WordClass::FrameVerb},
+    {"finding", WordClass::FrameVerb}, {"peek", WordClass::FrameVerb}, {"glance", WordClass::FrameVerb},
+    {"examine", WordClass::FrameVerb}, {"scan", WordClass::FrameVerb}, {"view", WordClass::FrameVerb},
+    {"observe", WordClass::FrameVerb}, {"search", WordClass::FrameVerb}, {"go", WordClass::FrameVerb},
+    {"quickly", WordClass::Adverb}, {"kindly", WordClass::Adverb}, {"please", WordClass::Adverb},
+    {"out", WordClass::Particle}, {"notice", WordClass::FrameVerb}, {"say", WordClass::FrameVerb},
+    {"wonderin", WordClass::FrameVerb}, {"come", WordClass::Verb}, {"came", WordClass::Verb, true},
+    {"use", WordClass::Verb}, {"used", WordClass::Verb, true}, {"using", WordClass::Verb}, {"work", WordClass::Verb},
+    {"working", WordClass::Verb}, {"worked", WordClass::Verb, true}, {"sit", WordClass::Verb},
+    {"sitting", WordClass::Verb}, {"sat", WordClass::Verb, true}, {"stay", WordClass::Verb},
+    {"staying", WordClass::Verb}, {"stayed", WordClass::Verb, true}, {"wait", WordClass::Verb},
+    {"waiting", WordClass::Verb}, {"waited", WordClass::Verb, true}, {"left", WordClass::Verb, true},
+    {"leave", WordClass::Verb}, {"went", WordClass::Verb, true}, {"arrive", WordClass::Verb},
+    {"arrived", WordClass::Verb, true}, {"deliver", WordClass::Verb}, {"delivered", WordClass::Verb, true},
+    {"dropped", WordClass::Verb, true}, {"eat", WordClass::Verb}, {"eating", WordClass::Verb},
+    {"ate", WordClass::Verb, true}, {"meet", WordClass::Verb}, {"met", WordClass::Verb, true},
+    {"hanging", WordClass::Verb}, {"standing", WordClass::Verb}, {"lying", WordClass::Verb},
+    {"sitting", WordClass::Verb}, {"get", WordClass::Verb}, {"got", WordClass::Verb, true},
+    {"bring", WordClass::Verb}, {"brought", WordClass::Verb, true}, {"take", WordClass::Verb},
+    {"took", WordClass::Verb, true}, {"put", WordClass::Verb}, {"print", WordClass::Verb}, {"turn", WordClass::Verb},
+    {"move", WordClass::Verb}, {"drive", WordClass::Verb}, {"fetch", WordClass::Verb}, {"call", WordClass::Verb},
+    {"send", WordClass::Verb}, {"give", WordClass::Verb}, {"buy", WordClass::Verb}, {"think", WordClass::Verb},
+    {"left", WordClass::Verb, true}, {"seen", WordClass::Verb, true}, {"saw", WordClass::Verb, true},
+    {"here", WordClass::Particle}, {"around", WordClass::Particle}, {"present", WordClass::Particle},
+    {"back", WordClass::Particle}, {"in", WordClass::LocPrep},
+    {"today", WordClass::Adverb}, {"now", WordClass::Adverb}, {"currently", WordClass::Adverb},
+    {"still", WordClass::Adverb}, {"also", WordClass::Adverb}, {"just", WordClass::Adverb},
+    {"again", WordClass::Adverb}, {"really", WordClass::Adverb}, {"maybe", WordClass::Adverb},
+    {"perhaps", WordClass::Adverb}, {"actually", WordClass::Adverb}, {"ever", WordClass::Adverb},
+    {"right", WordClass::Adverb}, {"already", WordClass::Adverb}, {"yet", WordClass::Adverb},
+    {"yesterday", WordClass::Adverb, true}, {"earlier", WordClass::Adverb, true}, {"ago", WordClass::Adverb, true},
+    {"last", WordClass::Adverb, true}, {"previously", WordClass::Adverb, true}, {"tonight", WordClass::Adverb},
+    {"anywhere", WordClass::Adverb}, {"somewhere", WordClass::Adverb}, {"everywhere", WordClass::Adverb},
+    {"hi", WordClass::Intj}, {"hello", WordClass::Intj}, {"hey", WordClass::Intj}, {"ok", WordClass::Intj},
+    {"okay", WordClass::Intj}, {"thanks", WordClass::Intj}, {"thank", WordClass::Intj}, {"um", WordClass::Intj},
+    {"uh", WordClass::Intj}, {"so", WordClass::Intj}, {"well", WordClass::Intj}, {"excuse", WordClass::Intj},
+    {"sorry", WordClass::Intj}, {"yo", WordClass::Intj}, {"hmm", WordClass::Intj}, {"oh", WordClass::Intj},
+    {"dear", WordClass::Intj}, {"robot", WordClass::Intj}, {"quick", WordClass::Intj}, {"question", WordClass::Intj},
+    {"not", WordClass::Neg}, {"n't", WordClass::Neg}, {"being", WordClass::Being}, {"been", WordClass::Being, true},
 };
 // clang-format on
 
@@ -162,5 +172,11 @@ inline constexpr std::string_view kCorrectable[] = {
     "some",     "check",  "could",  "would", "please", "whether",   "where",  "what",    "who",
     "does",     "have",   "has",    "been",  "being",  "can",       "you",    "see",     "look",
     "tell",     "know",   "office", "and",   "into",   "currently", "right",  "now",     "if"};
+
+/// Whether `word` is in one of the word tables above.
+template <std::size_t N>
+bool in_table(const std::string_view (&table)[N], std::string_view word) {
+  return std::find(std::begin(table), std::end(table), word) != std::end(table);
+}
 
 }  // namespace qaview::language::detail

@@ -1,5 +1,5 @@
 #pragma once
-// Grounding of question phrases in the names of the knowledge base D: IDF-weighted soft
+// Similarity d of a question phrase and a name of the knowledge base D: IDF-weighted soft
 // F-measure over tokens combined with whole-string similarity. Names and phrases are decoded
 // to code points once so the inner loop allocates nothing.
 

@@ -1,4 +1,4 @@
-#include "language/detail/grounding.hpp"
+#include "language/detail/name_similarity.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,0 +1,436 @@
+// Resolution of a matched relation in D (see resolver.hpp).
+#include "language/detail/resolver.hpp"
+
+#include <algorithm>
+#include <set>
+#include <vector>
+
+namespace qaview::language::detail {
+
+namespace {
+
+/// A target symbol that G may mean, with d(G, B(t)).
+struct TargetCandidate {
+  std::string symbol;
+  double similarity = 0.0;
+};
+
+/// A location that L may mean: index into ParserTables::locations, with d(L, A(l)).
+struct LocationCandidate {
+  std::size_t index = 0;
+  double similarity = 0.0;
+};
+
+using LocationGroup = std::vector<LocationCandidate>;  // the readings of one location phrase, best first
+
+std::vector<std::string> np_tokens(const NounPhrase& np) {
+  std::vector<std::string> out = np.possessor;
+  out.insert(out.end(), np.head.begin(), np.head.end());
+  return out;
+}
+
+std::string np_text(const NounPhrase& np) {
+  std::string s = np.poss_pronoun.empty() ? "" : np.poss_pronoun + " ";
+  if (np.kind == NounPhrase::Kind::Pron) return np.pron;
+  s += join(np_tokens(np));
+  return s;
+}
+
+/// The candidates within 0.05 of the best (several people one name may mean).
+std::vector<Candidate> near_best(const std::vector<Candidate>& candidates) {
+  std::vector<Candidate> top;
+  for (const auto& c : candidates)
+    if (c.similarity >= candidates.front().similarity - 0.05) top.push_back(c);
+  return top;
+}
+
+/// The state of one resolution: the target readings, the people mentioned (antecedents of
+/// his / her / their) and why a location phrase grounded to nothing.
+class Resolution {
+public:
+  Resolution(const Relation& relation, const ParserTables& tables, ParseResult& out)
+      : rel_(relation), tables_(tables), out_(out) {}
+
+  void run(std::size_t max_descriptors) {
+    if (!resolve_target()) return;
+    if (rel_.whole_building) {
+      if (rel_.target && targets_.empty()) return;
+      reject(out_, Verdict::WholeBuilding,
+             "searching the whole building" + (rel_.target ? " for '" + np_text(*rel_.target) + "'" : std::string()) +
+                 " is out of scope for a single viewpoint; name a location");
+      return;
+    }
+    std::vector<LocationGroup> groups;
+    if (!location_groups(groups)) return;
+    if (rel_.default_office && groups.empty() && !default_office(groups)) return;
+    if (person_place_ && targets_.size() == 1 && targets_.front().symbol == "any") targets_.front().symbol = "person";
+    // Drop empty groups (alternatives that ground to nothing).
+    std::vector<LocationGroup> grounded;
+    for (auto& g : groups)
+      if (!g.empty()) grounded.push_back(std::move(g));
+    if (grounded.empty()) {
+      reject_no_location(groups.empty());
+      return;
+    }
+    decide(grounded, max_descriptors);
+  }
+
+private:
+  /// G: the target phrase, the state, or the default (`person` for "who", else `any`). False
+  /// when the question is rejected.
+  bool resolve_target() {
+    if (rel_.target && !ground_target(*rel_.target)) {
+      // "Is the kitchen big?": a described thing, not a person whose office we could look into.
+      if (rel_.default_office && rel_.target->determiner && out_.verdict == Verdict::UnknownTarget)
+        reject(out_, Verdict::NotInformation,
+               "not an information-checking question: '" + np_text(*rel_.target) +
+                   "' is not a person, and no state of D is asked");
+      return false;
+    }
+    if (rel_.state) {
+      const auto states = tables_.ground_targets(rel_.state->state, true);
+      if (states.empty()) {
+        reject(out_, Verdict::UnknownTarget,
+               "no state in the knowledge base matches '" + join(rel_.state->state) + "'");
+        return false;
+      }
+      for (const auto& s : states) targets_.push_back({tables_.targets[s.index].symbol, s.similarity});
+    }
+    if (!rel_.target && !rel_.state) targets_.push_back({rel_.name == "who" ? "person" : "any", 1.0});
+    std::stable_sort(targets_.begin(), targets_.end(),
+                     [](const TargetCandidate& a, const TargetCandidate& b) { return a.similarity > b.similarity; });
+    // Persons mentioned elsewhere (possessors) also serve as antecedents.
+    if (persons_.empty() && rel_.target && !rel_.target->possessor.empty())
+      persons_ = tables_.ground_people(rel_.target->possessor);
+    person_target_ = !persons_.empty() && !targets_.empty() && targets_.front().symbol == "person";
+    return true;
+  }
+
+  /// Grounds a target noun phrase in the people and targets of D.
+  bool ground_target(const NounPhrase& np) {
+    if (np.kind == NounPhrase::Kind::PersonPron) {
+      targets_.push_back({"person", 1.0});
+      return true;
+    }
+    if (np.kind == NounPhrase::Kind::ThingPron) {
+      targets_.push_back({"any", 1.0});
+      return true;
+    }
+    if (np.kind == NounPhrase::Kind::Pron) {
+      reject(out_, Verdict::UnresolvedPronoun, "'" + np.pron + "' refers to nobody named in the question");
+      return false;
+    }
+    auto tokens = np_tokens(np);
+    // "a free chair": the attributive state word does not name the object.
+    std::vector<std::string> content;
+    for (const auto& w : tokens)
+      if (!tables_.state_words.contains(w)) content.push_back(w);
+    if (!content.empty() && content.size() < tokens.size()) tokens = content;
+    persons_ = tables_.ground_people(tokens);
+    const auto objects = tables_.ground_targets(tokens, false);
+    if (!persons_.empty()) targets_.push_back({"person", persons_.front().similarity});
+    for (const auto& o : objects) {
+      const auto& symbol = tables_.targets[o.index].symbol;
+      auto it =
+          std::find_if(targets_.begin(), targets_.end(), [&](const TargetCandidate& t) { return t.symbol == symbol; });
+      if (it == targets_.end())
+        targets_.push_back({symbol, o.similarity});
+      else
+        it->similarity = std::max(it->similarity, o.similarity);
+    }
+    if (targets_.empty()) {
+      reject(out_, Verdict::UnknownTarget, "no person or target in the knowledge base matches '" + np_text(np) + "'");
+      return false;
+    }
+    return true;
+  }
+
+  std::vector<Candidate> top_persons() const { return near_best(persons_); }
+
+  /// Appends the offices D assigns to `people`; false when none has one.
+  bool offices_of(const std::vector<Candidate>& people, LocationGroup& locations) const {
+    for (const auto& p : people) {
+      if (!tables_.people[p.index].office) continue;
+      const auto& symbol = *tables_.people[p.index].office;
+      for (std::size_t l = 0; l < tables_.locations.size(); ++l)
+        if (tables_.locations[l].symbol == symbol) locations.push_back({l, 1.0});
+    }
+    return !locations.empty();
+  }
+
+  void note_no_office(std::size_t person) {
+    no_office_ = true;
+    no_office_person_ = tables_.people[person].name;
+  }
+
+  void note_unresolved(const std::string& word) {
+    unresolved_ = true;
+    unresolved_word_ = word;
+  }
+
+  /// The readings of one location noun phrase, with co-reference (his office, Mike's office, the
+  /// office of Mike, a person where a place was expected).
+  LocationGroup ground_location(const NounPhrase& np) {
+    LocationGroup locations;
+    std::vector<std::string> head = np.head;
+    if (np.possessive_only || (head.empty() && !np.possessor.empty())) head = {"office"};
+    const bool generic_head = !head.empty() && std::all_of(head.begin(), head.end(), [](const std::string& w) {
+      return in_table(kOfficeHeads, w);
+    });
+    std::vector<std::vector<std::string>> phrases;
+    const bool third_person = np.poss_pronoun == "his" || np.poss_pronoun == "her" || np.poss_pronoun == "their";
+    auto owner_phrase = [&](const std::vector<std::string>& owner) {
+      std::vector<std::string> p = owner;
+      if (generic_head)
+        p.push_back("office");
+      else
+        p.insert(p.end(), head.begin(), head.end());
+      return p;
+    };
+    if (third_person) {
+      if (persons_.empty()) {
+        note_unresolved(np.poss_pronoun);
+        return locations;
+      }
+      const auto top = top_persons();
+      if (generic_head && std::none_of(top.begin(), top.end(), [&](const Candidate& p) {
+            return tables_.people[p.index].office.has_value();
+          })) {
+        note_no_office(top.front().index);  // "Is Anna in her office?" and D knows no office of hers
+        return locations;
+      }
+      if (generic_head) {  // "his office": the office of the person meant, as D assigns it
+        offices_of(top, locations);
+        return locations;
+      }
+      for (const auto& p : top) phrases.push_back(owner_phrase(tables_.people[p.index].full.tokens));
+    } else if (!np.poss_pronoun.empty() && np.poss_pronoun != "its") {
+      note_unresolved(np.poss_pronoun);  // my / your / our: the robot does not know who is asking
+      return locations;
+    } else if (!np.possessor.empty()) {
+      const auto owners = tables_.ground_people(np.possessor);
+      if (!owners.empty() && generic_head) {
+        const std::vector<Candidate> top = near_best(owners);
+        if (persons_.empty()) persons_ = top;  // antecedent for later pronouns and messages
+        if (!offices_of(top, locations)) note_no_office(top.front().index);
+        return locations;
+      }
+      phrases.push_back(owner_phrase(np.possessor));
+    } else if (generic_head && person_target_ && head.size() == 1 && head[0] != "room") {
+      // "is Mike in the office?" → his office
+      for (const auto& p : top_persons()) phrases.push_back(owner_phrase(tables_.people[p.index].full.tokens));
+      phrases.push_back(head);
+    } else {
+      // A person where a place was expected ("check on Aisha") means their office.
+      const auto as_person = tables_.ground_people(head);
+      if (!as_person.empty()) {
+        const auto direct = tables_.ground_locations(head);
+        if (direct.empty() || direct.front().similarity < as_person.front().similarity) {
+          persons_ = as_person;
+          person_place_ = true;
+          if (offices_of(top_persons(), locations)) return locations;
+          note_no_office(as_person.front().index);
+          return locations;
+        }
+      }
+      phrases.push_back(head);
+    }
+    for (const auto& phrase : phrases) {
+      for (const auto& candidate : tables_.ground_locations(phrase)) {
+        auto it = std::find_if(locations.begin(), locations.end(),
+                               [&](const LocationCandidate& x) { return x.index == candidate.index; });
+        if (it == locations.end())
+          locations.push_back({candidate.index, candidate.similarity});
+        else
+          it->similarity = std::max(it->similarity, candidate.similarity);
+      }
+      const bool has_building_word =
+          std::any_of(phrase.begin(), phrase.end(), [](const std::string& w) { return in_table(kBuildingWords, w); });
+      if (has_building_word && (locations.empty() || locations.front().similarity < 0.9)) building_ = true;
+    }
+    std::stable_sort(locations.begin(), locations.end(), [](const LocationCandidate& a, const LocationCandidate& b) {
+      return a.similarity > b.similarity;
+    });
+    return locations;
+  }
+
+  /// Candidate location groups, one per coordinated alternative. False when rejected.
+  bool location_groups(std::vector<LocationGroup>& groups) {
+    if (rel_.location_np) {
+      const NounPhrase& lnp = *rel_.location_np;
+      // "is Mike busy?", "check on Mike": a person where a place was expected → their office.
+      const auto as_person = lnp.kind == NounPhrase::Kind::Content && lnp.possessor.empty() && lnp.poss_pronoun.empty()
+                                 ? tables_.ground_people(lnp.head)
+                                 : std::vector<Candidate>{};
+      if (lnp.kind == NounPhrase::Kind::Pron) {
+        reject(out_, Verdict::UnresolvedPronoun, "'" + lnp.pron + "' refers to nobody named in the question");
+        return false;
+      }
+      if (!as_person.empty()) {
+        const auto direct = tables_.ground_locations(lnp.head);
+        if (direct.empty() || direct.front().similarity < as_person.front().similarity) {
+          persons_ = as_person;
+          LocationGroup offices;
+          if (!offices_of(top_persons(), offices)) {
+            reject(out_, Verdict::NoOffice,
+                   "the knowledge base has no office for " + tables_.people[persons_.front().index].name);
+            return false;
+          }
+          if (!rel_.state || rel_.name == "state") {
+            targets_.clear();
+            targets_.push_back({"person", as_person.front().similarity});
+          }
+          groups.push_back(offices);
+        }
+      }
+      if (groups.empty()) {
+        NounPhrase trimmed = lnp;
+        if (rel_.state) {  // "is the lab door open" → location "lab"
+          std::vector<std::string> head;
+          for (const auto& w : trimmed.head)
+            if (!tables_.state_words.contains(w) || tables_.location_vocabulary.contains(w)) head.push_back(w);
+          if (!head.empty()) trimmed.head = head;
+        }
+        groups.push_back(ground_location(trimmed));
+      }
+      for (const NounPhrase* alt : rel_.location_alternatives) groups.push_back(ground_location(*alt));
+    }
+    // Several PPs: alternatives of a coordinated PP are separate locations; otherwise the
+    // best-grounded PP wins (the others are modifiers such as "on the second floor").
+    std::vector<LocationGroup> best_pp;
+    double best_pp_similarity = -1.0;
+    for (const Chunk* pp : rel_.loc_pps) {
+      std::vector<LocationGroup> readings;
+      readings.push_back(ground_location(pp->np));
+      for (const auto& alt : pp->alternatives) readings.push_back(ground_location(alt));
+      // A coordinated phrase may itself be one name ("copy and print room"): prefer it when better.
+      double similarity = 0.0;
+      for (const auto& x : readings)
+        if (!x.empty()) similarity = std::max(similarity, x.front().similarity);
+      if (similarity > best_pp_similarity) {
+        best_pp_similarity = similarity;
+        best_pp = std::move(readings);
+      }
+    }
+    for (auto& g : best_pp) groups.push_back(std::move(g));
+    return true;
+  }
+
+  /// Only a person is named: look in their office. False when rejected.
+  bool default_office(std::vector<LocationGroup>& groups) {
+    if (persons_.empty() || targets_.empty() || targets_.front().symbol != "person") {
+      reject(out_, Verdict::NotInformation, "names no location and no person to look for");
+      return false;
+    }
+    LocationGroup offices;
+    if (!offices_of(top_persons(), offices)) {
+      reject(out_, Verdict::NoOffice,
+             "the knowledge base has no office for " + tables_.people[persons_.front().index].name +
+                 "; searching the whole building is out of scope");
+      return false;
+    }
+    groups.push_back(offices);
+    targets_ = {{"person", persons_.front().similarity}};
+    return true;
+  }
+
+  /// No location phrase grounded: the most specific reason.
+  void reject_no_location(bool no_phrase) {
+    if (no_office_) {
+      reject(out_, Verdict::NoOffice, "the knowledge base has no office for " + no_office_person_);
+    } else if (building_) {
+      reject(out_, Verdict::WholeBuilding, "searching the whole building is out of scope for a single viewpoint");
+    } else if (unresolved_) {
+      reject(out_, Verdict::UnresolvedPronoun, "'" + unresolved_word_ + "' refers to nobody named in the question");
+    } else if (no_phrase) {
+      reject(out_, Verdict::UnknownLocation, "the question names no location");
+    } else {
+      reject(out_, Verdict::UnknownLocation, "no location in the knowledge base matches the question");
+    }
+  }
+
+  /// The combined score d(L, A(l)) + d(G, B(t)) over the candidates of one group, best first.
+  std::vector<ScoredDescriptor> descriptors_of(const LocationGroup& locations) const {
+    std::vector<ScoredDescriptor> ds;
+    for (const auto& l : locations)
+      for (const auto& t : targets_) {
+        ScoredDescriptor d;
+        d.location = tables_.locations[l.index].symbol;
+        d.target = t.symbol;
+        d.similarity = l.similarity + t.similarity;
+        ds.push_back(std::move(d));
+      }
+    std::sort(ds.begin(), ds.end(), [](const ScoredDescriptor& a, const ScoredDescriptor& b) {
+      if (a.similarity != b.similarity) return a.similarity > b.similarity;
+      if (a.location != b.location) return a.location < b.location;
+      return a.target < b.target;
+    });
+    return ds;
+  }
+
+  /// Valid with the descriptors of the one location, or several locations.
+  void decide(const std::vector<LocationGroup>& grounded, std::size_t max_descriptors) {
+    std::vector<ScoredDescriptor> all;
+    std::set<std::string> distinct;  // distinct best locations of the groups
+    for (const auto& g : grounded) distinct.insert(tables_.locations[g.front().index].symbol);
+    if (grounded.size() > 1 && distinct.size() > 1) {
+      for (const auto& g : grounded) {
+        auto ds = descriptors_of(g);
+        if (!ds.empty() && std::none_of(all.begin(), all.end(),
+                                        [&](const ScoredDescriptor& x) { return x.location == ds.front().location; }))
+          all.push_back(ds.front());
+      }
+      normalise(all);
+      out_.descriptors = std::move(all);
+      std::string names;
+      for (const auto& d : out_.descriptors) names += (names.empty() ? "" : ", ") + d.location;
+      reject(out_, Verdict::SeveralLocations,
+             "the question names several locations (" + names + "); ask about each separately");
+      return;
+    }
+    all = descriptors_of(grounded.front());
+    if (all.size() > max_descriptors) all.resize(max_descriptors);
+    normalise(all);
+    out_.descriptors = std::move(all);
+    out_.valid = true;
+    out_.verdict = Verdict::Valid;
+    out_.reason.clear();
+  }
+
+  /// P(z | q): the similarities normalised to sum to 1.
+  static void normalise(std::vector<ScoredDescriptor>& descriptors) {
+    double sum = 0.0;
+    for (const auto& d : descriptors) sum += d.similarity;
+    for (auto& d : descriptors) d.score = sum > 0 ? d.similarity / sum : 0.0;
+  }
+
+  const Relation& rel_;
+  const ParserTables& tables_;
+  ParseResult& out_;
+  std::vector<TargetCandidate> targets_;  // G's readings, best first
+  std::vector<Candidate> persons_;        // people mentioned: antecedents of his / her / their
+  bool person_target_ = false;            // G is a person named in the question
+  bool person_place_ = false;             // a person was named where a place was expected
+  // Why a location phrase grounded to nothing.
+  bool unresolved_ = false;
+  std::string unresolved_word_;
+  bool building_ = false;
+  bool no_office_ = false;
+  std::string no_office_person_;
+};
+
+}  // namespace
+
+void reject(ParseResult& out, Verdict verdict, std::string reason) {
+  out.valid = false;
+  out.verdict = verdict;
+  out.reason = std::move(reason);
+}
+
+void resolve(const Relation& relation, const ParserTables& tables, std::size_t max_descriptors, ParseResult& out) {
+  out.relation = relation.name;
+  out.tense = relation.past ? Tense::Past : out.tense;
+  Resolution(relation, tables, out).run(max_descriptors);
+}
+
+}  // namespace qaview::language::detail
