@@ -80,7 +80,7 @@ TEST_CASE("noun phrases: possessive pronoun, X's, the office of X, at X's, prono
   CHECK(c.chunks[2].np.head == std::vector<std::string>{"something", "to", "eat"});
 }
 
-TEST_CASE("locative PPs keep coordinated objects; a bare preposition is a particle") {
+TEST_CASE("locative PPs keep coordinated objects, a bare preposition is a particle") {
   auto c = chunk_question("Is Ada in the lab or in her office?");
   REQUIRE(c.chunks[2].type == ChunkType::LocPP);
   REQUIRE(c.chunks[2].alternatives.size() == 1);
