@@ -101,28 +101,12 @@ LinkGrammarFigures run_link_grammar(const std::vector<std::string>& qs, int repe
 }
 #endif
 
-}  // namespace
+/// Timing of one parser over the questions (after a warm-up pass).
+struct Timing {
+  double ms_per_question = 0, best_pass = 0, wall_ms_per_question = 0, p50 = 0, p95 = 0, max = 0;
+};
 
-int main(int argc, char** argv) {
-  int repeats = 20;
-  std::string out = "bench_parse.json";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::string(argv[i]) == "--repeats")
-      repeats = std::max(1, std::atoi(argv[i + 1]));
-    else if (std::string(argv[i]) == "--json")
-      out = argv[i + 1];
-  }
-  const std::string data = QAVIEW_EXAMPLE_DATA_DIR;
-  const auto corpus = language::read_question_corpus(QAVIEW_CORPUS);
-  std::vector<std::string> qs;
-  for (const auto& e : corpus) qs.push_back(e.question);
-
-  auto t0 = Clock::now();
-  const auto kb = world::KnowledgeBase::from_contents(
-      world::read_knowledge_base_csv(data + "/people.csv", data + "/locations.csv", data + "/targets.csv"));
-  const language::QuestionParser parser(kb);
-  const double construct_ms = ms_since(t0);
-
+Timing time_parser(const language::QuestionParser& parser, const std::vector<std::string>& qs, int repeats) {
   // Warm-up, then timed passes over the corpus: per pass the mean time per question; the
   // median pass is the headline (robust to other jobs on a shared machine), the best is shown too.
   for (const auto& q : qs) (void)parser.parse(q);
@@ -139,38 +123,117 @@ int main(int argc, char** argv) {
     passes.push_back((thread_cpu_ms() - c0) / static_cast<double>(qs.size()));
     wall_passes.push_back(ms_since(p0) / static_cast<double>(qs.size()));
   }
-  const double wall_ms_per_q = percentile(wall_passes, 0.5);
-  const double ms_per_q = percentile(passes, 0.5);
-  const double best_pass = percentile(passes, 0.0);
-  const auto ev = language::evaluate_corpus(parser, corpus);
+  return {percentile(passes, 0.5), percentile(passes, 0.0), percentile(wall_passes, 0.5),
+          percentile(per_q, 0.5),  percentile(per_q, 0.95), percentile(per_q, 1.0)};
+}
+
+world::KnowledgeBase read_kb(const std::string& dir) {
+  return world::KnowledgeBase::from_contents(
+      world::read_knowledge_base_csv(dir + "/people.csv", dir + "/locations.csv", dir + "/targets.csv"));
+}
+
+nlohmann::ordered_json quality(const language::CorpusEvaluation& ev) {
+  return {{"accuracy", ev.accuracy()},
+          {"precision", ev.precision()},
+          {"recall", ev.recall()},
+          {"descriptor_accuracy", ev.descriptor_accuracy()},
+          {"tense_accuracy", ev.tense_accuracy()}};
+}
+
+void print_quality(const char* what, const language::CorpusEvaluation& ev) {
+  std::printf("    %-34s accuracy %5.1f %%, precision %5.1f %%, recall %5.1f %%, descriptor accuracy %5.1f %%\n", what,
+              100 * ev.accuracy(), 100 * ev.precision(), 100 * ev.recall(), 100 * ev.descriptor_accuracy());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 20;
+  std::string out = "bench_parse.json";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (std::string(argv[i]) == "--repeats")
+      repeats = std::max(1, std::atoi(argv[i + 1]));
+    else if (std::string(argv[i]) == "--json")
+      out = argv[i + 1];
+  }
+  const std::string data = QAVIEW_EXAMPLE_DATA_DIR;
+  const auto corpus = language::read_question_corpus(QAVIEW_CORPUS);
+  std::vector<std::string> qs;
+  for (const auto& e : corpus) qs.push_back(e.question);
+
+  // Construction (D read from CSV, the parser's tables), then the WordNet data read and the
+  // targets' senses computed: separately, as the parser does it lazily on the first question
+  // that needs it.
+  auto t0 = Clock::now();
+  const auto kb = read_kb(data);
+  const language::QuestionParser parser(kb);
+  const double construct_ms = ms_since(t0);
+  t0 = Clock::now();
+  const bool wordnet = parser.wordnet_available();
+  const double wordnet_ms = ms_since(t0);
+  language::ParserOptions without_wordnet;
+  without_wordnet.use_wordnet = false;
+  const language::QuestionParser plain(kb, without_wordnet);
+
+  const Timing with = time_parser(parser, qs, repeats);
+  const Timing off = time_parser(plain, qs, repeats);
 
   std::printf("qaview-parse benchmark: %zu questions (development corpus), %d repeats, one thread\n", qs.size(),
               repeats);
-  std::printf("  construction (KB from CSV + parser): %.2f ms\n", construct_ms);
+  std::printf("  construction (KB from CSV + parser): %.2f ms; WordNet data and targets' senses: %.2f ms (%s)\n",
+              construct_ms, wordnet_ms, wordnet ? "loaded" : parser.wordnet_status().c_str());
   std::printf(
       "  QuestionParser: %.4f ms/question, %.0f questions/s (thread CPU time, median pass; best pass %.4f ms;"
       " wall clock %.4f ms)\n",
-      ms_per_q, 1000.0 / ms_per_q, best_pass, wall_ms_per_q);
-  std::printf("    per question (best of the passes): p50 %.4f ms, p95 %.4f ms, max %.4f ms\n", percentile(per_q, 0.5),
-              percentile(per_q, 0.95), percentile(per_q, 1.0));
-  std::printf("  quality: accuracy %.1f %%, precision %.1f %%, recall %.1f %%, descriptor accuracy %.1f %%\n",
-              100 * ev.accuracy(), 100 * ev.precision(), 100 * ev.recall(), 100 * ev.descriptor_accuracy());
+      with.ms_per_question, 1000.0 / with.ms_per_question, with.best_pass, with.wall_ms_per_question);
+  std::printf("    per question (best of the passes): p50 %.4f ms, p95 %.4f ms, max %.4f ms\n", with.p50, with.p95,
+              with.max);
+  std::printf("  without the WordNet step: %.4f ms/question (best pass %.4f ms); ratio with / without %.2f\n",
+              off.ms_per_question, off.best_pass, with.ms_per_question / off.ms_per_question);
+
+  // Quality with and without WordNet, on the development corpus and the two held-out ones.
+  std::printf("  quality (with WordNet / without):\n");
+  nlohmann::ordered_json corpora = nlohmann::ordered_json::object();
+  language::CorpusEvaluation dev_with;
+  const std::pair<const char*, std::pair<std::string, std::string>> sets[] = {
+      {"development", {data, QAVIEW_CORPUS}},
+      {"heldout", {QAVIEW_HELDOUT_DIR, std::string(QAVIEW_HELDOUT_DIR) + "/questions.json"}},
+      {"heldout-clinic", {QAVIEW_CLINIC_DIR, std::string(QAVIEW_CLINIC_DIR) + "/questions.json"}}};
+  for (const auto& [name, files] : sets) {
+    const auto set_kb = read_kb(files.first);
+    const auto set_corpus = language::read_question_corpus(files.second);
+    const language::QuestionParser a(set_kb), b(set_kb, without_wordnet);
+    const auto ev_with = language::evaluate_corpus(a, set_corpus);
+    const auto ev_off = language::evaluate_corpus(b, set_corpus);
+    std::printf("   %s (%zu questions)\n", name, set_corpus.size());
+    print_quality("with WordNet:", ev_with);
+    print_quality("without WordNet:", ev_off);
+    corpora[name] = {
+        {"questions", set_corpus.size()}, {"with_wordnet", quality(ev_with)}, {"without_wordnet", quality(ev_off)}};
+    if (std::string(name) == "development") dev_with = ev_with;
+  }
   nlohmann::ordered_json j;
   j["benchmark"] = "bench_parse";
   j["questions"] = qs.size();
   j["repeats"] = repeats;
   j["construct_ms"] = construct_ms;
-  j["qaview"] = {{"ms_per_question", ms_per_q},
-                 {"questions_per_second", 1000.0 / ms_per_q},
-                 {"best_pass_ms_per_question", best_pass},
-                 {"wall_ms_per_question", wall_ms_per_q},
-                 {"p50_ms", percentile(per_q, 0.5)},
-                 {"p95_ms", percentile(per_q, 0.95)},
-                 {"max_ms", percentile(per_q, 1.0)},
-                 {"accuracy", ev.accuracy()},
-                 {"precision", ev.precision()},
-                 {"recall", ev.recall()},
-                 {"descriptor_accuracy", ev.descriptor_accuracy()}};
+  j["wordnet_load_ms"] = wordnet_ms;
+  j["wordnet"] = wordnet;
+  j["qaview"] = {{"ms_per_question", with.ms_per_question},
+                 {"questions_per_second", 1000.0 / with.ms_per_question},
+                 {"best_pass_ms_per_question", with.best_pass},
+                 {"wall_ms_per_question", with.wall_ms_per_question},
+                 {"p50_ms", with.p50},
+                 {"p95_ms", with.p95},
+                 {"max_ms", with.max},
+                 {"accuracy", dev_with.accuracy()},
+                 {"precision", dev_with.precision()},
+                 {"recall", dev_with.recall()},
+                 {"descriptor_accuracy", dev_with.descriptor_accuracy()}};
+  j["qaview_without_wordnet"] = {
+      {"ms_per_question", off.ms_per_question}, {"best_pass_ms_per_question", off.best_pass}, {"p95_ms", off.p95}};
+  j["corpora"] = corpora;
+  const double ms_per_q = with.ms_per_question;
 #ifdef QAVIEW_HAVE_LINK_GRAMMAR
   const int lg_repeats = std::max(1, repeats / 10);
   const auto lg = run_link_grammar(qs, lg_repeats);

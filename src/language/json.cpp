@@ -15,8 +15,18 @@ std::string to_json(const ParseResult& r) {
   j["relation"] = r.relation;
   nlohmann::ordered_json ds = nlohmann::ordered_json::array();
   for (const auto& d : r.descriptors)
-    ds.push_back({{"location", d.location}, {"target", d.target}, {"score", d.score}});
+    ds.push_back(
+        {{"location", d.location},
+         {"target", d.target},
+         {"score", d.score},
+         {"matched_via",
+          {{"location", std::string(to_string(d.location_via))}, {"target", std::string(to_string(d.target_via))}}}});
   j["descriptors"] = ds;
+  j["modifiers"] = r.modifiers;
+  nlohmann::ordered_json qs = nlohmann::ordered_json::array();
+  for (const auto& q : r.qualifiers) qs.push_back({{"text", q.text}, {"verified", q.verified}});
+  j["qualifiers"] = qs;
+  j["part"] = r.part;
   nlohmann::ordered_json ts = nlohmann::ordered_json::array();
   for (const auto& t : r.tokens) ts.push_back({{"text", t.text}, {"tag", t.tag}});
   j["tokens"] = ts;

@@ -12,6 +12,7 @@
 #include "language/detail/parser_tables.hpp"
 #include "language/detail/relation_templates.hpp"
 #include "language/detail/resolver.hpp"
+#include "language/detail/wordnet_targets.hpp"
 #include "qaview/core/error.hpp"
 
 namespace qaview::language {
@@ -23,9 +24,12 @@ using detail::reject;
 struct QuestionParser::Impl {
   ParserOptions options;
   detail::ParserTables tables;  // built once from D, read-only afterwards
+  detail::LazyWordNet wordnet;  // read on first use, read-only afterwards
 
   Impl(const world::KnowledgeBase& knowledge, ParserOptions opts)
-      : options(std::move(opts)), tables(knowledge, options) {}
+      : options(std::move(opts)),
+        tables(knowledge, options),
+        wordnet(tables, options.use_wordnet, options.wordnet_dir, options.wordnet_max_depth) {}
 };
 
 QuestionParser::QuestionParser(const world::KnowledgeBase& knowledge, ParserOptions options) {
@@ -40,12 +44,23 @@ const ParserOptions& QuestionParser::options() const noexcept {
   return impl_->options;
 }
 
+bool QuestionParser::wordnet_available() const noexcept {
+  return impl_->wordnet.get() != nullptr;
+}
+
+std::string QuestionParser::wordnet_status() const {
+  return impl_->wordnet.status();
+}
+
 std::string ParserOptions::validate() const {
   if (!(min_location_similarity > 0.0 && min_location_similarity <= 1.0))
     return "min_location_similarity: must be in (0, 1]";
   if (!(min_target_similarity > 0.0 && min_target_similarity <= 1.0)) return "min_target_similarity: must be in (0, 1]";
   if (max_input_bytes == 0) return "max_input_bytes: must be > 0";
   if (max_descriptors == 0) return "max_descriptors: must be > 0";
+  if (use_wordnet && wordnet_dir.empty()) return "wordnet_dir: must name a folder when use_wordnet is true";
+  if (wordnet_max_depth < 0 || wordnet_max_depth > 20) return "wordnet_max_depth: must be in [0, 20]";
+  if (!(wordnet_similarity > 0.0 && wordnet_similarity < 1.0)) return "wordnet_similarity: must be in (0, 1)";
   return {};
 }
 
@@ -82,9 +97,9 @@ Sentences split_sentences(const std::vector<Chunk>& chunks) {
 
 /// How specific a failure is: the most specific one of the sentences is reported.
 int failure_rank(Verdict verdict) {
-  return verdict == Verdict::SeveralLocations || verdict == Verdict::WholeBuilding ? 3
-         : verdict == Verdict::NotInformation                                      ? 1
-                                                                                   : 2;
+  return verdict == Verdict::SeveralLocations || verdict == Verdict::WholeBuilding || verdict == Verdict::Ambiguous ? 3
+         : verdict == Verdict::NotInformation                                                                       ? 1
+                                                                                                                    : 2;
 }
 
 }  // namespace
@@ -136,6 +151,15 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
       // "… or not?": a dangling conjunction at the end carries nothing.
       while (!sentence.empty() && sentence.back()->type == ChunkType::Conj) sentence.pop_back();
       if (sentence.empty()) continue;
+      if (const std::string why = detail::not_a_check(sentence, out.tokens); !why.empty()) {
+        ParseResult attempt = out;  // advice, an opinion, a hypothetical
+        reject(attempt, Verdict::NotInformation, why);
+        if (best_rank < 1) {
+          best_rank = 1;
+          best_failure = std::move(attempt);
+        }
+        continue;
+      }
       auto rel = detail::match_relation(sentence, anywhere);
       std::vector<const Chunk*> tail;
       for (std::size_t k = 0; !rel && k < sentences.restarts[s].size(); ++k) {
@@ -155,7 +179,9 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
       }
       if (past_adverb) rel->past = true;
       attempt.tense = Tense::Present;
-      detail::resolve(*rel, tables, im.options.max_descriptors, attempt);
+      const detail::ResolveContext context{tables, &im.wordnet, im.options.wordnet_similarity,
+                                           im.options.max_descriptors};
+      detail::resolve(*rel, context, attempt);
       // Tree of this sentence: chunks before the clause as a frame, then the clause.
       const Chunk* clause_first = rel->clause_begin < clause_chunks.size() ? clause_chunks[rel->clause_begin] : nullptr;
       attempt.tree = detail::sentence_tree(sentences.all[s], clause_first, rel->clause_label, out.tokens);
@@ -212,6 +238,26 @@ std::string_view to_string(Verdict v) noexcept {
       return "several-locations";
     case Verdict::NoKnowledge:
       return "no-knowledge";
+    case Verdict::Ambiguous:
+      return "ambiguous";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(MatchedVia via) noexcept {
+  switch (via) {
+    case MatchedVia::Name:
+      return "name";
+    case MatchedVia::Alias:
+      return "alias";
+    case MatchedVia::Fuzzy:
+      return "fuzzy";
+    case MatchedVia::WordNet:
+      return "wordnet";
+    case MatchedVia::Reference:
+      return "reference";
+    case MatchedVia::Implied:
+      return "implied";
   }
   return "unknown";
 }

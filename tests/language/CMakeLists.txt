@@ -3,10 +3,23 @@ qaview_add_test(test_language_chunker test_chunker.cpp)
 qaview_add_test(test_language_corpus test_corpus.cpp)
 qaview_add_test(test_language_parse_tree test_parse_tree.cpp)
 qaview_add_test(test_language_parser_tables test_parser_tables.cpp)
+qaview_add_test(test_language_phenomena test_phenomena.cpp)
 qaview_add_test(test_language_question_parser test_question_parser.cpp)
 qaview_add_test(test_language_relation_templates test_relation_templates.cpp)
 qaview_add_test(test_language_resolver test_resolver.cpp)
 qaview_add_test(test_language_text test_text.cpp)
+
+# Tests that need the WordNet 3.0 data (Debian wordnet-base): every case reports skipped, with
+# the reason, when /usr/share/wordnet is absent (their main exits with 77).
+function(qaview_add_wordnet_test name)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/catch_main_wordnet.cpp)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  qaview_set_warnings(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endfunction()
+qaview_add_wordnet_test(test_language_wordnet test_wordnet.cpp)
 
 # Extra tests of the language module: the qaview-parse tool.
 if(TARGET qaview-parse AND TARGET qaview-kb)

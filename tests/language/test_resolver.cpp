@@ -22,7 +22,8 @@ ParseResult resolve(const std::string& question, std::size_t max_descriptors = 8
   ParseResult out;
   INFO(question);
   REQUIRE(relation);
-  language::detail::resolve(*relation, tables, max_descriptors, out);
+  const language::detail::ResolveContext context{tables, nullptr, 0.8, max_descriptors};
+  language::detail::resolve(*relation, context, out);
   return out;
 }
 

@@ -33,8 +33,10 @@ Tags tag_tokens(std::vector<Token>& tokens, const ParserTables& tables) {
       continue;
     }
     auto it = tables.lexicon.find(t.key);
+    // (Words of quality, place and parts are English words, not typos: "cold" is not "could".)
     if (it == tables.lexicon.end() && !tables.kb_vocabulary.contains(t.key) && alphabetic_ascii(t.key) &&
-        t.key.size() >= 2) {
+        t.key.size() >= 2 && !in_table(kQualityWords, t.key) && !in_table(kPlaceWords, t.key) &&
+        !in_table(kStructureWords, t.key)) {
       // A misspelt closed-class word: an adjacent swap ("teh") or one missing letter ("ther").
       std::string fix;
       for (std::string_view cand : kCorrectable) {
@@ -160,6 +162,13 @@ std::vector<Chunk> chunk_tokens(const std::vector<Token>& tokens, const Tags& ta
           ++j;
           continue;
         }
+        // "the lab's door closed": a part of the place, then its state (a state name of D).
+        if (is_word(j + 1) && in_table(kStructureWords, tokens[j + 1].key) &&
+            match_state_phrase(tokens, j + 1, tables) > 0) {
+          np.part = {tokens[j + 1].key};
+          ++j;
+          break;
+        }
         if (in_pp &&
             !(is_word(j + 1) && (classes[j + 1] == WordClass::LocPrep || classes[j + 1] == WordClass::Particle))) {
           np.possessor.insert(np.possessor.end(), np.head.begin(), np.head.end());
@@ -179,6 +188,14 @@ std::vector<Chunk> chunk_tokens(const std::vector<Token>& tokens, const Tags& ta
       ++content;
       ++j;
     }
+    // "the lab door", "Mike's door", "the conference room's window": the last word is a part of
+    // the place the others name.
+    if (np.part.empty() && !np.head.empty() && in_table(kStructureWords, np.head.back()) &&
+        (np.head.size() > 1 || !np.possessor.empty())) {
+      np.part = {np.head.back()};
+      np.head.pop_back();
+      if (np.head.empty()) std::swap(np.head, np.possessor);
+    }
     // "something to eat": an infinitival modifier of an indefinite pronoun.
     if (content == 1 && np.kind != NounPhrase::Kind::Content && is_word(j) && tokens[j].key == "to" && is_word(j + 1) &&
         (classes[j + 1] == WordClass::Verb || classes[j + 1] == WordClass::Unknown)) {
@@ -190,6 +207,23 @@ std::vector<Chunk> chunk_tokens(const std::vector<Token>& tokens, const Tags& ta
     if (content == 0 && !np.possessive_only) {
       // "his" alone etc.: not an NP.
       return start;
+    }
+    // "the door to the lab", "the window of the mail room": a part of the place that follows.
+    const bool only_parts = !np.head.empty() && std::all_of(np.head.begin(), np.head.end(), [](const std::string& w) {
+      return in_table(kStructureWords, w);
+    });
+    if (only_parts && np.part.empty() && np.possessor.empty() && is_word(j) &&
+        (tokens[j].key == "to" || tokens[j].key == "of" || tokens[j].key == "into" || tokens[j].key == "for") &&
+        np_start(j + 1)) {
+      NounPhrase place;
+      const std::size_t e = self(j + 1, in_pp, place, self);
+      if (e > j + 1 && place.kind == NounPhrase::Kind::Content && place.part.empty()) {
+        place.part = std::move(np.head);
+        place.determiner = place.determiner || np.determiner;
+        if (place.poss_pronoun.empty()) place.poss_pronoun = np.poss_pronoun;
+        np = std::move(place);
+        return e;
+      }
     }
     // "the office of mike" → possessor mike.
     if (is_word(j) && tokens[j].key == "of" && np_start(j + 1)) {
@@ -314,7 +348,9 @@ std::vector<Chunk> chunk_tokens(const std::vector<Token>& tokens, const Tags& ta
         break;
       case WordClass::There: {
         const bool next_be = is_word(i + 1) && (classes[i + 1] == WordClass::Be || tokens[i + 1].key == "'s");
-        const bool prev_aux = i > 0 && (classes[i - 1] == WordClass::Be || classes[i - 1] == WordClass::Being);
+        // "is there", "has there been", "was there being …"
+        const bool prev_aux = i > 0 && (classes[i - 1] == WordClass::Be || classes[i - 1] == WordClass::Being ||
+                                        classes[i - 1] == WordClass::Have);
         c.type = (next_be || (prev_aux && (np_start(i + 1) || (is_word(i + 1) && classes[i + 1] == WordClass::Being))))
                      ? ChunkType::There
                      : ChunkType::Particle;

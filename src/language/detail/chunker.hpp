@@ -43,6 +43,7 @@ struct NounPhrase {
   std::vector<std::string> head;       // content keys
   std::vector<std::string> possessor;  // "mike" in "mike's office" / "the office of mike"
   std::string poss_pronoun;            // his / her / their / my / your / our / its
+  std::vector<std::string> part;       // a part of the place: "door" in "the door to the lab", "the lab's door"
   enum class Kind { Content, PersonPron, ThingPron, Pron } kind = Kind::Content;
   std::string pron;              // Pron: the pronoun
   bool possessive_only = false;  // "at mike's"

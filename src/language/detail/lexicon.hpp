@@ -173,6 +173,45 @@ inline constexpr std::string_view kCorrectable[] = {
     "does",     "have",   "has",    "been",  "being",  "can",       "you",    "see",     "look",
     "tell",     "know",   "office", "and",   "into",   "currently", "right",  "now",     "if"};
 
+/// Parts and features of a place whose state a question may ask ("the door to the lab", "the
+/// lab's window", "the lights in the kitchen").
+inline constexpr std::string_view kStructureWords[] = {"door",     "doors",    "window",   "windows", "light",
+                                                       "lights",   "lamp",     "lamps",    "blinds",  "blind",
+                                                       "curtains", "shutters", "entrance", "doorway", "gate"};
+
+/// Adjectives of quality or opinion. Said of a person or a place ("Is Mike nice?", "Is the
+/// coffee in the kitchen good?") they ask what a camera cannot check.
+inline constexpr std::string_view kQualityWords[] = {
+    "nice",        "kind",      "friendly",    "unfriendly", "mean",   "rude",        "polite", "good",   "bad",
+    "great",       "awesome",   "terrible",    "smart",      "clever", "intelligent", "stupid", "funny",  "boring",
+    "interesting", "happy",     "sad",         "angry",      "grumpy", "tall",        "short",  "pretty", "beautiful",
+    "ugly",        "handsome",  "cute",        "helpful",    "lazy",   "strict",      "fair",   "honest", "cool",
+    "competent",   "reliable",  "married",     "single",     "rich",   "young",       "old",    "clean",  "dirty",
+    "tidy",        "messy",     "comfortable", "cozy",       "cosy",   "pleasant",    "quiet",  "noisy",  "loud",
+    "safe",        "dangerous", "tasty",       "delicious",  "fresh",  "expensive",   "cheap",  "big",    "small",
+    "large",       "huge",      "tiny",        "new",        "modern", "warm",        "cold",   "hot",    "nicer",
+    "better",      "worse",     "best",        "worst"};
+
+/// Words of place said of a person or thing ("Is Mike downstairs?"): never a quality.
+inline constexpr std::string_view kPlaceWords[] = {"downstairs", "upstairs", "nearby", "away",      "home",
+                                                   "outside",    "inside",   "abroad", "elsewhere", "offsite",
+                                                   "onsite",     "overseas", "here",   "there"};
+
+/// Ordinal words and their numbers, to match a qualifier with a name ("the second kitchen" and
+/// "kitchen 2").
+inline constexpr std::pair<std::string_view, std::string_view> kOrdinals[] = {
+    {"first", "1"}, {"second", "2"}, {"third", "3"}, {"fourth", "4"}, {"fifth", "5"}, {"sixth", "6"},
+    {"1st", "1"},   {"2nd", "2"},    {"3rd", "3"},   {"4th", "4"},    {"5th", "5"},   {"6th", "6"},
+    {"one", "1"},   {"two", "2"},    {"three", "3"}, {"four", "4"}};
+
+/// Words that open a hypothetical ("what if", "suppose …"), at the start of a sentence.
+inline constexpr std::string_view kHypotheticalStarts[] = {"suppose",  "supposing", "imagine", "hypothetically",
+                                                           "assuming", "assume",    "pretend"};
+
+/// Words asking for advice or a recommendation ("what do you recommend", "any suggestion").
+inline constexpr std::string_view kAdviceWords[] = {"recommend", "recommendation", "suggest", "suggestion",
+                                                    "advise",    "advice",         "ought"};
+
 /// Whether `word` is in one of the word tables above.
 template <std::size_t N>
 bool in_table(const std::string_view (&table)[N], std::string_view word) {

@@ -14,10 +14,15 @@ void add_location_names(const world::KnowledgeBaseContents& contents, ParserTabl
     entry.symbol = l.symbol;
     for (const auto& n : l.names) {
       Name name = make_name(n);
-      if (!name.tokens.empty()) entry.names.push_back(std::move(name));
+      if (name.tokens.empty()) continue;
+      entry.primary.push_back(entry.names.empty());
+      entry.names.push_back(std::move(name));
     }
     Name sym = make_name(l.symbol);  // the symbol itself is a name too ("cse101")
-    if (!sym.tokens.empty()) entry.names.push_back(std::move(sym));
+    if (!sym.tokens.empty()) {
+      entry.names.push_back(std::move(sym));
+      entry.primary.push_back(true);
+    }
     location_index[l.symbol] = t.locations.size();
     t.locations.push_back(std::move(entry));
   }
@@ -35,10 +40,14 @@ void add_target_names(const world::KnowledgeBaseContents& contents, ParserTables
         t.state_phrases.push_back(name.tokens);
         for (const auto& w : name.tokens) t.state_words.insert(w);
       }
+      entry.primary.push_back(entry.names.empty());
       entry.names.push_back(std::move(name));
     }
     Name sym = make_name(target.symbol);
-    if (!sym.tokens.empty()) entry.names.push_back(std::move(sym));
+    if (!sym.tokens.empty()) {
+      entry.names.push_back(std::move(sym));
+      entry.primary.push_back(true);
+    }
     t.targets.push_back(std::move(entry));
   }
   // English synonyms of the state names of D ("being used" for "in use"), unless already a name.
@@ -55,6 +64,7 @@ void add_target_names(const world::KnowledgeBaseContents& contents, ParserTables
           std::any_of(target.names.begin(), target.names.end(), [&](const Name& n) { return n.joined == synonym; });
       if (!has) continue;
       target.names.push_back(extra);
+      target.primary.push_back(false);
       t.state_phrases.push_back(extra.tokens);
       for (const auto& w : extra.tokens) t.state_words.insert(w);
       target_names.insert(extra.joined);
@@ -72,7 +82,9 @@ void add_people(const world::KnowledgeBaseContents& contents, ParserTables& t,
     entry.office = p.office;
     std::set<std::string> seen;
     auto add = [&](const Name& n) {
-      if (!n.tokens.empty() && seen.insert(n.joined).second) entry.names.push_back(n);
+      if (n.tokens.empty() || !seen.insert(n.joined).second) return;
+      entry.primary.push_back(entry.names.empty());  // the full name comes first
+      entry.names.push_back(n);
     };
     add(entry.full);
     for (const auto& a : p.aliases) add(make_name(a));
@@ -101,6 +113,7 @@ void add_people(const world::KnowledgeBaseContents& contents, ParserTables& t,
           office.tokens.push_back("office");
           prepare(office);
           t.locations[it->second].names.push_back(std::move(office));
+          t.locations[it->second].primary.push_back(false);
         }
       }
     }
@@ -139,8 +152,16 @@ std::vector<Candidate> ground(const std::vector<std::string>& tokens, const Toke
   for (std::size_t i = 0; i < entries.size(); ++i) {
     if (!keep(entries[i])) continue;
     double best = 0.0;
-    for (const Name& n : entries[i].names) best = std::max(best, phrase_similarity(phrase, n, beta, cache));
-    if (best >= min_similarity) out.push_back({i, best});
+    bool primary = false;
+    for (std::size_t k = 0; k < entries[i].names.size(); ++k) {
+      const double s = phrase_similarity(phrase, entries[i].names[k], beta, cache);
+      if (s > best || (s == best && entries[i].primary[k] && !primary)) {
+        best = s;
+        primary = entries[i].primary[k];
+      }
+    }
+    if (best >= min_similarity)
+      out.push_back({i, best, best < 1.0 ? MatchedVia::Fuzzy : primary ? MatchedVia::Name : MatchedVia::Alias});
   }
   std::sort(out.begin(), out.end(), [&](const Candidate& a, const Candidate& b) {
     return a.similarity != b.similarity ? a.similarity > b.similarity : key(entries[a.index]) < key(entries[b.index]);
@@ -177,8 +198,13 @@ ParserTables::ParserTables(const world::KnowledgeBase& knowledge, const ParserOp
 }
 
 std::vector<Candidate> ParserTables::ground_locations(const std::vector<std::string>& tokens) const {
+  return ground_locations(tokens, min_location_similarity);
+}
+
+std::vector<Candidate> ParserTables::ground_locations(const std::vector<std::string>& tokens,
+                                                      double min_similarity) const {
   return ground(
-      tokens, location_weights, vocabulary, locations, kLocationBeta, min_location_similarity,
+      tokens, location_weights, vocabulary, locations, kLocationBeta, min_similarity,
       [](const LocationEntry&) { return true; }, [](const LocationEntry& l) -> const std::string& { return l.symbol; });
 }
 

@@ -20,9 +20,11 @@
 namespace qaview::language::detail {
 
 /// A location of D with its names (the symbol and "<person> office" for each occupant included).
+/// `primary[i]`: names[i] is the symbol or the first listed name (else an alias).
 struct LocationEntry {
   std::string symbol;
   std::vector<Name> names;
+  std::vector<bool> primary;
 };
 
 /// A target symbol of D with its names (state names extended with English synonyms).
@@ -30,6 +32,7 @@ struct TargetEntry {
   std::string symbol;
   world::TargetKind kind = world::TargetKind::Object;
   std::vector<Name> names;
+  std::vector<bool> primary;  // the symbol or the first listed name
 };
 
 /// A person of D: the full name, every name they may be called by, their office.
@@ -37,13 +40,16 @@ struct PersonEntry {
   std::string name;
   Name full;
   std::vector<Name> names;
+  std::vector<bool> primary;  // the full name
   std::optional<std::string> office;
 };
 
-/// An entry whose best name matches a phrase: index into the entry list, similarity d in [0, 1].
+/// An entry whose best name matches a phrase: index into the entry list, similarity d in [0, 1],
+/// and whether the best name matched exactly (Name, Alias) or not (Fuzzy).
 struct Candidate {
   std::size_t index = 0;
   double similarity = 0.0;
+  MatchedVia via = MatchedVia::Fuzzy;
 };
 
 /// Everything the stages read. Built once; never modified afterwards (safe to share across threads).
@@ -70,6 +76,8 @@ struct ParserTables {
   /// Locations whose best name matches `tokens` at least min_location_similarity, best first
   /// (ties by symbol).
   std::vector<Candidate> ground_locations(const std::vector<std::string>& tokens) const;
+  /// The same with another threshold (0: every location with a similarity above 0).
+  std::vector<Candidate> ground_locations(const std::vector<std::string>& tokens, double min_similarity) const;
   /// People whose best name matches at least min_target_similarity, best first (ties by name).
   std::vector<Candidate> ground_people(const std::vector<std::string>& tokens) const;
   /// Targets (only states when `states_only`) matching at least min_target_similarity, best

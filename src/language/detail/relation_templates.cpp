@@ -1,9 +1,17 @@
 // The relation templates T_i (see relation_templates.hpp).
 #include "language/detail/relation_templates.hpp"
 
+#include <algorithm>
+
 namespace qaview::language::detail {
 
 namespace {
+
+/// "the door", "the windows": a noun phrase made only of parts of a place.
+bool only_parts(const NounPhrase& np) {
+  return np.kind == NounPhrase::Kind::Content && np.possessor.empty() && !np.head.empty() &&
+         std::all_of(np.head.begin(), np.head.end(), [](const std::string& w) { return in_table(kStructureWords, w); });
+}
 
 /// Skips adverbial particles at the end of a clause ("there", "here", "right now").
 std::size_t trim_end(const std::vector<const Chunk*>& c, std::size_t b) {
@@ -230,6 +238,15 @@ std::optional<Relation> match_clause(const std::vector<const Chunk*>& c, std::si
       return std::nullopt;  // "is it raining", "are you ok"
     std::size_t j = i + 1;
     if (type(j) == ChunkType::Being) ++j;
+    if (only_parts(subject->np) && type(j) == ChunkType::LocPP && type(j + 1) == ChunkType::State) {
+      // "are the blinds in the conference room closed": the state of a part of L
+      r.name = "state";
+      r.state = c[j + 1];
+      r.part = subject->np.head;
+      r.loc_pps.push_back(c[j]);
+      if (rest_is_particles(j + 2)) return r;
+      return std::nullopt;
+    }
     if (type(j) == ChunkType::State) {  // is L occupied
       r.name = "state";
       r.state = c[j];
@@ -239,6 +256,10 @@ std::optional<Relation> match_clause(const std::vector<const Chunk*>& c, std::si
       if (rest_is_particles(k)) return r;
       if (pps_to_end(j + 1, r)) {  // "is anyone busy in the lab" → the PP is the location
         r.location_np = nullptr;
+        if (only_parts(subject->np)) {  // "is the door open in the lab": the state of a part of L
+          r.part = subject->np.head;
+          return r;
+        }
         r.target = &subject->np;
         r.state = nullptr;
         r.name = "presence";
@@ -439,6 +460,51 @@ std::optional<Relation> match_relation(const std::vector<const Chunk*>& c, bool 
     return std::nullopt;
   }
   return match_clause(c, 0, anywhere);
+}
+
+std::string not_a_check(const std::vector<const Chunk*>& c, const std::vector<Token>& tokens) {
+  if (c.empty()) return {};
+  std::vector<std::string> words;  // the keys of the sentence's tokens, in order
+  for (const Chunk* k : c)
+    for (std::size_t t = k->begin; t < k->end; ++t)
+      if (tokens[t].kind == TokenKind::Word) words.push_back(tokens[t].key);
+  const auto has = [&](std::string_view w) { return std::find(words.begin(), words.end(), w) != words.end(); };
+  const auto pronoun = [&](std::size_t i, std::initializer_list<std::string_view> which) {
+    return i < c.size() && c[i]->type == ChunkType::NP && c[i]->np.kind == NounPhrase::Kind::Pron &&
+           std::find(which.begin(), which.end(), c[i]->np.pron) != which.end();
+  };
+  const std::string why = "not an information-checking question: ";
+  // Hypotheticals: "what if …", "suppose …", "if …, would …", "would … if …".
+  if (in_table(kHypotheticalStarts, c[0]->word) ||
+      (c[0]->type == ChunkType::Wh && c[0]->word == "what" && c.size() > 1 && c[1]->word == "if"))
+    return why + "a hypothetical is not something a camera can check";
+  bool modal = false, conditional = false;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c[i]->type == ChunkType::Modal && c[i]->word != "can" && c[i]->word != "can't") modal = true;
+    if (c[i]->type != ChunkType::Comp || c[i]->word != "if") continue;
+    std::size_t before = i;  // the chunk before "if", over "me" / "us" ("tell me if …")
+    while (before > 0 && pronoun(before - 1, {"me", "us"})) --before;
+    if (before == 0 || c[before - 1]->type != ChunkType::FrameVerb) conditional = true;
+  }
+  if (conditional && modal) return why + "a hypothetical ('if …, would …') is not something a camera can check";
+  // Advice: "should I …", "shall we …", "what do you recommend", "is it a good idea to …".
+  for (std::size_t i = 0; i + 1 < c.size(); ++i)
+    if (c[i]->type == ChunkType::Modal && (c[i]->word == "should" || c[i]->word == "shall") &&
+        pronoun(i + 1, {"i", "we"}))
+      return why + "it asks for advice, not for something a camera can check";
+  for (std::size_t i = 0; i < words.size(); ++i)
+    if (in_table(kAdviceWords, words[i]) ||
+        (words[i] == "idea" && i > 0 &&
+         (words[i - 1] == "good" || words[i - 1] == "better" || words[i - 1] == "best" || words[i - 1] == "bad")))
+      return why + "it asks for advice, not for something a camera can check";
+  // Opinions: "do you think …", "what do you think of …", "do you like …", "in your opinion".
+  for (std::size_t i = 0; i + 2 < c.size(); ++i)
+    if (c[i]->type == ChunkType::Do && pronoun(i + 1, {"you", "u"}) &&
+        (c[i + 2]->word == "think" || c[i + 2]->word == "like" || c[i + 2]->word == "feel" ||
+         c[i + 2]->word == "believe" || c[i + 2]->word == "reckon"))
+      return why + "it asks for an opinion, not for something a camera can check";
+  if (has("opinion") || has("opinions")) return why + "it asks for an opinion, not for something a camera can check";
+  return {};
 }
 
 }  // namespace qaview::language::detail

@@ -26,11 +26,18 @@ struct Relation {
   bool past = false;
   std::string clause_label = "SQ";  // Penn label of the clause in the tree
   std::size_t clause_begin = 0;     // index into the chunk list of the first chunk of the clause
+  std::vector<std::string> part;    // the state asked is of this part of L ("blinds")
 };
 
 /// Matches one sentence (its chunks without punctuation, interjections, negations and adverbs).
 /// `anywhere`: the question says "anywhere" / "somewhere" / "everywhere". nullopt when no
 /// template fits.
 std::optional<Relation> match_relation(const std::vector<const Chunk*>& chunks, bool anywhere);
+
+/// Why a sentence (the same chunks) is not a check although it may name people and places:
+/// a hypothetical ("what if …", "suppose …", "if …, would …"), a request for advice ("should I
+/// …", "recommend", "a good idea"), an opinion ("do you think …", "in your opinion"). The
+/// reason, or "" when it is none of these.
+std::string not_a_check(const std::vector<const Chunk*>& chunks, const std::vector<Token>& tokens);
 
 }  // namespace qaview::language::detail

@@ -5,20 +5,19 @@
 #include <set>
 #include <vector>
 
+#include "language/detail/location_grounding.hpp"
+#include "language/detail/target_grounding.hpp"
+
 namespace qaview::language::detail {
 
 namespace {
 
-/// A target symbol that G may mean, with d(G, B(t)).
-struct TargetCandidate {
-  std::string symbol;
-  double similarity = 0.0;
-};
-
-/// A location that L may mean: index into ParserTables::locations, with d(L, A(l)).
+/// A location that L may mean: index into ParserTables::locations, with d(L, A(l)) and how it
+/// matched.
 struct LocationCandidate {
   std::size_t index = 0;
   double similarity = 0.0;
+  MatchedVia via = MatchedVia::Name;
 };
 
 using LocationGroup = std::vector<LocationCandidate>;  // the readings of one location phrase, best first
@@ -26,6 +25,7 @@ using LocationGroup = std::vector<LocationCandidate>;  // the readings of one lo
 std::vector<std::string> np_tokens(const NounPhrase& np) {
   std::vector<std::string> out = np.possessor;
   out.insert(out.end(), np.head.begin(), np.head.end());
+  out.insert(out.end(), np.part.begin(), np.part.end());  // as a target a part is the object itself
   return out;
 }
 
@@ -48,10 +48,10 @@ std::vector<Candidate> near_best(const std::vector<Candidate>& candidates) {
 /// his / her / their) and why a location phrase grounded to nothing.
 class Resolution {
 public:
-  Resolution(const Relation& relation, const ParserTables& tables, ParseResult& out)
-      : rel_(relation), tables_(tables), out_(out) {}
+  Resolution(const Relation& relation, const ResolveContext& context, ParseResult& out)
+      : rel_(relation), context_(context), tables_(context.tables), out_(out) {}
 
-  void run(std::size_t max_descriptors) {
+  void run() {
     if (!resolve_target()) return;
     if (rel_.whole_building) {
       if (rel_.target && targets_.empty()) return;
@@ -60,6 +60,7 @@ public:
                  " is out of scope for a single viewpoint; name a location");
       return;
     }
+    out_.part = join(part());
     std::vector<LocationGroup> groups;
     if (!location_groups(groups)) return;
     if (rel_.default_office && groups.empty() && !default_office(groups)) return;
@@ -72,7 +73,7 @@ public:
       reject_no_location(groups.empty());
       return;
     }
-    decide(grounded, max_descriptors);
+    decide(grounded);
   }
 
 private:
@@ -88,17 +89,24 @@ private:
       return false;
     }
     if (rel_.state) {
-      const auto states = tables_.ground_targets(rel_.state->state, true);
+      auto states = tables_.ground_targets(rel_.state->state, true);
+      const std::vector<std::string> part = this->part();
+      if (states.empty() && !part.empty()) {  // "are the lights in the lab on" → "lights on"
+        std::vector<std::string> words = part;
+        words.insert(words.end(), rel_.state->state.begin(), rel_.state->state.end());
+        states = tables_.ground_targets(words, true);
+      }
       if (states.empty()) {
         reject(out_, Verdict::UnknownTarget,
                "no state in the knowledge base matches '" + join(rel_.state->state) + "'");
         return false;
       }
-      for (const auto& s : states) targets_.push_back({tables_.targets[s.index].symbol, s.similarity});
+      for (const auto& s : states) targets_.push_back({tables_.targets[s.index].symbol, s.similarity, s.via});
     }
-    if (!rel_.target && !rel_.state) targets_.push_back({rel_.name == "who" ? "person" : "any", 1.0});
+    if (!rel_.target && !rel_.state)
+      targets_.push_back({rel_.name == "who" ? "person" : "any", 1.0, MatchedVia::Implied});
     std::stable_sort(targets_.begin(), targets_.end(),
-                     [](const TargetCandidate& a, const TargetCandidate& b) { return a.similarity > b.similarity; });
+                     [](const TargetReading& a, const TargetReading& b) { return a.similarity > b.similarity; });
     // Persons mentioned elsewhere (possessors) also serve as antecedents.
     if (persons_.empty() && rel_.target && !rel_.target->possessor.empty())
       persons_ = tables_.ground_people(rel_.target->possessor);
@@ -106,14 +114,17 @@ private:
     return true;
   }
 
+  /// The WordNet step, loaded on first use; nullptr when off.
+  const WordNetTargets* wordnet() const { return context_.wordnet ? context_.wordnet->get() : nullptr; }
+
   /// Grounds a target noun phrase in the people and targets of D.
   bool ground_target(const NounPhrase& np) {
     if (np.kind == NounPhrase::Kind::PersonPron) {
-      targets_.push_back({"person", 1.0});
+      targets_.push_back({"person", 1.0, MatchedVia::Implied});
       return true;
     }
     if (np.kind == NounPhrase::Kind::ThingPron) {
-      targets_.push_back({"any", 1.0});
+      targets_.push_back({"any", 1.0, MatchedVia::Implied});
       return true;
     }
     if (np.kind == NounPhrase::Kind::Pron) {
@@ -126,20 +137,24 @@ private:
     for (const auto& w : tokens)
       if (!tables_.state_words.contains(w)) content.push_back(w);
     if (!content.empty() && content.size() < tokens.size()) tokens = content;
-    persons_ = tables_.ground_people(tokens);
-    const auto objects = tables_.ground_targets(tokens, false);
-    if (!persons_.empty()) targets_.push_back({"person", persons_.front().similarity});
-    for (const auto& o : objects) {
-      const auto& symbol = tables_.targets[o.index].symbol;
-      auto it =
-          std::find_if(targets_.begin(), targets_.end(), [&](const TargetCandidate& t) { return t.symbol == symbol; });
-      if (it == targets_.end())
-        targets_.push_back({symbol, o.similarity});
-      else
-        it->similarity = std::max(it->similarity, o.similarity);
+    // "Is Mike nice?": a quality of the person (or thing) named, not a place to look at.
+    if (rel_.default_office && tokens.size() > 1 && !tables_.person_tokens.contains(tokens.back()) &&
+        is_quality_word(tokens.back(), tables_, wordnet())) {
+      reject(out_, Verdict::NotInformation,
+             "not an information-checking question: '" + tokens.back() + "' is a quality of '" +
+                 join(std::vector<std::string>(tokens.begin(), tokens.end() - 1)) +
+                 "', not something a camera can check");
+      return false;
     }
+    TargetGrounding g = ground_target_words(tokens, tables_, nullptr, context_.wordnet_similarity);
+    if (g.targets.empty()) g = ground_target_words(tokens, tables_, wordnet(), context_.wordnet_similarity);
+    persons_ = std::move(g.persons);
+    targets_ = std::move(g.targets);
+    out_.modifiers = std::move(g.modifiers);
     if (targets_.empty()) {
-      reject(out_, Verdict::UnknownTarget, "no person or target in the knowledge base matches '" + np_text(np) + "'");
+      std::string reason = "no person or target in the knowledge base matches '" + np_text(np) + "'";
+      if (context_.wordnet && !wordnet()) reason += " (the WordNet step is " + context_.wordnet->status() + ")";
+      reject(out_, Verdict::UnknownTarget, reason);
       return false;
     }
     return true;
@@ -153,7 +168,7 @@ private:
       if (!tables_.people[p.index].office) continue;
       const auto& symbol = *tables_.people[p.index].office;
       for (std::size_t l = 0; l < tables_.locations.size(); ++l)
-        if (tables_.locations[l].symbol == symbol) locations.push_back({l, 1.0});
+        if (tables_.locations[l].symbol == symbol) locations.push_back({l, 1.0, MatchedVia::Reference});
     }
     return !locations.empty();
   }
@@ -168,6 +183,13 @@ private:
     unresolved_word_ = word;
   }
 
+  /// "in the building", "on this floor": the whole building unless a location matched well.
+  void note_building_words(const std::vector<std::string>& phrase, const LocationGroup& locations) {
+    const bool has_building_word =
+        std::any_of(phrase.begin(), phrase.end(), [](const std::string& w) { return in_table(kBuildingWords, w); });
+    if (has_building_word && (locations.empty() || locations.front().similarity < 0.9)) building_ = true;
+  }
+
   /// The readings of one location noun phrase, with co-reference (his office, Mike's office, the
   /// office of Mike, a person where a place was expected).
   LocationGroup ground_location(const NounPhrase& np) {
@@ -178,6 +200,7 @@ private:
       return in_table(kOfficeHeads, w);
     });
     std::vector<std::vector<std::string>> phrases;
+    bool through_person = false;  // the phrases name the place after a person ("Mike Chung mailbox")
     const bool third_person = np.poss_pronoun == "his" || np.poss_pronoun == "her" || np.poss_pronoun == "their";
     auto owner_phrase = [&](const std::vector<std::string>& owner) {
       std::vector<std::string> p = owner;
@@ -204,6 +227,7 @@ private:
         return locations;
       }
       for (const auto& p : top) phrases.push_back(owner_phrase(tables_.people[p.index].full.tokens));
+      through_person = true;
     } else if (!np.poss_pronoun.empty() && np.poss_pronoun != "its") {
       note_unresolved(np.poss_pronoun);  // my / your / our: the robot does not know who is asking
       return locations;
@@ -216,10 +240,12 @@ private:
         return locations;
       }
       phrases.push_back(owner_phrase(np.possessor));
+      through_person = true;
     } else if (generic_head && person_target_ && head.size() == 1 && head[0] != "room") {
       // "is Mike in the office?" → his office
       for (const auto& p : top_persons()) phrases.push_back(owner_phrase(tables_.people[p.index].full.tokens));
       phrases.push_back(head);
+      through_person = true;
     } else {
       // A person where a place was expected ("check on Aisha") means their office.
       const auto as_person = tables_.ground_people(head);
@@ -233,20 +259,31 @@ private:
           return locations;
         }
       }
-      phrases.push_back(head);
+      // "Is the coffee in the kitchen good?": a quality of the place, said after it.
+      if (head.size() > 1 && in_table(kQualityWords, head.back()) && !tables_.kb_vocabulary.contains(head.back())) {
+        quality_word_ = head.back();
+        return locations;
+      }
+      LocationGrounding g = ground_location_words(head, tables_);
+      for (const auto& c : g.candidates) locations.push_back({c.index, c.similarity, c.via});
+      note_building_words(head, locations);
+      for (const auto& c : g.ambiguous) ambiguous_.push_back({c.index, c.similarity, c.via});
+      out_.qualifiers.insert(out_.qualifiers.end(), g.qualifiers.begin(), g.qualifiers.end());
+      return locations;
     }
     for (const auto& phrase : phrases) {
       for (const auto& candidate : tables_.ground_locations(phrase)) {
         auto it = std::find_if(locations.begin(), locations.end(),
                                [&](const LocationCandidate& x) { return x.index == candidate.index; });
-        if (it == locations.end())
-          locations.push_back({candidate.index, candidate.similarity});
-        else
-          it->similarity = std::max(it->similarity, candidate.similarity);
+        const MatchedVia via = through_person ? MatchedVia::Reference : candidate.via;
+        if (it == locations.end()) {
+          locations.push_back({candidate.index, candidate.similarity, via});
+        } else if (candidate.similarity > it->similarity) {
+          it->similarity = candidate.similarity;
+          it->via = via;
+        }
       }
-      const bool has_building_word =
-          std::any_of(phrase.begin(), phrase.end(), [](const std::string& w) { return in_table(kBuildingWords, w); });
-      if (has_building_word && (locations.empty() || locations.front().similarity < 0.9)) building_ = true;
+      note_building_words(phrase, locations);
     }
     std::stable_sort(locations.begin(), locations.end(), [](const LocationCandidate& a, const LocationCandidate& b) {
       return a.similarity > b.similarity;
@@ -276,9 +313,9 @@ private:
                    "the knowledge base has no office for " + tables_.people[persons_.front().index].name);
             return false;
           }
-          if (!rel_.state || rel_.name == "state") {
+          if ((!rel_.state || rel_.name == "state") && lnp.part.empty()) {  // "Is Mike busy?" (not "Mike's door")
             targets_.clear();
-            targets_.push_back({"person", as_person.front().similarity});
+            targets_.push_back({"person", as_person.front().similarity, as_person.front().via});
           }
           groups.push_back(offices);
         }
@@ -298,11 +335,16 @@ private:
     // Several PPs: alternatives of a coordinated PP are separate locations; otherwise the
     // best-grounded PP wins (the others are modifiers such as "on the second floor").
     std::vector<LocationGroup> best_pp;
+    std::vector<Qualifier> best_pp_qualifiers;  // only the chosen phrase's qualifiers are reported
     double best_pp_similarity = -1.0;
     for (const Chunk* pp : rel_.loc_pps) {
+      const std::size_t mark = out_.qualifiers.size();
       std::vector<LocationGroup> readings;
       readings.push_back(ground_location(pp->np));
       for (const auto& alt : pp->alternatives) readings.push_back(ground_location(alt));
+      std::vector<Qualifier> qualifiers(out_.qualifiers.begin() + static_cast<std::ptrdiff_t>(mark),
+                                        out_.qualifiers.end());
+      out_.qualifiers.resize(mark);
       // A coordinated phrase may itself be one name ("copy and print room"): prefer it when better.
       double similarity = 0.0;
       for (const auto& x : readings)
@@ -310,9 +352,11 @@ private:
       if (similarity > best_pp_similarity) {
         best_pp_similarity = similarity;
         best_pp = std::move(readings);
+        best_pp_qualifiers = std::move(qualifiers);
       }
     }
     for (auto& g : best_pp) groups.push_back(std::move(g));
+    out_.qualifiers.insert(out_.qualifiers.end(), best_pp_qualifiers.begin(), best_pp_qualifiers.end());
     return true;
   }
 
@@ -330,13 +374,33 @@ private:
       return false;
     }
     groups.push_back(offices);
-    targets_ = {{"person", persons_.front().similarity}};
+    targets_ = {{"person", persons_.front().similarity, persons_.front().via}};
     return true;
   }
 
   /// No location phrase grounded: the most specific reason.
   void reject_no_location(bool no_phrase) {
-    if (no_office_) {
+    if (!quality_word_.empty()) {
+      reject(out_, Verdict::NotInformation,
+             "not an information-checking question: '" + quality_word_ +
+                 "' asks for an opinion of the place, not something a camera can check");
+    } else if (!ambiguous_.empty()) {
+      std::vector<ScoredDescriptor> all;
+      for (const auto& c : ambiguous_) {
+        auto ds = descriptors_of({c});
+        if (!ds.empty() && std::none_of(all.begin(), all.end(),
+                                        [&](const ScoredDescriptor& x) { return x.location == ds.front().location; }))
+          all.push_back(ds.front());
+      }
+      normalise(all);
+      out_.descriptors = std::move(all);
+      std::string names, words;
+      for (const auto& d : out_.descriptors) names += (names.empty() ? "" : ", ") + d.location;
+      for (const auto& q : out_.qualifiers) words += (words.empty() ? "'" : ", '") + q.text + "'";
+      reject(out_, Verdict::Ambiguous,
+             "the question could mean several locations (" + names + "); the knowledge base does not say which is " +
+                 words);
+    } else if (no_office_) {
       reject(out_, Verdict::NoOffice, "the knowledge base has no office for " + no_office_person_);
     } else if (building_) {
       reject(out_, Verdict::WholeBuilding, "searching the whole building is out of scope for a single viewpoint");
@@ -358,6 +422,8 @@ private:
         d.location = tables_.locations[l.index].symbol;
         d.target = t.symbol;
         d.similarity = l.similarity + t.similarity;
+        d.location_via = l.via;
+        d.target_via = t.via;
         ds.push_back(std::move(d));
       }
     std::sort(ds.begin(), ds.end(), [](const ScoredDescriptor& a, const ScoredDescriptor& b) {
@@ -369,7 +435,7 @@ private:
   }
 
   /// Valid with the descriptors of the one location, or several locations.
-  void decide(const std::vector<LocationGroup>& grounded, std::size_t max_descriptors) {
+  void decide(const std::vector<LocationGroup>& grounded) {
     std::vector<ScoredDescriptor> all;
     std::set<std::string> distinct;  // distinct best locations of the groups
     for (const auto& g : grounded) distinct.insert(tables_.locations[g.front().index].symbol);
@@ -389,7 +455,7 @@ private:
       return;
     }
     all = descriptors_of(grounded.front());
-    if (all.size() > max_descriptors) all.resize(max_descriptors);
+    if (all.size() > context_.max_descriptors) all.resize(context_.max_descriptors);
     normalise(all);
     out_.descriptors = std::move(all);
     out_.valid = true;
@@ -404,19 +470,31 @@ private:
     for (auto& d : descriptors) d.score = sum > 0 ? d.similarity / sum : 0.0;
   }
 
+  /// The part of L the question asks about ("door"), from the relation or the location phrases.
+  std::vector<std::string> part() const {
+    if (!rel_.part.empty()) return rel_.part;
+    if (rel_.location_np && !rel_.location_np->part.empty()) return rel_.location_np->part;
+    for (const Chunk* pp : rel_.loc_pps)
+      if (!pp->np.part.empty()) return pp->np.part;
+    return {};
+  }
+
   const Relation& rel_;
+  const ResolveContext& context_;
   const ParserTables& tables_;
   ParseResult& out_;
-  std::vector<TargetCandidate> targets_;  // G's readings, best first
-  std::vector<Candidate> persons_;        // people mentioned: antecedents of his / her / their
-  bool person_target_ = false;            // G is a person named in the question
-  bool person_place_ = false;             // a person was named where a place was expected
+  std::vector<TargetReading> targets_;  // G's readings, best first
+  std::vector<Candidate> persons_;      // people mentioned: antecedents of his / her / their
+  bool person_target_ = false;          // G is a person named in the question
+  bool person_place_ = false;           // a person was named where a place was expected
   // Why a location phrase grounded to nothing.
   bool unresolved_ = false;
   std::string unresolved_word_;
   bool building_ = false;
   bool no_office_ = false;
   std::string no_office_person_;
+  std::string quality_word_;                  // "good" in "is the coffee in the kitchen good"
+  std::vector<LocationCandidate> ambiguous_;  // places a qualifier could not choose between
 };
 
 }  // namespace
@@ -427,10 +505,11 @@ void reject(ParseResult& out, Verdict verdict, std::string reason) {
   out.reason = std::move(reason);
 }
 
-void resolve(const Relation& relation, const ParserTables& tables, std::size_t max_descriptors, ParseResult& out) {
+void resolve(const Relation& relation, const ResolveContext& context, ParseResult& out) {
   out.relation = relation.name;
   out.tense = relation.past ? Tense::Past : out.tense;
-  Resolution(relation, tables, out).run(max_descriptors);
+  Resolution resolution(relation, context, out);
+  resolution.run();
 }
 
 }  // namespace qaview::language::detail

@@ -9,6 +9,7 @@
 
 #include "language/detail/parser_tables.hpp"
 #include "language/detail/relation_templates.hpp"
+#include "language/detail/wordnet_targets.hpp"
 #include "qaview/language/question_parser.hpp"
 
 namespace qaview::language::detail {
@@ -16,8 +17,17 @@ namespace qaview::language::detail {
 /// Marks `out` as not valid with verdict `verdict` and `reason`.
 void reject(ParseResult& out, Verdict verdict, std::string reason);
 
+/// What resolution reads besides the relation.
+struct ResolveContext {
+  const ParserTables& tables;
+  const LazyWordNet* wordnet = nullptr;  // nullptr: no WordNet step; loaded on the first unknown noun
+  double wordnet_similarity = 0.8;       // ParserOptions::wordnet_similarity
+  std::size_t max_descriptors = 8;       // ParserOptions::max_descriptors
+};
+
 /// Grounds `relation` in D and fills `out`: relation, tense (past when the relation is), the
-/// verdict, the reason and the descriptors (at most `max_descriptors`, scores summing to 1).
-void resolve(const Relation& relation, const ParserTables& tables, std::size_t max_descriptors, ParseResult& out);
+/// verdict, the reason, the descriptors (at most max_descriptors, scores summing to 1), the
+/// target's modifiers, the location's qualifiers and the part asked about.
+void resolve(const Relation& relation, const ResolveContext& context, ParseResult& out);
 
 }  // namespace qaview::language::detail
