@@ -1,5 +1,5 @@
 // qaview-parse: a question → ranked descriptors z = (l, t), or the evaluation of a labelled corpus.
-//   qaview-parse (--world W.yaml | --kb KB.sqlite | --csv DIR) [--json] "QUESTION"
+//   qaview-parse (--world W.yaml | --kb KB.sqlite | --csv DIR) [--json] [--asker NAME] "QUESTION"
 //   qaview-parse (--world W.yaml | --kb KB.sqlite | --csv DIR) --eval CORPUS.json [--misses]
 // Exit codes: 0 valid question (or evaluation done), 3 not a valid single-viewpoint question,
 // 1 error, 2 bad usage.
@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
                                                    "world manifest (its knowledge base is used)")(
         "kb", po::value<std::string>(), "knowledge base (SQLite, see qaview-kb)")(
         "csv", po::value<std::string>(), "folder with people.csv, locations.csv, targets.csv")(
-        "json", po::bool_switch(), "print the result as JSON")(
+        "json", po::bool_switch(), "print the result as JSON")("asker", po::value<std::string>()->default_value(""),
+                                                               "who asks (a person of the knowledge base): 'my …'")(
         "eval", po::value<std::string>(), "evaluate a labelled corpus (JSON) and print the metrics")(
         "misses", po::bool_switch(), "with --eval: also list the questions got wrong")(
         "question", po::value<std::string>(), "the question (positional)");
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
           std::cout << "  [" << m.index << "] " << m.question << "  →  " << m.what << "\n";
       return tools::kOk;
     }
-    const auto r = parser.parse(vm["question"].as<std::string>());
+    const auto r = parser.parse(vm["question"].as<std::string>(), vm["asker"].as<std::string>());
     if (vm["json"].as<bool>()) {
       std::cout << language::to_json(r) << "\n";
     } else {

@@ -26,11 +26,16 @@ std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const st
     at.append(std::to_string(i)).append("]");
     if (!e.is_object()) throw FormatError(name, at, "must be an object");
     for (auto it = e.begin(); it != e.end(); ++it)
-      if (it.key() != "q" && it.key() != "valid" && it.key() != "expect" && it.key() != "tense" && it.key() != "note")
+      if (it.key() != "q" && it.key() != "valid" && it.key() != "expect" && it.key() != "tense" && it.key() != "note" &&
+          it.key() != "asker")
         throw FormatError(name, at + "." + it.key(), "unknown key");
     CorpusEntry entry;
     if (!e.contains("q") || !e["q"].is_string()) throw FormatError(name, at + ".q", "must be a string");
     entry.question = e["q"].get<std::string>();
+    if (e.contains("asker")) {
+      if (!e["asker"].is_string()) throw FormatError(name, at + ".asker", "must be a string (a person's name)");
+      entry.asker = e["asker"].get<std::string>();
+    }
     if (!e.contains("valid") || !e["valid"].is_boolean())
       throw FormatError(name, at + ".valid", "must be true or false");
     entry.valid = e["valid"].get<bool>();
@@ -93,7 +98,7 @@ CorpusEvaluation evaluate_corpus(const QuestionParser& parser, const std::vector
   for (std::size_t i = 0; i < corpus.size(); ++i) {
     const auto& e = corpus[i];
     const auto t0 = std::chrono::steady_clock::now();
-    const ParseResult r = parser.parse(e.question);
+    const ParseResult r = parser.parse(e.question, e.asker);
     ev.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     auto miss = [&](std::string what) { ev.misses.push_back({i, e.question, std::move(what)}); };
     if (e.valid && r.valid) {

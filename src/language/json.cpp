@@ -27,6 +27,8 @@ std::string to_json(const ParseResult& r) {
   for (const auto& q : r.qualifiers) qs.push_back({{"text", q.text}, {"verified", q.verified}});
   j["qualifiers"] = qs;
   j["part"] = r.part;
+  j["asker"] = r.asker;
+  j["asker_error"] = r.asker_error;
   nlohmann::ordered_json ts = nlohmann::ordered_json::array();
   for (const auto& t : r.tokens) ts.push_back({{"text", t.text}, {"tag", t.tag}});
   j["tokens"] = ts;

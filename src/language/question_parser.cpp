@@ -105,10 +105,17 @@ int failure_rank(Verdict verdict) {
 }  // namespace
 
 ParseResult QuestionParser::parse(std::string_view text) const noexcept {
+  return parse(text, {});
+}
+
+ParseResult QuestionParser::parse(std::string_view text, std::string_view asker_name) const noexcept {
   ParseResult out;
   try {
     const Impl& im = *impl_;
     const detail::ParserTables& tables = im.tables;
+    const detail::Asker asker = detail::find_asker(asker_name, tables);
+    if (asker.person) out.asker = tables.people[*asker.person].name;
+    out.asker_error = asker.problem;
     if (text.size() > im.options.max_input_bytes) {
       reject(out, Verdict::TooLong,
              "the question is " + std::to_string(text.size()) + " bytes long; at most " +
@@ -180,7 +187,7 @@ ParseResult QuestionParser::parse(std::string_view text) const noexcept {
       if (past_adverb) rel->past = true;
       attempt.tense = Tense::Present;
       const detail::ResolveContext context{tables, &im.wordnet, im.options.wordnet_similarity,
-                                           im.options.max_descriptors};
+                                           im.options.max_descriptors, &asker};
       detail::resolve(*rel, context, attempt);
       // Tree of this sentence: chunks before the clause as a frame, then the clause.
       const Chunk* clause_first = rel->clause_begin < clause_chunks.size() ? clause_chunks[rel->clause_begin] : nullptr;
@@ -240,6 +247,8 @@ std::string_view to_string(Verdict v) noexcept {
       return "no-knowledge";
     case Verdict::Ambiguous:
       return "ambiguous";
+    case Verdict::UnknownAsker:
+      return "unknown-asker";
   }
   return "unknown";
 }

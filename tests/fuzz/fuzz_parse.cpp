@@ -1,4 +1,5 @@
-// libFuzzer target for QuestionParser::parse: any bytes give a ParseResult (parse is noexcept);
+// libFuzzer target for QuestionParser::parse: any bytes, as the question or as the asker, give a
+// ParseResult (parse is noexcept);
 // a valid result has descriptors whose scores are finite, in (0, 1] and sum to 1, sorted best
 // first; an invalid one has a reason. A crash, hang or sanitizer report is a bug.
 // The parser is built once from a small in-memory knowledge base (static state is fine in a
@@ -36,9 +37,21 @@ const qaview::language::QuestionParser& parser() {
 
 }  // namespace
 
+void check(const qaview::language::ParseResult& r);
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const qaview::language::ParseResult r = parser().parse(text);
+  check(parser().parse(text));
+  check(parser().parse(text, "José Álvarez"));             // "my …" resolved
+  check(parser().parse("Is anyone in my office?", text));  // any bytes as the asker
+  return 0;
+}
+
+namespace {
+
+void check(const qaview::language::ParseResult& r) {
   if (r.valid != (r.verdict == qaview::language::Verdict::Valid)) std::abort();
   if (r.valid) {
     if (r.descriptors.empty()) std::abort();
@@ -54,5 +67,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::abort();
   }
   (void)qaview::language::to_json(r);
-  return 0;
 }
+
+}  // namespace

@@ -1,4 +1,5 @@
 # Tests of the language module.
+qaview_add_test(test_language_asker test_asker.cpp)
 qaview_add_test(test_language_chunker test_chunker.cpp)
 qaview_add_test(test_language_corpus test_corpus.cpp)
 qaview_add_test(test_language_parse_tree test_parse_tree.cpp)

@@ -57,8 +57,9 @@ TEST_CASE("held-out corpus on a made-up clinic: every metric >= 95 %") {
 
 TEST_CASE("evaluation counts: hand-made corpus with one of each outcome") {
   world::KnowledgeBaseContents c;
-  c.locations = {{"k", "kitchen", {"kitchen"}}, {"l", "lab", {"lab"}}};
+  c.locations = {{"k", "kitchen", {"kitchen"}}, {"l", "lab", {"lab"}}, {"o", "office", {"office 1"}}};
   c.targets = {{"food", world::TargetKind::Object, {"food"}}};
+  c.people = {{"Ann Lee", {"Ann"}, std::string("o")}};
   const auto kb = world::KnowledgeBase::from_contents(c);
   const language::QuestionParser parser(kb);
   const auto corpus = language::parse_question_corpus(R"([
@@ -66,20 +67,23 @@ TEST_CASE("evaluation counts: hand-made corpus with one of each outcome") {
     {"q": "Is there food in the lab?", "valid": true, "expect": [["k", "food"]], "tense": "past"},
     {"q": "What time is it?", "valid": false, "expect": [], "tense": null},
     {"q": "Is there food in the lab?", "valid": false, "expect": [], "tense": null},
-    {"q": "Hello", "valid": true, "expect": [["k", "any"]], "tense": null}
+    {"q": "Hello", "valid": true, "expect": [["k", "any"]], "tense": null},
+    {"q": "Is there food in my office?", "asker": "Ann", "valid": true, "expect": [["o", "food"]]}
   ])");
   const auto ev = language::evaluate_corpus(parser, corpus);
-  CHECK(ev.true_positives == 2);
+  REQUIRE(corpus[5].asker == "Ann");
+  CHECK(corpus[0].asker.empty());
+  CHECK(ev.true_positives == 3);  // the asker's office
   CHECK(ev.true_negatives == 1);
   CHECK(ev.false_positives == 1);
   CHECK(ev.false_negatives == 1);
-  CHECK(ev.descriptor_correct == 1);
+  CHECK(ev.descriptor_correct == 2);
   CHECK(ev.tense_labelled == 2);
   CHECK(ev.tense_correct == 1);
-  CHECK(ev.accuracy() == Approx(3.0 / 5.0));
-  CHECK(ev.precision() == Approx(2.0 / 3.0));
-  CHECK(ev.recall() == Approx(2.0 / 3.0));
-  CHECK(ev.descriptor_accuracy() == Approx(0.5));
+  CHECK(ev.accuracy() == Approx(4.0 / 6.0));
+  CHECK(ev.precision() == Approx(3.0 / 4.0));
+  CHECK(ev.recall() == Approx(3.0 / 4.0));
+  CHECK(ev.descriptor_accuracy() == Approx(2.0 / 3.0));
 }
 
 TEST_CASE("corpus format errors name the entry and key") {
@@ -98,6 +102,7 @@ TEST_CASE("corpus format errors name the entry and key") {
   CHECK(where("[{\"q\": \"x\", \"valid\": false, \"expect\": [[\"a\"]]}]") == "[0].expect[0]");
   CHECK(where("[{\"q\": \"x\", \"valid\": false, \"tense\": \"future\"}]") == "[0].tense");
   CHECK(where("[{\"q\": \"x\", \"valid\": false, \"colour\": 1}]") == "[0].colour");
+  CHECK(where("[{\"q\": \"x\", \"valid\": false, \"asker\": 1}]") == "[0].asker");
   CHECK(where("[{\"q\": ").find("byte") == 0);
   CHECK_THROWS_AS(language::read_question_corpus("/nonexistent/corpus.json"), IoError);
 }

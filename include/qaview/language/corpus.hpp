@@ -7,7 +7,9 @@
 /// [{"q": "Is Mike in his office?", "valid": true,
 ///   "expect": [["cse101", "person"], ["cse109", "person"]],   // acceptable (l, t), first preferred
 ///   "tense": "present"},                                      // "present" | "past" | null
-///  {"q": "What time is it?", "valid": false, "expect": [], "tense": null}]
+///  {"q": "What time is it?", "valid": false, "expect": [], "tense": null},
+///  {"q": "Is anyone in my office?", "asker": "Michael Chung", "valid": true,   // optional asker
+///   "expect": [["cse101", "person"]], "tense": "present"}]
 /// ```
 /// For a question naming several locations `valid` is false and `expect` may list the separate
 /// descriptors. See the README ("Question corpus").
@@ -28,6 +30,7 @@ struct CorpusEntry {
   bool valid = false;
   std::vector<world::Descriptor> expect;  ///< acceptable descriptors, first preferred
   std::optional<Tense> tense;             ///< nullopt = not labelled
+  std::string asker;                      ///< who asks (a person of D), "" = nobody given
 };
 
 /// Reads a corpus file. Throws IoError (unreadable) or FormatError naming the entry (`[i].key`).

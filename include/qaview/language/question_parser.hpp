@@ -31,7 +31,8 @@ enum class Verdict {
   WholeBuilding,      ///< a search of the whole building ("Where is Tom?"): out of scope
   SeveralLocations,   ///< several locations ("in the lab or in his office?"): descriptors = one per location
   NoKnowledge,        ///< the knowledge base has no locations
-  Ambiguous           ///< a qualifier D cannot resolve picks none of several locations: descriptors = the candidates
+  Ambiguous,          ///< a qualifier D cannot resolve picks none of several locations: descriptors = the candidates
+  UnknownAsker        ///< "my …" but the asker given is not (exactly one) person of D
 };
 
 /// How a phrase of the question was matched to a symbol of D.
@@ -40,7 +41,7 @@ enum class MatchedVia {
   Alias,      ///< exactly another of its names (an alias, a first name, "<person> office", a state synonym)
   Fuzzy,      ///< similar enough but not equal (a typo, a partial name)
   WordNet,    ///< a synonym or a kind of one of its names in WordNet ("doughnut" → food)
-  Reference,  ///< through a person: "his office", "Mike's office", a person's default office
+  Reference,  ///< through a person: "his office", "Mike's office", the asker's office, a person's default office
   Implied     ///< by the question's form, no name: "anyone" → person, "anything" or nothing named → any
 };
 
@@ -81,6 +82,8 @@ struct ParseResult {
   std::vector<std::string> modifiers;
   std::vector<Qualifier> qualifiers;  ///< words of the location phrase D's names do not contain
   std::string part;                   ///< the part or feature of the location asked about ("door", "window", "lights")
+  std::string asker;                  ///< the person of D who asks (full name); "" when none was given or found
+  std::string asker_error;            ///< why the asker given is not used (not a person of D, or several); "" if fine
   /// Past-tense questions are answered from recorded data.
   bool retrospective() const noexcept { return tense == Tense::Past; }
 };
@@ -118,8 +121,14 @@ public:
   QuestionParser& operator=(QuestionParser&&) noexcept;
   ~QuestionParser();
 
-  /// Parses `text` (any bytes; invalid UTF-8 is replaced). Never throws.
+  /// Parses `text` (any bytes; invalid UTF-8 is replaced). Never throws. "my …" stays
+  /// unresolved (Verdict::UnresolvedPronoun): the asker is unknown.
   ParseResult parse(std::string_view text) const noexcept;
+  /// Parses `text` asked by `asker`, a person of D given by a name that picks one person (the
+  /// full name, or an alias only they have): "my office", "my mailbox" are that person's. An
+  /// asker D does not know is reported in ParseResult::asker_error, and a question that needs
+  /// it ("my …") gets Verdict::UnknownAsker. An empty `asker` is no asker.
+  ParseResult parse(std::string_view text, std::string_view asker) const noexcept;
 
   const ParserOptions& options() const noexcept;
 
@@ -139,14 +148,14 @@ private:
 std::string_view to_string(Tense tense) noexcept;
 /// `valid`, `empty`, `too-long`, `not-information`, `unknown-location`, `unknown-target`,
 /// `unresolved-pronoun`, `no-office`, `whole-building`, `several-locations`, `no-knowledge`,
-/// `ambiguous`.
+/// `ambiguous`, `unknown-asker`.
 std::string_view to_string(Verdict verdict) noexcept;
 /// `name`, `alias`, `fuzzy`, `wordnet`, `reference`, `implied`.
 std::string_view to_string(MatchedVia via) noexcept;
 
 /// The result as JSON: {"valid", "verdict", "reason", "tense", "retrospective", "relation",
 /// "descriptors": [{"location", "target", "score", "matched_via": {"location", "target"}}],
-/// "modifiers": [...], "qualifiers": [{"text", "verified"}], "part",
+/// "modifiers": [...], "qualifiers": [{"text", "verified"}], "part", "asker", "asker_error",
 /// "tokens": [{"text", "tag"}], "tree"}.
 std::string to_json(const ParseResult& result);
 

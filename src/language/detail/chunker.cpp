@@ -188,10 +188,10 @@ std::vector<Chunk> chunk_tokens(const std::vector<Token>& tokens, const Tags& ta
       ++content;
       ++j;
     }
-    // "the lab door", "Mike's door", "the conference room's window": the last word is a part of
-    // the place the others name.
+    // "the lab door", "Mike's door", "the conference room's window", "my door": the last word is
+    // a part of the place the others name (a possessive alone: the owner's office).
     if (np.part.empty() && !np.head.empty() && in_table(kStructureWords, np.head.back()) &&
-        (np.head.size() > 1 || !np.possessor.empty())) {
+        (np.head.size() > 1 || !np.possessor.empty() || !np.poss_pronoun.empty())) {  // also "his door"
       np.part = {np.head.back()};
       np.head.pop_back();
       if (np.head.empty()) std::swap(np.head, np.possessor);
@@ -203,6 +203,13 @@ std::vector<Chunk> chunk_tokens(const std::vector<Token>& tokens, const Tags& ta
       np.head.push_back(tokens[j + 1].key);
       np.kind = NounPhrase::Kind::Content;
       j += 2;
+    }
+    // "my door open" (a state name of D that begins with a part: "door open"): the owner's part;
+    // the state phrase stays for the next chunk.
+    if (content == 0 && !np.poss_pronoun.empty() && is_word(j) && in_table(kStructureWords, tokens[j].key) &&
+        match_state_phrase(tokens, j, tables) > 0) {
+      np.part = {tokens[j].key};
+      return j;
     }
     if (content == 0 && !np.possessive_only) {
       // "his" alone etc.: not an NP.

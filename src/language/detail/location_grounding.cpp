@@ -77,7 +77,8 @@ LocationGrounding ground_location_words(const std::vector<std::string>& words, c
   std::vector<std::string> core;
   for (const auto& w : words)
     if (std::find(unknown.begin(), unknown.end(), w) == unknown.end()) core.push_back(w);
-  if (core.empty()) return g;
+  // Only a generic head left ("room" of "the meeting room"): the words set aside named the place.
+  if (std::all_of(core.begin(), core.end(), [](const std::string& w) { return in_table(kOfficeHeads, w); })) return g;
   // The places in question: those whose names contain every remaining word ("kitchen" and
   // "kitchen 2", the three "… hallway"), else those about as similar as the best.
   const auto candidates = tables.ground_locations(core, 1e-9);

@@ -195,7 +195,7 @@ private:
   LocationGroup ground_location(const NounPhrase& np) {
     LocationGroup locations;
     std::vector<std::string> head = np.head;
-    if (np.possessive_only || (head.empty() && !np.possessor.empty())) head = {"office"};
+    if (np.possessive_only || (head.empty() && (!np.possessor.empty() || !np.part.empty()))) head = {"office"};
     const bool generic_head = !head.empty() && std::all_of(head.begin(), head.end(), [](const std::string& w) {
       return in_table(kOfficeHeads, w);
     });
@@ -210,12 +210,22 @@ private:
         p.insert(p.end(), head.begin(), head.end());
       return p;
     };
+    // The people a possessive pronoun points at: the person named (his / her / their), the asker (my).
+    std::vector<Candidate> owners;
     if (third_person) {
       if (persons_.empty()) {
         note_unresolved(np.poss_pronoun);
         return locations;
       }
-      const auto top = top_persons();
+      owners = top_persons();
+    } else if (np.poss_pronoun == "my" && context_.asker && context_.asker->person) {
+      owners = {{*context_.asker->person, 1.0, MatchedVia::Reference}};
+    } else if (np.poss_pronoun == "my" && context_.asker && !context_.asker->problem.empty()) {
+      unknown_asker_ = true;  // an asker was given, but D does not know them
+      return locations;
+    }
+    if (!owners.empty()) {
+      const auto& top = owners;
       if (generic_head && std::none_of(top.begin(), top.end(), [&](const Candidate& p) {
             return tables_.people[p.index].office.has_value();
           })) {
@@ -228,19 +238,21 @@ private:
       }
       for (const auto& p : top) phrases.push_back(owner_phrase(tables_.people[p.index].full.tokens));
       through_person = true;
+      owner_ = tables_.people[top.front().index].name;
     } else if (!np.poss_pronoun.empty() && np.poss_pronoun != "its") {
-      note_unresolved(np.poss_pronoun);  // my / your / our: the robot does not know who is asking
+      note_unresolved(np.poss_pronoun);  // my without an asker, your, our: nobody D knows
       return locations;
     } else if (!np.possessor.empty()) {
-      const auto owners = tables_.ground_people(np.possessor);
-      if (!owners.empty() && generic_head) {
-        const std::vector<Candidate> top = near_best(owners);
+      const auto owners_named = tables_.ground_people(np.possessor);
+      if (!owners_named.empty() && generic_head) {
+        const std::vector<Candidate> top = near_best(owners_named);
         if (persons_.empty()) persons_ = top;  // antecedent for later pronouns and messages
         if (!offices_of(top, locations)) note_no_office(top.front().index);
         return locations;
       }
       phrases.push_back(owner_phrase(np.possessor));
       through_person = true;
+      owner_ = owners_named.empty() ? join(np.possessor) : tables_.people[owners_named.front().index].name;
     } else if (generic_head && person_target_ && head.size() == 1 && head[0] != "room") {
       // "is Mike in the office?" → his office
       for (const auto& p : top_persons()) phrases.push_back(owner_phrase(tables_.people[p.index].full.tokens));
@@ -273,6 +285,12 @@ private:
     }
     for (const auto& phrase : phrases) {
       for (const auto& candidate : tables_.ground_locations(phrase)) {
+        // "my mailbox", "Mike's lab": a place named after its owner must be one that is a
+        // mailbox or a lab, not the owner's office.
+        if (through_person && !generic_head && !std::all_of(head.begin(), head.end(), [&](const std::string& w) {
+              return names_contain(tables_.locations[candidate.index], w, tables_.min_location_similarity);
+            }))
+          continue;
         auto it = std::find_if(locations.begin(), locations.end(),
                                [&](const LocationCandidate& x) { return x.index == candidate.index; });
         const MatchedVia via = through_person ? MatchedVia::Reference : candidate.via;
@@ -288,6 +306,7 @@ private:
     std::stable_sort(locations.begin(), locations.end(), [](const LocationCandidate& a, const LocationCandidate& b) {
       return a.similarity > b.similarity;
     });
+    if (through_person && !generic_head && locations.empty()) owned_place_ = join(head) + " of " + owner_;
     return locations;
   }
 
@@ -380,7 +399,9 @@ private:
 
   /// No location phrase grounded: the most specific reason.
   void reject_no_location(bool no_phrase) {
-    if (!quality_word_.empty()) {
+    if (unknown_asker_) {
+      reject(out_, Verdict::UnknownAsker, context_.asker->problem + ", so 'my' cannot be resolved");
+    } else if (!quality_word_.empty()) {
       reject(out_, Verdict::NotInformation,
              "not an information-checking question: '" + quality_word_ +
                  "' asks for an opinion of the place, not something a camera can check");
@@ -406,6 +427,8 @@ private:
       reject(out_, Verdict::WholeBuilding, "searching the whole building is out of scope for a single viewpoint");
     } else if (unresolved_) {
       reject(out_, Verdict::UnresolvedPronoun, "'" + unresolved_word_ + "' refers to nobody named in the question");
+    } else if (!owned_place_.empty()) {
+      reject(out_, Verdict::UnknownLocation, "the knowledge base has no " + owned_place_);
     } else if (no_phrase) {
       reject(out_, Verdict::UnknownLocation, "the question names no location");
     } else {
@@ -494,10 +517,37 @@ private:
   bool no_office_ = false;
   std::string no_office_person_;
   std::string quality_word_;                  // "good" in "is the coffee in the kitchen good"
+  bool unknown_asker_ = false;                // "my …" and the asker is not a person of D
+  std::string owner_;                         // whose place a possessive names ("Michael Chung")
+  std::string owned_place_;                   // "mailbox of Michael Chung": a place D does not have
   std::vector<LocationCandidate> ambiguous_;  // places a qualifier could not choose between
 };
 
 }  // namespace
+
+Asker find_asker(std::string_view name, const ParserTables& tables) {
+  Asker asker;
+  asker.given = std::string(name);
+  const Name tokens = make_name(asker.given);
+  if (tokens.tokens.empty()) {
+    asker.given.clear();  // blank: no asker
+    return asker;
+  }
+  const auto found = tables.ground_people(tokens.tokens);
+  if (found.empty()) {
+    asker.problem = "the asker '" + asker.given + "' is not a person of the knowledge base";
+    return asker;
+  }
+  const auto top = near_best(found);
+  if (top.size() > 1) {
+    std::string names;
+    for (const auto& c : top) names += (names.empty() ? "" : " or ") + tables.people[c.index].name;
+    asker.problem = "the asker '" + asker.given + "' could be " + names;
+    return asker;
+  }
+  asker.person = top.front().index;
+  return asker;
+}
 
 void reject(ParseResult& out, Verdict verdict, std::string reason) {
   out.valid = false;
