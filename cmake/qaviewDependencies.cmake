@@ -23,6 +23,12 @@ qaview_require(PNG libpng-dev)
 qaview_require(TBB libtbb-dev)
 qaview_require(ICU libicu-dev COMPONENTS uc)  # language: NFC normalisation and case folding
 qaview_require(Threads libc6-dev)
+# WordNet 3.0 data (Debian wordnet-base): read at run time by the parser's WordNet step, not
+# linked. Without it the step is off (QuestionParser::wordnet_status) and its tests are skipped.
+if(NOT EXISTS /usr/share/wordnet/index.noun)
+  message(STATUS "qaview: WordNet data not found in /usr/share/wordnet (Debian package wordnet-base): "
+    "the parser's WordNet step will be off at run time and test_language_wordnet skipped")
+endif()
 if(QAVIEW_BUILD_TESTS)
   qaview_require(Catch2 catch2)
 endif()

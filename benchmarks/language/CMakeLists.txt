@@ -4,7 +4,7 @@
 # baseline in the same run: CMU
 # link-grammar (Debian liblink-grammar-dev, used here only; the library does not depend on it)
 # parsing the same questions, with its complete-linkage and spelling-guess rates.
-# Run: <build>/benchmarks/language/bench_parse [--repeats N] [--json OUT.json]
+# Run: <build>/benchmarks/language/bench_parse [--repeats N] [--json OUT.json] [--corpus QUESTIONS.json]
 # Reference result: reference.json beside this file, figures in README.md.
 qaview_add_benchmark(bench_parse bench_parse.cpp)
 target_link_libraries(bench_parse PRIVATE nlohmann_json::nlohmann_json)

@@ -1,6 +1,9 @@
 // Parsing throughput of QuestionParser on the development corpus (one thread, after
-// construction), compared in the same run with CMU link-grammar on the same questions.
-// Prints figures and writes JSON (--json OUT.json, default bench_parse.json).
+// construction), with and without the WordNet step, compared in the same run with CMU
+// link-grammar on the same questions; construction and the WordNet load are timed apart, and
+// the quality with and without WordNet is measured on all three corpora.
+// Prints figures and writes JSON (--json OUT.json, default bench_parse.json); --corpus FILE
+// times another question file on the example building's D (e.g. an older corpus, to compare).
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -106,10 +109,10 @@ struct Timing {
   double ms_per_question = 0, best_pass = 0, wall_ms_per_question = 0, p50 = 0, p95 = 0, max = 0;
 };
 
-Timing time_parser(const language::QuestionParser& parser, const std::vector<std::string>& qs, int repeats) {
+Timing time_parser(const language::QuestionParser& parser, const std::vector<language::CorpusEntry>& qs, int repeats) {
   // Warm-up, then timed passes over the corpus: per pass the mean time per question; the
   // median pass is the headline (robust to other jobs on a shared machine), the best is shown too.
-  for (const auto& q : qs) (void)parser.parse(q);
+  for (const auto& q : qs) (void)parser.parse(q.question, q.asker);
   std::vector<double> per_q(qs.size(), 1e300);
   std::vector<double> passes, wall_passes;
   for (int r = 0; r < repeats; ++r) {
@@ -117,7 +120,7 @@ Timing time_parser(const language::QuestionParser& parser, const std::vector<std
     const double c0 = thread_cpu_ms();
     for (std::size_t i = 0; i < qs.size(); ++i) {
       const auto q0 = Clock::now();
-      (void)parser.parse(qs[i]);
+      (void)parser.parse(qs[i].question, qs[i].asker);
       per_q[i] = std::min(per_q[i], ms_since(q0));
     }
     passes.push_back((thread_cpu_ms() - c0) / static_cast<double>(qs.size()));
@@ -150,14 +153,17 @@ void print_quality(const char* what, const language::CorpusEvaluation& ev) {
 int main(int argc, char** argv) {
   int repeats = 20;
   std::string out = "bench_parse.json";
+  std::string corpus_file = QAVIEW_CORPUS;  // timed questions (on the example building's D)
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::string(argv[i]) == "--repeats")
       repeats = std::max(1, std::atoi(argv[i + 1]));
     else if (std::string(argv[i]) == "--json")
       out = argv[i + 1];
+    else if (std::string(argv[i]) == "--corpus")
+      corpus_file = argv[i + 1];
   }
   const std::string data = QAVIEW_EXAMPLE_DATA_DIR;
-  const auto corpus = language::read_question_corpus(QAVIEW_CORPUS);
+  const auto corpus = language::read_question_corpus(corpus_file);
   std::vector<std::string> qs;
   for (const auto& e : corpus) qs.push_back(e.question);
 
@@ -175,8 +181,8 @@ int main(int argc, char** argv) {
   without_wordnet.use_wordnet = false;
   const language::QuestionParser plain(kb, without_wordnet);
 
-  const Timing with = time_parser(parser, qs, repeats);
-  const Timing off = time_parser(plain, qs, repeats);
+  const Timing with = time_parser(parser, corpus, repeats);
+  const Timing off = time_parser(plain, corpus, repeats);
 
   std::printf("qaview-parse benchmark: %zu questions (development corpus), %d repeats, one thread\n", qs.size(),
               repeats);
@@ -196,7 +202,7 @@ int main(int argc, char** argv) {
   nlohmann::ordered_json corpora = nlohmann::ordered_json::object();
   language::CorpusEvaluation dev_with;
   const std::pair<const char*, std::pair<std::string, std::string>> sets[] = {
-      {"development", {data, QAVIEW_CORPUS}},
+      {"development", {data, corpus_file}},
       {"heldout", {QAVIEW_HELDOUT_DIR, std::string(QAVIEW_HELDOUT_DIR) + "/questions.json"}},
       {"heldout-clinic", {QAVIEW_CLINIC_DIR, std::string(QAVIEW_CLINIC_DIR) + "/questions.json"}}};
   for (const auto& [name, files] : sets) {
