@@ -20,6 +20,7 @@ function(qaview_add_wordnet_test name)
   qaview_set_warnings(${name})
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endfunction()
+qaview_add_wordnet_test(test_language_corpus_wordnet test_corpus_wordnet.cpp)
 qaview_add_wordnet_test(test_language_wordnet test_wordnet.cpp)
 
 # Extra tests of the language module: the qaview-parse tool.

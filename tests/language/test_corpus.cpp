@@ -1,47 +1,31 @@
-// The labelled corpora: the development corpus on the example building must keep every metric
-// at or above 95 %; the held-out corpora (other made-up buildings) too.
+// The labelled corpora: the held-out corpora (other made-up buildings) must keep every metric at
+// or above 95 %, the development corpus too (with WordNet: test_corpus_wordnet.cpp; here without
+// it, where only its questions about nouns D does not list may be missed).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
 
+#include "corpus_support.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/language/corpus.hpp"
 #include "qaview/world/knowledge_base.hpp"
 
 using namespace qaview;
 
-namespace {
+using test::evaluate;
+using test::kSource;
+using test::require_quality;
 
-language::CorpusEvaluation evaluate(const std::filesystem::path& kb_dir, const std::filesystem::path& corpus) {
-  const auto kb = world::KnowledgeBase::from_contents(
-      world::read_knowledge_base_csv(kb_dir / "people.csv", kb_dir / "locations.csv", kb_dir / "targets.csv"));
-  const language::QuestionParser parser(kb);
-  return language::evaluate_corpus(parser, language::read_question_corpus(corpus));
-}
-
-void require_quality(const language::CorpusEvaluation& ev, std::size_t min_questions) {
-  std::string misses;
-  for (const auto& m : ev.misses) {
-    misses.append("[").append(std::to_string(m.index)).append("] ").append(m.question);
-    misses.append(" -> ").append(m.what).append("\n");
-  }
-  INFO(language::format_evaluation(ev) << misses);
-  REQUIRE(ev.questions >= min_questions);
-  CHECK(ev.accuracy() >= 0.95);
-  CHECK(ev.precision() >= 0.95);
-  CHECK(ev.recall() >= 0.95);
+TEST_CASE("development corpus without the WordNet step: no false positive, descriptors >= 95 %") {
+  language::ParserOptions off;
+  off.use_wordnet = false;
+  const auto ev = evaluate(kSource / "examples/building/data", kSource / "examples/corpus/questions.json", off);
+  INFO(language::format_evaluation(ev));
+  REQUIRE(ev.questions >= 300);
+  CHECK(ev.false_positives == 0);
   CHECK(ev.descriptor_accuracy() >= 0.95);
   CHECK(ev.tense_accuracy() >= 0.95);
-  CHECK(ev.true_positives + ev.true_negatives + ev.false_positives + ev.false_negatives == ev.questions);
-}
-
-const std::filesystem::path kSource = QAVIEW_SOURCE_DIR;
-
-}  // namespace
-
-TEST_CASE("development corpus on the example building: every metric >= 95 %") {
-  const auto ev = evaluate(kSource / "examples/building/data", kSource / "examples/corpus/questions.json");
-  require_quality(ev, 150);
+  CHECK(ev.recall() >= 0.85);  // the questions about nouns D does not list need WordNet
 }
 
 TEST_CASE("held-out corpus on a made-up institute floor: every metric >= 95 %") {
