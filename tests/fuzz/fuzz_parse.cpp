@@ -35,22 +35,7 @@ const qaview::language::QuestionParser& parser() {
   return p;
 }
 
-}  // namespace
-
-void check(const qaview::language::ParseResult& r);
-
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  check(parser().parse(text));
-  check(parser().parse(text, "José Álvarez"));             // "my …" resolved
-  check(parser().parse("Is anyone in my office?", text));  // any bytes as the asker
-  return 0;
-}
-
-namespace {
-
+/// The invariants of any result.
 void check(const qaview::language::ParseResult& r) {
   if (r.valid != (r.verdict == qaview::language::Verdict::Valid)) std::abort();
   if (r.valid) {
@@ -70,3 +55,11 @@ void check(const qaview::language::ParseResult& r) {
 }
 
 }  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  check(parser().parse(text));
+  check(parser().parse(text, "José Álvarez"));             // "my …" resolved
+  check(parser().parse("Is anyone in my office?", text));  // any bytes as the asker
+  return 0;
+}
