@@ -1,15 +1,15 @@
-// ViewpointScorer: ray casting per viewpoint (or per place, panoramic), the visibility index,
-// its incremental update, and the sparse sums that answer a descriptor.
+// ViewpointScorer: ray casting per viewpoint (or per place, panoramic) and the orchestration of
+// the visibility index, its incremental update and the sparse sums that answer a descriptor.
 //
-// Scores are summed in fixed point (weights scaled to 2^40 of the field's largest weight), so a
-// viewpoint's score does not depend on the order its voxels are visited: direct casting, the
-// index, an incrementally updated index and any thread count give bit-identical scores.
+// The stages live in private headers: detail/field_table.hpp (the fixed-point field: why every
+// path gives bit-identical scores), detail/visibility_index.hpp (ids, lists, ray counts, merge),
+// detail/incremental_update.hpp (which viewpoints and rays a change can affect, net deltas) and
+// detail/cast_units.hpp (viewpoints grouped by the ray set they share, and casting them).
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <unordered_map>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -18,121 +18,25 @@
 #include <tbb/task_arena.h>
 
 #include "qaview/core/error.hpp"
-#include "qaview/visibility/camera_rays.hpp"
+#include "visibility/detail/cast_units.hpp"
+#include "visibility/detail/field_table.hpp"
+#include "visibility/detail/incremental_update.hpp"
 #include "visibility/detail/key_table.hpp"
+#include "visibility/detail/visibility_index.hpp"
 
 namespace qaview::visibility {
 namespace {
 
+using detail::CastBuffers;
+using detail::CastUnit;
+using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
+using detail::ViewKeyCounts;
 using Clock = std::chrono::steady_clock;
-
-constexpr double kFixedScale = 1099511627776.0;  // 2^40
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double wrap_pi(double a) {
-  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
-  if (a < 0) a += 2 * std::numbers::pi;
-  return a - std::numbers::pi;
-}
-
-/// The azimuths under which a box's footprint is seen from `o` (outside it): the centre's,
-/// and the corners' relative to it (lo <= 0 <= hi, radians).
-struct AzimuthSpan {
-  double centre, lo, hi;
-};
-AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) {
-  AzimuthSpan a{std::atan2(0.5 * (box.min.y() + box.max.y()) - o.y(), 0.5 * (box.min.x() + box.max.x()) - o.x()), 1e9,
-                -1e9};
-  for (int k = 0; k < 4; ++k) {
-    const double px = (k & 1 ? box.max.x() : box.min.x()) - o.x(), py = (k & 2 ? box.max.y() : box.min.y()) - o.y();
-    const double rel = wrap_pi(std::atan2(py, px) - a.centre);
-    a.lo = std::min(a.lo, rel);
-    a.hi = std::max(a.hi, rel);
-  }
-  return a;
-}
-
-/// A unit of casting: one viewpoint, or one place's panorama shared by several viewpoints.
-struct Unit {
-  bool panoramic = false;
-  double x = 0, y = 0, base = 0;
-  std::vector<std::size_t> views;  // indices into the viewpoints
-  std::vector<int> columns;        // panoramic: centre column of each view
-};
-
-struct Scratch {
-  std::vector<Eigen::Vector3f> dirs, sub_dirs;
-  std::vector<RayHit> hits;
-  std::vector<std::vector<PackedKey>> by_column;
-  std::vector<PackedKey> keys, tmp;
-  detail::SeenSet seen;
-};
-
-/// A viewpoint's visible voxels with the number of rays that hit each, sorted by key.
-struct KeyCounts {
-  std::vector<PackedKey> keys;
-  std::vector<std::uint32_t> counts;
-};
-
-/// Sorts `keys` (hits with repetitions) and run-length encodes them into `out`.
-void count_keys(std::vector<PackedKey>& keys, std::vector<PackedKey>& tmp, KeyCounts& out) {
-  detail::radix_sort(keys, tmp);
-  out.keys.clear();
-  out.counts.clear();
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j] == keys[i]) ++j;
-    out.keys.push_back(keys[i]);
-    out.counts.push_back(static_cast<std::uint32_t>(j - i));
-    i = j;
-  }
-}
-
-/// The field P(I|x,z) as a lookup table with fixed-point weights.
-struct FieldTable {
-  KeyTable table{16};
-  std::vector<std::int64_t> fixed;
-  double scale = 0;  // score = fixed sum * scale
-  unsigned lo[3] = {0xFFFF, 0xFFFF, 0xFFFF}, hi[3] = {0, 0, 0};
-  bool empty() const noexcept { return fixed.empty(); }
-  bool in_box(PackedKey p) const noexcept {
-    const unsigned k0 = static_cast<unsigned>(p >> 32), k1 = static_cast<unsigned>((p >> 16) & 0xFFFF),
-                   k2 = static_cast<unsigned>(p & 0xFFFF);
-    return k0 >= lo[0] && k0 <= hi[0] && k1 >= lo[1] && k1 <= hi[1] && k2 >= lo[2] && k2 <= hi[2];
-  }
-};
-
-FieldTable make_field_table(const world::InformationField& field) {
-  FieldTable f;
-  double wmax = 0;
-  for (const auto& v : field.voxels)
-    if (v.weight > 0 && std::isfinite(v.weight)) wmax = std::max(wmax, v.weight);
-  if (wmax <= 0) return f;
-  f.table = KeyTable(field.voxels.size());
-  f.scale = wmax / kFixedScale;
-  for (const auto& v : field.voxels) {
-    if (!(v.weight > 0) || !std::isfinite(v.weight)) continue;
-    const PackedKey p = detail::pack(v.key);
-    if (f.table.contains(p)) continue;
-    f.table.insert(p, static_cast<std::uint32_t>(f.fixed.size()));
-    f.fixed.push_back(std::llround(v.weight / wmax * kFixedScale));
-    for (int a = 0; a < 3; ++a) {
-      f.lo[a] = std::min<unsigned>(f.lo[a], v.key[a]);
-      f.hi[a] = std::max<unsigned>(f.hi[a], v.key[a]);
-    }
-  }
-  return f;
-}
-
-void sort_unique(std::vector<PackedKey>& keys) {
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
 }
 
 }  // namespace
@@ -168,38 +72,18 @@ struct ViewpointScorer::Impl {
   ScorerOptions options;
   std::unique_ptr<RayCaster> caster;
   EmbreeRayCaster* embree = nullptr;  // == caster when the backend is Embree
-  CameraRayGrid grid;
-  std::optional<PanoramicRayGrid> pano;
+  detail::UnitCaster unit_caster;
   std::vector<std::uint8_t> reachable;
   std::vector<std::uint8_t> inside;
   world::Box3 bounds;  // the tree's metric bounds when `inside` was computed (empty: empty tree)
   std::unordered_map<int, std::size_t> index_of;
-  std::vector<Unit> units;
-  // The visibility index.
+  std::vector<CastUnit> units;
   bool indexed = false;
-  KeyTable key_to_id{16};
-  std::vector<PackedKey> id_keys;
-  std::vector<std::vector<std::uint32_t>> lists;   // per viewpoint, sorted ids
-  std::vector<std::vector<std::uint32_t>> counts;  // per viewpoint, rays hitting each listed voxel
+  detail::VisibilityIndex index;
   VisibilityIndexStats index_stats;
-  /// Yaw offset (from the view's yaw or the panorama's base) of each column, pitch of each row.
-  struct GridAngles {
-    std::vector<double> column_yaw, row_pitch;
-    GridAngles() = default;
-    GridAngles(const std::vector<Eigen::Vector2d>& offsets, const std::vector<Eigen::Vector2i>& cells) {
-      for (std::size_t n = 0; n < offsets.size(); ++n) {
-        const auto col = static_cast<std::size_t>(cells[n].x()), row = static_cast<std::size_t>(cells[n].y());
-        if (col >= column_yaw.size()) column_yaw.resize(col + 1);
-        if (row >= row_pitch.size()) row_pitch.resize(row + 1);
-        column_yaw[col] = offsets[n].x();
-        row_pitch[row] = offsets[n].y();
-      }
-    }
-  };
-  GridAngles grid_angles, pano_angles;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
-      : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), grid(c) {
+      : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
     if (auto why = options.validate(); !why.empty())
       throw InvalidArgument("ScorerOptions::" + why.substr(0, why.find(':')), why);
     if (options.backend == RayCasterBackend::Embree) {
@@ -209,16 +93,13 @@ struct ViewpointScorer::Impl {
     } else {
       caster = std::make_unique<OctomapRayCaster>(t, RayCastOptions{options.ignore_unknown});
     }
-    if (options.panoramic) pano.emplace(c);
     reachable.assign(views.size(), 1);
     for (std::size_t i = 0; i < views.size(); ++i) {
       if (!index_of.emplace(views[i].id, i).second)
         throw InvalidArgument("viewpoints", "duplicate viewpoint id " + std::to_string(views[i].id));
     }
     compute_inside();
-    make_units();
-    grid_angles = GridAngles(grid.offsets(), grid.cells());
-    if (pano) pano_angles = GridAngles(pano->offsets(), pano->cells());
+    units = unit_caster.units(views);
   }
 
   /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
@@ -246,120 +127,28 @@ struct ViewpointScorer::Impl {
     if (!within) compute_inside();
   }
 
-  void make_units() {
-    units.clear();
-    if (!pano) {
-      for (std::size_t i = 0; i < views.size(); ++i) {
-        Unit u;
-        u.x = views[i].x;
-        u.y = views[i].y;
-        u.views = {i};
-        units.push_back(std::move(u));
-      }
-      return;
-    }
-    // Group by place (first appearance order); views at the place's position on the column
-    // lattice share its panorama, the others are cast on their own.
-    std::unordered_map<int, std::size_t> unit_of_place;
-    for (std::size_t i = 0; i < views.size(); ++i) {
-      const auto& v = views[i];
-      auto it = unit_of_place.find(v.place_id);
-      if (it == unit_of_place.end()) {
-        Unit u;
-        u.panoramic = true;
-        u.x = v.x;
-        u.y = v.y;
-        u.base = v.theta;
-        it = unit_of_place.emplace(v.place_id, units.size()).first;
-        units.push_back(std::move(u));
-      }
-      Unit& u = units[it->second];
-      const int column = pano->column_for(u.base, v.theta);
-      if (v.x == u.x && v.y == u.y && column >= 0) {
-        u.views.push_back(i);
-        u.columns.push_back(column);
-      } else {
-        Unit single;
-        single.x = v.x;
-        single.y = v.y;
-        single.views = {i};
-        units.push_back(std::move(single));
-      }
-    }
-  }
-
-  /// Fills s.dirs with the unit's ray directions; returns their common origin.
-  Eigen::Vector3f unit_rays(const Unit& u, Scratch& s) const {
-    if (u.panoramic)
-      pano->directions(u.base, s.dirs);
-    else
-      grid.directions(views[u.views[0]].theta, s.dirs);
-    return grid.origin(u.x, u.y);
-  }
-
-  /// The column of ray n of a panoramic unit is within view k's window.
-  bool in_window(const Unit& u, std::size_t k, int column) const {
-    const int nc = pano->columns();
-    int d = std::abs(column - u.columns[k]) % nc;
-    d = std::min(d, nc - d);
-    return d <= pano->half_width();
-  }
-
   /// Casts every ray of a unit into s.hits; the number of rays (0 when outside the map).
-  std::size_t cast_unit(const Unit& u, Scratch& s) const {
-    if (!inside[u.views[0]]) return 0;
-    const Eigen::Vector3f origin = unit_rays(u, s);
-    s.hits.resize(s.dirs.size());
-    caster->cast_from(origin, s.dirs, camera.max_range_m, s.hits);
-    return s.dirs.size();
+  std::size_t cast_unit(const CastUnit& u, CastBuffers& s) const {
+    return inside[u.views[0]] ? unit_caster.cast(*caster, u, s) : 0;
   }
 
-  /// After cast_unit: calls f(k, keys) for each view k of the unit with the hit keys of its
-  /// rays that pass `keep`, repeated once per ray.
-  template <class Keep, class F>
-  void for_each_view_hits(const Unit& u, Scratch& s, Keep&& keep, F&& f) const {
-    if (!u.panoramic) {
-      s.keys.clear();
-      for (const RayHit& h : s.hits)
-        if (h.hit) {
-          const PackedKey p = detail::pack(h.key);
-          if (keep(p)) s.keys.push_back(p);
-        }
-      f(std::size_t{0}, s.keys);
-      return;
-    }
-    const int nc = pano->columns();
-    const auto& cells = pano->cells();
-    s.by_column.resize(static_cast<std::size_t>(nc));
-    for (auto& c : s.by_column) c.clear();
-    for (std::size_t n = 0; n < s.hits.size(); ++n)
-      if (s.hits[n].hit) {
-        const PackedKey p = detail::pack(s.hits[n].key);
-        if (keep(p)) s.by_column[static_cast<std::size_t>(cells[n].x())].push_back(p);
-      }
-    const int hw = pano->half_width();
-    for (std::size_t k = 0; k < u.views.size(); ++k) {
-      s.keys.clear();
-      for (int d = -hw; d <= hw; ++d) {
-        const auto& c = s.by_column[static_cast<std::size_t>(((u.columns[k] + d) % nc + nc) % nc)];
-        s.keys.insert(s.keys.end(), c.begin(), c.end());
-      }
-      f(k, s.keys);
-    }
-  }
-
-  /// Casts a unit and returns each of its views' visible voxels with ray counts.
-  std::size_t cast_counts(const Unit& u, Scratch& s, std::vector<std::pair<std::size_t, KeyCounts>>& out) const {
-    const std::size_t rays = cast_unit(u, s);
-    if (rays == 0) return 0;
-    for_each_view_hits(
-        u, s, [](PackedKey) { return true; },
-        [&](std::size_t k, std::vector<PackedKey>& keys) {
-          KeyCounts kc;
-          count_keys(keys, s.tmp, kc);
-          out.emplace_back(u.views[k], std::move(kc));
-        });
-    return rays;
+  /// Casts the given units and returns their views' visible voxels with ray counts.
+  std::vector<ViewKeyCounts> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
+                                        const Progress& progress) const {
+    std::vector<std::vector<ViewKeyCounts>> per_unit(which.size());
+    std::vector<std::size_t> unit_rays(which.size(), 0);
+    tbb::enumerable_thread_specific<CastBuffers> buffers;
+    parallel(which.size(), [&](std::size_t k) {
+      progress.throw_if_cancelled();
+      CastBuffers& s = buffers.local();
+      unit_rays[k] = cast_unit(units[which[k]], s);
+      if (unit_rays[k] > 0) unit_caster.count_hits(units[which[k]], s, per_unit[k]);
+    });
+    std::vector<ViewKeyCounts> out;
+    for (auto& u : per_unit)
+      for (auto& e : u) out.push_back(std::move(e));
+    for (std::size_t r : unit_rays) rays += r;
+    return out;
   }
 
   /// Runs body(i) for i in [0, n) on the configured number of threads.
@@ -379,210 +168,19 @@ struct ViewpointScorer::Impl {
     }
   }
 
-  /// Distance from the camera of viewpoint i to the field's voxel-centre box, metres.
-  double distance_to_field(std::size_t i, const FieldTable& f) const {
-    const double res = tree->getResolution();
-    const double p[3] = {views[i].x, views[i].y, camera.height_m};
-    double d2 = 0;
-    for (int a = 0; a < 3; ++a) {
-      const double lo = (static_cast<double>(f.lo[a]) - 32768 + 0.5) * res;
-      const double hi = (static_cast<double>(f.hi[a]) - 32768 + 0.5) * res;
-      const double d = p[a] < lo ? lo - p[a] : (p[a] > hi ? p[a] - hi : 0.0);
-      d2 += d * d;
-    }
-    return std::sqrt(d2);
-  }
-
-  /// Whether any ray of viewpoint i (any direction of its horizontal field of view, any
-  /// pitch, within the range) can pass through the box.
-  bool may_see(std::size_t i, const world::Box3& box) const {
-    const auto& v = views[i];
-    const Eigen::Vector3d o(v.x, v.y, camera.height_m);
-    const Eigen::Vector3d nearest = o.cwiseMax(box.min).cwiseMin(box.max);
-    if ((nearest - o).norm() > camera.max_range_m + 1e-3) return false;
-    if (o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y()) return true;
-    const auto [ac, lo, hi] = azimuth_span(o, box);
-    const double h = camera.hfov_deg * kDeg / 2 + 1e-6;
-    const double c = wrap_pi(ac - v.theta);
-    for (int k = -1; k <= 1; ++k) {
-      const double shift = c + 2 * std::numbers::pi * k;
-      if (shift + lo <= h && shift + hi >= -h) return true;
-    }
-    return false;
-  }
-
   /// Replaces the index entries of the given views; voxels new to the index get ids in key
   /// order after the existing ones (deterministic).
   /// `known`: every key already has an id (skips the scan for new voxels).
-  void store_lists(std::vector<std::pair<std::size_t, KeyCounts>>& fresh, bool known = false) {
-    if (!known) {
-      std::vector<PackedKey> novel;
-      for (const auto& [vi, kc] : fresh)
-        for (PackedKey p : kc.keys)
-          if (!key_to_id.contains(p)) novel.push_back(p);
-      add_ids(novel);
-    }
-    parallel(fresh.size(), [&](std::size_t f) {
-      const auto& [vi, kc] = fresh[f];
-      auto& l = lists[vi];
-      auto& c = counts[vi];
-      l.resize(kc.keys.size());
-      for (std::size_t i = 0; i < l.size(); ++i) l[i] = key_to_id.find(kc.keys[i]);
-      c = kc.counts;  // a copy on purpose: exact capacity (moving kept the grown one, +8 MB)
-      sort_by_id(l, c);
-    });
-  }
-
-  void add_ids(std::vector<PackedKey>& novel) {
-    sort_unique(novel);
-    for (PackedKey p : novel) {
-      key_to_id.insert(p, static_cast<std::uint32_t>(id_keys.size()));
-      id_keys.push_back(p);
-    }
-  }
-
-  static void sort_by_id(std::vector<std::uint32_t>& ids, std::vector<std::uint32_t>& c) {
-    if (std::is_sorted(ids.begin(), ids.end())) return;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> z(ids.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) z[i] = {ids[i], c[i]};
-    std::sort(z.begin(), z.end());
-    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = z[i].first, c[i] = z[i].second;
+  void store_lists(const std::vector<ViewKeyCounts>& fresh, bool known = false) {
+    if (!known) index.add_missing_ids(fresh);
+    parallel(fresh.size(), [&](std::size_t f) { index.store(fresh[f].view, fresh[f].hits); });
   }
 
   void refresh_index_stats() {
-    std::size_t entries = 0, mem = key_to_id.memory_bytes() + id_keys.capacity() * sizeof(PackedKey) +
-                                   (lists.capacity() + counts.capacity()) * sizeof(lists[0]);
-    for (std::size_t i = 0; i < lists.size(); ++i) {
-      entries += lists[i].size();
-      mem += (lists[i].capacity() + counts[i].capacity()) * sizeof(std::uint32_t);
-    }
     index_stats.viewpoints = views.size();
-    index_stats.entries = entries;
-    index_stats.voxels = id_keys.size();
-    index_stats.memory_bytes = mem;
-  }
-
-  /// Casts the given units and returns their views' visible voxels with ray counts.
-  std::vector<std::pair<std::size_t, KeyCounts>> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
-                                                            const Progress& progress) const {
-    std::vector<std::vector<std::pair<std::size_t, KeyCounts>>> per_unit(which.size());
-    std::vector<std::size_t> unit_rays(which.size(), 0);
-    tbb::enumerable_thread_specific<Scratch> scratch;
-    parallel(which.size(), [&](std::size_t k) {
-      progress.throw_if_cancelled();
-      unit_rays[k] = cast_counts(units[which[k]], scratch.local(), per_unit[k]);
-    });
-    std::vector<std::pair<std::size_t, KeyCounts>> out;
-    for (auto& u : per_unit)
-      for (auto& e : u) out.push_back(std::move(e));
-    for (std::size_t r : unit_rays) rays += r;
-    return out;
-  }
-
-  /// Indices of the rays of unit u that can pass through `box`: those whose column lies within
-  /// the box's azimuth interval and whose row lies within its elevation interval, seen from the
-  /// camera (a superset; re-casting a ray that misses the box changes nothing).
-  void rays_through(const Unit& u, const world::Box3& box, std::vector<std::uint32_t>& out) const {
-    out.clear();
-    // A view off its place's column lattice (in panoramic mode) casts the default grid.
-    const auto& cells = u.panoramic ? pano->cells() : grid.cells();
-    const auto& [column_yaw, row_pitch] = u.panoramic ? pano_angles : grid_angles;
-    const Eigen::Vector3d o = grid.origin(u.x, u.y).cast<double>();
-    const double yaw0 = u.panoramic ? u.base : views[u.views[0]].theta;
-    const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
-    constexpr double kEps = 1e-4;  // float directions vs their exact angles
-    std::vector<std::uint8_t> col_ok(column_yaw.size(), 1), row_ok(row_pitch.size(), 1);
-    const double dmin = std::hypot(std::max({box.min.x() - o.x(), 0.0, o.x() - box.max.x()}),
-                                   std::max({box.min.y() - o.y(), 0.0, o.y() - box.max.y()}));
-    const double dmax = std::hypot(std::max(std::abs(box.min.x() - o.x()), std::abs(box.max.x() - o.x())),
-                                   std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
-    const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
-    const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
-    for (std::size_t r = 0; r < row_pitch.size(); ++r)
-      row_ok[r] = row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps;
-    if (!over) {
-      const auto [ac, lo, hi] = azimuth_span(o, box);
-      for (std::size_t c = 0; c < column_yaw.size(); ++c) {
-        const double rel = wrap_pi(yaw0 + column_yaw[c] - ac);
-        col_ok[c] = rel >= lo - kEps && rel <= hi + kEps;
-      }
-    }
-    for (std::size_t n = 0; n < cells.size(); ++n)
-      if (col_ok[static_cast<std::size_t>(cells[n].x())] && row_ok[static_cast<std::size_t>(cells[n].y())])
-        out.push_back(static_cast<std::uint32_t>(n));
-  }
-
-  /// Per-ray part of an incremental update of one unit: the selected rays and their hits
-  /// before and after the change.
-  struct RayDelta {
-    std::vector<std::uint32_t> rays;
-    std::vector<RayHit> before, after;
-  };
-
-  void cast_selected(const Unit& u, Scratch& s, const std::vector<std::uint32_t>& rays,
-                     std::vector<RayHit>& hits) const {
-    const Eigen::Vector3f origin = grid.origin(u.x, u.y);
-    if (u.panoramic)
-      pano->directions(u.base, rays, s.sub_dirs);
-    else
-      grid.directions(views[u.views[0]].theta, rays, s.sub_dirs);
-    hits.resize(rays.size());
-    if (!rays.empty()) caster->cast_from(origin, s.sub_dirs, camera.max_range_m, hits);
-  }
-
-  /// The net change of ray counts per voxel for each view of a unit, from its re-cast rays:
-  /// (view index, sorted (key, net delta) with net != 0).
-  std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>> net_deltas(const Unit& u,
-                                                                                          const RayDelta& d) const {
-    std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>> out;
-    std::vector<std::uint64_t> code;  // key << 1 | (1 = a ray now hits it, 0 = a ray no longer does)
-    for (std::size_t k = 0; k < u.views.size(); ++k) {
-      code.clear();
-      for (std::size_t i = 0; i < d.rays.size(); ++i) {
-        const RayHit &a = d.before[i], &b = d.after[i];
-        if (a.hit == b.hit && (!a.hit || a.key == b.key)) continue;
-        if (u.panoramic && !in_window(u, k, pano->cells()[d.rays[i]].x())) continue;
-        if (a.hit) code.push_back(detail::pack(a.key) << 1);
-        if (b.hit) code.push_back(detail::pack(b.key) << 1 | 1);
-      }
-      if (code.empty()) continue;
-      std::sort(code.begin(), code.end());
-      std::vector<std::pair<PackedKey, long>> net;
-      for (std::size_t i = 0; i < code.size();) {
-        const PackedKey key = code[i] >> 1;
-        long n = 0;
-        for (; i < code.size() && code[i] >> 1 == key; ++i) n += (code[i] & 1) ? 1 : -1;
-        if (n != 0) net.emplace_back(key, n);
-      }
-      if (!net.empty()) out.emplace_back(u.views[k], std::move(net));
-    }
-    return out;
-  }
-
-  /// Merges a view's net deltas (keys already have ids) into its entries; false when an entry
-  /// would go negative (then the view's unit is re-cast whole).
-  bool merge(std::size_t vi, const std::vector<std::pair<PackedKey, long>>& net) {
-    std::vector<std::pair<std::uint32_t, long>> by_id;
-    by_id.reserve(net.size());
-    for (const auto& [p, n] : net) by_id.emplace_back(key_to_id.find(p), n);
-    std::sort(by_id.begin(), by_id.end());
-    auto& l = lists[vi];
-    auto& c = counts[vi];
-    std::vector<std::uint32_t> nl, nc;
-    nl.reserve(l.size() + by_id.size());
-    nc.reserve(l.size() + by_id.size());
-    std::size_t i = 0;
-    for (const auto& [id, delta] : by_id) {
-      for (; i < l.size() && l[i] < id; ++i) nl.push_back(l[i]), nc.push_back(c[i]);
-      long n = delta;
-      if (i < l.size() && l[i] == id) n += c[i++];
-      if (n < 0) return false;
-      if (n > 0) nl.push_back(id), nc.push_back(static_cast<std::uint32_t>(n));
-    }
-    for (; i < l.size(); ++i) nl.push_back(l[i]), nc.push_back(c[i]);
-    l = std::move(nl);
-    c = std::move(nc);
-    return true;
+    index_stats.entries = index.entries();
+    index_stats.voxels = index.voxels();
+    index_stats.memory_bytes = index.memory_bytes();
   }
 };
 
@@ -626,20 +224,19 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
     throw InvalidArgument("viewpoint_index", "must be < " + std::to_string(m.views.size()));
   std::vector<PackedKey> keys;
   if (m.indexed) {
-    for (std::uint32_t id : m.lists[viewpoint_index]) keys.push_back(m.id_keys[id]);
-    std::sort(keys.begin(), keys.end());
+    keys = m.index.keys(viewpoint_index);
   } else {
-    for (const Unit& u : m.units) {
+    for (const CastUnit& u : m.units) {
       const auto it = std::find(u.views.begin(), u.views.end(), viewpoint_index);
       if (it == u.views.end()) continue;
-      Scratch s;
+      CastBuffers s;
       if (m.cast_unit(u, s) == 0) break;
-      m.for_each_view_hits(
+      m.unit_caster.for_each_view_hits(
           u, s, [](PackedKey) { return true; },
           [&](std::size_t k, const std::vector<PackedKey>& hits) {
             if (u.views[k] == viewpoint_index) keys = hits;
           });
-      sort_unique(keys);
+      detail::sort_unique(keys);
       break;
     }
   }
@@ -663,11 +260,8 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   for (const auto& [vi, kc] : fresh) all_keys.insert(all_keys.end(), kc.keys.begin(), kc.keys.end());
   detail::radix_sort(all_keys, tmp);
   all_keys.erase(std::unique(all_keys.begin(), all_keys.end()), all_keys.end());
-  m.key_to_id = KeyTable(all_keys.size());
-  m.id_keys.clear();
-  m.lists.assign(m.views.size(), {});
-  m.counts.assign(m.views.size(), {});
-  m.add_ids(all_keys);
+  m.index.reset(m.views.size(), all_keys.size());
+  m.index.add_ids(all_keys);
   m.store_lists(fresh, true);
   m.indexed = true;
   m.index_stats = {};
@@ -689,33 +283,22 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
     st.caster_seconds = st.seconds = seconds_since(t0);
     return st;
   }
-  // Any face that changed lies within one voxel of the changed voxels.
-  world::Box3 grown = changed;
-  const double res = m.tree->getResolution();
-  grown.min.array() -= res + 1e-6;
-  grown.max.array() += res + 1e-6;
+  const world::Box3 grown = detail::grown_by_a_voxel(changed, m.tree->getResolution());
   const auto old_inside = m.inside;
   m.update_inside(changed);
-  std::vector<std::size_t> whole, per_ray;  // units re-cast whole / ray by ray
-  for (std::size_t u = 0; u < m.units.size(); ++u) {
-    bool moved = false, sees = false;
-    for (std::size_t vi : m.units[u].views) {
-      moved = moved || old_inside[vi] != m.inside[vi];
-      sees = sees || (m.inside[vi] && m.may_see(vi, grown));
-    }
-    // The OctoMap caster reads the live tree: it cannot cast "before", so its units go whole.
-    if (moved || (sees && !m.embree))
-      whole.push_back(u);
-    else if (sees)
-      per_ray.push_back(u);
-  }
-  std::vector<Impl::RayDelta> deltas(per_ray.size());
-  tbb::enumerable_thread_specific<Scratch> scratch;
+  // Units re-cast whole / ray by ray. The OctoMap caster reads the live tree: it cannot cast
+  // "before", so its units go whole.
+  detail::UpdatePlan plan =
+      detail::plan_update(m.units, m.views, m.camera, old_inside, m.inside, grown, m.embree != nullptr);
+  auto& whole = plan.whole;
+  const auto& per_ray = plan.per_ray;
+  std::vector<detail::RayDelta> deltas(per_ray.size());
+  tbb::enumerable_thread_specific<CastBuffers> buffers;
   const auto t1 = Clock::now();
   m.parallel(per_ray.size(), [&](std::size_t k) {
-    const Unit& u = m.units[per_ray[k]];
-    m.rays_through(u, grown, deltas[k].rays);
-    m.cast_selected(u, scratch.local(), deltas[k].rays, deltas[k].before);
+    const CastUnit& u = m.units[per_ray[k]];
+    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays);
+    m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
   });
   double cast_s = seconds_since(t1);
   const auto tc = Clock::now();
@@ -723,21 +306,18 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   st.caster_seconds = seconds_since(tc);
   const auto t2 = Clock::now();
   m.parallel(per_ray.size(), [&](std::size_t k) {
-    m.cast_selected(m.units[per_ray[k]], scratch.local(), deltas[k].rays, deltas[k].after);
+    m.unit_caster.cast_selected(*m.caster, m.units[per_ray[k]], deltas[k].rays, buffers.local(), deltas[k].after);
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
-  std::vector<std::vector<std::pair<std::size_t, std::vector<std::pair<PackedKey, long>>>>> nets(per_ray.size());
-  m.parallel(per_ray.size(), [&](std::size_t k) { nets[k] = m.net_deltas(m.units[per_ray[k]], deltas[k]); });
-  std::vector<PackedKey> novel;
-  for (const auto& unit_nets : nets)
-    for (const auto& [vi, net] : unit_nets)
-      for (const auto& [p, n] : net)
-        if (n > 0 && !m.key_to_id.contains(p)) novel.push_back(p);
-  m.add_ids(novel);
+  std::vector<std::vector<detail::ViewDelta>> nets(per_ray.size());
+  m.parallel(per_ray.size(), [&](std::size_t k) {
+    nets[k] = detail::net_deltas(m.units[per_ray[k]], deltas[k], m.unit_caster.panorama());
+  });
+  m.index.add_missing_ids(nets);
   std::vector<std::uint8_t> failed(per_ray.size(), 0);
   m.parallel(per_ray.size(), [&](std::size_t k) {
     for (const auto& [vi, net] : nets[k])
-      if (!m.merge(vi, net)) failed[k] = 1;
+      if (!m.index.merge(vi, net)) failed[k] = 1;
   });
   std::size_t rays = 0;
   for (std::size_t k = 0; k < per_ray.size(); ++k) {
@@ -747,7 +327,7 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   auto fresh = m.cast_units(whole, rays, {});
   for (std::size_t u : whole)
     for (std::size_t vi : m.units[u].views)
-      if (!m.inside[vi]) m.lists[vi].clear(), m.counts[vi].clear();
+      if (!m.inside[vi]) m.index.clear(vi);
   m.store_lists(fresh);
   m.refresh_index_stats();
   cast_s += seconds_since(t2);
@@ -776,7 +356,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     scores[i].reachable = m.reachable[i] != 0;
     scores[i].inside_map = m.inside[i] != 0;
   }
-  const FieldTable f = make_field_table(field);
+  const FieldTable f = detail::make_field_table(field);
   const std::size_t inside_count = static_cast<std::size_t>(std::count(m.inside.begin(), m.inside.end(), 1));
   if (m.views.empty()) {
     result.status = ScoreStatus::NoViewpoints;
@@ -795,51 +375,25 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     const auto tc = Clock::now();
     if (m.indexed) {
       st.used_index = true;
-      // Window of ids that carry weight, and their weights.
-      std::uint32_t lo = KeyTable::kNone, hi = 0;
-      std::vector<std::pair<std::uint32_t, std::int64_t>> ids;
-      // Walk the field (small) rather than the index universe.
-      {
-        std::vector<PackedKey> field_keys;
-        field_keys.reserve(f.fixed.size());
-        for (const auto& v : field.voxels)
-          if (v.weight > 0 && std::isfinite(v.weight)) field_keys.push_back(detail::pack(v.key));
-        sort_unique(field_keys);
-        for (PackedKey p : field_keys) {
-          const std::uint32_t id = m.key_to_id.find(p);
-          if (id == KeyTable::kNone) continue;
-          ids.emplace_back(id, f.fixed[f.table.find(p)]);
-          lo = std::min(lo, id);
-          hi = std::max(hi, id);
-        }
-      }
-      if (!ids.empty()) {
-        std::vector<std::int64_t> w(hi - lo + 1, -1);  // -1: no weight (0 is a valid tiny weight)
-        for (const auto& [id, fx] : ids) w[id - lo] = fx;
+      const detail::IdWeights w = m.index.weights(f);
+      if (!w.empty()) {
         m.parallel(m.views.size(), [&](std::size_t i) {
           if (!m.reachable[i] || !m.inside[i]) return;
-          const auto& l = m.lists[i];
-          std::int64_t s = 0;
-          std::size_t c = 0;
-          for (auto it = std::lower_bound(l.begin(), l.end(), lo); it != l.end() && *it <= hi; ++it) {
-            const std::int64_t x = w[*it - lo];
-            if (x >= 0) {
-              s += x;
-              ++c;
-            }
-          }
-          sums[i] = s;
-          counts[i] = c;
+          const detail::IdSum s = m.index.sum(i, w);
+          sums[i] = s.sum;
+          counts[i] = s.voxels;
         });
       }
     } else {
       std::vector<std::size_t> which;
       std::vector<std::uint8_t> pruned(m.views.size(), 0);
+      const double res = m.tree->getResolution();
       for (std::size_t u = 0; u < m.units.size(); ++u) {
         bool needed = false;
         for (std::size_t vi : m.units[u].views) {
           if (!m.inside[vi] || !m.reachable[vi]) continue;
-          if (m.options.prune && m.distance_to_field(vi, f) > m.camera.max_range_m + 1e-3) {
+          const Eigen::Vector3d camera_at(m.views[vi].x, m.views[vi].y, m.camera.height_m);
+          if (m.options.prune && f.distance_to(camera_at, res) > m.camera.max_range_m + 1e-3) {
             pruned[vi] = 1;
             continue;
           }
@@ -848,15 +402,15 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
         if (needed) which.push_back(u);
       }
       std::vector<std::size_t> unit_rays(which.size(), 0);
-      tbb::enumerable_thread_specific<Scratch> scratch;
+      tbb::enumerable_thread_specific<CastBuffers> buffers;
       m.parallel(which.size(), [&](std::size_t k) {
         progress.throw_if_cancelled();
-        const Unit& u = m.units[which[k]];
-        Scratch& sc = scratch.local();
+        const CastUnit& u = m.units[which[k]];
+        CastBuffers& sc = buffers.local();
         unit_rays[k] = m.cast_unit(u, sc);
         if (unit_rays[k] == 0) return;
         // Only hits inside the field's key box can carry weight: de-duplicate just those.
-        m.for_each_view_hits(
+        m.unit_caster.for_each_view_hits(
             u, sc, [&](PackedKey p) { return f.in_box(p); },
             [&](std::size_t j, const std::vector<PackedKey>& keys) {
               std::int64_t sum = 0;

@@ -15,28 +15,8 @@
 
 namespace qaview::world {
 
-// The default class table (metres). `height` is the top of the object above the floor,
-// `elevation` its bottom, `size` the side of the square footprint given to Point targets.
-// Furniture sits on the floor except the whiteboard (hung from 0.8 m); small objects sit on a
-// desk or counter (elevation ≈ their support's height).
-//
-// | class      | height μ | σ    | size μ | σ    | elevation μ | σ    |
-// |------------|---------:|-----:|-------:|-----:|------------:|-----:|
-// | desk       | 0.75     | 0.03 | 1.2    | 0.2  | 0           | 0    |
-// | table      | 0.74     | 0.03 | 1.0    | 0.2  | 0           | 0    |
-// | chair      | 0.90     | 0.05 | 0.5    | 0.05 | 0           | 0    |
-// | shelf      | 1.80     | 0.20 | 0.8    | 0.1  | 0           | 0    |
-// | whiteboard | 2.00     | 0.05 | 1.5    | 0.3  | 0.8         | 0.05 |
-// | sofa       | 0.85     | 0.05 | 1.8    | 0.2  | 0           | 0    |
-// | counter    | 0.90     | 0.02 | 1.0    | 0.2  | 0           | 0    |
-// | printer    | 1.10     | 0.15 | 0.6    | 0.1  | 0           | 0    |
-// | fridge     | 1.75     | 0.10 | 0.7    | 0.05 | 0           | 0    |
-// | stapler    | 0.82     | 0.01 | 0.15   | 0.02 | 0.75        | 0.03 |
-// | food       | 1.05     | 0.05 | 0.3    | 0.05 | 0.90        | 0.05 |
-// | mail       | 0.90     | 0.05 | 0.3    | 0.05 | 0.80        | 0.10 |
-// | package    | 0.40     | 0.10 | 0.4    | 0.1  | 0           | 0    |
-// | laptop     | 0.78     | 0.01 | 0.35   | 0.03 | 0.75        | 0.03 |
-// | default    | 0.75     | 0.05 | 0.5    | 0.1  | 0           | 0    |
+// The default class table (metres): c(top μ, σ, footprint side μ, σ, bottom μ, σ). The table,
+// and what the columns mean, is documented in docs/formats/prior-classes.md.
 std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
   auto c = [](double h, double hs, double s, double ss, double e = 0.0, double es = 0.0) {
     return ObjectClassPrior{h, hs, s, ss, e, es};
@@ -60,25 +40,26 @@ std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
   };
 }
 
-std::string PriorOptions::validate() const {
+Validation PriorOptions::validate() const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!non_negative(wall_height_m)) return "PriorOptions::wall_height_m: must be finite and >= 0";
-  if (!non_negative(window_height_m)) return "PriorOptions::window_height_m: must be finite and >= 0";
-  if (!non_negative(closed_door_height_m)) return "PriorOptions::closed_door_height_m: must be finite and >= 0";
-  if (!non_negative(open_door_height_m)) return "PriorOptions::open_door_height_m: must be finite and >= 0";
-  if (!std::isfinite(floor_z_m)) return "PriorOptions::floor_z_m: must be finite";
-  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return "PriorOptions::resolution_m: must be finite and > 0";
-  if (classes.count("default") == 0) return "PriorOptions::classes: must have a 'default' entry";
+  if (!non_negative(wall_height_m)) return invalid("wall_height_m", "must be finite and >= 0");
+  if (!non_negative(window_height_m)) return invalid("window_height_m", "must be finite and >= 0");
+  if (!non_negative(closed_door_height_m)) return invalid("closed_door_height_m", "must be finite and >= 0");
+  if (!non_negative(open_door_height_m)) return invalid("open_door_height_m", "must be finite and >= 0");
+  if (!std::isfinite(floor_z_m)) return invalid("floor_z_m", "must be finite");
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return invalid("resolution_m", "must be finite and > 0");
+  if (classes.count("default") == 0) return invalid("classes", "must have a 'default' entry");
   for (const auto& [name, c] : classes) {
-    const std::string field = "PriorOptions::classes[" + name + "].";
-    if (!non_negative(c.height_mean_m)) return field + "height_mean_m: must be finite and >= 0";
-    if (!non_negative(c.height_sigma_m)) return field + "height_sigma_m: must be finite and >= 0";
-    if (!std::isfinite(c.size_mean_m) || c.size_mean_m <= 0.0) return field + "size_mean_m: must be finite and > 0";
-    if (!non_negative(c.size_sigma_m)) return field + "size_sigma_m: must be finite and >= 0";
-    if (!non_negative(c.elevation_mean_m)) return field + "elevation_mean_m: must be finite and >= 0";
-    if (!non_negative(c.elevation_sigma_m)) return field + "elevation_sigma_m: must be finite and >= 0";
+    const std::string field = "classes[" + name + "].";
+    if (!non_negative(c.height_mean_m)) return invalid(field + "height_mean_m", "must be finite and >= 0");
+    if (!non_negative(c.height_sigma_m)) return invalid(field + "height_sigma_m", "must be finite and >= 0");
+    if (!std::isfinite(c.size_mean_m) || c.size_mean_m <= 0.0)
+      return invalid(field + "size_mean_m", "must be finite and > 0");
+    if (!non_negative(c.size_sigma_m)) return invalid(field + "size_sigma_m", "must be finite and >= 0");
+    if (!non_negative(c.elevation_mean_m)) return invalid(field + "elevation_mean_m", "must be finite and >= 0");
+    if (!non_negative(c.elevation_sigma_m)) return invalid(field + "elevation_sigma_m", "must be finite and >= 0");
   }
-  return {};
+  return std::nullopt;
 }
 
 namespace {
@@ -251,10 +232,7 @@ VoxelMap build_prior(const World& world, PriorOptions options) {
 }
 
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
-  if (const auto reason = options.validate(); !reason.empty()) {
-    const auto colon = reason.find(": ");
-    throw InvalidArgument(reason.substr(0, colon), reason.substr(colon + 2));
-  }
+  throw_if_invalid(options.validate(), "PriorOptions");
   const MapGeometry& grid = map.geometry();
   VoxelMap voxels(options.resolution_m);
   octomap::OcTree& tree = voxels.octree();

@@ -116,7 +116,7 @@ TEST_CASE("the same seed gives the same places, whatever the number of threads")
   CHECK(other.places != one.places);
 }
 
-TEST_CASE("the candidate region is the free space connected to the seed point") {
+TEST_CASE("the candidate region is the free space connected to the start point") {
   GibbsOptions o = quick();
   Setup s(o);
   const auto& g = s.map.geometry();
@@ -129,7 +129,7 @@ TEST_CASE("the candidate region is the free space connected to the seed point") 
     for (int x = door_x; x < door_x + 20; ++x) closed.set_value(x, y, world::kOccupiedValue);
   const DistanceFields f = compute_distance_fields(closed, o.skeleton);
   const PotentialMaps p = compute_potentials(f, o.potentials);
-  o.seed_point = g.cell_center(xa + 40, 4 + 2 + 40);
+  o.start_point = g.cell_center(xa + 40, 4 + 2 + 40);
   const auto room = candidate_region(f, p, o);
   std::size_t inside = 0, outside = 0;
   for (int y = 0; y < g.height; ++y)
@@ -139,8 +139,8 @@ TEST_CASE("the candidate region is the free space connected to the seed point") 
     }
   CHECK(inside > 0);
   CHECK(outside == 0);
-  // Without a seed point the largest component (corridor and the other rooms) is chosen.
-  o.seed_point.reset();
+  // Without a start point the largest component (corridor and the other rooms) is chosen.
+  o.start_point.reset();
   const auto largest = candidate_region(f, p, o);
   CHECK(largest[g.index(xa + 40, 46)] == 0);
   CHECK(largest[g.index(100, 100)] == 1);
@@ -150,13 +150,13 @@ TEST_CASE("bad seeds and options are errors naming the parameter") {
   GibbsOptions o = quick();
   const Setup s(o);
   const auto& g = s.map.geometry();
-  o.seed_point = Eigen::Vector2d(-50, 0);
-  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::seed_point");
-  o.seed_point = g.cell_center(5, 5);  // on the outer wall
-  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::seed_point");
-  o.seed_point = g.cell_center(1, 1);  // unknown
-  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::seed_point");
-  o.seed_point.reset();
+  o.start_point = Eigen::Vector2d(-50, 0);
+  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::start_point");
+  o.start_point = g.cell_center(5, 5);  // on the outer wall
+  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::start_point");
+  o.start_point = g.cell_center(1, 1);  // unknown
+  CHECK(parameter_of([&] { candidate_region(s.fields, s.potentials, o); }) == "GibbsOptions::start_point");
+  o.start_point.reset();
   // A robot too large for every room and the corridor: no candidate cell anywhere.
   GibbsOptions big = o;
   big.potentials.robot_radius_m = 3.0;
@@ -170,9 +170,9 @@ TEST_CASE("bad seeds and options are errors naming the parameter") {
     for (int x = 100; x < 200; ++x) closet.set_value(x, y, world::kFreeValue);
   const DistanceFields cf = compute_distance_fields(closet, o.skeleton);
   const PotentialMaps cp = compute_potentials(cf, o.potentials);
-  o.seed_point = g.cell_center(30, 14);
-  CHECK(parameter_of([&] { candidate_region(cf, cp, o); }) == "GibbsOptions::seed_point");
-  o.seed_point.reset();
+  o.start_point = g.cell_center(30, 14);
+  CHECK(parameter_of([&] { candidate_region(cf, cp, o); }) == "GibbsOptions::start_point");
+  o.start_point.reset();
 
   GibbsOptions bad = quick();
   bad.sweeps = 0;
@@ -182,7 +182,7 @@ TEST_CASE("bad seeds and options are errors naming the parameter") {
   CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "GibbsOptions::neighbourhood_radius_m");
   bad = quick();
   bad.potentials.robot_radius_m = -1;
-  CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "PotentialOptions::robot_radius_m");
+  CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "GibbsOptions::potentials.robot_radius_m");
   bad = quick();
   bad.burn_in = bad.sweeps;
   CHECK(parameter_of([&] { sample_places(s.potentials, s.region, bad); }) == "GibbsOptions::burn_in");
@@ -234,7 +234,12 @@ TEST_CASE("the original system's parameter file is read into the options") {
   };
   CHECK(error_of("min_obstacle_dist: wide\n").find("key 'min_obstacle_dist'") != std::string::npos);
   CHECK(error_of("min_obstacle_dst: 0.3\n").find("key 'min_obstacle_dst': unknown") != std::string::npos);
-  CHECK(error_of("min_obstacle_dist: -0.3\n").find("robot_radius_m") != std::string::npos);
+  // A value the options refuse names the file's key, not the struct's field.
+  CHECK_THAT(error_of("min_obstacle_dist: -0.3\n"), Catch::Contains("key 'min_obstacle_dist': must be finite and > 0"));
+  CHECK_THAT(error_of("burn_in: 200\n"), Catch::Contains("key 'burn_in': must be in [0, sweeps)"));
+  CHECK_THAT(error_of("sweeps: 2147483648\n"), Catch::Contains("key 'sweeps': must be in [0, 2147483647]"));
+  CHECK_THAT(error_of("seed: -1\n"), Catch::Contains("key 'seed': must be in [0,"));
+  CHECK_THAT(error_of("sweeps: 20\nsweeps: 30\n"), Catch::Contains("key 'sweeps': given twice"));
   CHECK(error_of("sweeps: 2.5\n").find("key 'sweeps'") != std::string::npos);
   CHECK(error_of("[1, 2]\n").find("q.yaml") != std::string::npos);
 }

@@ -1,8 +1,11 @@
 # Tests of the world module.
+qaview_add_test(test_world_batch_insert test_batch_insert.cpp)
 qaview_add_test(test_world_csv test_csv.cpp)
 qaview_add_test(test_world_information_field test_information_field.cpp)
 qaview_add_test(test_world_knowledge_base test_knowledge_base.cpp)
+qaview_add_test(test_world_map_pixels test_map_pixels.cpp)
 qaview_add_test(test_world_occupancy_map test_occupancy_map.cpp)
+qaview_add_test(test_world_octree_projection test_octree_projection.cpp)
 qaview_add_test(test_world_prior test_prior.cpp)
 qaview_add_test(test_world_rasterize test_rasterize.cpp)
 qaview_add_test(test_world_semantic_map test_semantic_map.cpp)

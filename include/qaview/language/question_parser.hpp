@@ -88,7 +88,8 @@ struct ParseResult {
   bool retrospective() const noexcept { return tense == Tense::Past; }
 };
 
-/// Options of the parser (defaults chosen on the development corpus, see the README).
+/// Options of the parser (defaults chosen on the development corpus; the stages that use them:
+/// docs/design/parser.md).
 struct ParserOptions {
   double min_location_similarity = 0.72;  ///< d(L, A_j(l)) needed to ground a location, in (0, 1]
   double min_target_similarity = 0.72;    ///< d(G, B_k(t)) needed to ground a target or person, in (0, 1]
@@ -156,7 +157,7 @@ std::string_view to_string(MatchedVia via) noexcept;
 /// The result as JSON: {"valid", "verdict", "reason", "tense", "retrospective", "relation",
 /// "descriptors": [{"location", "target", "score", "matched_via": {"location", "target"}}],
 /// "modifiers": [...], "qualifiers": [{"text", "verified"}], "part", "asker", "asker_error",
-/// "tokens": [{"text", "tag"}], "tree"}.
+/// "tokens": [{"text", "tag"}], "tree"} (docs/formats/parse-json.md).
 std::string to_json(const ParseResult& result);
 
 }  // namespace qaview::language

@@ -5,28 +5,16 @@
 /// where N_i says whether cell i holds a place and φR is a hard exclusion: two places closer than
 /// the neighbourhood radius have probability 0.
 ///
-/// The conditional of one cell given all others is exactly the one of that posterior:
-///   P(N_i = 1 | rest) = 0 if another place is closer than the radius, else φG_i / (φG_i + φ0).
-/// (The original system sampled Bernoulli(φG_i) while scoring with φ0 = 0.01, a sampler
-/// inconsistent with the posterior it maximised.)
-///
-/// Speed: only cells that may hold a place (φG > 0, in the free space connected to the seed) are
-/// candidates; a grid of per-cell counts of places within the radius is updated only when a cell
-/// changes, and the log-posterior is updated by the local change. A candidate with another place
-/// within the radius has P(N_i = 1) = 0 and draws nothing, so its visit is a no-op: a bit set of
-/// the other ("active") candidates, kept with the counts, lets a sweep visit only those, in the
-/// same order, for the same chain. A sweep costs O(candidates / 64 + active + changes × radius²). Sweeps use several
-/// threads through a colouring: the map is cut into square tiles of side ≥ 2 × radius coloured in a 2 × 2 checkerboard;
-/// tiles of one colour are farther apart than the radius (their cells are conditionally independent and their count
-/// updates do not overlap), so they are updated in parallel and the chain is still an exact systematic-scan Gibbs
-/// sampler. Each tile draws from its own std::mt19937_64 stream derived from the seed, so the result depends on the
-/// seed only, not on the number of threads.
+/// The sampler is an exact systematic-scan Gibbs sampler of that posterior, run on several
+/// threads; its result depends on the seed only, not on the number of threads. How it works and
+/// why it is fast: docs/design/topology.md.
 
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include <Eigen/Core>
 
@@ -47,11 +35,11 @@ struct GibbsOptions {
   std::uint64_t seed = 1;               ///< random seed; same seed → same places
   /// Robot start position, map-frame metres: only the free space connected to it gets places.
   /// Unset: the free-space component with the most candidate cells.
-  std::optional<Eigen::Vector2d> seed_point;
+  std::optional<Eigen::Vector2d> start_point;
   int threads = 0;  ///< worker threads for the sweeps, >= 0 (0 = all cores); does not change the result
 
-  /// Empty when valid, else the reason naming the field (e.g. `GibbsOptions::sweeps: must be > 0`).
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Reads the original system's parameter file (e.g. real-floor4-topo-params.yaml) over `base`:
@@ -75,8 +63,8 @@ struct SampleResult {
 };
 
 /// The cells that may hold a place: φG > 0 and inside the free-space component (4-connected free
-/// cells) of `options.seed_point`, or of the component with the most such cells when unset.
-/// Throws InvalidArgument naming `GibbsOptions::seed_point` when the seed is outside the map, on
+/// cells) of `options.start_point`, or of the component with the most such cells when unset.
+/// Throws InvalidArgument naming `GibbsOptions::start_point` when the seed is outside the map, on
 /// a non-free cell, or its free space has no cell with φG > 0, and naming
 /// `PotentialOptions::robot_radius_m` when no free cell of the map is farther than r from obstacles.
 std::vector<std::uint8_t> candidate_region(const DistanceFields& fields, const PotentialMaps& potentials,

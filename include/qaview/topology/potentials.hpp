@@ -6,13 +6,12 @@
 /// - φC(d_C) = exp(−γ d_C)                                (central: near the Voronoi skeleton);
 /// - φG = φO · (φC + φV − φC φV)                          (goodness of a place at the cell).
 ///
-/// The paper writes φO = exp(−α (d_O − r)), which is the navigation inflation *cost* of
-/// costmap_2d / nav2 (252 · exp(−α (d − r_inscribed))); a potential that favours safe places is
-/// its complement, 1 − exp(−α (d_O − r)), which qaview uses. α is the navigation stack's
-/// `cost_scaling_factor` (the original system's `obstacle_cost_scaling`).
+/// φO is the complement of the nav2 inflation cost that the paper writes, so that α is nav2's
+/// `cost_scaling_factor` (why: docs/design/topology.md).
 
 #include <string>
 #include <vector>
+#include "qaview/core/validation.hpp"
 
 #include "qaview/topology/distance_fields.hpp"
 
@@ -26,8 +25,8 @@ struct PotentialOptions {
   double view_scaling = 5.0;      ///< β, 1/metres, >= 0 (`view_cost_scaling`)
   double center_scaling = 10.0;   ///< γ, 1/metres, >= 0 (`center_cost_scaling`)
 
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// φO for an obstacle distance in metres.

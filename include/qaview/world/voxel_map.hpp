@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,10 @@ struct VoxelUpdate {
   /// (free / occupied / unknown) changed. Empty when nothing changed.
   Box3 changed;
   std::size_t voxels_changed = 0;  ///< number of voxels whose state changed
+  /// Bounding box of the voxels whose occupancy flipped (occupied ↔ free or unknown): the only
+  /// changes that move a ray's first hit (unknown becoming free does not). Within `changed`.
+  Box3 occupancy_changed;
+  std::vector<octomap::OcTreeKey> flipped;  ///< the voxels whose occupancy flipped (finest keys)
 };
 
 /// The 3D occupancy map. Move-only; owns its octree.
@@ -60,13 +65,11 @@ public:
   ~VoxelMap();
 
   /// Loads a `.bt` (binary) or `.ot` (full) OctoMap file, chosen by the file's first line (not its
-  /// name). The header and the whole node stream are validated before octomap reads them (depth
-  /// at most 16, no truncation, node count equal to the header's `size`, finite log-odds), so a
+  /// name). The header and the whole node stream are validated before octomap reads them, so a
   /// bad file never reaches octomap. Throws IoError for a missing or unreadable file and
   /// FormatError naming the file for a file that is not an OcTree (`not an OcTree: ColorOcTree`),
-  /// empty, garbage or truncated.
-  /// A file whose occupied leaves cover more than `max_occupied_voxels` finest voxels (a few
-  /// bytes can describe a huge occupied block) is refused before anything is allocated.
+  /// empty, garbage or truncated, or whose occupied leaves cover more than `max_occupied_voxels`
+  /// finest voxels (refused before anything is allocated). The checks: docs/formats/octomap.md.
   static VoxelMap load(const std::filesystem::path& path, std::uint64_t max_occupied_voxels = kMaxOccupiedVoxels);
   /// The same for the bytes of a `.bt` / `.ot` file held in memory; `source` names it in errors.
   static VoxelMap parse(std::string_view bytes, const std::string& source = "<bytes>",
@@ -94,10 +97,18 @@ public:
   void set_occupied(const Eigen::Vector3d& p, bool occupied = true);
   /// Inserts a depth point cloud (map-frame points) seen from `sensor_origin`: free space along
   /// each ray, occupied at the end point; points farther than `max_range` (metres, < 0 = no limit)
-  /// only clear space up to the range. Uses octomap's insertPointCloud update (occupied end points
-  /// win over free cells of other rays; each voxel is updated once). Returns the voxels whose
-  /// classified state changed (a voxel inside a pruned node counts on its own). Throws
-  /// InvalidArgument for non-finite points, an origin outside the octree or a NaN max_range.
+  /// only clear space up to the range. The result is exactly octomap's insertPointCloud update
+  /// (discretize off: the same ray keys, occupied end points win over free cells of other rays,
+  /// each voxel updated once with the tree's hit / miss log-odds and clamping), done as one
+  /// batched depth-first pass over the tree (docs/design/m3d-updates.md). Returns the voxels whose
+  /// classified state changed (a voxel inside a pruned node counts on its own) and those whose
+  /// occupancy flipped. Rays to the `ground` points (returns from the floor, which the prior does
+  /// not hold) clear space up to and including the point, as octomap_server inserts its ground
+  /// points. Throws InvalidArgument for non-finite points, an origin outside the octree or a NaN
+  /// max_range.
+  VoxelUpdate insert_point_cloud(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& sensor_origin,
+                                 double max_range = -1.0, std::span<const Eigen::Vector3f> ground = {});
+  /// The same for double-precision points (rounded to float, as octomap's point clouds are).
   VoxelUpdate insert_point_cloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                                  double max_range = -1.0);
   /// Calls `f(key, centre)` for every occupied leaf voxel, at the finest resolution
