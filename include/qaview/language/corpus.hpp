@@ -3,8 +3,9 @@
 /// Labelled question corpora and their evaluation with the paper's metrics.
 ///
 /// A corpus is a JSON list of `{"q", "valid", "expect": [[location, target], ...], "tense"}`
-/// objects, the acceptable descriptors first preferred; the format and the corpora of
-/// `examples/corpus/`: docs/formats/question-corpus.md.
+/// objects, the acceptable descriptors first preferred, with an optional `"asker"` (who asks: "my
+/// office" is theirs); the format and the corpora of `examples/corpus/`:
+/// docs/formats/question-corpus.md.
 
 #include <cstddef>
 #include <filesystem>
@@ -22,6 +23,7 @@ struct CorpusEntry {
   bool valid = false;
   std::vector<world::Descriptor> expect;  ///< acceptable descriptors, first preferred
   std::optional<Tense> tense;             ///< nullopt = not labelled
+  std::string asker;                      ///< who asks (a person of D), "" = nobody given
 };
 
 /// Reads a corpus file. Throws IoError (unreadable) or FormatError naming the entry (`[i].key`).
