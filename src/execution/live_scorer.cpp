@@ -13,10 +13,7 @@
 namespace qaview::execution {
 
 Validation LiveScorerOptions::validate() const {
-  if (const std::string why = scorer.validate(); !why.empty()) {
-    const auto colon = why.find(": ");
-    return invalid("scorer." + why.substr(0, colon), colon == std::string::npos ? why : why.substr(colon + 2));
-  }
+  if (auto why = nested("scorer", scorer.validate())) return why;
   if (!(std::isfinite(ground_clearance_m) && ground_clearance_m >= 0))
     return invalid("ground_clearance_m", "must be finite and >= 0 metres");
   if (!std::isfinite(floor_z_m)) return invalid("floor_z_m", "must be finite");

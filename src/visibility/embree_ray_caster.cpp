@@ -82,10 +82,10 @@ struct ChunkGeometry {
 
 }  // namespace
 
-std::string EmbreeOptions::validate() const {
+Validation EmbreeOptions::validate() const {
   if (chunk_voxels < 1 || chunk_voxels > 64)
-    return "chunk_voxels: must be in [1, 64] (got " + std::to_string(chunk_voxels) + ")";
-  return {};
+    return invalid("chunk_voxels", "must be in [1, 64] (got " + std::to_string(chunk_voxels) + ")");
+  return std::nullopt;
 }
 
 struct EmbreeRayCaster::Impl {
@@ -342,11 +342,11 @@ struct EmbreeRayCaster::Impl {
 
 EmbreeRayCaster::EmbreeRayCaster(const octomap::OcTree& tree, RayCastOptions options, EmbreeOptions embree)
     : impl_(std::make_unique<Impl>()) {
-  if (const auto why = options.validate(); !why.empty()) throw InvalidArgument("RayCastOptions", why);
+  throw_if_invalid(options.validate(), "RayCastOptions");
   if (!options.ignore_unknown)
     throw InvalidArgument("RayCastOptions::ignore_unknown",
                           "EmbreeRayCaster supports only ignore_unknown = true (use OctomapRayCaster)");
-  if (const auto why = embree.validate(); !why.empty()) throw InvalidArgument("EmbreeOptions::" + why, "invalid");
+  throw_if_invalid(embree.validate(), "EmbreeOptions");
   impl_->options = options;
   impl_->embree = embree;
   impl_->resolution = tree.getResolution();

@@ -8,7 +8,7 @@ namespace qaview::visibility {
 
 OctomapRayCaster::OctomapRayCaster(const octomap::OcTree& tree, RayCastOptions options)
     : tree_(&tree), options_(options) {
-  if (const auto why = options_.validate(); !why.empty()) throw InvalidArgument("RayCastOptions", why);
+  throw_if_invalid(options_.validate(), "RayCastOptions");
 }
 
 void OctomapRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const {

@@ -9,18 +9,18 @@
 
 namespace qaview::visibility {
 
-std::string ScoreFigureOptions::validate() const {
-  if (scale < 0) return "scale: must be >= 0";
-  if (!(arrow_length_m > 0)) return "arrow_length_m: must be > 0";
-  if (!(fov_length_m > 0)) return "fov_length_m: must be > 0";
-  if (!(margin_m >= 0)) return "margin_m: must be >= 0";
-  return {};
+Validation ScoreFigureOptions::validate() const {
+  if (scale < 0) return invalid("scale", "must be >= 0");
+  if (!(arrow_length_m > 0)) return invalid("arrow_length_m", "must be > 0");
+  if (!(fov_length_m > 0)) return invalid("fov_length_m", "must be > 0");
+  if (!(margin_m >= 0)) return invalid("margin_m", "must be >= 0");
+  return std::nullopt;
 }
 
 render::Image render_score_figure(const world::OccupancyMap& map, const ScoreResult& result,
                                   const world::CameraParameters& camera, const world::MultiPolygon* region,
                                   const ScoreFigureOptions& options) {
-  if (auto why = options.validate(); !why.empty()) throw InvalidArgument("ScoreFigureOptions::" + why, "invalid");
+  throw_if_invalid(options.validate(), "ScoreFigureOptions");
   if (map.width() == 0 || map.height() == 0) throw InvalidArgument("map", "is empty");
   int scale = options.scale;
   if (scale == 0) scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);

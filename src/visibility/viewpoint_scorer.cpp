@@ -41,12 +41,11 @@ double seconds_since(Clock::time_point t0) {
 
 }  // namespace
 
-std::string ScorerOptions::validate() const {
-  if (threads < 0) return "threads: must be >= 0 (got " + std::to_string(threads) + ")";
+Validation ScorerOptions::validate() const {
+  if (threads < 0) return invalid("threads", "must be >= 0 (got " + std::to_string(threads) + ")");
   if (backend == RayCasterBackend::Embree && !ignore_unknown)
-    return "ignore_unknown: the Embree backend needs ignore_unknown = true (use the OctoMap backend)";
-  if (auto why = embree.validate(); !why.empty()) return "embree." + why;
-  return {};
+    return invalid("ignore_unknown", "the Embree backend needs ignore_unknown = true (use the OctoMap backend)");
+  return nested("embree", embree.validate());
 }
 
 std::string to_string(ScoreStatus status) {
@@ -84,8 +83,7 @@ struct ViewpointScorer::Impl {
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
-    if (auto why = options.validate(); !why.empty())
-      throw InvalidArgument("ScorerOptions::" + why.substr(0, why.find(':')), why);
+    throw_if_invalid(options.validate(), "ScorerOptions");
     if (options.backend == RayCasterBackend::Embree) {
       auto e = std::make_unique<EmbreeRayCaster>(t, RayCastOptions{options.ignore_unknown}, options.embree);
       embree = e.get();

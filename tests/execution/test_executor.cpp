@@ -207,6 +207,15 @@ TEST_CASE("invalid executor options name the field") {
   o = {};
   o.live.ground_clearance_m = std::nan("");
   CHECK_THROWS_WITH(execution::Executor(scene(), o), Catch::Contains("live.ground_clearance_m"));
+  // The scorer's options are named by their whole path, with the scorer's own reason.
+  execution::LiveScorerOptions live;
+  live.scorer.threads = -2;
+  REQUIRE(live.validate());
+  CHECK(*live.validate() == Invalid{"scorer.threads", "must be >= 0 (got -2)"});
+  o = {};
+  o.live.scorer.embree.chunk_voxels = 99;
+  CHECK_THROWS_WITH(execution::Executor(scene(), o),
+                    "ExecutorOptions::live.scorer.embree.chunk_voxels: must be in [1, 64] (got 99)");
   CHECK(execution::to_string(ExecutorStatus::NothingVisible) == "nothing_visible");
   CHECK(execution::to_string(execution::EventKind::GoalSent) == "goal_sent");
 }

@@ -319,11 +319,17 @@ TEST_CASE("bad input: sizes, range, unknown space, empty tree") {
   CHECK_THROWS_AS(embree.cast(r, 0, ok), InvalidArgument);
   CHECK_THROWS_AS(octo.cast(r, -1, ok), InvalidArgument);
   CHECK_THROWS_AS(visibility::EmbreeRayCaster(tree, visibility::RayCastOptions{false}), InvalidArgument);
+  CHECK_FALSE(visibility::RayCastOptions{}.validate());
+  CHECK_FALSE(visibility::EmbreeOptions{}.validate());
   visibility::EmbreeOptions bad;
   bad.chunk_voxels = 0;
+  REQUIRE(bad.validate());
+  CHECK(bad.validate()->field == "chunk_voxels");
   CHECK_THROWS_AS(visibility::EmbreeRayCaster(tree, {}, bad), InvalidArgument);
   bad.chunk_voxels = 65;  // a chunk row must fit one 64-bit word
   CHECK_THROWS_AS(visibility::EmbreeRayCaster(tree, {}, bad), InvalidArgument);
+  CHECK_THROWS_WITH(visibility::EmbreeRayCaster(tree, {}, bad),
+                    "EmbreeOptions::chunk_voxels: must be in [1, 64] (got 65)");
   // Unknown space: transparent by default, a stop without hit when not ignored (OctoMap only).
   CHECK(visibility::make_ray_caster(tree, visibility::RayCasterBackend::Embree, {false})->name() == "octomap");
   octomap::OcTree empty(0.05);

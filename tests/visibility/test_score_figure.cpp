@@ -52,8 +52,22 @@ TEST_CASE("render_score_figure: arrows, v*'s field of view, the region") {
   for (int d = -2; d <= 2 && !line; ++d)
     for (int e = -2; e <= 2 && !line; ++e) line = img.at(f.x() + d, f.y() + e) == o.fov;
   CHECK(line);
+  CHECK_FALSE(o.validate());
   o.scale = -1;
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "scale");
   CHECK_THROWS_AS(visibility::render_score_figure(map, r, world::CameraParameters{}, &region, o), InvalidArgument);
+  CHECK_THROWS_WITH(visibility::render_score_figure(map, r, world::CameraParameters{}, &region, o),
+                    "ScoreFigureOptions::scale: must be >= 0");
+  for (auto [field, change] : std::initializer_list<std::pair<const char*, void (*)(visibility::ScoreFigureOptions&)>>{
+           {"arrow_length_m", [](visibility::ScoreFigureOptions& x) { x.arrow_length_m = 0; }},
+           {"fov_length_m", [](visibility::ScoreFigureOptions& x) { x.fov_length_m = -1; }},
+           {"margin_m", [](visibility::ScoreFigureOptions& x) { x.margin_m = -0.5; }}}) {
+    visibility::ScoreFigureOptions x;
+    change(x);
+    REQUIRE(x.validate());
+    CHECK(x.validate()->field == field);
+  }
   o.scale = 0;
   o.crop = true;
   const auto cropped = visibility::render_score_figure(map, r, world::CameraParameters{}, &region, o);

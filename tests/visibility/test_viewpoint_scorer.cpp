@@ -197,13 +197,26 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
   cam.rays_v = 0;
   CHECK_THROWS_AS(ViewpointScorer(tree, views, cam), InvalidArgument);
   visibility::ScorerOptions o;
+  CHECK_FALSE(o.validate());
   o.threads = -1;
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "threads");
   CHECK_THROWS_AS(ViewpointScorer(tree, views, test::small_camera(), o), InvalidArgument);
+  CHECK_THROWS_WITH(ViewpointScorer(tree, views, test::small_camera(), o),
+                    "ScorerOptions::threads: must be >= 0 (got -1)");
   o = {};
   o.ignore_unknown = false;
-  CHECK_FALSE(o.validate().empty());
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "ignore_unknown");
   o.backend = visibility::RayCasterBackend::Octomap;
-  CHECK(o.validate().empty());
+  CHECK_FALSE(o.validate());
+  // The Embree options are named by their path.
+  o = {};
+  o.embree.chunk_voxels = 0;
+  REQUIRE(o.validate());
+  CHECK(*o.validate() == Invalid{"embree.chunk_voxels", "must be in [1, 64] (got 0)"});
+  CHECK_THROWS_WITH(ViewpointScorer(tree, views, test::small_camera(), o),
+                    "ScorerOptions::embree.chunk_voxels: must be in [1, 64] (got 0)");
   auto dup = views;
   dup[1].id = dup[0].id;
   CHECK_THROWS_AS(ViewpointScorer(tree, dup, test::small_camera()), InvalidArgument);

@@ -12,6 +12,8 @@
 #include <octomap/OcTree.h>
 #include <Eigen/Core>
 
+#include "qaview/core/validation.hpp"
+
 namespace qaview::visibility {
 
 /// One ray: origin and unit direction, map frame, metres.
@@ -31,8 +33,8 @@ struct RayCastOptions {
   /// Unknown space is transparent (true, as the original system's castRay(ignoreUnknown=true)),
   /// or stops the ray without a hit (false; OctomapRayCaster only).
   bool ignore_unknown = true;
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const { return {}; }
+  /// std::nullopt when valid, else the field at fault and why (every value is valid today).
+  Validation validate() const { return std::nullopt; }
 };
 
 /// Casts batches of rays against a snapshot of an octree's occupied voxels.
@@ -84,8 +86,8 @@ struct EmbreeOptions {
   /// one Embree geometry of a two-level (dynamic) scene, so an update re-meshes and rebuilds only
   /// the chunks it touches, plus the top level.
   int chunk_voxels = 64;
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Statistics of the Embree mesh.

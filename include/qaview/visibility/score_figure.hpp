@@ -6,6 +6,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "qaview/core/validation.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "qaview/world/camera.hpp"
@@ -23,8 +24,8 @@ struct ScoreFigureOptions {
   render::Rgb fov{230, 0, 0};       ///< field-of-view lines
   bool crop = true;                 ///< crop to the viewpoints and the region ...
   double margin_m = 2.0;            ///< ... with this margin, metres
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why.
+  Validation validate() const;
 };
 
 /// Renders `result` over `map`: arrows coloured by score / best score with render::colormap

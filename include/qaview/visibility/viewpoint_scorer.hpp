@@ -14,6 +14,7 @@
 #include <octomap/OcTree.h>
 
 #include "qaview/core/progress.hpp"
+#include "qaview/core/validation.hpp"
 #include "qaview/topology/topological_map.hpp"
 #include "qaview/visibility/ray_caster.hpp"
 #include "qaview/world/camera.hpp"
@@ -30,8 +31,9 @@ struct ScorerOptions {
   bool prune = true;           ///< skip viewpoints farther than the range from every voxel with P > 0
   int threads = 0;             ///< worker threads, 0 = all hardware threads
   EmbreeOptions embree;        ///< mesh and BVH options of the Embree caster
-  /// Empty when valid, else the reason naming the field.
-  std::string validate() const;
+  /// std::nullopt when valid, else the field at fault and why (`embree.chunk_voxels` for the
+  /// Embree options).
+  Validation validate() const;
 };
 
 /// Overall outcome of a scoring call. Only misuse throws; these are answers.
