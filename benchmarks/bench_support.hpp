@@ -1,22 +1,17 @@
 #pragma once
-// Small measuring helpers shared by the benchmarks: wall and CPU clocks, medians, peak RSS and
-// the machine's load (benchmarks report it, since other jobs on a shared machine skew wall times).
+// Small measuring helpers shared by the benchmarks: the CPU clock, medians, peak RSS and the
+// machine's load (benchmarks report it, since other jobs on a shared machine skew wall times).
+// Wall times: qaview::Stopwatch (qaview/core/stopwatch.hpp).
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <ctime>
 #include <vector>
 
+#include "qaview/core/stopwatch.hpp"
+
 namespace qaview::bench {
-
-using Clock = std::chrono::steady_clock;
-
-/// Wall seconds since `t`.
-inline double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 /// Process CPU seconds (all threads).
 inline double cpu_now() {

@@ -6,7 +6,6 @@
 //   bench_topology [--naive-sweeps N] [--repeats N] [--json OUT.json] [--data DIR]
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -34,13 +33,11 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace qaview;
-using clock_type = bench::Clock;
 
 namespace {
 
 using bench::cpu_now;
 using bench::median;
-using bench::since;
 
 json stats_json(const topology::TopologyStats& s) {
   return {{"places", s.places},
@@ -69,10 +66,10 @@ Timed time_complete(const world::OccupancyMap& map, const topology::TopomapOptio
   Timed t;
   std::vector<double> wall, cpu;
   for (int k = 0; k < repeats; ++k) {
-    const auto w0 = clock_type::now();
+    const Stopwatch building;
     const double c0 = cpu_now();
     t.last = topology::build_topological_map(map, o);
-    wall.push_back(since(w0));
+    wall.push_back(building.seconds());
     cpu.push_back(cpu_now() - c0);
   }
   t.wall_min = *std::min_element(wall.begin(), wall.end());
@@ -132,17 +129,17 @@ int main(int argc, char** argv) {
     std::vector<double> lib_sweep;
     topology::SampleResult sample;
     for (int k = 0; k < repeats; ++k) {
-      const auto t0 = clock_type::now();
+      const Stopwatch sampling;
       sample = topology::sample_places(potentials, region, o.gibbs);
-      lib_sweep.push_back(since(t0) / o.gibbs.sweeps);
+      lib_sweep.push_back(sampling.seconds() / o.gibbs.sweeps);
     }
     topology::GibbsOptions one = o.gibbs;
     one.threads = 1;
     std::vector<double> lib_sweep_1;
     for (int k = 0; k < repeats; ++k) {
-      const auto t0 = clock_type::now();
+      const Stopwatch sampling;
       const auto s1 = topology::sample_places(potentials, region, one);
-      lib_sweep_1.push_back(since(t0) / one.sweeps);
+      lib_sweep_1.push_back(sampling.seconds() / one.sweeps);
       if (s1.places != sample.places) std::printf("  ERROR: 1-thread and all-thread samples differ\n");
     }
     const double lib = median(lib_sweep), lib1 = median(lib_sweep_1);

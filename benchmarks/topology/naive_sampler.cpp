@@ -2,10 +2,11 @@
 
 #include "naive_sampler.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
+
+#include "qaview/core/stopwatch.hpp"
 
 namespace qaview::bench {
 
@@ -32,7 +33,7 @@ NaiveResult naive_sample(const topology::PotentialMaps& potentials, const std::v
       }
     return count;
   };
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch sweeping;
   for (int s = 0; s < sweeps; ++s) {
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
@@ -58,7 +59,7 @@ NaiveResult naive_sample(const topology::PotentialMaps& potentials, const std::v
         if (n[i]) result.places.push_back(i);
     }
   }
-  result.seconds_per_sweep = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / sweeps;
+  result.seconds_per_sweep = sweeping.seconds() / sweeps;
   return result;
 }
 

@@ -5,7 +5,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -37,14 +36,12 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace qaview;
-using bench::Clock;
 
 namespace {
 
 using bench::load_average;
 using bench::median;
 using bench::peak_rss_mb;
-using bench::since;
 
 /// Casts every viewpoint's camera rays with `caster` on `threads` threads (0 = all), through the
 /// camera path the scorer uses (RayCaster::cast_from); returns seconds.
@@ -55,7 +52,7 @@ double cast_all(const visibility::RayCaster& caster, const std::vector<topology:
   std::vector<std::size_t> which;
   for (std::size_t i = 0; i < views.size(); i += every) which.push_back(i);
   if (keep) keep->assign(which.size(), {});
-  const auto t0 = Clock::now();
+  const Stopwatch casting;
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, which.size(), [&](std::size_t k) {
@@ -68,7 +65,7 @@ double cast_all(const visibility::RayCaster& caster, const std::vector<topology:
       if (keep) (*keep)[k] = hits;
     });
   });
-  return since(t0);
+  return casting.seconds();
 }
 
 struct Deviation {
@@ -147,7 +144,7 @@ int main(int argc, char** argv) {
   json out;
   out["machine"] = {{"hardware_threads", std::thread::hardware_concurrency()}, {"load_average_start", load_average()}};
   const world::CameraParameters camera;
-  const auto t_load = Clock::now();
+  const Stopwatch loading;
   world::VoxelMap voxels = world::VoxelMap::load(data / "real-floor4_corridor-model.bt");
   const auto topo = topology::load_topological_map(data / "real-floor4_corridor-topo.yaml");
   const auto views = topo.viewpoints();
@@ -155,7 +152,7 @@ int main(int argc, char** argv) {
   const auto grid = world::load_occupancy_map(data / "real-floor4_corridor.yaml").geometry();
   const std::vector<double> uniform(grid.size(), 1.0 / static_cast<double>(grid.size()));
   const auto field = world::compute_information_field(voxels, grid, region, uniform);
-  const double load_s = since(t_load);
+  const double load_s = loading.seconds();
   const std::size_t rays_per_view = static_cast<std::size_t>(camera.rays_h) * camera.rays_v;
   const double all_rays = static_cast<double>(views.size() * rays_per_view);
   std::printf(
@@ -175,9 +172,9 @@ int main(int argc, char** argv) {
   std::vector<double> build_times;
   std::optional<visibility::EmbreeRayCaster> embree;
   for (int r = 0; r < 3; ++r) {
-    const auto t = Clock::now();
+    const Stopwatch building;
     embree.emplace(voxels.octree());
-    build_times.push_back(since(t));
+    build_times.push_back(building.seconds());
   }
   const auto& ms = embree->stats();
   std::printf(
@@ -252,9 +249,9 @@ int main(int argc, char** argv) {
       visibility::ScorerOptions o;
       o.panoramic = panoramic;
       o.prune = prune;
-      const auto tc = Clock::now();
+      const Stopwatch constructing;
       visibility::ViewpointScorer scorer(voxels, views, camera, o);
-      const double construct_s = since(tc);
+      const double construct_s = constructing.seconds();
       std::vector<double> t;
       visibility::ScoreResult r;
       for (int k = 0; k < repeats; ++k) {
@@ -382,9 +379,9 @@ int main(int argc, char** argv) {
     const auto f = world::compute_information_field(prior, g, loc, u);
     visibility::ScorerOptions o;
     o.prune = false;
-    const auto tc = Clock::now();
+    const Stopwatch constructing;
     visibility::ViewpointScorer s(prior, vs, camera, o);
-    const double caster_s = since(tc);
+    const double caster_s = constructing.seconds();
     const auto r = s.score(f);
     const auto& st = s.build_index();
     std::vector<double> qq;

@@ -3,12 +3,12 @@
 #include "qaview/topology/topomap_builder.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 
 namespace qaview::topology {
 
@@ -106,29 +106,22 @@ std::vector<Edge> connect_places(const std::vector<Place>& places, const world::
 TopomapResult build_topological_map(const world::OccupancyMap& map, const TopomapOptions& options,
                                     const Progress& progress) {
   throw_if_invalid(options.validate(), "TopomapOptions");
-  using clock = std::chrono::steady_clock;
-  const auto seconds = [](clock::time_point a, clock::time_point b) {
-    return std::chrono::duration<double>(b - a).count();
-  };
   TopomapResult r;
   progress("distance fields", 0.0);
-  auto t0 = clock::now();
+  Stopwatch lap;
   r.fields = compute_distance_fields(map, options.gibbs.skeleton);
-  auto t1 = clock::now();
-  r.timings.fields_s = seconds(t0, t1);
+  r.timings.fields_s = lap.restart();
   progress.throw_if_cancelled();
   r.potentials = compute_potentials(r.fields, options.gibbs.potentials);
   r.region = candidate_region(r.fields, r.potentials, options.gibbs);
-  auto t2 = clock::now();
-  r.timings.potentials_s = seconds(t1, t2);
+  r.timings.potentials_s = lap.restart();
   progress("distance fields", 1.0);
   r.sample = sample_places(r.potentials, r.region, options.gibbs, progress);
-  auto t3 = clock::now();
-  r.timings.sampling_s = seconds(t2, t3);
+  r.timings.sampling_s = lap.restart();
   progress("viewpoints", 0.0);
   r.map = make_places(map.geometry(), r.sample.places, options.views_per_place, options.id);
   r.map.edges = connect_places(r.map.places, map, options.max_edge_length_m);
-  r.timings.map_s = seconds(t3, clock::now());
+  r.timings.map_s = lap.seconds();
   progress("viewpoints", 1.0);
   return r;
 }

@@ -8,7 +8,6 @@
 // point where the ray meets the rectangle's plane, which is the same for coplanar neighbours, so
 // a ray through their shared edge gets the same voxel whichever rectangle Embree reports.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -18,6 +17,7 @@
 #include <xmmintrin.h>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 #include "qaview/visibility/ray_caster.hpp"
 #include "visibility/detail/voxel_chunks.hpp"
 
@@ -59,10 +59,6 @@ public:
 private:
   unsigned ftz_, daz_;
 };
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 void check_cast_args(std::size_t rays, std::size_t hits, double max_range_m) {
   if (hits != rays)
@@ -117,7 +113,7 @@ struct EmbreeRayCaster::Impl {
 
   /// Builds the scene from scratch over `tree`.
   void build(const octomap::OcTree& tree) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch meshing;
     if (scene) rtcReleaseScene(scene);
     geometries.clear();
     by_geom_id.clear();
@@ -129,7 +125,7 @@ struct EmbreeRayCaster::Impl {
     // High on the corridor model, at the same ray speed (measured); the chunks use `quality`.
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
     for (ChunkId id : voxels.ids()) attach(id);
-    stats.mesh_seconds = seconds_since(t0);
+    stats.mesh_seconds = meshing.seconds();
     commit();
   }
 
@@ -184,11 +180,11 @@ struct EmbreeRayCaster::Impl {
   }
 
   void commit() {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch building;
     rtcCommitScene(scene);
     check_device("rtcCommitScene");
     retired.clear();
-    stats.build_seconds = seconds_since(t0);
+    stats.build_seconds = building.seconds();
     stats.occupied_voxels = voxels.occupied_count();
     stats.chunks = geometries.size();
     stats.rectangles = 0;
@@ -369,7 +365,7 @@ void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d&
   if ((changed_min.array() > changed_max.array()).any()) return;
   if (tree.getResolution() != impl_->resolution) throw InvalidArgument("tree", "resolution differs from the caster's");
   Impl& m = *impl_;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch meshing;
   // Chunks overlapping the box grown by one voxel (a neighbour's change alters exposure).
   const double res = m.resolution;
   auto to_key = [&](double v) {
@@ -384,7 +380,7 @@ void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d&
     return;
   }
   for (ChunkId id : touched) m.attach(id);
-  m.stats.mesh_seconds = seconds_since(t0);
+  m.stats.mesh_seconds = meshing.seconds();
   m.commit();
 }
 

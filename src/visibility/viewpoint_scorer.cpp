@@ -8,7 +8,6 @@
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <unordered_map>
 
@@ -18,6 +17,7 @@
 #include <tbb/task_arena.h>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 #include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/incremental_update.hpp"
@@ -33,11 +33,6 @@ using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
 using detail::ViewKeyCounts;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -246,7 +241,7 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
 
 const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progress) {
   Impl& m = *impl_;
-  const auto t0 = Clock::now();
+  const Stopwatch clock;
   progress("visibility index", 0.0);
   std::vector<std::size_t> all(m.units.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -265,7 +260,7 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   m.index_stats = {};
   m.refresh_index_stats();
   m.index_stats.rays_cast = rays;
-  m.index_stats.build_seconds = seconds_since(t0);
+  m.index_stats.build_seconds = clock.seconds();
   progress("visibility index", 1.0);
   return m.index_stats;
 }
@@ -274,11 +269,11 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   Impl& m = *impl_;
   IndexUpdateStats st;
   if (changed.empty()) return st;
-  const auto t0 = Clock::now();
+  const Stopwatch total;
   if (!m.indexed) {
     if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
     m.update_inside(changed);
-    st.caster_seconds = st.seconds = seconds_since(t0);
+    st.caster_seconds = st.seconds = total.seconds();
     return st;
   }
   const world::Box3 grown = detail::grown_by_a_voxel(changed, m.tree->getResolution());
@@ -292,17 +287,15 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   const auto& per_ray = plan.per_ray;
   std::vector<detail::RayDelta> deltas(per_ray.size());
   tbb::enumerable_thread_specific<CastBuffers> buffers;
-  const auto t1 = Clock::now();
+  Stopwatch lap;
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
     detail::rays_through(m.unit_caster, u, grown, deltas[k].rays);
     m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
   });
-  double cast_s = seconds_since(t1);
-  const auto tc = Clock::now();
+  double cast_s = lap.restart();
   if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
-  st.caster_seconds = seconds_since(tc);
-  const auto t2 = Clock::now();
+  st.caster_seconds = lap.restart();
   m.parallel(per_ray.size(), [&](std::size_t k) {
     m.unit_caster.cast_selected(*m.caster, m.units[per_ray[k]], deltas[k].rays, buffers.local(), deltas[k].after);
   });
@@ -328,18 +321,18 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
       if (!m.inside[vi]) m.index.clear(vi);
   m.store_lists(fresh);
   m.refresh_index_stats();
-  cast_s += seconds_since(t2);
+  cast_s += lap.seconds();
   st.cast_seconds = cast_s;
   for (std::size_t u : per_ray) st.viewpoints_recast += m.units[u].views.size();
   for (std::size_t u : whole) st.viewpoints_recast += m.units[u].views.size();
   st.rays_cast = rays;
-  st.seconds = seconds_since(t0);
+  st.seconds = total.seconds();
   return st;
 }
 
 ScoreResult ViewpointScorer::score(const world::InformationField& field, const Progress& progress) const {
   const Impl& m = *impl_;
-  const auto t0 = Clock::now();
+  const Stopwatch total;
   ScoreResult result;
   auto& st = result.stats;
   st.viewpoints = m.views.size();
@@ -370,7 +363,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     std::vector<std::int64_t> sums(m.views.size(), 0);
     std::vector<std::size_t> counts(m.views.size(), 0);
     progress("score", 0.0);
-    const auto tc = Clock::now();
+    const Stopwatch casting;
     if (m.indexed) {
       st.used_index = true;
       const detail::IdWeights w = m.index.weights(f);
@@ -434,7 +427,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
         }
       }
     }
-    st.cast_seconds = seconds_since(tc);
+    st.cast_seconds = casting.seconds();
     for (std::size_t i = 0; i < m.views.size(); ++i) {
       if (!m.reachable[i] || !m.inside[i]) continue;
       scores[i].score = static_cast<double>(sums[i]) * f.scale;
@@ -482,7 +475,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     result.status = ScoreStatus::NothingVisible;
     result.message = "no reachable viewpoint sees a voxel of the region: all scores are 0";
   }
-  st.seconds = seconds_since(t0);
+  st.seconds = total.seconds();
   return result;
 }
 
