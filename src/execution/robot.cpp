@@ -2,9 +2,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <thread>
 
+#include "qaview/core/angles.hpp"
 #include "qaview/core/error.hpp"
 
 namespace qaview::execution {
@@ -40,7 +40,6 @@ PinholeIntrinsics PinholeIntrinsics::from_fov(int width, int height, double hfov
     throw InvalidArgument("PinholeIntrinsics::height", "must be >= 1 (got " + std::to_string(height) + ")");
   if (!(hfov_deg > 0 && hfov_deg < 180)) throw InvalidArgument("hfov_deg", "must be in (0, 180) degrees");
   if (!(vfov_deg > 0 && vfov_deg < 180)) throw InvalidArgument("vfov_deg", "must be in (0, 180) degrees");
-  constexpr double deg = std::numbers::pi / 180.0;
   PinholeIntrinsics k;
   k.width = width;
   k.height = height;
@@ -48,8 +47,10 @@ PinholeIntrinsics PinholeIntrinsics::from_fov(int width, int height, double hfov
   k.cy = 0.5 * (height - 1);
   // The centres of the edge pixels (0 and width - 1) lie at ± hfov / 2; a one-pixel image has
   // no edge to fit, so its focal length is that of the field of view over one pixel.
-  k.fx = width > 1 ? k.cx / std::tan(0.5 * hfov_deg * deg) : 0.5 / std::tan(0.5 * hfov_deg * deg);
-  k.fy = height > 1 ? k.cy / std::tan(0.5 * vfov_deg * deg) : 0.5 / std::tan(0.5 * vfov_deg * deg);
+  k.fx = width > 1 ? k.cx / std::tan(0.5 * hfov_deg * kRadiansPerDegree)
+                   : 0.5 / std::tan(0.5 * hfov_deg * kRadiansPerDegree);
+  k.fy = height > 1 ? k.cy / std::tan(0.5 * vfov_deg * kRadiansPerDegree)
+                    : 0.5 / std::tan(0.5 * vfov_deg * kRadiansPerDegree);
   return k;
 }
 

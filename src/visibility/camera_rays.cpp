@@ -2,13 +2,12 @@
 
 #include <numbers>
 
+#include "qaview/core/angles.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/validation.hpp"
 
 namespace qaview::visibility {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Tile order over a w × h grid: 4 × 4 tiles row by row, column fastest inside a tile.
 template <class F>
@@ -31,10 +30,10 @@ void check(const world::CameraParameters& camera) {
 
 CameraRayGrid::CameraRayGrid(const world::CameraParameters& camera) : camera_(camera) {
   check(camera);
-  const double hfov = camera.hfov_deg * kDeg, vfov = camera.vfov_deg * kDeg;
+  const double hfov = radians(camera.hfov_deg), vfov = radians(camera.vfov_deg);
   offsets_.reserve(static_cast<std::size_t>(camera.rays_h) * camera.rays_v);
   for_each_in_tiles(camera.rays_h, camera.rays_v, [&](int i, int j) {
-    offsets_.emplace_back(offset(hfov, camera.rays_h, i), camera.pitch_deg * kDeg + offset(vfov, camera.rays_v, j));
+    offsets_.emplace_back(offset(hfov, camera.rays_h, i), radians(camera.pitch_deg) + offset(vfov, camera.rays_v, j));
     cells_.emplace_back(i, j);
     directions_.push_back(direction_of(offsets_.back().x(), offsets_.back().y()));
   });
@@ -85,16 +84,16 @@ void CameraRayGrid::rays(double x, double y, double theta, std::vector<Ray>& out
 PanoramicRayGrid::PanoramicRayGrid(const world::CameraParameters& camera) : camera_(camera) {
   check(camera);
   const double spacing = 2 * std::numbers::pi / camera.yaws;
-  const double hfov = camera.hfov_deg * kDeg;
+  const double hfov = radians(camera.hfov_deg);
   const double default_step = camera.rays_h > 1 ? hfov / (camera.rays_h - 1) : spacing;
   const int per_spacing = std::max(1, static_cast<int>(std::ceil(spacing / default_step - 1e-9)));
   step_ = spacing / per_spacing;
   columns_ = camera.yaws * per_spacing;
   half_width_ = camera.rays_h > 1 ? static_cast<int>(std::floor(hfov / 2 / step_ + 1e-9)) : 0;
   rows_ = camera.rays_v;
-  const double vfov = camera.vfov_deg * kDeg;
+  const double vfov = radians(camera.vfov_deg);
   for_each_in_tiles(columns_, rows_, [&](int c, int j) {
-    offsets_.emplace_back(c * step_, camera.pitch_deg * kDeg + offset(vfov, rows_, j));
+    offsets_.emplace_back(c * step_, radians(camera.pitch_deg) + offset(vfov, rows_, j));
     directions_.push_back(direction_of(offsets_.back().x(), offsets_.back().y()));
     cells_.emplace_back(c, j);
   });

@@ -48,7 +48,25 @@ TEST_CASE("join, radians and wrap_pi") {
   CHECK(join({}, ", ").empty());
   CHECK(join({"x"}) == "x");
   CHECK(radians(180) == Approx(std::numbers::pi));
+  // Degrees times the constant, to the bit (callers' scores depend on it).
+  CHECK(radians(97.0) == 97.0 * (std::numbers::pi / 180.0));
+  CHECK(radians(-10.0) == -10.0 * kRadiansPerDegree);
   CHECK(wrap_pi(3 * std::numbers::pi) == Approx(-std::numbers::pi));
   CHECK(wrap_pi(-0.5) == Approx(-0.5));
   CHECK(wrap_pi(2 * std::numbers::pi + 0.25) == Approx(0.25));
+}
+
+TEST_CASE("wrap_pi maps angles into -pi (included) .. pi (excluded)") {
+  constexpr double kPi = std::numbers::pi;
+  CHECK(wrap_pi(0.0) == 0.0);
+  CHECK(wrap_pi(3 * kPi / 2) == Approx(-kPi / 2));
+  CHECK(wrap_pi(-3 * kPi / 2) == Approx(kPi / 2));
+  CHECK(wrap_pi(kPi) == Approx(-kPi));
+  CHECK(wrap_pi(7 * kPi + 0.25) == Approx(-kPi + 0.25));
+  for (double a = -20; a < 20; a += 0.37) {
+    const double w = wrap_pi(a);
+    CHECK(w >= -kPi);
+    CHECK(w < kPi);
+    CHECK(std::remainder(a - w, 2 * kPi) == Approx(0.0).margin(1e-9));
+  }
 }

@@ -47,20 +47,6 @@ visibility::RayHit hit_at(unsigned x) {
 
 }  // namespace
 
-TEST_CASE("wrap_pi maps angles into -pi (included) .. pi (excluded)") {
-  CHECK(visibility::detail::wrap_pi(0.0) == 0.0);
-  CHECK(visibility::detail::wrap_pi(3 * kPi / 2) == Approx(-kPi / 2));
-  CHECK(visibility::detail::wrap_pi(-3 * kPi / 2) == Approx(kPi / 2));
-  CHECK(visibility::detail::wrap_pi(kPi) == Approx(-kPi));
-  CHECK(visibility::detail::wrap_pi(7 * kPi + 0.25) == Approx(-kPi + 0.25));
-  for (double a = -20; a < 20; a += 0.37) {
-    const double w = visibility::detail::wrap_pi(a);
-    CHECK(w >= -kPi);
-    CHECK(w < kPi);
-    CHECK(std::remainder(a - w, 2 * kPi) == Approx(0.0).margin(1e-9));
-  }
-}
-
 TEST_CASE("azimuth_span: the box's centre azimuth and its corners' relative to it") {
   // A 2 m wide box 2 m ahead along +y.
   const auto a = visibility::detail::azimuth_span({0, 0, 0}, box({-1, 2, 0}, {1, 3, 1}));

@@ -4,18 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "qaview/core/angles.hpp"
+
 namespace qaview::visibility::detail {
-namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-}  // namespace
-
-double wrap_pi(double a) noexcept {
-  a = std::fmod(a + std::numbers::pi, 2 * std::numbers::pi);
-  if (a < 0) a += 2 * std::numbers::pi;
-  return a - std::numbers::pi;
-}
 
 AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) noexcept {
   AzimuthSpan a{std::atan2(0.5 * (box.min.y() + box.max.y()) - o.y(), 0.5 * (box.min.x() + box.max.x()) - o.x()), 1e9,
@@ -35,7 +26,7 @@ bool may_see(const topology::Viewpoint& v, const world::CameraParameters& camera
   if ((nearest - o).norm() > camera.max_range_m + 1e-3) return false;
   if (o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y()) return true;
   const auto [ac, lo, hi] = azimuth_span(o, box);
-  const double h = camera.hfov_deg * kDeg / 2 + 1e-6;
+  const double h = radians(camera.hfov_deg) / 2 + 1e-6;
   const double c = wrap_pi(ac - v.theta);
   for (int k = -1; k <= 1; ++k) {
     const double shift = c + 2 * std::numbers::pi * k;

@@ -22,9 +22,6 @@
 
 namespace qaview::visibility::detail {
 
-/// `a` wrapped into [−π, π), radians.
-double wrap_pi(double a) noexcept;
-
 /// The azimuths under which a box's footprint is seen from `o` (outside it): the centre's, and
 /// the corners' relative to it (lo <= 0 <= hi), radians.
 struct AzimuthSpan {
