@@ -18,6 +18,7 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
+#include "qaview/visibility/score_ranking.hpp"
 #include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/incremental_update.hpp"
@@ -435,41 +436,15 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     }
     progress("score", 1.0);
   }
-  // Rank and summarise.
-  std::unordered_map<int, std::size_t> place_slot;
-  for (const auto& s : scores) {
-    auto [it, fresh] = place_slot.emplace(s.place_id, result.places.size());
-    if (fresh) {
-      PlaceScore p;
-      p.place_id = s.place_id;
-      p.best_viewpoint_id = s.viewpoint_id;
-      p.best_score = s.score;
-      result.places.push_back(p);
-    }
-    PlaceScore& p = result.places[it->second];
-    ++p.viewpoints;
-    p.total_score += s.score;
-    if (s.score > p.best_score || (s.score == p.best_score && s.viewpoint_id < p.best_viewpoint_id)) {
-      p.best_score = s.score;
-      p.best_viewpoint_id = s.viewpoint_id;
-    }
-  }
-  std::sort(scores.begin(), scores.end(), [](const ViewpointScore& a, const ViewpointScore& b) {
-    return a.score != b.score ? a.score > b.score : a.viewpoint_id < b.viewpoint_id;
-  });
-  std::sort(result.places.begin(), result.places.end(), [](const PlaceScore& a, const PlaceScore& b) {
-    return a.best_score != b.best_score ? a.best_score > b.best_score : a.place_id < b.place_id;
-  });
   result.ranked = std::move(scores);
-  if (!result.ranked.empty() && result.ranked.front().score > 0) {
-    result.best = result.ranked.front();
+  rank_scores(result);
+  if (result.best) {
     if (result.status == ScoreStatus::Ok) {
-      const auto inside_n = std::count(m.inside.begin(), m.inside.end(), 1);
       result.message = "best viewpoint " + std::to_string(result.best->viewpoint_id) + " (place " +
                        std::to_string(result.best->place_id) + ")";
-      if (static_cast<std::size_t>(inside_n) < m.views.size())
-        result.message += "; " + std::to_string(m.views.size() - static_cast<std::size_t>(inside_n)) +
-                          " viewpoint(s) outside the map scored 0";
+      if (inside_count < m.views.size())
+        result.message +=
+            "; " + std::to_string(m.views.size() - inside_count) + " viewpoint(s) outside the map scored 0";
     }
   } else if (result.status == ScoreStatus::Ok) {
     result.status = ScoreStatus::NothingVisible;

@@ -2,12 +2,14 @@
 // the visibility index, incremental updates against full rebuilds, determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "qaview/core/error.hpp"
 #include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/score_ranking.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "scenes.hpp"
 
@@ -130,6 +132,34 @@ TEST_CASE("unreachable viewpoints score 0, unknown ids are rejected") {
   CHECK(after.best->viewpoint_id != best);
   CHECK_THROWS_AS(scorer.set_reachable(9999, false), InvalidArgument);
   CHECK_THROWS_AS(scorer.reachable(-1), InvalidArgument);
+}
+
+TEST_CASE("the scorer ranks and summarises its places as rank_scores does, and keeps its message") {
+  const auto tree = door_scene(false).tree();
+  const auto field = back_wall_field(tree);
+  const ViewpointScorer scorer(tree, views_at({{0.013, 0.021}, {0.5, -0.3}, {-0.4, 0.2}}, 4), test::small_camera());
+  const auto r = scorer.score(field);
+  REQUIRE(r.status == ScoreStatus::Ok);
+  REQUIRE(r.best);
+  CHECK(r.message ==
+        "best viewpoint " + std::to_string(r.best->viewpoint_id) + " (place " + std::to_string(r.best->place_id) + ")");
+  auto again = r;
+  std::reverse(again.ranked.begin(), again.ranked.end());
+  again.places.clear();
+  again.best.reset();
+  visibility::rank_scores(again);
+  REQUIRE(again.ranked.size() == r.ranked.size());
+  for (std::size_t i = 0; i < r.ranked.size(); ++i) CHECK(again.ranked[i].viewpoint_id == r.ranked[i].viewpoint_id);
+  REQUIRE(again.places.size() == 3);
+  REQUIRE(r.places.size() == 3);
+  for (std::size_t i = 0; i < r.places.size(); ++i) {
+    CHECK(again.places[i].place_id == r.places[i].place_id);
+    CHECK(again.places[i].best_viewpoint_id == r.places[i].best_viewpoint_id);
+    CHECK(again.places[i].total_score == r.places[i].total_score);
+    CHECK(again.places[i].viewpoints == 4);
+  }
+  REQUIRE(again.best);
+  CHECK(again.best->viewpoint_id == r.best->viewpoint_id);
 }
 
 TEST_CASE("pruning, the index and thread counts never change a score") {
