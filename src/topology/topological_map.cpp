@@ -32,7 +32,7 @@ struct Reader {
   detail::YamlFields fields;
 
   static std::string at(const char* key, const std::string& where) {
-    return where.empty() ? std::string("key '") + key + "'" : where + "." + key;
+    return where.empty() ? detail::key_where(key) : where + "." + key;
   }
   YAML::Node child(const YAML::Node& parent, const char* key, const std::string& where) const {
     return fields.required(parent, key, at(key, where));

@@ -15,6 +15,7 @@
 #include <system_error>
 
 #include "core/detail/text_input.hpp"
+#include "core/detail/yaml_fields.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "world/detail/image_io.hpp"
@@ -31,37 +32,8 @@ int saturate_to_int(double v) noexcept {
   return static_cast<int>(v);
 }
 
-std::string key_where(const char* key) {
-  return std::string("key '") + key + "'";
-}
-
-std::string scalar_text(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a sequence";
-  if (node.IsMap()) return "a mapping";
-  return "null";
-}
-
-const YAML::Node require_key(const YAML::Node& doc, const char* key, const std::string& file) {
-  const YAML::Node node = doc[key];
-  if (!node.IsDefined()) throw FormatError(file, key_where(key), "missing");
-  return node;
-}
-
-double as_finite_double(const YAML::Node& node, const std::string& file, const std::string& where) {
-  double v = 0.0;
-  bool ok = node.IsScalar();
-  if (ok) {
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      ok = false;
-    }
-  }
-  if (!ok) throw FormatError(file, where, "must be a number (got " + scalar_text(node) + ")");
-  if (!std::isfinite(v)) throw FormatError(file, where, "must be finite (got " + scalar_text(node) + ")");
-  return v;
-}
+using qaview::detail::describe;
+using qaview::detail::key_where;
 
 /// Everything the YAML says, validated.
 struct ParsedYaml {
@@ -72,43 +44,41 @@ struct ParsedYaml {
 
 ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
   const YAML::Node doc = qaview::detail::parse_yaml(std::string(text), file);
-  if (!doc.IsMap()) throw FormatError(file, "document", "must be a YAML mapping of map_server keys");
+  const qaview::detail::YamlFields r(file);
+  if (!doc.IsMap()) r.fail("document", "must be a YAML mapping of map_server keys");
 
   ParsedYaml out;
   try {
     // image
     {
-      const auto node = require_key(doc, "image", file);
+      const auto node = r.required(doc, "image", key_where("image"));
       if (!node.IsScalar() || node.Scalar().empty())
-        throw FormatError(file, key_where("image"), "must be a non-empty path (got " + scalar_text(node) + ")");
+        r.fail(key_where("image"), "must be a non-empty path (got " + describe(node) + ")");
       out.metadata.image = node.Scalar();
     }
     // resolution
-    out.resolution = as_finite_double(require_key(doc, "resolution", file), file, key_where("resolution"));
+    out.resolution = r.number(r.required(doc, "resolution", key_where("resolution")), key_where("resolution"));
     if (!(out.resolution > 0.0))
-      throw FormatError(file, key_where("resolution"),
-                        "must be > 0 metres per cell (got " + scalar_text(doc["resolution"]) + ")");
+      r.fail(key_where("resolution"), "must be > 0 metres per cell (got " + describe(doc["resolution"]) + ")");
     // origin: [x, y, yaw]
     {
-      const auto node = require_key(doc, "origin", file);
+      const auto node = r.required(doc, "origin", key_where("origin"));
       if (!node.IsSequence() || node.size() != 3)
-        throw FormatError(file, key_where("origin"),
-                          "must be [x, y, yaw] (got " + scalar_text(node) + " of " +
-                              std::to_string(node.IsSequence() ? node.size() : 0) + " elements)");
+        r.fail(key_where("origin"), "must be [x, y, yaw] (got " + describe(node) + " of " +
+                                        std::to_string(node.IsSequence() ? node.size() : 0) + " elements)");
       std::array<double, 3> o{};
       for (std::size_t i = 0; i < 3; ++i)
-        o[i] = as_finite_double(node[i], file, key_where("origin") + " element " + std::to_string(i));
+        o[i] = r.number(node[i], key_where("origin") + " element " + std::to_string(i));
       if (o[2] != 0.0)
-        throw FormatError(
-            file, key_where("origin"),
-            "non-zero yaw " + scalar_text(node[2]) +
-                " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
+        r.fail(key_where("origin"),
+               "non-zero yaw " + describe(node[2]) +
+                   " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
       out.origin = {o[0], o[1]};
       out.metadata.origin_yaw = 0.0;
     }
     // negate: an int (non-zero = true) or a bool, as nav2 reads it
     {
-      const auto node = require_key(doc, "negate", file);
+      const auto node = r.required(doc, "negate", key_where("negate"));
       bool ok = node.IsScalar();
       if (ok) {
         try {
@@ -121,20 +91,17 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
           }
         }
       }
-      if (!ok)
-        throw FormatError(file, key_where("negate"), "must be 0, 1, true or false (got " + scalar_text(node) + ")");
+      if (!ok) r.fail(key_where("negate"), "must be 0, 1, true or false (got " + describe(node) + ")");
     }
     // thresholds
     for (const char* key : {"occupied_thresh", "free_thresh"}) {
-      const double v = as_finite_double(require_key(doc, key, file), file, key_where(key));
-      if (v < 0.0 || v > 1.0)
-        throw FormatError(file, key_where(key), "must be in [0, 1] (got " + scalar_text(doc[key]) + ")");
+      const double v = r.number(r.required(doc, key, key_where(key)), key_where(key));
+      if (v < 0.0 || v > 1.0) r.fail(key_where(key), "must be in [0, 1] (got " + describe(doc[key]) + ")");
       (std::string_view(key) == "free_thresh" ? out.metadata.free_thresh : out.metadata.occupied_thresh) = v;
     }
     if (!(out.metadata.free_thresh < out.metadata.occupied_thresh))
-      throw FormatError(file, key_where("free_thresh"),
-                        "must be < occupied_thresh (got " + scalar_text(doc["free_thresh"]) +
-                            " >= " + scalar_text(doc["occupied_thresh"]) + ")");
+      r.fail(key_where("free_thresh"), "must be < occupied_thresh (got " + describe(doc["free_thresh"]) +
+                                           " >= " + describe(doc["occupied_thresh"]) + ")");
     // mode (optional)
     {
       const auto node = doc["mode"];
@@ -149,12 +116,11 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
         else if (m == "raw")
           out.metadata.mode = MapMode::Raw;
         else
-          throw FormatError(file, key_where("mode"),
-                            "unknown mode " + scalar_text(node) + " (expected trinary, scale or raw)");
+          r.fail(key_where("mode"), "unknown mode " + describe(node) + " (expected trinary, scale or raw)");
       }
     }
   } catch (const YAML::Exception& e) {  // yaml-cpp may throw on odd nodes; keep it typed
-    throw FormatError(file, "line " + std::to_string(e.mark.line + 1), "invalid map YAML: " + e.msg);
+    r.fail("line " + std::to_string(e.mark.line + 1), "invalid map YAML: " + e.msg);
   }
   return out;
 }

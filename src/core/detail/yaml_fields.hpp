@@ -1,7 +1,8 @@
 #pragma once
-// Private: typed fields out of YAML nodes with one wording for every loader (map YAML, world
-// manifest, Gibbs parameters, topological map, region): FormatError(file, where, what), where
-// `where` is the caller's name of the place (`key 'resolution'`, `places[3].views[0].x`).
+// Private: typed fields out of YAML nodes with one wording for the loaders (map YAML, world
+// manifest, Gibbs parameters, topological map; the region YAML still words its own):
+// FormatError(file, where, what), where `where` is the caller's name of the place
+// (`key 'resolution'`, `places[3].views[0].x`).
 
 #include <yaml-cpp/yaml.h>
 
