@@ -19,6 +19,7 @@
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/visibility/ray_caster.hpp"
+#include "visibility/detail/cast_arguments.hpp"
 #include "visibility/detail/voxel_chunks.hpp"
 
 namespace qaview::visibility {
@@ -59,13 +60,6 @@ public:
 private:
   unsigned ftz_, daz_;
 };
-
-void check_cast_args(std::size_t rays, std::size_t hits, double max_range_m) {
-  if (hits != rays)
-    throw InvalidArgument("hits",
-                          "must have one entry per ray (" + std::to_string(rays) + "), got " + std::to_string(hits));
-  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
-}
 
 /// One chunk's Embree geometry and the buffers it shares with Embree (which must outlive it).
 struct ChunkGeometry {
@@ -385,7 +379,7 @@ void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d&
 }
 
 void EmbreeRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const {
-  check_cast_args(rays.size(), hits.size(), max_range_m);
+  detail::check_cast_arguments(rays.size(), hits.size(), max_range_m);
   impl_->trace(
       rays.size(),
       [&](std::size_t i, float* o, float* d) {
@@ -400,7 +394,7 @@ void EmbreeRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::s
 
 void EmbreeRayCaster::cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions,
                                 double max_range_m, std::span<RayHit> hits) const {
-  check_cast_args(directions.size(), hits.size(), max_range_m);
+  detail::check_cast_arguments(directions.size(), hits.size(), max_range_m);
   impl_->trace(
       directions.size(),
       [&](std::size_t i, float* o, float* d) {

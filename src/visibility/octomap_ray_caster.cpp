@@ -3,6 +3,7 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/visibility/ray_caster.hpp"
+#include "visibility/detail/cast_arguments.hpp"
 
 namespace qaview::visibility {
 
@@ -12,10 +13,7 @@ OctomapRayCaster::OctomapRayCaster(const octomap::OcTree& tree, RayCastOptions o
 }
 
 void OctomapRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const {
-  if (hits.size() != rays.size())
-    throw InvalidArgument("hits", "must have one entry per ray (" + std::to_string(rays.size()) + "), got " +
-                                      std::to_string(hits.size()));
-  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
+  detail::check_cast_arguments(rays.size(), hits.size(), max_range_m);
   for (std::size_t i = 0; i < rays.size(); ++i) {
     const auto& r = rays[i];
     const octomap::point3d origin(static_cast<float>(r.origin.x()), static_cast<float>(r.origin.y()),

@@ -1,9 +1,21 @@
-// What every ray caster shares: the one-origin batch by default, and the backend factory.
+// What every ray caster shares: the argument checks, the one-origin batch by default, and the
+// backend factory.
 #include "qaview/visibility/ray_caster.hpp"
 
+#include <string>
 #include <vector>
 
+#include "qaview/core/error.hpp"
+#include "visibility/detail/cast_arguments.hpp"
+
 namespace qaview::visibility {
+
+void detail::check_cast_arguments(std::size_t rays, std::size_t hits, double max_range_m) {
+  if (hits != rays)
+    throw InvalidArgument("hits",
+                          "must have one entry per ray (" + std::to_string(rays) + "), got " + std::to_string(hits));
+  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
+}
 
 void RayCaster::cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions,
                           double max_range_m, std::span<RayHit> hits) const {
