@@ -15,6 +15,7 @@
 #include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
 #include "world/detail/knowledge_base_rules.hpp"
 
 namespace qaview::world {
@@ -50,19 +51,6 @@ bool is_control(char c) noexcept {
   return static_cast<unsigned char>(c) < 0x20U || c == 0x7F;
 }
 
-std::string fold_case(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string in_quotes(std::string_view text) {
-  std::string out;
-  out.reserve(text.size() + 2);
-  out.append(1, '\'').append(text).append(1, '\'');
-  return out;
-}
-
 /// Why `symbol` is not a valid symbol, or empty.
 std::string symbol_problem(std::string_view symbol) {
   if (symbol.empty()) return "is empty";
@@ -93,7 +81,7 @@ std::optional<KbProblem> check_names(KbTable table, std::size_t index, int colum
   for (std::size_t j = 0; j < names.size(); ++j) {
     const std::string field = std::string(list_name) + "[" + std::to_string(j) + "]";
     if (auto why = name_problem(names[j]); !why.empty()) return KbProblem{table, index, column, field, why};
-    const auto [it, inserted] = seen.emplace(fold_case(names[j]), index);
+    const auto [it, inserted] = seen.emplace(ascii_lower(names[j]), index);
     if (inserted) continue;
     if (it->second == index) return KbProblem{table, index, column, field, in_quotes(names[j]) + " is listed twice"};
     return KbProblem{table, index, column, field,
@@ -166,7 +154,7 @@ std::optional<KbProblem> find_kb_problem(const KnowledgeBaseContents& contents, 
   for (std::size_t i = 0; i < persons.size(); ++i) {
     const auto table = KbTable::People;
     if (auto why = name_problem(persons[i].name, false); !why.empty()) return KbProblem{table, i, 0, "name", why};
-    if (const auto [it, inserted] = people.emplace(fold_case(persons[i].name), i); !inserted)
+    if (const auto [it, inserted] = people.emplace(ascii_lower(persons[i].name), i); !inserted)
       return KbProblem{table, i, 0, "name",
                        "duplicate " + in_quotes(persons[i].name) + " (first at " + locate(table, it->second) + ")"};
     std::unordered_map<std::string, std::size_t> aliases;  // aliases are unique per person only

@@ -12,6 +12,7 @@
 #include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
 #include "world/detail/polygon_validation.hpp"
 
 namespace qaview::world {
@@ -26,13 +27,6 @@ struct Context {
 
   [[noreturn]] void fail(const std::string& what) const { throw FormatError(source, where, what); }
 };
-
-std::string in_quotes(std::string_view s) {
-  std::string out(1, '\'');
-  out.append(s);
-  out.push_back('\'');
-  return out;
-}
 
 /// A short rendering of a JSON value for messages (truncated).
 std::string shown(const json& value) {

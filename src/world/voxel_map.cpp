@@ -14,6 +14,7 @@
 #include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
 #include "world/detail/batch_insert.hpp"
 
 // OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
@@ -227,13 +228,6 @@ void write_full_node(std::ostream& out, const octomap::OcTree& tree, const octom
     if (children[i]) write_full_node(out, tree, tree.getNodeChild(node, i));
 }
 
-std::string lower_extension(const std::filesystem::path& path) {
-  auto ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 std::string format_resolution(double r) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof(buf), r);  // shortest round-trip form
@@ -305,7 +299,7 @@ VoxelMap VoxelMap::parse(std::string_view bytes, const std::string& file, std::u
 }
 
 void VoxelMap::save(const std::filesystem::path& path) const {
-  const auto ext = lower_extension(path);
+  const auto ext = ascii_lower(path.extension().string());
   if (ext != ".bt" && ext != ".ot")
     throw InvalidArgument("path", "extension must be .bt or .ot (got '" + path.string() + "')");
   const bool binary = ext == ".bt";

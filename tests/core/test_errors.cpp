@@ -56,6 +56,13 @@ TEST_CASE("join, radians and wrap_pi") {
   CHECK(wrap_pi(2 * std::numbers::pi + 0.25) == Approx(0.25));
 }
 
+TEST_CASE("in_quotes and ascii_lower") {
+  CHECK(in_quotes("a b") == "'a b'");
+  CHECK(in_quotes("") == "''");
+  CHECK(ascii_lower("Kitchen.BT") == "kitchen.bt");
+  CHECK(ascii_lower("caf\xC3\x89 9_Z") == "caf\xC3\x89 9_z");  // only A-Z change
+}
+
 TEST_CASE("wrap_pi maps angles into -pi (included) .. pi (excluded)") {
   constexpr double kPi = std::numbers::pi;
   CHECK(wrap_pi(0.0) == 0.0);

@@ -18,4 +18,21 @@ inline std::string join(const std::vector<std::string>& items, std::string_view 
   return out;
 }
 
+/// `text` in single quotes, as messages show a value: in_quotes("a b") == "'a b'".
+inline std::string in_quotes(std::string_view text) {
+  std::string out;
+  out.reserve(text.size() + 2);
+  out.append(1, '\'').append(text).append(1, '\'');
+  return out;
+}
+
+/// `text` with the ASCII letters A-Z in lower case (other bytes unchanged, whatever the locale's
+/// rules for them): for case-insensitive names and file extensions.
+inline std::string ascii_lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return out;
+}
+
 }  // namespace qaview
