@@ -5,7 +5,7 @@
 
 #include <atomic>
 
-#include "example_world.hpp"
+#include "example_scene.hpp"
 #include "fake_robot.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/execution/executor.hpp"
@@ -13,17 +13,9 @@
 
 using namespace qaview;
 using execution::ExecutorStatus;
+using test::example_scene;
 
 namespace {
-
-const pipeline::Scene& scene() {
-  static const auto s = [] {
-    pipeline::SceneSources in;
-    in.world = test::example_world_dir() / "world.yaml";
-    return pipeline::load_scene(in);
-  }();
-  return s;
-}
 
 const world::VoxelMap& truth() {
   static const auto t = world::VoxelMap::load(test::example_world_dir() / "truth.bt");
@@ -52,7 +44,7 @@ void check_equal(const visibility::ScoreResult& live, const visibility::ScoreRes
 
 TEST_CASE("the loop answers a question about the kitchen on the robot double") {
   test::FakeRobot robot(truth(), kStart);
-  execution::Executor executor(scene(), quick());
+  execution::Executor executor(example_scene(), quick());
   std::vector<execution::EventKind> kinds;
   const auto r = executor.run(pipeline::Query::ask("Is there food in the kitchen?"), robot.robot(),
                               [&](const execution::ExecutorEvent& e) { kinds.push_back(e.kind); });
@@ -85,18 +77,19 @@ TEST_CASE("after every frame the live scores equal a from-scratch score of the c
   robot.nav.send_goal({14.0, 13.0, 1.57});
   robot.clock.sleep_until(40.0);
   REQUIRE(robot.frames.size() > 100);
-  world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene().voxels.octree()));
-  const auto descriptors = pipeline::query_descriptors(scene(), pipeline::Query::ask("Is Mike in his office?"), {});
+  world::VoxelMap m3d(std::make_unique<octomap::OcTree>(example_scene().voxels.octree()));
+  const auto descriptors =
+      pipeline::query_descriptors(example_scene(), pipeline::Query::ask("Is Mike in his office?"), {});
   REQUIRE(descriptors.size() == 2);
-  execution::LiveScorer live(scene(), m3d, descriptors);
-  CHECK(live.candidates().size() < scene().topomap.viewpoints().size());
+  execution::LiveScorer live(example_scene(), m3d, descriptors);
+  CHECK(live.candidates().size() < example_scene().topomap.viewpoints().size());
   std::size_t flipped = 0, checked = 0;
   for (std::size_t i = 0; i < robot.frames.size(); ++i) {
     const auto fi = live.integrate(robot.frames[i]);
     flipped += fi.voxels_flipped;
     if (i == 60) live.mark_place_unreachable(live.scores().best->place_id);
     if (fi.voxels_flipped == 0 && i % 10 != 0) continue;
-    check_equal(live.scores(), execution::score_from_scratch(scene(), m3d, live));
+    check_equal(live.scores(), execution::score_from_scratch(example_scene(), m3d, live));
     ++checked;
   }
   CHECK(flipped > 100);  // the drive did change the map
@@ -110,7 +103,7 @@ TEST_CASE("a goal navigation cannot reach marks its place unreachable and the ne
     if (!first) first = g;
     return std::hypot(g.x - first->x, g.y - first->y) < 1e-6;  // every viewpoint of the first place
   };
-  execution::Executor executor(scene(), quick());
+  execution::Executor executor(example_scene(), quick());
   const auto r = executor.run(pipeline::Query::ask("Is there food in the kitchen?"), robot.robot());
   INFO(r.message);
   REQUIRE(r.status == ExecutorStatus::Answered);
@@ -128,7 +121,7 @@ TEST_CASE("every goal failing ends with unreachable; a silent navigator times ou
     test::FakeRobot robot(truth(), kStart);
     robot.fails = [](const execution::Pose2D&) { return true; };
     auto o = quick();
-    execution::Executor executor(scene(), o);
+    execution::Executor executor(example_scene(), o);
     const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot());
     CHECK(r.status == ExecutorStatus::Unreachable);
     CHECK(r.unreachable_places.size() > 3);
@@ -140,7 +133,7 @@ TEST_CASE("every goal failing ends with unreachable; a silent navigator times ou
     auto o = quick();
     o.navigation_timeout_s = 3;
     o.max_time_s = 20;
-    execution::Executor executor(scene(), o);
+    execution::Executor executor(example_scene(), o);
     const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot());
     CHECK((r.status == ExecutorStatus::TimeBudget || r.status == ExecutorStatus::Unreachable));
     CHECK(r.sim_time_s <= 20.2);
@@ -152,7 +145,7 @@ TEST_CASE("every goal failing ends with unreachable; a silent navigator times ou
 TEST_CASE("cancel stops the run within a tick and cancels the goal") {
   test::FakeRobot robot(truth(), kStart);
   std::atomic<bool> cancel{false};
-  execution::Executor executor(scene(), quick());
+  execution::Executor executor(example_scene(), quick());
   double cancelled_at = -1;
   const auto r = executor.run(
       pipeline::Query::about({"kitchen", "food"}), robot.robot(),
@@ -171,7 +164,7 @@ TEST_CASE("cancel stops the run within a tick and cancels the goal") {
 TEST_CASE("what the loop cannot answer ends with a status, never an exception") {
   test::FakeRobot robot(truth(), kStart);
   robot.nan_points = true;
-  execution::Executor executor(scene(), quick());
+  execution::Executor executor(example_scene(), quick());
   SECTION("not a question") {
     const auto r = executor.run(pipeline::Query::ask("What time is it?"), robot.robot());
     CHECK(r.status == ExecutorStatus::NotAQuestion);
@@ -203,10 +196,10 @@ TEST_CASE("what the loop cannot answer ends with a status, never an exception") 
 TEST_CASE("invalid executor options name the field") {
   execution::ExecutorOptions o;
   o.hysteresis = -1;
-  CHECK_THROWS_WITH(execution::Executor(scene(), o), Catch::Contains("ExecutorOptions::hysteresis"));
+  CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("ExecutorOptions::hysteresis"));
   o = {};
   o.live.ground_clearance_m = std::nan("");
-  CHECK_THROWS_WITH(execution::Executor(scene(), o), Catch::Contains("live.ground_clearance_m"));
+  CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("live.ground_clearance_m"));
   // The scorer's options are named by their whole path, with the scorer's own reason.
   execution::LiveScorerOptions live;
   live.scorer.threads = -2;
@@ -214,7 +207,7 @@ TEST_CASE("invalid executor options name the field") {
   CHECK(*live.validate() == Invalid{"scorer.threads", "must be >= 0 (got -2)"});
   o = {};
   o.live.scorer.embree.chunk_voxels = 99;
-  CHECK_THROWS_WITH(execution::Executor(scene(), o),
+  CHECK_THROWS_WITH(execution::Executor(example_scene(), o),
                     "ExecutorOptions::live.scorer.embree.chunk_voxels: must be in [1, 64] (got 99)");
   CHECK(execution::to_string(ExecutorStatus::NothingVisible) == "nothing_visible");
   CHECK(execution::to_string(execution::EventKind::GoalSent) == "goal_sent");

@@ -4,22 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "example_world.hpp"
+#include "example_scene.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/pipeline/answer.hpp"
 
 using namespace qaview;
+using test::example_scene;
 
 namespace {
-
-const pipeline::Scene& scene() {
-  static const auto s = [] {
-    pipeline::SceneSources in;
-    in.world = test::example_world_dir() / "world.yaml";
-    return pipeline::load_scene(in);
-  }();
-  return s;
-}
 
 double score_of(const visibility::ScoreResult& r, int viewpoint_id) {
   for (const auto& v : r.ranked)
@@ -32,12 +24,13 @@ double score_of(const visibility::ScoreResult& r, int viewpoint_id) {
 
 TEST_CASE("a descriptor scores exactly as ViewpointScorer on the scene") {
   const world::Descriptor z{"kitchen", "food"};
-  const auto r = pipeline::answer(scene(), pipeline::Query::about(z));
+  const auto r = pipeline::answer(example_scene(), pipeline::Query::about(z));
   REQUIRE(r.valid());
   REQUIRE(r.descriptors.size() == 1);
   CHECK(r.descriptors[0].probability == 1.0);
-  const visibility::ViewpointScorer scorer(scene().voxels, scene().topomap.viewpoints(), scene().camera);
-  const auto direct = scorer.score(pipeline::scene_field(scene(), scene().voxels, z));
+  const visibility::ViewpointScorer scorer(example_scene().voxels, example_scene().topomap.viewpoints(),
+                                           example_scene().camera);
+  const auto direct = scorer.score(pipeline::scene_field(example_scene(), example_scene().voxels, z));
   REQUIRE(r.score.ranked.size() == direct.ranked.size());
   for (std::size_t i = 0; i < direct.ranked.size(); ++i) {
     CHECK(r.score.ranked[i].viewpoint_id == direct.ranked[i].viewpoint_id);
@@ -53,9 +46,9 @@ TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 
   pipeline::AnswerOptions max, sum, best;
   sum.combination = pipeline::Combination::Sum;
   best.combination = pipeline::Combination::Best;
-  const auto rm = pipeline::answer(scene(), q, max);
-  const auto rs = pipeline::answer(scene(), q, sum);
-  const auto rb = pipeline::answer(scene(), q, best);
+  const auto rm = pipeline::answer(example_scene(), q, max);
+  const auto rs = pipeline::answer(example_scene(), q, sum);
+  const auto rb = pipeline::answer(example_scene(), q, best);
   REQUIRE(rm.valid());
   REQUIRE(rm.descriptors.size() == 2);  // two people called Mike, two offices
   CHECK(rb.descriptors.size() == 1);
@@ -63,7 +56,7 @@ TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 
   // Each descriptor alone, to check the combination viewpoint by viewpoint.
   std::vector<visibility::ScoreResult> alone;
   for (const auto& d : rm.descriptors)
-    alone.push_back(pipeline::answer(scene(), pipeline::Query::about(d.descriptor)).score);
+    alone.push_back(pipeline::answer(example_scene(), pipeline::Query::about(d.descriptor)).score);
   for (const auto& v : rm.score.ranked) {
     const double a = score_of(alone[0], v.viewpoint_id) * rm.descriptors[0].probability;
     const double b = score_of(alone[1], v.viewpoint_id) * rm.descriptors[1].probability;
@@ -80,7 +73,7 @@ TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 
 }
 
 TEST_CASE("a question that is not one a viewpoint answers scores nothing") {
-  const auto r = pipeline::answer(scene(), pipeline::Query::ask("What time is it?"));
+  const auto r = pipeline::answer(example_scene(), pipeline::Query::ask("What time is it?"));
   CHECK_FALSE(r.valid());
   REQUIRE(r.parse);
   CHECK(r.parse->verdict == language::Verdict::NotInformation);
@@ -88,18 +81,18 @@ TEST_CASE("a question that is not one a viewpoint answers scores nothing") {
   const auto j = nlohmann::json::parse(pipeline::to_json(r));
   CHECK(j["status"] == "not_a_question");
   CHECK(j["valid"] == false);
-  CHECK_THROWS_AS(pipeline::answer_figure(scene(), r), InvalidArgument);
+  CHECK_THROWS_AS(pipeline::answer_figure(example_scene(), r), InvalidArgument);
 }
 
 TEST_CASE("bad queries are typed errors") {
-  CHECK_THROWS_AS(pipeline::answer(scene(), pipeline::Query{}), InvalidArgument);
-  CHECK_THROWS_WITH(pipeline::answer(scene(), pipeline::Query::about({"no_such_room", "any"})),
+  CHECK_THROWS_AS(pipeline::answer(example_scene(), pipeline::Query{}), InvalidArgument);
+  CHECK_THROWS_WITH(pipeline::answer(example_scene(), pipeline::Query::about({"no_such_room", "any"})),
                     Catch::Contains("no_such_room"));
   CHECK_THROWS_AS(pipeline::combine_scores({}, {}, pipeline::Combination::Max), InvalidArgument);
 }
 
 TEST_CASE("to_json and to_text describe the answer") {
-  const auto r = pipeline::answer(scene(), pipeline::Query::ask("Is there food in the kitchen?"));
+  const auto r = pipeline::answer(example_scene(), pipeline::Query::ask("Is there food in the kitchen?"));
   REQUIRE(r.valid());
   const auto j = nlohmann::json::parse(pipeline::to_json(r));
   CHECK(j["status"] == "ok");
@@ -113,6 +106,6 @@ TEST_CASE("to_json and to_text describe the answer") {
   const std::string text = pipeline::to_text(r, 3);
   CHECK_THAT(text, Catch::StartsWith("location kitchen, target food:"));
   CHECK_THAT(text, Catch::Contains("  3. viewpoint"));
-  const auto img = pipeline::answer_figure(scene(), r);
+  const auto img = pipeline::answer_figure(example_scene(), r);
   CHECK(img.width() > 100);
 }
