@@ -116,7 +116,7 @@ TEST_CASE("a goal navigation cannot reach marks its place unreachable and the ne
   CHECK(r.goal_changes >= 1);
 }
 
-TEST_CASE("every goal failing ends with unreachable; a silent navigator times out") {
+TEST_CASE("every goal failing ends with unreachable, a silent navigator times out") {
   SECTION("all fail") {
     test::FakeRobot robot(truth(), kStart);
     robot.fails = [](const execution::Pose2D&) { return true; };

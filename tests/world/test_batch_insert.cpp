@@ -120,7 +120,7 @@ TEST_CASE("batched insert equals insertPointCloud on a pruned, saturated room") 
   check_frames(room(0.05), -1.0, 2.0f, 4);
 }
 
-TEST_CASE("a hit on a saturated wall changes nothing; a saturated object needs several misses to clear") {
+TEST_CASE("a hit on a saturated wall changes nothing, a saturated object needs several misses to clear") {
   VoxelMap m(room(0.05));
   // A ray that ends in the wall (already saturated occupied): the unknown space it crosses becomes
   // free (59 voxels), the wall does not change, no occupancy flips.
