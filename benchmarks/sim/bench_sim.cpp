@@ -21,6 +21,7 @@
 #include "bench_support.hpp"
 #include "building_generator.hpp"
 #include "qaview/core/atomic_file.hpp"
+#include "qaview/core/stopwatch.hpp"
 #include "qaview/sim/depth_camera.hpp"
 #include "qaview/sim/grid_planner.hpp"
 #include "qaview/sim/rgb_camera.hpp"
@@ -28,9 +29,7 @@
 
 using nlohmann::json;
 using namespace qaview;
-using bench::Clock;
 using bench::median;
-using bench::since;
 using execution::Pose2D;
 
 namespace {
@@ -53,10 +52,10 @@ template <class F>
 Timing time_it(int repeats, F&& f) {
   std::vector<double> ms, cpu;
   for (int r = 0; r < repeats; ++r) {
-    const auto t0 = Clock::now();
+    const Stopwatch wall;
     const double c0 = bench::cpu_now();
     f();
-    ms.push_back(1e3 * since(t0));
+    ms.push_back(1e3 * wall.seconds());
     cpu.push_back(1e3 * (bench::cpu_now() - c0));
   }
   return {median(ms), *std::min_element(ms.begin(), ms.end()), median(cpu)};
@@ -81,7 +80,7 @@ std::string describe(const Timing& t, std::size_t n) {
 json drive(const examples::Building& b, std::shared_ptr<const sim::TrueWorld> truth, double rgb_hz) {
   sim::Simulation s(b.map, b.semantics, std::move(truth), {1.0, 5.5, 0.0});
   auto robot = s.robot();
-  const auto t0 = Clock::now();
+  const Stopwatch timer;
   std::size_t frames = 0, images = 0, points = 0;
   double next_image = 0;
   for (const Pose2D goal : {Pose2D{39.0, 18.5, 0.0}, Pose2D{19.1, 12.0, kPi}}) {
@@ -96,7 +95,7 @@ json drive(const examples::Building& b, std::shared_ptr<const sim::TrueWorld> tr
       }
     }
   }
-  const double wall = since(t0), simulated = robot.clock.now();
+  const double wall = timer.seconds(), simulated = robot.clock.now();
   return {{"status", execution::to_string(robot.navigator.state().status)},
           {"sim_s", simulated},
           {"wall_s", wall},
@@ -127,20 +126,20 @@ int main(int argc, char** argv) {
   out["machine"] = {{"threads", tbb::info::default_concurrency()}, {"load_average", bench::load_average()}};
 
   // The example building and its truth, with both casters.
-  auto t0 = Clock::now();
+  Stopwatch stage;
   const std::filesystem::path data = QAVIEW_EXAMPLE_DATA_DIR;
   const auto tables = world::read_knowledge_base_csv(data / "people.csv", data / "locations.csv", data / "targets.csv");
   const auto building = examples::generate_building(tables);
   world::PriorOptions prior;
   prior.seed = 1;
   auto labelled = examples::build_labelled_truth(building, prior);
-  const double truth_s = since(t0);
+  const double truth_s = stage.restart();
   std::ostringstream bytes;
   labelled.voxels.octree().writeBinaryConst(bytes);
   const std::size_t voxels = labelled.voxels.occupied_count();
-  t0 = Clock::now();
+  stage.restart();
   auto embree = std::make_shared<const sim::TrueWorld>(std::move(labelled.voxels), labelled.labels);
-  const double embree_s = since(t0);
+  const double embree_s = stage.seconds();
   auto castray = std::make_shared<const sim::TrueWorld>(world::VoxelMap::parse(bytes.str()), labelled.labels,
                                                         visibility::RayCasterBackend::Octomap);
   out["truth"] = {{"occupied_voxels", voxels},

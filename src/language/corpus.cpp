@@ -1,6 +1,5 @@
 #include "qaview/language/corpus.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -8,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 
 namespace qaview::language {
 
@@ -97,9 +97,9 @@ CorpusEvaluation evaluate_corpus(const QuestionParser& parser, const std::vector
   ev.questions = corpus.size();
   for (std::size_t i = 0; i < corpus.size(); ++i) {
     const auto& e = corpus[i];
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch timer;
     const ParseResult r = parser.parse(e.question, e.asker);
-    ev.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ev.seconds += timer.seconds();
     auto miss = [&](std::string what) { ev.misses.push_back({i, e.question, std::move(what)}); };
     if (e.valid && r.valid) {
       ++ev.true_positives;

@@ -1,17 +1,12 @@
 #include "qaview/sim/depth_camera.hpp"
 
 #include <cmath>
-#include <numbers>
 
+#include "qaview/core/angles.hpp"
 #include "qaview/core/error.hpp"
 #include "sim/detail/pinhole_rays.hpp"
 
 namespace qaview::sim {
-namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-}  // namespace
 
 Validation DepthCameraOptions::validate() const {
   if (auto v = detail::validate_pinhole(width, height, hfov_deg, vfov_deg, height_m, pitch_deg)) return v;
@@ -47,7 +42,7 @@ DepthCamera::DepthCamera(const TrueWorld& truth, DepthCameraOptions options)
 }
 
 Eigen::Isometry3d DepthCamera::pose_of(const execution::Pose2D& robot) const {
-  return execution::camera_pose(robot, options_.height_m, options_.pitch_deg * kDeg);
+  return execution::camera_pose(robot, options_.height_m, radians(options_.pitch_deg));
 }
 
 DepthImage DepthCamera::render(const Eigen::Isometry3d& pose, double stamp,

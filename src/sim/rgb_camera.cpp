@@ -6,13 +6,12 @@
 #include <numbers>
 #include <utility>
 
+#include "qaview/core/angles.hpp"
 #include "qaview/core/error.hpp"
 #include "sim/detail/pinhole_rays.hpp"
 
 namespace qaview::sim {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // clang-format off
 /// The palette (documented in docs/design/sim.md).
@@ -108,7 +107,7 @@ RgbCamera::RgbCamera(const TrueWorld& truth, RgbCameraOptions options) : truth_(
 }
 
 Eigen::Isometry3d RgbCamera::pose_of(const execution::Pose2D& robot) const {
-  return execution::camera_pose(robot, options_.height_m, options_.pitch_deg * kDeg);
+  return execution::camera_pose(robot, options_.height_m, radians(options_.pitch_deg));
 }
 
 RgbFrame RgbCamera::render(const Eigen::Isometry3d& pose, double stamp) const {

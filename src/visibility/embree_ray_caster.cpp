@@ -8,7 +8,6 @@
 // point where the ray meets the rectangle's plane, which is the same for coplanar neighbours, so
 // a ray through their shared edge gets the same voxel whichever rectangle Embree reports.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -18,7 +17,9 @@
 #include <xmmintrin.h>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 #include "qaview/visibility/ray_caster.hpp"
+#include "visibility/detail/cast_arguments.hpp"
 #include "visibility/detail/voxel_chunks.hpp"
 
 namespace qaview::visibility {
@@ -60,17 +61,6 @@ private:
   unsigned ftz_, daz_;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-void check_cast_args(std::size_t rays, std::size_t hits, double max_range_m) {
-  if (hits != rays)
-    throw InvalidArgument("hits",
-                          "must have one entry per ray (" + std::to_string(rays) + "), got " + std::to_string(hits));
-  if (!(max_range_m > 0)) throw InvalidArgument("max_range_m", "must be > 0");
-}
-
 /// One chunk's Embree geometry and the buffers it shares with Embree (which must outlive it).
 struct ChunkGeometry {
   std::vector<Rect> rects;      // quad id = index
@@ -82,10 +72,10 @@ struct ChunkGeometry {
 
 }  // namespace
 
-std::string EmbreeOptions::validate() const {
+Validation EmbreeOptions::validate() const {
   if (chunk_voxels < 1 || chunk_voxels > 64)
-    return "chunk_voxels: must be in [1, 64] (got " + std::to_string(chunk_voxels) + ")";
-  return {};
+    return invalid("chunk_voxels", "must be in [1, 64] (got " + std::to_string(chunk_voxels) + ")");
+  return std::nullopt;
 }
 
 struct EmbreeRayCaster::Impl {
@@ -117,7 +107,7 @@ struct EmbreeRayCaster::Impl {
 
   /// Builds the scene from scratch over `tree`.
   void build(const octomap::OcTree& tree) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch meshing;
     if (scene) rtcReleaseScene(scene);
     geometries.clear();
     by_geom_id.clear();
@@ -129,7 +119,7 @@ struct EmbreeRayCaster::Impl {
     // High on the corridor model, at the same ray speed (measured); the chunks use `quality`.
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
     for (ChunkId id : voxels.ids()) attach(id);
-    stats.mesh_seconds = seconds_since(t0);
+    stats.mesh_seconds = meshing.seconds();
     commit();
   }
 
@@ -184,11 +174,11 @@ struct EmbreeRayCaster::Impl {
   }
 
   void commit() {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch building;
     rtcCommitScene(scene);
     check_device("rtcCommitScene");
     retired.clear();
-    stats.build_seconds = seconds_since(t0);
+    stats.build_seconds = building.seconds();
     stats.occupied_voxels = voxels.occupied_count();
     stats.chunks = geometries.size();
     stats.rectangles = 0;
@@ -342,11 +332,11 @@ struct EmbreeRayCaster::Impl {
 
 EmbreeRayCaster::EmbreeRayCaster(const octomap::OcTree& tree, RayCastOptions options, EmbreeOptions embree)
     : impl_(std::make_unique<Impl>()) {
-  if (const auto why = options.validate(); !why.empty()) throw InvalidArgument("RayCastOptions", why);
+  throw_if_invalid(options.validate(), "RayCastOptions");
   if (!options.ignore_unknown)
     throw InvalidArgument("RayCastOptions::ignore_unknown",
                           "EmbreeRayCaster supports only ignore_unknown = true (use OctomapRayCaster)");
-  if (const auto why = embree.validate(); !why.empty()) throw InvalidArgument("EmbreeOptions::" + why, "invalid");
+  throw_if_invalid(embree.validate(), "EmbreeOptions");
   impl_->options = options;
   impl_->embree = embree;
   impl_->resolution = tree.getResolution();
@@ -369,7 +359,7 @@ void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d&
   if ((changed_min.array() > changed_max.array()).any()) return;
   if (tree.getResolution() != impl_->resolution) throw InvalidArgument("tree", "resolution differs from the caster's");
   Impl& m = *impl_;
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch meshing;
   // Chunks overlapping the box grown by one voxel (a neighbour's change alters exposure).
   const double res = m.resolution;
   auto to_key = [&](double v) {
@@ -384,12 +374,12 @@ void EmbreeRayCaster::update(const octomap::OcTree& tree, const Eigen::Vector3d&
     return;
   }
   for (ChunkId id : touched) m.attach(id);
-  m.stats.mesh_seconds = seconds_since(t0);
+  m.stats.mesh_seconds = meshing.seconds();
   m.commit();
 }
 
 void EmbreeRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::span<RayHit> hits) const {
-  check_cast_args(rays.size(), hits.size(), max_range_m);
+  detail::check_cast_arguments(rays.size(), hits.size(), max_range_m);
   impl_->trace(
       rays.size(),
       [&](std::size_t i, float* o, float* d) {
@@ -404,7 +394,7 @@ void EmbreeRayCaster::cast(std::span<const Ray> rays, double max_range_m, std::s
 
 void EmbreeRayCaster::cast_from(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> directions,
                                 double max_range_m, std::span<RayHit> hits) const {
-  check_cast_args(directions.size(), hits.size(), max_range_m);
+  detail::check_cast_arguments(directions.size(), hits.size(), max_range_m);
   impl_->trace(
       directions.size(),
       [&](std::size_t i, float* o, float* d) {

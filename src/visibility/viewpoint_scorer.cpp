@@ -8,7 +8,6 @@
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <unordered_map>
 
@@ -18,6 +17,8 @@
 #include <tbb/task_arena.h>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/visibility/score_ranking.hpp"
 #include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/incremental_update.hpp"
@@ -33,20 +34,14 @@ using detail::FieldTable;
 using detail::KeyTable;
 using detail::PackedKey;
 using detail::ViewKeyCounts;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 }  // namespace
 
-std::string ScorerOptions::validate() const {
-  if (threads < 0) return "threads: must be >= 0 (got " + std::to_string(threads) + ")";
+Validation ScorerOptions::validate() const {
+  if (threads < 0) return invalid("threads", "must be >= 0 (got " + std::to_string(threads) + ")");
   if (backend == RayCasterBackend::Embree && !ignore_unknown)
-    return "ignore_unknown: the Embree backend needs ignore_unknown = true (use the OctoMap backend)";
-  if (auto why = embree.validate(); !why.empty()) return "embree." + why;
-  return {};
+    return invalid("ignore_unknown", "the Embree backend needs ignore_unknown = true (use the OctoMap backend)");
+  return nested("embree", embree.validate());
 }
 
 std::string to_string(ScoreStatus status) {
@@ -84,8 +79,7 @@ struct ViewpointScorer::Impl {
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
-    if (auto why = options.validate(); !why.empty())
-      throw InvalidArgument("ScorerOptions::" + why.substr(0, why.find(':')), why);
+    throw_if_invalid(options.validate(), "ScorerOptions");
     if (options.backend == RayCasterBackend::Embree) {
       auto e = std::make_unique<EmbreeRayCaster>(t, RayCastOptions{options.ignore_unknown}, options.embree);
       embree = e.get();
@@ -248,7 +242,7 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
 
 const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progress) {
   Impl& m = *impl_;
-  const auto t0 = Clock::now();
+  const Stopwatch clock;
   progress("visibility index", 0.0);
   std::vector<std::size_t> all(m.units.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -267,7 +261,7 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   m.index_stats = {};
   m.refresh_index_stats();
   m.index_stats.rays_cast = rays;
-  m.index_stats.build_seconds = seconds_since(t0);
+  m.index_stats.build_seconds = clock.seconds();
   progress("visibility index", 1.0);
   return m.index_stats;
 }
@@ -276,11 +270,11 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   Impl& m = *impl_;
   IndexUpdateStats st;
   if (changed.empty()) return st;
-  const auto t0 = Clock::now();
+  const Stopwatch total;
   if (!m.indexed) {
     if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
     m.update_inside(changed);
-    st.caster_seconds = st.seconds = seconds_since(t0);
+    st.caster_seconds = st.seconds = total.seconds();
     return st;
   }
   const world::Box3 grown = detail::grown_by_a_voxel(changed, m.tree->getResolution());
@@ -294,17 +288,15 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
   const auto& per_ray = plan.per_ray;
   std::vector<detail::RayDelta> deltas(per_ray.size());
   tbb::enumerable_thread_specific<CastBuffers> buffers;
-  const auto t1 = Clock::now();
+  Stopwatch lap;
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
     detail::rays_through(m.unit_caster, u, grown, deltas[k].rays);
     m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
   });
-  double cast_s = seconds_since(t1);
-  const auto tc = Clock::now();
+  double cast_s = lap.restart();
   if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
-  st.caster_seconds = seconds_since(tc);
-  const auto t2 = Clock::now();
+  st.caster_seconds = lap.restart();
   m.parallel(per_ray.size(), [&](std::size_t k) {
     m.unit_caster.cast_selected(*m.caster, m.units[per_ray[k]], deltas[k].rays, buffers.local(), deltas[k].after);
   });
@@ -330,18 +322,18 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
       if (!m.inside[vi]) m.index.clear(vi);
   m.store_lists(fresh);
   m.refresh_index_stats();
-  cast_s += seconds_since(t2);
+  cast_s += lap.seconds();
   st.cast_seconds = cast_s;
   for (std::size_t u : per_ray) st.viewpoints_recast += m.units[u].views.size();
   for (std::size_t u : whole) st.viewpoints_recast += m.units[u].views.size();
   st.rays_cast = rays;
-  st.seconds = seconds_since(t0);
+  st.seconds = total.seconds();
   return st;
 }
 
 ScoreResult ViewpointScorer::score(const world::InformationField& field, const Progress& progress) const {
   const Impl& m = *impl_;
-  const auto t0 = Clock::now();
+  const Stopwatch total;
   ScoreResult result;
   auto& st = result.stats;
   st.viewpoints = m.views.size();
@@ -372,7 +364,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     std::vector<std::int64_t> sums(m.views.size(), 0);
     std::vector<std::size_t> counts(m.views.size(), 0);
     progress("score", 0.0);
-    const auto tc = Clock::now();
+    const Stopwatch casting;
     if (m.indexed) {
       st.used_index = true;
       const detail::IdWeights w = m.index.weights(f);
@@ -436,7 +428,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
         }
       }
     }
-    st.cast_seconds = seconds_since(tc);
+    st.cast_seconds = casting.seconds();
     for (std::size_t i = 0; i < m.views.size(); ++i) {
       if (!m.reachable[i] || !m.inside[i]) continue;
       scores[i].score = static_cast<double>(sums[i]) * f.scale;
@@ -444,47 +436,21 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     }
     progress("score", 1.0);
   }
-  // Rank and summarise.
-  std::unordered_map<int, std::size_t> place_slot;
-  for (const auto& s : scores) {
-    auto [it, fresh] = place_slot.emplace(s.place_id, result.places.size());
-    if (fresh) {
-      PlaceScore p;
-      p.place_id = s.place_id;
-      p.best_viewpoint_id = s.viewpoint_id;
-      p.best_score = s.score;
-      result.places.push_back(p);
-    }
-    PlaceScore& p = result.places[it->second];
-    ++p.viewpoints;
-    p.total_score += s.score;
-    if (s.score > p.best_score || (s.score == p.best_score && s.viewpoint_id < p.best_viewpoint_id)) {
-      p.best_score = s.score;
-      p.best_viewpoint_id = s.viewpoint_id;
-    }
-  }
-  std::sort(scores.begin(), scores.end(), [](const ViewpointScore& a, const ViewpointScore& b) {
-    return a.score != b.score ? a.score > b.score : a.viewpoint_id < b.viewpoint_id;
-  });
-  std::sort(result.places.begin(), result.places.end(), [](const PlaceScore& a, const PlaceScore& b) {
-    return a.best_score != b.best_score ? a.best_score > b.best_score : a.place_id < b.place_id;
-  });
   result.ranked = std::move(scores);
-  if (!result.ranked.empty() && result.ranked.front().score > 0) {
-    result.best = result.ranked.front();
+  rank_scores(result);
+  if (result.best) {
     if (result.status == ScoreStatus::Ok) {
-      const auto inside_n = std::count(m.inside.begin(), m.inside.end(), 1);
       result.message = "best viewpoint " + std::to_string(result.best->viewpoint_id) + " (place " +
                        std::to_string(result.best->place_id) + ")";
-      if (static_cast<std::size_t>(inside_n) < m.views.size())
-        result.message += "; " + std::to_string(m.views.size() - static_cast<std::size_t>(inside_n)) +
-                          " viewpoint(s) outside the map scored 0";
+      if (inside_count < m.views.size())
+        result.message +=
+            "; " + std::to_string(m.views.size() - inside_count) + " viewpoint(s) outside the map scored 0";
     }
   } else if (result.status == ScoreStatus::Ok) {
     result.status = ScoreStatus::NothingVisible;
     result.message = "no reachable viewpoint sees a voxel of the region: all scores are 0";
   }
-  st.seconds = seconds_since(t0);
+  st.seconds = total.seconds();
   return result;
 }
 

@@ -2,12 +2,14 @@
 // the visibility index, incremental updates against full rebuilds, determinism.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "qaview/core/error.hpp"
 #include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/score_ranking.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "scenes.hpp"
 
@@ -132,6 +134,34 @@ TEST_CASE("unreachable viewpoints score 0, unknown ids are rejected") {
   CHECK_THROWS_AS(scorer.reachable(-1), InvalidArgument);
 }
 
+TEST_CASE("the scorer ranks and summarises its places as rank_scores does, and keeps its message") {
+  const auto tree = door_scene(false).tree();
+  const auto field = back_wall_field(tree);
+  const ViewpointScorer scorer(tree, views_at({{0.013, 0.021}, {0.5, -0.3}, {-0.4, 0.2}}, 4), test::small_camera());
+  const auto r = scorer.score(field);
+  REQUIRE(r.status == ScoreStatus::Ok);
+  REQUIRE(r.best);
+  CHECK(r.message ==
+        "best viewpoint " + std::to_string(r.best->viewpoint_id) + " (place " + std::to_string(r.best->place_id) + ")");
+  auto again = r;
+  std::reverse(again.ranked.begin(), again.ranked.end());
+  again.places.clear();
+  again.best.reset();
+  visibility::rank_scores(again);
+  REQUIRE(again.ranked.size() == r.ranked.size());
+  for (std::size_t i = 0; i < r.ranked.size(); ++i) CHECK(again.ranked[i].viewpoint_id == r.ranked[i].viewpoint_id);
+  REQUIRE(again.places.size() == 3);
+  REQUIRE(r.places.size() == 3);
+  for (std::size_t i = 0; i < r.places.size(); ++i) {
+    CHECK(again.places[i].place_id == r.places[i].place_id);
+    CHECK(again.places[i].best_viewpoint_id == r.places[i].best_viewpoint_id);
+    CHECK(again.places[i].total_score == r.places[i].total_score);
+    CHECK(again.places[i].viewpoints == 4);
+  }
+  REQUIRE(again.best);
+  CHECK(again.best->viewpoint_id == r.best->viewpoint_id);
+}
+
 TEST_CASE("pruning, the index and thread counts never change a score") {
   auto scene = door_scene(false);
   scene.add({-30.0, -3.0, 0.0}, {-29.9, 3.0, 2.5});  // a far wall, so far viewpoints lie inside the map
@@ -197,13 +227,26 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
   cam.rays_v = 0;
   CHECK_THROWS_AS(ViewpointScorer(tree, views, cam), InvalidArgument);
   visibility::ScorerOptions o;
+  CHECK_FALSE(o.validate());
   o.threads = -1;
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "threads");
   CHECK_THROWS_AS(ViewpointScorer(tree, views, test::small_camera(), o), InvalidArgument);
+  CHECK_THROWS_WITH(ViewpointScorer(tree, views, test::small_camera(), o),
+                    "ScorerOptions::threads: must be >= 0 (got -1)");
   o = {};
   o.ignore_unknown = false;
-  CHECK_FALSE(o.validate().empty());
+  REQUIRE(o.validate());
+  CHECK(o.validate()->field == "ignore_unknown");
   o.backend = visibility::RayCasterBackend::Octomap;
-  CHECK(o.validate().empty());
+  CHECK_FALSE(o.validate());
+  // The Embree options are named by their path.
+  o = {};
+  o.embree.chunk_voxels = 0;
+  REQUIRE(o.validate());
+  CHECK(*o.validate() == Invalid{"embree.chunk_voxels", "must be in [1, 64] (got 0)"});
+  CHECK_THROWS_WITH(ViewpointScorer(tree, views, test::small_camera(), o),
+                    "ScorerOptions::embree.chunk_voxels: must be in [1, 64] (got 0)");
   auto dup = views;
   dup[1].id = dup[0].id;
   CHECK_THROWS_AS(ViewpointScorer(tree, dup, test::small_camera()), InvalidArgument);
