@@ -3,9 +3,11 @@
 //   qaview-kb import --people people.csv --locations locations.csv --targets targets.csv --out kb.sqlite
 //   qaview-kb list --kb kb.sqlite
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "qaview/core/output_set.hpp"
 #include "qaview/core/strings.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "tool_support.hpp"
@@ -31,10 +33,15 @@ int import_command(int argc, char** argv) {
       "out", po::value(&out)->required(), "the knowledge base to write (SQLite), replaced atomically");
   po::variables_map vm;
   if (!qaview::tools::parse_command_line(argc, argv, options, vm)) return qaview::tools::kOk;
-  const KnowledgeBaseContents contents = read_knowledge_base_csv(people, locations, targets);
-  write_knowledge_base(contents, out);
-  std::cout << "wrote " << out << ": " << contents.locations.size() << " locations, " << contents.targets.size()
-            << " targets, " << contents.people.size() << " people\n";
+  qaview::OutputSet outputs;
+  std::optional<KnowledgeBaseContents> contents;
+  outputs.add_inputs({people, locations, targets});
+  outputs.add(out, [&](const std::filesystem::path& p) { write_knowledge_base(*contents, p); });
+  outputs.check();  // before reading: the knowledge base is none of the CSV files
+  contents.emplace(read_knowledge_base_csv(people, locations, targets));
+  outputs.commit();
+  std::cout << "wrote " << out << ": " << contents->locations.size() << " locations, " << contents->targets.size()
+            << " targets, " << contents->people.size() << " people\n";
   return qaview::tools::kOk;
 }
 

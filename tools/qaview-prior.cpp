@@ -4,9 +4,11 @@
 #include <cstdint>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
+#include "qaview/core/output_set.hpp"
 #include "qaview/world/prior.hpp"
 #include "qaview/world/world.hpp"
 #include "tool_support.hpp"
@@ -25,22 +27,31 @@ std::string interval(double a, double b) {
 int prior_main(int argc, char** argv) {
   po::options_description options("qaview-prior: build the 3D prior of a world and write it as an OctoMap");
   std::string world_path, out;
-  std::uint64_t seed = 0;
+  qaview::tools::Seed seed;
+  bool progress = false;
   options.add_options()("help,h", "show this help")("world", po::value(&world_path)->required(),
                                                     "the world manifest (world.yaml)")(
       "out", po::value(&out)->required(), "the OctoMap to write: .bt (binary) or .ot (full), replaced atomically")(
-      "seed", po::value(&seed)->default_value(0), "seed of the object size/height samples");
+      "seed", po::value(&seed), "seed of the object size/height samples (default 0)")(
+      "progress", po::bool_switch(&progress), "show progress on stderr");
   po::variables_map vm;
   if (!qaview::tools::parse_command_line(argc, argv, options, vm)) return qaview::tools::kOk;
 
+  const qaview::Progress report = qaview::tools::tool_progress(progress);
+  std::optional<VoxelMap> voxels;
+  qaview::OutputSet outputs;
+  outputs.add_inputs(world_files(world_path));
+  outputs.add(out, [&](const std::filesystem::path& p) { voxels->save(p); }, {".bt", ".ot"});
+  outputs.check();  // before any work: not an input, a regular file or new, its folder exists
   const World world = load_world(world_path);
   PriorOptions prior;
-  prior.seed = seed;
-  const VoxelMap voxels = build_prior(world, prior);  // only targets of kind `object` become objects
-  voxels.save(out);
+  prior.seed = seed.value;
+  voxels.emplace(build_prior(world, prior, report));  // only targets of kind `object` become objects
+  report.throw_if_cancelled();
+  outputs.commit();
 
-  const Box3 b = voxels.bounds();
-  std::cout << "wrote " << out << ": " << voxels.occupied_count() << " occupied voxels of " << voxels.resolution()
+  const Box3 b = voxels->bounds();
+  std::cout << "wrote " << out << ": " << voxels->occupied_count() << " occupied voxels of " << voxels->resolution()
             << " m";
   if (b.empty())
     std::cout << ", empty\n";

@@ -31,6 +31,7 @@ int render_main(int argc, char** argv) {
   qaview::sim::RobotViewOptions o;
   std::string world, truth, truth_labels, pose, image, depth, labels;
   bool noise_free = false;
+  qaview::tools::Seed seed;
   options.add_options()("help,h", "show this help")("world", po::value(&world)->required(),
                                                     "the world manifest (world.yaml)")(
       "truth", po::value(&truth), "the true OctoMap (default: truth.bt beside the world)")(
@@ -39,8 +40,8 @@ int render_main(int argc, char** argv) {
       "image", po::value(&image), "the colour camera's picture (PNG)")(
       "depth", po::value(&depth), "the depth camera's frame: 16-bit PNG in millimetres, 0 = no return")(
       "labels", po::value(&labels), "16-bit PNG of instance ids, with the legend OUT.json beside it")(
-      "noise-free", po::bool_switch(&noise_free), "no depth noise")("seed", po::value(&o.seed)->default_value(0),
-                                                                    "seed of the depth noise");
+      "noise-free", po::bool_switch(&noise_free), "no depth noise")("seed", po::value(&seed),
+                                                                    "seed of the depth noise (default 0)");
   po::variables_map vm;
   if (!qaview::tools::parse_command_line(argc, argv, options, vm)) return qaview::tools::kOk;
   o.world = world;
@@ -51,6 +52,7 @@ int render_main(int argc, char** argv) {
   o.depth = depth;
   o.label_image = labels;
   o.depth_noise = !noise_free;
+  o.seed = seed.value;
   if (o.image.empty() && o.depth.empty() && o.label_image.empty())
     throw po::error("give at least one of --image, --depth, --labels");
 

@@ -8,6 +8,7 @@
 // usable viewpoint (nothing written), 2 = bad usage, 3 = --question is not a question one viewpoint
 // can answer (nothing written).
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "qaview/core/atomic_file.hpp"
@@ -26,6 +27,7 @@ int score_main(int argc, char** argv) {
   pipeline::SceneSources in;
   std::string world, octomap, region, topomap, map, location, target, question, json_out, png_out, backend, combine;
   int top = 10, threads = 0;
+  pipeline::SceneOptions scene_options;
   bool panoramic = false, progress = false, ignore_unknown = true;
   // clang-format off
   options.add_options()("help,h", "show this help")
@@ -46,6 +48,8 @@ int score_main(int argc, char** argv) {
       ("backend", po::value(&backend)->default_value("embree"), "ray caster: embree (fast) or octomap (castRay reference)")
       ("ignore-unknown", po::value(&ignore_unknown)->default_value(true), "unknown space is transparent (false needs --backend octomap)")
       ("threads", po::value(&threads)->default_value(0), "worker threads, 0 = all cores")
+      ("max-voxels", po::value(&scene_options.max_occupied_voxels)->default_value(scene_options.max_occupied_voxels),
+       "refuse an OctoMap with more occupied voxels (memory and time grow with them)")
       ("progress", po::bool_switch(&progress), "show progress on stderr");
   // clang-format on
   po::variables_map vm;
@@ -81,11 +85,23 @@ int score_main(int argc, char** argv) {
   in.region_location = location;
   in.topomap = topomap;
   in.map = map;
-  const pipeline::Scene scene = pipeline::load_scene(in, {}, report);
+  // The outputs are checked against the inputs and the output policy before any work.
+  std::optional<pipeline::Scene> scene;
+  std::optional<pipeline::AnswerResult> answer;
+  OutputSet outputs;
+  outputs.add_inputs(pipeline::scene_files(in));
+  outputs.add(json_out, [&](const std::filesystem::path& p) { write_text_file(p, pipeline::to_json(*answer)); },
+              {".json"});
+  outputs.add(png_out,
+              [&](const std::filesystem::path& p) { render::write_png(p, pipeline::answer_figure(*scene, *answer)); },
+              {".png"});
+  outputs.check();
+  scene.emplace(pipeline::load_scene(in, scene_options, report));
   pipeline::Query query = question.empty()
-                              ? pipeline::Query::about({scene.region ? scene.region->id : location, target})
+                              ? pipeline::Query::about({scene->region ? scene->region->id : location, target})
                               : pipeline::Query::ask(question);
-  const pipeline::AnswerResult r = pipeline::answer(scene, query, ao, report);
+  answer.emplace(pipeline::answer(*scene, query, ao, report));
+  const pipeline::AnswerResult& r = *answer;
   if (!r.valid()) {
     std::cerr << "qaview-score: not a question one viewpoint can answer (" << language::to_string(r.parse->verdict)
               << "): " << r.parse->reason << " (nothing written)\n";
@@ -107,10 +123,7 @@ int score_main(int argc, char** argv) {
 
   std::cout << pipeline::to_text(r, top);
 
-  OutputSet outputs;
-  outputs.add(json_out, [&](const std::filesystem::path& p) { write_text_file(p, pipeline::to_json(r)); });
-  outputs.add(png_out,
-              [&](const std::filesystem::path& p) { render::write_png(p, pipeline::answer_figure(scene, r)); });
+  report.throw_if_cancelled();
   outputs.commit();
   return tools::kOk;
 }

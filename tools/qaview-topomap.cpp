@@ -3,8 +3,10 @@
 // With --topomap it checks an existing map instead.
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 
+#include "qaview/core/error.hpp"
 #include "qaview/core/output_set.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/topology/gibbs_sampler.hpp"
@@ -32,8 +34,8 @@ int main(int argc, char** argv) {
     desc.add_options()("help,h", "show this help")("map", po::value(&map_path)->required(),
                                                    "occupancy map (map_server YAML)")(
         "params", po::value(&params_path), "parameter file (the original system's keys, e.g. min_obstacle_dist)")(
-        "seed", po::value<std::uint64_t>(), "random seed (default 1)")("sweeps", po::value<int>(),
-                                                                       "Gibbs sweeps (default 100)")(
+        "seed", po::value<tools::Seed>(), "random seed (default 1)")("sweeps", po::value<int>(),
+                                                                     "Gibbs sweeps (default 100)")(
         "burn-in", po::value<int>(), "sweeps before the best sample is tracked (default 10)")(
         "start", po::value(&start),
         "robot start X,Y in map-frame metres: only the free space connected to it gets places "
@@ -56,7 +58,7 @@ int main(int argc, char** argv) {
 
     topology::GibbsOptions& gibbs = options.gibbs;
     if (!params_path.empty()) gibbs = topology::load_gibbs_params(params_path, gibbs);
-    if (vm.count("seed")) gibbs.seed = vm["seed"].as<std::uint64_t>();
+    if (vm.count("seed")) gibbs.seed = vm["seed"].as<tools::Seed>().value;
     if (vm.count("sweeps")) gibbs.sweeps = vm["sweeps"].as<int>();
     if (vm.count("burn-in")) gibbs.burn_in = vm["burn-in"].as<int>();
     if (vm.count("threads")) gibbs.threads = vm["threads"].as<int>();
@@ -66,8 +68,38 @@ int main(int argc, char** argv) {
       gibbs.start_point = Eigen::Vector2d(xy[0], xy[1]);
     }
     if (options.id.empty()) options.id = std::filesystem::path(map_path).stem().string();
+    // The parameter file was validated when read: what is invalid now was set by an option.
+    const std::vector<tools::OptionName> given = {{"gibbs.sweeps", "sweeps"},
+                                                  {"gibbs.burn_in", "burn-in"},
+                                                  {"gibbs.threads", "threads"},
+                                                  {"views_per_place", "views"},
+                                                  {"id", "id"},
+                                                  {"gibbs.start_point", "start"}};
+    tools::throw_if_invalid_option(options.validate(), given, "TopomapOptions");
 
+    // The outputs are checked against the inputs and the output policy before any work.
+    std::optional<topology::TopomapResult> r;
+    OutputSet outputs;
+    outputs.add_inputs(world::occupancy_map_files(map_path));
+    outputs.add_inputs({params_path, topomap_path});
+    outputs.add(out, [&](const std::filesystem::path& p) { topology::save_topological_map(r->map, p); },
+                {".yaml", ".yml"});
+    outputs.add(json, [&](const std::filesystem::path& p) { topology::save_topological_map_json(r->map, p); },
+                {".json"});
+    outputs.add(geojson, [&](const std::filesystem::path& p) { topology::save_route_geojson(r->map, p); },
+                {".geojson", ".json"});
     const world::OccupancyMap map = world::load_occupancy_map(map_path);
+    outputs.add(png,
+                [&](const std::filesystem::path& p) {
+                  topology::RenderOptions ro;
+                  ro.scale = png_scale;
+                  ro.draw_skeleton = !no_skeleton;
+                  ro.draw_edges = png_edges;
+                  render::write_png(p, topology::render_topology(map, r->potentials, r->map, &r->fields, ro));
+                },
+                {".png"});
+    outputs.check();
+    if (!png.empty()) render::check_image_size("--png-scale", map.width(), map.height(), png_scale);
     topology::StatsOptions stats_options;
     stats_options.robot_radius_m = gibbs.potentials.robot_radius_m;
     stats_options.min_spacing_m = gibbs.neighbourhood_radius_m;
@@ -82,19 +114,10 @@ int main(int argc, char** argv) {
     if (out.empty()) throw po::error("the option '--out' is required when building a map");
 
     const Progress report = tools::tool_progress(progress);
-    const topology::TopomapResult r = topology::build_topological_map(map, options, report);
-
-    OutputSet outputs;
-    outputs.add(out, [&](const std::filesystem::path& p) { topology::save_topological_map(r.map, p); });
-    outputs.add(json, [&](const std::filesystem::path& p) { topology::save_topological_map_json(r.map, p); });
-    outputs.add(geojson, [&](const std::filesystem::path& p) { topology::save_route_geojson(r.map, p); });
-    outputs.add(png, [&](const std::filesystem::path& p) {
-      topology::RenderOptions ro;
-      ro.scale = png_scale;
-      ro.draw_skeleton = !no_skeleton;
-      ro.draw_edges = png_edges;
-      render::write_png(p, topology::render_topology(map, r.potentials, r.map, &r.fields, ro));
-    });
+    r.emplace(topology::build_topological_map(map, options, report));
+    if (r->map.places.empty())
+      throw InvalidArgument("--params",
+                            "no place was sampled (empty_potential or the radii leave none): nothing written");
     report.throw_if_cancelled();
     outputs.commit();
     for (const auto& p : outputs.paths()) std::cerr << "qaview-topomap: wrote " << p.string() << "\n";
@@ -102,10 +125,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "qaview-topomap: %zu places, %zu edges, %zu candidate cells, best sweep %d, %.3f s "
                  "(fields %.3f, potentials %.3f, sampling %.3f, map %.3f)\n",
-                 r.map.places.size(), r.map.edges.size(), r.sample.candidate_cells, r.sample.best_sweep + 1,
-                 r.timings.total_s(), r.timings.fields_s, r.timings.potentials_s, r.timings.sampling_s,
-                 r.timings.map_s);
-    if (stats) std::cout << topology::format_stats(topology::compute_stats(r.map, map, stats_options));
+                 r->map.places.size(), r->map.edges.size(), r->sample.candidate_cells, r->sample.best_sweep + 1,
+                 r->timings.total_s(), r->timings.fields_s, r->timings.potentials_s, r->timings.sampling_s,
+                 r->timings.map_s);
+    if (stats) std::cout << topology::format_stats(topology::compute_stats(r->map, map, stats_options));
     return tools::kOk;
   });
 }

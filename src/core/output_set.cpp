@@ -1,9 +1,13 @@
 #include "qaview/core/output_set.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <random>
 #include <system_error>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
 
 namespace qaview {
 namespace {
@@ -30,13 +34,49 @@ void remove_quietly(const fs::path& p) {
   fs::remove(p, ignored);
 }
 
+std::string kind_of(const fs::file_status& st) {
+  switch (st.type()) {
+    case fs::file_type::directory:
+      return "a directory";
+    case fs::file_type::fifo:
+      return "a FIFO";
+    case fs::file_type::block:
+    case fs::file_type::character:
+      return "a device";
+    case fs::file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
+  }
+}
+
+std::string quoted(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+/// The real path of an input for comparison (its folder's real path when it does not exist).
+fs::path real_input(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(p, ec);
+  return ec ? fs::absolute(p, ec).lexically_normal() : r;
+}
+
 }  // namespace
 
-void OutputSet::add(const fs::path& path, Writer write) {
+void OutputSet::add(const fs::path& path, Writer write, std::vector<std::string> extensions) {
   if (path.empty()) return;
   for (const Item& item : items_)
     if (item.path == path) throw InvalidArgument(path.string(), "given as two outputs");
-  items_.push_back({path, std::move(write)});
+  for (std::string& e : extensions) e = ascii_lower(e);
+  items_.push_back({path, std::move(write), std::move(extensions)});
+}
+
+void OutputSet::add_input(const fs::path& path) {
+  if (!path.empty()) inputs_.push_back(path);
+}
+
+void OutputSet::add_inputs(const std::vector<fs::path>& paths) {
+  for (const auto& p : paths) add_input(p);
 }
 
 std::vector<fs::path> OutputSet::paths() const {
@@ -45,7 +85,68 @@ std::vector<fs::path> OutputSet::paths() const {
   return out;
 }
 
+void OutputSet::check() const {
+  (void)resolve();
+}
+
+std::vector<fs::path> OutputSet::resolve() const {
+  std::vector<fs::path> real;
+  std::vector<fs::path> inputs;
+  for (const fs::path& in : inputs_) inputs.push_back(real_input(in));
+  for (const Item& item : items_) {
+    const fs::path& path = item.path;
+    const std::string name = path.string();
+    if (!item.extensions.empty()) {
+      const std::string ext = ascii_lower(path.extension().string());
+      bool ok = false;
+      for (const auto& e : item.extensions) ok = ok || e == ext;
+      if (!ok) {
+        std::string list;
+        for (std::size_t i = 0; i < item.extensions.size(); ++i)
+          list += (i == 0 ? "" : i + 1 == item.extensions.size() ? " or " : ", ") + item.extensions[i];
+        throw InvalidArgument(name, "extension must be " + list + " (got " + quoted(path.extension()) + ")");
+      }
+    }
+    if (path.filename().empty() || path.filename() == "." || path.filename() == "..")
+      throw IoError(name, "is a folder name, not a file name");
+    std::error_code ec;
+    fs::path dest;
+    const fs::file_status link = fs::symlink_status(path, ec);
+    if (fs::exists(link)) {
+      const fs::file_status target = fs::status(path, ec);
+      if (ec || !fs::exists(target))
+        throw IoError(name, "is a dangling symbolic link or a link loop: refusing to write through it");
+      if (!fs::is_regular_file(target))
+        throw IoError(name, "exists and is " + kind_of(target) +
+                                (fs::is_symlink(link) ? " (through a symbolic link)" : "") +
+                                ", not a regular file: refusing to replace it");
+      dest = fs::canonical(path, ec);
+      if (ec) throw IoError(name, "cannot resolve the path: " + ec.message());
+    } else {
+      const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+      const fs::file_status folder = fs::status(parent, ec);
+      if (!fs::exists(folder)) throw IoError(name, "the folder " + quoted(parent) + " does not exist");
+      if (!fs::is_directory(folder)) throw IoError(name, quoted(parent) + " is not a folder");
+      dest = fs::canonical(parent, ec) / path.filename();
+      if (ec) throw IoError(name, "cannot resolve the folder " + quoted(parent) + ": " + ec.message());
+    }
+    if (::access(dest.parent_path().c_str(), W_OK) != 0)
+      throw IoError(name, "cannot write in the folder " + quoted(dest.parent_path()) + ": " +
+                              std::error_code(errno, std::generic_category()).message());
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+      std::error_code eq;
+      if (inputs[k] == dest || fs::equivalent(inputs[k], dest, eq))
+        throw InvalidArgument(name, "is also an input (" + quoted(inputs_[k]) + "): refusing to overwrite it");
+    }
+    for (std::size_t k = 0; k < real.size(); ++k)
+      if (real[k] == dest) throw InvalidArgument(name, "is the same file as the output " + quoted(items_[k].path));
+    real.push_back(dest);
+  }
+  return real;
+}
+
 void OutputSet::commit() {
+  const std::vector<fs::path> dests = resolve();
   struct Staged {
     fs::path tmp;
     fs::path backup;  // a hard link to the previous file, when there was one and it was replaced
@@ -59,9 +160,9 @@ void OutputSet::commit() {
       if (s.renamed) {
         std::error_code ec;
         if (!s.backup.empty())
-          fs::rename(s.backup, items_[i].path, ec);
+          fs::rename(s.backup, dests[i], ec);
         else
-          fs::remove(items_[i].path, ec);
+          fs::remove(dests[i], ec);
       } else if (!s.backup.empty()) {
         remove_quietly(s.backup);
       }
@@ -69,12 +170,12 @@ void OutputSet::commit() {
   };
   try {
     for (std::size_t i = 0; i < items_.size(); ++i) {
-      staged[i].tmp = temporary_beside(items_[i].path);
+      staged[i].tmp = temporary_beside(dests[i]);
       items_[i].write(staged[i].tmp);
     }
     for (std::size_t i = 0; i < items_.size(); ++i) {
       Staged& s = staged[i];
-      const fs::path& dest = items_[i].path;
+      const fs::path& dest = dests[i];
       std::error_code ec;
       if (items_.size() > 1 && fs::is_regular_file(dest, ec)) {
         // Keep the previous file reachable so that a later failure can put it back.
@@ -86,11 +187,11 @@ void OutputSet::commit() {
         }
         if (ec) {
           s.backup.clear();
-          throw IoError(dest.string(), "cannot keep a copy of the previous file: " + ec.message());
+          throw IoError(items_[i].path.string(), "cannot keep a copy of the previous file: " + ec.message());
         }
       }
       fs::rename(s.tmp, dest, ec);
-      if (ec) throw IoError(dest.string(), "cannot replace file: " + ec.message());
+      if (ec) throw IoError(items_[i].path.string(), "cannot replace file: " + ec.message());
       s.renamed = true;
     }
   } catch (...) {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/text_input.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
 
@@ -67,11 +68,7 @@ std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const st
 }
 
 std::vector<CorpusEntry> read_question_corpus(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path.string(), "cannot open the corpus");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_question_corpus(ss.str(), path.string());
+  return parse_question_corpus(qaview::detail::read_text_file(path), path.string());  // a FIFO: "not a regular file"
 }
 
 double CorpusEvaluation::accuracy() const noexcept {

@@ -31,6 +31,16 @@ std::string to_string(TopomapSource source) {
   return "unknown";
 }
 
+std::vector<std::filesystem::path> scene_files(const SceneSources& sources) {
+  std::vector<std::filesystem::path> files;
+  if (!sources.world.empty()) files = world::world_files(sources.world);
+  if (!sources.map.empty())
+    for (auto& f : world::occupancy_map_files(sources.map)) files.push_back(std::move(f));
+  for (const auto* p : {&sources.octomap, &sources.region, &sources.topomap})
+    if (!p->empty()) files.push_back(*p);
+  return files;
+}
+
 Scene load_scene(const SceneSources& sources, const SceneOptions& options, const Progress& progress) {
   const Stopwatch clock;
   if (sources.world.empty() && sources.octomap.empty())
@@ -45,13 +55,13 @@ Scene load_scene(const SceneSources& sources, const SceneOptions& options, const
   }
   // M3D.
   if (!sources.octomap.empty()) {
-    scene.voxels = world::VoxelMap::load(sources.octomap);
+    scene.voxels = world::VoxelMap::load(sources.octomap, options.max_occupied_voxels);
     scene.voxel_source = VoxelSource::Octomap;
   } else if (scene.world->manifest.octomap) {
-    scene.voxels = world::VoxelMap::load(*scene.world->manifest.octomap);
+    scene.voxels = world::VoxelMap::load(*scene.world->manifest.octomap, options.max_occupied_voxels);
     scene.voxel_source = VoxelSource::WorldOctomap;
   } else {
-    scene.voxels = world::build_prior(*scene.world, options.prior);
+    scene.voxels = world::build_prior(*scene.world, options.prior, progress);
     scene.voxel_source = VoxelSource::Prior;
   }
   progress.throw_if_cancelled();

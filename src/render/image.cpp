@@ -14,8 +14,21 @@
 
 namespace qaview::render {
 
+void check_image_size(const std::string& parameter, int width, int height, int scale, std::int64_t max_pixels) {
+  if (scale < 1 || scale > kMaxImageScale)
+    throw InvalidArgument(parameter, "must be in [1, " + std::to_string(kMaxImageScale) + "] pixels per cell (got " +
+                                         std::to_string(scale) + ")");
+  const std::int64_t w = std::int64_t(width) * scale, h = std::int64_t(height) * scale;
+  if (w * h > max_pixels)
+    throw InvalidArgument(parameter, std::to_string(scale) + " pixels per cell make a " + std::to_string(w) + " x " +
+                                         std::to_string(h) + " picture, above the limit of " +
+                                         std::to_string(max_pixels) + " pixels");
+}
+
 Image::Image(int width, int height, Rgb fill) : width_(width), height_(height) {
   if (width < 0 || height < 0) throw InvalidArgument("Image", "negative size");
+  if (std::int64_t(width) * height > 4 * kMaxImagePixels)
+    throw InvalidArgument("Image", std::to_string(width) + " x " + std::to_string(height) + " pixels is too large");
   pixels_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), fill);
 }
 

@@ -54,7 +54,7 @@ const Glyph& glyph(char c) noexcept {
 }  // namespace
 
 MapView::MapView(const world::MapGeometry& geometry, int scale) : geometry_(geometry), scale_(scale) {
-  if (scale < 1) throw InvalidArgument("MapView scale", "must be >= 1 (got " + std::to_string(scale) + ")");
+  check_image_size("MapView scale", geometry.width, geometry.height, scale);
   if (geometry.width <= 0 || geometry.height <= 0 || !(geometry.resolution > 0.0))
     throw InvalidArgument("MapView geometry", "empty grid or resolution <= 0");
 }

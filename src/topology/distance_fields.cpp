@@ -16,10 +16,10 @@
 namespace qaview::topology {
 
 Validation SkeletonOptions::validate() const {
-  if (!std::isfinite(min_voronoi_dist_m) || min_voronoi_dist_m < 0)
-    return invalid("min_voronoi_dist_m", "must be finite and >= 0 (got " + std::to_string(min_voronoi_dist_m) + ")");
-  if (!std::isfinite(min_spur_length_m) || min_spur_length_m < 0)
-    return invalid("min_spur_length_m", "must be finite and >= 0 (got " + std::to_string(min_spur_length_m) + ")");
+  if (!(min_voronoi_dist_m >= 0 && min_voronoi_dist_m <= 100))
+    return invalid("min_voronoi_dist_m", "must be in [0, 100] m (got " + std::to_string(min_voronoi_dist_m) + ")");
+  if (!(min_spur_length_m >= 0 && min_spur_length_m <= 100))
+    return invalid("min_spur_length_m", "must be in [0, 100] m (got " + std::to_string(min_spur_length_m) + ")");
   return std::nullopt;
 }
 
@@ -201,10 +201,11 @@ int transitions(const std::array<bool, 8>& r) {
 }
 
 /// Zhang–Suen thinning of the mask, visiting only its set cells.
-void thin(Grid g, std::vector<std::size_t>& cells) {
+void thin(Grid g, std::vector<std::size_t>& cells, const Progress& progress) {
   bool changed = true;
   std::vector<std::size_t> remove;
   while (changed) {
+    progress.throw_if_cancelled();
     changed = false;
     for (int pass = 0; pass < 2; ++pass) {
       remove.clear();
@@ -234,11 +235,12 @@ bool is_end(const Grid& g, int x, int y) {
 
 /// Removes spurs up to `length` cells: erode end points `length` times, then regrow the
 /// surviving branches' ends along the original skeleton (Gonzalez & Woods' pruning).
-void prune(Grid g, std::vector<std::size_t> cells, int length) {
+void prune(Grid g, std::vector<std::size_t> cells, int length, const Progress& progress) {
   if (length <= 0) return;
   const std::vector<std::uint8_t> original = g.m;
   std::vector<std::size_t> ends;
   for (int it = 0; it < length; ++it) {
+    progress.throw_if_cancelled();
     ends.clear();
     for (const std::size_t i : cells)
       if (is_end(g, int(i % std::size_t(g.w)), int(i / std::size_t(g.w)))) ends.push_back(i);
@@ -252,6 +254,7 @@ void prune(Grid g, std::vector<std::size_t> cells, int length) {
     if (is_end(g, int(i % std::size_t(g.w)), int(i / std::size_t(g.w)))) frontier.push_back(i);
   std::vector<std::size_t> next;
   for (int it = 0; it < length && !frontier.empty(); ++it) {
+    progress.throw_if_cancelled();
     next.clear();
     for (const std::size_t i : frontier) {
       const int x = int(i % std::size_t(g.w)), y = int(i / std::size_t(g.w));
@@ -289,7 +292,8 @@ std::vector<float> obstacle_distance_field(const world::OccupancyMap& map) {
   return d;
 }
 
-DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options) {
+DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options,
+                                       const Progress& progress) {
   throw_if_invalid(options.validate(), "SkeletonOptions");
   DistanceFields f;
   f.geometry = map.geometry();
@@ -303,6 +307,7 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   if (n == 0) return f;
   std::vector<std::int32_t> nearest_x = detail::make_buffer<std::int32_t>(n), nearest_y;
   edt(w, h, f.obstacle, true, {nullptr, f.obstacle_distance.data(), res, nearest_x.data()}, nearest_y);
+  progress.throw_if_cancelled();
 
   // Skeleton: pairs of 4-neighbours whose nearest obstacles are far apart. Squared distances in
   // cells² from the metres (equal distances stay equal, so ridge ties are kept).
@@ -340,8 +345,10 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   for (std::size_t i = 0; i < f.skeleton.size(); ++i)
     if (f.skeleton[i]) cells.push_back(i);
   Grid grid{w, h, f.skeleton};
-  thin(grid, cells);
-  prune(grid, cells, static_cast<int>(std::lround(options.min_spur_length_m / res)));
+  progress.throw_if_cancelled();
+  thin(grid, cells, progress);
+  prune(grid, cells, static_cast<int>(std::lround(options.min_spur_length_m / res)), progress);
+  progress.throw_if_cancelled();
 
   edt(w, h, f.skeleton, false, {nullptr, f.skeleton_distance.data(), res, nullptr}, nearest_y);
   return f;

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -20,15 +22,29 @@
 
 namespace qaview::topology {
 
+namespace {
+
+constexpr int kMaxSweeps = 1'000'000;
+
+/// Shortest round-trip text of a number.
+std::string got(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
 Validation GibbsOptions::validate() const {
   if (auto why = nested("potentials", potentials.validate())) return why;
   if (auto why = nested("skeleton", skeleton.validate())) return why;
-  if (!std::isfinite(neighbourhood_radius_m) || neighbourhood_radius_m <= 0)
-    return invalid("neighbourhood_radius_m",
-                   "must be finite and > 0 (got " + std::to_string(neighbourhood_radius_m) + ")");
-  if (!std::isfinite(empty_potential) || empty_potential <= 0)
-    return invalid("empty_potential", "must be finite and > 0 (got " + std::to_string(empty_potential) + ")");
-  if (sweeps <= 0) return invalid("sweeps", "must be > 0 (got " + std::to_string(sweeps) + ")");
+  if (!(neighbourhood_radius_m > 0 && neighbourhood_radius_m <= 100))
+    return invalid("neighbourhood_radius_m", "must be in (0, 100] m (got " + got(neighbourhood_radius_m) + ")");
+  if (!(empty_potential >= 1e-9 && empty_potential <= 1))
+    return invalid("empty_potential",
+                   "must be in [1e-9, 1] (the goodness of a place is in [0, 1]; got " + got(empty_potential) + ")");
+  if (sweeps <= 0 || sweeps > kMaxSweeps)
+    return invalid("sweeps", "must be in [1, 1000000] (got " + std::to_string(sweeps) + ")");
   if (burn_in < 0 || burn_in >= sweeps)
     return invalid("burn_in", "must be in [0, sweeps) (got " + std::to_string(burn_in) + ", sweeps " +
                                   std::to_string(sweeps) + ")");
@@ -41,6 +57,17 @@ namespace {
 
 void require_valid(const GibbsOptions& o) {
   throw_if_invalid(o.validate(), "GibbsOptions");
+}
+
+/// The radius relative to the map's cells: below one cell the φR constraint allows every cell
+/// (millions of places), above 200 cells each update touches 10^5 cells.
+void require_radius_fits(const GibbsOptions& o, double resolution) {
+  const double cells = o.neighbourhood_radius_m / resolution;
+  if (!(cells >= 1.0 && cells <= 200.0))
+    throw InvalidArgument("GibbsOptions::neighbourhood_radius_m",
+                          got(o.neighbourhood_radius_m) + " m is " + got(cells) +
+                              " cells of the map; it must be 1 to 200 cells (" + got(resolution) + " to " +
+                              got(200 * resolution) + " m at " + got(resolution) + " m per cell)");
 }
 
 /// Offsets (dx, dy) of the cells closer than the radius (the φR neighbourhood, centre included).
@@ -338,6 +365,7 @@ private:
 SampleResult sample_places(const PotentialMaps& potentials, const std::vector<std::uint8_t>& region,
                            const GibbsOptions& options, const Progress& progress) {
   require_valid(options);
+  require_radius_fits(options, potentials.geometry.resolution);
   if (region.size() != potentials.geometry.size() || potentials.goodness.size() != region.size())
     throw InvalidArgument("region", "size does not match the potential maps");
   Chain chain(potentials, region, options);

@@ -19,6 +19,12 @@
 
 namespace qaview::topology {
 
+std::optional<std::string> edge_problem(const Edge& e) {
+  if (e.a == e.b) return "joins place " + std::to_string(e.a) + " to itself";
+  if (!(e.length_m >= 0)) return "length must be >= 0 m (got " + std::to_string(e.length_m) + ")";
+  return std::nullopt;
+}
+
 std::vector<Viewpoint> TopologicalMap::viewpoints() const {
   std::vector<Viewpoint> all;
   for (const Place& p : places) all.insert(all.end(), p.views.begin(), p.views.end());
@@ -104,8 +110,10 @@ TopologicalMap parse(const YAML::Node& root, const std::string& file) {
     e.b = r.id(edges[i], "b", where);
     for (const int id : {e.a, e.b})
       if (!place_ids.count(id)) throw FormatError(file, where, "refers to unknown place id " + std::to_string(id));
+    if (e.a == e.b) throw FormatError(file, where, *edge_problem(e));
     if (edges[i]["length"]) {
       e.length_m = r.finite(edges[i], "length", where);
+      if (const auto why = edge_problem(e)) throw FormatError(file, where + ".length", *why);
     } else {
       const Place* pa = nullptr;
       const Place* pb = nullptr;

@@ -9,21 +9,23 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
+#include "qaview/core/strings.hpp"
 
 namespace qaview::topology {
 
 Validation TopomapOptions::validate() const {
   if (auto why = nested("gibbs", gibbs.validate())) return why;
-  if (views_per_place <= 0)
-    return invalid("views_per_place", "must be > 0 (got " + std::to_string(views_per_place) + ")");
-  if (!std::isfinite(max_edge_length_m) || max_edge_length_m <= 0)
-    return invalid("max_edge_length_m", "must be finite and > 0 (got " + std::to_string(max_edge_length_m) + ")");
+  if (views_per_place <= 0 || views_per_place > 360)
+    return invalid("views_per_place", "must be in [1, 360] (got " + std::to_string(views_per_place) + ")");
+  if (!(max_edge_length_m >= 0.01 && max_edge_length_m <= 1000))
+    return invalid("max_edge_length_m", "must be in [0.01, 1000] m (got " + std::to_string(max_edge_length_m) + ")");
+  if (!is_utf8(id)) return invalid("id", "must be UTF-8 text (it is written to YAML and JSON)");
   return std::nullopt;
 }
 
 TopologicalMap make_places(const world::MapGeometry& g, const std::vector<std::size_t>& cells, int views_per_place,
                            const std::string& id) {
-  if (views_per_place <= 0) throw InvalidArgument("views_per_place", "must be > 0");
+  if (views_per_place <= 0 || views_per_place > 360) throw InvalidArgument("views_per_place", "must be in [1, 360]");
   TopologicalMap m;
   m.id = id;
   m.metric_map_id = id;
@@ -70,10 +72,13 @@ bool line_of_sight(const world::OccupancyMap& map, const Eigen::Vector2d& a, con
   return true;
 }
 
-std::vector<Edge> connect_places(const std::vector<Place>& places, const world::OccupancyMap& map,
-                                 double max_length_m) {
-  if (!(max_length_m > 0) || !std::isfinite(max_length_m))
-    throw InvalidArgument("max_length_m", "must be finite and > 0");
+std::vector<Edge> connect_places(const std::vector<Place>& places, const world::OccupancyMap& map, double max_length_m,
+                                 const Progress& progress) {
+  if (!(max_length_m >= 0.01 && max_length_m <= 1000))
+    throw InvalidArgument("max_length_m", "must be in [0.01, 1000] m");
+  for (const Place& p : places)
+    if (!(std::abs(p.position.x()) <= world::kMaxCoordinate && std::abs(p.position.y()) <= world::kMaxCoordinate))
+      throw InvalidArgument("places", "place " + std::to_string(p.id) + " lies outside [-1e6, 1e6] m");
   // Buckets of side max_length_m: candidates are in the 3 × 3 buckets around a place.
   const auto key = [&](const Eigen::Vector2d& p) {
     return Eigen::Vector2i(static_cast<int>(std::floor(p.x() / max_length_m)),
@@ -84,6 +89,7 @@ std::vector<Edge> connect_places(const std::vector<Place>& places, const world::
   for (std::size_t i = 0; i < places.size(); ++i) buckets[hash(key(places[i].position))].push_back(i);
   std::vector<Edge> edges;
   for (std::size_t i = 0; i < places.size(); ++i) {
+    if (i % 256 == 0) progress.throw_if_cancelled();
     const Eigen::Vector2i k = key(places[i].position);
     std::vector<std::size_t> near;
     for (int dy = -1; dy <= 1; ++dy)
@@ -109,18 +115,22 @@ TopomapResult build_topological_map(const world::OccupancyMap& map, const Topoma
   TopomapResult r;
   progress("distance fields", 0.0);
   Stopwatch lap;
-  r.fields = compute_distance_fields(map, options.gibbs.skeleton);
+  r.fields = compute_distance_fields(map, options.gibbs.skeleton, progress);
   r.timings.fields_s = lap.restart();
   progress.throw_if_cancelled();
   r.potentials = compute_potentials(r.fields, options.gibbs.potentials);
+  progress.throw_if_cancelled();
   r.region = candidate_region(r.fields, r.potentials, options.gibbs);
+  progress.throw_if_cancelled();
   r.timings.potentials_s = lap.restart();
   progress("distance fields", 1.0);
   r.sample = sample_places(r.potentials, r.region, options.gibbs, progress);
   r.timings.sampling_s = lap.restart();
   progress("viewpoints", 0.0);
+  progress.throw_if_cancelled();
   r.map = make_places(map.geometry(), r.sample.places, options.views_per_place, options.id);
-  r.map.edges = connect_places(r.map.places, map, options.max_edge_length_m);
+  progress.throw_if_cancelled();
+  r.map.edges = connect_places(r.map.places, map, options.max_edge_length_m, progress);
   r.timings.map_s = lap.seconds();
   progress("viewpoints", 1.0);
   return r;

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -29,7 +32,7 @@ std::string to_json(const TopologicalMap& map) {
                     {"frame", "map"},
                     {"places", std::move(places)},
                     {"edges", std::move(edges)}};
-  return doc.dump(1) + "\n";
+  return doc.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 TopologicalMap from_json(const std::string& text, const std::string& file) {
@@ -49,11 +52,23 @@ TopologicalMap from_json(const std::string& text, const std::string& file) {
   const auto integer = [&](const json& o, const char* key, const std::string& where) {
     if (!o.is_object() || !o.contains(key) || !o[key].is_number_integer())
       throw FormatError(file, where + "." + key, "missing or not an integer");
-    return o[key].get<int>();
+    const json& v = o[key];
+    const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<int>::max())
+                                             : v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                                   v.get<std::int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits)
+      throw FormatError(file, where + "." + key,
+                        "must be in [" + std::to_string(std::numeric_limits<int>::min()) + ", " +
+                            std::to_string(std::numeric_limits<int>::max()) + "] (got " + v.dump() + ")");
+    return static_cast<int>(v.get<std::int64_t>());
   };
   if (!doc.is_object() || !doc.contains("places") || !doc["places"].is_array())
     throw FormatError(file, "places", "missing or not an array");
+  if (!doc.contains("frame") || !doc["frame"].is_string() || doc["frame"].get<std::string>() != "map")
+    throw FormatError(file, "frame",
+                      "must be \"map\" (got " + (doc.contains("frame") ? doc["frame"].dump() : "nothing") + ")");
   TopologicalMap m;
+  std::set<int> place_ids, view_ids;
   if (doc.contains("id") && doc["id"].is_string()) m.id = doc["id"].get<std::string>();
   m.metric_map_id = doc.contains("metric_map_id") && doc["metric_map_id"].is_string()
                         ? doc["metric_map_id"].get<std::string>()
@@ -63,6 +78,8 @@ TopologicalMap from_json(const std::string& text, const std::string& file) {
     const std::string where = "places[" + std::to_string(i) + "]";
     Place p;
     p.id = integer(pj, "id", where);
+    if (!place_ids.insert(p.id).second)
+      throw FormatError(file, where + ".id", "duplicate place id " + std::to_string(p.id));
     p.position = {number(pj, "x", where), number(pj, "y", where)};
     if (pj.contains("views")) {
       if (!pj["views"].is_array()) throw FormatError(file, where + ".views", "not an array");
@@ -71,6 +88,8 @@ TopologicalMap from_json(const std::string& text, const std::string& file) {
         const json& vj = pj["views"][k];
         p.views.push_back(
             {integer(vj, "id", vw), p.id, number(vj, "x", vw), number(vj, "y", vw), number(vj, "theta", vw)});
+        if (!view_ids.insert(p.views.back().id).second)
+          throw FormatError(file, vw + ".id", "duplicate view id " + std::to_string(p.views.back().id));
       }
     }
     m.places.push_back(std::move(p));
@@ -82,8 +101,8 @@ TopologicalMap from_json(const std::string& text, const std::string& file) {
       const json& ej = doc["edges"][i];
       Edge e{integer(ej, "a", where), integer(ej, "b", where), number(ej, "length", where)};
       for (const int id : {e.a, e.b})
-        if (std::none_of(m.places.begin(), m.places.end(), [&](const Place& p) { return p.id == id; }))
-          throw FormatError(file, where, "refers to unknown place id " + std::to_string(id));
+        if (!place_ids.count(id)) throw FormatError(file, where, "refers to unknown place id " + std::to_string(id));
+      if (const auto why = edge_problem(e)) throw FormatError(file, where, *why);
       m.edges.push_back(e);
     }
   }
@@ -123,7 +142,7 @@ std::string to_route_geojson(const TopologicalMap& map) {
   }
   const json doc = {
       {"type", "FeatureCollection"}, {"name", map.id}, {"frame", "map"}, {"features", std::move(features)}};
-  return doc.dump(1) + "\n";
+  return doc.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 TopologicalMap read_topological_map(const std::filesystem::path& path) {

@@ -10,8 +10,8 @@ namespace qaview::topology {
 
 render::Image render_topology(const world::OccupancyMap& map, const PotentialMaps& potentials,
                               const TopologicalMap& topomap, const DistanceFields* fields, const RenderOptions& o) {
-  if (o.scale < 1) throw InvalidArgument("RenderOptions::scale", "must be >= 1");
   const world::MapGeometry& g = map.geometry();
+  render::check_image_size("RenderOptions::scale", g.width, g.height, o.scale);
   if (potentials.goodness.size() != g.size()) throw InvalidArgument("potentials", "do not match the map");
   render::Image img(g.width, g.height);
   for (int cy = 0; cy < g.height; ++cy)

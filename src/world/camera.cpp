@@ -12,24 +12,29 @@ std::string got(double value) {
   return out.str();
 }
 
+constexpr int kMaxRays = 4096;
+constexpr long long kMaxRaysPerView = 1'000'000;
+
 }  // namespace
 
 Validation CameraParameters::validate() const {
-  if (!std::isfinite(height_m)) return invalid("height_m", "must be finite" + got(height_m));
+  if (!(std::abs(height_m) <= 100.0)) return invalid("height_m", "must be in [-100, 100] m" + got(height_m));
   if (!(hfov_deg > 0.0 && hfov_deg < 180.0)) return invalid("hfov_deg", "must be in (0, 180)" + got(hfov_deg));
   if (!(vfov_deg > 0.0 && vfov_deg < 180.0)) return invalid("vfov_deg", "must be in (0, 180)" + got(vfov_deg));
-  if (rays_h < 1) return invalid("rays_h", "must be >= 1" + got(rays_h));
-  if (rays_v < 1) return invalid("rays_v", "must be >= 1" + got(rays_v));
-  if (!(max_range_m > 0.0 && std::isfinite(max_range_m)))
-    return invalid("max_range_m", "must be finite and > 0" + got(max_range_m));
+  if (rays_h < 1 || rays_h > kMaxRays) return invalid("rays_h", "must be in [1, 4096] rays" + got(rays_h));
+  if (rays_v < 1 || rays_v > kMaxRays) return invalid("rays_v", "must be in [1, 4096] rays" + got(rays_v));
+  if (static_cast<long long>(rays_h) * rays_v > kMaxRaysPerView)
+    return invalid("rays_h", "rays_h × rays_v must be at most 10^6 rays per view (got " +
+                                 std::to_string(static_cast<long long>(rays_h) * rays_v) + ")");
+  if (!(max_range_m > 0.0 && max_range_m <= 1000.0))
+    return invalid("max_range_m", "must be in (0, 1000] m" + got(max_range_m));
   if (!(pitch_deg >= -90.0 && pitch_deg <= 90.0)) return invalid("pitch_deg", "must be in [-90, 90]" + got(pitch_deg));
-  if (yaws < 1) return invalid("yaws", "must be >= 1" + got(yaws));
+  if (yaws < 1 || yaws > 360) return invalid("yaws", "must be in [1, 360] viewpoints per place" + got(yaws));
   return std::nullopt;
 }
 
 Validation RobotParameters::validate() const {
-  if (!(radius_m > 0.0 && std::isfinite(radius_m)))
-    return invalid("radius_m", "must be finite and > 0" + got(radius_m));
+  if (!(radius_m > 0.0 && radius_m <= 10.0)) return invalid("radius_m", "must be in (0, 10] m" + got(radius_m));
   return std::nullopt;
 }
 

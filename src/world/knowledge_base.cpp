@@ -455,6 +455,16 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
       throw FormatError(file, "qaview_meta.format",
                         "is '" + value + "', expected '" + std::string(kFormatName) + "': not a qaview knowledge base");
   }
+  {
+    Statement schema(db, "SELECT value FROM qaview_meta WHERE key = ?1", fail);
+    schema.bind(1, "schema_version");
+    const bool text = schema.step() && schema.type(0) == SQLITE_TEXT;
+    const std::string value = text ? schema.text(0) : std::string();
+    if (value != std::to_string(kSchemaVersion))
+      throw FormatError(file, "qaview_meta.schema_version",
+                        (text ? "is '" + value + "'" : std::string("is missing or not text")) + ", expected '" +
+                            std::to_string(kSchemaVersion) + "'");
+  }
   where = "user_version";
   {
     Statement version(db, "PRAGMA user_version", fail);
@@ -479,7 +489,9 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
     location_index.emplace(c.locations.back().symbol, c.locations.size() - 1);
   }
   where = "table location_names";
-  for (Statement row(db, "SELECT symbol, name FROM location_names ORDER BY symbol, position", fail); row.step();) {
+  for (Statement row(db, "SELECT symbol, name, position FROM location_names ORDER BY symbol, position", fail);
+       row.step();) {
+    require_int(row, 2, "position");
     const auto it = location_index.find(require_text(row, 0, "symbol"));
     if (it == location_index.end()) throw FormatError(file, where, "a name of unknown location '" + row.text(0) + "'");
     c.locations[it->second].names.push_back(require_text(row, 1, "name"));
@@ -494,7 +506,9 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
     target_index.emplace(c.targets.back().symbol, c.targets.size() - 1);
   }
   where = "table target_names";
-  for (Statement row(db, "SELECT symbol, name FROM target_names ORDER BY symbol, position", fail); row.step();) {
+  for (Statement row(db, "SELECT symbol, name, position FROM target_names ORDER BY symbol, position", fail);
+       row.step();) {
+    require_int(row, 2, "position");
     const auto it = target_index.find(require_text(row, 0, "symbol"));
     if (it == target_index.end()) throw FormatError(file, where, "a name of unknown target '" + row.text(0) + "'");
     c.targets[it->second].names.push_back(require_text(row, 1, "name"));
@@ -507,7 +521,9 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
     person_index.emplace(require_int(row, 0, "id"), c.people.size() - 1);
   }
   where = "table person_aliases";
-  for (Statement row(db, "SELECT person, alias FROM person_aliases ORDER BY person, position", fail); row.step();) {
+  for (Statement row(db, "SELECT person, alias, position FROM person_aliases ORDER BY person, position", fail);
+       row.step();) {
+    require_int(row, 2, "position");
     const auto it = person_index.find(require_int(row, 0, "person"));
     if (it == person_index.end()) throw FormatError(file, where, "an alias of unknown person id " + row.text(0));
     c.people[it->second].aliases.push_back(require_text(row, 1, "alias"));

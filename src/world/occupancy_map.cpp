@@ -49,6 +49,7 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
 
   ParsedYaml out;
   try {
+    (void)r.entries(doc, "document");  // a key given twice is an error, not "the first wins"
     // image
     {
       const auto node = r.required(doc, "image", key_where("image"));
@@ -58,8 +59,9 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
     }
     // resolution
     out.resolution = r.number(r.required(doc, "resolution", key_where("resolution")), key_where("resolution"));
-    if (!(out.resolution > 0.0))
-      r.fail(key_where("resolution"), "must be > 0 metres per cell (got " + describe(doc["resolution"]) + ")");
+    if (!(out.resolution >= kMinResolution && out.resolution <= kMaxResolution))
+      r.fail(key_where("resolution"),
+             "must be in [0.001, 10] metres per cell (got " + describe(doc["resolution"]) + ")");
     // origin: [x, y, yaw]
     {
       const auto node = r.required(doc, "origin", key_where("origin"));
@@ -73,25 +75,24 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
         r.fail(key_where("origin"),
                "non-zero yaw " + describe(node[2]) +
                    " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
+      for (std::size_t i = 0; i < 2; ++i)
+        if (std::abs(o[i]) > kMaxCoordinate)
+          r.fail(key_where("origin"), "element " + std::to_string(i) + " " + describe(node[i]) +
+                                          " m is outside [-1e6, 1e6] m (the range qaview's map coordinates hold)");
       out.origin = {o[0], o[1]};
       out.metadata.origin_yaw = 0.0;
     }
-    // negate: an int (non-zero = true) or a bool, as nav2 reads it
+    // negate: 0 or 1 (as map_server writes it) or a YAML bool; nothing else (nav2 would take 2 as 1)
     {
       const auto node = r.required(doc, "negate", key_where("negate"));
-      bool ok = node.IsScalar();
-      if (ok) {
-        try {
-          out.metadata.negate = node.as<int>() != 0;
-        } catch (const YAML::Exception&) {
-          try {
-            out.metadata.negate = node.as<bool>();
-          } catch (const YAML::Exception&) {
-            ok = false;
-          }
-        }
-      }
-      if (!ok) r.fail(key_where("negate"), "must be 0, 1, true or false (got " + describe(node) + ")");
+      const std::string v = node.IsScalar() ? node.Scalar() : "";
+      bool b = false;
+      if (v == "0" || v == "1")
+        out.metadata.negate = v == "1";
+      else if (node.IsScalar() && YAML::convert<bool>::decode(node, b))
+        out.metadata.negate = b;
+      else
+        r.fail(key_where("negate"), "must be 0, 1, true or false (got " + describe(node) + ")");
     }
     // thresholds
     for (const char* key : {"occupied_thresh", "free_thresh"}) {
@@ -125,7 +126,15 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
   return out;
 }
 
-OccupancyMap build_map(const ParsedYaml& parsed, const detail::DecodedImage& img, MapServerFlavor flavor) {
+OccupancyMap build_map(const ParsedYaml& parsed, const detail::DecodedImage& img, MapServerFlavor flavor,
+                       const std::string& yaml_name) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const double far = parsed.origin[axis] + parsed.resolution * (axis == 0 ? img.width : img.height);
+    if (std::abs(far) > kMaxCoordinate)
+      throw FormatError(yaml_name, key_where("origin"),
+                        std::string("the map's far ") + (axis == 0 ? "x" : "y") + " edge " + std::to_string(far) +
+                            " m is outside [-1e6, 1e6] m (the range qaview's map coordinates hold)");
+  }
   MapGeometry g;
   g.width = img.width;
   g.height = img.height;
@@ -208,9 +217,38 @@ const char* mode_name(MapMode m) {
   return "trinary";
 }
 
+/// Reads and validates the map YAML file (IoError naming it when it is missing or not a regular
+/// file).
+ParsedYaml read_yaml_file(const std::filesystem::path& yaml_path) {
+  qaview::detail::require_regular_file(yaml_path);
+  const auto yaml_bytes = read_bytes(yaml_path, std::numeric_limits<std::size_t>::max());
+  return parse_yaml(std::string_view(reinterpret_cast<const char*>(yaml_bytes.data()), yaml_bytes.size()),
+                    yaml_path.string());
+}
+
+/// The image the YAML names, resolved against the YAML's folder; a FormatError naming the YAML's
+/// `image` key when it is missing or not a regular file.
+std::filesystem::path image_path_of(const ParsedYaml& parsed, const std::filesystem::path& yaml_path) {
+  std::filesystem::path image_path(parsed.metadata.image);
+  if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
+  std::error_code ec;
+  const auto st = std::filesystem::status(image_path, ec);
+  if (!std::filesystem::exists(st))
+    throw FormatError(yaml_path.string(), key_where("image"),
+                      "image file '" + image_path.string() + "' does not exist");
+  if (!std::filesystem::is_regular_file(st))
+    throw FormatError(yaml_path.string(), key_where("image"),
+                      "image file '" + image_path.string() + "' is not a regular file");
+  return image_path;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- public API
+
+std::vector<std::filesystem::path> occupancy_map_files(const std::filesystem::path& yaml_path) {
+  return {yaml_path, image_path_of(read_yaml_file(yaml_path), yaml_path)};
+}
 
 Eigen::Vector2i MapGeometry::world_to_cell(const Eigen::Vector2d& p) const noexcept {
   return {saturate_to_int(std::floor((p.x() - origin.x()) / resolution)),
@@ -255,23 +293,16 @@ OccupancyMap parse_occupancy_map(std::string_view yaml, std::span<const std::uin
   validate_options(options);
   const auto parsed = parse_yaml(yaml, yaml_name);
   const auto img = detail::decode_image(image, image_name, options.max_cells);
-  return build_map(parsed, img, options.flavor);
+  return build_map(parsed, img, options.flavor, yaml_name);
 }
 
 OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options) {
   validate_options(options);
   const std::string yaml_name = yaml_path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(yaml_path, ec)) throw IoError(yaml_name, "no such map YAML file");
-  const auto yaml_bytes = read_bytes(yaml_path, std::numeric_limits<std::size_t>::max());
-  const auto parsed =
-      parse_yaml(std::string_view(reinterpret_cast<const char*>(yaml_bytes.data()), yaml_bytes.size()), yaml_name);
-
-  std::filesystem::path image_path(parsed.metadata.image);
-  if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
+  const ParsedYaml parsed = read_yaml_file(yaml_path);
+  const std::filesystem::path image_path = image_path_of(parsed, yaml_path);
   const std::string image_name = image_path.string();
-  if (!std::filesystem::is_regular_file(image_path, ec))
-    throw FormatError(yaml_name, key_where("image"), "image file '" + image_name + "' does not exist");
+  std::error_code ec;
   const auto file_size = std::filesystem::file_size(image_path, ec);
   if (ec) throw IoError(image_name, "cannot read the file size: " + ec.message());
 
@@ -288,7 +319,7 @@ OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const Ma
     bytes = read_bytes(image_path, std::numeric_limits<std::size_t>::max());
   }
   const auto img = detail::decode_image(bytes, image_name, options.max_cells);
-  return build_map(parsed, img, options.flavor);
+  return build_map(parsed, img, options.flavor, yaml_name);
 }
 
 void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& yaml_path) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,6 +42,17 @@ std::map<std::string, ObjectClassPrior> PriorOptions::default_object_classes() {
   };
 }
 
+namespace {
+
+/// `1.5 m` (shortest round-trip form).
+std::string metres(double v) {
+  std::ostringstream s;
+  s << v << " m";
+  return s.str();
+}
+
+}  // namespace
+
 Validation PriorOptions::validate() const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!non_negative(wall_height_m)) return invalid("wall_height_m", "must be finite and >= 0");
@@ -48,7 +60,18 @@ Validation PriorOptions::validate() const {
   if (!non_negative(closed_door_height_m)) return invalid("closed_door_height_m", "must be finite and >= 0");
   if (!non_negative(open_door_height_m)) return invalid("open_door_height_m", "must be finite and >= 0");
   if (!std::isfinite(floor_z_m)) return invalid("floor_z_m", "must be finite");
-  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return invalid("resolution_m", "must be finite and > 0");
+  if (!(resolution_m >= 0.001 && resolution_m <= 10.0))
+    return invalid("resolution_m", "must be in [0.001, 10] m (got " + metres(resolution_m) + ")");
+  const double half_extent = 32768.0 * resolution_m;
+  if (!(max_height_m > 0.0) || !(floor_z_m + max_height_m < half_extent) || !(floor_z_m > -half_extent))
+    return invalid("max_height_m", "floor_z_m + max_height_m = " + metres(floor_z_m + max_height_m) +
+                                       " must be > floor_z_m and inside the octree's z range of ±" +
+                                       metres(half_extent) + " at " + metres(resolution_m));
+  for (const auto& [name, h] : {std::pair{"wall_height_m", wall_height_m},
+                                {"window_height_m", window_height_m},
+                                {"closed_door_height_m", closed_door_height_m},
+                                {"open_door_height_m", open_door_height_m}})
+    if (h > max_height_m) return invalid(name, metres(h) + " is above max_height_m (" + metres(max_height_m) + ")");
   if (classes.count("default") == 0) return invalid("classes", "must have a 'default' entry");
   for (const auto& [name, c] : classes) {
     const std::string field = "classes[" + name + "].";
@@ -59,6 +82,12 @@ Validation PriorOptions::validate() const {
     if (!non_negative(c.size_sigma_m)) return invalid(field + "size_sigma_m", "must be finite and >= 0");
     if (!non_negative(c.elevation_mean_m)) return invalid(field + "elevation_mean_m", "must be finite and >= 0");
     if (!non_negative(c.elevation_sigma_m)) return invalid(field + "elevation_sigma_m", "must be finite and >= 0");
+    // A sample is drawn within a few sigma: keep the means where the octree holds them.
+    for (const auto& [f, v] : {std::pair{"height_mean_m", c.height_mean_m},
+                               {"elevation_mean_m", c.elevation_mean_m},
+                               {"size_mean_m", c.size_mean_m}})
+      if (v > max_height_m)
+        return invalid(field + f, metres(v) + " is above max_height_m (" + metres(max_height_m) + ")");
   }
   return std::nullopt;
 }
@@ -221,14 +250,53 @@ void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledg
     if (t.kind != TargetKind::Object) options.non_object_targets.insert(t.symbol);
 }
 
-VoxelMap build_prior(const World& world, PriorOptions options) {
+namespace {
+
+/// The ranges of the inputs (see build_prior()): the field at fault (`map` for the map's extent,
+/// `structures[i].height_m`, `targets[i]`) and why.
+Validation check_ranges(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options) {
+  const double half = 32768.0 * options.resolution_m;
+  const MapGeometry& g = map.geometry();
+  const Eigen::Vector2d far = g.origin + g.resolution * Eigen::Vector2d(g.width, g.height);
+  const auto inside = [&](double v) { return v > -half && v < half; };
+  if (!inside(g.origin.x()) || !inside(g.origin.y()) || !inside(far.x()) || !inside(far.y()))
+    return invalid("origin", "the map spans x [" + metres(g.origin.x()) + ", " + metres(far.x()) + "], y [" +
+                                 metres(g.origin.y()) + ", " + metres(far.y()) + "], outside the ±" + metres(half) +
+                                 " the octree holds at " + metres(options.resolution_m));
+  for (std::size_t i = 0; i < semantics.structures.size(); ++i) {
+    const Structure& s = semantics.structures[i];
+    if (s.height_m && *s.height_m > options.max_height_m)
+      return invalid("structures[" + std::to_string(i) + "]" + (s.id.empty() ? "" : " '" + s.id + "'") + ".height_m",
+                     metres(*s.height_m) + " is above the prior's max_height_m of " + metres(options.max_height_m) +
+                         " (millimetres?)");
+  }
+  for (std::size_t i = 0; i < semantics.targets.size(); ++i) {
+    const auto& p = semantics.targets[i].point;
+    if (p && (!inside(p->x()) || !inside(p->y())))
+      return invalid("targets[" + std::to_string(i) + "]", "point (" + metres(p->x()) + ", " + metres(p->y()) +
+                                                               ") is outside the ±" + metres(half) +
+                                                               " the octree holds");
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+VoxelMap build_prior(const World& world, PriorOptions options, const Progress& progress) {
   add_non_object_targets(options, world.knowledge);
-  return build_prior(world.map, world.semantics, options);
+  throw_if_invalid(options.validate(), "PriorOptions");
+  if (Validation why = check_ranges(world.map, world.semantics, options)) {
+    const bool map_field = why->field == "origin";
+    throw FormatError((map_field ? world.manifest.map : world.manifest.semantics).string(),
+                      map_field ? "key 'origin'" : why->field, why->reason);
+  }
+  return build_prior(world.map, world.semantics, options, nullptr, progress);
 }
 
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options,
-                     std::vector<PriorSourceBox>* sources) {
+                     std::vector<PriorSourceBox>* sources, const Progress& progress) {
   throw_if_invalid(options.validate(), "PriorOptions");
+  throw_if_invalid(check_ranges(map, semantics, options), "build_prior");
   const MapGeometry& grid = map.geometry();
   VoxelMap voxels(options.resolution_m);
   octomap::OcTree& tree = voxels.octree();
@@ -268,7 +336,8 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
       }
     }
   }
-  for (int cy = 0; cy < grid.height; ++cy)
+  for (int cy = 0; cy < grid.height; ++cy) {
+    progress.throw_if_cancelled();
     for (int cx = 0; cx < grid.width; ++cx)
       if (const double t = top[grid.index(cx, cy)]; t > 0.0) {
         if (sources) {
@@ -277,6 +346,7 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
         }
         writer.fill_cell(grid, cx, cy, floor, floor + t);
       }
+  }
 
   // 2. Objects, sampled in semantic-map order.
   std::mt19937_64 rng(options.seed);
@@ -294,6 +364,7 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
   for (std::size_t si = 0; si < semantics.structures.size(); ++si) {
     const Structure& s = semantics.structures[si];
     if (s.kind != StructureKind::Furniture) continue;
+    progress.throw_if_cancelled();
     writer.set_source({PriorSource::Kind::Structure, static_cast<std::uint32_t>(si)});
     const auto [z0, z1] = span(class_of(s.object_class), s.height_m);
     for (const Eigen::Vector2i& c : structure_cells(grid, s)) writer.fill_cell(grid, c.x(), c.y(), z0, z1);
@@ -309,7 +380,9 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
     writer.fill(p.x() - side / 2, p.x() + side / 2, p.y() - side / 2, p.y() + side / 2, z0, z1);
   }
 
+  progress.throw_if_cancelled();
   writer.flush();
+  progress.throw_if_cancelled();
   tree.updateInnerOccupancy();
   tree.prune();
   return voxels;

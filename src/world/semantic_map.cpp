@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/detail/text_input.hpp"
+#include "core/detail/yaml_fields.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/strings.hpp"
@@ -531,11 +532,9 @@ Location load_region_yaml(const std::filesystem::path& path, std::string id) {
   const YAML::Node doc = qaview::detail::load_yaml_file(path);
   try {
     if (!doc.IsMap()) Context{source, "document"}.fail("expected a mapping with key 'coordinates'");
-    for (const auto& entry : doc) {
-      const std::string key = entry.first.as<std::string>();
+    for (const auto& [key, value] : qaview::detail::YamlFields(source).entries(doc, "document"))  // repeated: error
       if (key != "coordinates" && key != "type")
         Context{source, "key '" + key + "'"}.fail("unknown key (coordinates, type)");
-    }
     if (const YAML::Node type = doc["type"]; type && !type.IsScalar())
       Context{source, "key 'type'"}.fail("must be a string");
     const YAML::Node coordinates = doc["coordinates"];

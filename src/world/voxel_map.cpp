@@ -15,6 +15,7 @@
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/strings.hpp"
+#include "qaview/world/occupancy_map.hpp"
 #include "world/detail/batch_insert.hpp"
 
 // OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
@@ -122,9 +123,9 @@ Header parse_header(std::string_view bytes, const std::string& file) {
       have_size = true;
     } else if (key == "res") {
       const auto r = std::from_chars(value.data(), value.data() + value.size(), h.resolution);
-      if (r.ec != std::errc() || r.ptr != value.data() + value.size() || !std::isfinite(h.resolution) ||
-          h.resolution <= 0.0)
-        throw FormatError(file, where, "res must be a finite number > 0 (got '" + value + "')");
+      if (r.ec != std::errc() || r.ptr != value.data() + value.size() || !(h.resolution >= kMinResolution) ||
+          !(h.resolution <= kMaxResolution))
+        throw FormatError(file, where, "res must be in [0.001, 10] m (got '" + value + "')");
       have_res = true;
     } else {
       throw FormatError(file, where, "unknown header key '" + key + "'");
@@ -239,9 +240,9 @@ std::string format_resolution(double r) {
 // ---- VoxelMap ---------------------------------------------------------------------------------
 
 VoxelMap::VoxelMap(double resolution) {
-  if (!std::isfinite(resolution) || resolution <= 0.0)
+  if (!(resolution >= kMinResolution && resolution <= kMaxResolution))
     throw InvalidArgument("VoxelMap::resolution",
-                          "must be a finite number > 0 (got " + std::to_string(resolution) + ")");
+                          "must be in [0.001, 10] m (got " + format_resolution(resolution) + ")");
   tree_ = std::make_unique<octomap::OcTree>(resolution);
 }
 

@@ -118,6 +118,17 @@ WorldManifest load_world_manifest(const std::filesystem::path& path) {
   return manifest;
 }
 
+std::vector<std::filesystem::path> world_files(const std::filesystem::path& manifest_path) {
+  const WorldManifest m = load_world_manifest(manifest_path);
+  std::vector<std::filesystem::path> files{manifest_path};
+  for (auto& f : occupancy_map_files(m.map)) files.push_back(std::move(f));
+  files.push_back(m.semantics);
+  files.push_back(m.knowledge);
+  if (m.octomap) files.push_back(*m.octomap);
+  if (m.topomap) files.push_back(*m.topomap);
+  return files;
+}
+
 World load_world(const std::filesystem::path& manifest_path) {
   WorldManifest manifest = load_world_manifest(manifest_path);
   OccupancyMap map = load_occupancy_map(manifest.map);

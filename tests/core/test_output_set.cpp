@@ -59,11 +59,14 @@ TEST_CASE("OutputSet: a failing writer leaves no output and keeps the files that
 TEST_CASE("OutputSet: a rename that fails puts back what the earlier renames replaced") {
   const test::TempDir dir;
   write_text_file(dir.path() / "a.txt", "old a");
-  fs::create_directory(dir.path() / "d");  // a directory cannot be replaced by a file
-  write_text_file(dir.path() / "d" / "inside", "x");
   OutputSet set;
   set.add(dir.path() / "a.txt", [](const fs::path& p) { write_text_file(p, "new a"); });
-  set.add(dir.path() / "d", [](const fs::path& p) { write_text_file(p, "file"); });
+  // The destination becomes a non-empty directory after the check (another program): the rename fails.
+  set.add(dir.path() / "d", [&](const fs::path& p) {
+    write_text_file(p, "file");
+    fs::create_directory(dir.path() / "d");
+    write_text_file(dir.path() / "d" / "inside", "x");
+  });
   try {
     set.commit();
     FAIL("renaming onto a non-empty directory must fail");
@@ -74,6 +77,62 @@ TEST_CASE("OutputSet: a rename that fails puts back what the earlier renames rep
   }
   CHECK(slurp(dir.path() / "a.txt") == "old a");
   CHECK(fs::is_directory(dir.path() / "d"));
+  CHECK(files_in(dir.path()) == 2);
+}
+
+TEST_CASE("OutputSet refuses, before writing, an output that is an input, another output or not a regular file") {
+  const test::TempDir dir;
+  const fs::path in = dir.path() / "in.yaml";
+  write_text_file(in, "input");
+  fs::create_directory(dir.path() / "folder");
+  fs::create_symlink(in, dir.path() / "link.yaml");
+  fs::create_symlink("/dev/null", dir.path() / "null.txt");
+  bool wrote = false;
+  const auto writer = [&](const fs::path& p) {
+    wrote = true;
+    write_text_file(p, "output");
+  };
+  const auto refused = [&](const fs::path& out, const std::string& why, const fs::path& other = {}) {
+    OutputSet set;
+    set.add_input(in);
+    set.add(out, writer);
+    if (!other.empty()) set.add(other, writer);
+    try {
+      set.commit();
+      FAIL("accepted " + out.string());
+    } catch (const Error& e) {
+      CHECK_THAT(e.what(), Catch::Contains(out.string()) && Catch::Contains(why));
+    }
+  };
+  refused(in, "is also an input");
+  refused(dir.path() / "link.yaml", "is also an input");      // through a link
+  refused(dir.path() / "." / "in.yaml", "is also an input");  // another spelling
+  refused(dir.path() / "folder", "exists and is a directory");
+  refused(dir.path() / "null.txt", "is a device (through a symbolic link)");
+  refused(dir.path() / "missing" / "x.txt", "the folder");
+  refused(dir.path() / "b.txt", "same file as the output", dir.path() / "folder" / ".." / "b.txt");
+  CHECK_FALSE(wrote);
+  CHECK(slurp(in) == "input");
+  CHECK(files_in(dir.path()) == 4);
+}
+
+TEST_CASE("OutputSet checks the extensions a writer accepts, and writes through a link to a regular file") {
+  const test::TempDir dir;
+  OutputSet bad;
+  bad.add(dir.path() / "a.txt", [](const fs::path&) { FAIL("must not be written"); }, {".bt", ".OT"});
+  try {
+    bad.check();
+    FAIL("accepted .txt");
+  } catch (const InvalidArgument& e) {
+    CHECK_THAT(e.what(), Catch::Contains("extension must be .bt or .ot (got '.txt')"));
+  }
+  write_text_file(dir.path() / "target.ot", "old");
+  fs::create_symlink(dir.path() / "target.ot", dir.path() / "link.ot");
+  OutputSet set;
+  set.add(dir.path() / "link.ot", [](const fs::path& p) { write_text_file(p, "new"); }, {".bt", ".ot"});
+  set.commit();
+  CHECK(fs::is_symlink(dir.path() / "link.ot"));
+  CHECK(slurp(dir.path() / "target.ot") == "new");
   CHECK(files_in(dir.path()) == 2);
 }
 

@@ -54,14 +54,18 @@ TEST_CASE("camera and robot parameters: the paper's defaults are valid, each bou
       {[](CameraParameters& c, double v) { c.hfov_deg = v; }, nan, "hfov_deg: must be in (0, 180)"},
       {[](CameraParameters& c, double v) { c.vfov_deg = v; }, -1.0, "vfov_deg: must be in (0, 180)"},
       {[](CameraParameters& c, double v) { c.vfov_deg = v; }, 0.01, ""},
-      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 0, "rays_h: must be >= 1"},
+      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 0, "rays_h: must be in [1, 4096] rays"},
       {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 1, ""},
-      {[](CameraParameters& c, double v) { c.rays_v = static_cast<int>(v); }, -3, "rays_v: must be >= 1"},
-      {[](CameraParameters& c, double v) { c.max_range_m = v; }, 0.0, "max_range_m: must be finite and > 0"},
-      {[](CameraParameters& c, double v) { c.max_range_m = v; }, inf, "max_range_m: must be finite and > 0"},
-      {[](CameraParameters& c, double v) { c.height_m = v; }, nan, "height_m: must be finite"},
+      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 100000, "rays_h: must be in [1, 4096]"},
+      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 4096, ""},
+      {[](CameraParameters& c, double v) { c.rays_v = static_cast<int>(v); }, -3, "rays_v: must be in [1, 4096] rays"},
+      {[](CameraParameters& c, double v) { c.max_range_m = v; }, 0.0, "max_range_m: must be in (0, 1000] m"},
+      {[](CameraParameters& c, double v) { c.max_range_m = v; }, inf, "max_range_m: must be in (0, 1000] m"},
+      {[](CameraParameters& c, double v) { c.height_m = v; }, nan, "height_m: must be in [-100, 100] m"},
       {[](CameraParameters& c, double v) { c.height_m = v; }, -0.5, ""},  // below the floor is odd but finite
-      {[](CameraParameters& c, double v) { c.yaws = static_cast<int>(v); }, 0, "yaws: must be >= 1"},
+      {[](CameraParameters& c, double v) { c.yaws = static_cast<int>(v); }, 0, "yaws: must be in [1, 360]"},
+      {[](CameraParameters& c, double v) { c.yaws = static_cast<int>(v); }, 1000000, "yaws: must be in [1, 360]"},
+      {[](CameraParameters& c, double v) { c.yaws = static_cast<int>(v); }, 360, ""},
       {[](CameraParameters& c, double v) { c.yaws = static_cast<int>(v); }, 1, ""},
       {[](CameraParameters& c, double v) { c.pitch_deg = v; }, 90.5, "pitch_deg: must be in [-90, 90]"},
       {[](CameraParameters& c, double v) { c.pitch_deg = v; }, -90.0, ""},
@@ -80,7 +84,7 @@ TEST_CASE("camera and robot parameters: the paper's defaults are valid, each bou
   RobotParameters robot;
   robot.radius_m = 0.0;
   REQUIRE(robot.validate());
-  CHECK_THAT(robot.validate()->message(), Catch::StartsWith("radius_m: must be finite and > 0"));
+  CHECK_THAT(robot.validate()->message(), Catch::StartsWith("radius_m: must be in (0, 10] m"));
   robot.radius_m = nan;
   REQUIRE(robot.validate());
   CHECK(robot.validate()->field == "radius_m");
@@ -173,17 +177,17 @@ TEST_CASE("world manifest: errors name the file and the key") {
       {"hfov 180", kMinimal + "camera: {hfov_deg: 180}\n", "key 'camera.hfov_deg'", "must be in (0, 180) (got 180)"},
       {"hfov 0", kMinimal + "camera: {hfov_deg: 0}\n", "key 'camera.hfov_deg'", "must be in (0, 180)"},
       {"vfov negative", kMinimal + "camera: {vfov_deg: -10}\n", "key 'camera.vfov_deg'", "must be in (0, 180)"},
-      {"rays 0", kMinimal + "camera: {rays_h: 0}\n", "key 'camera.rays_h'", "must be >= 1"},
+      {"rays 0", kMinimal + "camera: {rays_h: 0}\n", "key 'camera.rays_h'", "must be in [1, 4096] rays"},
       {"rays fractional", kMinimal + "camera: {rays_v: 1.5}\n", "key 'camera.rays_v'",
        "must be an integer (got '1.5')"},
-      {"range 0", kMinimal + "camera: {max_range_m: 0}\n", "key 'camera.max_range_m'", "must be finite and > 0"},
+      {"range 0", kMinimal + "camera: {max_range_m: 0}\n", "key 'camera.max_range_m'", "must be in (0, 1000] m"},
       {"height nan", kMinimal + "camera: {height_m: .nan}\n", "key 'camera.height_m'", "must be finite"},
-      {"yaws 0", kMinimal + "camera: {yaws: 0}\n", "key 'camera.yaws'", "must be >= 1"},
+      {"yaws 0", kMinimal + "camera: {yaws: 0}\n", "key 'camera.yaws'", "must be in [1, 360]"},
       {"not a number", kMinimal + "camera: {hfov_deg: wide}\n", "key 'camera.hfov_deg'",
        "must be a number (got 'wide')"},
       {"camera value a list", kMinimal + "camera: {hfov_deg: [90]}\n", "key 'camera.hfov_deg'", "must be a number"},
       {"duplicate camera key", kMinimal + "camera: {yaws: 4, yaws: 8}\n", "key 'camera.yaws'", "given twice"},
-      {"robot radius 0", kMinimal + "robot: {radius_m: 0}\n", "key 'robot.radius_m'", "must be finite and > 0"},
+      {"robot radius 0", kMinimal + "robot: {radius_m: 0}\n", "key 'robot.radius_m'", "must be in (0, 10] m"},
       {"unknown robot key", kMinimal + "robot: {radius: 0.3}\n", "key 'robot.radius'", "unknown key"},
       {"a list document", "- map\n- semantics\n", "document", "must be a mapping"},
       {"an empty file", "", "document", "must be a mapping"},

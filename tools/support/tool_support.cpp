@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -21,8 +22,9 @@ namespace {
 
 // The one piece of global state of a tool (never of the library): what the signal handler sets.
 std::atomic<bool> g_cancel{false};
-extern "C" void on_cancel_signal(int) {
+extern "C" void on_cancel_signal(int sig) {
   g_cancel.store(true);
+  std::signal(sig, SIG_DFL);  // a second Ctrl-C ends the tool at once
 }
 
 }  // namespace
@@ -93,6 +95,23 @@ Progress tool_progress(bool forced) {
   std::signal(SIGTERM, on_cancel_signal);
   p.cancel = &g_cancel;
   return p;
+}
+
+void validate(boost::any& out, const std::vector<std::string>& values, Seed*, int) {
+  po::validators::check_first_occurrence(out);
+  const std::string& s = po::validators::get_single_string(values);
+  Seed seed;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), seed.value);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size())
+    throw po::validation_error(po::validation_error::invalid_option_value);
+  out = seed;
+}
+
+void throw_if_invalid_option(const Validation& v, const std::vector<OptionName>& names, const char* owner) {
+  if (!v) return;
+  for (const OptionName& n : names)
+    if (v->field == n.field) throw po::error(std::string("--") + n.option + ": " + v->reason);
+  throw_if_invalid(v, owner);
 }
 
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const char* option) {

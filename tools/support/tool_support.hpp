@@ -3,11 +3,14 @@
 // stderr progress printer. Tools keep no logic of their own beyond this.
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
 #include "qaview/core/progress.hpp"
+#include "qaview/core/validation.hpp"
 
 namespace qaview::tools {
 
@@ -44,5 +47,22 @@ Progress tool_progress(bool forced);
 /// `count` comma-separated numbers ("X,Y" or "X,Y,THETA"), finite; a boost::program_options
 /// validation_error naming `option` otherwise.
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const char* option);
+
+/// A `--seed` value: an unsigned 64-bit integer written in decimal. "-1" and other negative or
+/// out-of-range text is a usage error (boost would wrap "-1" to 2^64 - 1).
+struct Seed {
+  std::uint64_t value = 0;
+};
+/// boost::program_options' parser of Seed (found by argument-dependent lookup).
+void validate(boost::any& out, const std::vector<std::string>& values, Seed*, int);
+
+/// The command-line option that sets an options struct's field, for messages.
+struct OptionName {
+  const char* field;   ///< validate()'s name, e.g. `burn_in`
+  const char* option;  ///< without the dashes, e.g. `burn-in`
+};
+/// When `v` holds a reason: a usage error (exit code 2) naming the option that set the field when
+/// `names` lists it (`--burn-in: must be in [0, sweeps) ...`), else InvalidArgument(`owner::field`).
+void throw_if_invalid_option(const Validation& v, const std::vector<OptionName>& names, const char* owner);
 
 }  // namespace qaview::tools

@@ -4,9 +4,11 @@
 /// annotations and knowledge base (from a world) or one region, the candidate viewpoints, the
 /// camera — loaded from the files a user has, with the defaults the paper uses for what is missing.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "qaview/core/progress.hpp"
 #include "qaview/topology/topological_map.hpp"
@@ -36,6 +38,8 @@ struct SceneSources {
 struct SceneOptions {
   world::PriorOptions prior;         ///< M3D when neither `octomap` nor the world's octomap is given
   topology::TopomapOptions topomap;  ///< viewpoints when no topomap is given (views_per_place = camera.yaws)
+  /// An OctoMap with more occupied voxels (pruned leaves expanded) is refused before it is built.
+  std::uint64_t max_occupied_voxels = world::VoxelMap::kMaxOccupiedVoxels;
 };
 
 /// Where M3D came from.
@@ -61,6 +65,11 @@ struct Scene {
   TopomapSource topomap_source = TopomapSource::Built;
   double load_seconds = 0;  ///< wall time of load_scene()
 };
+
+/// Every file load_scene() reads for `sources` (world::world_files() and the given octomap,
+/// region, topomap and map with its image), for a tool's output policy. Reads only the manifest
+/// and map YAMLs.
+std::vector<std::filesystem::path> scene_files(const SceneSources& sources);
 
 /// Loads a scene: the world (load_world) if given; M3D from `octomap`, else the world's octomap,
 /// else build_prior(world, options.prior); M2D from `map`, else the world's, else project_octree;

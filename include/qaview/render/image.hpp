@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace qaview::render {
@@ -18,6 +19,17 @@ struct Rgb {
 };
 
 static_assert(sizeof(Rgb) == 3, "Rgb must be tightly packed for PNG output");
+
+/// Largest picture a map figure makes by default: 10^8 pixels (300 MB of RGB).
+inline constexpr std::int64_t kMaxImagePixels = 100'000'000;
+/// Largest pixels per map cell of a figure.
+inline constexpr int kMaxImageScale = 64;
+
+/// Checks a figure's size before it is drawn: `scale` (pixels per cell) in [1, 64] and
+/// (width·scale) × (height·scale) at most `max_pixels`. Throws InvalidArgument naming
+/// `parameter` (e.g. `--png-scale`) otherwise, with the size in pixels.
+void check_image_size(const std::string& parameter, int width, int height, int scale,
+                      std::int64_t max_pixels = kMaxImagePixels);
 
 /// A width × height RGB image, row-major, top row first.
 class Image {

@@ -17,6 +17,7 @@
 #include <limits>
 #include <string>
 #include <vector>
+#include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
 
 #include "qaview/world/occupancy_map.hpp"
@@ -27,9 +28,9 @@ namespace qaview::topology {
 struct SkeletonOptions {
   /// Cells closer than this to an obstacle are never on the skeleton (the original's
   /// `min_voronoi_dist`), metres, >= 0.
-  double min_voronoi_dist_m = 0.25;
+  double min_voronoi_dist_m = 0.25;  // [0, 100] m
   /// Spurs (a branch from an end point to a junction) shorter than this are pruned, metres, >= 0.
-  double min_spur_length_m = 1.0;
+  double min_spur_length_m = 1.0;  // [0, 100] m
 
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
@@ -68,8 +69,9 @@ struct DistanceFields {
 };
 
 /// Computes d_O, the skeleton and d_C of `map`. Throws InvalidArgument naming the field of
-/// invalid options.
-DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options = {});
+/// invalid options, and qaview::Cancelled when `progress` asks (polled between the passes).
+DistanceFields compute_distance_fields(const world::OccupancyMap& map, const SkeletonOptions& options = {},
+                                       const Progress& progress = {});
 
 /// The obstacle mask of `map` (occupied or unknown = 1) and d_O in metres, without the skeleton.
 /// Used where only clearance matters (statistics).

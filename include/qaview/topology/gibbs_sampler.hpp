@@ -26,13 +26,15 @@ namespace qaview::topology {
 
 /// Options of the place sampler. Defaults are the paper's / original system's values.
 struct GibbsOptions {
-  PotentialOptions potentials;          ///< φO, φV, φC parameters
-  SkeletonOptions skeleton;             ///< Voronoi skeleton for φC
-  double neighbourhood_radius_m = 1.0;  ///< φR: minimum distance between places, metres, > 0
-  double empty_potential = 0.01;        ///< φ0 = φ(N_i = 0), > 0 (the original's scoring constant)
-  int sweeps = 100;                     ///< Gibbs sweeps over the candidate cells, > 0
-  int burn_in = 10;                     ///< first sweeps not considered for the best sample, in [0, sweeps)
-  std::uint64_t seed = 1;               ///< random seed; same seed → same places
+  PotentialOptions potentials;  ///< φO, φV, φC parameters
+  SkeletonOptions skeleton;     ///< Voronoi skeleton for φC
+  /// φR: minimum distance between places, metres, in (0, 100] and 1 to 200 cells of the map
+  /// (checked by sample_places() against the map's resolution).
+  double neighbourhood_radius_m = 1.0;
+  double empty_potential = 0.01;  ///< φ0 = φ(N_i = 0), in [1e-9, 1] (the original's scoring constant)
+  int sweeps = 100;               ///< Gibbs sweeps over the candidate cells, in [1, 10^6]
+  int burn_in = 10;               ///< first sweeps not considered for the best sample, in [0, sweeps)
+  std::uint64_t seed = 1;         ///< random seed; same seed → same places
   /// Robot start position, map-frame metres: only the free space connected to it gets places.
   /// Unset: the free-space component with the most candidate cells.
   std::optional<Eigen::Vector2d> start_point;

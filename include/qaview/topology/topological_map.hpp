@@ -3,6 +3,7 @@
 /// The topological map: places, their viewpoints, and adjacency between places.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct Edge {
   int a = 0, b = 0;
   double length_m = 0;
 };
+
+/// Why an edge is invalid (both readers refuse it): a self-loop (a == b) or a negative or NaN
+/// length; std::nullopt when valid.
+std::optional<std::string> edge_problem(const Edge& e);
 
 /// Places with their viewpoints and adjacency.
 struct TopologicalMap {

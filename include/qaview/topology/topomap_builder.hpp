@@ -19,9 +19,9 @@ namespace qaview::topology {
 /// Options of build_topological_map().
 struct TopomapOptions {
   GibbsOptions gibbs;              ///< the model and the sampler
-  int views_per_place = 12;        ///< viewpoints per place, yaws k · 360° / n, k = 0..n-1; > 0
-  double max_edge_length_m = 2.5;  ///< places this close (metres, > 0) that see each other are adjacent
-  std::string id;                  ///< map id written to the output (e.g. the map file's stem)
+  int views_per_place = 12;        ///< viewpoints per place, yaws k · 360° / n, k = 0..n-1; [1, 360]
+  double max_edge_length_m = 2.5;  ///< places this close (metres, [0.01, 1000]) that see each other are adjacent
+  std::string id;                  ///< map id written to the output (e.g. the map file's stem); UTF-8
 
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
@@ -60,7 +60,9 @@ TopologicalMap make_places(const world::MapGeometry& geometry, const std::vector
 bool line_of_sight(const world::OccupancyMap& map, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
 /// Undirected edges between places at most `max_length_m` apart with line of sight through free
-/// cells, ordered by (a, b).
-std::vector<Edge> connect_places(const std::vector<Place>& places, const world::OccupancyMap& map, double max_length_m);
+/// cells, ordered by (a, b). Throws InvalidArgument for a length outside [0.01, 1000] m or a place
+/// outside [-1e6, 1e6] m, qaview::Cancelled when `progress` asks.
+std::vector<Edge> connect_places(const std::vector<Place>& places, const world::OccupancyMap& map, double max_length_m,
+                                 const Progress& progress = {});
 
 }  // namespace qaview::topology

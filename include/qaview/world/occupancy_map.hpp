@@ -79,6 +79,13 @@ enum class MapServerFlavor : std::uint8_t {
   Ros1,  ///< ROS 1 map_server (the differences: docs/formats/occupancy-map.md)
 };
 
+/// Valid map resolutions, metres per cell (also the voxel sizes qaview reads and builds).
+inline constexpr double kMinResolution = 0.001;
+inline constexpr double kMaxResolution = 10.0;
+/// Largest |coordinate| of a map's origin and far edge, metres (1000 km): cell indices and
+/// squared distances of every position inside stay exact in int and double arithmetic.
+inline constexpr double kMaxCoordinate = 1e6;
+
 /// Options of load_occupancy_map().
 struct MapLoadOptions {
   /// Refuse images with more cells than this before allocating (default 100 M cells).
@@ -141,6 +148,11 @@ private:
 /// pixels are allocated). Throws IoError for a YAML or image file that cannot be read, and
 /// InvalidArgument for invalid options. Nothing is returned half-loaded.
 OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options = {});
+
+/// The files load_occupancy_map() reads: the YAML and the image it names (resolved against the
+/// YAML's folder). Validates the YAML as load_occupancy_map() does and throws the same errors;
+/// the image is not opened. For a tool's output policy (qaview::OutputSet::add_inputs).
+std::vector<std::filesystem::path> occupancy_map_files(const std::filesystem::path& yaml_path);
 
 /// As load_occupancy_map(), from memory: `yaml` is the YAML text and `image` the bytes of the
 /// image it refers to (its `image` key is validated but not opened). `yaml_name` and

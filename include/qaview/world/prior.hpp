@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
 
 #include "qaview/world/knowledge_base.hpp"
@@ -45,7 +46,11 @@ struct PriorOptions {
   double closed_door_height_m = 2.0;  ///< `door` structures with state closed
   double open_door_height_m = 0.0;    ///< `door` structures with state open (0 = nothing)
   double floor_z_m = 0.0;             ///< z of the floor
-  double resolution_m = 0.05;         ///< voxel side of the built M3D, metres
+  double resolution_m = 0.05;         ///< voxel side of the built M3D, metres, in [0.001, 10]
+  /// The tallest column or object above the floor, metres: a height above it (a structure's
+  /// `height_m`, an option's) is refused as a unit mistake rather than filled (a 750 m desk costs
+  /// minutes). floor_z_m + max_height_m must lie inside the octree's z range (±2^15·resolution_m).
+  double max_height_m = 20.0;
   /// Per-class Gaussians for furniture and object targets; `default` (required) is used for
   /// unknown classes. The default table: docs/formats/prior-classes.md.
   std::map<std::string, ObjectClassPrior> classes = default_object_classes();
@@ -89,17 +94,23 @@ void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledg
 /// extruded cell and in [floor + bottom, floor + top), so a 2.0 m wall is 40 voxels of 0.05 m.
 /// Samples are drawn in semantic-map order (structures, then targets), so the result is
 /// deterministic for a given options.seed. The tree is pruned. Throws InvalidArgument on invalid
-/// options.
+/// options, and on inputs out of range, checked before anything is filled (naming the structure
+/// or target and the field, with metres in the message): the map's extent (origin and far corner)
+/// and every Point target must lie inside the octree's xy range (±2^15·resolution_m metres,
+/// 1638.4 m at 0.05 m), every height at most options.max_height_m. Polls `progress` for cancel
+/// (qaview::Cancelled).
 /// @param[out] sources when given, receives every box of voxels written, in the order written:
 ///   first one box per column (the M2D cell or the structure that decided its top), then the
 ///   furniture's cells, then the object targets. A voxel can lie in several boxes (an object on a
 ///   desk); the later box is the more specific annotation. The union of the boxes is exactly the
 ///   set of occupied voxels. Used to label what each voxel is (e.g. the ground truth's labels).
 VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, const PriorOptions& options = {},
-                     std::vector<PriorSourceBox>* sources = nullptr);
+                     std::vector<PriorSourceBox>* sources = nullptr, const Progress& progress = {});
 
 /// Builds M3D from a loaded world: as above, with the knowledge base's person and state targets
 /// excluded from the objects (add_non_object_targets()), which is what a world's prior should be.
-VoxelMap build_prior(const World& world, PriorOptions options = {});
+/// Inputs out of range are a FormatError naming the map YAML's `origin` or the semantic map's
+/// structure or target.
+VoxelMap build_prior(const World& world, PriorOptions options = {}, const Progress& progress = {});
 
 }  // namespace qaview::world

@@ -74,8 +74,9 @@ struct SemanticMap {
 };
 
 /// Largest coordinate magnitude accepted, in metres (1000 km): anything larger is a unit or
-/// frame mistake (e.g. WGS84 degrees ×1e7, or millimetres of a projected CRS).
-inline constexpr double kMaxCoordinateM = 1.0e6;
+/// frame mistake (e.g. WGS84 degrees ×1e7, or millimetres of a projected CRS). The same bound as
+/// the occupancy map's (kMaxCoordinate).
+inline constexpr double kMaxCoordinateM = kMaxCoordinate;
 
 /// Loads a GeoJSON semantic map. Validates everything (with CGAL: simple rings, holes inside,
 /// finite coordinates, unique location ids, known kinds) and throws FormatError naming the file

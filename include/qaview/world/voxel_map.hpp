@@ -68,14 +68,15 @@ public:
   /// name). The header and the whole node stream are validated before octomap reads them, so a
   /// bad file never reaches octomap. Throws IoError for a missing or unreadable file and
   /// FormatError naming the file for a file that is not an OcTree (`not an OcTree: ColorOcTree`),
-  /// empty, garbage or truncated, or whose occupied leaves cover more than `max_occupied_voxels`
-  /// finest voxels (refused before anything is allocated). The checks: docs/formats/octomap.md.
+  /// empty, garbage or truncated, with a `res` outside [0.001, 10] m, or whose occupied leaves cover more than
+  /// `max_occupied_voxels` finest voxels (refused before anything is allocated). The checks: docs/formats/octomap.md.
   static VoxelMap load(const std::filesystem::path& path, std::uint64_t max_occupied_voxels = kMaxOccupiedVoxels);
   /// The same for the bytes of a `.bt` / `.ot` file held in memory; `source` names it in errors.
   static VoxelMap parse(std::string_view bytes, const std::string& source = "<bytes>",
                         std::uint64_t max_occupied_voxels = kMaxOccupiedVoxels);
-  /// Default limit of load(): 10^9 voxels (125 000 m³ at 0.05 m).
-  static constexpr std::uint64_t kMaxOccupiedVoxels = 1'000'000'000;
+  /// Default limit of load(): 10^8 voxels (12 500 m³ at 0.05 m; about a GB and tens of seconds to
+  /// score on a 2-core machine). Callers with more memory pass their own.
+  static constexpr std::uint64_t kMaxOccupiedVoxels = 100'000'000;
   /// Saves as `.bt` (maximum-likelihood binary) or `.ot` (full log-odds) depending on the
   /// extension (case-insensitive), atomically. Throws InvalidArgument for another extension and
   /// IoError when writing fails.

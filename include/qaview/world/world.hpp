@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 #include "qaview/world/camera.hpp"
 #include "qaview/world/knowledge_base.hpp"
@@ -48,5 +49,10 @@ struct World {
 /// load_occupancy_map(), load_semantic_map() followed by check_inside() against the map, and
 /// KnowledgeBase::open(). Each part's errors name its own file; nothing is half-loaded.
 World load_world(const std::filesystem::path& manifest_path);
+
+/// Every file a world reads: the manifest, the map YAML and its image, the semantic map, the
+/// knowledge base, and the octomap and topomap when set. Reads the manifest and the map YAML
+/// (with their errors), nothing else. For a tool's output policy (qaview::OutputSet::add_inputs).
+std::vector<std::filesystem::path> world_files(const std::filesystem::path& manifest_path);
 
 }  // namespace qaview::world
