@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Ctrl-C stops any long tool within one second and leaves no output (issue 15): each case starts a
+# tool on a map big enough to keep it busy, sends SIGINT (or SIGTERM) to its PID after a delay
+# that lands in a given stage, and checks the exit code, "cancelled" on stderr, the time from the
+# signal to the exit, and that the scratch folder did not change.
+# Usage: hostile_cancel.sh <folder of the qaview-* tools> <scratch folder, recreated> [<real data folder>]
+source "$(dirname "${BASH_SOURCE[0]}")/hostile_lib.sh"
+BIN=$(cd "$1" && pwd)
+ROOT=$2
+DATA=${3:-}
+[[ -n "$DATA" && -d "$DATA" ]] && DATA=$(cd "$DATA" && pwd)
+rm -rf "$ROOT" && mkdir -p "$ROOT/w" "$ROOT/log"
+W=$ROOT/w
+LOG=$ROOT/log
+tiny_world "$W"
+cd "$W" || exit 1
+# A 2000 × 2000 free floor of 0.05 m cells (100 m square): seconds of distance fields and sampling.
+{ printf 'P5\n2000 2000\n255\n'; head -c 4000000 /dev/zero | tr '\0' '\376'; } >big.pgm
+printf 'image: big.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n' >big.yaml
+printf 'map: big.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\n' >big-world.yaml
+
+# interrupt <signal> <delay s> <command>...: starts it, signals its PID after the delay, asserts.
+interrupt() {
+  local sig=$1 delay=$2
+  shift 2
+  CASES=$((CASES + 1))
+  local before after rc t0 t1 ms
+  before=$(snapshot)
+  "$@" >"$LOG/out" 2>"$LOG/err" </dev/null &
+  local pid=$!
+  sleep "$delay"
+  if ! kill -0 "$pid" 2>/dev/null; then
+    echo "FAIL case $CASES: $*: ended before the signal (after ${delay} s): the case does not test cancelling"
+    sed 's/^/    /' "$LOG/err" | tail -3
+    FAILURES=$((FAILURES + 1)); return
+  fi
+  t0=$(date +%s%N)
+  kill -s "$sig" "$pid"
+  # Bounded wait: 10 s, then SIGKILL (a tool that ignores the signal fails the case).
+  for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$pid" 2>/dev/null; then kill -s KILL "$pid"; fi
+  wait "$pid"
+  rc=$?
+  t1=$(date +%s%N)
+  ms=$(((t1 - t0) / 1000000))
+  after=$(snapshot)
+  local what="case $CASES: SIG$sig after ${delay} s: $*"
+  if [[ $rc != 1 ]] || ! grep -q "cancelled" "$LOG/err"; then
+    echo "FAIL $what: exit code $rc, stderr:"; sed 's/^/    /' "$LOG/err" | tail -3
+    FAILURES=$((FAILURES + 1)); return
+  fi
+  if ((ms > 1000)); then
+    echo "FAIL $what: took $ms ms after the signal (limit 1000 ms)"; FAILURES=$((FAILURES + 1)); return
+  fi
+  if [[ "$before" != "$after" ]]; then
+    echo "FAIL $what: the scratch folder changed:"; diff <(echo "$before") <(echo "$after") | head -10 | sed 's/^/    /'
+    FAILURES=$((FAILURES + 1)); return
+  fi
+  echo "ok   $what: stopped in $ms ms"
+}
+
+TOPO=("$BIN/qaview-topomap" --map big.yaml --sweeps 1000000 --out out.yaml --json out.json --png out.png)
+interrupt INT 0.3 "${TOPO[@]}"   # distance fields
+interrupt INT 4 "${TOPO[@]}"     # sampling
+interrupt TERM 4 "${TOPO[@]}"
+# qaview-score builds the prior and the topological map of a world without one (interrupted there).
+interrupt INT 0.5 "$BIN/qaview-score" --world big-world.yaml --location room --json out.json
+if [[ -n "$DATA" && -f "$DATA/uw-cse/real-floor4.yaml" ]]; then
+  interrupt INT 3 "$BIN/qaview-topomap" --map "$DATA/uw-cse/real-floor4.yaml" --sweeps 1000000 --out out.yaml
+else
+  echo "skip: the real maps (../shared/data/uw-cse) are absent: the real-floor4 case does not run"
+fi
+finish

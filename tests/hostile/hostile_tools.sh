@@ -1,0 +1,166 @@
+#!/usr/bin/env bash
+# The hostile-input suite (issue 15): every tool and file format given the extremes of its numeric
+# fields, non-regular files, outputs equal to inputs or to each other, spoilt files. Each case
+# asserts the exit code, the field named in the message, and that nothing in the scratch folder
+# was created, removed or changed (see hostile_lib.sh).
+# Usage: hostile_tools.sh <folder of the qaview-* tools> <scratch folder, recreated>
+source "$(dirname "${BASH_SOURCE[0]}")/hostile_lib.sh"
+BIN=$(cd "$1" && pwd)
+ROOT=$2
+rm -rf "$ROOT" && mkdir -p "$ROOT/w" "$ROOT/log"
+W=$ROOT/w
+LOG=$ROOT/log
+tiny_world "$W"
+cd "$W" || exit 1
+echo "a user's file" >out.yaml.partial       # never deleted by a failed run
+mkdir existing_dir existing.json && mkfifo fifo.json fifo.yaml && ln -s world.yaml link.png
+printf 'id: t\nplaces:\n  - {id: 1, x: 0.1, y: 0.1, views: [{id: 1, x: 0.1, y: 0.1, theta: 0}]}\n' >t.yaml
+printf 'type: polygon\ncoordinates: [[0, 0], [0.2, 0], [0.2, 0.2]]\n' >r.yaml
+
+echo "== one output policy: outputs that are inputs, non-regular or doubled outputs, folders, extensions"
+expect 1 "people.csv: is also an input" "$BIN/qaview-kb" import --people people.csv --locations locations.csv \
+  --targets targets.csv --out people.csv
+expect 1 "tiny.yaml: is also an input" "$BIN/qaview-topomap" --map tiny.yaml --out tiny.yaml
+expect 1 "extension must be .png" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --png tiny.pgm
+expect 1 "world.yaml.*is also an input|link.png: is also an input" "$BIN/qaview-info" --world world.yaml --png link.png
+expect 1 "existing.json: exists and is a directory" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --json existing.json
+expect 1 "existing_dir: extension must be .json" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --json existing_dir
+expect 1 "same file as the output" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --json a.json --geojson ./a.json
+expect 1 "fifo.json: exists and is a FIFO" "$BIN/qaview-score" --world world.yaml --location room --json fifo.json
+ln -s /dev/null null.bt
+expect 1 "null.bt: exists and is a device \(through a symbolic link\)" "$BIN/qaview-prior" --world world.yaml --out null.bt
+rm null.bt
+expect 1 "the folder 'missing_dir' does not exist" "$BIN/qaview-score" --world world.yaml --location room \
+  --json a.json --png missing_dir/a.png
+expect 1 "a.txt: extension must be .bt or .ot" "$BIN/qaview-info" --world world.yaml --png a.png --prior a.txt
+ln -s kb.sqlite kb.bt
+expect 1 "kb.bt: is also an input" "$BIN/qaview-prior" --world world.yaml --out kb.bt
+rm kb.bt
+
+echo "== ranges of the map YAML"
+for bad in 0 -0.05 1e-300 1e300 .nan; do
+  map_yaml bad.yaml "$bad" "[0.0, 0.0, 0.0]" 0
+  expect 1 "bad.yaml: key 'resolution': must be (in \[0.001, 10\]|finite)" "$BIN/qaview-topomap" --map bad.yaml --out out.yaml
+done
+for bad in "[1e15, 1e15, 0.0]" "[1e308, 0.0, 0.0]" "[-2e6, 0.0, 0.0]"; do
+  map_yaml bad.yaml 0.05 "$bad" 0
+  expect 1 "bad.yaml: key 'origin'" "$BIN/qaview-topomap" --map bad.yaml --out out.yaml
+done
+for bad in 2 -1 0.5 yes_please; do
+  map_yaml bad.yaml 0.05 "[0.0, 0.0, 0.0]" "$bad"
+  expect 1 "bad.yaml: key 'negate': must be 0, 1, true or false" "$BIN/qaview-topomap" --map bad.yaml --out out.yaml
+done
+map_yaml bad.yaml 0.05 "[0.0, 0.0, 0.0]" 0 "resolution: 0.1
+"
+expect 1 "bad.yaml: key 'resolution': given twice" "$BIN/qaview-topomap" --map bad.yaml --out out.yaml
+rm bad.yaml
+
+echo "== a world whose map lies outside the octree, or whose heights are millimetres"
+mkdir far && cp tiny.pgm tiny.geojson kb.sqlite world.yaml far/
+map_yaml far/tiny.yaml 0.05 "[2000.0, 2000.0, 0.0]" 0
+printf '{"type": "FeatureCollection", "frame": "map", "features": []}\n' >far/tiny.geojson
+expect 1 "far/tiny.yaml: key 'origin': the map spans .* outside the ±1638.4 m" "$BIN/qaview-prior" \
+  --world far/world.yaml --out far.bt
+cp tiny.yaml far/tiny.yaml
+for h in 750 1e6 1e300; do
+  desk_geojson far/tiny.geojson "$h"
+  expect 1 "tiny.geojson: .*height_m: .*(is above the prior's max_height_m of 20 m \(millimetres\?\)|<= 1e\+06)" \
+    "$BIN/qaview-info" --world far/world.yaml
+done
+cp tiny.geojson far/tiny.geojson
+for bad in "rays_h: 100000" "rays_v: 0" "yaws: 1000000" "yaws: -1" "max_range_m: 1e300" "height_m: 1e300"; do
+  printf 'map: tiny.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\ncamera:\n  %s\n' "$bad" >far/world.yaml
+  expect 1 "world.yaml: key 'camera.${bad%%:*}'" "$BIN/qaview-info" --world far/world.yaml
+done
+printf 'map: tiny.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\nrobot:\n  radius_m: 1e300\n' >far/world.yaml
+expect 1 "key 'robot.radius_m'" "$BIN/qaview-score" --world far/world.yaml --location room
+rm -r far
+
+echo "== options out of range"
+expect 2 "seed" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --seed -1
+expect 2 "seed" "$BIN/qaview-prior" --world world.yaml --out a.bt --seed -1
+expect 2 "seed" "$BIN/qaview-info" --world world.yaml --seed 18446744073709551616
+expect 2 "--burn-in: must be in \[0, sweeps\)" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --sweeps 3
+expect 2 "--views: must be in \[1, 360\]" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --views 100000000
+expect 2 "--sweeps: must be in \[1, 1000000\]" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --sweeps 0
+expect 2 "sweeps" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --sweeps 2147483648
+expect 2 "--id: must be UTF-8" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --id $'caf\xe9'
+expect 1 "--png-scale: must be in \[1, 64\]" "$BIN/qaview-info" --world world.yaml --png a.png --png-scale 100000
+expect 1 "--png-scale: must be in \[1, 64\]" "$BIN/qaview-topomap" --map tiny.yaml --out out.yaml --png a.png \
+  --png-scale 0
+
+echo "== the Gibbs parameter file"
+# A free 2 m square (40 × 40 cells of 0.05 m): room for places, so that radii are checked against the cells.
+{ printf 'P5\n40 40\n255\n'; head -c 1600 /dev/zero | tr '\0' '\376'; } >room.pgm
+printf 'image: room.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n' >room.yaml
+for r in 0.01 0.04; do
+  printf 'neighbourhood_radius: %s\n' "$r" >p.yaml
+  expect 1 "GibbsOptions::neighbourhood_radius_m: $r m is .* cells of the map; it must be 1 to 200 cells" \
+    "$BIN/qaview-topomap" --map room.yaml --params p.yaml --out out.yaml
+done
+for kv in "neighbourhood_radius: 500" "neighbourhood_radius: 1e6" \
+  "empty_potential: 1e308" "empty_potential: 0" "sweeps: 2147483648" \
+  "sweeps: -1" "min_spur_length: 1e300" "min_obstacle_dist: .nan"; do
+  printf '%s\n' "$kv" >p.yaml
+  expect 1 "p.yaml: key '${kv%%:*}'" "$BIN/qaview-topomap" --map tiny.yaml --params p.yaml --out out.yaml
+done
+printf 'sweeps: 10\nsweeps: 20\n' >p.yaml
+expect 1 "p.yaml: key 'sweeps': given twice" "$BIN/qaview-topomap" --map tiny.yaml --params p.yaml --out out.yaml
+rm p.yaml
+
+echo "== readers agree: JSON topomaps, region YAML, FIFOs, knowledge bases"
+json_topo() {
+  printf '{"id": "t", %s "places": [{"id": %s, "x": 0.1, "y": 0.1, "views": [{"id": 1, "x": 0.1, "y": 0.1, "theta": 0}]}%s]}\n' \
+    "$1" "$2" "$3" >t.json
+}
+json_topo '"frame": "map",' 1 ', {"id": 1, "x": 0.2, "y": 0.2}'
+expect 1 "t.json: places\[1\].id: duplicate place id 1" "$BIN/qaview-score" --world world.yaml --location room --topomap t.json
+json_topo '"frame": "map",' 2147483648 ''
+expect 1 "t.json: places\[0\].id: must be in" "$BIN/qaview-score" --world world.yaml --location room --topomap t.json
+json_topo '' 1 ''
+expect 1 "t.json: frame: must be \"map\"" "$BIN/qaview-score" --world world.yaml --location room --topomap t.json
+json_topo '"frame": "odom",' 1 ''
+expect 1 "t.json: frame: must be \"map\"" "$BIN/qaview-score" --world world.yaml --location room --topomap t.json
+rm t.json
+printf 'id: t\nplaces:\n  - {id: 1, x: 0.1, y: 0.1}\n  - {id: 2, x: 0.2, y: 0.1}\nedges:\n  - {a: 1, b: 2, length: -1}\n' >e.yaml
+expect 1 "e.yaml: edges\[0\].length: length must be >= 0" "$BIN/qaview-score" --world world.yaml --location room --topomap e.yaml
+printf 'id: t\nplaces:\n  - {id: 1, x: 0.1, y: 0.1}\nedges:\n  - {a: 1, b: 1}\n' >e.yaml
+expect 1 "e.yaml: edges\[0\]: joins place 1 to itself" "$BIN/qaview-score" --world world.yaml --location room --topomap e.yaml
+rm e.yaml
+expect 1 "fifo.json: not a regular file" "$BIN/qaview-score" --world world.yaml --location room --topomap fifo.json
+expect 1 "fifo.json: not a regular file" "$BIN/qaview-parse" --csv . --eval fifo.json
+expect 1 "fifo.yaml: not a regular file" "$BIN/qaview-topomap" --map fifo.yaml --out out.yaml
+expect 1 "existing_dir: not a regular file" "$BIN/qaview-topomap" --map existing_dir --out out.yaml
+printf 'type: polygon\ncoordinates: [[0, 0], [1, 0], [1, 1]]\ncoordinates: [[0, 0], [2, 0], [2, 2]]\n' >dup.yaml
+expect 1 "dup.yaml: key 'coordinates': given twice" "$BIN/qaview-score" --world world.yaml --region dup.yaml
+rm dup.yaml
+if command -v sqlite3 >/dev/null; then
+  cp kb.sqlite bad.sqlite
+  sqlite3 bad.sqlite "UPDATE qaview_meta SET value = '2' WHERE key = 'schema_version'"
+  expect 1 "bad.sqlite: qaview_meta.schema_version: is '2'" "$BIN/qaview-kb" list bad.sqlite
+  cp kb.sqlite bad.sqlite
+  sqlite3 bad.sqlite "UPDATE location_names SET position = 0.5"
+  expect 1 "bad.sqlite: table location_names: column 'position' must hold an integer" "$BIN/qaview-kb" list bad.sqlite
+  rm bad.sqlite
+else
+  echo "skip: sqlite3 is not installed (knowledge-base schema cases)"
+fi
+
+echo "== spoilt OctoMaps: extreme res, truncated, bit-flipped"
+for res in 1e-300 5e-324 1e300 0 -1 nan; do
+  printf '# Octomap OcTree binary file\nid OcTree\nsize 0\nres %s\ndata\n' "$res" >m.bt
+  expect 1 "m.bt: .*res must be in \[0.001, 10\] m" "$BIN/qaview-score" --octomap m.bt --region r.yaml --topomap t.yaml
+done
+"$BIN/qaview-prior" --world world.yaml --out good.bt >/dev/null
+size=$(stat -c %s good.bt)
+head -c $((size - 7)) good.bt >m.bt
+expect 1 "m.bt" "$BIN/qaview-score" --octomap m.bt --region r.yaml --topomap t.yaml
+cp good.bt m.bt
+printf '\xff\xff' | dd of=m.bt bs=1 seek=$((size - 3)) conv=notrunc status=none
+expect 1 "m.bt" "$BIN/qaview-score" --octomap m.bt --region r.yaml --topomap t.yaml
+# 7 pruned 512³ occupied blocks: ~9.4·10^8 voxels from 68 bytes, refused by the default limit.
+rm m.bt good.bt
+truncate -s 0 empty.yaml
+expect 1 "empty.yaml" "$BIN/qaview-topomap" --map empty.yaml --out out.yaml
+rm empty.yaml
+finish
