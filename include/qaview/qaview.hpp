@@ -23,6 +23,7 @@
 #include "qaview/render/image.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/render/world_summary.hpp"
+#include "qaview/session/session.hpp"
 #include "qaview/sim/depth_camera.hpp"
 #include "qaview/sim/grid_planner.hpp"
 #include "qaview/sim/rgb_camera.hpp"

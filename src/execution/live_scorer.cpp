@@ -1,7 +1,9 @@
 #include "qaview/execution/live_scorer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -17,6 +19,8 @@ Validation LiveScorerOptions::validate() const {
   if (!(std::isfinite(ground_clearance_m) && ground_clearance_m >= 0))
     return invalid("ground_clearance_m", "must be finite and >= 0 metres");
   if (!std::isfinite(floor_z_m)) return invalid("floor_z_m", "must be finite");
+  if (flip_group_voxels < 1 || flip_group_voxels > 1024 || (flip_group_voxels & (flip_group_voxels - 1)) != 0)
+    return invalid("flip_group_voxels", "must be a power of two in [1, 1024]");
   return std::nullopt;
 }
 
@@ -49,6 +53,34 @@ double distance_to(const world::BoundingBox& b, const Eigen::Vector2d& p) {
   const double dx = std::max({b.min.x() - p.x(), 0.0, p.x() - b.max.x()});
   const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
   return std::hypot(dx, dy);
+}
+
+/// The boxes (voxel bounds, map frame) of the flipped voxels grouped by cubes of `side` voxels
+/// (a power of two), in key order.
+std::vector<world::Box3> group_boxes(const world::VoxelMap& m3d, const std::vector<octomap::OcTreeKey>& keys,
+                                     int side) {
+  int shift = 0;
+  while ((1 << shift) < side) ++shift;
+  struct Range {
+    octomap::OcTreeKey lo, hi;
+  };
+  std::map<std::array<unsigned, 3>, Range> groups;
+  for (const auto& k : keys) {
+    const std::array<unsigned, 3> g{static_cast<unsigned>(k[0]) >> shift, static_cast<unsigned>(k[1]) >> shift,
+                                    static_cast<unsigned>(k[2]) >> shift};
+    auto [it, fresh] = groups.try_emplace(g, Range{k, k});
+    if (fresh) continue;
+    for (int a = 0; a < 3; ++a) {
+      it->second.lo[a] = std::min(it->second.lo[a], k[a]);
+      it->second.hi[a] = std::max(it->second.hi[a], k[a]);
+    }
+  }
+  const double half = 0.5 * m3d.resolution();
+  std::vector<world::Box3> boxes;
+  boxes.reserve(groups.size());
+  const Eigen::Vector3d h = Eigen::Vector3d::Constant(half);
+  for (const auto& [g, r] : groups) boxes.push_back({m3d.center(r.lo) - h, m3d.center(r.hi) + h});
+  return boxes;
 }
 
 }  // namespace
@@ -145,7 +177,9 @@ FrameIntegration LiveScorer::integrate(const DepthFrame& frame) {
       ++out.fields_recomputed;
     }
     out.field_s = lap.restart();
-    out.index = m.scorer->update(u.occupancy_changed);
+    const auto boxes = group_boxes(*m.m3d, u.flipped, m.options.flip_group_voxels);
+    out.flip_groups = boxes.size();
+    out.index = m.scorer->update(boxes);
     out.update_s = lap.restart();
   }
   out.total_s = total.seconds();

@@ -77,6 +77,7 @@ std::string to_json(const ExecutorResult& r) {
                  {"integrate_s", t.integrate_s},
                  {"score_s", t.score_s},
                  {"wall_s", t.wall_s},
+                 {"load_s", t.load_s},
                  {"frames", t.frames},
                  {"ms_per_frame", t.frames ? 1000 * t.integrate_s / static_cast<double>(t.frames) : 0.0},
                  {"sim_seconds_per_wall_second", t.wall_s > 0 ? r.sim_time_s / t.wall_s : 0.0}};

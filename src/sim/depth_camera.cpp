@@ -60,7 +60,10 @@ DepthImage DepthCamera::render(const Eigen::Isometry3d& pose, double stamp,
                          for (std::size_t k = 0; k < hits.size(); ++k) {
                            if (!hits[k].hit) continue;
                            const std::size_t i = first + k;
-                           double z = hits[k].distance_m * static_cast<double>(rays_[i].z());  // z(): cos to the axis
+                           // The surface lies inside the voxel (a voxel is occupied because one
+                           // passes through it): the middle of the ray's chord through it.
+                           const double t = 0.5 * (static_cast<double>(hits[k].distance_m) + hits[k].exit_m);
+                           double z = t * static_cast<double>(rays_[i].z());  // z(): cos to the axis
                            if (noise_seed)
                              z += options_.noise_sigma_per_m2 * z * z * detail::normal_variate(*noise_seed, pixel_[i]);
                            const float d = static_cast<float>(z);

@@ -28,7 +28,7 @@ SurfaceHit enter_voxel(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
   SurfaceHit h;
   h.hit = true;
   h.key = key;
-  double t_near = -std::numeric_limits<double>::infinity();
+  double t_near = -std::numeric_limits<double>::infinity(), t_far = std::numeric_limits<double>::infinity();
   int axis = 2;
   for (int a = 0; a < 3; ++a) {
     // Voxel k covers [(k - 32768)·res, (k - 32767)·res) on each axis.
@@ -36,8 +36,9 @@ SurfaceHit enter_voxel(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
     const double hi = lo + resolution;
     const double d = direction[a], o = origin[a];
     if (std::abs(d) < 1e-15) continue;  // parallel to this slab: it does not bound the entry
-    const double t0 = ((d > 0 ? lo : hi) - o) / d;
+    const double t0 = ((d > 0 ? lo : hi) - o) / d, t1 = ((d > 0 ? hi : lo) - o) / d;
     if (t0 > t_near) t_near = t0, axis = a;
+    t_far = std::min(t_far, t1);
   }
   if (!(t_near > 0)) {
     // The origin lies inside the box: distance 0, facing the ray.
@@ -47,6 +48,7 @@ SurfaceHit enter_voxel(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
       if (std::abs(direction[a]) > std::abs(direction[axis])) axis = a;
   }
   h.distance_m = static_cast<float>(t_near);
+  h.exit_m = static_cast<float>(std::max(t_near, t_far));
   h.normal_axis = static_cast<std::int8_t>(axis);
   h.normal_sign = static_cast<std::int8_t>(direction[axis] > 0 ? -1 : 1);
   return h;

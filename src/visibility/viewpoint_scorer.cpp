@@ -266,9 +266,10 @@ const VisibilityIndexStats& ViewpointScorer::build_index(const Progress& progres
   return m.index_stats;
 }
 
-IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
+IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   Impl& m = *impl_;
   IndexUpdateStats st;
+  const world::Box3 changed = detail::bounding_box(boxes);
   if (changed.empty()) return st;
   const Stopwatch total;
   if (!m.indexed) {
@@ -277,7 +278,9 @@ IndexUpdateStats ViewpointScorer::update(const world::Box3& changed) {
     st.caster_seconds = st.seconds = total.seconds();
     return st;
   }
-  const world::Box3 grown = detail::grown_by_a_voxel(changed, m.tree->getResolution());
+  std::vector<world::Box3> grown;
+  for (const auto& b : boxes)
+    if (!b.empty()) grown.push_back(detail::grown_by_a_voxel(b, m.tree->getResolution()));
   const auto old_inside = m.inside;
   m.update_inside(changed);
   // Units re-cast whole / ray by ray. The OctoMap caster reads the live tree: it cannot cast

@@ -1,5 +1,6 @@
 // The depth camera: a wall, a closed (and an open) door and a window in front of it give the
-// depths worked out by hand, pixel by pixel; the noise has the documented spread and is
+// depths worked out by hand, pixel by pixel (the middle of each ray's chord through the first
+// voxel it enters); the noise has the documented spread and is
 // determined by its seed; frames back-project onto the surfaces; and on the example building's
 // truth the Embree caster gives the same depths as OctoMap's castRay.
 #include <catch2/catch.hpp>
@@ -47,6 +48,22 @@ int check_pixels(const sim::DepthImage& img, const sim::DepthCameraOptions& o,
   return checked;
 }
 
+/// The depth of the middle of the chord through the 0.05 m voxel that pixel ray (1, -a, -b) from
+/// the camera at (0.5, 2.0, 1.25) enters at depth `entry` (the camera measures a voxel's
+/// surface inside it).
+double mid_chord(double entry, double a, double b) {
+  const Vector3d o(0.5, 2.0, 1.25), d(1.0, -a, -b);
+  const double res = test::SimScene::kRes;
+  const Vector3d inside = o + (entry + 1e-7) * d;
+  double exit = 1e9;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) continue;
+    const double cell = std::floor(inside[k] / res);
+    exit = std::min(exit, ((d[k] > 0 ? cell + 1 : cell) * res - o[k]) / d[k]);
+  }
+  return 0.5 * (entry + exit);
+}
+
 bool near(double v, double edge) {
   return std::abs(v - edge) < 0.01;
 }
@@ -63,22 +80,27 @@ TEST_CASE("depth camera: a wall 2.5 m ahead is 2.5 m deep where the rays meet it
   const auto img = cam.render(kPose, 1.5, std::nullopt);
   CHECK(img.stamp == 1.5);
   CHECK(img.pose.translation().isApprox(Vector3d(0.5, 2.0, 1.25)));
-  const int n = check_pixels(img, cam.options(), [](double, double b) -> std::optional<double> {
+  const int n = check_pixels(img, cam.options(), [](double a, double b) -> std::optional<double> {
     const double z = 1.25 - 2.5 * b;  // height where the ray reaches the wall's face
     if (std::abs(z - 2.0) < 1e-6) return std::nullopt;
-    return z < 2.0 ? 2.5 : 0.0;  // over the 2 m wall: nothing behind it
+    return z < 2.0 ? mid_chord(2.5, a, b) : 0.0;  // over the 2 m wall: nothing behind it
   });
   CHECK(n == 160 * 120);
   CHECK(img.returns() > 150u * 100u);
   CHECK(img.returns() < 160u * 120u);  // the top rows see over the wall
 
-  // The point cloud: one point per return, on the wall's face.
+  // The point cloud: one point per return, inside the wall's first voxel layer.
   const auto frame = cam.to_frame(img);
   CHECK(frame.points.size() == img.returns());
   CHECK(frame.origin.isApprox(Vector3d(0.5, 2.0, 1.25)));
-  for (const auto& p : frame.points) CHECK(p.x() == Approx(3.0f).margin(1e-5));
+  for (const auto& p : frame.points) {
+    CHECK(p.x() > 3.0f);
+    CHECK(p.x() < 3.05f);
+  }
   const auto mm = img.millimetres();
-  CHECK(*std::max_element(mm.begin(), mm.end()) == 2500);
+  const float deepest = *std::max_element(img.depth_m.begin(), img.depth_m.end());
+  CHECK(deepest <= 2.55f);
+  CHECK(*std::max_element(mm.begin(), mm.end()) == std::lround(1000.0 * deepest));
 }
 
 TEST_CASE("depth camera: a closed door is seen at its panel, an open one shows the room behind", "[sim]") {
@@ -99,11 +121,11 @@ TEST_CASE("depth camera: a closed door is seen at its panel, an open one shows t
       for (const double d : {2.5, 2.55, 2.6, 3.5})
         if (near(y(d), 1.55) || near(y(d), 2.45) || near(z(d), 2.0) || near(z(d), 0.0)) return std::nullopt;
       const bool in_opening = y(2.5) > 1.55 && y(2.5) < 2.45;
-      if (!in_opening) return z(2.5) < 2.0 ? 2.5 : 0.0;
+      if (!in_opening) return z(2.5) < 2.0 ? mid_chord(2.5, a, b) : 0.0;
       if (y(2.6) <= 1.55 || y(2.6) >= 2.45) return std::nullopt;  // meets the jamb's side
       ++through;
-      if (closed) return z(2.55) < 2.0 ? 2.55 : 0.0;    // the panel, set back 5 cm in the wall
-      return z(3.5) < 2.0 && z(3.5) > 0.0 ? 3.5 : 0.0;  // the back wall (no floor in this scene)
+      if (closed) return z(2.55) < 2.0 ? mid_chord(2.55, a, b) : 0.0;    // the panel, set back 5 cm in the wall
+      return z(3.5) < 2.0 && z(3.5) > 0.0 ? mid_chord(3.5, a, b) : 0.0;  // the back wall (no floor in this scene)
     });
     CHECK(n > 15000);
     CHECK(through > 1500);  // the opening covers a good part of the image
@@ -125,16 +147,16 @@ TEST_CASE("depth camera: through a window the room behind, below the sill the wa
     auto z = [&](double d) { return 1.25 - d * b; };
     for (const double d : {2.5, 2.6, 3.5})
       if (near(y(d), 1.0) || near(y(d), 3.0) || near(z(d), 2.0) || near(z(d), 0.85)) return std::nullopt;
-    if (!(y(2.5) > 1.0 && y(2.5) < 3.0)) return z(2.5) < 2.0 ? 2.5 : 0.0;
+    if (!(y(2.5) > 1.0 && y(2.5) < 3.0)) return z(2.5) < 2.0 ? mid_chord(2.5, a, b) : 0.0;
     if (y(2.6) <= 1.0 || y(2.6) >= 3.0) return std::nullopt;
     // The sill box [3.0, 3.1] × [0, 0.85]: entered at its face, or at its top for rays going down.
     const double entry = b > 0 ? std::max(2.5, (1.25 - 0.85) / b) : 2.5;
     if (z(2.5) < 0.85 || (b > 0 && entry <= 2.6)) {
       ++sill;
-      return entry;
+      return mid_chord(entry, a, b);
     }
     ++through;
-    return z(3.5) < 2.0 && z(3.5) >= 0 ? 3.5 : 0.0;
+    return z(3.5) < 2.0 && z(3.5) >= 0 ? mid_chord(3.5, a, b) : 0.0;
   });
   CHECK(n > 15000);
   CHECK(sill > 1000);
@@ -149,17 +171,19 @@ TEST_CASE("depth camera: noise grows with the square of the depth and is fixed b
   const auto a = cam.render(kPose, 0, 7u), b = cam.render(kPose, 0, 7u), c = cam.render(kPose, 0, 8u);
   CHECK(a.depth_m == b.depth_m);
   CHECK(a.depth_m != c.depth_m);
+  const auto exact = cam.render(kPose, 0, std::nullopt);
   double sum = 0, sum2 = 0;
   int n = 0;
-  for (const float d : a.depth_m) {
-    if (!(d > 0)) continue;
-    sum += d - 2.5;
-    sum2 += (d - 2.5) * (d - 2.5);
+  for (std::size_t i = 0; i < a.depth_m.size(); ++i) {
+    const double d = a.depth_m[i], e = exact.depth_m[i];
+    if (!(d > 0) || !(e > 0)) continue;
+    sum += d - e;
+    sum2 += (d - e) * (d - e);
     ++n;
   }
   REQUIRE(n > 15000);
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
-  const double sigma = cam.options().noise_sigma_per_m2 * 2.5 * 2.5;  // 8.9 mm at 2.5 m
+  const double sigma = cam.options().noise_sigma_per_m2 * 2.525 * 2.525;  // 9.1 mm at 2.525 m (mid-voxel)
   CHECK(std::abs(mean) < 4 * sigma / std::sqrt(n));
   CHECK(sd == Approx(sigma).epsilon(0.05));
   sim::DepthCameraOptions bad;

@@ -30,6 +30,11 @@ world::Box3 box(Eigen::Vector3d lo, Eigen::Vector3d hi) {
   return b;
 }
 
+/// One box as the list the update functions take.
+std::vector<world::Box3> one(const world::Box3& b) {
+  return {b};
+}
+
 /// The ray meets the box within `range` (slab test).
 bool meets(const visibility::Ray& r, const world::Box3& b, double range) {
   test::Scene s;
@@ -108,11 +113,11 @@ TEST_CASE("plan_update: units that moved in or out go whole, units that may see 
   const auto units = visibility::detail::make_cast_units(views, nullptr);
   const auto b = box({2, -0.5, 0}, {3, 0.5, 2});
   const std::vector<std::uint8_t> was = {1, 1, 0, 0}, now = {1, 1, 1, 0};
-  const auto plan = visibility::detail::plan_update(units, views, cam, was, now, b, true);
+  const auto plan = visibility::detail::plan_update(units, views, cam, was, now, one(b), true);
   CHECK(plan.whole == std::vector<std::size_t>{2});
   CHECK(plan.per_ray == std::vector<std::size_t>{0});
   // A caster that cannot cast "before" (it reads the live map): everything that sees goes whole.
-  const auto live = visibility::detail::plan_update(units, views, cam, was, now, b, false);
+  const auto live = visibility::detail::plan_update(units, views, cam, was, now, one(b), false);
   CHECK(live.whole == std::vector<std::size_t>{0, 2});
   CHECK(live.per_ray.empty());
 }
@@ -141,7 +146,7 @@ TEST_CASE("rays_through: every ray that meets the box, and few others") {
         uc.panorama()->rays(u.x, u.y, u.yaw, rays);
       else
         uc.grid().rays(u.x, u.y, u.yaw, rays);
-      visibility::detail::rays_through(uc, u, b, out);
+      visibility::detail::rays_through(uc, u, one(b), out);
       REQUIRE(std::is_sorted(out.begin(), out.end()));
       const std::set<std::uint32_t> chosen(out.begin(), out.end());
       for (std::uint32_t n = 0; n < rays.size(); ++n)
@@ -158,6 +163,56 @@ TEST_CASE("rays_through: every ray that meets the box, and few others") {
   }
 }
 
+TEST_CASE("rays_through several boxes: the union of the rays through each, sorted, each once") {
+  const auto cam = test::small_camera();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-4, 4), yaw(-kPi, kPi), size(0.05, 0.6), z(0.0, 2.0);
+  for (bool panoramic : {false, true}) {
+    INFO((panoramic ? "panoramic" : "default grid"));
+    const UnitCaster uc(cam, panoramic);
+    std::size_t nonempty = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      CastUnit u;
+      u.panoramic = panoramic;
+      u.x = pos(rng);
+      u.y = pos(rng);
+      u.yaw = yaw(rng);
+      u.views = {0};
+      u.columns = {0};
+      std::vector<world::Box3> boxes;
+      std::set<std::uint32_t> expected;
+      std::vector<std::uint32_t> out;
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::Vector3d lo(pos(rng), pos(rng), z(rng));
+        boxes.push_back(box(lo, lo + Eigen::Vector3d(size(rng), size(rng), size(rng))));
+        visibility::detail::rays_through(uc, u, one(boxes.back()), out);
+        expected.insert(out.begin(), out.end());
+      }
+      boxes.push_back(world::Box3{});  // an empty box adds nothing
+      visibility::detail::rays_through(uc, u, boxes, out);
+      REQUIRE(std::vector<std::uint32_t>(expected.begin(), expected.end()) == out);
+      nonempty += !out.empty();
+    }
+    CHECK(nonempty > 20);
+  }
+}
+
+TEST_CASE("plan_update over several boxes: a view that sees any of them, none that sees only their hull") {
+  const auto cam = test::small_camera();
+  // Two small boxes 59° to the left and right of +x; view 1 looks along +x between them (at
+  // their hull only: its field of view is ±48.5°), view 2 at the left one.
+  const std::vector<topology::Viewpoint> views = {{1, 1, 0, 0, 0.0}, {2, 2, 0, 0, std::atan2(5.1, 3.1)}};
+  const auto units = visibility::detail::make_cast_units(views, nullptr);
+  const std::vector<world::Box3> boxes = {box({3, -5.2, 0}, {3.2, -5, 2}), box({3, 5, 0}, {3.2, 5.2, 2})};
+  const std::vector<std::uint8_t> inside = {1, 1};
+  for (const auto& b : boxes) CHECK_FALSE(visibility::detail::may_see(views[0], cam, b));
+  CHECK(visibility::detail::may_see(views[0], cam, visibility::detail::bounding_box(boxes)));
+  const auto plan = visibility::detail::plan_update(units, views, cam, inside, inside, boxes, true);
+  REQUIRE(plan.per_ray.size() == 1);
+  CHECK(views[units[plan.per_ray[0]].views[0]].id == 2);
+  CHECK(plan.whole.empty());
+}
+
 TEST_CASE("rays_through over the box: every column, only the rows that look down far enough") {
   const auto cam = test::small_camera();
   const UnitCaster uc(cam, false);
@@ -167,7 +222,7 @@ TEST_CASE("rays_through over the box: every column, only the rows that look down
   u.views = {0};
   std::vector<std::uint32_t> out;
   // From 1.31 m over a 1 m box 1 m high: the top's far corner is 23.7° down.
-  visibility::detail::rays_through(uc, u, box({0, 0, 0}, {1, 1, 1}), out);
+  visibility::detail::rays_through(uc, u, one(box({0, 0, 0}, {1, 1, 1})), out);
   std::set<int> columns, rows;
   for (auto n : out) {
     columns.insert(uc.grid().cells()[n].x());
@@ -178,7 +233,7 @@ TEST_CASE("rays_through over the box: every column, only the rows that look down
   CHECK(rows.size() < static_cast<std::size_t>(cam.rays_v));
   CHECK(out.size() == columns.size() * rows.size());
   // A box entirely below the field of view (39.5° down at most): no ray.
-  visibility::detail::rays_through(uc, u, box({0, 0, 0}, {1, 1, 0.2}), out);
+  visibility::detail::rays_through(uc, u, one(box({0, 0, 0}, {1, 1, 0.2})), out);
   CHECK(out.empty());
 }
 

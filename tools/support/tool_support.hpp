@@ -17,6 +17,7 @@ enum ExitCode : int {
   kError = 1,
   kUsage = 2,
   kNotAQuestion = 3,  ///< the text is not a question one viewpoint can answer (qaview-parse, qaview-score)
+  kNotAnswered = 4,   ///< a valid question the robot could not answer (qaview-ask: the reason on stderr)
 };
 
 /// Runs `body` and maps exceptions to exit codes: qaview::Error → 1 (message on stderr, prefixed

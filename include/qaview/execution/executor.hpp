@@ -106,6 +106,9 @@ struct ExecutorTiming {
   double integrate_s = 0;  ///< every frame's insert, field and index update
   double score_s = 0;      ///< every re-estimation
   double wall_s = 0;       ///< the whole run
+  /// Loading what the run works on before it started (scene, truth), when the caller knows it
+  /// (session::Session does); 0 otherwise.
+  double load_s = 0;
   std::size_t frames = 0;  ///< depth frames integrated
 };
 

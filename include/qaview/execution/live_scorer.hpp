@@ -30,6 +30,10 @@ struct LiveScorerOptions {
   /// Viewpoints inside `accessible: false` locations may be goals (default: they score 0 — the
   /// robot looks into such rooms from outside, as the paper's robot kept to public space).
   bool allow_inaccessible = false;
+  /// The voxels whose occupancy a frame flipped are grouped into cubes of this many voxels a
+  /// side, and only the rays through the groups' boxes are re-cast (flips are scattered over a
+  /// frame's view; rays through their hull would be ~30x more). A power of two in [1, 1024].
+  int flip_group_voxels = 8;
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
 };
@@ -44,6 +48,7 @@ struct FrameIntegration {
   std::size_t voxels_changed = 0;  ///< voxels whose classified state changed
   std::size_t voxels_flipped = 0;  ///< of which their occupancy flipped
   world::Box3 flipped;             ///< box of the flipped voxels
+  std::size_t flip_groups = 0;     ///< boxes of flipped voxels the index update re-cast through
   std::vector<octomap::OcTreeKey> flipped_keys;  ///< the flipped voxels
   std::size_t fields_recomputed = 0;             ///< descriptors whose field changed
   visibility::IndexUpdateStats index;            ///< the incremental index update

@@ -4,8 +4,11 @@
 /// ray cast against the TRUE world, with depth noise whose standard deviation grows with the
 /// square of the depth (σ = k·z², the structured-light model of Khoshelham & Elberink 2012).
 ///
-/// Depth is the distance along the optical axis to where the pixel's ray enters the first
-/// occupied voxel's box (exact, not the voxel centre), in metres; 0 = no return. A return counts
+/// Depth is the distance along the optical axis to the middle of the pixel's ray's chord through
+/// the first occupied voxel (exact), in metres; 0 = no return. A voxel of the truth is occupied
+/// because a surface passes through it (OctoMap's meaning), so the surface is measured inside it:
+/// a noise-free return lands in that voxel and marks no other, where a return on the voxel's
+/// face would fall on either side of it and grow a false layer in front of every wall. A return counts
 /// when (after noise) its depth is >= min_range_m and its ray length <= max_range_m, the rule of
 /// execution::back_project(), so a frame back-projects to exactly the image's returns.
 

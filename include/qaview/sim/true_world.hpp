@@ -28,13 +28,14 @@ struct SurfaceHit {
   bool hit = false;                 ///< false: nothing within range
   octomap::OcTreeKey key{0, 0, 0};  ///< the first occupied voxel (when hit)
   float distance_m = 0;             ///< along the ray from its origin to where it enters that voxel's box
+  float exit_m = 0;                 ///< along the ray to where it leaves that voxel's box (>= distance_m)
   std::int8_t normal_axis = 2;      ///< axis of the face it enters: 0 x, 1 y, 2 z
   std::int8_t normal_sign = 1;      ///< that face's outward normal along the axis: +1 or -1
 };
 
 /// The exact entry of a ray into the box of voxel `key` (of an octree of resolution `resolution`):
-/// distance along `direction` (unit) from `origin` (0 when the origin lies inside the box) and
-/// the entered face. Pure geometry; `hit` is true.
+/// distance along `direction` (unit) from `origin` (0 when the origin lies inside the box), the
+/// distance where it leaves the box, and the entered face. Pure geometry; `hit` is true.
 SurfaceHit enter_voxel(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, const octomap::OcTreeKey& key,
                        double resolution);
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -159,7 +160,11 @@ public:
   /// caster (which reads the live tree) the viewpoints that can see the box are re-cast whole.
   /// The result equals a full rebuild. Without an index only the caster is updated. An empty box
   /// does nothing.
-  IndexUpdateStats update(const world::Box3& changed);
+  IndexUpdateStats update(const world::Box3& changed) { return update(std::span<const world::Box3>(&changed, 1)); }
+  /// The same for a change inside several boxes (e.g. one per cluster of the voxels whose
+  /// occupancy flipped): only the rays that can pass through one of them are re-cast, far fewer
+  /// than through their hull when the changes are scattered over a depth frame.
+  IndexUpdateStats update(std::span<const world::Box3> changed);
 
   /// The caster in use.
   const RayCaster& caster() const noexcept;

@@ -42,15 +42,38 @@ world::Box3 grown_by_a_voxel(const world::Box3& changed, double resolution) noex
   return grown;
 }
 
+world::Box3 bounding_box(std::span<const world::Box3> boxes) noexcept {
+  world::Box3 all;
+  for (const auto& b : boxes) {
+    if (b.empty()) continue;
+    if (all.empty()) {
+      all = b;
+    } else {
+      all.min = all.min.cwiseMin(b.min);
+      all.max = all.max.cwiseMax(b.max);
+    }
+  }
+  return all;
+}
+
 UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<topology::Viewpoint>& views,
                        const world::CameraParameters& camera, const std::vector<std::uint8_t>& was_inside,
-                       const std::vector<std::uint8_t>& inside, const world::Box3& box, bool per_ray_possible) {
+                       const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
+                       bool per_ray_possible) {
   UpdatePlan plan;
+  const world::Box3 all = bounding_box(boxes);
+  // A view that cannot see the boxes' hull sees none of them: the common case, tested first.
+  const auto sees_one = [&](const topology::Viewpoint& v) {
+    if (all.empty() || !may_see(v, camera, all)) return false;
+    if (boxes.size() == 1) return true;
+    return std::any_of(boxes.begin(), boxes.end(),
+                       [&](const world::Box3& b) { return !b.empty() && may_see(v, camera, b); });
+  };
   for (std::size_t u = 0; u < units.size(); ++u) {
     bool moved = false, sees = false;
     for (std::size_t vi : units[u].views) {
       moved = moved || was_inside[vi] != inside[vi];
-      sees = sees || (inside[vi] && may_see(views[vi], camera, box));
+      sees = sees || (inside[vi] && sees_one(views[vi]));
     }
     if (moved || (sees && !per_ray_possible))
       plan.whole.push_back(u);
@@ -61,35 +84,49 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
 }
 
 void rays_through(const Eigen::Vector3d& o, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, const world::Box3& box, std::vector<std::uint32_t>& out) {
+                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out) {
   out.clear();
   const auto& [column_yaw, row_pitch] = angles;
-  const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
+  const std::size_t columns = column_yaw.size(), rows = row_pitch.size();
   constexpr double kEps = 1e-4;  // float directions vs their exact angles
-  std::vector<std::uint8_t> col_ok(column_yaw.size(), 1), row_ok(row_pitch.size(), 1);
-  const double dmin = std::hypot(std::max({box.min.x() - o.x(), 0.0, o.x() - box.max.x()}),
-                                 std::max({box.min.y() - o.y(), 0.0, o.y() - box.max.y()}));
-  const double dmax = std::hypot(std::max(std::abs(box.min.x() - o.x()), std::abs(box.max.x() - o.x())),
-                                 std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
-  const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
-  const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
-  for (std::size_t r = 0; r < row_pitch.size(); ++r)
-    row_ok[r] = row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps;
-  if (!over) {
-    const auto [ac, lo, hi] = azimuth_span(o, box);
-    for (std::size_t c = 0; c < column_yaw.size(); ++c) {
-      const double rel = wrap_pi(yaw0 + column_yaw[c] - ac);
-      col_ok[c] = rel >= lo - kEps && rel <= hi + kEps;
+  // The (column, row) pairs some box admits, marked box by box.
+  std::vector<std::uint8_t> admitted(columns * rows, 0);
+  std::vector<std::uint32_t> col_ok, row_ok;
+  for (const world::Box3& box : boxes) {
+    if (box.empty()) continue;
+    const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
+    const double dmin = std::hypot(std::max({box.min.x() - o.x(), 0.0, o.x() - box.max.x()}),
+                                   std::max({box.min.y() - o.y(), 0.0, o.y() - box.max.y()}));
+    const double dmax = std::hypot(std::max(std::abs(box.min.x() - o.x()), std::abs(box.max.x() - o.x())),
+                                   std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
+    const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
+    const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
+    row_ok.clear();
+    for (std::size_t r = 0; r < rows; ++r)
+      if (row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps)
+        row_ok.push_back(static_cast<std::uint32_t>(r));
+    if (row_ok.empty()) continue;
+    col_ok.clear();
+    if (over) {
+      for (std::size_t c = 0; c < columns; ++c) col_ok.push_back(static_cast<std::uint32_t>(c));
+    } else {
+      const auto [ac, lo, hi] = azimuth_span(o, box);
+      for (std::size_t c = 0; c < columns; ++c) {
+        const double rel = wrap_pi(yaw0 + column_yaw[c] - ac);
+        if (rel >= lo - kEps && rel <= hi + kEps) col_ok.push_back(static_cast<std::uint32_t>(c));
+      }
     }
+    for (std::uint32_t c : col_ok)
+      for (std::uint32_t r : row_ok) admitted[c * rows + r] = 1;
   }
   for (std::size_t n = 0; n < cells.size(); ++n)
-    if (col_ok[static_cast<std::size_t>(cells[n].x())] && row_ok[static_cast<std::size_t>(cells[n].y())])
+    if (admitted[static_cast<std::size_t>(cells[n].x()) * rows + static_cast<std::size_t>(cells[n].y())])
       out.push_back(static_cast<std::uint32_t>(n));
 }
 
-void rays_through(const UnitCaster& caster, const CastUnit& u, const world::Box3& box,
+void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
                   std::vector<std::uint32_t>& out) {
-  rays_through(caster.origin(u).cast<double>(), u.yaw, caster.cells(u), caster.angles(u), box, out);
+  rays_through(caster.origin(u).cast<double>(), u.yaw, caster.cells(u), caster.angles(u), boxes, out);
 }
 
 std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d, const PanoramicRayGrid* pano) {

@@ -1,13 +1,14 @@
 #pragma once
-// The geometry of an incremental index update (private): after the map changed inside a box,
-// which viewpoints may see the box, which of their rays pass through it, and the net change of
-// their ray counts from those rays cast before and after the change.
+// The geometry of an incremental index update (private): after the map changed inside a few
+// boxes, which viewpoints may see a box, which of their rays pass through one, and the net change
+// of their ray counts from those rays cast before and after the change.
 //
 // Every test is conservative (a superset): re-casting a viewpoint or a ray that misses the box
 // changes nothing, so the updated index equals a full rebuild.
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,21 +43,27 @@ struct UpdatePlan {
   std::vector<std::size_t> per_ray;  ///< indices of units
 };
 
+/// The smallest box holding all non-empty `boxes` (empty for none).
+world::Box3 bounding_box(std::span<const world::Box3> boxes) noexcept;
+
 /// A unit goes whole when one of its viewpoints moved into or out of the map's bounds
-/// (`was_inside` vs `inside`), or when one may see `box` and `per_ray_possible` is false (the
-/// caster reads the live map: it cannot cast "before"); else per ray when one may see `box`.
+/// (`was_inside` vs `inside`), or when one may see one of `boxes` and `per_ray_possible` is false
+/// (the caster reads the live map: it cannot cast "before"); else per ray when one may see one.
 UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<topology::Viewpoint>& views,
                        const world::CameraParameters& camera, const std::vector<std::uint8_t>& was_inside,
-                       const std::vector<std::uint8_t>& inside, const world::Box3& box, bool per_ray_possible);
+                       const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
+                       bool per_ray_possible);
 
 /// Indices of the rays of a ray set (per-ray `cells`, per-column/row `angles`, yaws relative to
-/// `yaw0`) from `origin` that can pass through `box`: those whose column lies within the box's
-/// azimuth interval and whose row within its elevation interval (a superset).
+/// `yaw0`) from `origin` that can pass through one of `boxes`: for each box, those whose column
+/// lies within its azimuth interval and whose row within its elevation interval (a superset);
+/// sorted, each once.
 void rays_through(const Eigen::Vector3d& origin, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, const world::Box3& box, std::vector<std::uint32_t>& out);
+                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out);
 
 /// The same for the ray set of unit `u` as `caster` casts it.
-void rays_through(const UnitCaster& caster, const CastUnit& u, const world::Box3& box, std::vector<std::uint32_t>& out);
+void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
+                  std::vector<std::uint32_t>& out);
 
 /// The per-ray part of an update of one unit: the selected rays (indices into its ray set) and
 /// their hits before and after the change.
