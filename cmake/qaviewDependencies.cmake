@@ -11,6 +11,20 @@ macro(qaview_require name package)
   endif()
 endmacro()
 
+# qaview_require_pkg(<prefix> <pkg-config module> <Debian package>): a library found through
+# pkg-config, as the imported target PkgConfig::<prefix>.
+macro(qaview_require_pkg prefix module package)
+  find_package(PkgConfig QUIET)
+  if(PKG_CONFIG_FOUND)
+    pkg_check_modules(${prefix} QUIET IMPORTED_TARGET GLOBAL ${module})
+  endif()
+  if(NOT ${prefix}_FOUND)
+    message(FATAL_ERROR "qaview: dependency '${module}' not found (through pkg-config). "
+      "Install the Debian packages 'pkg-config ${package}' (apt-get install pkg-config ${package}), "
+      "or run cmake/scripts/install-deps.sh as root.")
+  endif()
+endmacro()
+
 qaview_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
 qaview_require(octomap liboctomap-dev)
 qaview_require(embree libembree-dev 3)
@@ -23,6 +37,8 @@ qaview_require(PNG libpng-dev)
 qaview_require(TBB libtbb-dev)
 qaview_require(ICU libicu-dev COMPONENTS uc)  # language: NFC normalisation and case folding
 qaview_require(Threads libc6-dev)
+qaview_require(PROJ libproj-dev CONFIG)                     # world: IMDF import (WGS84 to a local plane)
+qaview_require_pkg(GMPP GraphicsMagick++ libgraphicsmagick++1-dev)  # world: map images, as nav2 reads them
 # WordNet 3.0 data (Debian wordnet-base): read at run time by the parser's WordNet step, not
 # linked. Without it the step is off (QuestionParser::wordnet_status) and its tests are skipped.
 if(NOT EXISTS /usr/share/wordnet/index.noun)

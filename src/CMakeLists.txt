@@ -22,7 +22,7 @@ target_include_directories(qaview PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qaview
   PUBLIC Eigen3::Eigen qaview_octomap Threads::Threads
-  PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc)
+  PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc PROJ::proj PkgConfig::GMPP)
 qaview_set_warnings(qaview)
 
 foreach(module core render world topology visibility language pipeline execution sim session)

@@ -12,6 +12,7 @@ function(qaview_add_tool name)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
-foreach(tool qaview-info qaview-kb qaview-prior qaview-topomap qaview-score qaview-parse qaview-render qaview-ask)
+foreach(tool qaview-info qaview-import-imdf qaview-kb qaview-prior qaview-topomap qaview-score qaview-parse qaview-render
+             qaview-ask)
   qaview_add_tool(${tool})
 endforeach()

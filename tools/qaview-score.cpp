@@ -2,7 +2,8 @@
 //
 //   qaview-score --world W.yaml (--location L [--target T] | --question "Q") [--topomap T.yaml] [--top K]
 //                [--json OUT.json] [--png OUT.png] [--panoramic] [--backend embree|octomap] [--combine best|max|sum]
-//   qaview-score --octomap M.bt --region REGION.yaml|REGION.geojson --topomap T.yaml [--map M2D.yaml] ...
+//   qaview-score --octomap M.bt --region REGION.yaml|REGION.geojson [--topomap T.yaml] [--map M2D.yaml]
+//                [--start X,Y] ...
 //
 // Exit codes: 0 = scored (including "all scores are 0" statuses, said on stderr), 1 = error or no
 // usable viewpoint (nothing written), 2 = bad usage, 3 = --question is not a question one viewpoint
@@ -24,7 +25,8 @@ namespace {
 int score_main(int argc, char** argv) {
   po::options_description options("qaview-score: score the viewpoints of a scene for a question or a descriptor");
   pipeline::SceneSources in;
-  std::string world, octomap, region, topomap, map, location, target, question, json_out, png_out, backend, combine;
+  std::string world, octomap, region, topomap, map, location, target, question, json_out, png_out, backend, combine,
+      start;
   int top = 10, threads = 0;
   bool panoramic = false, progress = false, ignore_unknown = true;
   // clang-format off
@@ -34,6 +36,7 @@ int score_main(int argc, char** argv) {
       ("region", po::value(&region), "the location: the original's coordinates YAML or a GeoJSON semantic map")
       ("map", po::value(&map), "2D map YAML for the picture and the columns (default: the world's, or projected from the octomap)")
       ("topomap", po::value(&topomap), "topological map (YAML, or qaview JSON); default: the world's, else generated")
+      ("start", po::value(&start), "robot start X,Y (map-frame metres): a generated topological map keeps to the free space reachable from it")
       ("location", po::value(&location), "location symbol l (with --world), or the region's id")
       ("target", po::value(&target)->default_value("any"), "target symbol t ('any' = uniform)")
       ("question", po::value(&question), "a question (with --world): its descriptors replace --location/--target")
@@ -81,7 +84,16 @@ int score_main(int argc, char** argv) {
   in.region_location = location;
   in.topomap = topomap;
   in.map = map;
-  const pipeline::Scene scene = pipeline::load_scene(in, {}, report);
+  pipeline::SceneOptions so;
+  if (!start.empty()) {
+    const auto xy = tools::parse_numbers(start, 2, "start");
+    so.topomap.gibbs.start_point = Eigen::Vector2d(xy[0], xy[1]);
+  }
+  const pipeline::Scene scene = pipeline::load_scene(in, so, report);
+  if (scene.derived_map)
+    std::cerr << "qaview-score: 2D map derived from the octree (" << world::to_string(scene.derived_map->free_space)
+              << "): " << scene.derived_map->free_cells << " free, " << scene.derived_map->occupied_cells
+              << " occupied, " << scene.derived_map->unknown_cells << " unknown cells\n";
   pipeline::Query query = question.empty()
                               ? pipeline::Query::about({scene.region ? scene.region->id : location, target})
                               : pipeline::Query::ask(question);

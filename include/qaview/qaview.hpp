@@ -47,6 +47,7 @@
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "qaview/world/camera.hpp"
 #include "qaview/world/geometry.hpp"
+#include "qaview/world/imdf.hpp"
 #include "qaview/world/information_field.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"

@@ -31,6 +31,24 @@ std::string to_string(TopomapSource source) {
   return "unknown";
 }
 
+namespace {
+
+/// M2D from the scene's octree; a tree that tells nothing in the band is the octomap file's fault.
+world::OccupancyMap derive_map(Scene& scene, const std::filesystem::path& octomap,
+                               const world::ProjectionOptions& options) {
+  throw_if_invalid(options.validate(), "SceneOptions::projection");
+  world::OctreeProjection p;
+  try {
+    p = world::project_octree(scene.voxels.octree(), options);
+  } catch (const InvalidArgument& e) {
+    throw FormatError(octomap.string(), "octree", std::string(e.what()).substr(e.parameter().size() + 2));
+  }
+  scene.derived_map = DerivedMap{p.free_space, p.free_cells, p.occupied_cells, p.unknown_cells};
+  return std::move(p.map);
+}
+
+}  // namespace
+
 Scene load_scene(const SceneSources& sources, const SceneOptions& options, const Progress& progress) {
   const Stopwatch clock;
   if (sources.world.empty() && sources.octomap.empty())
@@ -61,7 +79,7 @@ Scene load_scene(const SceneSources& sources, const SceneOptions& options, const
   else if (scene.world)
     scene.map = scene.world->map;
   else
-    scene.map = world::project_octree(scene.voxels.octree());
+    scene.map = derive_map(scene, sources.octomap, options.projection);
   if (scene.map.width() == 0) throw FormatError(sources.octomap.string(), "octree", "the OctoMap is empty");
   if (!sources.region.empty()) scene.region = world::load_region(sources.region, sources.region_location);
   // The candidate viewpoints.

@@ -61,12 +61,14 @@ MapView::MapView(const world::MapGeometry& geometry, int scale) : geometry_(geom
 
 Eigen::Vector2d MapView::to_pixel(const Eigen::Vector2d& p) const noexcept {
   const double k = pixels_per_metre();
-  return {(p.x() - geometry_.origin.x()) * k, height() - (p.y() - geometry_.origin.y()) * k};
+  const Eigen::Vector2d q = geometry_.to_aligned(p);  // the picture shows the grid's own frame
+  return {(q.x() - geometry_.origin.x()) * k, height() - (q.y() - geometry_.origin.y()) * k};
 }
 
 Eigen::Vector2d MapView::to_world(const Eigen::Vector2d& pixel) const noexcept {
   const double k = pixels_per_metre();
-  return {geometry_.origin.x() + pixel.x() / k, geometry_.origin.y() + (height() - pixel.y()) / k};
+  return geometry_.from_aligned(
+      {geometry_.origin.x() + pixel.x() / k, geometry_.origin.y() + (height() - pixel.y()) / k});
 }
 
 Eigen::Vector2i MapView::pixel_of(const Eigen::Vector2d& p) const noexcept {
@@ -125,13 +127,13 @@ void draw_outline(Image& image, const MapView& view, const world::Polygon& polyg
 }
 
 void fill_polygon(Image& image, const MapView& view, const world::Polygon& polygon, Rgb colour, double alpha) {
-  const world::BoundingBox box = world::bounding_box(polygon);
+  world::BoundingBox box;  // in pixels: the map-frame box's corners (a rotated map turns them)
+  for (const Eigen::Vector2d& p : polygon.outer) box.extend(view.to_pixel(p));
   if (box.empty()) return;
-  const Eigen::Vector2d a = view.to_pixel({box.min.x(), box.max.y()}), b = view.to_pixel({box.max.x(), box.min.y()});
-  const int x0 = std::max(0, static_cast<int>(std::floor(a.x()))),
-            y0 = std::max(0, static_cast<int>(std::floor(a.y())));
-  const int x1 = std::min(image.width() - 1, static_cast<int>(std::ceil(b.x())));
-  const int y1 = std::min(image.height() - 1, static_cast<int>(std::ceil(b.y())));
+  const int x0 = std::max(0, static_cast<int>(std::floor(box.min.x()))),
+            y0 = std::max(0, static_cast<int>(std::floor(box.min.y())));
+  const int x1 = std::min(image.width() - 1, static_cast<int>(std::ceil(box.max.x())));
+  const int y1 = std::min(image.height() - 1, static_cast<int>(std::ceil(box.max.y())));
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x)
       if (world::contains(polygon, view.to_world({x + 0.5, y + 0.5}))) image.blend(x, y, colour, alpha);

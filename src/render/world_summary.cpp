@@ -41,7 +41,7 @@ std::string world_summary(const world::World& w, const world::VoxelMap& prior) {
   os << "map        " << w.manifest.map.string() << "\n"
      << "  size     " << g.width << " x " << g.height << " cells, " << g.resolution << " m/cell, "
      << g.width * g.resolution << " m x " << g.height * g.resolution << " m, origin (" << g.origin.x() << ", "
-     << g.origin.y() << ")\n"
+     << g.origin.y() << ")" << (g.rotated() ? ", yaw " + std::to_string(g.yaw) + " rad" : std::string()) << "\n"
      << "  cells    free " << free << ", occupied " << occupied << ", unknown " << unknown << "\n";
   std::map<std::string, std::vector<std::string>> by_category;
   for (const auto& l : w.semantics.locations) by_category[l.category].push_back(l.id);

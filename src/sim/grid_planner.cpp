@@ -30,7 +30,7 @@ bool finite_non_negative(double v) {
 /// exactly); `visit(cx, cy)` returns false to stop early. Returns false when stopped.
 template <class Visit>
 bool traverse(const world::MapGeometry& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b, Visit&& visit) {
-  const Eigen::Vector2d p = (a - g.origin) / g.resolution, q = (b - g.origin) / g.resolution;
+  const Eigen::Vector2d p = g.to_grid(a), q = g.to_grid(b);
   auto cell = [](const Eigen::Vector2d& u) {
     return Eigen::Vector2i(static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())));
   };
@@ -134,7 +134,7 @@ std::string GridPlanner::inaccessible_location_at(const Eigen::Vector2d& p) cons
 }
 
 double GridPlanner::clearance(const Eigen::Vector2d& p, double limit_m) const {
-  return detail::square_clearance(p, geometry_.origin, geometry_.resolution, limit_m, [&](int cx, int cy) {
+  return detail::square_clearance(p, geometry_, limit_m, [&](int cx, int cy) {
     if (!geometry_.contains(cx, cy)) return true;
     const std::size_t i = geometry_.index(cx, cy);
     return map_obstacle_[i] != 0 || seen_[i] != 0;
@@ -189,7 +189,7 @@ bool GridPlanner::segment_over_cells(const Eigen::Vector2d& a, const Eigen::Vect
 
 bool GridPlanner::segment_exact(const Eigen::Vector2d& a, const Eigen::Vector2d& b, bool map_only) const {
   auto c = [&](const Eigen::Vector2d& p, double limit) {
-    return detail::square_clearance(p, geometry_.origin, geometry_.resolution, limit, [&](int cx, int cy) {
+    return detail::square_clearance(p, geometry_, limit, [&](int cx, int cy) {
       if (!geometry_.contains(cx, cy)) return true;
       const std::size_t i = geometry_.index(cx, cy);
       return map_obstacle_[i] != 0 || (!map_only && seen_[i] != 0);

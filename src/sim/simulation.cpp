@@ -102,8 +102,8 @@ struct Simulation::Impl {
         camera(*this),
         navigator(*this) {
     const world::Box3 b = truth->voxels().bounds();
-    const auto& g = map.geometry();
-    const Eigen::Vector2d lo = g.origin, hi = g.origin + g.resolution * Eigen::Vector2d(g.width, g.height);
+    const world::BoundingBox grid = map.geometry().bounds();
+    const Eigen::Vector2d lo = grid.min, hi = grid.max;
     if (!b.empty() && (b.max.x() < lo.x() || b.min.x() > hi.x() || b.max.y() < lo.y() || b.min.y() > hi.y()))
       throw InvalidArgument("truth", "its voxels do not overlap the map");
     render_due_frames();

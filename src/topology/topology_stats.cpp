@@ -60,7 +60,7 @@ TopologyStats compute_stats(const TopologicalMap& topomap, const world::Occupanc
   std::vector<std::uint8_t> covered = detail::make_buffer<std::uint8_t>(g.size());
   const double rad = o.coverage_radius_m;
   for (const Place& p : places) {
-    const Eigen::Vector2d q = (p.position - g.origin) / g.resolution;
+    const Eigen::Vector2d q = g.to_grid(p.position);
     const double rc = rad / g.resolution;
     // Clamped in double before the conversion: a place far outside the map must not overflow int.
     const auto lo = [](double v, int n) { return static_cast<int>(std::clamp(std::floor(v), 0.0, double(n))); };

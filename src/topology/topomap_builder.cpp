@@ -21,6 +21,19 @@ Validation TopomapOptions::validate() const {
   return std::nullopt;
 }
 
+namespace {
+
+/// Yaw of view k of n in the map frame: k · 2π / n in the grid's frame, so that the views of a
+/// rotated map turn with it; in [0, 2π).
+double view_yaw(const world::MapGeometry& g, int k, int n) {
+  const double a = 2.0 * M_PI * k / n;
+  if (!g.rotated()) return a;
+  const double t = std::fmod(g.from_grid_angle(a), 2.0 * M_PI);
+  return t < 0 ? t + 2.0 * M_PI : t;
+}
+
+}  // namespace
+
 TopologicalMap make_places(const world::MapGeometry& g, const std::vector<std::size_t>& cells, int views_per_place,
                            const std::string& id) {
   if (views_per_place <= 0) throw InvalidArgument("views_per_place", "must be > 0");
@@ -33,7 +46,7 @@ TopologicalMap make_places(const world::MapGeometry& g, const std::vector<std::s
     p.id = static_cast<int>(m.places.size()) + 1;
     p.position = g.cell_center(static_cast<int>(c % std::size_t(g.width)), static_cast<int>(c / std::size_t(g.width)));
     for (int k = 0; k < views_per_place; ++k)
-      p.views.push_back({view_id++, p.id, p.position.x(), p.position.y(), 2.0 * M_PI * k / views_per_place});
+      p.views.push_back({view_id++, p.id, p.position.x(), p.position.y(), view_yaw(g, k, views_per_place)});
     m.places.push_back(std::move(p));
   }
   return m;
@@ -42,7 +55,7 @@ TopologicalMap make_places(const world::MapGeometry& g, const std::vector<std::s
 bool line_of_sight(const world::OccupancyMap& map, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   // Amanatides–Woo traversal of every cell the segment touches.
   const world::MapGeometry& g = map.geometry();
-  const Eigen::Vector2d pa = (a - g.origin) / g.resolution, pb = (b - g.origin) / g.resolution;
+  const Eigen::Vector2d pa = g.to_grid(a), pb = g.to_grid(b);
   const auto inside = [&](const Eigen::Vector2d& q) {  // outside cells are unknown: no sight (and no int overflow)
     return q.allFinite() && q.x() >= 0 && q.y() >= 0 && q.x() < g.width && q.y() < g.height;
   };

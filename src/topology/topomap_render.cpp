@@ -36,7 +36,7 @@ render::Image render_topology(const world::OccupancyMap& map, const PotentialMap
   if (o.scale > 1) img = img.scaled(o.scale);
   const double s = o.scale;
   const auto px = [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2d q = (p - g.origin) / g.resolution;
+    const Eigen::Vector2d q = g.to_grid(p);  // the picture shows the grid: a rotated map's frame turns
     return Eigen::Vector2d(q.x() * s, (g.height - q.y()) * s);
   };
   if (o.draw_edges) {

@@ -39,7 +39,7 @@ render::Image render_score_figure(const world::OccupancyMap& map, const ScoreRes
     // Zero scores (and unreachable viewpoints) in light grey so that the scored ones stand out.
     const render::Rgb colour = v->reachable && v->score > 0 ? render::colormap(t) : render::Rgb{170, 170, 190};
     const auto p = view.to_pixel({v->x, v->y});
-    image.arrow(p.x(), p.y(), v->theta, std::max(4.0, len), colour, t > 0.5 ? 2 : 1);
+    image.arrow(p.x(), p.y(), view.to_pixel_angle(v->theta), std::max(4.0, len), colour, t > 0.5 ? 2 : 1);
   }
   if (result.best) {
     const auto& b = *result.best;
@@ -52,7 +52,7 @@ render::Image render_score_figure(const world::OccupancyMap& map, const ScoreRes
       const auto q = view.to_pixel(end);
       image.line(p.x(), p.y(), q.x(), q.y(), options.fov, 2);
     }
-    image.arrow(p.x(), p.y(), b.theta, std::max(6.0, 1.6 * len), render::colormap(1.0), 3);
+    image.arrow(p.x(), p.y(), view.to_pixel_angle(b.theta), std::max(6.0, 1.6 * len), render::colormap(1.0), 3);
     image.disc(p.x(), p.y(), std::max(2.0, 0.6 * scale), options.fov);
   }
   if (!options.crop) return image;

@@ -3,6 +3,8 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/imdf.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/imdf_anchor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/information_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base_csv.cpp

@@ -40,6 +40,7 @@ struct ParsedYaml {
   MapMetadata metadata;
   double resolution = 0.0;
   Eigen::Vector2d origin{0.0, 0.0};
+  double yaw = 0.0;  ///< origin[2], radians
 };
 
 ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
@@ -69,12 +70,8 @@ ParsedYaml parse_yaml(std::string_view text, const std::string& file) {
       std::array<double, 3> o{};
       for (std::size_t i = 0; i < 3; ++i)
         o[i] = r.number(node[i], key_where("origin") + " element " + std::to_string(i));
-      if (o[2] != 0.0)
-        r.fail(key_where("origin"),
-               "non-zero yaw " + describe(node[2]) +
-                   " rad is not supported (qaview maps are axis-aligned): rotate the image and set yaw to 0");
       out.origin = {o[0], o[1]};
-      out.metadata.origin_yaw = 0.0;
+      out.yaw = o[2];
     }
     // negate: an int (non-zero = true) or a bool, as nav2 reads it
     {
@@ -131,6 +128,7 @@ OccupancyMap build_map(const ParsedYaml& parsed, const detail::DecodedImage& img
   g.height = img.height;
   g.resolution = parsed.resolution;
   g.origin = parsed.origin;
+  g.yaw = parsed.yaw;
   OccupancyMap map(g, detail::interpret(img, parsed.metadata, flavor));
   map.set_metadata(parsed.metadata);
   return map;
@@ -212,9 +210,46 @@ const char* mode_name(MapMode m) {
 
 // ---------------------------------------------------------------- public API
 
+Eigen::Vector2d MapGeometry::to_aligned(const Eigen::Vector2d& p) const noexcept {
+  if (yaw == 0.0) return p;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d d = p - origin;
+  return origin + Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+}
+
+std::vector<Eigen::Vector2d> MapGeometry::to_aligned(const std::vector<Eigen::Vector2d>& points) const {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(points.size());
+  for (const Eigen::Vector2d& p : points) out.push_back(to_aligned(p));
+  return out;
+}
+
+Polygon MapGeometry::to_aligned(const Polygon& polygon) const {
+  Polygon out{to_aligned(polygon.outer), {}};
+  for (const Ring& hole : polygon.holes) out.holes.push_back(to_aligned(hole));
+  return out;
+}
+
+Eigen::Vector2d MapGeometry::from_aligned(const Eigen::Vector2d& q) const noexcept {
+  if (yaw == 0.0) return q;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d d = q - origin;
+  return origin + Eigen::Vector2d(c * d.x() - s * d.y(), s * d.x() + c * d.y());
+}
+
 Eigen::Vector2i MapGeometry::world_to_cell(const Eigen::Vector2d& p) const noexcept {
-  return {saturate_to_int(std::floor((p.x() - origin.x()) / resolution)),
-          saturate_to_int(std::floor((p.y() - origin.y()) / resolution))};
+  const Eigen::Vector2d uv = to_grid(p);
+  return {saturate_to_int(std::floor(uv.x())), saturate_to_int(std::floor(uv.y()))};
+}
+
+Ring MapGeometry::corners() const {
+  return {from_grid({0.0, 0.0}), from_grid({static_cast<double>(width), 0.0}),
+          from_grid({static_cast<double>(width), static_cast<double>(height)}),
+          from_grid({0.0, static_cast<double>(height)})};
+}
+
+BoundingBox MapGeometry::bounds() const {
+  return bounding_box(corners());
 }
 
 Validation MapLoadOptions::validate() const {
@@ -299,6 +334,7 @@ void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& ya
     throw InvalidArgument("map.geometry().resolution", "must be finite and > 0");
   if (!std::isfinite(g.origin.x()) || !std::isfinite(g.origin.y()))
     throw InvalidArgument("map.geometry().origin", "must be finite");
+  if (!std::isfinite(g.yaw)) throw InvalidArgument("map.geometry().yaw", "must be finite");
   MapMetadata meta = map.metadata();
   if (!(meta.free_thresh >= 0.0 && meta.occupied_thresh <= 1.0 && meta.free_thresh < meta.occupied_thresh))
     throw InvalidArgument("map.metadata()", "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
@@ -318,7 +354,6 @@ void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& ya
     }
 
   meta.negate = false;
-  meta.origin_yaw = 0.0;
   std::optional<std::array<int, 102>> table;
   if (!has_between) {
     meta.mode = MapMode::Trinary;
@@ -349,7 +384,8 @@ void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& ya
   yaml += "image: " + yaml_quoted(meta.image) + "\n";
   yaml += std::string("mode: ") + mode_name(meta.mode) + "\n";
   yaml += "resolution: " + number_text(g.resolution) + "\n";
-  yaml += "origin: [" + number_text(g.origin.x()) + ", " + number_text(g.origin.y()) + ", 0.0]\n";
+  yaml +=
+      "origin: [" + number_text(g.origin.x()) + ", " + number_text(g.origin.y()) + ", " + number_text(g.yaw) + "]\n";
   yaml += "negate: 0\n";
   yaml += "occupied_thresh: " + number_text(meta.occupied_thresh) + "\n";
   yaml += "free_thresh: " + number_text(meta.free_thresh) + "\n";

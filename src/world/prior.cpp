@@ -95,8 +95,8 @@ bool clip_segment(Eigen::Vector2d& a, Eigen::Vector2d& b, const Eigen::Vector2d&
 /// Amanatides & Woo in cell units), including the cells of both end points.
 void segment_cells(const MapGeometry& grid, Eigen::Vector2d a, Eigen::Vector2d b, std::vector<Eigen::Vector2i>& out) {
   // Work in continuous cell coordinates, clipped to the grid.
-  a = (a - grid.origin) / grid.resolution;
-  b = (b - grid.origin) / grid.resolution;
+  a = grid.to_grid(a);
+  b = grid.to_grid(b);
   if (!clip_segment(a, b, Eigen::Vector2d::Zero(), Eigen::Vector2d(grid.width, grid.height))) return;
   auto clamp_cell = [&](const Eigen::Vector2d& u) {
     return Eigen::Vector2i(std::clamp(static_cast<int>(std::floor(u.x())), 0, grid.width - 1),
@@ -188,10 +188,33 @@ public:
                            spread3(static_cast<std::uint64_t>(kz)) << 2);
   }
 
-  /// Fills the voxels above M2D cell (cx, cy) between z0 and z1.
+  /// Fills the voxels whose centres lie in the box [x0,x1) × [y0,y1) of the grid's axis-aligned
+  /// frame (MapGeometry::to_aligned) and in [z0, z1): for a rotated grid a rotated box, whose
+  /// voxels are found by testing the centres inside its map-frame bounding box.
+  void fill_aligned(const MapGeometry& grid, double x0, double x1, double y0, double y1, double z0, double z1) {
+    if (!grid.rotated()) return fill(x0, x1, y0, y1, z0, z1);
+    BoundingBox box;
+    for (const Eigen::Vector2d& q :
+         {Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y0), Eigen::Vector2d(x1, y1), Eigen::Vector2d(x0, y1)})
+      box.extend(grid.from_aligned(q));
+    const auto [kx0, kx1] = range(box.min.x(), std::nextafter(box.max.x(), HUGE_VAL));
+    const auto [ky0, ky1] = range(box.min.y(), std::nextafter(box.max.y(), HUGE_VAL));
+    const auto [kz0, kz1] = range(z0, z1);
+    for (long kx = kx0; kx < kx1; ++kx)
+      for (long ky = ky0; ky < ky1; ++ky) {
+        const Eigen::Vector2d q = grid.to_aligned(Eigen::Vector2d((static_cast<double>(kx) - kKeyOffset + 0.5) * res_,
+                                                                  (static_cast<double>(ky) - kKeyOffset + 0.5) * res_));
+        if (!(q.x() >= x0 && q.x() < x1 && q.y() >= y0 && q.y() < y1)) continue;
+        for (long kz = kz0; kz < kz1; ++kz)
+          codes_.push_back(spread3(static_cast<std::uint64_t>(kx)) | spread3(static_cast<std::uint64_t>(ky)) << 1 |
+                           spread3(static_cast<std::uint64_t>(kz)) << 2);
+      }
+  }
+
+  /// Fills the voxels above M2D cell (cx, cy) between z0 and z1 (those whose centres it holds).
   void fill_cell(const MapGeometry& grid, int cx, int cy, double z0, double z1) {
     const double x0 = grid.origin.x() + cx * grid.resolution, y0 = grid.origin.y() + cy * grid.resolution;
-    fill(x0, x0 + grid.resolution, y0, y0 + grid.resolution, z0, z1);
+    fill_aligned(grid, x0, x0 + grid.resolution, y0, y0 + grid.resolution, z0, z1);
   }
 
   /// Writes the collected voxels into the tree (occupied, maximal log-odds).
@@ -305,8 +328,9 @@ VoxelMap build_prior(const OccupancyMap& map, const SemanticMap& semantics, cons
     const ObjectClassPrior& c = class_of(t.target);
     const auto [z0, z1] = span(c, std::nullopt);
     const double side = std::max(res, sample(rng, c.size_mean_m, c.size_sigma_m));
-    const Eigen::Vector2d& p = *t.point;  // the box is centred on the Gaussian's mean
-    writer.fill(p.x() - side / 2, p.x() + side / 2, p.y() - side / 2, p.y() + side / 2, z0, z1);
+    // The box is centred on the Gaussian's mean, its sides along the grid's axes.
+    const Eigen::Vector2d p = grid.to_aligned(*t.point);
+    writer.fill_aligned(grid, p.x() - side / 2, p.x() + side / 2, p.y() - side / 2, p.y() + side / 2, z0, z1);
   }
 
   writer.flush();

@@ -21,10 +21,12 @@ void check_grid(const MapGeometry& grid) {
   if (!std::isfinite(grid.resolution) || grid.resolution <= 0.0)
     throw InvalidArgument("grid.resolution", "must be > 0 and finite");
   if (!grid.origin.allFinite()) throw InvalidArgument("grid.origin", "must be finite");
+  if (!std::isfinite(grid.yaw)) throw InvalidArgument("grid.yaw", "must be finite");
 }
 
-/// Centre coordinate of lattice index `i` along one axis, computed exactly as
-/// MapGeometry::cell_center does (so masks agree with contains()).
+/// Centre coordinate of lattice index `i` along one axis of an unrotated grid, computed exactly as
+/// MapGeometry::cell_center does (so masks agree with contains()). Rotated grids are scanned in
+/// their axis-aligned frame (AlignedPolygon).
 double centre(double origin, double resolution, Index i) noexcept {
   return origin + resolution * (static_cast<double>(i) + 0.5);
 }
@@ -101,10 +103,8 @@ void add_uniform(const MapGeometry& grid, const Polygon& polygon, double weight,
     Eigen::Vector2d c = Eigen::Vector2d::Zero();
     for (const Eigen::Vector2d& v : polygon.outer) c += v;
     c /= static_cast<double>(polygon.outer.size());
-    const Eigen::Vector2d f = ((c - grid.origin) / grid.resolution).array().floor();
-    if (f.x() >= 0 && f.y() >= 0 && f.x() < grid.width && f.y() < grid.height) {
-      p[grid.index(static_cast<int>(f.x()), static_cast<int>(f.y()))] += weight;
-    }
+    const Eigen::Vector2i f = grid.world_to_cell(c);
+    if (grid.contains(f.x(), f.y())) p[grid.index(f.x(), f.y())] += weight;
     return;
   }
   const double share = weight / total;
@@ -162,12 +162,29 @@ void add_gaussian(const MapGeometry& grid, const Eigen::Vector2d& mu, double sig
   }
 }
 
+/// A polygon in the grid's axis-aligned frame (MapGeometry::to_aligned), where the scans above
+/// work; `polygon` itself when the grid is not rotated.
+class AlignedPolygon {
+public:
+  AlignedPolygon(const MapGeometry& grid, const Polygon& polygon) : polygon_(&polygon) {
+    if (!grid.rotated()) return;
+    turned_ = grid.to_aligned(polygon);
+    polygon_ = &turned_;
+  }
+  const Polygon& get() const noexcept { return *polygon_; }
+
+private:
+  Polygon turned_;
+  const Polygon* polygon_;
+};
+
 }  // namespace
 
 std::vector<std::uint8_t> polygon_mask(const MapGeometry& grid, const MultiPolygon& area) {
   check_grid(grid);
   std::vector<std::uint8_t> mask(grid.size(), 0);
-  for (const Polygon& polygon : area) fill(grid, polygon, mask);
+  const MapGeometry aligned = grid.aligned();
+  for (const Polygon& polygon : area) fill(aligned, AlignedPolygon(grid, polygon).get(), mask);
   return mask;
 }
 
@@ -191,6 +208,7 @@ std::vector<double> target_distribution(const MapGeometry& grid, const SemanticM
   check_grid(grid);
   if (target == "any") return std::vector<double>(grid.size(), 1.0 / static_cast<double>(grid.size()));
   std::vector<double> p(grid.size(), 0.0);
+  const MapGeometry aligned = grid.aligned();  // a rotated grid: priors turned into its frame
   bool any_prior = false;
   for (const TargetPrior& prior : semantics.targets) {
     if (prior.target != target) continue;
@@ -204,9 +222,9 @@ std::vector<double> target_distribution(const MapGeometry& grid, const SemanticM
         throw InvalidArgument("semantics.targets.sigma_m",
                               "must be > 0 and finite for target '" + std::string(target) + "'");
       }
-      add_gaussian(grid, *prior.point, prior.sigma_m, prior.weight, p);
+      add_gaussian(aligned, grid.to_aligned(*prior.point), prior.sigma_m, prior.weight, p);
     } else if (prior.polygon) {
-      add_uniform(grid, *prior.polygon, prior.weight, p);
+      add_uniform(aligned, AlignedPolygon(grid, *prior.polygon).get(), prior.weight, p);
     }
   }
   if (!any_prior)

@@ -478,18 +478,28 @@ void save_semantic_map(const SemanticMap& map, const std::filesystem::path& path
 }
 
 void check_inside(const SemanticMap& map, const MapGeometry& grid, const std::string& source) {
+  // The map's extent is a box of the grid's axis-aligned frame: a rotated map's annotations are
+  // turned into that frame (MapGeometry::to_aligned) before they are compared with it.
   BoundingBox extent;
   extent.extend(grid.origin);
   extent.extend(grid.origin + grid.resolution * Eigen::Vector2d(grid.width, grid.height));
   const auto outside = [&](const std::string& where) {
-    throw FormatError(source, where,
-                      "lies entirely outside the map [" + format_number(extent.min.x()) + ", " +
-                          format_number(extent.max.x()) + "] x [" + format_number(extent.min.y()) + ", " +
-                          format_number(extent.max.y()) + "] m");
+    throw FormatError(
+        source, where,
+        "lies entirely outside the map [" + format_number(extent.min.x()) + ", " + format_number(extent.max.x()) +
+            "] x [" + format_number(extent.min.y()) + ", " + format_number(extent.max.y()) + "] m" +
+            (grid.rotated() ? " (rotated by the map's yaw " + format_number(grid.yaw) + " rad about its origin)"
+                            : std::string()));
+  };
+  const auto inside_polygon = [&](const Polygon& p) {
+    return intersects(grid.rotated() ? grid.to_aligned(p) : p, extent);
+  };
+  const auto inside_line = [&](const LineString& line, const BoundingBox& box) {
+    return intersects(grid.rotated() ? grid.to_aligned(line) : line, box);
   };
   for (std::size_t i = 0; i < map.locations.size(); ++i) {
     const Location& l = map.locations[i];
-    if (std::none_of(l.area.begin(), l.area.end(), [&](const Polygon& p) { return intersects(p, extent); })) {
+    if (std::none_of(l.area.begin(), l.area.end(), inside_polygon)) {
       outside("locations[" + std::to_string(i) + "] (id " + in_quotes(l.id) + ")");
     }
   }
@@ -500,15 +510,15 @@ void check_inside(const SemanticMap& map, const MapGeometry& grid, const std::st
       BoundingBox grown = extent;
       grown.min.array() -= 4.0 * t.sigma_m;
       grown.max.array() += 4.0 * t.sigma_m;
-      inside = intersects(LineString{*t.point}, grown);
+      inside = inside_line(LineString{*t.point}, grown);
     } else if (t.polygon) {
-      inside = intersects(*t.polygon, extent);
+      inside = inside_polygon(*t.polygon);
     }
     if (!inside) outside("targets[" + std::to_string(i) + "] (target " + in_quotes(t.target) + ")");
   }
   for (std::size_t i = 0; i < map.structures.size(); ++i) {
     const Structure& s = map.structures[i];
-    const bool inside = (s.line && intersects(*s.line, extent)) || (s.polygon && intersects(*s.polygon, extent));
+    const bool inside = (s.line && inside_line(*s.line, extent)) || (s.polygon && inside_polygon(*s.polygon));
     if (!inside)
       outside("structures[" + std::to_string(i) + "]" + (s.id.empty() ? "" : " (id " + in_quotes(s.id) + ")"));
   }

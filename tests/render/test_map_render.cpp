@@ -154,3 +154,33 @@ TEST_CASE("draw_text renders the 3 x 5 font at its top-left corner", "[render]")
   CHECK(count(q, {7, 7, 7}) == 5);
   CHECK_THROWS_AS(render::draw_text(q, 0, 0, "A", {1, 1, 1}, 0), InvalidArgument);
 }
+
+TEST_CASE("MapView of a rotated grid draws the grid's frame: cells stay pixel blocks, headings turn", "[render][yaw]") {
+  world::MapGeometry g = small_grid();
+  g.yaw = 0.9;
+  const render::MapView view(g, 2);
+  // The centre of cell (cx, cy) is the centre of its 2 x 2 block, rows counted from the top.
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx)
+      CHECK(view.to_pixel(g.cell_center(cx, cy)).isApprox(Vector2d(2 * cx + 1.0, 2 * (g.height - 1 - cy) + 1.0)));
+  // The origin is the image's lower-left corner, whatever the yaw.
+  CHECK(view.to_pixel(g.origin).isApprox(Vector2d(0.0, 6.0)));
+  const Vector2d p(0.3, 2.9);
+  CHECK(view.to_world(view.to_pixel(p)).isApprox(p));
+  // A heading along the grid's x axis (0.9 rad in the map frame) points along the image's columns.
+  CHECK(view.to_pixel_angle(0.9) == Approx(0.0).margin(1e-15));
+  CHECK(view.to_pixel_angle(0.9 + 1.5707963267948966) == Approx(1.5707963267948966));
+  // fill_polygon on a rotated view: exactly the pixels whose centres lie in the polygon.
+  render::Image img(view.width(), view.height(), {255, 255, 255});
+  world::Polygon tri{{g.cell_center(0, 0), g.cell_center(3, 0), g.cell_center(0, 2)}, {}};
+  world::normalize_orientation(tri);
+  render::fill_polygon(img, view, tri, {0, 0, 0}, 1.0);
+  int want = 0;
+  for (int y = 0; y < img.height(); ++y)
+    for (int x = 0; x < img.width(); ++x) {
+      const bool in = world::contains(tri, view.to_world({x + 0.5, y + 0.5}));
+      want += in;
+      CHECK((img.at(x, y) == render::Rgb{0, 0, 0}) == in);
+    }
+  CHECK(want > 4);
+}

@@ -1,5 +1,5 @@
 // 16-bit grey PNG output (depth images in millimetres, label-id images): written values read back
-// exactly with the map loader's PNG decoder, and bad sizes are refused without leaving a file.
+// exactly with the map loader's decoder (GraphicsMagick), and bad sizes are refused without leaving a file.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -28,7 +28,7 @@ TEST_CASE("write_png16 writes 16-bit grey samples that read back exactly", "[ren
   const std::vector<std::uint16_t> values = {0, 1, 4500, 65535, 258, 0x1234};
   render::write_png16(dir / "d.png", 3, 2, values);
   const auto bytes = slurp(dir / "d.png");
-  REQUIRE(world::detail::looks_like_png(bytes));
+  REQUIRE(world::detail::sniff_format(bytes) == world::detail::ImageFormat::Png);
   const auto img = world::detail::decode_image(bytes, "d.png", 100);
   CHECK(img.width == 3);
   CHECK(img.height == 2);

@@ -216,3 +216,26 @@ TEST_CASE("builder options are validated and a cancelled build throws") {
   p.cancel = &cancel;
   CHECK_THROWS_AS(build_topological_map(map, quick(), p), Cancelled);
 }
+
+TEST_CASE("a rotated map: places at the rotated cell centres, views and sight lines turn with it") {
+  world::MapGeometry g;
+  g.resolution = 0.1;
+  g.width = 30;
+  g.height = 20;
+  g.origin = {5.0, -1.0};
+  g.yaw = 0.6;
+  world::OccupancyMap m(g, world::kFreeValue);
+  for (int cy = 0; cy < 20; ++cy) m.set_value(15, cy, world::kOccupiedValue);  // a wall across the grid's x
+  m.set_value(15, 10, world::kFreeValue);                                      // with a one-cell gap
+  const TopologicalMap t = make_places(g, {g.index(3, 4)}, 4, "r");
+  REQUIRE(t.places.size() == 1);
+  CHECK((t.places[0].position - g.cell_center(3, 4)).norm() < 1e-12);
+  for (int k = 0; k < 4; ++k) CHECK(t.places[0].views[k].theta == Approx(0.6 + k * M_PI / 2));
+  // Sight across the wall only through the gap, along the grid's rows.
+  CHECK(line_of_sight(m, g.cell_center(5, 10), g.cell_center(25, 10)));
+  CHECK_FALSE(line_of_sight(m, g.cell_center(5, 5), g.cell_center(25, 5)));
+  CHECK(line_of_sight(m, g.cell_center(5, 5), g.cell_center(12, 15)));
+  // The same points without the rotation would fall elsewhere: map-frame (5.55, -0.45) is in
+  // cell (5, 5) of the unrotated grid but in another cell of the rotated one.
+  CHECK(g.world_to_cell({5.55, -0.45}) != Eigen::Vector2i(5, 5));
+}

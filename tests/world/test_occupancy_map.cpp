@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "map_images.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "test_support.hpp"
@@ -24,105 +25,10 @@ using qaview::FormatError;
 using qaview::InvalidArgument;
 using qaview::IoError;
 using qaview::test::TempDir;
+using namespace qaview::test::images;
 using namespace qaview::world;
 
 namespace {
-
-using Bytes = std::vector<std::uint8_t>;
-
-void write_bytes(const std::filesystem::path& path, const Bytes& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-}
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-Bytes read_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-/// Binary PGM; 16-bit samples big-endian when maxval > 255.
-Bytes pgm_p5(int w, int h, int maxval, const std::vector<int>& samples) {
-  const std::string header =
-      "P5\n# test image\n" + std::to_string(w) + " " + std::to_string(h) + "\n" + std::to_string(maxval) + "\n";
-  Bytes out(header.begin(), header.end());
-  for (const int s : samples) {
-    if (maxval > 255) out.push_back(static_cast<std::uint8_t>(s >> 8));
-    out.push_back(static_cast<std::uint8_t>(s & 0xff));
-  }
-  return out;
-}
-
-Bytes pgm_p2(int w, int h, int maxval, const std::vector<int>& samples) {
-  std::string text = "P2\n" + std::to_string(w) + " " + std::to_string(h) + "\n" + std::to_string(maxval) + "\n";
-  for (const int s : samples) text += std::to_string(s) + " ";
-  text += "\n";
-  return Bytes(text.begin(), text.end());
-}
-
-// A minimal PNG writer independent of libpng: stored (uncompressed) deflate blocks.
-std::uint32_t crc32(const Bytes& data, std::size_t from) {
-  std::uint32_t c = 0xffffffffU;
-  for (std::size_t i = from; i < data.size(); ++i) {
-    c ^= data[i];
-    for (int k = 0; k < 8; ++k) c = (c & 1U) != 0 ? 0xedb88320U ^ (c >> 1) : c >> 1;
-  }
-  return c ^ 0xffffffffU;
-}
-
-void put32(Bytes& out, std::uint32_t v) {
-  for (int s = 24; s >= 0; s -= 8) out.push_back(static_cast<std::uint8_t>(v >> s));
-}
-
-void chunk(Bytes& png, const char* type, const Bytes& data) {
-  put32(png, static_cast<std::uint32_t>(data.size()));
-  Bytes body(type, type + 4);
-  body.insert(body.end(), data.begin(), data.end());
-  png.insert(png.end(), body.begin(), body.end());
-  put32(png, crc32(body, 0));
-}
-
-/// `rows`: the raw bytes of each scanline (without the filter byte).
-Bytes png(int w, int h, int bit_depth, int colour_type, const std::vector<Bytes>& rows, const Bytes& plte = {},
-          const Bytes& trns = {}) {
-  Bytes out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  Bytes ihdr;
-  put32(ihdr, static_cast<std::uint32_t>(w));
-  put32(ihdr, static_cast<std::uint32_t>(h));
-  ihdr.push_back(static_cast<std::uint8_t>(bit_depth));
-  ihdr.push_back(static_cast<std::uint8_t>(colour_type));
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  ihdr.push_back(0);
-  chunk(out, "IHDR", ihdr);
-  if (!plte.empty()) chunk(out, "PLTE", plte);
-  if (!trns.empty()) chunk(out, "tRNS", trns);
-  Bytes raw;
-  for (const auto& r : rows) {
-    raw.push_back(0);  // filter type None
-    raw.insert(raw.end(), r.begin(), r.end());
-  }
-  Bytes z = {0x78, 0x01, 0x01};  // zlib header; one final stored block
-  const auto len = static_cast<std::uint16_t>(raw.size());
-  z.push_back(static_cast<std::uint8_t>(len & 0xff));
-  z.push_back(static_cast<std::uint8_t>(len >> 8));
-  z.push_back(static_cast<std::uint8_t>(~len & 0xff));
-  z.push_back(static_cast<std::uint8_t>((~len >> 8) & 0xff));
-  z.insert(z.end(), raw.begin(), raw.end());
-  std::uint32_t a = 1, b = 0;
-  for (const auto byte : raw) {
-    a = (a + byte) % 65521;
-    b = (b + a) % 65521;
-  }
-  put32(z, (b << 16) | a);
-  chunk(out, "IDAT", z);
-  chunk(out, "IEND", {});
-  return out;
-}
 
 std::string yaml_text(const std::string& image, const std::string& extra = "", double occupied = 0.65,
                       double free = 0.196, int negate = 0) {
@@ -395,7 +301,8 @@ TEST_CASE("missing, mistyped and out-of-range keys are FormatErrors naming the f
       {"resolution", "resolution: -0.05", "resolution"},
       {"resolution", "resolution: abc", "resolution"},
       {"resolution", "resolution: .nan", "resolution"},
-      {"origin", "origin: [0.0, 0.0, 0.1]", "origin"},
+      {"origin", "origin: [0.0, 0.0, .nan]", "origin"},  // the yaw: finite, any value
+      {"origin", "origin: [0.0, 0.0, -.inf]", "origin"},
       {"origin", "origin: [0.0, 0.0]", "origin"},
       {"origin", "origin: 3", "origin"},
       {"negate", "negate: maybe", "negate"},
@@ -417,11 +324,17 @@ TEST_CASE("missing, mistyped and out-of-range keys are FormatErrors naming the f
     CHECK(e.where().rfind("key '" + b.key + "'", 0) == 0);
     CHECK_THAT(e.what(), Catch::Contains("map.yaml") && Catch::Contains("key '" + b.key + "'"));
   }
-  // The yaw message says what to do.
+  // A non-finite yaw names the element.
   write_text(dir / "map.yaml",
-             "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 1.57]\nnegate: 0\n"
+             "image: m.pgm\nresolution: 0.5\norigin: [0, 0, .inf]\nnegate: 0\n"
              "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
-  CHECK_THAT(format_error(dir / "map.yaml").what(), Catch::Contains("yaw") && Catch::Contains("not supported"));
+  CHECK(format_error(dir / "map.yaml").where() == "key 'origin' element 2");
+  CHECK_THAT(format_error(dir / "map.yaml").what(), Catch::Contains("finite"));
+  // Any finite yaw loads: the grid is rotated.
+  write_text(dir / "map.yaml",
+             "image: m.pgm\nresolution: 0.5\norigin: [0, 0, -2.5]\nnegate: 0\n"
+             "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  CHECK(load_occupancy_map(dir / "map.yaml").geometry().yaw == -2.5);
 }
 
 TEST_CASE("invalid YAML, missing files and bad options", "[occupancy_map][errors]") {
@@ -468,14 +381,15 @@ TEST_CASE("truncated, malformed and oversized images are FormatErrors naming the
   CHECK(e.path() == image_path);
   CHECK(e.where() == "pixel row 1");
   CHECK_THAT(e.what(), Catch::Contains("truncated"));
-  // P2 with 5 of 6 samples.
+  // P2 with 5 of 6 samples: GraphicsMagick's reason (it does not say where).
   e = image_error(pgm_p2(3, 2, 255, {0, 0, 0, 0, 0}));
   CHECK(e.path() == image_path);
-  CHECK(e.where() == "pixel row 1");
+  CHECK(e.where() == "pixel data");
+  CHECK_THAT(e.what(), Catch::Contains("GraphicsMagick") && Catch::Contains("end-of-file"));
   // A sample above maxval.
   e = image_error(pgm_p2(3, 2, 100, {0, 0, 0, 0, 0, 101}));
-  CHECK(e.where() == "pixel row 1");
-  CHECK_THAT(e.what(), Catch::Contains("maxval"));
+  CHECK(e.where() == "pixel data");
+  CHECK_THAT(e.what(), Catch::Contains("Corrupt"));
   // Header-only and garbage files.
   CHECK(image_error(Bytes{'P', '5', ' ', '3', ' ', '2'}).where() == "header");
   CHECK(image_error(Bytes{'G', 'I', 'F', '8', '9', 'a'}).where() == "header");
@@ -487,10 +401,17 @@ TEST_CASE("truncated, malformed and oversized images are FormatErrors naming the
   e = image_error(full);
   CHECK(e.path() == image_path);
   CHECK_THAT(e.what(), Catch::Contains("m.pgm"));
-  // A corrupt PNG checksum.
+  // A corrupt checksum alone: GraphicsMagick, and so nav2, read the image anyway.
   full = png(3, 2, 8, 0, {{0, 0, 0}, {255, 255, 255}});
   full[29] ^= 0xff;  // a byte of the IHDR CRC
-  CHECK(image_error(full).path() == image_path);
+  write_bytes(dir / "m.pgm", full);
+  CHECK(load_occupancy_map(dir / "map.yaml").values() == std::vector<std::int8_t>{0, 0, 0, 100, 100, 100});
+  // A corrupt zlib stream in IDAT is not an image.
+  full = png(3, 2, 8, 0, {{0, 0, 0}, {255, 255, 255}});
+  full[41] = 0;  // the zlib header's first byte (IDAT data starts at 8 + 25 + 8)
+  e = image_error(full);
+  CHECK(e.path() == image_path);
+  CHECK(e.where() == "pixel data");
 
   // Oversized: 6 cells with max_cells = 5.
   MapLoadOptions small;
@@ -608,6 +529,7 @@ void check_same(const OccupancyMap& a, const OccupancyMap& b) {
   CHECK(a.height() == b.height());
   CHECK(a.resolution() == b.resolution());
   CHECK(a.geometry().origin == b.geometry().origin);
+  CHECK(a.geometry().yaw == b.geometry().yaw);
   CHECK(a.values() == b.values());
   CHECK(a.metadata().occupied_thresh == b.metadata().occupied_thresh);
   CHECK(a.metadata().free_thresh == b.metadata().free_thresh);

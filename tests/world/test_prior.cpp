@@ -347,3 +347,33 @@ TEST_CASE("prior: invalid options name the field", "[prior]") {
   REQUIRE(o.validate());
   CHECK_THAT(o.validate()->field, Catch::Matchers::Contains("resolution_m"));
 }
+
+TEST_CASE("prior of a rotated map: each cell is a rotated square of voxels", "[prior][yaw]") {
+  // A 6 x 4 map of 0.2 m cells turned by 0.5 rad, with two occupied cells, on 0.05 m voxels: a
+  // voxel is occupied exactly when its centre lies in an occupied cell (world_to_cell) and below
+  // 2.0 m.
+  MapGeometry g;
+  g.width = 6;
+  g.height = 4;
+  g.resolution = 0.2;
+  g.origin = {0.3, -0.4};
+  g.yaw = 0.5;
+  OccupancyMap m(g, kFreeValue);
+  m.set_value(1, 1, kOccupiedValue);
+  m.set_value(4, 2, kOccupiedValue);
+  const VoxelMap v = build_prior(m, SemanticMap{});
+  std::size_t expected = 0, wrong = 0;
+  for (int kx = -40; kx < 60; ++kx)
+    for (int ky = -40; ky < 60; ++ky) {
+      const Eigen::Vector2d c((kx + 0.5) * kRes, (ky + 0.5) * kRes);
+      const Eigen::Vector2i cell = g.world_to_cell(c);
+      const bool want = g.contains(cell.x(), cell.y()) && m.state(cell.x(), cell.y()) == CellState::Occupied;
+      expected += want ? 40 : 0;
+      for (const double z : {0.025, 1.975, 2.025})
+        wrong += (v.state({c.x(), c.y(), z}) == VoxelState::Occupied) != (want && z < 2.0) ? 1 : 0;
+    }
+  CHECK(wrong == 0);
+  // A 0.2 m cell holds 16 voxel columns of 0.05 m: about 2 · 16 · 40 voxels.
+  CHECK(expected > 2 * 12 * 40);
+  CHECK(v.occupied_count() == expected);
+}

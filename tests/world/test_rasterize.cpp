@@ -246,3 +246,55 @@ TEST_CASE("distribution errors", "[rasterize][distribution][errors]") {
   CHECK_THROWS_WITH(target_distribution(g, s, "person"), Catch::Matchers::Contains("outside the map"));
   CHECK_THROWS_AS(target_distribution(make_grid(10, 0, 1.0, Vector2d(0, 0)), s, "any"), qaview::InvalidArgument);
 }
+
+TEST_CASE("a rotated grid: a mask is exactly the cells whose centres lie in the area", "[rasterize][yaw]") {
+  // A 40 x 30 grid of 0.1 m turned by 0.7 rad; an L-shaped room with a hole, given in the map frame.
+  MapGeometry g = make_grid(40, 30, 0.1, Vector2d(1.0, -2.0));
+  g.yaw = 0.7;
+  Polygon room;
+  room.outer = {{0.2, -1.0}, {2.6, -0.7}, {2.3, 0.9}, {1.1, 0.8}, {0.9, 2.2}, {-0.4, 2.0}};
+  room.holes = {{{0.3, 0.4}, {0.6, 0.9}, {0.8, 0.2}}};
+  normalize_orientation(room);
+  const auto mask = location_mask(g, location_of(room));
+  int inside = 0, mismatches = 0;
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const bool in = contains(room, g.cell_center(cx, cy));
+      inside += in ? 1 : 0;
+      mismatches += (mask[g.index(cx, cy)] != 0) != in ? 1 : 0;
+    }
+  CHECK(mismatches == 0);
+  // About the room's area (4.0 m² less the hole's 0.115 m²) in 0.01 m² cells, part of it off the grid.
+  CHECK(inside > 200);
+  // The unrotated grid gives a different set: the rotation is not ignored.
+  const auto unrotated = location_mask(g.aligned(), location_of(room));
+  CHECK(unrotated != mask);
+}
+
+TEST_CASE("a rotated grid: target priors turn with it", "[rasterize][yaw]") {
+  MapGeometry g = make_grid(20, 20, 0.1, Vector2d(0.0, 0.0));
+  g.yaw = -1.2;
+  SemanticMap s;
+  TargetPrior t;
+  t.target = "cup";
+  t.point = g.cell_center(13, 5);
+  t.sigma_m = 0.02;  // far below a cell: the mass stays on the cell under the mean
+  s.targets.push_back(t);
+  const auto p = target_distribution(g, s, "cup");
+  CHECK(p[g.index(13, 5)] == Approx(1.0).margin(1e-9));
+  // A polygon prior: uniform over the cells whose centres it holds.
+  TargetPrior u;
+  u.target = "box";
+  const Vector2d a = g.cell_center(2, 2), b = g.cell_center(4, 2), c = g.cell_center(4, 3), d = g.cell_center(2, 3);
+  const Vector2d ux = (b - a) / 2, uy = c - b;  // one cell along each grid axis
+  u.polygon =
+      Polygon{{a - 0.4 * ux - 0.4 * uy, b + 0.4 * ux - 0.4 * uy, c + 0.4 * ux + 0.4 * uy, d - 0.4 * ux + 0.4 * uy}, {}};
+  normalize_orientation(*u.polygon);
+  s.targets.push_back(u);
+  const auto q = target_distribution(g, s, "box");
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx) {
+      const bool in = cx >= 2 && cx <= 4 && cy >= 2 && cy <= 3;
+      CHECK(q[g.index(cx, cy)] == Approx(in ? 1.0 / 6 : 0.0).margin(1e-12));
+    }
+}

@@ -13,6 +13,7 @@
 #include "qaview/topology/topomap_builder.hpp"
 #include "qaview/world/camera.hpp"
 #include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/octree_projection.hpp"
 #include "qaview/world/prior.hpp"
 #include "qaview/world/semantic_map.hpp"
 #include "qaview/world/voxel_map.hpp"
@@ -29,13 +30,24 @@ struct SceneSources {
   std::string region_location;    ///< which location of a GeoJSON region (empty: its only one)
   std::filesystem::path topomap;  ///< viewpoints (YAML or JSON); replaces the world's; else they are built
   std::filesystem::path map;      ///< M2D for the field's columns and the pictures; default the world's, else
-                                  ///< the octree projected to 2D (world::project_octree)
+                                  ///< derived from the octree (world::project_octree, SceneOptions::projection)
 };
 
 /// How missing parts are made.
 struct SceneOptions {
   world::PriorOptions prior;         ///< M3D when neither `octomap` nor the world's octomap is given
-  topology::TopomapOptions topomap;  ///< viewpoints when no topomap is given (views_per_place = camera.yaws)
+  topology::TopomapOptions topomap;  ///< viewpoints when no topomap is given (views_per_place = camera.yaws);
+                                     ///< its gibbs.start_point keeps them to the free space reachable from there
+  /// M2D derived from the octree when neither `map` nor a world is given: a tree holding free
+  /// space (sensor-built) gives free, occupied and unknown columns, an occupied-only model free
+  /// and occupied ones (FreeSpace::Auto).
+  world::ProjectionOptions projection;
+};
+
+/// How M2D was derived from the octree.
+struct DerivedMap {
+  world::FreeSpace free_space = world::FreeSpace::AssumeFree;  ///< the rule used (Derive or AssumeFree)
+  std::size_t free_cells = 0, occupied_cells = 0, unknown_cells = 0;
 };
 
 /// Where M3D came from.
@@ -59,11 +71,14 @@ struct Scene {
   world::RobotParameters robot;           ///< the world's robot, or the paper's
   VoxelSource voxel_source = VoxelSource::Prior;
   TopomapSource topomap_source = TopomapSource::Built;
-  double load_seconds = 0;  ///< wall time of load_scene()
+  std::optional<DerivedMap> derived_map;  ///< set when M2D was derived from the octree
+  double load_seconds = 0;                ///< wall time of load_scene()
 };
 
 /// Loads a scene: the world (load_world) if given; M3D from `octomap`, else the world's octomap,
-/// else build_prior(world, options.prior); M2D from `map`, else the world's, else project_octree;
+/// else build_prior(world, options.prior); M2D from `map`, else the world's, else
+/// project_octree(M3D, options.projection) (a tree whose height band holds neither free nor
+/// occupied voxels is a FormatError naming the octomap file and `octree`);
 /// the region (world::load_region) if given; the viewpoints from `topomap`, else the world's,
 /// else build_topological_map(M2D, options.topomap) with camera.yaws views per place and the
 /// robot's radius. Progress stages: those of build_topological_map. Throws InvalidArgument when

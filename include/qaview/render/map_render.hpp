@@ -27,7 +27,9 @@
 namespace qaview::render {
 
 /// The transform between map-frame metres and the pixels of a rendered map: the image shows the
-/// whole grid, `scale` pixels per cell, the top row of the image at the grid's maximum y.
+/// whole grid, `scale` pixels per cell, the top row of the image at the grid's maximum y. A
+/// rotated grid (MapGeometry::yaw) is drawn in its own frame, so the map frame's axes turn by
+/// −yaw in the picture; to_pixel_angle() turns headings the same way.
 class MapView {
 public:
   /// Throws qaview::InvalidArgument when `scale` < 1 or the geometry is empty.
@@ -50,6 +52,9 @@ public:
   Eigen::Vector2d to_world(const Eigen::Vector2d& pixel) const noexcept;
   /// The pixel (column, row) containing a map-frame point (may lie outside the image).
   Eigen::Vector2i pixel_of(const Eigen::Vector2d& p) const noexcept;
+  /// A map-frame heading (radians, counter-clockwise from +x) as drawn: counter-clockwise from
+  /// the image's columns, rows growing downwards (as Image::arrow takes it).
+  double to_pixel_angle(double theta) const noexcept { return geometry_.to_grid_angle(theta); }
 
 private:
   world::MapGeometry geometry_;

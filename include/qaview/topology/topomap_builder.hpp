@@ -52,7 +52,8 @@ TopomapResult build_topological_map(const world::OccupancyMap& map, const Topoma
                                     const Progress& progress = {});
 
 /// Places at the centres of the given cells (ids 1.. in order), each with `views_per_place`
-/// viewpoints (ids 1.. over the whole map, yaw k · 2π / n).
+/// viewpoints (ids 1.. over the whole map, yaw k · 2π / n in the grid's frame: a rotated map's
+/// views turn with it, geometry.yaw + k · 2π / n wrapped to [0, 2π)).
 TopologicalMap make_places(const world::MapGeometry& geometry, const std::vector<std::size_t>& cells,
                            int views_per_place, const std::string& id);
 

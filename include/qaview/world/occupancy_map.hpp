@@ -3,11 +3,14 @@
 /// M2D: the 2D occupancy grid, in the ROS map_server / nav2 map_server format.
 ///
 /// Frames and conventions (REP-103, nav_msgs/OccupancyGrid):
-/// - cell (cx, cy) covers [ox + cx·res, ox + (cx+1)·res) × [oy + cy·res, oy + (cy+1)·res),
-///   where (ox, oy) is `origin` — the lower-left corner of the lower-left cell;
+/// - the grid's frame has its origin at `origin` (the lower-left corner of cell (0, 0)) and is
+///   rotated by `yaw` (map_server's origin[2], radians, counter-clockwise) in the map frame;
+///   cell (cx, cy) covers [cx·res, (cx+1)·res) × [cy·res, (cy+1)·res) of it. With yaw = 0 the
+///   cell is [ox + cx·res, ox + (cx+1)·res) × [oy + cy·res, oy + (cy+1)·res) of the map frame;
 /// - cy = 0 is the bottom row of the map, which is the LAST row of the image
-///   (the image's top row is the maximum y);
+///   (the image's top row is the maximum cy);
 /// - cells are stored row-major from cy = 0 upwards, like OccupancyGrid::data.
+/// Every conversion between cells and map-frame metres goes through MapGeometry.
 
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "qaview/core/validation.hpp"
+#include "qaview/world/geometry.hpp"
 
 namespace qaview::world {
 
@@ -36,12 +40,16 @@ inline constexpr std::int8_t kFreeValue = 0;
 /// Occupancy value of an occupied cell.
 inline constexpr std::int8_t kOccupiedValue = 100;
 
-/// Metadata of the grid: size, resolution and pose of cell (0, 0).
+/// Metadata of the grid: size, resolution and pose of cell (0, 0), and the one place that
+/// converts between cells and map-frame metres.
 struct MapGeometry {
   int width = 0;                     ///< cells along x
   int height = 0;                    ///< cells along y
   double resolution = 0.05;          ///< metres per cell
   Eigen::Vector2d origin{0.0, 0.0};  ///< map-frame metres of the lower-left corner of cell (0, 0)
+  /// Rotation of the grid about `origin`, radians counter-clockwise (map_server's origin[2]);
+  /// finite. 0: the grid's rows run along the map frame's x axis.
+  double yaw = 0.0;
 
   /// Number of cells.
   std::size_t size() const noexcept { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
@@ -51,14 +59,44 @@ struct MapGeometry {
   std::size_t index(int cx, int cy) const noexcept {
     return static_cast<std::size_t>(cy) * static_cast<std::size_t>(width) + static_cast<std::size_t>(cx);
   }
-  /// Map-frame metres of the centre of cell (cx, cy).
-  Eigen::Vector2d cell_center(int cx, int cy) const noexcept {
-    return origin + resolution * Eigen::Vector2d(cx + 0.5, cy + 0.5);
+  /// True when the grid is rotated in the map frame (yaw != 0).
+  bool rotated() const noexcept { return yaw != 0.0; }
+
+  /// A map-frame point in the grid's axis-aligned frame: the map frame turned by −yaw about
+  /// `origin` (metres; the identity, bit for bit, when yaw = 0). Cell (cx, cy) covers
+  /// origin + res·[cx, cx+1) × res·[cy, cy+1) of that frame.
+  Eigen::Vector2d to_aligned(const Eigen::Vector2d& p) const noexcept;
+  /// to_aligned() of every point of a ring or polyline.
+  std::vector<Eigen::Vector2d> to_aligned(const std::vector<Eigen::Vector2d>& points) const;
+  /// to_aligned() of a polygon's rings.
+  Polygon to_aligned(const Polygon& polygon) const;
+  /// Inverse of to_aligned(): a point of the grid's axis-aligned frame in the map frame.
+  Eigen::Vector2d from_aligned(const Eigen::Vector2d& q) const noexcept;
+  /// The same grid with yaw 0: the frame of to_aligned(), for axis-aligned scans.
+  MapGeometry aligned() const noexcept {
+    MapGeometry g = *this;
+    g.yaw = 0.0;
+    return g;
   }
-  /// The cell that contains map-frame point `p` (metres): (floor((x - ox) / res), floor((y - oy) / res)).
-  /// The result may lie outside the grid (check contains()); coordinates beyond the int range
-  /// (and NaN) saturate to INT_MIN / INT_MAX, which are never inside.
+  /// Continuous cell coordinates (u, v) of map-frame point `p`: cell (cx, cy) is
+  /// [cx, cx+1) × [cy, cy+1); with yaw = 0, ((x − ox) / res, (y − oy) / res).
+  Eigen::Vector2d to_grid(const Eigen::Vector2d& p) const noexcept { return (to_aligned(p) - origin) / resolution; }
+  /// Map-frame metres of continuous cell coordinates (inverse of to_grid()).
+  Eigen::Vector2d from_grid(const Eigen::Vector2d& uv) const noexcept { return from_aligned(origin + resolution * uv); }
+  /// Map-frame metres of the centre of cell (cx, cy).
+  Eigen::Vector2d cell_center(int cx, int cy) const noexcept { return from_grid(Eigen::Vector2d(cx + 0.5, cy + 0.5)); }
+  /// The cell that contains map-frame point `p` (metres): floor(to_grid(p)). The result may lie
+  /// outside the grid (check contains()); coordinates beyond the int range (and NaN) saturate to
+  /// INT_MIN / INT_MAX, which are never inside.
   Eigen::Vector2i world_to_cell(const Eigen::Vector2d& p) const noexcept;
+  /// A map-frame heading (radians) in the grid's frame (theta − yaw), e.g. for pictures.
+  double to_grid_angle(double theta) const noexcept { return theta - yaw; }
+  /// A heading in the grid's frame as a map-frame heading (a + yaw).
+  double from_grid_angle(double a) const noexcept { return a + yaw; }
+  /// The map-frame corners of the grid: cell (0, 0)'s lower-left corner first, counter-clockwise.
+  Ring corners() const;
+  /// The axis-aligned map-frame box around the grid (its four corners).
+  BoundingBox bounds() const;
 };
 
 /// The parameters of a map YAML file other than the image (nav2 names).
@@ -70,7 +108,6 @@ struct MapMetadata {
   /// `free_thresh`, in [0, 1]. Default 0.196, as ROS map_saver writes it, so that the saved
   /// unknown shade 205 (occ = 50/255 = 0.196078) reloads as unknown (nav2's 0.25 would make it free).
   double free_thresh = 0.196;
-  double origin_yaw = 0.0;  ///< `origin[2]`, radians; only 0 is supported
 };
 
 /// Which map_server's pixel interpretation to use where the two differ.
@@ -126,20 +163,22 @@ private:
   std::vector<std::int8_t> values_;
 };
 
-/// Loads a map_server YAML file and its image (PGM P5/P2, PNG; 8 or 16 bit; grey, RGB, palette,
-/// with or without alpha) and interprets the pixels exactly as nav2_map_server (Humble..Jazzy,
-/// GraphicsMagick Q16) does in the YAML's `mode` (trinary, scale, raw), or as ROS 1 map_server
-/// with MapServerFlavor::Ros1. The rules, mode by mode and flavour by flavour:
-/// docs/formats/occupancy-map.md.
+/// Loads a map_server YAML file and its image, decoded by GraphicsMagick as nav2_map_server
+/// decodes it (PNM, PNG, BMP, JPEG, TIFF, GIF; any bit depth; grey, RGB, palette, with or without
+/// alpha), and interprets the pixels exactly as nav2_map_server (Humble..Jazzy, GraphicsMagick
+/// Q16) does in the YAML's `mode` (trinary, scale, raw), or as ROS 1 map_server with
+/// MapServerFlavor::Ros1. `origin: [x, y, yaw]` sets MapGeometry::origin and ::yaw (a rotated
+/// grid). The rules, mode by mode and flavour by flavour: docs/formats/occupancy-map.md.
 ///
 /// The YAML keys image, resolution, origin, negate, occupied_thresh and free_thresh are required
 /// and `mode` optional. Throws FormatError naming the YAML (or image) file and the key (or
-/// "header" / "pixel row N") at fault for: a missing or mistyped key, resolution <= 0, origin
-/// not [x, y, yaw] or with a non-zero yaw (key 'origin'), thresholds outside [0, 1] or
-/// free_thresh >= occupied_thresh, an unknown mode, a missing, unsupported or truncated image,
-/// or an image with more than options.max_cells pixels (refused from its header, before the
-/// pixels are allocated). Throws IoError for a YAML or image file that cannot be read, and
-/// InvalidArgument for invalid options. Nothing is returned half-loaded.
+/// "header" / "pixel row N" / "pixel data") at fault for: a missing or mistyped key,
+/// resolution <= 0, origin not [x, y, yaw] of finite numbers (key 'origin'), thresholds outside
+/// [0, 1] or free_thresh >= occupied_thresh, an unknown mode, a missing image, one that is not
+/// of a format above or that GraphicsMagick cannot decode (truncated, corrupt), or an image with
+/// more than options.max_cells pixels (refused from its header, before the pixels are decoded).
+/// Throws IoError for a YAML or image file that cannot be read, and InvalidArgument for invalid
+/// options. Nothing is returned half-loaded.
 OccupancyMap load_occupancy_map(const std::filesystem::path& yaml_path, const MapLoadOptions& options = {});
 
 /// As load_occupancy_map(), from memory: `yaml` is the YAML text and `image` the bytes of the
@@ -154,10 +193,10 @@ OccupancyMap parse_occupancy_map(std::string_view yaml, std::span<const std::uin
 /// load_occupancy_map() — and nav2 map_server — load back identical values, geometry and
 /// thresholds: the mode is `trinary` when the values are only -1, 0, 100, else `scale` or `raw`,
 /// whichever can express them under the metadata's thresholds (the rule:
-/// docs/formats/occupancy-map.md, "Saving"). negate is written as 0 and the thresholds as they
-/// are. Both files are first written to temporaries, then renamed (image first). Throws
-/// InvalidArgument for an empty map, invalid thresholds or a value outside -1..100; IoError when
-/// a file cannot be written.
+/// docs/formats/occupancy-map.md, "Saving"). negate is written as 0, the thresholds as they
+/// are and `origin` as [x, y, yaw] of the geometry. Both files are first written to temporaries, then renamed (image
+/// first). Throws InvalidArgument for an empty map, a non-finite origin or yaw, invalid thresholds or a value outside
+/// -1..100; IoError when a file cannot be written.
 void save_occupancy_map(const OccupancyMap& map, const std::filesystem::path& yaml_path);
 
 }  // namespace qaview::world

@@ -86,7 +86,9 @@ void add_non_object_targets(PriorOptions& options, const KnowledgeBase& knowledg
 
 /// Builds M3D from W: walls from occupied M2D cells, then windows, doors and objects from the
 /// semantic map (see PriorOptions for the rules). A voxel is occupied when its centre lies in an
-/// extruded cell and in [floor + bottom, floor + top), so a 2.0 m wall is 40 voxels of 0.05 m.
+/// extruded cell and in [floor + bottom, floor + top), so a 2.0 m wall is 40 voxels of 0.05 m; the
+/// cells of a rotated map (MapGeometry::yaw) are rotated squares in the axis-aligned octree, and
+/// Point targets' boxes turn with them.
 /// Samples are drawn in semantic-map order (structures, then targets), so the result is
 /// deterministic for a given options.seed. The tree is pruned. Throws InvalidArgument on invalid
 /// options.

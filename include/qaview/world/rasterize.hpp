@@ -5,7 +5,9 @@
 /// A cell belongs to an area when its centre does, by exactly the rule of contains() in
 /// geometry.hpp (even-odd, half-open edges): location_mask(grid, l)[grid.index(cx, cy)] == 1
 /// if and only if contains(l.area, grid.cell_center(cx, cy)). Polygons are scanned row by row
-/// within their bounding box, so the cost is O(rows of the box × edges + cells filled).
+/// within their bounding box, so the cost is O(rows of the box × edges + cells filled). A rotated
+/// grid (MapGeometry::yaw != 0) is scanned in its axis-aligned frame (MapGeometry::to_aligned):
+/// the rule then holds up to the rounding of that rotation (centres within ~1e-12 m of an edge).
 
 #include <cstdint>
 #include <string_view>

@@ -96,8 +96,8 @@ std::string format_semantic_map(const SemanticMap& map);
 void save_semantic_map(const SemanticMap& map, const std::filesystem::path& path);
 
 /// Checks that every annotation lies inside or overlaps the map's extent
-/// [origin, origin + size · resolution]: a location or polygon shares a point with it, a line
-/// touches it, a Gaussian target's centre lies within 4 sigma of it. Throws FormatError naming
+/// [origin, origin + size · resolution] (of the grid's frame: rotated by the map's yaw): a location or polygon shares a
+/// point with it, a line touches it, a Gaussian target's centre lies within 4 sigma of it. Throws FormatError naming
 /// `source` (the GeoJSON file) and the annotation, e.g. `locations[3] (id 'cse101')`,
 /// `targets[0] (target 'person')`, `structures[5]`.
 void check_inside(const SemanticMap& map, const MapGeometry& grid, const std::string& source = "<semantic map>");

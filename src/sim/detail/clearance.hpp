@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "qaview/world/occupancy_map.hpp"
 
 namespace qaview::sim::detail {
 
@@ -34,6 +37,14 @@ double square_clearance(const Eigen::Vector2d& p, const Eigen::Vector2d& origin,
     }
   }
   return std::sqrt(best2) * res;
+}
+
+/// square_clearance() against the cells of a 2D map's grid, `p` in map-frame metres: the point is
+/// taken into the grid's axis-aligned frame (MapGeometry::to_aligned, an isometry, so distances
+/// hold for a rotated grid too).
+template <class Blocked>
+double square_clearance(const Eigen::Vector2d& p, const world::MapGeometry& g, double limit, Blocked&& blocked) {
+  return square_clearance(g.to_aligned(p), g.origin, g.resolution, limit, std::forward<Blocked>(blocked));
 }
 
 /// True when every point of segment a–b has clearance >= radius, where `clearance(p, limit)` is

@@ -1,11 +1,10 @@
 #include "world/detail/image_io.hpp"
 
-#include <png.h>
+#include <Magick++.h>
 
 #include <algorithm>
+#include <array>
 #include <climits>
-#include <csetjmp>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -15,26 +14,78 @@
 namespace qaview::world::detail {
 namespace {
 
-constexpr std::size_t kPngSignatureBytes = 8;
+// ---------------------------------------------------------------- GraphicsMagick
 
-// ---------------------------------------------------------------- PGM
+/// Initialises GraphicsMagick once per process, without its signal handlers (the tools install
+/// their own for Ctrl-C). A no-op when the embedding program has initialised it already.
+void initialise_graphicsmagick() {
+  static const bool initialised = [] {
+    MagickLib::ExceptionInfo exception;
+    MagickLib::GetExceptionInfo(&exception);
+    MagickLib::InitializeMagickEx(nullptr, MAGICK_OPT_NO_SIGNAL_HANDER, &exception);
+    MagickLib::DestroyExceptionInfo(&exception);
+    return true;
+  }();
+  (void)initialised;
+}
 
-struct PgmHeader {
-  bool binary = true;
+/// GraphicsMagick's coder for a format.
+const char* coder(ImageFormat format) noexcept {
+  switch (format) {
+    case ImageFormat::Pnm:
+      return "PNM";
+    case ImageFormat::Png:
+      return "PNG";
+    case ImageFormat::Bmp:
+      return "BMP";
+    case ImageFormat::Jpeg:
+      return "JPEG";
+    case ImageFormat::Tiff:
+      return "TIFF";
+    case ImageFormat::Gif:
+      return "GIF";
+  }
+  return "PNM";
+}
+
+/// GraphicsMagick's message without its "Magick: " prefix and "reported by file:line" suffix.
+std::string magick_reason(const std::exception& e) {
+  std::string s = e.what();
+  if (s.rfind("Magick: ", 0) == 0) s.erase(0, 8);
+  if (const auto at = s.find(" reported by "); at != std::string::npos) s.erase(at);
+  if (s.size() >= 3 && s.compare(s.size() - 3, 3, " ()") == 0) s.erase(s.size() - 3);
+  return s.empty() ? "unknown error" : s;
+}
+
+/// An image object set to read only the first frame with the format's coder.
+Magick::Image magick_image(ImageFormat format) {
+  initialise_graphicsmagick();
+  Magick::Image img;
+  img.subRange(1);
+  img.magick(coder(format));
+  return img;
+}
+
+// ---------------------------------------------------------------- PNM headers
+
+struct PnmHeader {
+  char kind = '5';  // '1'..'6'
   int width = 0;
   int height = 0;
-  std::uint32_t maxval = 0;
-  std::size_t data_offset = 0;  // first byte after the header (P5: after the single whitespace)
+  std::uint32_t maxval = 1;     // 1 for PBM
+  std::size_t data_offset = 0;  // first byte of the raster (binary: after the single whitespace)
+  bool binary() const noexcept { return kind >= '4'; }
+  int channels() const noexcept { return kind == '3' || kind == '6' ? 3 : 1; }
 };
 
 bool is_pnm_space(std::uint8_t c) noexcept {
   return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
 }
 
-/// Cursor over PGM text: skips whitespace and '#' comments, reads unsigned decimals.
-class PgmCursor {
+/// Cursor over PNM header text: skips whitespace and '#' comments, reads unsigned decimals.
+class PnmCursor {
 public:
-  PgmCursor(std::span<const std::uint8_t> bytes, std::size_t pos) : bytes_(bytes), pos_(pos) {}
+  PnmCursor(std::span<const std::uint8_t> bytes, std::size_t pos) : bytes_(bytes), pos_(pos) {}
 
   /// Skips whitespace and comments; false at the end of the data.
   bool skip_space_and_comments() noexcept {
@@ -77,40 +128,37 @@ private:
   std::size_t pos_;
 };
 
-bool looks_like_pgm(std::span<const std::uint8_t> bytes) noexcept {
-  return bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2');
-}
-
-PgmHeader read_pgm_header(std::span<const std::uint8_t> bytes, const std::string& name) {
-  PgmHeader h;
-  h.binary = bytes[1] == '5';
-  PgmCursor cur(bytes, 2);
+PnmHeader read_pnm_header(std::span<const std::uint8_t> bytes, const std::string& name) {
+  PnmHeader h;
+  h.kind = static_cast<char>(bytes[1]);
   if (bytes.size() > 2 && !is_pnm_space(bytes[2]) && bytes[2] != '#')
-    throw FormatError(name, "header", "not a PGM file (bad magic number)");
+    throw FormatError(name, "header", "not a PNM file (bad magic number)");
+  const bool bitmap = h.kind == '1' || h.kind == '4';
   const char* fields[] = {"width", "height", "maxval"};
   const std::uint64_t limits[] = {static_cast<std::uint64_t>(INT_MAX), static_cast<std::uint64_t>(INT_MAX), 65535};
-  std::uint64_t values[3] = {0, 0, 0};
-  for (int i = 0; i < 3; ++i) {
+  std::uint64_t values[3] = {0, 0, 1};
+  PnmCursor cur(bytes, 2);
+  for (int i = 0; i < (bitmap ? 2 : 3); ++i) {
     switch (cur.read_unsigned(limits[i], values[i])) {
-      case PgmCursor::Read::Ok:
+      case PnmCursor::Read::Ok:
         break;
-      case PgmCursor::Read::End:
-        throw FormatError(name, "header", std::string("truncated PGM header: no ") + fields[i]);
-      case PgmCursor::Read::NotANumber:
-        throw FormatError(name, "header", std::string("PGM ") + fields[i] + " is not a decimal number");
-      case PgmCursor::Read::TooLarge:
+      case PnmCursor::Read::End:
+        throw FormatError(name, "header", std::string("truncated PNM header: no ") + fields[i]);
+      case PnmCursor::Read::NotANumber:
+        throw FormatError(name, "header", std::string("PNM ") + fields[i] + " is not a decimal number");
+      case PnmCursor::Read::TooLarge:
         throw FormatError(
             name, "header",
-            std::string("PGM ") + fields[i] + " is too large (at most " + std::to_string(limits[i]) + ")");
+            std::string("PNM ") + fields[i] + " is too large (at most " + std::to_string(limits[i]) + ")");
     }
-    if (values[i] == 0) throw FormatError(name, "header", std::string("PGM ") + fields[i] + " is 0");
+    if (values[i] == 0) throw FormatError(name, "header", std::string("PNM ") + fields[i] + " is 0");
   }
   h.width = static_cast<int>(values[0]);
   h.height = static_cast<int>(values[1]);
   h.maxval = static_cast<std::uint32_t>(values[2]);
-  // Exactly one whitespace byte separates maxval from the binary raster.
-  if (h.binary) {
-    if (cur.pos() >= bytes.size()) throw FormatError(name, "header", "truncated PGM header: no pixel data");
+  // Exactly one whitespace byte separates the header from a binary raster.
+  if (h.binary()) {
+    if (cur.pos() >= bytes.size()) throw FormatError(name, "header", "truncated PNM header: no pixel data");
     h.data_offset = cur.pos() + 1;
   } else {
     h.data_offset = cur.pos();
@@ -118,206 +166,96 @@ PgmHeader read_pgm_header(std::span<const std::uint8_t> bytes, const std::string
   return h;
 }
 
-DecodedImage decode_pgm(std::span<const std::uint8_t> bytes, const std::string& name, std::size_t max_cells) {
-  const auto h = read_pgm_header(bytes, name);
-  check_cells({h.width, h.height}, max_cells, name);
-  DecodedImage img;
-  img.width = h.width;
-  img.height = h.height;
-  img.colour_channels = 1;
-  img.has_alpha = false;
-  img.maxval = h.maxval;
-  const auto w = static_cast<std::size_t>(h.width);
-  const auto n = w * static_cast<std::size_t>(h.height);
-  if (h.binary) {
-    const std::size_t bytes_per_sample = h.maxval > 255 ? 2 : 1;
-    const std::size_t available = bytes.size() - std::min(bytes.size(), h.data_offset);
-    if (available < n * bytes_per_sample) {
-      const std::size_t complete_rows = available / (w * bytes_per_sample);
-      throw FormatError(name, "pixel row " + std::to_string(complete_rows),
-                        "truncated PGM: " + std::to_string(n * bytes_per_sample) + " bytes of pixel data expected, " +
-                            std::to_string(available) + " present");
-    }
-    img.samples.resize(n);
-    const std::uint8_t* p = bytes.data() + h.data_offset;
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint32_t v = bytes_per_sample == 2 ? (static_cast<std::uint32_t>(p[2 * i]) << 8) | p[2 * i + 1] : p[i];
-      if (v > h.maxval)
-        throw FormatError(name, "pixel row " + std::to_string(i / w),
-                          "sample " + std::to_string(v) + " exceeds maxval " + std::to_string(h.maxval));
-      img.samples[i] = static_cast<std::uint16_t>(v);
-    }
-  } else {
-    // P2: the raster is whitespace-separated decimals; never more than one sample per 2 bytes.
-    if (n > bytes.size()) {
-      throw FormatError(
-          name, "pixel row " + std::to_string(bytes.size() / 2 / w),
-          "truncated PGM: " + std::to_string(n) + " samples expected in " + std::to_string(bytes.size()) + " bytes");
-    }
-    img.samples.resize(n);
-    PgmCursor cur(bytes, h.data_offset);
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint64_t v = 0;
-      const auto r = cur.read_unsigned(h.maxval, v);
-      const std::string where = "pixel row " + std::to_string(i / w);
-      if (r == PgmCursor::Read::End)
-        throw FormatError(
-            name, where,
-            "truncated PGM: " + std::to_string(n) + " samples expected, " + std::to_string(i) + " present");
-      if (r == PgmCursor::Read::NotANumber) throw FormatError(name, where, "PGM sample is not a decimal number");
-      if (r == PgmCursor::Read::TooLarge)
-        throw FormatError(name, where, "sample exceeds maxval " + std::to_string(h.maxval));
-      img.samples[i] = static_cast<std::uint16_t>(v);
-    }
-  }
-  return img;
+/// A binary raster shorter than the header says: the first incomplete row is named.
+void check_binary_raster(const PnmHeader& h, std::span<const std::uint8_t> bytes, const std::string& name) {
+  if (!h.binary()) return;
+  const auto w = static_cast<std::uint64_t>(h.width);
+  const std::uint64_t row_bytes =
+      h.kind == '4' ? (w + 7) / 8 : w * static_cast<std::uint64_t>(h.channels()) * (h.maxval > 255 ? 2 : 1);
+  const std::uint64_t needed = row_bytes * static_cast<std::uint64_t>(h.height);
+  const std::uint64_t available = bytes.size() - std::min<std::size_t>(bytes.size(), h.data_offset);
+  if (available >= needed) return;
+  throw FormatError(name, "pixel row " + std::to_string(available / row_bytes),
+                    "truncated PNM: " + std::to_string(needed) + " bytes of pixel data expected, " +
+                        std::to_string(available) + " present");
 }
 
-// ---------------------------------------------------------------- PNG
+// ---------------------------------------------------------------- PNG headers
 
-struct PngSource {
-  const std::uint8_t* data = nullptr;
-  std::size_t size = 0;
-  std::size_t pos = 0;
-};
+constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
-struct PngErrorText {
-  char text[256] = {};
-};
-
-void png_read_from_memory(png_structp png, png_bytep out, png_size_t count) {
-  auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
-  if (src->size - src->pos < count) png_error(png, "truncated PNG data");
-  std::memcpy(out, src->data + src->pos, count);
-  src->pos += count;
+std::uint32_t be32(std::span<const std::uint8_t> b, std::size_t at) noexcept {
+  return static_cast<std::uint32_t>(b[at]) << 24 | static_cast<std::uint32_t>(b[at + 1]) << 16 |
+         static_cast<std::uint32_t>(b[at + 2]) << 8 | b[at + 3];
 }
 
-void png_on_error(png_structp png, png_const_charp message) {
-  auto* err = static_cast<PngErrorText*>(png_get_error_ptr(png));
-  std::snprintf(err->text, sizeof err->text, "%s", message != nullptr ? message : "libpng error");
-  png_longjmp(png, 1);
-}
-
-void png_on_warning(png_structp, png_const_charp) {}  // the library never prints
-
-/// Owns the libpng read structures.
-class PngReader {
-public:
-  explicit PngReader(std::span<const std::uint8_t> bytes) {
-    source_.data = bytes.data();
-    source_.size = bytes.size();
-    png_ = png_create_read_struct(PNG_LIBPNG_VER_STRING, &error_, png_on_error, png_on_warning);
-    if (png_ != nullptr) info_ = png_create_info_struct(png_);
-  }
-  ~PngReader() {
-    png_destroy_read_struct(png_ != nullptr ? &png_ : nullptr, info_ != nullptr ? &info_ : nullptr, nullptr);
-  }
-  PngReader(const PngReader&) = delete;
-  PngReader& operator=(const PngReader&) = delete;
-
-  bool ok() const noexcept { return png_ != nullptr && info_ != nullptr; }
-  png_structp png() const noexcept { return png_; }
-  png_infop info() const noexcept { return info_; }
-  PngSource* source() noexcept { return &source_; }
-  const char* error() const noexcept { return error_.text; }
-
-private:
-  PngSource source_;
-  PngErrorText error_;
-  png_structp png_ = nullptr;
-  png_infop info_ = nullptr;
-};
-
-struct PngLayout {
-  std::uint32_t width = 0;
-  std::uint32_t height = 0;
-  int channels = 0;   // after the transformations: 1..4
-  int bit_depth = 0;  // after the transformations: 8 or 16
-  std::size_t rowbytes = 0;
-};
-
-// The two functions below call setjmp: they hold no object with a destructor.
-bool png_read_layout(PngReader& r, bool header_only, PngLayout& out) {
-  png_structp png = r.png();
-  png_infop info = r.info();
-  if (setjmp(png_jmpbuf(png))) return false;
-  png_set_read_fn(png, r.source(), png_read_from_memory);
-  png_set_user_limits(png, 0x7fffffffU, 0x7fffffffU);  // qaview applies its own cell limit
-  png_read_info(png, info);
-  out.width = png_get_image_width(png, info);
-  out.height = png_get_image_height(png, info);
-  if (header_only) return true;
-  const int colour_type = png_get_color_type(png, info);
-  const int bit_depth = png_get_bit_depth(png, info);
-  if (colour_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-  if (colour_type == PNG_COLOR_TYPE_GRAY && bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
-  if (png_get_valid(png, info, PNG_INFO_tRNS) != 0) png_set_tRNS_to_alpha(png);
-  png_set_interlace_handling(png);
-  png_read_update_info(png, info);
-  out.channels = png_get_channels(png, info);
-  out.bit_depth = png_get_bit_depth(png, info);
-  out.rowbytes = png_get_rowbytes(png, info);
-  return true;
-}
-
-bool png_read_pixels(PngReader& r, png_bytepp rows) {
-  if (setjmp(png_jmpbuf(r.png()))) return false;
-  png_read_image(r.png(), rows);
-  return true;
-}
-
+/// The IHDR chunk, which the PNG specification puts first. Its CRC is checked by the decoder.
 ImageHeader read_png_header(std::span<const std::uint8_t> bytes, const std::string& name) {
-  PngReader reader(bytes);
-  if (!reader.ok()) throw FormatError(name, "header", "libpng could not be initialised");
-  PngLayout layout;
-  if (!png_read_layout(reader, true, layout)) throw FormatError(name, "header", std::string("PNG: ") + reader.error());
-  if (layout.width > static_cast<std::uint32_t>(INT_MAX) || layout.height > static_cast<std::uint32_t>(INT_MAX))
-    throw FormatError(name, "header", "PNG dimensions too large");
-  return {static_cast<int>(layout.width), static_cast<int>(layout.height)};
+  if (bytes.size() < 33) throw FormatError(name, "header", "truncated PNG: no complete IHDR chunk");
+  if (be32(bytes, 8) != 13 || std::memcmp(bytes.data() + 12, "IHDR", 4) != 0)
+    throw FormatError(name, "header", "PNG: the first chunk is not a 13-byte IHDR");
+  const std::uint32_t w = be32(bytes, 16), h = be32(bytes, 20);
+  if (w == 0 || h == 0 || w > static_cast<std::uint32_t>(INT_MAX) || h > static_cast<std::uint32_t>(INT_MAX))
+    throw FormatError(name, "header",
+                      "PNG dimensions " + std::to_string(w) + " x " + std::to_string(h) + " are out of range");
+  const int depth = bytes[24], colour_type = bytes[25];
+  const bool ok = (colour_type == 0 && (depth == 1 || depth == 2 || depth == 4 || depth == 8 || depth == 16)) ||
+                  (colour_type == 3 && (depth == 1 || depth == 2 || depth == 4 || depth == 8)) ||
+                  ((colour_type == 2 || colour_type == 4 || colour_type == 6) && (depth == 8 || depth == 16));
+  if (!ok)
+    throw FormatError(
+        name, "header",
+        "PNG: invalid bit depth " + std::to_string(depth) + " for colour type " + std::to_string(colour_type));
+  ImageHeader out;
+  out.format = ImageFormat::Png;
+  out.width = static_cast<int>(w);
+  out.height = static_cast<int>(h);
+  out.source_maxval = depth == 16 ? 65535 : 255;
+  out.grey = colour_type == 0 || colour_type == 4;
+  return out;
 }
 
-DecodedImage decode_png(std::span<const std::uint8_t> bytes, const std::string& name, std::size_t max_cells) {
-  // First the header alone, to refuse oversized images before libpng allocates anything big.
-  const auto header = read_png_header(bytes, name);
-  check_cells(header, max_cells, name);
+// ---------------------------------------------------------------- other formats
 
-  PngReader reader(bytes);
-  if (!reader.ok()) throw FormatError(name, "header", "libpng could not be initialised");
-  PngLayout layout;
-  if (!png_read_layout(reader, false, layout)) throw FormatError(name, "header", std::string("PNG: ") + reader.error());
-  if (layout.channels < 1 || layout.channels > 4 || (layout.bit_depth != 8 && layout.bit_depth != 16))
-    throw FormatError(name, "header", "unsupported PNG layout");
-  const std::size_t w = layout.width;
-  const std::size_t h = layout.height;
-  const std::size_t bytes_per_sample = layout.bit_depth == 16 ? 2 : 1;
-  const auto spp = static_cast<std::size_t>(layout.channels);
-  if (layout.rowbytes != w * spp * bytes_per_sample) throw FormatError(name, "header", "unexpected PNG row size");
-
-  std::vector<std::uint8_t> raster(layout.rowbytes * h);
-  std::vector<png_bytep> rows(h);
-  for (std::size_t y = 0; y < h; ++y) rows[y] = raster.data() + y * layout.rowbytes;
-  if (!png_read_pixels(reader, rows.data())) {
-    // libpng reads row by row: the row it stopped in is the first incomplete one.
-    throw FormatError(name, "PNG data", std::string("PNG: ") + reader.error());
+ImageHeader ping(ImageFormat format, std::span<const std::uint8_t> bytes, const std::string& name) {
+  ImageHeader out;
+  out.format = format;
+  try {
+    Magick::Image img = magick_image(format);
+    img.ping(Magick::Blob(bytes.data(), bytes.size()));
+    if (img.columns() == 0 || img.rows() == 0) throw FormatError(name, "header", "the image has no pixels");
+    if (img.columns() > static_cast<unsigned>(INT_MAX) || img.rows() > static_cast<unsigned>(INT_MAX))
+      throw FormatError(name, "header", "image dimensions too large");
+    out.width = static_cast<int>(img.columns());
+    out.height = static_cast<int>(img.rows());
+  } catch (const Magick::Exception& e) {
+    throw FormatError(
+        name, "header",
+        std::string("GraphicsMagick cannot read the ") + format_name(format) + " header: " + magick_reason(e));
   }
-
-  DecodedImage img;
-  img.width = static_cast<int>(w);
-  img.height = static_cast<int>(h);
-  img.has_alpha = layout.channels == 2 || layout.channels == 4;
-  img.colour_channels = layout.channels - (img.has_alpha ? 1 : 0);
-  img.maxval = layout.bit_depth == 16 ? 65535 : 255;
-  img.samples.resize(w * h * spp);
-  if (bytes_per_sample == 1) {
-    std::copy(raster.begin(), raster.end(), img.samples.begin());
-  } else {
-    for (std::size_t i = 0; i < img.samples.size(); ++i)
-      img.samples[i] = static_cast<std::uint16_t>((raster[2 * i] << 8) | raster[2 * i + 1]);
-  }
-  return img;
+  return out;
 }
 
 }  // namespace
+
+std::optional<ImageFormat> sniff_format(std::span<const std::uint8_t> b) noexcept {
+  const auto starts = [&](std::initializer_list<std::uint8_t> sig) {
+    return b.size() >= sig.size() && std::equal(sig.begin(), sig.end(), b.begin());
+  };
+  if (b.size() >= 2 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return ImageFormat::Pnm;
+  if (b.size() >= kPngSignature.size() && std::equal(kPngSignature.begin(), kPngSignature.end(), b.begin()))
+    return ImageFormat::Png;
+  if (starts({'B', 'M'})) return ImageFormat::Bmp;
+  if (starts({0xff, 0xd8, 0xff})) return ImageFormat::Jpeg;
+  if (starts({'I', 'I', 42, 0}) || starts({'M', 'M', 0, 42}) || starts({'I', 'I', 43, 0}) || starts({'M', 'M', 0, 43}))
+    return ImageFormat::Tiff;
+  if (starts({'G', 'I', 'F', '8', '7', 'a'}) || starts({'G', 'I', 'F', '8', '9', 'a'})) return ImageFormat::Gif;
+  return std::nullopt;
+}
+
+const char* format_name(ImageFormat format) noexcept {
+  return coder(format);
+}
 
 void check_cells(const ImageHeader& header, std::size_t max_cells, const std::string& name) {
   const auto cells = static_cast<std::uint64_t>(header.width) * static_cast<std::uint64_t>(header.height);
@@ -328,23 +266,70 @@ void check_cells(const ImageHeader& header, std::size_t max_cells, const std::st
                           " cells exceeds MapLoadOptions::max_cells = " + std::to_string(max_cells));
 }
 
-bool looks_like_png(std::span<const std::uint8_t> bytes) noexcept {
-  return bytes.size() >= kPngSignatureBytes && png_sig_cmp(bytes.data(), 0, kPngSignatureBytes) == 0;
-}
-
 ImageHeader read_image_header(std::span<const std::uint8_t> bytes, const std::string& name) {
-  if (looks_like_png(bytes)) return read_png_header(bytes, name);
-  if (looks_like_pgm(bytes)) {
-    const auto h = read_pgm_header(bytes, name);
-    return {h.width, h.height};
+  const auto format = sniff_format(bytes);
+  if (!format) throw FormatError(name, "header", "not an image qaview reads (PNM, PNG, BMP, JPEG, TIFF or GIF)");
+  switch (*format) {
+    case ImageFormat::Pnm: {
+      const auto h = read_pnm_header(bytes, name);
+      ImageHeader out;
+      out.width = h.width;
+      out.height = h.height;
+      out.source_maxval = h.maxval;
+      out.grey = h.channels() == 1;
+      return out;
+    }
+    case ImageFormat::Png:
+      return read_png_header(bytes, name);
+    default:
+      return ping(*format, bytes, name);
   }
-  throw FormatError(name, "header", "not a PGM (P5/P2) or PNG image");
 }
 
 DecodedImage decode_image(std::span<const std::uint8_t> bytes, const std::string& name, std::size_t max_cells) {
-  if (looks_like_png(bytes)) return decode_png(bytes, name, max_cells);
-  if (looks_like_pgm(bytes)) return decode_pgm(bytes, name, max_cells);
-  throw FormatError(name, "header", "not a PGM (P5/P2) or PNG image");
+  const ImageHeader header = read_image_header(bytes, name);
+  check_cells(header, max_cells, name);
+  if (header.format == ImageFormat::Pnm) check_binary_raster(read_pnm_header(bytes, name), bytes, name);
+
+  DecodedImage img;
+  try {
+    Magick::Image image = magick_image(header.format);
+    image.read(Magick::Blob(bytes.data(), bytes.size()));
+    if (image.columns() != static_cast<unsigned>(header.width) || image.rows() != static_cast<unsigned>(header.height))
+      throw FormatError(name, "header",
+                        "GraphicsMagick decoded " + std::to_string(image.columns()) + " x " +
+                            std::to_string(image.rows()) + " pixels, the header says " + std::to_string(header.width) +
+                            " x " + std::to_string(header.height));
+    const bool grey = header.grey ? *header.grey
+                                  : image.type() == Magick::BilevelType || image.type() == Magick::GrayscaleType ||
+                                        image.type() == Magick::GrayscaleMatteType;
+    img.width = header.width;
+    img.height = header.height;
+    img.colour_channels = grey ? 1 : 3;
+    img.has_alpha = image.matte();
+    img.maxval = MaxRGB;
+    img.source_maxval = header.source_maxval != 0 ? header.source_maxval : (image.depth() <= 8 ? 255 : 65535);
+    const auto w = static_cast<std::size_t>(img.width);
+    const auto h = static_cast<std::size_t>(img.height);
+    const auto spp = static_cast<std::size_t>(img.samples_per_pixel());
+    img.samples.resize(w * h * spp);
+    const MagickLib::PixelPacket* px = image.getConstPixels(0, 0, w, h);
+    if (px == nullptr) throw FormatError(name, "pixel data", "GraphicsMagick returned no pixels");
+    std::uint16_t* out = img.samples.data();
+    for (std::size_t i = 0; i < w * h; ++i, ++px) {
+      *out++ = px->red;
+      if (!grey) {
+        *out++ = px->green;
+        *out++ = px->blue;
+      }
+      if (img.has_alpha) *out++ = static_cast<std::uint16_t>(MaxRGB - px->opacity);
+    }
+  } catch (const Magick::Exception& e) {
+    throw FormatError(
+        name, "pixel data",
+        std::string("GraphicsMagick cannot decode the ") + format_name(header.format) + " image: " + magick_reason(e));
+  }
+  return img;
 }
 
 std::vector<std::uint8_t> encode_pgm(int width, int height, std::span<const std::uint8_t> grey_top_row_first) {

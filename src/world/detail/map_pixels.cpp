@@ -91,7 +91,15 @@ std::vector<std::int8_t> interpret(const DecodedImage& img, const MapMetadata& m
   const auto spp = static_cast<std::size_t>(img.samples_per_pixel());
   std::vector<std::int8_t> values(w * h);
   const Nav2Interpreter nav2(meta, flavor == MapServerFlavor::Nav2 ? img.maxval : 0);
-  const Ros1Interpreter ros1(meta, img.maxval);
+  // ROS 1 reads the file's samples as 8-bit channels: map decoded samples back to the file's
+  // range when it is at most 8 bit (exact for GraphicsMagick's quanta); wider ones keep the high byte.
+  const std::uint32_t source = img.source_maxval == 0 ? img.maxval : img.source_maxval;
+  const bool to_source = flavor == MapServerFlavor::Ros1 && source != img.maxval && source <= 255;
+  const Ros1Interpreter ros1(meta, to_source ? source : img.maxval);
+  const auto ros1_sample = [&](std::uint32_t s) -> std::uint32_t {
+    if (!to_source) return s;
+    return static_cast<std::uint32_t>(std::lround(static_cast<double>(s) * source / img.maxval));
+  };
   Pixel px;
   px.has_alpha = img.has_alpha;
   for (std::size_t y = 0; y < h; ++y) {
@@ -104,6 +112,10 @@ std::vector<std::int8_t> interpret(const DecodedImage& img, const MapMetadata& m
         px.colour = {s[0], s[1], s[2]};
       }
       if (img.has_alpha) px.alpha = s[img.colour_channels];
+      if (to_source) {
+        for (auto& c : px.colour) c = ros1_sample(c);
+        px.alpha = ros1_sample(px.alpha);
+      }
       values[cy * w + x] = flavor == MapServerFlavor::Nav2 ? nav2(px) : ros1(px, img.colour_channels);
     }
   }

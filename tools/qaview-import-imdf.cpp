@@ -1,0 +1,69 @@
+// qaview-import-imdf: one level of an IMDF archive (OGC 20-094) as qaview's semantic map in the
+// map frame, and the location rows of the knowledge base.
+//
+//   qaview-import-imdf --imdf DIR --level ID --anchor ANCHOR.yaml --out floor.geojson [--kb-out DIR]
+//
+// Writes floor.geojson (and DIR/locations.csv) all or none. Exit codes: 0 = written, 1 = error
+// (nothing written), 2 = bad usage. Formats: docs/formats/imdf-import.md.
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "qaview/core/error.hpp"
+#include "qaview/core/output_set.hpp"
+#include "qaview/world/imdf.hpp"
+#include "tool_support.hpp"
+
+namespace po = boost::program_options;
+using namespace qaview;
+
+namespace {
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw IoError(path.string(), "cannot write");
+}
+
+int import_main(int argc, char** argv) {
+  po::options_description options("qaview-import-imdf: convert one level of an IMDF archive into a semantic map");
+  std::string imdf, level, anchor, out, kb_out;
+  // clang-format off
+  options.add_options()
+      ("help,h", "show this help")
+      ("imdf", po::value(&imdf)->required(), "the IMDF archive, unpacked (level.geojson, unit.geojson, ...)")
+      ("level", po::value(&level)->required(), "the id of the level to convert (a feature id of level.geojson)")
+      ("anchor", po::value(&anchor)->required(), "anchor YAML: map <-> WGS84 pairs, or a georeference origin")
+      ("out", po::value(&out)->required(), "the semantic map to write (GeoJSON, map frame)")
+      ("kb-out", po::value(&kb_out), "folder to write locations.csv into (knowledge-base location rows)");
+  // clang-format on
+  po::variables_map vm;
+  if (!tools::parse_command_line(argc, argv, options, vm)) return tools::kOk;
+
+  const world::ImdfImport r = world::import_imdf(imdf, level, world::load_imdf_anchor(anchor));
+  const std::string geojson = world::format_semantic_map(r.map);
+  const std::string csv = world::format_locations_csv(r.locations);
+  OutputSet outputs;
+  outputs.add(out, [&](const std::filesystem::path& tmp) { write_file(tmp, geojson); });
+  if (!kb_out.empty()) {
+    if (!std::filesystem::is_directory(kb_out)) throw IoError(kb_out, "not a folder");
+    outputs.add(std::filesystem::path(kb_out) / "locations.csv",
+                [&](const std::filesystem::path& tmp) { write_file(tmp, csv); });
+  }
+  outputs.commit();
+  std::cout << "wrote " << out << ": " << r.stats.units << " locations (" << r.stats.unnamed_units << " unnamed), "
+            << r.stats.openings << " doors, " << r.stats.fixtures << " fixtures; " << r.stats.other_levels
+            << " features of other levels skipped";
+  if (r.stats.dropped_names) std::cout << ", " << r.stats.dropped_names << " repeated names dropped";
+  std::cout << "\nanchor: scale " << r.fit.scale << ", rotation " << r.fit.rotation_rad << " rad, residual "
+            << r.fit.max_residual_m << " m max, " << r.fit.rms_residual_m << " m rms\n";
+  if (!kb_out.empty()) std::cout << "wrote " << (std::filesystem::path(kb_out) / "locations.csv").string() << "\n";
+  return tools::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tools::run("qaview-import-imdf", [&] { return import_main(argc, argv); });
+}
