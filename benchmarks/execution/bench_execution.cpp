@@ -86,18 +86,21 @@ session::SessionOptions seeded(std::uint64_t seed) {
 /// integration and re-estimation times. With `scratch_every` > 0, every so many frames also the
 /// from-scratch score of the same M3D (timed, and checked equal).
 struct Replay {
-  std::vector<double> live_s, insert_s, field_s, update_s, score_s, scratch_s;
+  std::vector<double> live_s, insert_s, field_s, update_s, caster_s, cast_s, score_s, scratch_s;
   std::vector<double> rays, recast, flips, box_volume;  // per frame
   std::size_t flipped = 0, mismatches = 0;
-  std::size_t candidates = 0, viewpoints = 0;
+  std::size_t candidates = 0, viewpoints = 0, index_bytes = 0, reach_bytes = 0;
 };
 
 Replay replay(const pipeline::Scene& scene, const pipeline::Query& query,
-              const std::vector<execution::DepthFrame>& frames, int scratch_every) {
+              const std::vector<execution::DepthFrame>& frames, int scratch_every,
+              const execution::LiveScorerOptions& options) {
   Replay r;
   world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene.voxels.octree()));
   const auto descriptors = pipeline::query_descriptors(scene, query, {});
-  execution::LiveScorer live(scene, m3d, descriptors);
+  execution::LiveScorer live(scene, m3d, descriptors, options);
+  r.index_bytes = live.index_stats().memory_bytes;
+  r.reach_bytes = live.index_stats().reach_bytes;
   r.candidates = live.candidates().size();
   r.viewpoints = scene.topomap.viewpoints().size();
   for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -110,6 +113,12 @@ Replay replay(const pipeline::Scene& scene, const pipeline::Query& query,
     r.insert_s.push_back(fi.insert_s);
     r.field_s.push_back(fi.field_s);
     r.update_s.push_back(fi.update_s);
+    r.caster_s.push_back(fi.index.caster_seconds);
+    r.cast_s.push_back(fi.index.cast_seconds);
+    r.rays.push_back(static_cast<double>(fi.index.rays_cast));
+    r.recast.push_back(static_cast<double>(fi.index.viewpoints_recast));
+    r.flips.push_back(static_cast<double>(fi.voxels_flipped));
+    r.box_volume.push_back(fi.flipped.empty() ? 0.0 : (fi.flipped.max - fi.flipped.min).prod());
     r.flipped += fi.voxels_flipped;
     if (scratch_every > 0 && i % static_cast<std::size_t>(scratch_every) == 0) {
       const Stopwatch f;
@@ -128,15 +137,19 @@ int main(int argc, char** argv) {
   std::string json_path;
   int scratch_every = 10;
   bool growth = true;
+  execution::LiveScorerOptions live_options;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
       json_path = argv[++i];
     else if (!std::strcmp(argv[i], "--scratch-every") && i + 1 < argc)
       scratch_every = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--group") && i + 1 < argc)
+      live_options.flip_group_voxels = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-growth"))
       growth = false;
     else {
-      std::fprintf(stderr, "usage: bench_execution [--json OUT.json] [--scratch-every N] [--no-growth]\n");
+      std::fprintf(stderr,
+                   "usage: bench_execution [--json OUT.json] [--scratch-every N] [--group VOXELS] [--no-growth]\n");
       return 2;
     }
   }
@@ -190,16 +203,21 @@ int main(int argc, char** argv) {
     pipeline::SceneSources in;
     in.world = world1;
     const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
-    const Replay r = replay(scene, query, frames, scratch_every);
+    const Replay r = replay(scene, query, frames, scratch_every, live_options);
     const double live = bench::median(r.live_s), scratch = bench::median(r.scratch_s);
     out["per_frame"] = {{"frames", frames.size()},
                         {"viewpoints", r.viewpoints},
                         {"candidates", r.candidates},
                         {"voxels_flipped", r.flipped},
+                        {"flip_group_voxels", live_options.flip_group_voxels},
+                        {"index_mb", 1e-6 * static_cast<double>(r.index_bytes)},
+                        {"ray_reach_mb", 1e-6 * static_cast<double>(r.reach_bytes)},
                         {"live", stats_ms(r.live_s)},
                         {"insert", stats_ms(r.insert_s)},
                         {"field", stats_ms(r.field_s)},
                         {"index_update", stats_ms(r.update_s)},
+                        {"index_caster_update", stats_ms(r.caster_s)},
+                        {"index_casting", stats_ms(r.cast_s)},
                         {"re_estimate", stats_ms(r.score_s)},
                         {"from_scratch", stats_ms(r.scratch_s)},
                         {"scratch_over_live", scratch / live},
@@ -208,8 +226,12 @@ int main(int argc, char** argv) {
                         {"median_flipped_box_m3", bench::median(r.box_volume)},
                         {"median_viewpoints_recast", bench::median(r.recast)},
                         {"median_rays_cast", bench::median(r.rays)}};
-    std::printf("  median per frame: %.0f voxels flipped, their box %.1f m3, %.0f viewpoints and %.0f rays re-cast\n",
-                bench::median(r.flips), bench::median(r.box_volume), bench::median(r.recast), bench::median(r.rays));
+    std::printf(
+        "  median per frame: %.0f voxels flipped, their box %.1f m3, %.0f viewpoints and %.0f rays re-cast; "
+        "index update = caster %.1f ms + casting %.1f ms; index %.0f MB + ray reach %.0f MB\n",
+        bench::median(r.flips), bench::median(r.box_volume), bench::median(r.recast), bench::median(r.rays),
+        1e3 * bench::median(r.caster_s), 1e3 * bench::median(r.cast_s), 1e-6 * static_cast<double>(r.index_bytes),
+        1e-6 * static_cast<double>(r.reach_bytes));
     std::printf(
         "per frame (%zu frames, %zu of %zu viewpoints cast): live median %.1f ms, p95 %.1f ms "
         "(insert %.1f, field %.1f, index %.1f, re-estimate %.1f ms medians); from scratch %.0f ms: %.1fx; "

@@ -76,6 +76,9 @@ struct ViewpointScorer::Impl {
   bool indexed = false;
   detail::VisibilityIndex index;
   VisibilityIndexStats index_stats;
+  // Per unit, the reach of each of its rays as last cast (empty: not cast, e.g. outside the
+  // map): an update re-casts only the rays that reach a changed box (detail::ReachFilter).
+  std::vector<std::vector<std::uint16_t>> reach;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
@@ -126,17 +129,36 @@ struct ViewpointScorer::Impl {
     return inside[u.views[0]] ? unit_caster.cast(*caster, u, s) : 0;
   }
 
-  /// Casts the given units and returns their views' visible voxels with ray counts.
+  /// Metres per unit of a ray's reach, and the slack of the reach test: a voxel's diagonal (the
+  /// hit voxel is entered within half of it beyond its centre; the rest covers float rounding).
+  double reach_quantum() const noexcept { return tree->getResolution() / 4; }
+  double reach_slack() const noexcept { return std::sqrt(3.0) * tree->getResolution(); }
+  void record_reach(const CastUnit& u, const std::vector<std::uint32_t>& rays, const std::vector<RayHit>& hits,
+                    std::vector<std::uint16_t>& out) const {
+    const Eigen::Vector3d o = unit_caster.origin(u).cast<double>();
+    for (std::size_t i = 0; i < rays.size(); ++i) out[rays[i]] = detail::reach_of(o, hits[i], *tree, reach_quantum());
+  }
+
+  /// Casts the given units and returns their views' visible voxels with ray counts; records
+  /// their rays' reach.
   std::vector<ViewKeyCounts> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
-                                        const Progress& progress) const {
+                                        const Progress& progress) {
     std::vector<std::vector<ViewKeyCounts>> per_unit(which.size());
     std::vector<std::size_t> unit_rays(which.size(), 0);
     tbb::enumerable_thread_specific<CastBuffers> buffers;
+    reach.resize(units.size());
     parallel(which.size(), [&](std::size_t k) {
       progress.throw_if_cancelled();
       CastBuffers& s = buffers.local();
-      unit_rays[k] = cast_unit(units[which[k]], s);
-      if (unit_rays[k] > 0) unit_caster.count_hits(units[which[k]], s, per_unit[k]);
+      const CastUnit& u = units[which[k]];
+      unit_rays[k] = cast_unit(u, s);
+      auto& r = reach[which[k]];
+      r.clear();
+      if (unit_rays[k] == 0) return;
+      r.resize(s.hits.size());
+      const Eigen::Vector3d o = unit_caster.origin(u).cast<double>();
+      for (std::size_t n = 0; n < s.hits.size(); ++n) r[n] = detail::reach_of(o, s.hits[n], *tree, reach_quantum());
+      unit_caster.count_hits(u, s, per_unit[k]);
     });
     std::vector<ViewKeyCounts> out;
     for (auto& u : per_unit)
@@ -175,6 +197,8 @@ struct ViewpointScorer::Impl {
     index_stats.entries = index.entries();
     index_stats.voxels = index.voxels();
     index_stats.memory_bytes = index.memory_bytes();
+    index_stats.reach_bytes = reach.capacity() * sizeof(reach[0]);
+    for (const auto& r : reach) index_stats.reach_bytes += r.capacity() * sizeof(std::uint16_t);
   }
 };
 
@@ -294,14 +318,17 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   Stopwatch lap;
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
-    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays);
+    const detail::ReachFilter filter{m.reach[per_ray[k]], m.reach_quantum(), m.reach_slack()};
+    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays, filter);
     m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
   });
   double cast_s = lap.restart();
   if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
   st.caster_seconds = lap.restart();
   m.parallel(per_ray.size(), [&](std::size_t k) {
-    m.unit_caster.cast_selected(*m.caster, m.units[per_ray[k]], deltas[k].rays, buffers.local(), deltas[k].after);
+    const CastUnit& u = m.units[per_ray[k]];
+    m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].after);
+    if (!m.reach[per_ray[k]].empty()) m.record_reach(u, deltas[k].rays, deltas[k].after, m.reach[per_ray[k]]);
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
   std::vector<std::vector<detail::ViewDelta>> nets(per_ray.size());

@@ -293,3 +293,57 @@ TEST_CASE("net_deltas of a panorama: each view counts only the rays of its windo
   REQUIRE(nets.size() == 1);
   CHECK(nets[0].view == 1);
 }
+
+TEST_CASE("reach_of: the hit voxel centre's distance rounded up to the quantum, none without a hit") {
+  octomap::OcTree tree(0.1);
+  visibility::RayHit h;
+  h.hit = true;
+  h.key = tree.coordToKey(3.05, 0.05, 1.05);
+  // Never short of the distance, at most one quantum (and float rounding) beyond it.
+  for (double dx : {0.0, 0.001, -0.001, 0.0123, 0.5}) {
+    const Eigen::Vector3d o(0.05 + dx, 0.05, 1.05);
+    const double d = 3.0 - dx, r = visibility::detail::reach_of(o, h, tree, 0.025) * 0.025;
+    INFO("dx " << dx);
+    CHECK(r >= d - 1e-6);
+    CHECK(r <= d + 0.025 + 1e-6);
+  }
+  const Eigen::Vector3d o(0.05, 0.05, 1.05);
+  h.hit = false;
+  CHECK(visibility::detail::reach_of(o, h, tree, 0.025) == visibility::detail::kUnboundedReach);
+  h.hit = true;
+  CHECK(visibility::detail::reach_of(o, h, tree, 1e-5) == visibility::detail::kUnboundedReach);  // too far to record
+}
+
+TEST_CASE("rays_through with reach: a ray blocked before the box is skipped, one that hits it is kept") {
+  const auto cam = test::small_camera();
+  const UnitCaster uc(cam, false);
+  CastUnit u;
+  u.views = {0};
+  const double q = 0.025, slack = std::sqrt(3.0) * 0.1;
+  // The flipped voxel 3.0..3.1 m ahead at the camera's height, grown by a voxel.
+  const double h = uc.origin(u).z();
+  const auto flipped = box({2.9, -0.15, h - 0.15}, {3.2, 0.15, h + 0.15});
+  std::vector<std::uint32_t> geometric, out;
+  visibility::detail::rays_through(uc, u, one(flipped), geometric);
+  REQUIRE_FALSE(geometric.empty());
+  const std::size_t n = uc.grid().cells().size();
+  const auto with_reach = [&](std::uint16_t r) {
+    const std::vector<std::uint16_t> reach(n, r);
+    visibility::detail::rays_through(uc, u, one(flipped), out, {reach, q, slack});
+    return out;
+  };
+  // A wall 1 m ahead stops every ray: none reaches the box.
+  CHECK(with_reach(40).empty());
+  // Just short of the box's near face (2.9 m) minus the slack: still none.
+  CHECK(with_reach(static_cast<std::uint16_t>(std::floor((2.9 - slack) / q)) - 1).empty());
+  // Their hit is the flipped voxel itself (centre 3.05 m ahead): every ray through the box.
+  CHECK(with_reach(static_cast<std::uint16_t>(std::ceil(3.05 / q))) == geometric);
+  // No hit (or none recorded): every ray through the box.
+  CHECK(with_reach(visibility::detail::kUnboundedReach) == geometric);
+  // Mixed: only the rays whose hit lies beyond the box's near side.
+  std::vector<std::uint16_t> reach(n, 40);
+  for (std::size_t k = 0; k < geometric.size(); k += 2) reach[geometric[k]] = 200;  // 5 m
+  visibility::detail::rays_through(uc, u, one(flipped), out, {reach, q, slack});
+  REQUIRE(out.size() == (geometric.size() + 1) / 2);
+  for (std::size_t k = 0; k < out.size(); ++k) CHECK(out[k] == geometric[2 * k]);
+}

@@ -373,3 +373,41 @@ TEST_CASE("panoramic scores stay close to the default ones") {
   CHECK(score_of(b, a.best->viewpoint_id) >= 0.95 * b.best->score);
   CHECK(b.stats.rays_cast < a.stats.rays_cast / 3);
 }
+
+TEST_CASE("an update skips the rays blocked before the change and re-casts those that hit it") {
+  // The closed door hides the back wall: a voxel freed in the back wall changes no ray's first
+  // hit, and no ray is cast; a door voxel freed (the first hit of some rays) is re-cast.
+  auto tree = door_scene(true).tree();
+  const auto views = views_at({{0.013, 0.021}}, 4);
+  ViewpointScorer s(tree, views, test::small_camera());
+  s.build_index();
+  CHECK(s.index_stats().reach_bytes >= views.size() * test::small_camera().rays_h * test::small_camera().rays_v * 2);
+  const auto free_voxel = [&](double x, double y, double z) {
+    tree.setNodeValue(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), -2.0f);
+    world::Box3 b;
+    b.min = Vector3d(x, y, z).array() - 0.05;
+    b.max = Vector3d(x, y, z).array() + 0.05;
+    return s.update(b);
+  };
+  const auto check_rebuild = [&] {
+    ViewpointScorer full(tree, views, test::small_camera());
+    full.build_index();
+    for (std::size_t i = 0; i < views.size(); ++i) REQUIRE(s.visible_voxels(i) == full.visible_voxels(i));
+    require_same_scores(s.score(back_wall_field(tree)), full.score(back_wall_field(tree)));
+  };
+  const auto behind = free_voxel(4.05, 0.05, 1.25);
+  CHECK(behind.viewpoints_recast >= 1);  // the view facing it may see the box ...
+  CHECK(behind.rays_cast == 0);          // ... but every ray towards it stops at the door
+  check_rebuild();
+  CHECK(s.score(back_wall_field(tree)).best == std::nullopt);
+  // A hole in the door at the camera's height: the rays that hit those voxels go through.
+  visibility::IndexUpdateStats door;
+  for (double z = 1.05; z < 1.6; z += 0.1)
+    for (double y = -0.45; y < 0.5; y += 0.1) {
+      const auto st = free_voxel(2.05, y, z);
+      door.rays_cast += st.rays_cast;
+    }
+  CHECK(door.rays_cast > 0);
+  check_rebuild();
+  CHECK(s.score(back_wall_field(tree)).best.has_value());
+}

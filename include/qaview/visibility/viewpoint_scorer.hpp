@@ -97,6 +97,9 @@ struct VisibilityIndexStats {
   std::size_t entries = 0;       ///< Σ over viewpoints of the distinct visible voxels
   std::size_t voxels = 0;        ///< voxels with an id: visible from some viewpoint at build time or since
   std::size_t memory_bytes = 0;  ///< lists, ray counts and key table
+  /// The per-ray first-hit records that let an update skip rays blocked before a change (2 bytes
+  /// per ray of every viewpoint cast), bytes by capacity.
+  std::size_t reach_bytes = 0;
   std::size_t rays_cast = 0;
   double build_seconds = 0;
 };

@@ -83,14 +83,25 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
   return plan;
 }
 
+std::uint16_t reach_of(const Eigen::Vector3d& origin, const RayHit& hit, const octomap::OcTree& tree,
+                       double quantum) noexcept {
+  if (!hit.hit) return kUnboundedReach;
+  const octomap::point3d c = tree.keyToCoord(hit.key);
+  const double d = (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin).norm();
+  const double units = std::ceil(d / quantum);
+  return units < static_cast<double>(kUnboundedReach) ? static_cast<std::uint16_t>(units) : kUnboundedReach;
+}
+
 void rays_through(const Eigen::Vector3d& o, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out) {
+                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out,
+                  const ReachFilter& filter) {
   out.clear();
   const auto& [column_yaw, row_pitch] = angles;
   const std::size_t columns = column_yaw.size(), rows = row_pitch.size();
   constexpr double kEps = 1e-4;  // float directions vs their exact angles
-  // The (column, row) pairs some box admits, marked box by box.
-  std::vector<std::uint8_t> admitted(columns * rows, 0);
+  constexpr float kNever = std::numeric_limits<float>::infinity();
+  // Per (column, row): the distance to the nearest box that admits it, marked box by box.
+  std::vector<float> nearest(columns * rows, kNever);
   std::vector<std::uint32_t> col_ok, row_ok;
   for (const world::Box3& box : boxes) {
     if (box.empty()) continue;
@@ -101,6 +112,9 @@ void rays_through(const Eigen::Vector3d& o, double yaw0, const std::vector<Eigen
                                    std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
     const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
     const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
+    // Rounded down: a ray cannot enter the box closer than this.
+    const float near3 =
+        static_cast<float>(std::hypot(dmin, std::max({box.min.z() - o.z(), 0.0, o.z() - box.max.z()})) * (1 - 1e-6));
     row_ok.clear();
     for (std::size_t r = 0; r < rows; ++r)
       if (row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps)
@@ -117,16 +131,25 @@ void rays_through(const Eigen::Vector3d& o, double yaw0, const std::vector<Eigen
       }
     }
     for (std::uint32_t c : col_ok)
-      for (std::uint32_t r : row_ok) admitted[c * rows + r] = 1;
+      for (std::uint32_t r : row_ok) {
+        float& n = nearest[c * rows + r];
+        n = std::min(n, near3);
+      }
   }
-  for (std::size_t n = 0; n < cells.size(); ++n)
-    if (admitted[static_cast<std::size_t>(cells[n].x()) * rows + static_cast<std::size_t>(cells[n].y())])
-      out.push_back(static_cast<std::uint32_t>(n));
+  const bool by_reach = !filter.reach.empty();
+  for (std::size_t n = 0; n < cells.size(); ++n) {
+    const float d = nearest[static_cast<std::size_t>(cells[n].x()) * rows + static_cast<std::size_t>(cells[n].y())];
+    if (d == kNever) continue;
+    if (by_reach && filter.reach[n] != kUnboundedReach &&
+        static_cast<double>(d) > filter.reach[n] * filter.quantum + filter.slack)
+      continue;  // blocked before every box it could pass through
+    out.push_back(static_cast<std::uint32_t>(n));
+  }
 }
 
 void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
-                  std::vector<std::uint32_t>& out) {
-  rays_through(caster.origin(u).cast<double>(), u.yaw, caster.cells(u), caster.angles(u), boxes, out);
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter) {
+  rays_through(caster.origin(u).cast<double>(), u.yaw, caster.cells(u), caster.angles(u), boxes, out, filter);
 }
 
 std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d, const PanoramicRayGrid* pano) {

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -54,16 +55,37 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
                        const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
                        bool per_ray_possible);
 
+/// A ray's reach: how far from its origin its first hit lies, as the distance to the hit voxel's
+/// centre rounded up to a multiple of a quantum (e.g. resolution / 4), in 16 bits. Rays without a
+/// hit, and hits too far to record, have kUnbounded. A change can alter a ray's first hit only
+/// where the ray passes before (or through) its hit voxel, i.e. within reach + half a voxel
+/// diagonal: that is what lets an update skip the rays blocked before a changed box.
+inline constexpr std::uint16_t kUnboundedReach = 0xFFFF;
+
+/// The reach of `hit` cast from `origin` (map frame, metres) in `tree`, in units of `quantum` m.
+std::uint16_t reach_of(const Eigen::Vector3d& origin, const RayHit& hit, const octomap::OcTree& tree,
+                       double quantum) noexcept;
+
+/// Which rays can still be affected by a change, given each ray's reach: ray n is kept only when
+/// the nearest point of a box it may pass through lies within reach[n] * quantum + slack metres of
+/// the origin (slack >= a voxel's half diagonal keeps it exact). An empty `reach` keeps every ray.
+struct ReachFilter {
+  std::span<const std::uint16_t> reach;  ///< per ray of the set, in ray order
+  double quantum = 0;                    ///< metres per unit of reach
+  double slack = 0;                      ///< metres
+};
+
 /// Indices of the rays of a ray set (per-ray `cells`, per-column/row `angles`, yaws relative to
 /// `yaw0`) from `origin` that can pass through one of `boxes`: for each box, those whose column
 /// lies within its azimuth interval and whose row within its elevation interval (a superset);
-/// sorted, each once.
+/// with `filter`, of those only the rays whose reach extends to such a box; sorted, each once.
 void rays_through(const Eigen::Vector3d& origin, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out);
+                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out,
+                  const ReachFilter& filter = {});
 
 /// The same for the ray set of unit `u` as `caster` casts it.
 void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
-                  std::vector<std::uint32_t>& out);
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter = {});
 
 /// The per-ray part of an update of one unit: the selected rays (indices into its ray set) and
 /// their hits before and after the change.
