@@ -1,13 +1,15 @@
 #pragma once
-// The geometry of an incremental index update (private): after the map changed inside a box,
-// which viewpoints may see the box, which of their rays pass through it, and the net change of
-// their ray counts from those rays cast before and after the change.
+// The geometry of an incremental index update (private): after the map changed inside a few
+// boxes, which viewpoints may see a box, which of their rays pass through one, and the net change
+// of their ray counts from those rays cast before and after the change.
 //
 // Every test is conservative (a superset): re-casting a viewpoint or a ray that misses the box
 // changes nothing, so the updated index equals a full rebuild.
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -42,21 +44,48 @@ struct UpdatePlan {
   std::vector<std::size_t> per_ray;  ///< indices of units
 };
 
+/// The smallest box holding all non-empty `boxes` (empty for none).
+world::Box3 bounding_box(std::span<const world::Box3> boxes) noexcept;
+
 /// A unit goes whole when one of its viewpoints moved into or out of the map's bounds
-/// (`was_inside` vs `inside`), or when one may see `box` and `per_ray_possible` is false (the
-/// caster reads the live map: it cannot cast "before"); else per ray when one may see `box`.
+/// (`was_inside` vs `inside`), or when one may see one of `boxes` and `per_ray_possible` is false
+/// (the caster reads the live map: it cannot cast "before"); else per ray when one may see one.
 UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<topology::Viewpoint>& views,
                        const world::CameraParameters& camera, const std::vector<std::uint8_t>& was_inside,
-                       const std::vector<std::uint8_t>& inside, const world::Box3& box, bool per_ray_possible);
+                       const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
+                       bool per_ray_possible);
+
+/// A ray's reach: how far from its origin its first hit lies, as the distance to the hit voxel's
+/// centre rounded up to a multiple of a quantum (e.g. resolution / 4), in 16 bits. Rays without a
+/// hit, and hits too far to record, have kUnbounded. A change can alter a ray's first hit only
+/// where the ray passes before (or through) its hit voxel, i.e. within reach + half a voxel
+/// diagonal: that is what lets an update skip the rays blocked before a changed box.
+inline constexpr std::uint16_t kUnboundedReach = 0xFFFF;
+
+/// The reach of `hit` cast from `origin` (map frame, metres) in `tree`, in units of `quantum` m.
+std::uint16_t reach_of(const Eigen::Vector3d& origin, const RayHit& hit, const octomap::OcTree& tree,
+                       double quantum) noexcept;
+
+/// Which rays can still be affected by a change, given each ray's reach: ray n is kept only when
+/// the nearest point of a box it may pass through lies within reach[n] * quantum + slack metres of
+/// the origin (slack >= a voxel's half diagonal keeps it exact). An empty `reach` keeps every ray.
+struct ReachFilter {
+  std::span<const std::uint16_t> reach;  ///< per ray of the set, in ray order
+  double quantum = 0;                    ///< metres per unit of reach
+  double slack = 0;                      ///< metres
+};
 
 /// Indices of the rays of a ray set (per-ray `cells`, per-column/row `angles`, yaws relative to
-/// `yaw0`) from `origin` that can pass through `box`: those whose column lies within the box's
-/// azimuth interval and whose row within its elevation interval (a superset).
+/// `yaw0`) from `origin` that can pass through one of `boxes`: for each box, those whose column
+/// lies within its azimuth interval and whose row within its elevation interval (a superset);
+/// with `filter`, of those only the rays whose reach extends to such a box; sorted, each once.
 void rays_through(const Eigen::Vector3d& origin, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, const world::Box3& box, std::vector<std::uint32_t>& out);
+                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out,
+                  const ReachFilter& filter = {});
 
 /// The same for the ray set of unit `u` as `caster` casts it.
-void rays_through(const UnitCaster& caster, const CastUnit& u, const world::Box3& box, std::vector<std::uint32_t>& out);
+void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter = {});
 
 /// The per-ray part of an update of one unit: the selected rays (indices into its ray set) and
 /// their hits before and after the change.
