@@ -8,6 +8,7 @@
 // not answer (nothing visible, unreachable, a budget ran out, cancelled, the camera failed: the
 // reason on stderr; --trace and --png are written, --image is not).
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "qaview/core/atomic_file.hpp"
@@ -79,26 +80,40 @@ int ask_main(int argc, char** argv) {
   const Progress report = tools::tool_progress(progress);
   const bool show_events = tools::progress_wanted(progress);
 
+  // The outputs are checked against the inputs and the output policy before any work; the image
+  // is written only when the question was answered.
+  std::optional<session::Session> robot;
+  std::optional<execution::ExecutorResult> r;
+  const auto outputs = [&](bool with_image) {
+    OutputSet set;
+    set.add_inputs(pipeline::scene_files(in.scene));
+    const session::TruthFiles t = session::resolve_truth(in);
+    set.add_inputs({t.truth, t.labels, t.truth_json});
+    if (with_image)
+      set.add(image, [&](const std::filesystem::path& p) { render::write_png(p, r->image->image); }, {".png"});
+    set.add(trace, [&](const std::filesystem::path& p) { write_text_file(p, execution::to_json(*r)); }, {".json"});
+    set.add(png,
+            [&](const std::filesystem::path& p) { render::write_png(p, execution::run_figure(robot->scene(), *r)); },
+            {".png"});
+    return set;
+  };
+  outputs(true).check();
+
   o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
   o.simulation->seed = seed;
-  session::Session robot = session::Session::simulated(in, o, report);
+  robot.emplace(session::Session::simulated(in, o, report));
   pipeline::Query query = pipeline::Query::ask(question);
   query.asker = asker;
-  const execution::ExecutorResult r =
-      robot.ask(query, show_events ? execution::EventCallback(print_event) : execution::EventCallback{}, report.cancel);
-  if (r.status == execution::ExecutorStatus::NotAQuestion) {
-    std::cerr << "qaview-ask: " << r.message << " (nothing written)\n";
+  r.emplace(robot->ask(query, show_events ? execution::EventCallback(print_event) : execution::EventCallback{},
+                       report.cancel));
+  if (r->status == execution::ExecutorStatus::NotAQuestion) {
+    std::cerr << "qaview-ask: " << r->message << " (nothing written)\n";
     return tools::kNotAQuestion;
   }
-  std::cout << execution::to_text(r);
-  OutputSet outputs;
-  if (r.answered()) outputs.add(image, [&](const std::filesystem::path& p) { render::write_png(p, r.image->image); });
-  outputs.add(trace, [&](const std::filesystem::path& p) { write_text_file(p, execution::to_json(r)); });
-  outputs.add(png,
-              [&](const std::filesystem::path& p) { render::write_png(p, execution::run_figure(robot.scene(), r)); });
-  outputs.commit();
-  if (!r.answered()) {
-    std::cerr << "qaview-ask: not answered (" << execution::to_string(r.status) << "): " << r.message
+  std::cout << execution::to_text(*r);
+  outputs(r->answered()).commit();
+  if (!r->answered()) {
+    std::cerr << "qaview-ask: not answered (" << execution::to_string(r->status) << "): " << r->message
               << " (no image written)\n";
     return tools::kNotAnswered;
   }

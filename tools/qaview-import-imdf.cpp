@@ -7,6 +7,7 @@
 // (nothing written), 2 = bad usage. Formats: docs/formats/imdf-import.md.
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "qaview/core/error.hpp"
@@ -41,23 +42,28 @@ int import_main(int argc, char** argv) {
   po::variables_map vm;
   if (!tools::parse_command_line(argc, argv, options, vm)) return tools::kOk;
 
-  const world::ImdfImport r = world::import_imdf(imdf, level, world::load_imdf_anchor(anchor));
-  const std::string geojson = world::format_semantic_map(r.map);
-  const std::string csv = world::format_locations_csv(r.locations);
+  // The outputs are checked against the inputs and the output policy before any work.
+  std::optional<world::ImdfImport> r;
   OutputSet outputs;
-  outputs.add(out, [&](const std::filesystem::path& tmp) { write_file(tmp, geojson); });
+  outputs.add_input(anchor);
+  if (std::filesystem::is_directory(imdf))
+    for (const auto& entry : std::filesystem::directory_iterator(imdf)) outputs.add_input(entry.path());
+  outputs.add(out, [&](const std::filesystem::path& tmp) { write_file(tmp, world::format_semantic_map(r->map)); },
+              {".geojson", ".json"});
   if (!kb_out.empty()) {
     if (!std::filesystem::is_directory(kb_out)) throw IoError(kb_out, "not a folder");
     outputs.add(std::filesystem::path(kb_out) / "locations.csv",
-                [&](const std::filesystem::path& tmp) { write_file(tmp, csv); });
+                [&](const std::filesystem::path& tmp) { write_file(tmp, world::format_locations_csv(r->locations)); });
   }
+  outputs.check();
+  r.emplace(world::import_imdf(imdf, level, world::load_imdf_anchor(anchor)));
   outputs.commit();
-  std::cout << "wrote " << out << ": " << r.stats.units << " locations (" << r.stats.unnamed_units << " unnamed), "
-            << r.stats.openings << " doors, " << r.stats.fixtures << " fixtures; " << r.stats.other_levels
+  std::cout << "wrote " << out << ": " << r->stats.units << " locations (" << r->stats.unnamed_units << " unnamed), "
+            << r->stats.openings << " doors, " << r->stats.fixtures << " fixtures; " << r->stats.other_levels
             << " features of other levels skipped";
-  if (r.stats.dropped_names) std::cout << ", " << r.stats.dropped_names << " repeated names dropped";
-  std::cout << "\nanchor: scale " << r.fit.scale << ", rotation " << r.fit.rotation_rad << " rad, residual "
-            << r.fit.max_residual_m << " m max, " << r.fit.rms_residual_m << " m rms\n";
+  if (r->stats.dropped_names) std::cout << ", " << r->stats.dropped_names << " repeated names dropped";
+  std::cout << "\nanchor: scale " << r->fit.scale << ", rotation " << r->fit.rotation_rad << " rad, residual "
+            << r->fit.max_residual_m << " m max, " << r->fit.rms_residual_m << " m rms\n";
   if (!kb_out.empty()) std::cout << "wrote " << (std::filesystem::path(kb_out) / "locations.csv").string() << "\n";
   return tools::kOk;
 }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <octomap/OcTree.h>
 #include <tbb/info.h>
 #include <nlohmann/json.hpp>
 
@@ -131,6 +132,46 @@ Replay replay(const pipeline::Scene& scene, const pipeline::Query& query,
   return r;
 }
 
+/// VoxelMap::insert_point_cloud against OctoMap's insertPointCloud (discretize off, the same
+/// range) frame by frame into two copies of `prior`; then every leaf of either tree is looked up
+/// in the other and their occupancy classes (unknown, free, occupied) compared.
+struct InsertComparison {
+  std::vector<double> ours_s, octomap_s, points;
+  std::size_t compared = 0, mismatches = 0;
+};
+
+InsertComparison compare_insert(const octomap::OcTree& prior, const std::vector<execution::DepthFrame>& frames) {
+  InsertComparison c;
+  world::VoxelMap ours(std::make_unique<octomap::OcTree>(prior));
+  octomap::OcTree theirs(prior);
+  for (const execution::DepthFrame& f : frames) {
+    octomap::Pointcloud cloud;
+    cloud.reserve(f.points.size());
+    for (const Eigen::Vector3f& p : f.points) cloud.push_back(p.x(), p.y(), p.z());
+    const octomap::point3d origin(static_cast<float>(f.origin.x()), static_cast<float>(f.origin.y()),
+                                  static_cast<float>(f.origin.z()));
+    Stopwatch t;
+    ours.insert_point_cloud(f.points, f.origin, f.max_range_m);
+    c.ours_s.push_back(t.restart());
+    theirs.insertPointCloud(cloud, origin, f.max_range_m, false, false);
+    c.octomap_s.push_back(t.seconds());
+    c.points.push_back(static_cast<double>(f.points.size()));
+  }
+  const auto cls = [](const octomap::OcTree& tree, const octomap::OcTreeKey& key) {
+    const octomap::OcTreeNode* n = tree.search(key);
+    return n == nullptr ? 0 : tree.isNodeOccupied(n) ? 2 : 1;
+  };
+  const auto check = [&](const octomap::OcTree& a, const octomap::OcTree& b) {
+    for (auto it = a.begin_leafs(), end = a.end_leafs(); it != end; ++it) {
+      ++c.compared;
+      if (cls(a, it.getKey()) != cls(b, it.getKey())) ++c.mismatches;
+    }
+  };
+  check(ours.octree(), theirs);
+  check(theirs, ours.octree());
+  return c;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -242,6 +283,57 @@ int main(int argc, char** argv) {
         live <= 0.030 && percentile(r.live_s, 0.95) <= 0.080 && scratch / live >= 10 ? "met" : "NOT met", r.mismatches);
   }
   std::fflush(stdout);
+
+  // 3. OctoMap's own insertPointCloud on the same frames, into a copy of the same prior.
+  {
+    pipeline::SceneSources in;
+    in.world = world1;
+    const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
+    const InsertComparison c = compare_insert(scene.voxels.octree(), frames);
+    const double ours = bench::median(c.ours_s), theirs = bench::median(c.octomap_s);
+    out["insert_vs_octomap"] = {{"frames", frames.size()},
+                                {"median_points", bench::median(c.points)},
+                                {"voxel_map", stats_ms(c.ours_s)},
+                                {"octomap_insertPointCloud", stats_ms(c.octomap_s)},
+                                {"octomap_over_ours", theirs / ours},
+                                {"leaves_compared", c.compared},
+                                {"classification_mismatches", c.mismatches}};
+    std::printf(
+        "insert (median %.0f points per frame): VoxelMap::insert_point_cloud %.1f ms, OctoMap insertPointCloud "
+        "%.1f ms: %.1fx; %zu leaves compared, %zu classified differently\n",
+        bench::median(c.points), 1e3 * ours, 1e3 * theirs, theirs / ours, c.compared, c.mismatches);
+  }
+  std::fflush(stdout);
+
+  // 4. The per-frame cost as the building grows (the same frames replayed in the first tile).
+  if (growth)
+    for (const int scale : {4, 16}) {
+      const fs::path w = write_example(tmp / ("x" + std::to_string(scale)), scale);
+      pipeline::SceneSources in;
+      in.world = w;
+      const Stopwatch load;
+      const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
+      const double load_s = load.seconds();
+      const std::size_t n = std::min<std::size_t>(frames.size(), 40);
+      const std::vector<execution::DepthFrame> some(frames.begin(), frames.begin() + static_cast<long>(n));
+      const Replay r = replay(scene, query, some, static_cast<int>(n), live_options);
+      const double live = bench::median(r.live_s), scratch = bench::median(r.scratch_s);
+      out["growth"].push_back({{"scale", scale},
+                               {"viewpoints", r.viewpoints},
+                               {"candidates", r.candidates},
+                               {"frames", n},
+                               {"load_s", load_s},
+                               {"live", stats_ms(r.live_s)},
+                               {"index_update", stats_ms(r.update_s)},
+                               {"from_scratch", stats_ms(r.scratch_s)},
+                               {"scratch_over_live", scratch / live}});
+      std::printf(
+          "%dx building (%zu viewpoints, %zu cast; scene %.1f s): live median %.1f ms, p95 %.1f ms (index %.1f ms); "
+          "from scratch %.0f ms: %.1fx\n",
+          scale, r.viewpoints, r.candidates, load_s, 1e3 * live, 1e3 * percentile(r.live_s, 0.95),
+          1e3 * bench::median(r.update_s), 1e3 * scratch, scratch / live);
+      std::fflush(stdout);
+    }
   if (!json_path.empty()) write_text_file(json_path, out.dump(1) + "\n");
   fs::remove_all(tmp);
   return 0;
