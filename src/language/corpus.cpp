@@ -128,22 +128,36 @@ CorpusEvaluation evaluate_corpus(const QuestionParser& parser, const std::vector
 }
 
 std::string format_evaluation(const CorpusEvaluation& ev) {
-  char buf[768];
+  // A rate over no cases is shown as such, not as 0.0 %.
+  const auto rate = [](double value, std::size_t cases) {
+    if (cases == 0) return std::string("n/a (no cases)");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f %%", 100.0 * value);
+    return std::string(b);
+  };
+  const std::size_t valid = ev.true_positives + ev.false_negatives, invalid = ev.true_negatives + ev.false_positives;
+  std::string per_question = "n/a (no questions)";
+  if (ev.questions > 0) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%.3f ms/question", 1000.0 * ev.seconds / static_cast<double>(ev.questions));
+    per_question = b;
+  }
+  char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "questions: %zu (valid %zu, not valid %zu)\n"
-                "valid-question accuracy: %.1f %%\n"
-                "precision: %.1f %%\n"
-                "recall: %.1f %%\n"
+                "valid-question accuracy: %s\n"
+                "precision: %s\n"
+                "recall: %s\n"
                 "TP %zu  TN %zu  FP %zu  FN %zu\n"
-                "descriptor accuracy (top-1, on the %zu correctly detected valid questions): %.1f %% (%zu/%zu)\n"
-                "tense accuracy: %.1f %% (%zu/%zu)\n"
-                "parse time: %.3f ms/question\n",
-                ev.questions, ev.true_positives + ev.false_negatives, ev.true_negatives + ev.false_positives,
-                100.0 * ev.accuracy(), 100.0 * ev.precision(), 100.0 * ev.recall(), ev.true_positives,
-                ev.true_negatives, ev.false_positives, ev.false_negatives, ev.true_positives,
-                100.0 * ev.descriptor_accuracy(), ev.descriptor_correct, ev.true_positives, 100.0 * ev.tense_accuracy(),
-                ev.tense_correct, ev.tense_labelled,
-                ev.questions ? 1000.0 * ev.seconds / static_cast<double>(ev.questions) : 0.0);
+                "descriptor accuracy (top-1, on the %zu correctly detected valid questions): %s (%zu/%zu)\n"
+                "tense accuracy: %s (%zu/%zu)\n"
+                "parse time: %s\n",
+                ev.questions, valid, invalid, rate(ev.accuracy(), ev.questions).c_str(),
+                rate(ev.precision(), ev.true_positives + ev.false_positives).c_str(), rate(ev.recall(), valid).c_str(),
+                ev.true_positives, ev.true_negatives, ev.false_positives, ev.false_negatives, ev.true_positives,
+                rate(ev.descriptor_accuracy(), ev.true_positives).c_str(), ev.descriptor_correct, ev.true_positives,
+                rate(ev.tense_accuracy(), ev.tense_labelled).c_str(), ev.tense_correct, ev.tense_labelled,
+                per_question.c_str());
   return buf;
 }
 

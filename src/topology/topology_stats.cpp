@@ -83,15 +83,19 @@ TopologyStats compute_stats(const TopologicalMap& topomap, const world::Occupanc
 }
 
 std::string format_stats(const TopologyStats& s) {
+  // Distances between places need two of them; fewer is said, not shown as 0 m.
+  char nn_buf[96];
+  std::snprintf(nn_buf, sizeof nn_buf, "min %.3f m, median %.3f m", s.min_nn_distance_m, s.median_nn_distance_m);
+  const std::string nn = s.places < 2 ? std::string("n/a (fewer than two places)") : std::string(nn_buf);
   char buf[1024];
   std::snprintf(
       buf, sizeof buf,
       "places: %zu\n"
-      "nearest-neighbour distance: min %.3f m, median %.3f m\n"
+      "nearest-neighbour distance: %s\n"
       "coverage: %.4f (%zu of %zu free cells farther than r from obstacles lie near a place)\n"
       "violations: %zu places (%.4f): %zu closer than r to an obstacle, %zu closer than the spacing to another place\n",
-      s.places, s.min_nn_distance_m, s.median_nn_distance_m, s.coverage, s.covered_cells, s.coverable_cells,
-      s.violating_places, s.violation_fraction, s.clearance_violations, s.spacing_violations);
+      s.places, nn.c_str(), s.coverage, s.covered_cells, s.coverable_cells, s.violating_places, s.violation_fraction,
+      s.clearance_violations, s.spacing_violations);
   return buf;
 }
 

@@ -123,6 +123,9 @@ struct Axis {
 
 Axis gaussian_axis(double origin, double res, int count, double mu, double sigma) {
   constexpr double kTruncation = 4.0;  // sigmas
+  // A Gaussian a millionth of a cell wide is a point mass on the grid: narrower ones (down to
+  // 5e-324, whose square underflows to 0) give the same cells without dividing by zero.
+  sigma = std::max(sigma, 1e-6 * res);
   const Index containing = static_cast<Index>(std::floor((mu - origin) / res));
   const Index lo = std::min(containing, first_centre_at_or_above(origin, res, mu - kTruncation * sigma));
   const Index hi = std::max(containing + 1, first_centre_above(origin, res, mu + kTruncation * sigma));

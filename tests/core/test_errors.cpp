@@ -57,6 +57,8 @@ TEST_CASE("join, radians and wrap_pi") {
 }
 
 TEST_CASE("in_quotes and ascii_lower") {
+  CHECK(in_quotes(std::string_view("a\0b\n\x7f", 5)) == "'a\\x00b\\x0a\\x7f'");
+  CHECK(in_quotes("Zoë") == "'Zoë'");  // UTF-8 stays as it is
   CHECK(in_quotes("a b") == "'a b'");
   CHECK(in_quotes("") == "''");
   CHECK(ascii_lower("Kitchen.BT") == "kitchen.bt");

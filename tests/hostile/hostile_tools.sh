@@ -37,6 +37,12 @@ ln -s kb.sqlite kb.bt
 expect 1 "kb.bt: is also an input" "$BIN/qaview-prior" --world world.yaml --out kb.bt
 rm kb.bt
 
+echo "== a NUL in a CSV field is shown, not cut"
+printf 'name,aliases,office\nAnn\0a,,room\n' >nul.csv
+expect 1 "nul.csv: line 2, column 1: name: 'Ann\\\\x00a' contains a control character" "$BIN/qaview-kb" import \
+  --people nul.csv --locations locations.csv --targets targets.csv --out nul.sqlite
+rm nul.csv
+
 echo "== ranges of the map YAML"
 for bad in 0 -0.05 1e-300 1e300 .nan; do
   map_yaml bad.yaml "$bad" "[0.0, 0.0, 0.0]" 0
@@ -159,6 +165,13 @@ cp good.bt m.bt
 printf '\xff\xff' | dd of=m.bt bs=1 seek=$((size - 3)) conv=notrunc status=none
 expect 1 "m.bt" "$BIN/qaview-score" --octomap m.bt --region r.yaml --topomap t.yaml
 # 7 pruned 512³ occupied blocks: ~9.4·10^8 voxels from 68 bytes, refused by the default limit.
+{
+  printf '# Octomap OcTree binary file\nid OcTree\nsize 14\nres 0.05\ndata\n'
+  for _ in 1 2 3 4 5 6; do printf '\x03\x00'; done # six inner nodes down the first child
+  printf '\xaa\x2a'                                 # then seven occupied leaves of 512^3 voxels
+} >m.bt
+expect 1 "m.bt: data: describes 939524096 occupied voxels, more than the limit 100000000" \
+  "$BIN/qaview-score" --octomap m.bt --region r.yaml --topomap t.yaml
 rm m.bt good.bt
 truncate -s 0 empty.yaml
 expect 1 "empty.yaml" "$BIN/qaview-topomap" --map empty.yaml --out out.yaml

@@ -90,3 +90,11 @@ TEST_CASE("corpus format errors name the entry and key") {
   CHECK(where("[{\"q\": ").find("byte") == 0);
   CHECK_THROWS_AS(language::read_question_corpus("/nonexistent/corpus.json"), IoError);
 }
+
+TEST_CASE("an empty evaluation shows its rates as not applicable, not as 0.0 %") {
+  const std::string text = language::format_evaluation(language::CorpusEvaluation{});
+  INFO(text);
+  CHECK(text.find("0.0 %") == std::string::npos);
+  CHECK(text.find("valid-question accuracy: n/a (no cases)") != std::string::npos);
+  CHECK(text.find("parse time: n/a (no questions)") != std::string::npos);
+}

@@ -130,6 +130,10 @@ TEST_CASE("statistics of hand-placed maps") {
   CHECK(compute_stats(one, room).clearance_violations == 1);
   CHECK_FALSE(line_of_sight(room, {1.0, 1.0}, {1e300, 1.0}));
   CHECK(compute_stats(TopologicalMap{}, room).places == 0);
+  // No distances between fewer than two places: said, not printed as 0 m.
+  CHECK(format_stats(compute_stats(TopologicalMap{}, room)).find("nearest-neighbour distance: n/a") !=
+        std::string::npos);
+  CHECK(format_stats(s).find("nearest-neighbour distance: min ") != std::string::npos);
   StatsOptions bad;
   bad.coverage_radius_m = -1;
   CHECK_THROWS_AS(compute_stats(one, room, bad), InvalidArgument);

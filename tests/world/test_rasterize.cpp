@@ -233,6 +233,14 @@ TEST_CASE("tiny sigmas and tiny polygons still give a distribution", "[rasterize
   s.targets.push_back(uniform("pen", Polygon{{{7.1, 2.1}, {7.3, 2.1}, {7.2, 2.3}}, {}}));
   const auto p = target_distribution(g, s, "stapler");
   CHECK(p[g.index(3, 4)] == Approx(1.0));
+  // Far below what a double's square holds (sigma² underflows to 0): still a point mass.
+  for (const double sigma : {1e-300, 5e-324}) {
+    s.targets.push_back(gaussian("pin", Vector2d(6.4, 1.7), sigma));
+    const auto pin = target_distribution(g, s, "pin");
+    CHECK(pin[g.index(6, 1)] == 1.0);
+    CHECK(sum(pin) == 1.0);
+    s.targets.pop_back();
+  }
   const auto q = target_distribution(g, s, "pen");
   CHECK(q[g.index(7, 2)] == 1.0);
 }

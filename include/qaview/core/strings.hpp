@@ -18,11 +18,22 @@ inline std::string join(const std::vector<std::string>& items, std::string_view 
   return out;
 }
 
-/// `text` in single quotes, as messages show a value: in_quotes("a b") == "'a b'".
+/// `text` in single quotes, as messages show a value: in_quotes("a b") == "'a b'". Control bytes
+/// (C0 codes and DEL) are shown as `\xNN`, so that a value with a NUL or a newline in it neither
+/// cuts a message short (what() is a C string) nor breaks its line.
 inline std::string in_quotes(std::string_view text) {
+  constexpr char kHex[] = "0123456789abcdef";
   std::string out;
   out.reserve(text.size() + 2);
-  out.append(1, '\'').append(text).append(1, '\'');
+  out += '\'';
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      out.append("\\x").append(1, kHex[u >> 4]).append(1, kHex[u & 0xf]);
+    else
+      out += c;
+  }
+  out += '\'';
   return out;
 }
 
