@@ -13,6 +13,6 @@ function(qaview_add_tool name)
 endfunction()
 
 foreach(tool qaview-info qaview-import-imdf qaview-kb qaview-prior qaview-topomap qaview-score qaview-parse qaview-render
-             qaview-ask)
+             qaview-ask qaview-serve)
   qaview_add_tool(${tool})
 endforeach()

@@ -129,42 +129,67 @@ Rgb colormap(double v) {
 
 namespace {
 
-/// Writes a PNG of `height` rows atomically; `row(y)` returns the bytes of row y (top first) as
-/// libpng takes them for the given bit depth and colour type.
+/// Encodes `height` rows through libpng: `init(png)` sets where the bytes go; `row(y)` returns the
+/// bytes of row y (top first) as libpng takes them for the given bit depth and colour type.
+template <class Init, class RowBytes>
+void encode_png_rows(const std::string& what, Init&& init, int width, int height, int bit_depth, int colour_type,
+                     RowBytes&& row) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_write_struct(&png, &info);
+    throw IoError(what, "libpng initialisation failed");
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw IoError(what, "PNG write failed");
+  }
+  init(png);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth, colour_type,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y) png_write_row(png, row(y));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+}
+
+/// Writes a PNG of `height` rows atomically (see encode_png_rows).
 template <class RowBytes>
 void write_png_rows(const std::filesystem::path& path, int width, int height, int bit_depth, int colour_type,
                     RowBytes&& row) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(tmp.c_str(), "wb"), &std::fclose);
     if (!file) throw IoError(path.string(), "cannot open for writing");
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    if (!png || !info) {
-      png_destroy_write_struct(&png, &info);
-      throw IoError(path.string(), "libpng initialisation failed");
-    }
-    if (setjmp(png_jmpbuf(png))) {
-      png_destroy_write_struct(&png, &info);
-      throw IoError(path.string(), "PNG write failed");
-    }
-    png_init_io(png, file.get());
-    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth, colour_type,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (int y = 0; y < height; ++y) png_write_row(png, row(y));
-    png_write_end(png, nullptr);
-    png_destroy_write_struct(&png, &info);
+    encode_png_rows(
+        path.string(), [&](png_structp png) { png_init_io(png, file.get()); }, width, height, bit_depth, colour_type,
+        row);
     if (std::fflush(file.get()) != 0) throw IoError(path.string(), "write failed");
   });
+}
+
+/// Rows of an RGB image as libpng takes them.
+const png_byte* rgb_row(const Image& image, int y) {
+  return reinterpret_cast<const png_byte*>(image.pixels().data()) +
+         static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width()) * 3;
+}
+
+void append_bytes(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + length);
 }
 
 }  // namespace
 
 void write_png(const std::filesystem::path& path, const Image& image) {
-  const auto* base = reinterpret_cast<const png_byte*>(image.pixels().data());
-  write_png_rows(path, image.width(), image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) {
-    return base + static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width()) * 3;
-  });
+  write_png_rows(path, image.width(), image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) { return rgb_row(image, y); });
+}
+
+std::vector<std::uint8_t> encode_png(const Image& image) {
+  std::vector<std::uint8_t> out;
+  encode_png_rows(
+      "png", [&](png_structp png) { png_set_write_fn(png, &out, append_bytes, nullptr); }, image.width(),
+      image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) { return rgb_row(image, y); });
+  return out;
 }
 
 void write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> values) {

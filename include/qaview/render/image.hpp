@@ -69,6 +69,10 @@ Rgb colormap(double v);
 /// Throws qaview::IoError on failure.
 void write_png(const std::filesystem::path& path, const Image& image);
 
+/// `image` as the bytes of an 8-bit RGB PNG file (for sending over a network).
+/// Throws qaview::IoError (`png`) when libpng fails.
+std::vector<std::uint8_t> encode_png(const Image& image);
+
 /// Writes a 16-bit greyscale PNG, atomically: `values` row-major, top row first, one per pixel
 /// (e.g. a depth image in millimetres with 0 = no return, or an image of label ids).
 /// Throws qaview::InvalidArgument when the size is < 1 × 1 or values.size() != width · height,

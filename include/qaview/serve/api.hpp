@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// The server's JSON API as plain functions of a request: the routes of docs/design/serve.md
+/// except the event stream (which serve::Server streams itself from QuestionQueue::events_since).
+/// Independent of any HTTP library, so the handlers are tested without sockets. Thread-safe:
+/// handle() is called from every HTTP thread at once; the worker thread reports the robot's pose
+/// and the last run's scores through robot_at() / scores_changed(). Never touches the robot.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "qaview/core/validation.hpp"
+#include "qaview/execution/robot.hpp"
+#include "qaview/pipeline/scene.hpp"
+#include "qaview/serve/past_answers.hpp"
+#include "qaview/serve/question_queue.hpp"
+#include "qaview/visibility/viewpoint_scorer.hpp"
+
+namespace qaview::serve {
+
+/// One request, as the HTTP layer hands it over.
+struct ApiRequest {
+  std::string method;  ///< `GET`, `POST`, `DELETE`, …
+  std::string path;    ///< without the query string, e.g. `/api/questions/3`
+  std::string body;
+  std::size_t limit = 50;  ///< `?limit=` of GET /api/questions
+  std::string client;      ///< who sends it (the remote address), for the rate limit
+  std::string token;       ///< the `Authorization: Bearer …` token sent, empty: none
+};
+
+/// One response.
+struct ApiResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  int retry_after_s = 0;  ///< > 0: send a Retry-After header (503 queue full, 429 rate limit)
+  std::string allow;      ///< the methods a path takes (405)
+};
+
+/// Bounds and details of the API.
+struct ApiOptions {
+  std::size_t max_body_bytes = 16 * 1024;  ///< larger request bodies get 413, bytes, >= 64
+  std::size_t max_question_bytes = 500;    ///< longer questions or askers get 413, bytes, >= 1
+  int retry_after_s = 30;                  ///< the Retry-After of a 503 (queue full), seconds, >= 1
+  int map_max_pixels = 900;                ///< GET /api/map.png: the longer side at most this, pixels, >= 100
+  /// Submitting (POST) and cancelling (DELETE) need this token when not empty (401 otherwise),
+  /// sent as `Authorization: Bearer <token>`.
+  std::string token;
+  /// Submissions and cancellations a client (remote address) may make a minute (429 with
+  /// Retry-After beyond), <= 0: no limit; `rate_burst` of them at once, >= 1.
+  double rate_per_minute = 20;
+  double rate_burst = 5;
+  language::ParserOptions parser;  ///< parsing of submitted questions
+  /// std::nullopt when valid, else the field at fault.
+  Validation validate() const;
+};
+
+/// The routes. See the file comment.
+class Api {
+public:
+  /// `scene` and `queue` must outlive the Api. `start` is the robot's pose before any question.
+  /// Questions need the scene's world (its knowledge base); without one only descriptors are
+  /// accepted. `past` answers past-tense questions; empty: they end `no_memory`. Throws
+  /// InvalidArgument for invalid options.
+  Api(const pipeline::Scene& scene, QuestionQueue& queue, execution::Pose2D start, ApiOptions options = {},
+      PastAnswers past = {});
+  ~Api();
+  Api(const Api&) = delete;
+  Api& operator=(const Api&) = delete;
+
+  /// Answers one request; never throws (an internal error is a 500 with its message).
+  ApiResponse handle(const ApiRequest& request) const noexcept;
+
+  /// The worker: the robot is at `pose` (working on `question`, 0 = idle).
+  void robot_at(const execution::Pose2D& pose, std::uint64_t question);
+  /// The worker: the current v* of the question being driven (shown on the map).
+  void best_changed(const std::optional<visibility::ViewpointScore>& best);
+  /// The worker: the final scores of the last run (shown on the map until the next run ends).
+  void scores_changed(visibility::ScoreResult scores);
+
+  const ApiOptions& options() const noexcept;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A question and its place in the queue as the JSON object of GET /api/questions/{id}.
+std::string question_json(const Question& question, std::size_t position);
+
+}  // namespace qaview::serve

@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// The web server of the paper's Fig. 1 a and d: people submit questions over HTTP, one worker
+/// thread drives the robot for one question after the other (a bounded FIFO waits), and every
+/// step of the closed loop is streamed back as Server-Sent Events. Routes: docs/design/serve.md.
+/// The HTTP threads only read and write the QuestionQueue and the Api's live state; the robot is
+/// touched by the worker thread alone.
+///
+/// ```cpp
+/// auto session = session::Session::simulated({.scene = {.world = "world.yaml"}});
+/// serve::Server server(session, {.port = 0});
+/// const int port = server.start();  // listening on 127.0.0.1:port
+/// server.wait();                     // until stop() (e.g. from a signal handler's thread)
+/// ```
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "qaview/core/validation.hpp"
+#include "qaview/execution/executor.hpp"
+#include "qaview/pipeline/scene.hpp"
+#include "qaview/serve/api.hpp"
+#include "qaview/serve/past_answers.hpp"
+#include "qaview/serve/question_queue.hpp"
+
+namespace qaview::session {
+class Session;
+}
+
+namespace qaview::serve {
+
+/// Options of a server. Defaults: loopback only, the paper's robot behind a small queue.
+struct ServerOptions {
+  std::string bind = "127.0.0.1";  ///< address to listen on (loopback unless told otherwise)
+  int port = 8080;                 ///< TCP port, 0 = any free one (start() returns it), in [0, 65535]
+  /// HTTP worker threads, >= 2: each open event stream holds one while it lasts, a request one
+  /// while it is answered; more requests wait for a free thread.
+  int http_threads = 64;
+  int listen_backlog = 1024;  ///< connections waiting to be accepted at most (the kernel may cap it), >= 1
+  /// Folder of the page (index.html, app.js, style.css) served at `/`; empty: no page, API only.
+  std::filesystem::path web_dir;
+  /// Folder kept by the server: `questions.sqlite` with every question, its status and images,
+  /// so that a restart keeps the history (see QuestionQueue). Created when missing. Empty: the
+  /// questions live in memory only.
+  std::filesystem::path data_dir;
+  double event_keepalive_s = 10;  ///< an event stream sends a comment after this much silence, > 0 seconds
+  double read_timeout_s = 10;     ///< a client that sends nothing for this long is dropped, > 0 seconds
+  ApiOptions api;                 ///< bounds of the API
+  QueueOptions queue;             ///< bounds of the queue
+  /// std::nullopt when valid, else the field at fault.
+  Validation validate() const;
+};
+
+/// Answers one query by driving the robot: the signature of session::Session::ask.
+using AskFunction = std::function<execution::ExecutorResult(const pipeline::Query&, const execution::EventCallback&,
+                                                            const std::atomic<bool>*)>;
+
+/// The server. See the file comment. Not copyable or movable; the destructor stops it.
+class Server {
+public:
+  /// A server over a session (the caller's robot or the simulated one); `session` must outlive
+  /// the server. `past` answers past-tense questions (empty: they end `no_memory`). Throws
+  /// InvalidArgument for invalid options, IoError for a data folder it cannot keep its database in.
+  Server(session::Session& session, ServerOptions options = {}, PastAnswers past = {});
+  /// A server over any robot: `ask` runs a query (on the worker thread only), `scene` is what
+  /// the questions are parsed and the map is drawn on, `start` the robot's pose before the first
+  /// question. `scene` must outlive the server.
+  Server(const pipeline::Scene& scene, AskFunction ask, execution::Pose2D start, ServerOptions options = {},
+         PastAnswers past = {});
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  /// Binds and starts the HTTP threads and the worker; returns the port it listens on. Throws
+  /// IoError (`bind:port`) when it cannot bind, InvalidArgument when it was started already.
+  int start();
+  /// Blocks until stop() was called (from another thread).
+  void wait();
+  /// Stops listening, ends the event streams, cancels the question being driven and joins the
+  /// threads. Idempotent; called by the destructor.
+  void stop();
+  /// The port it listens on (0 before start()).
+  int port() const noexcept;
+
+  /// The routes without HTTP (for tests and embedding).
+  const Api& api() const noexcept;
+  const QuestionQueue& queue() const noexcept;
+  const ServerOptions& options() const noexcept;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Where the page's files are: `$QAVIEW_WEB_DIR` when set, else `<prefix>/share/qaview/web`
+/// beside the running program (installed), else the source tree's web/ (the build tree); empty
+/// when none exists. `program` is argv[0] (or empty).
+std::filesystem::path default_web_dir(const std::filesystem::path& program);
+
+}  // namespace qaview::serve

@@ -1,0 +1,426 @@
+#include "qaview/serve/api.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <mutex>
+
+#include <nlohmann/json.hpp>
+
+#include "qaview/core/error.hpp"
+#include "qaview/render/image.hpp"
+#include "qaview/render/map_render.hpp"
+#include "qaview/visibility/score_figure.hpp"
+#include "serve/api_json.hpp"
+#include "serve/rate_limiter.hpp"
+
+namespace qaview::serve {
+
+using nlohmann::json;
+
+Validation ApiOptions::validate() const {
+  if (max_body_bytes < 64)
+    return invalid("max_body_bytes", "must be >= 64 (got " + std::to_string(max_body_bytes) + ")");
+  if (max_question_bytes < 1) return invalid("max_question_bytes", "must be >= 1 (got 0)");
+  if (retry_after_s < 1) return invalid("retry_after_s", "must be >= 1 (got " + std::to_string(retry_after_s) + ")");
+  if (map_max_pixels < 100)
+    return invalid("map_max_pixels", "must be >= 100 (got " + std::to_string(map_max_pixels) + ")");
+  if (!(rate_burst >= 1)) return invalid("rate_burst", "must be >= 1 (got " + std::to_string(rate_burst) + ")");
+  if (std::isnan(rate_per_minute)) return invalid("rate_per_minute", "must be a number");
+  if (const std::string p = parser.validate(); !p.empty()) return invalid("parser", p);
+  return std::nullopt;
+}
+
+std::string question_json(const Question& question, std::size_t position) {
+  return detail::question_object(question, position).dump();
+}
+
+namespace {
+
+ApiResponse json_response(int status, const json& body) {
+  ApiResponse r;
+  r.status = status;
+  r.body = body.dump(-1, ' ', false, json::error_handler_t::replace);  // never throws on bad UTF-8
+  return r;
+}
+
+ApiResponse error_response(int status, const std::string& message) {
+  return json_response(status, json{{"error", message}});
+}
+
+ApiResponse png_response(const PngBytes& png) {
+  ApiResponse r;
+  r.content_type = "image/png";
+  r.body.assign(png->begin(), png->end());
+  return r;
+}
+
+ApiResponse method_not_allowed(const std::string& allow) {
+  ApiResponse r = error_response(405, "method not allowed; this path takes " + allow);
+  r.allow = allow;
+  return r;
+}
+
+/// Splits `/api/questions/12/image.png` into its segments after `/api/`.
+std::vector<std::string> segments(const std::string& path) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    while (i < path.size() && path[i] == '/') ++i;
+    const std::size_t j = path.find('/', i);
+    const std::size_t end = j == std::string::npos ? path.size() : j;
+    if (end > i) out.push_back(path.substr(i, end - i));
+    i = end;
+  }
+  return out;
+}
+
+std::optional<std::uint64_t> parse_id(const std::string& s) {
+  std::uint64_t id = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), id);
+  if (ec != std::errc{} || end != s.data() + s.size() || id == 0) return std::nullopt;
+  return id;
+}
+
+/// A question people can ask instead, for one descriptor of a several-locations parse.
+json alternative(const world::SemanticMap* semantics, const language::ScoredDescriptor& d) {
+  std::string name = d.location;
+  if (semantics)
+    if (const auto* l = semantics->find_location(d.location); l && !l->names.empty()) name = l->names.front();
+  std::string text;
+  if (d.target == "person")
+    text = "Is there anyone in the " + name + "?";
+  else if (d.target == "any")
+    text = "What does the " + name + " look like?";
+  else
+    text = "Is there a " + d.target + " in the " + name + "?";
+  return json{{"text", text}, {"descriptor", {{"location", d.location}, {"target", d.target}}}};
+}
+
+}  // namespace
+
+struct Api::Impl {
+  const pipeline::Scene& scene;
+  QuestionQueue& queue;
+  ApiOptions options;
+  PastAnswers past;
+  std::optional<language::QuestionParser> parser;
+  mutable detail::RateLimiter limiter;
+
+  mutable std::mutex mutex;  // guards the live state and the map cache below
+  execution::Pose2D pose;
+  std::uint64_t question = 0;
+  std::optional<visibility::ViewpointScore> best;
+  visibility::ScoreResult scores;
+  std::uint64_t version = 1;
+  mutable std::uint64_t cached_version = 0;
+  mutable PngBytes cached_map;
+
+  Impl(const pipeline::Scene& s, QuestionQueue& q, execution::Pose2D start, ApiOptions o, PastAnswers p)
+      : scene(s),
+        queue(q),
+        options(std::move(o)),
+        past(std::move(p)),
+        limiter(options.rate_per_minute, options.rate_burst),
+        pose(start) {
+    if (scene.world) parser.emplace(scene.world->knowledge, options.parser);
+  }
+
+  ApiResponse route(const ApiRequest& request) const;
+  std::optional<ApiResponse> refuse_change(const ApiRequest& request) const;
+  ApiResponse submit(const ApiRequest& request) const;
+  ApiResponse submit_past(Question question, const language::ParseResult& parse) const;
+  ApiResponse question_route(const std::vector<std::string>& parts, const ApiRequest& request) const;
+  ApiResponse robot() const;
+  ApiResponse map_png() const;
+};
+
+/// Submitting and cancelling: the rate limit (429), then the token (401).
+std::optional<ApiResponse> Api::Impl::refuse_change(const ApiRequest& request) const {
+  if (request.method != "POST" && request.method != "DELETE") return std::nullopt;
+  if (const int wait = limiter.take(request.client); wait > 0) {
+    ApiResponse r = error_response(
+        429, "too many requests from " + request.client + "; try again in " + std::to_string(wait) + " s");
+    r.retry_after_s = wait;
+    return r;
+  }
+  if (!options.token.empty()) {
+    // Compare every byte, so the time taken does not tell how much of the token was right.
+    unsigned char diff = request.token.size() == options.token.size() ? 0 : 1;
+    for (std::size_t i = 0; i < request.token.size(); ++i)
+      diff |= static_cast<unsigned char>(request.token[i] ^ options.token[i % options.token.size()]);
+    if (diff != 0)
+      return error_response(401,
+                            request.token.empty()
+                                ? "this server needs a token to submit or cancel: send 'Authorization: Bearer <token>'"
+                                : "wrong token");
+  }
+  return std::nullopt;
+}
+
+ApiResponse Api::Impl::route(const ApiRequest& request) const {
+  if (auto refused = refuse_change(request)) return *refused;
+  const auto parts = segments(request.path);
+  if (parts.size() < 2 || parts[0] != "api") return error_response(404, "no such path: " + request.path);
+  const std::string& what = parts[1];
+  if (what == "questions") {
+    if (parts.size() == 2) {
+      if (request.method == "POST") return submit(request);
+      if (request.method != "GET") return method_not_allowed("GET, POST");
+      json list = json::array();
+      for (const Question& q : queue.recent(std::clamp<std::size_t>(request.limit, 1, 500)))
+        list.push_back(detail::question_object(q, queue.position(q.id)));
+      return json_response(200, json{{"questions", std::move(list)}});
+    }
+    return question_route(parts, request);
+  }
+  if (parts.size() == 2 && what == "robot") return request.method == "GET" ? robot() : method_not_allowed("GET");
+  if (parts.size() == 2 && what == "map.png") return request.method == "GET" ? map_png() : method_not_allowed("GET");
+  return error_response(404, "no such path: " + request.path);
+}
+
+ApiResponse Api::Impl::submit(const ApiRequest& request) const {
+  if (request.body.size() > options.max_body_bytes)
+    return error_response(413, "the request body has " + std::to_string(request.body.size()) +
+                                   " bytes, more than the " + std::to_string(options.max_body_bytes) + " allowed");
+  json body;
+  try {
+    body = json::parse(request.body);
+  } catch (const json::exception& e) {
+    return error_response(400, std::string("the body is not valid JSON (UTF-8): ") + e.what());
+  }
+  if (!body.is_object()) return error_response(400, "the body must be a JSON object {\"text\": \"...\"}");
+  Question q;
+  if (body.contains("asker")) {
+    if (!body["asker"].is_string()) return error_response(400, "'asker' must be a string");
+    q.query.asker = body["asker"].get<std::string>();
+    if (q.query.asker.size() > options.max_question_bytes)
+      return error_response(413, "'asker' is longer than " + std::to_string(options.max_question_bytes) + " bytes");
+  }
+  if (body.contains("text")) {
+    if (!body["text"].is_string()) return error_response(400, "'text' must be a string");
+    q.query.question = body["text"].get<std::string>();
+    if (q.query.question.size() > options.max_question_bytes)
+      return error_response(413, "the question has " + std::to_string(q.query.question.size()) +
+                                     " bytes, more than the " + std::to_string(options.max_question_bytes) +
+                                     " allowed");
+    if (q.query.question.find_first_not_of(" \t\r\n") == std::string::npos)
+      return error_response(400, "'text' is empty");
+    if (!parser) return error_response(422, "this server has no knowledge base: submit a descriptor instead");
+    const language::ParseResult parse = parser->parse(q.query.question, q.query.asker);
+    if (!parse.valid) {
+      json alternatives = json::array();
+      if (parse.verdict == language::Verdict::SeveralLocations)
+        for (const auto& d : parse.descriptors)
+          alternatives.push_back(alternative(scene.world ? &scene.world->semantics : nullptr, d));
+      return json_response(422, json{{"error", "not a question one viewpoint can answer: " + parse.reason},
+                                     {"verdict", std::string(language::to_string(parse.verdict))},
+                                     {"reason", parse.reason},
+                                     {"asker_error", parse.asker_error},
+                                     {"questions", std::move(alternatives)}});
+    }
+    q.descriptors = parse.descriptors;
+    if (parse.retrospective()) return submit_past(std::move(q), parse);
+  } else if (body.contains("descriptor")) {
+    const json& d = body["descriptor"];
+    if (!d.is_object() || !d.contains("location") || !d["location"].is_string() ||
+        (d.contains("target") && !d["target"].is_string()))
+      return error_response(400, "'descriptor' must be {\"location\": \"...\", \"target\": \"...\"}");
+    world::Descriptor z{d["location"].get<std::string>(), d.value("target", std::string("any"))};
+    if (scene.world && !scene.world->semantics.find_location(z.location))
+      return error_response(422, "no location '" + z.location + "' in the semantic map");
+    q.descriptors.push_back(language::ScoredDescriptor{z.location, z.target, 1.0, 2.0});
+    q.query.descriptor = std::move(z);
+  } else {
+    return error_response(400, "the body needs 'text' (a question) or 'descriptor'");
+  }
+  const auto id = queue.submit(std::move(q));
+  if (!id) {
+    ApiResponse r = error_response(503, "the robot's queue is full (" + std::to_string(queue.options().max_waiting) +
+                                            " questions waiting); try again later");
+    r.retry_after_s = options.retry_after_s;
+    return r;
+  }
+  const auto position = queue.position(*id);
+  return json_response(
+      202,
+      json{
+          {"id", *id}, {"status", "queued"}, {"position", position}, {"url", "/api/questions/" + std::to_string(*id)}});
+}
+
+ApiResponse Api::Impl::submit_past(Question q, const language::ParseResult& parse) const {
+  q.from_memory = true;
+  if (!past) {
+    q.status = QuestionStatus::NoMemory;
+    q.reason =
+        "no memory: this server keeps no record of what the robot saw, so past-tense questions cannot be "
+        "answered";
+  } else {
+    try {
+      if (auto a = past(q.query, parse)) {
+        q.status = QuestionStatus::Answered;
+        q.reason = a->message;
+        q.best = a->viewpoint;
+        if (a->image) {
+          q.image = std::make_shared<const std::vector<std::uint8_t>>(render::encode_png(a->image->image));
+          q.image_stamp = a->image->stamp;
+        }
+      } else {
+        q.status = QuestionStatus::Failed;
+        q.reason = "the memory holds nothing that answers it";
+      }
+    } catch (const std::exception& e) {
+      q.status = QuestionStatus::Failed;
+      q.reason = std::string("the memory failed: ") + e.what();
+    }
+  }
+  const auto id = queue.record_final(std::move(q));
+  const auto stored = queue.get(id);
+  return json_response(200, stored ? detail::question_object(*stored, 0) : json{{"id", id}});
+}
+
+ApiResponse Api::Impl::question_route(const std::vector<std::string>& parts, const ApiRequest& request) const {
+  const auto id = parse_id(parts[2]);
+  if (!id || parts.size() > 4) return error_response(404, "no such question: " + request.path);
+  if (parts.size() == 3) {
+    if (request.method == "DELETE") {
+      switch (queue.cancel(*id)) {
+        case CancelOutcome::NotFound:
+          return error_response(404, "no question " + parts[2]);
+        case CancelOutcome::AlreadyFinished:
+          return error_response(409, "question " + parts[2] + " has ended already");
+        case CancelOutcome::Cancelled:
+          return json_response(200, json{{"id", *id}, {"status", "cancelled"}});
+        case CancelOutcome::Cancelling:
+          return json_response(202, json{{"id", *id}, {"status", "driving"}, {"cancelling", true}});
+      }
+    }
+    if (request.method != "GET") return method_not_allowed("GET, DELETE");
+    const auto q = queue.get(*id);
+    if (!q) return error_response(404, "no question " + parts[2]);
+    return json_response(200, detail::question_object(*q, queue.position(*id)));
+  }
+  const std::string& file = parts[3];
+  if (file != "image.png" && file != "figure.png") return error_response(404, "no such path: " + request.path);
+  if (request.method != "GET") return method_not_allowed("GET");
+  const auto q = queue.get(*id);
+  if (!q) return error_response(404, "no question " + parts[2]);
+  const PngBytes& png = file == "image.png" ? q->image : q->figure;
+  if (!png) return error_response(404, "question " + parts[2] + " has no " + file + " (yet)");
+  return png_response(png);
+}
+
+ApiResponse Api::Impl::robot() const {
+  std::lock_guard lock(mutex);
+  json task = nullptr;
+  if (question != 0)
+    if (const auto q = queue.get(question); q && q->status == QuestionStatus::Driving)
+      task = json{{"id", q->id}, {"text", q->query.question}, {"url", "/api/questions/" + std::to_string(q->id)}};
+  return json_response(200, json{{"pose", detail::pose_object(pose)},
+                                 {"status", task.is_null() ? "idle" : "driving"},
+                                 {"question", task},
+                                 {"best", best ? detail::viewpoint_object(*best) : json(nullptr)},
+                                 {"waiting", queue.waiting()},
+                                 {"token_required", !options.token.empty()},
+                                 {"memory", static_cast<bool>(past)},
+                                 {"storage_error", queue.store_error()}});
+}
+
+namespace {
+
+/// The map with the last run's scores, the current v* and the robot (see GET /api/map.png).
+render::Image map_picture(const pipeline::Scene& scene, int max_pixels, const execution::Pose2D& pose,
+                          const std::optional<visibility::ViewpointScore>& best,
+                          const visibility::ScoreResult& scores) {
+  const auto& map = scene.map;
+  const int longest = static_cast<int>(std::max(map.width(), map.height()));
+  const int scale = std::max(1, max_pixels / std::max(1, longest));
+  const render::MapView view(map.geometry(), scale);
+  render::Image image;
+  if (!scores.ranked.empty()) {
+    visibility::ScoreFigureOptions f;
+    f.scale = scale;
+    f.crop = false;
+    image = visibility::render_score_figure(map, scores, scene.camera, nullptr, f);
+  } else {
+    image = render::render_occupancy(map, view);
+    if (scene.world) render::draw_semantics(image, view, scene.world->semantics);
+  }
+  const double ppm = view.pixels_per_metre();
+  if (best) {  // the current v*: a red ring and its heading
+    const auto p = view.to_pixel({best->x, best->y});
+    image.disc(p.x(), p.y(), std::max(3.0, 0.25 * ppm), {230, 0, 0});
+    image.arrow(p.x(), p.y(), view.to_pixel_angle(best->theta), std::max(8.0, 0.8 * ppm), {230, 0, 0}, 2);
+  }
+  // The robot: a blue disc of its radius with its heading.
+  const auto p = view.to_pixel({pose.x, pose.y});
+  image.disc(p.x(), p.y(), std::max(3.0, scene.robot.radius_m * ppm), {20, 60, 220});
+  image.arrow(p.x(), p.y(), view.to_pixel_angle(pose.theta), std::max(8.0, 0.9 * ppm), {20, 60, 220}, 2);
+  return image;
+}
+
+}  // namespace
+
+ApiResponse Api::Impl::map_png() const {
+  std::unique_lock lock(mutex);
+  if (cached_map && cached_version == version) return png_response(cached_map);
+  // Render outside the lock (the worker reports poses meanwhile) from a copy of the live state.
+  const std::uint64_t v = version;
+  const execution::Pose2D p = pose;
+  const auto b = best;
+  const visibility::ScoreResult s = scores;
+  lock.unlock();
+  auto png = std::make_shared<const std::vector<std::uint8_t>>(
+      render::encode_png(map_picture(scene, options.map_max_pixels, p, b, s)));
+  lock.lock();
+  if (v >= cached_version) {
+    cached_map = png;
+    cached_version = v;
+  }
+  return png_response(png);
+}
+
+Api::Api(const pipeline::Scene& scene, QuestionQueue& queue, execution::Pose2D start, ApiOptions options,
+         PastAnswers past) {
+  throw_if_invalid(options.validate(), "ApiOptions");
+  impl_ = std::make_unique<Impl>(scene, queue, start, std::move(options), std::move(past));
+}
+
+Api::~Api() = default;
+
+ApiResponse Api::handle(const ApiRequest& request) const noexcept {
+  try {
+    return impl_->route(request);
+  } catch (const std::exception& e) {
+    return error_response(500, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return error_response(500, "internal error");
+  }
+}
+
+void Api::robot_at(const execution::Pose2D& pose, std::uint64_t question) {
+  std::lock_guard lock(impl_->mutex);
+  if (pose == impl_->pose && question == impl_->question) return;
+  impl_->pose = pose;
+  impl_->question = question;
+  if (question == 0) impl_->best.reset();
+  ++impl_->version;
+}
+
+void Api::best_changed(const std::optional<visibility::ViewpointScore>& best) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->best = best;
+  ++impl_->version;
+}
+
+void Api::scores_changed(visibility::ScoreResult scores) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->scores = std::move(scores);
+  ++impl_->version;
+}
+
+const ApiOptions& Api::options() const noexcept {
+  return impl_->options;
+}
+
+}  // namespace qaview::serve

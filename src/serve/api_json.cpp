@@ -1,0 +1,145 @@
+#include "serve/api_json.hpp"
+
+#include "qaview/core/error.hpp"
+#include "qaview/pipeline/answer.hpp"
+
+namespace qaview::serve::detail {
+
+using nlohmann::json;
+
+namespace {
+
+json time_or_null(double t) {
+  return t < 0 ? json(nullptr) : json(t);
+}
+
+visibility::ViewpointScore viewpoint_from(const json& o) {
+  visibility::ViewpointScore v;
+  v.viewpoint_id = o.at("viewpoint_id").get<int>();
+  v.place_id = o.at("place_id").get<int>();
+  v.x = o.at("x").get<double>();
+  v.y = o.at("y").get<double>();
+  v.theta = o.at("theta").get<double>();
+  v.score = o.at("score").get<double>();
+  v.visible = o.at("visible").get<std::size_t>();
+  v.reachable = o.at("reachable").get<bool>();
+  v.inside_map = o.value("inside_map", true);
+  v.pruned = o.value("pruned", false);
+  return v;
+}
+
+execution::Pose2D pose_from(const json& o) {
+  return execution::Pose2D{o.at("x").get<double>(), o.at("y").get<double>(), o.at("theta").get<double>()};
+}
+
+QuestionStatus status_from(const std::string& s) {
+  for (const auto status : {QuestionStatus::Queued, QuestionStatus::Driving, QuestionStatus::Answered,
+                            QuestionStatus::Failed, QuestionStatus::Cancelled, QuestionStatus::NoMemory})
+    if (to_string(status) == s) return status;
+  throw InvalidArgument("status", "unknown status '" + s + "'");
+}
+
+}  // namespace
+
+json pose_object(const execution::Pose2D& pose) {
+  return json{{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}};
+}
+
+json viewpoint_object(const visibility::ViewpointScore& v) {
+  return json::parse(pipeline::to_json(v));  // the members of the score JSON's viewpoints
+}
+
+json question_object(const Question& q, std::size_t position) {
+  const std::string url = "/api/questions/" + std::to_string(q.id);
+  json descriptors = json::array();
+  for (const auto& d : q.descriptors)
+    descriptors.push_back(json{{"location", d.location}, {"target", d.target}, {"probability", d.score}});
+  json o{{"id", q.id},
+         {"text", q.query.question},
+         {"asker", q.query.asker},
+         {"status", to_string(q.status)},
+         {"reason", q.reason},
+         {"outcome", q.outcome},
+         {"descriptors", descriptors},
+         {"descriptor", descriptors.empty() ? json(nullptr) : descriptors.front()},
+         {"best", q.best ? viewpoint_object(*q.best) : json(nullptr)},
+         {"score", q.best ? json(q.best->score) : json(nullptr)},
+         {"pose", q.pose ? pose_object(*q.pose) : json(nullptr)},
+         {"position", position},
+         {"events", q.events.size()},
+         {"events_url", url + "/events"},
+         {"image_url", q.image ? json(url + "/image.png") : json(nullptr)},
+         {"figure_url", q.figure ? json(url + "/figure.png") : json(nullptr)},
+         {"image_stamp", q.image ? json(q.image_stamp) : json(nullptr)},
+         {"from_memory", q.from_memory},
+         {"submitted_at", q.submitted_at},
+         {"started_at", time_or_null(q.started_at)},
+         {"finished_at", time_or_null(q.finished_at)}};
+  return o;
+}
+
+json event_object(const execution::ExecutorEvent& e) {
+  json o{{"kind", execution::to_string(e.kind)},
+         {"time", e.time},
+         {"pose", pose_object(e.pose)},
+         {"viewpoint", e.viewpoint ? viewpoint_object(*e.viewpoint) : json(nullptr)},
+         {"message", e.message}};
+  if (e.frame)
+    o["frame"] = json{{"points", e.frame->points},
+                      {"voxels_changed", e.frame->voxels_changed},
+                      {"voxels_flipped", e.frame->voxels_flipped},
+                      {"fields_recomputed", e.frame->fields_recomputed}};
+  return o;
+}
+
+json question_record(const Question& q) {
+  json descriptors = json::array();
+  for (const auto& d : q.descriptors)
+    descriptors.push_back(
+        json{{"location", d.location}, {"target", d.target}, {"score", d.score}, {"similarity", d.similarity}});
+  json events = json::array();
+  for (const auto& e : q.events) events.push_back(e);
+  return json{{"text", q.query.question},
+              {"asker", q.query.asker},
+              {"descriptor", q.query.descriptor ? json{{"location", q.query.descriptor->location},
+                                                       {"target", q.query.descriptor->target}}
+                                                : json(nullptr)},
+              {"status", to_string(q.status)},
+              {"reason", q.reason},
+              {"outcome", q.outcome},
+              {"descriptors", std::move(descriptors)},
+              {"best", q.best ? viewpoint_object(*q.best) : json(nullptr)},
+              {"pose", q.pose ? pose_object(*q.pose) : json(nullptr)},
+              {"events", std::move(events)},
+              {"image_stamp", q.image_stamp},
+              {"from_memory", q.from_memory},
+              {"submitted_at", q.submitted_at},
+              {"started_at", q.started_at},
+              {"finished_at", q.finished_at}};
+}
+
+Question question_from_record(const json& r) {
+  Question q;
+  q.query.question = r.at("text").get<std::string>();
+  q.query.asker = r.at("asker").get<std::string>();
+  if (const json& d = r.at("descriptor"); !d.is_null())
+    q.query.descriptor = world::Descriptor{d.at("location").get<std::string>(), d.at("target").get<std::string>()};
+  q.status = status_from(r.at("status").get<std::string>());
+  q.reason = r.at("reason").get<std::string>();
+  q.outcome = r.at("outcome").get<std::string>();
+  for (const json& d : r.at("descriptors"))
+    q.descriptors.push_back(language::ScoredDescriptor{d.at("location").get<std::string>(),
+                                                       d.at("target").get<std::string>(), d.at("score").get<double>(),
+                                                       d.at("similarity").get<double>()});
+  if (const json& b = r.at("best"); !b.is_null()) q.best = viewpoint_from(b);
+  if (const json& p = r.at("pose"); !p.is_null()) q.pose = pose_from(p);
+  for (const json& e : r.at("events")) q.events.push_back(e.get<std::string>());
+  q.image_stamp = r.at("image_stamp").get<double>();
+  q.from_memory = r.at("from_memory").get<bool>();
+  q.submitted_at = r.at("submitted_at").get<double>();
+  q.started_at = r.at("started_at").get<double>();
+  q.finished_at = r.at("finished_at").get<double>();
+  return q;
+}
+
+}  // namespace qaview::serve::detail

@@ -1,0 +1,307 @@
+// The server over loopback: a scripted robot for every route, every error code, cancelling and
+// a small load test; then the simulated robot on the example building answering over HTTP.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+#include "example_scene.hpp"
+#include "http_client.hpp"
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/serve/server.hpp"
+#include "qaview/session/session.hpp"
+
+using namespace qaview;
+using nlohmann::json;
+
+namespace {
+
+/// A robot that reports a few events `step` apart and answers with a 6 x 4 image; a question
+/// containing "hold" drives until it is cancelled (bounded: 30 s).
+struct ScriptedRobot {
+  std::chrono::milliseconds step{10};
+  std::atomic<int> runs{0};
+
+  execution::ExecutorResult operator()(const pipeline::Query& q, const execution::EventCallback& on_event,
+                                       const std::atomic<bool>* cancel) {
+    ++runs;
+    using execution::EventKind;
+    execution::ExecutorResult r;
+    r.question = q.question;
+    visibility::ViewpointScore v;
+    v.viewpoint_id = 7;
+    v.x = 2;
+    v.y = 3;
+    v.score = 0.5;
+    auto emit = [&](EventKind kind, double t) {
+      execution::ExecutorEvent e;
+      e.kind = kind;
+      e.time = t;
+      e.pose = execution::Pose2D{t, 1, 0};
+      e.viewpoint = v;
+      on_event(e);
+      std::this_thread::sleep_for(step);
+    };
+    emit(EventKind::Started, 0);
+    emit(EventKind::GoalSent, 0.1);
+    const bool hold = q.question.find("hold") != std::string::npos;
+    for (int i = 0; hold ? i < 3000 : i < 3; ++i) {
+      if (cancel && *cancel) {
+        r.status = execution::ExecutorStatus::Cancelled;
+        r.message = "cancelled";
+        emit(EventKind::Finished, 1);
+        return r;
+      }
+      emit(EventKind::FrameIntegrated, 0.2 + i);
+    }
+    emit(EventKind::Arrived, 4);
+    emit(EventKind::ImageCaptured, 4.5);
+    emit(EventKind::Finished, 4.5);
+    r.status = execution::ExecutorStatus::Answered;
+    r.message = "answered";
+    r.final_viewpoint = v;
+    r.image = execution::CameraImage{render::Image(6, 4, {200, 10, 10}), Eigen::Isometry3d::Identity(), 4.5};
+    return r;
+  }
+};
+
+serve::ServerOptions loopback_options() {
+  serve::ServerOptions o;
+  o.port = 0;
+  o.api.rate_per_minute = 0;  // the tests submit quickly from one address
+  o.web_dir = std::filesystem::path(QAVIEW_SOURCE_DIR) / "web";
+  return o;
+}
+
+std::uint64_t submit(httplib::Client& c, const std::string& text) {
+  const auto r = c.Post("/api/questions", json{{"text", text}}.dump(), "application/json");
+  REQUIRE(r);
+  REQUIRE(r->status == 202);
+  return json::parse(r->body)["id"].get<std::uint64_t>();
+}
+
+bool is_png(const std::string& bytes) {
+  return bytes.size() > 8 && bytes.substr(1, 3) == "PNG";
+}
+
+}  // namespace
+
+TEST_CASE("every route over loopback with a scripted robot", "[serve][http]") {
+  ScriptedRobot robot;
+  serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, loopback_options());
+  const int port = server.start();
+  REQUIRE(port > 0);
+  auto c = test::loopback_client(port);
+
+  const auto id = submit(c, "Is there anyone in the robotics lab?");
+  const auto q = test::poll_until_final(c, id, 30);
+  CHECK(q["status"] == "answered");
+  CHECK(q["best"]["viewpoint_id"] == 7);
+  CHECK(q["score"] == 0.5);
+  CHECK(q["pose"]["x"] == 4.5);
+  CHECK(q["events"] == 8);
+  const auto image = c.Get(q["image_url"].get<std::string>().c_str());
+  REQUIRE(image);
+  CHECK(image->status == 200);
+  CHECK(image->get_header_value("Content-Type") == "image/png");
+  CHECK(is_png(image->body));
+
+  // The event stream replays every event of an ended question, then its end.
+  const auto stream = test::read_events(c, id);
+  CHECK(stream.ended);
+  REQUIRE(stream.events.size() == 8);
+  CHECK(stream.events.front()["kind"] == "started");
+  CHECK(stream.events[5]["kind"] == "arrived");
+  CHECK(stream.events.back()["kind"] == "finished");
+
+  // A stream opened while the robot drives receives the events as they happen.
+  robot.step = std::chrono::milliseconds(100);
+  const auto live = submit(c, "Is there anyone in the kitchen?");
+  auto c2 = test::loopback_client(port);
+  const auto live_stream = test::read_events(c2, live);
+  CHECK(live_stream.ended);
+  CHECK(live_stream.events.size() == 8);
+  robot.step = std::chrono::milliseconds(10);
+
+  const auto list = c.Get("/api/questions");
+  REQUIRE(list);
+  CHECK(json::parse(list->body)["questions"].size() == 2);
+  const auto r = c.Get("/api/robot");
+  REQUIRE(r);
+  CHECK(json::parse(r->body)["status"] == "idle");
+  const auto map = c.Get("/api/map.png");
+  REQUIRE(map);
+  CHECK(is_png(map->body));
+  const auto page = c.Get("/");
+  REQUIRE(page);
+  CHECK(page->status == 200);
+  CHECK(page->body.find("EventSource") == std::string::npos);  // the script is a file of its own
+  CHECK(page->body.find("app.js") != std::string::npos);
+  const auto script = c.Get("/app.js");
+  REQUIRE(script);
+  CHECK(script->body.find("EventSource") != std::string::npos);
+}
+
+TEST_CASE("cancelling over HTTP stops the robot's run, errors are 4xx", "[serve][http]") {
+  ScriptedRobot robot;
+  auto o = loopback_options();
+  o.queue.max_waiting = 1;
+  o.api.max_body_bytes = 1024;
+  serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  auto c = test::loopback_client(server.start());
+
+  const auto held = submit(c, "Is there anyone in the robotics lab? hold");
+  for (int i = 0; i < 300 && server.queue().driving() != held; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(server.queue().driving() == held);
+  const auto waiting = submit(c, "Is there anyone in the kitchen?");
+  const auto full = c.Post("/api/questions", R"({"text": "Is there anyone in the kitchen?"})", "application/json");
+  REQUIRE(full);
+  CHECK(full->status == 503);
+  CHECK(full->get_header_value("Retry-After") == "30");
+  auto d = c.Delete(("/api/questions/" + std::to_string(held)).c_str());
+  REQUIRE(d);
+  CHECK(d->status == 202);
+  auto q = test::poll_until_final(c, held, 30);
+  CHECK(q["status"] == "cancelled");
+  CHECK(test::poll_until_final(c, waiting, 30)["status"] == "answered");
+
+  // clang-format off
+  const std::vector<std::pair<std::string, int>> bad = {
+      {"{not json", 400}, {R"({"text": 3})", 400}, {"{\"text\": \"\xc3\x28\"}", 400},
+      {R"({"text": "Please make me a coffee."})", 422}, {std::string(2048, ' '), 413}};
+  // clang-format on
+  for (const auto& [body, code] : bad) {
+    const auto r = c.Post("/api/questions", body, "application/json");
+    REQUIRE(r);
+    CHECK(r->status == code);
+    CHECK(r->get_header_value("Content-Type").find("json") != std::string::npos);
+  }
+  for (const std::string path : {"/api/questions/12345", "/api/questions/12345/events", "/api/questions/1/x.png",
+                                 "/api/nothing", "/no-such-file.html"}) {
+    const auto r = c.Get(path.c_str());
+    REQUIRE(r);
+    CHECK(r->status == 404);
+  }
+  const auto traversal = c.Get("/../CMakeLists.txt");
+  REQUIRE(traversal);
+  CHECK(traversal->status >= 400);
+  CHECK(traversal->body.find("project(") == std::string::npos);
+  const auto put = c.Put("/api/robot", "", "text/plain");
+  REQUIRE(put);
+  CHECK(put->status == 405);
+}
+
+TEST_CASE("under load every response is well-formed and a full queue says 503", "[serve][http][load]") {
+  ScriptedRobot robot;
+  robot.step = std::chrono::milliseconds(5);
+  auto o = loopback_options();
+  o.http_threads = 24;
+  o.queue.max_waiting = 4;
+  serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  const int port = server.start();
+  constexpr int kClients = 16, kRequests = 40;
+  std::mutex mutex;
+  std::vector<std::uint64_t> accepted;
+  std::vector<double> status_ms;
+  std::atomic<int> refused{0}, malformed{0}, unexpected{0}, lost{0};
+  std::vector<std::thread> clients;
+  for (int k = 0; k < kClients; ++k)
+    clients.emplace_back([&, k] {
+      auto c = test::loopback_client(port, 20);
+      for (int i = 0; i < kRequests; ++i) {
+        if ((i + k) % 4 == 0) {
+          const auto r =
+              c.Post("/api/questions", R"({"text": "Is there anyone in the robotics lab?"})", "application/json");
+          if (!r) {
+            ++lost;
+            continue;
+          }
+          const auto b = json::parse(r->body, nullptr, false);
+          if (b.is_discarded()) ++malformed;
+          if (r->status == 202) {
+            std::lock_guard lock(mutex);
+            accepted.push_back(b["id"].get<std::uint64_t>());
+          } else if (r->status == 503) {
+            ++refused;
+            if (r->get_header_value("Retry-After").empty()) ++malformed;
+          } else {
+            ++unexpected;
+          }
+        } else {
+          const std::string path = i % 3 == 0 ? "/api/robot" : i % 3 == 1 ? "/api/questions" : "/api/questions/1";
+          Stopwatch watch;
+          const auto r = c.Get(path.c_str());
+          const double ms = 1000 * watch.seconds();
+          if (!r) {
+            ++lost;
+            continue;
+          }
+          if (r->status != 200) ++unexpected;
+          if (json::parse(r->body, nullptr, false).is_discarded()) ++malformed;
+          std::lock_guard lock(mutex);
+          status_ms.push_back(ms);
+        }
+      }
+    });
+  for (auto& t : clients) t.join();
+  CHECK(lost == 0);
+  CHECK(malformed == 0);
+  CHECK(unexpected == 0);
+  CHECK(refused > 0);  // 160 submissions to a queue of 4 served by a robot taking ~50 ms each
+  REQUIRE_FALSE(accepted.empty());
+  // Every accepted question ends answered.
+  auto c = test::loopback_client(port);
+  for (const auto id : accepted) CHECK(test::poll_until_final(c, id, 120)["status"] == "answered");
+  CHECK(robot.runs == static_cast<int>(accepted.size()));
+  std::sort(status_ms.begin(), status_ms.end());
+  const double p99 = status_ms[static_cast<std::size_t>(0.99 * (status_ms.size() - 1))];
+  WARN("load: " << kClients << " clients x " << kRequests << " requests, " << accepted.size() << " accepted, "
+                << refused << " refused (503); GET p50 " << status_ms[status_ms.size() / 2] << " ms, p99 " << p99
+                << " ms (not asserted: a loaded CI machine)");
+}
+
+TEST_CASE("the simulated robot drives for a question over HTTP", "[serve][http][sim]") {
+  session::SimulatedSources in;
+  in.scene.world = test::example_world_dir() / "world.yaml";
+  // A whole run takes tens of seconds on the example building: a short time budget ends it after
+  // the first goal and a few frames, which is what the wiring needs (answers: the scripted robot).
+  session::SessionOptions so;
+  so.executor.max_time_s = 2;
+  auto session = session::Session::simulated(in, so);
+  const auto start = session.robot().navigator.pose();
+  serve::Server server(session, loopback_options());
+  auto c = test::loopback_client(server.start());
+  CHECK(json::parse(c.Get("/api/robot")->body)["pose"]["x"] == start.x);
+  const auto id = submit(c, "Is there anyone in the robotics lab?");
+  const auto q = test::poll_until_final(c, id, 120);
+  CHECK(q["status"] == "failed");
+  CHECK(q["outcome"] == "time_budget");
+  CHECK_FALSE(q["reason"].get<std::string>().empty());
+  CHECK(q["best"].is_object());
+  REQUIRE(q["figure_url"].is_string());
+  const auto figure = c.Get(q["figure_url"].get<std::string>().c_str());
+  REQUIRE(figure);
+  CHECK(is_png(figure->body));
+  const auto stream = test::read_events(c, id);
+  CHECK(stream.ended);
+  REQUIRE(stream.events.size() == q["events"].get<std::size_t>());
+  const auto has = [&](const std::string& kind) {
+    return std::any_of(stream.events.begin(), stream.events.end(), [&](const json& e) { return e["kind"] == kind; });
+  };
+  CHECK(has("started"));
+  CHECK(has("goal_sent"));
+  CHECK(has("finished"));
+  // The robot moved, and the server reports where it is now.
+  const auto robot = json::parse(c.Get("/api/robot")->body);
+  CHECK(robot["status"] == "idle");
+  CHECK(robot["pose"]["x"] == q["pose"]["x"]);
+  CHECK((robot["pose"]["x"] != start.x || robot["pose"]["y"] != start.y || robot["pose"]["theta"] != start.theta));
+  const auto map = c.Get("/api/map.png");
+  REQUIRE(map);
+  CHECK(is_png(map->body));
+  write_text_file(std::filesystem::path(QAVIEW_BINARY_DIR) / "serve-map.png", map->body);
+}

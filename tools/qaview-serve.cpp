@@ -1,0 +1,119 @@
+// qaview-serve: a web page and JSON API for asking the robot questions (the paper's Fig. 1 a, d).
+//
+//   qaview-serve --world W.yaml [--data DIR] [--truth T.bt] [--start X,Y,THETA] [--seed N]
+//                [--bind 127.0.0.1] [--port 8080] [--web DIR] [--max-queue N] [--threads N]
+//                [--token-file F] [--rate N]
+//
+// Drives the simulated robot in the world's ground truth (truth.bt beside world.yaml). Prints
+// the address it listens on ("qaview-serve: listening on http://127.0.0.1:PORT/") once ready;
+// --port 0 picks a free port. Stops on SIGINT / SIGTERM. Exit codes: 0 = stopped, 1 = error
+// (cannot load the world, open the data folder or bind), 2 = bad usage.
+#include <cctype>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "qaview/core/error.hpp"
+#include "qaview/serve/server.hpp"
+#include "qaview/session/session.hpp"
+#include "tool_support.hpp"
+
+namespace po = boost::program_options;
+using namespace qaview;
+
+namespace {
+
+int serve_main(int argc, char** argv) {
+  po::options_description options(
+      "qaview-serve: ask the robot from a web page (JSON API + page, the simulated robot in the world's truth)\n"
+      "  qaview-serve --world W.yaml [--bind 127.0.0.1] [--port 8080] [--web DIR]\nOptions");
+  std::string world, truth, truth_json, start, bind, web, memory, data, token_file;
+  std::uint64_t seed = 1;
+  int port = 8080, threads = 64;
+  double rate = 20;
+  std::size_t max_queue = 16;
+  // clang-format off
+  options.add_options()("help,h", "show this help")
+      ("world", po::value(&world)->required(), "the world manifest (world.yaml): what the robot knows")
+      ("truth", po::value(&truth), "the true OctoMap the robot drives in (default: truth.bt beside the world)")
+      ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
+      ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
+      ("seed", po::value(&seed)->default_value(1), "seed of the prior, the topological map and the depth noise")
+      ("bind", po::value(&bind)->default_value("127.0.0.1"), "address to listen on (loopback by default)")
+      ("port", po::value(&port)->default_value(8080), "TCP port; 0 = any free port (printed)")
+      ("web", po::value(&web), "folder of the page (default: share/qaview/web, or the source tree's web/)")
+      ("data", po::value(&data), "folder for questions.sqlite: every question, its status and images survive a restart (default: memory only)")
+      ("max-queue", po::value(&max_queue)->default_value(16), "questions waiting at most; more get 503")
+      ("threads", po::value(&threads)->default_value(64), "HTTP threads (each open event stream holds one)")
+      ("token-file", po::value(&token_file), "submitting and cancelling need the token in this file's first line")
+      ("rate", po::value(&rate)->default_value(20), "submissions and cancellations a client may make a minute; 0 = no limit")
+      ("memory", po::value(&memory), "a memory for past-tense questions (not available yet: see the README)");
+  // clang-format on
+  po::variables_map vm;
+  if (!tools::parse_command_line(argc, argv, options, vm)) return tools::kOk;
+  if (!memory.empty()) {
+    std::cerr << "qaview-serve: --memory is not supported yet (the memory module is not in this build)\n";
+    return tools::kUsage;
+  }
+
+  serve::ServerOptions so;
+  so.bind = bind;
+  so.port = port;
+  so.http_threads = threads;
+  so.queue.max_waiting = max_queue;
+  so.queue.max_kept = std::max<std::size_t>(so.queue.max_kept, max_queue + 1);
+  so.data_dir = data;
+  so.api.rate_per_minute = rate;
+  if (!token_file.empty()) {
+    std::ifstream in(token_file);
+    if (!in || !std::getline(in, so.api.token)) throw IoError(token_file, "cannot read the token");
+    while (!so.api.token.empty() && std::isspace(static_cast<unsigned char>(so.api.token.back())))
+      so.api.token.pop_back();
+    if (so.api.token.empty()) throw FormatError(token_file, "line 1", "the token is empty");
+  }
+  so.web_dir = web.empty() ? serve::default_web_dir(argv[0]) : std::filesystem::path(web);
+  if (so.web_dir.empty()) std::cerr << "qaview-serve: no web/ folder found: serving the API only\n";
+
+  // SIGINT / SIGTERM are waited for on a thread of their own, which stops the server.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  session::SimulatedSources in;
+  in.scene.world = world;
+  in.truth = truth;
+  in.truth_json = truth_json;
+  session::SessionOptions o;
+  o.scene.prior.seed = seed;
+  o.scene.topomap.gibbs.seed = seed;
+  if (vm.count("start")) {
+    const auto p = tools::parse_numbers(start, 3, "start");
+    o.start = execution::Pose2D{p[0], p[1], p[2]};
+  }
+  o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
+  o.simulation->seed = seed;
+  std::cerr << "qaview-serve: loading " << world << " and its ground truth ...\n";
+  session::Session robot = session::Session::simulated(in, o, tools::tool_progress(false));
+  serve::Server server(robot, so);
+  const int bound = server.start();
+  std::cout << "qaview-serve: listening on http://" << bind << ":" << bound << "/" << std::endl;
+  std::thread waiter([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    server.stop();
+  });
+  server.wait();
+  waiter.join();
+  std::cerr << "qaview-serve: stopped\n";
+  return tools::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tools::run("qaview-serve", [&] { return serve_main(argc, argv); });
+}
