@@ -172,7 +172,8 @@ TEST_CASE("cancelling over HTTP stops the robot's run, errors are 4xx", "[serve]
   // clang-format off
   const std::vector<std::pair<std::string, int>> bad = {
       {"{not json", 400}, {R"({"text": 3})", 400}, {"{\"text\": \"\xc3\x28\"}", 400},
-      {R"({"text": "Please make me a coffee."})", 422}, {std::string(2048, ' '), 413}};
+      {R"({"text": "Please make me a coffee."})", 422}, {std::string(2048, ' '), 413},
+      {json{{"text", std::string(600, 'a')}}.dump(), 413}, {R"({"text": "Is there anyone in my office?"})", 422}};
   // clang-format on
   for (const auto& [body, code] : bad) {
     const auto r = c.Post("/api/questions", body, "application/json");
@@ -193,6 +194,74 @@ TEST_CASE("cancelling over HTTP stops the robot's run, errors are 4xx", "[serve]
   const auto put = c.Put("/api/robot", "", "text/plain");
   REQUIRE(put);
   CHECK(put->status == 405);
+}
+
+TEST_CASE("a restarted server on the same data folder keeps every question and image", "[serve][http]") {
+  const test::TempDir dir;
+  ScriptedRobot robot;
+  auto o = loopback_options();
+  o.data_dir = dir.path() / "data";
+  std::uint64_t answered = 0, cancelled = 0;
+  std::string image;
+  {
+    serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+    auto c = test::loopback_client(server.start());
+    answered = submit(c, "Is there anyone in the robotics lab?");
+    REQUIRE(test::poll_until_final(c, answered, 30)["status"] == "answered");
+    image = c.Get(("/api/questions/" + std::to_string(answered) + "/image.png").c_str())->body;
+    const auto held = submit(c, "Is there anyone in the kitchen? hold");
+    cancelled = submit(c, "Is there anyone in the robotics lab?");
+    for (int i = 0; i < 300 && server.queue().driving() != held; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    REQUIRE(server.queue().driving() == held);
+    const auto d = c.Delete(("/api/questions/" + std::to_string(cancelled)).c_str());
+    REQUIRE(d);
+    CHECK(d->status == 200);
+    const auto again = c.Delete(("/api/questions/" + std::to_string(cancelled)).c_str());
+    REQUIRE(again);
+    CHECK(again->status == 409);
+    // The server stops while the robot drives for `held`.
+  }
+  serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  auto c = test::loopback_client(server.start());
+  const auto list = json::parse(c.Get("/api/questions")->body)["questions"];
+  REQUIRE(list.size() == 3);
+  CHECK(list[0]["status"] == "cancelled");
+  CHECK(list[1]["status"] == "failed");
+  CHECK(list[1]["reason"].get<std::string>().find("server stopped") != std::string::npos);
+  CHECK(list[2]["status"] == "answered");
+  CHECK(list[2]["id"] == answered);
+  const auto kept = c.Get(list[2]["image_url"].get<std::string>().c_str());
+  REQUIRE(kept);
+  CHECK(kept->body == image);
+  CHECK(test::read_events(c, answered).events.size() == 8);
+  CHECK(submit(c, "Is there anyone in the kitchen?") == cancelled + 1);
+}
+
+TEST_CASE("the token and the rate limit over HTTP", "[serve][http]") {
+  ScriptedRobot robot;
+  auto o = loopback_options();
+  o.api.token = "t0ken";
+  o.api.rate_per_minute = 2;
+  o.api.rate_burst = 2;
+  serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  auto c = test::loopback_client(server.start());
+  const std::string q = R"({"text": "Is there anyone in the robotics lab?"})";
+  const auto none = c.Post("/api/questions", q, "application/json");
+  REQUIRE(none);
+  CHECK(none->status == 401);
+  c.set_bearer_token_auth("t0ken");
+  const auto ok = c.Post("/api/questions", q, "application/json");
+  REQUIRE(ok);
+  CHECK(ok->status == 202);
+  const auto limited = c.Post("/api/questions", q, "application/json");  // the 401 took one of the two
+  REQUIRE(limited);
+  CHECK(limited->status == 429);
+  CHECK(std::stoi(limited->get_header_value("Retry-After")) >= 1);
+  CHECK(c.Get("/api/robot")->status == 200);  // reading is never limited
+  const auto long_question = c.Post("/api/questions", json{{"text", std::string(600, 'a')}}.dump(), "application/json");
+  REQUIRE(long_question);
+  CHECK(long_question->status == 429);  // the limit comes before reading the body
 }
 
 TEST_CASE("under load every response is well-formed and a full queue says 503", "[serve][http][load]") {

@@ -1,0 +1,88 @@
+// qaview-serve as a process on the example building: it says where it listens (loopback by
+// default), serves the page and the API, stops on SIGTERM, and a restart on the same --data keeps
+// the questions (the one driving when it stopped comes back failed with that reason).
+#include <catch2/catch.hpp>
+
+#include <regex>
+
+#include "example_world.hpp"
+#include "http_client.hpp"
+#include "process.hpp"
+
+using namespace qaview;
+using nlohmann::json;
+
+namespace {
+
+/// Starts qaview-serve and reads its port from the line it prints once it listens.
+struct ServeProcess {
+  test::ChildProcess process;
+  int port = 0;
+  std::string address;
+  explicit ServeProcess(const std::filesystem::path& data)
+      : process({QAVIEW_SERVE_EXE, "--world", (test::example_world_dir() / "world.yaml").string(), "--port", "0",
+                 "--data", data.string(), "--rate", "0"}) {
+    const std::regex listening(R"(qaview-serve: listening on http://([0-9.]+):([0-9]+)/)");
+    while (const auto line = process.read_line(std::chrono::seconds(120))) {
+      std::smatch m;
+      if (std::regex_search(*line, m, listening)) {
+        address = m[1];
+        port = std::stoi(m[2]);
+        return;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("qaview-serve listens on loopback, stops on SIGTERM and keeps its questions", "[serve][tool]") {
+  const test::TempDir dir;
+  const auto data = dir.path() / "data";
+  std::uint64_t id = 0;
+  {
+    ServeProcess serve(data);
+    REQUIRE(serve.port > 0);
+    CHECK(serve.address == "127.0.0.1");
+    auto c = test::loopback_client(serve.port);
+    const auto page = c.Get("/");
+    REQUIRE(page);
+    CHECK(page->status == 200);
+    CHECK(page->body.find("app.js") != std::string::npos);
+    const auto robot = c.Get("/api/robot");
+    REQUIRE(robot);
+    CHECK(json::parse(robot->body)["status"] == "idle");
+    const auto bad = c.Post("/api/questions", "{", "application/json");
+    REQUIRE(bad);
+    CHECK(bad->status == 400);
+    const auto r = c.Post("/api/questions", R"({"text": "Is there anyone in the robotics lab?"})", "application/json");
+    REQUIRE(r);
+    REQUIRE(r->status == 202);
+    id = json::parse(r->body)["id"].get<std::uint64_t>();
+    // Stop it while the robot drives (a whole run takes tens of seconds here).
+    for (int i = 0; i < 200; ++i) {
+      if (json::parse(c.Get("/api/robot")->body)["status"] == "driving") break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    CHECK(serve.process.stop(std::chrono::seconds(60)) == 0);
+  }
+  CHECK(std::filesystem::exists(data / "questions.sqlite"));
+  ServeProcess again(data);
+  REQUIRE(again.port > 0);
+  auto c = test::loopback_client(again.port);
+  const auto q = c.Get(("/api/questions/" + std::to_string(id)).c_str());
+  REQUIRE(q);
+  REQUIRE(q->status == 200);
+  const auto b = json::parse(q->body);
+  CHECK(b["text"] == "Is there anyone in the robotics lab?");
+  CHECK(b["status"] == "failed");
+  CHECK(b["reason"].get<std::string>().find("server stopped") != std::string::npos);
+  CHECK(again.process.stop(std::chrono::seconds(60)) == 0);
+}
+
+TEST_CASE("qaview-serve refuses bad usage with exit code 2", "[serve][tool]") {
+  test::ChildProcess memory({QAVIEW_SERVE_EXE, "--world", "w.yaml", "--memory", "m.sqlite"});
+  CHECK(memory.wait(std::chrono::seconds(30)) == 2);
+  test::ChildProcess missing({QAVIEW_SERVE_EXE, "--port", "8080"});
+  CHECK(missing.wait(std::chrono::seconds(30)) == 2);
+}
