@@ -3,29 +3,48 @@
 "use strict";
 
 const $ = (id) => document.getElementById(id);
-let stream = null;      // the EventSource of the question being followed
-let followed = null;    // its id
+let stream = null;  // the EventSource of the question being followed
 
 function setMessage(text, isError) {
   $("message").textContent = text;
   $("message").className = isError ? "error" : "";
 }
 
+function headers() {
+  const h = { "Content-Type": "application/json" };
+  const token = $("token").value.trim();
+  if (token) h["Authorization"] = "Bearer " + token;
+  return h;
+}
+
 function refreshMap() {
   $("map").src = "/api/map.png?t=" + Date.now();
 }
 
+function clock(unixSeconds) {
+  return new Date(unixSeconds * 1000).toLocaleTimeString();
+}
+
 function showAnswer(q) {
-  if (!q.image_url) return;
   const img = $("answer-image");
-  img.src = q.image_url + "?t=" + q.id;
+  if (!q.image_url) {
+    img.hidden = true;
+    $("answer-caption").textContent = `“${q.text}”: ${q.status}${q.reason ? ": " + q.reason : ""}`;
+    return;
+  }
+  img.src = q.image_url;
   img.hidden = false;
-  const v = q.best ? ` at viewpoint ${q.best.viewpoint_id} (x ${q.best.x.toFixed(2)} m, y ${q.best.y.toFixed(2)} m), score ${q.best.score.toFixed(3)}` : "";
-  $("answer-caption").textContent = `“${q.text}”: image taken at t = ${Number(q.image_stamp).toFixed(1)} s${v}.`;
+  const v = q.best
+    ? ` from viewpoint ${q.best.viewpoint_id} (x ${q.best.x.toFixed(2)} m, y ${q.best.y.toFixed(2)} m,` +
+      ` heading ${(q.best.theta * 180 / Math.PI).toFixed(0)}°), score ${q.best.score.toFixed(3)}`
+    : "";
+  const when = q.finished_at ? ` at ${clock(q.finished_at)}` : "";
+  const source = q.from_memory ? " (from memory)" : ` (robot clock t = ${Number(q.image_stamp).toFixed(1)} s)`;
+  $("answer-caption").textContent = `“${q.text}”: image taken${when}${source}${v}.`;
 }
 
 function addEvent(e) {
-  if (e.kind === "frame_integrated") return;  // counted, not listed
+  if (e.kind === "frame_integrated") return;  // many a second: not listed
   const li = document.createElement("li");
   let text = `t = ${e.time.toFixed(1)} s ${e.kind.replace(/_/g, " ")}`;
   if (e.viewpoint) text += ` (viewpoint ${e.viewpoint.viewpoint_id}, score ${e.viewpoint.score.toFixed(3)})`;
@@ -36,18 +55,28 @@ function addEvent(e) {
   refreshMap();
 }
 
+async function showQuestion(id) {
+  const r = await fetch(`/api/questions/${id}`);
+  if (!r.ok) return;
+  const q = await r.json();
+  showAnswer(q);
+  const bad = q.status === "failed" || q.status === "no_memory";
+  setMessage(`Question ${id} ${q.status.replace("_", " ")}${bad || q.status === "cancelled" ? ": " + q.reason : "."}`, bad);
+}
+
 function follow(id) {
   if (stream) stream.close();
-  followed = id;
   $("events").textContent = "";
   stream = new EventSource(`/api/questions/${id}/events`);
-  stream.onmessage = (m) => addEvent(JSON.parse(m.data));
+  stream.onmessage = (m) => {
+    const e = JSON.parse(m.data);
+    addEvent(e);
+    if (e.kind === "started" || e.kind === "goal_sent") setMessage(`Question ${id}: the robot is driving.`, false);
+  };
   stream.addEventListener("end", async () => {
     stream.close();
     stream = null;
-    const q = await (await fetch(`/api/questions/${id}`)).json();
-    if (q.status === "answered") showAnswer(q);
-    else setMessage(`Question ${id} ${q.status}: ${q.reason}`, q.status !== "cancelled");
+    await showQuestion(id);
     refreshMap();
     refreshList();
   });
@@ -64,19 +93,20 @@ async function refreshList() {
     li.dataset.id = q.id;
     const s = document.createElement("span");
     s.className = "status " + q.status;
-    s.textContent = q.status + (q.position ? ` #${q.position}` : "");
+    s.textContent = q.status.replace("_", " ") + (q.position ? ` #${q.position}` : "");
     li.appendChild(s);
-    li.appendChild(document.createTextNode(q.text || (q.descriptor ? `${q.descriptor.target} in ${q.descriptor.location}` : "")));
+    const label = q.text || (q.descriptor ? `${q.descriptor.target} in ${q.descriptor.location}` : "");
+    li.appendChild(document.createTextNode(label + (q.asker ? ` (${q.asker})` : "")));
     if (q.image_url) {
-      const a = document.createElement("a");
-      a.href = q.image_url;
-      a.textContent = " image";
-      li.appendChild(a);
+      const b = document.createElement("button");
+      b.textContent = "show";
+      b.onclick = () => showAnswer(q);
+      li.appendChild(b);
     }
     if (q.status === "queued" || q.status === "driving") {
       const b = document.createElement("button");
       b.textContent = "cancel";
-      b.onclick = () => fetch(`/api/questions/${q.id}`, { method: "DELETE" }).then(refreshList);
+      b.onclick = () => fetch(`/api/questions/${q.id}`, { method: "DELETE", headers: headers() }).then(refreshList);
       li.appendChild(b);
     }
     ul.appendChild(li);
@@ -84,10 +114,16 @@ async function refreshList() {
 }
 
 async function refreshRobot() {
-  const r = await fetch("/api/robot");
-  if (!r.ok) return;
-  const robot = await r.json();
-  $("robot-status").textContent = robot.status === "driving" ? `(driving: ${robot.question.text})` : "(idle)";
+  try {
+    const r = await fetch("/api/robot");
+    if (!r.ok) throw new Error(r.status);
+    const robot = await r.json();
+    $("token-row").hidden = !robot.token_required;
+    $("robot-status").textContent =
+      robot.status === "driving" ? `driving: ${robot.question.text}` : robot.waiting ? "busy" : "idle";
+  } catch (e) {
+    $("robot-status").textContent = "server unreachable";
+  }
 }
 
 async function submit(event) {
@@ -98,18 +134,20 @@ async function submit(event) {
   $("alternatives").textContent = "";
   const r = await fetch("/api/questions", {
     method: "POST",
-    headers: { "Content-Type": "application/json" },
+    headers: headers(),
     body: JSON.stringify(asker ? { text, asker } : { text }),
   });
-  const body = await r.json();
+  const body = await r.json().catch(() => ({}));
   if (r.status === 202) {
     setMessage(`Question ${body.id} queued (position ${body.position}).`, false);
     follow(body.id);
   } else if (r.status === 200) {  // answered at once (past tense)
-    if (body.status === "answered") showAnswer(body);
-    setMessage(`${body.status}: ${body.reason}`, body.status !== "answered");
+    showAnswer(body);
+    setMessage(`${body.status.replace("_", " ")}: ${body.reason}`, body.status !== "answered");
   } else {
-    setMessage(body.reason || body.error || `error ${r.status}`, true);
+    if (r.status === 401) $("token-row").hidden = false;
+    const wait = r.headers.get("Retry-After");
+    setMessage((body.reason || body.error || `error ${r.status}`) + (wait ? ` (retry in ${wait} s)` : ""), true);
     for (const alt of body.questions || []) {
       const li = document.createElement("li");
       const b = document.createElement("button");

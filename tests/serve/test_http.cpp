@@ -13,60 +13,12 @@
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/serve/server.hpp"
 #include "qaview/session/session.hpp"
+#include "scripted_robot.hpp"
 
 using namespace qaview;
 using nlohmann::json;
 
 namespace {
-
-/// A robot that reports a few events `step` apart and answers with a 6 x 4 image; a question
-/// containing "hold" drives until it is cancelled (bounded: 30 s).
-struct ScriptedRobot {
-  std::chrono::milliseconds step{10};
-  std::atomic<int> runs{0};
-
-  execution::ExecutorResult operator()(const pipeline::Query& q, const execution::EventCallback& on_event,
-                                       const std::atomic<bool>* cancel) {
-    ++runs;
-    using execution::EventKind;
-    execution::ExecutorResult r;
-    r.question = q.question;
-    visibility::ViewpointScore v;
-    v.viewpoint_id = 7;
-    v.x = 2;
-    v.y = 3;
-    v.score = 0.5;
-    auto emit = [&](EventKind kind, double t) {
-      execution::ExecutorEvent e;
-      e.kind = kind;
-      e.time = t;
-      e.pose = execution::Pose2D{t, 1, 0};
-      e.viewpoint = v;
-      on_event(e);
-      std::this_thread::sleep_for(step);
-    };
-    emit(EventKind::Started, 0);
-    emit(EventKind::GoalSent, 0.1);
-    const bool hold = q.question.find("hold") != std::string::npos;
-    for (int i = 0; hold ? i < 3000 : i < 3; ++i) {
-      if (cancel && *cancel) {
-        r.status = execution::ExecutorStatus::Cancelled;
-        r.message = "cancelled";
-        emit(EventKind::Finished, 1);
-        return r;
-      }
-      emit(EventKind::FrameIntegrated, 0.2 + i);
-    }
-    emit(EventKind::Arrived, 4);
-    emit(EventKind::ImageCaptured, 4.5);
-    emit(EventKind::Finished, 4.5);
-    r.status = execution::ExecutorStatus::Answered;
-    r.message = "answered";
-    r.final_viewpoint = v;
-    r.image = execution::CameraImage{render::Image(6, 4, {200, 10, 10}), Eigen::Isometry3d::Identity(), 4.5};
-    return r;
-  }
-};
 
 serve::ServerOptions loopback_options() {
   serve::ServerOptions o;
@@ -90,7 +42,7 @@ bool is_png(const std::string& bytes) {
 }  // namespace
 
 TEST_CASE("every route over loopback with a scripted robot", "[serve][http]") {
-  ScriptedRobot robot;
+  test::ScriptedRobot robot;
   serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, loopback_options());
   const int port = server.start();
   REQUIRE(port > 0);
@@ -146,7 +98,7 @@ TEST_CASE("every route over loopback with a scripted robot", "[serve][http]") {
 }
 
 TEST_CASE("cancelling over HTTP stops the robot's run, errors are 4xx", "[serve][http]") {
-  ScriptedRobot robot;
+  test::ScriptedRobot robot;
   auto o = loopback_options();
   o.queue.max_waiting = 1;
   o.api.max_body_bytes = 1024;
@@ -198,7 +150,7 @@ TEST_CASE("cancelling over HTTP stops the robot's run, errors are 4xx", "[serve]
 
 TEST_CASE("a restarted server on the same data folder keeps every question and image", "[serve][http]") {
   const test::TempDir dir;
-  ScriptedRobot robot;
+  test::ScriptedRobot robot;
   auto o = loopback_options();
   o.data_dir = dir.path() / "data";
   std::uint64_t answered = 0, cancelled = 0;
@@ -239,7 +191,7 @@ TEST_CASE("a restarted server on the same data folder keeps every question and i
 }
 
 TEST_CASE("the token and the rate limit over HTTP", "[serve][http]") {
-  ScriptedRobot robot;
+  test::ScriptedRobot robot;
   auto o = loopback_options();
   o.api.token = "t0ken";
   o.api.rate_per_minute = 2;
@@ -265,7 +217,7 @@ TEST_CASE("the token and the rate limit over HTTP", "[serve][http]") {
 }
 
 TEST_CASE("under load every response is well-formed and a full queue says 503", "[serve][http][load]") {
-  ScriptedRobot robot;
+  test::ScriptedRobot robot;
   robot.step = std::chrono::milliseconds(5);
   auto o = loopback_options();
   o.http_threads = 24;
