@@ -7,6 +7,9 @@ packages=(build-essential cmake ninja-build pkg-config clang-format
   libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev libpng-dev libtbb-dev liblink-grammar-dev libicu-dev
   libgraphicsmagick++1-dev libproj-dev wordnet-base libcpp-httplib-dev)
 if [[ "${QAVIEW_WITH_CLANG:-1}" == 1 ]]; then packages+=(clang libclang-rt-14-dev); fi
+# Optional: only the serve module's browser test (tests/serve/test_browser.cpp) uses them, and it
+# is skipped, with the reason, without them. QAVIEW_WITH_BROWSER=0 leaves them out.
+if [[ "${QAVIEW_WITH_BROWSER:-1}" == 1 ]]; then packages+=(chromium chromium-driver); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
