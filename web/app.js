@@ -79,6 +79,7 @@ function follow(id) {
     await showQuestion(id);
     refreshMap();
     refreshList();
+    refreshRobot();
   });
 }
 

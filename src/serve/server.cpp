@@ -1,5 +1,6 @@
 #include "qaview/serve/server.hpp"
 
+#include <charconv>
 #include <condition_variable>
 #include <cstdlib>
 #include <mutex>
@@ -116,7 +117,7 @@ struct Server::Impl {
         api(scene, queue, start, options.api, std::move(past)) {}
 
   void routes();
-  void stream_events(std::uint64_t id, httplib::Response& res);
+  void stream_events(std::uint64_t id, const httplib::Request& req, httplib::Response& res);
   void work();
   void run_one(const Question& q);
 };
@@ -126,7 +127,8 @@ void Server::Impl::routes() {
   http.set_payload_max_length(options.api.max_body_bytes);
   const auto seconds = static_cast<time_t>(options.read_timeout_s);
   http.set_read_timeout(std::max<time_t>(1, seconds));
-  http.set_keep_alive_timeout(2);
+  http.set_keep_alive_timeout(5);
+  http.set_keep_alive_max_count(1000);  // pollers keep their connection (each holds a thread meanwhile)
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
     res.status = 500;
     res.set_content(R"({"error": "internal error"})", "application/json");
@@ -150,7 +152,7 @@ void Server::Impl::routes() {
       id = std::stoull(req.matches[1]);
     } catch (const std::exception&) {
     }
-    stream_events(id, res);
+    stream_events(id, req, res);
   });
   const auto handler = [this](const httplib::Request& req, httplib::Response& res) {
     to_http(api.handle(to_api(req)), res);
@@ -164,7 +166,7 @@ void Server::Impl::routes() {
   if (!options.web_dir.empty()) http.set_mount_point("/", options.web_dir.string());
 }
 
-void Server::Impl::stream_events(std::uint64_t id, httplib::Response& res) {
+void Server::Impl::stream_events(std::uint64_t id, const httplib::Request& req, httplib::Response& res) {
   if (!queue.get(id)) {
     ApiResponse missing;
     missing.status = 404;
@@ -174,13 +176,19 @@ void Server::Impl::stream_events(std::uint64_t id, httplib::Response& res) {
   }
   res.set_header("Cache-Control", "no-store");
   res.set_header("X-Accel-Buffering", "no");
+  // A browser reconnecting sends the id of the last event it saw: go on after it.
   auto next = std::make_shared<std::size_t>(0);
-  const auto keepalive = std::chrono::milliseconds(static_cast<long>(options.event_keepalive_s * 1000));
-  res.set_chunked_content_provider("text/event-stream", [this, id, next, keepalive](std::size_t,
-                                                                                    httplib::DataSink& sink) {
-    // Short waits so that stop() ends the stream promptly.
-    const auto wait = std::min(keepalive, std::chrono::milliseconds(500));
-    auto batch = queue.events_since(id, *next, wait);
+  if (const std::string last = req.get_header_value("Last-Event-ID"); !last.empty()) {
+    std::size_t seen = 0;
+    const auto [end, ec] = std::from_chars(last.data(), last.data() + last.size(), seen);
+    if (ec == std::errc{} && end == last.data() + last.size()) *next = seen + 1;
+  }
+  const auto keepalive = std::chrono::duration<double>(options.event_keepalive_s);
+  auto last_write = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  res.set_chunked_content_provider("text/event-stream", [this, id, next, keepalive, last_write](
+                                                            std::size_t, httplib::DataSink& sink) {
+    // Short waits so that stop() ends the stream promptly; httplib calls again when nothing is written.
+    auto batch = queue.events_since(id, *next, std::chrono::milliseconds(500));
     std::string out;
     for (const auto& e : batch.events) out += "id: " + std::to_string((*next)++) + "\ndata: " + e + "\n\n";
     if (batch.finished) {
@@ -188,9 +196,11 @@ void Server::Impl::stream_events(std::uint64_t id, httplib::Response& res) {
       out += "event: end\ndata: " +
              nlohmann::json{{"id", id}, {"status", q ? to_string(q->status) : std::string("unknown")}}.dump() + "\n\n";
     } else if (out.empty()) {
+      if (std::chrono::steady_clock::now() - *last_write < keepalive) return true;
       out = ": keepalive\n\n";
     }
     if (!sink.write(out.data(), out.size())) return false;
+    *last_write = std::chrono::steady_clock::now();
     if (batch.finished) sink.done();
     return true;
   });

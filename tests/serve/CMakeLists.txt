@@ -26,3 +26,6 @@ qaview_set_warnings(test_serve_browser)
 qaview_link_example_building(test_serve_browser)
 catch_discover_tests(test_serve_browser TEST_PREFIX "test_serve_browser:" EXTRA_ARGS --warn NoTests
                      PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+qaview_add_test(test_serve_load test_load.cpp)
+qaview_link_example_building(test_serve_load)
+target_link_libraries(test_serve_load PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)

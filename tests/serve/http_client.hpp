@@ -10,6 +10,8 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "event_stream.hpp"
+
 namespace qaview::test {
 
 /// A client of 127.0.0.1:port whose every request ends within `timeout_s`.
@@ -46,22 +48,8 @@ struct EventStream {
 };
 inline EventStream read_events(httplib::Client& c, std::uint64_t id) {
   EventStream out;
-  std::string buffer;
-  c.Get(("/api/questions/" + std::to_string(id) + "/events").c_str(), [&](const char* data, std::size_t n) {
-    buffer.append(data, n);
-    std::size_t at;
-    while ((at = buffer.find("\n\n")) != std::string::npos) {
-      const std::string block = buffer.substr(0, at);
-      buffer.erase(0, at + 2);
-      if (block.rfind("event: end", 0) == 0) {
-        out.ended = true;
-        return false;
-      }
-      const auto d = block.find("data: ");
-      if (d != std::string::npos) out.events.push_back(nlohmann::json::parse(block.substr(d + 6)));
-    }
-    return true;
-  });
+  out.ended =
+      read_event_stream(c, id, [&](const std::string& data) { out.events.push_back(nlohmann::json::parse(data)); });
   return out;
 }
 

@@ -68,6 +68,13 @@ TEST_CASE("every route over loopback with a scripted robot", "[serve][http]") {
   CHECK(stream.events.front()["kind"] == "started");
   CHECK(stream.events[5]["kind"] == "arrived");
   CHECK(stream.events.back()["kind"] == "finished");
+  // A browser reconnecting with the last event id it saw gets the rest only.
+  c.set_default_headers({{"Last-Event-ID", "5"}});
+  const auto rest = test::read_events(c, id);
+  c.set_default_headers({});
+  CHECK(rest.ended);
+  REQUIRE(rest.events.size() == 2);
+  CHECK(rest.events[0]["kind"] == "image_captured");
 
   // A stream opened while the robot drives receives the events as they happen.
   robot.step = std::chrono::milliseconds(100);
