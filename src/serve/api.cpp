@@ -275,7 +275,7 @@ ApiResponse Api::Impl::submit_past(Question q, const language::ParseResult& pars
     }
   }
   const auto id = queue.record_final(std::move(q));
-  const auto stored = queue.get(id);
+  const auto stored = queue.get(id, false);
   return json_response(200, stored ? detail::question_object(*stored, 0) : json{{"id", id}});
 }
 
@@ -296,14 +296,14 @@ ApiResponse Api::Impl::question_route(const std::vector<std::string>& parts, con
       }
     }
     if (request.method != "GET") return method_not_allowed("GET, DELETE");
-    const auto q = queue.get(*id);
+    const auto q = queue.get(*id, false);
     if (!q) return error_response(404, "no question " + parts[2]);
     return json_response(200, detail::question_object(*q, queue.position(*id)));
   }
   const std::string& file = parts[3];
   if (file != "image.png" && file != "figure.png") return error_response(404, "no such path: " + request.path);
   if (request.method != "GET") return method_not_allowed("GET");
-  const auto q = queue.get(*id);
+  const auto q = queue.get(*id, false);
   if (!q) return error_response(404, "no question " + parts[2]);
   const PngBytes& png = file == "image.png" ? q->image : q->figure;
   if (!png) return error_response(404, "question " + parts[2] + " has no " + file + " (yet)");
@@ -314,7 +314,7 @@ ApiResponse Api::Impl::robot() const {
   std::lock_guard lock(mutex);
   json task = nullptr;
   if (question != 0)
-    if (const auto q = queue.get(question); q && q->status == QuestionStatus::Driving)
+    if (const auto q = queue.get(question, false); q && q->status == QuestionStatus::Driving)
       task = json{{"id", q->id}, {"text", q->query.question}, {"url", "/api/questions/" + std::to_string(q->id)}};
   return json_response(200, json{{"pose", detail::pose_object(pose)},
                                  {"status", task.is_null() ? "idle" : "driving"},

@@ -66,7 +66,7 @@ json question_object(const Question& q, std::size_t position) {
          {"score", q.best ? json(q.best->score) : json(nullptr)},
          {"pose", q.pose ? pose_object(*q.pose) : json(nullptr)},
          {"position", position},
-         {"events", q.events.size()},
+         {"events", q.event_count},
          {"events_url", url + "/events"},
          {"image_url", q.image ? json(url + "/image.png") : json(nullptr)},
          {"figure_url", q.figure ? json(url + "/figure.png") : json(nullptr)},

@@ -50,6 +50,7 @@ void QuestionQueue::restore() {
   std::lock_guard lock(mutex_);
   next_id_ = store_->max_id() + 1;
   for (Question& q : store_->load(options_.max_kept)) {
+    q.event_count = q.events.size();
     if (q.status == QuestionStatus::Driving) {
       q.status = QuestionStatus::Failed;
       q.reason = "the server stopped while the robot was driving for it";
@@ -148,9 +149,10 @@ void QuestionQueue::add_event(std::uint64_t id, std::string event_json,
   Question* q = find(id);
   if (!q) return;
   q->events.push_back(std::move(event_json));
+  q->event_count = q->events.size();
   if (best) q->best = best;
   if (pose) q->pose = pose;
-  changed_.notify_all();
+  events_changed(id);
 }
 
 void QuestionQueue::finish(std::uint64_t id, QuestionStatus status, std::string reason, std::string outcome,
@@ -171,6 +173,7 @@ void QuestionQueue::finish(std::uint64_t id, QuestionStatus status, std::string 
   persist(*q);
   drop_old();
   changed_.notify_all();
+  events_changed(id);
 }
 
 CancelOutcome QuestionQueue::cancel(std::uint64_t id) {
@@ -188,14 +191,21 @@ CancelOutcome QuestionQueue::cancel(std::uint64_t id) {
   q->finished_at = unix_now();
   persist(*q);
   changed_.notify_all();
+  events_changed(id);
   return CancelOutcome::Cancelled;
 }
 
-std::optional<Question> QuestionQueue::get(std::uint64_t id) const {
+std::optional<Question> QuestionQueue::get(std::uint64_t id, bool with_events) const {
   std::lock_guard lock(mutex_);
   const Question* q = find(id);
   if (!q) return std::nullopt;
-  return *q;
+  if (with_events) return *q;
+  Question copy;
+  std::vector<std::string> events;
+  std::swap(const_cast<Question*>(q)->events, events);  // copy all but the events
+  copy = *q;
+  std::swap(const_cast<Question*>(q)->events, events);
+  return copy;
 }
 
 std::size_t QuestionQueue::position(std::uint64_t id) const {
@@ -233,7 +243,7 @@ QuestionQueue::EventBatch QuestionQueue::events_since(std::uint64_t id, std::siz
     const Question* q = find(id);
     return stopped_ || !q || is_final(q->status) || q->events.size() > from;
   };
-  changed_.wait_for(lock, timeout, ready);
+  event_cvs_[id % event_cvs_.size()].wait_for(lock, timeout, ready);
   const Question* q = find(id);
   if (!q) {
     batch.found = false;
@@ -251,6 +261,7 @@ void QuestionQueue::stop() {
   stopped_ = true;
   cancel_driving_ = true;
   changed_.notify_all();
+  for (auto& cv : event_cvs_) cv.notify_all();
 }
 
 bool QuestionQueue::stopped() const {

@@ -127,6 +127,7 @@ void Server::Impl::routes() {
   http.set_payload_max_length(options.api.max_body_bytes);
   const auto seconds = static_cast<time_t>(options.read_timeout_s);
   http.set_read_timeout(std::max<time_t>(1, seconds));
+  http.set_tcp_nodelay(true);  // headers and body go in two writes: Nagle + delayed ACK would add 40 ms
   http.set_keep_alive_timeout(5);
   http.set_keep_alive_max_count(1000);  // pollers keep their connection (each holds a thread meanwhile)
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
@@ -167,7 +168,7 @@ void Server::Impl::routes() {
 }
 
 void Server::Impl::stream_events(std::uint64_t id, const httplib::Request& req, httplib::Response& res) {
-  if (!queue.get(id)) {
+  if (!queue.get(id, false)) {
     ApiResponse missing;
     missing.status = 404;
     missing.body = R"({"error": "no such question"})";
@@ -192,7 +193,7 @@ void Server::Impl::stream_events(std::uint64_t id, const httplib::Request& req, 
     std::string out;
     for (const auto& e : batch.events) out += "id: " + std::to_string((*next)++) + "\ndata: " + e + "\n\n";
     if (batch.finished) {
-      const auto q = queue.get(id);
+      const auto q = queue.get(id, false);
       out += "event: end\ndata: " +
              nlohmann::json{{"id", id}, {"status", q ? to_string(q->status) : std::string("unknown")}}.dump() + "\n\n";
     } else if (out.empty()) {

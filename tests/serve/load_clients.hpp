@@ -70,6 +70,7 @@ private:
     c.set_connection_timeout(30, 0);
     c.set_read_timeout(30, 0);
     c.set_write_timeout(30, 0);
+    c.set_tcp_nodelay(true);
     return c;
   }
 

@@ -5,6 +5,7 @@
 /// the HTTP threads submit, read, wait for events and cancel; the one worker thread takes the
 /// next question and records what the robot did. Nothing here touches the robot.
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -55,6 +56,7 @@ struct Question {
   std::optional<visibility::ViewpointScore> best;       ///< the latest v* (the answer's viewpoint once answered)
   std::optional<execution::Pose2D> pose;                ///< the robot's pose at the latest event of this question
   std::vector<std::string> events;                      ///< every event as one JSON object, in order
+  std::size_t event_count = 0;                          ///< events.size(), also in copies without the events
   PngBytes image;                                       ///< the answer image (answered only)
   PngBytes figure;                                      ///< the run's Fig. 4 (once it ran)
   double image_stamp = 0;                               ///< the image's robot clock seconds
@@ -115,8 +117,9 @@ public:
   /// Cancels a question (see CancelOutcome).
   CancelOutcome cancel(std::uint64_t id);
 
-  /// A copy of a question, std::nullopt when unknown (or dropped).
-  std::optional<Question> get(std::uint64_t id) const;
+  /// A copy of a question, std::nullopt when unknown (or dropped); without its events (only
+  /// their count) unless `with_events`.
+  std::optional<Question> get(std::uint64_t id, bool with_events = true) const;
   /// 1-based place among the waiting questions (1 = next), 0 when not waiting.
   std::size_t position(std::uint64_t id) const;
   /// Copies of the most recent questions, newest first, at most `limit` (without their events).
@@ -154,7 +157,10 @@ private:
   QuestionStore* store_ = nullptr;
   std::string store_error_;
   mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
+  mutable std::condition_variable changed_;  // the worker waits for questions on it
+  // Event streams wait on the one of their question's id % size: an event wakes its own streams.
+  mutable std::array<std::condition_variable, 64> event_cvs_;
+  void events_changed(std::uint64_t id) const { event_cvs_[id % event_cvs_.size()].notify_all(); }
   std::deque<Question> questions_;  // oldest first
   std::deque<std::uint64_t> waiting_;
   std::optional<std::uint64_t> driving_;
