@@ -30,7 +30,7 @@ int serve_main(int argc, char** argv) {
       "qaview-serve: ask the robot from a web page (JSON API + page, the simulated robot in the world's truth)\n"
       "  qaview-serve --world W.yaml [--bind 127.0.0.1] [--port 8080] [--web DIR]\nOptions");
   std::string world, truth, truth_json, start, bind, web, memory, data, token_file;
-  std::uint64_t seed = 1;
+  tools::Seed seed{1};
   int port = 8080, threads = 64;
   double rate = 20;
   std::size_t max_queue = 16;
@@ -40,7 +40,7 @@ int serve_main(int argc, char** argv) {
       ("truth", po::value(&truth), "the true OctoMap the robot drives in (default: truth.bt beside the world)")
       ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
       ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
-      ("seed", po::value(&seed)->default_value(1), "seed of the prior, the topological map and the depth noise")
+      ("seed", po::value(&seed), "seed of the prior, the topological map and the depth noise (default 1)")
       ("bind", po::value(&bind)->default_value("127.0.0.1"), "address to listen on (loopback by default)")
       ("port", po::value(&port)->default_value(8080), "TCP port; 0 = any free port (printed)")
       ("web", po::value(&web), "folder of the page (default: share/qaview/web, or the source tree's web/)")
@@ -88,14 +88,14 @@ int serve_main(int argc, char** argv) {
   in.truth = truth;
   in.truth_json = truth_json;
   session::SessionOptions o;
-  o.scene.prior.seed = seed;
-  o.scene.topomap.gibbs.seed = seed;
+  o.scene.prior.seed = seed.value;
+  o.scene.topomap.gibbs.seed = seed.value;
   if (vm.count("start")) {
     const auto p = tools::parse_numbers(start, 3, "start");
     o.start = execution::Pose2D{p[0], p[1], p[2]};
   }
   o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
-  o.simulation->seed = seed;
+  o.simulation->seed = seed.value;
   std::cerr << "qaview-serve: loading " << world << " and its ground truth ...\n";
   session::Session robot = session::Session::simulated(in, o, tools::tool_progress(false));
   serve::Server server(robot, so);
