@@ -74,6 +74,14 @@ int serve_main(int argc, char** argv) {
     if (so.api.token.empty()) throw FormatError(token_file, "line 1", "the token is empty");
   }
   so.web_dir = web.empty() ? serve::default_web_dir(argv[0]) : std::filesystem::path(web);
+  // Bad values are usage errors, found before the world is loaded.
+  tools::throw_if_invalid_option(so.validate(),
+                                 {{"port", "port"},
+                                  {"bind", "bind"},
+                                  {"http_threads", "threads"},
+                                  {"queue.max_waiting", "max-queue"},
+                                  {"api.rate_per_minute", "rate"}},
+                                 "ServerOptions");
   if (so.web_dir.empty()) std::cerr << "qaview-serve: no web/ folder found: serving the API only\n";
 
   // SIGINT / SIGTERM are waited for on a thread of their own, which stops the server.

@@ -8,19 +8,33 @@ packages=(build-essential cmake ninja-build pkg-config clang-format
   libgraphicsmagick++1-dev libproj-dev wordnet-base libcpp-httplib-dev)
 if [[ "${QAVIEW_WITH_CLANG:-1}" == 1 ]]; then packages+=(clang libclang-rt-14-dev); fi
 # Optional: only the serve module's browser test (tests/serve/test_browser.cpp) uses them, and it
-# is skipped, with the reason, without them. QAVIEW_WITH_BROWSER=0 leaves them out.
-if [[ "${QAVIEW_WITH_BROWSER:-1}" == 1 ]]; then packages+=(chromium chromium-driver); fi
+# is skipped, with the reason, without them; a failure to install them is not an error.
+# QAVIEW_WITH_BROWSER=0 leaves them out.
+optional=()
+if [[ "${QAVIEW_WITH_BROWSER:-1}" == 1 ]]; then optional+=(chromium chromium-driver); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[[ ${#missing[@]} -eq 0 ]] && exit 0
-echo "qaview: installing ${missing[*]}" >&2
+missing_optional=()
+for p in "${optional[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing_optional+=("$p")
+done
+[[ ${#missing[@]} -eq 0 && ${#missing_optional[@]} -eq 0 ]] && exit 0
+echo "qaview: installing ${missing[*]} ${missing_optional[*]}" >&2
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then
-  command -v sudo >/dev/null || { echo "qaview: need root (or sudo) to apt-get install: ${missing[*]}" >&2; exit 1; }
+  if ! command -v sudo >/dev/null; then
+    [[ ${#missing[@]} -eq 0 ]] && { echo "qaview: not installing ${missing_optional[*]} (optional; needs root)" >&2; exit 0; }
+    echo "qaview: need root (or sudo) to apt-get install: ${missing[*]}" >&2
+    exit 1
+  fi
   SUDO=sudo
 fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [[ ${#missing[@]} -gt 0 ]]; then $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"; fi
+if [[ ${#missing_optional[@]} -gt 0 ]]; then
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing_optional[@]}" ||
+    echo "qaview: could not install ${missing_optional[*]} (optional): the browser test will be skipped" >&2
+fi

@@ -85,4 +85,8 @@ TEST_CASE("qaview-serve refuses bad usage with exit code 2", "[serve][tool]") {
   CHECK(memory.wait(std::chrono::seconds(30)) == 2);
   test::ChildProcess missing({QAVIEW_SERVE_EXE, "--port", "8080"});
   CHECK(missing.wait(std::chrono::seconds(30)) == 2);
+  test::ChildProcess port({QAVIEW_SERVE_EXE, "--world", "w.yaml", "--port", "70000"});
+  CHECK(port.wait(std::chrono::seconds(30)) == 2);
+  test::ChildProcess seed({QAVIEW_SERVE_EXE, "--world", "w.yaml", "--seed", "-1"});
+  CHECK(seed.wait(std::chrono::seconds(30)) == 2);
 }
