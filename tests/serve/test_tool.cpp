@@ -1,6 +1,6 @@
 // qaview-serve as a process on the example building: it says where it listens (loopback by
-// default), serves the page and the API, stops on SIGTERM, and a restart on the same --data keeps
-// the questions (the one driving when it stopped comes back failed with that reason).
+// default), serves the page and the API, stops on SIGTERM, and its --data keeps the questions
+// (the one driving when it stopped as failed with that reason).
 #include <catch2/catch.hpp>
 
 #include <regex>
@@ -8,6 +8,7 @@
 #include "example_world.hpp"
 #include "http_client.hpp"
 #include "process.hpp"
+#include "qaview/serve/question_store.hpp"
 
 using namespace qaview;
 using nlohmann::json;
@@ -36,7 +37,7 @@ struct ServeProcess {
 
 }  // namespace
 
-TEST_CASE("qaview-serve listens on loopback, stops on SIGTERM and keeps its questions", "[serve][tool]") {
+TEST_CASE("qaview-serve listens on loopback, stops on SIGTERM and keeps its questions in --data", "[serve][tool]") {
   const test::TempDir dir;
   const auto data = dir.path() / "data";
   std::uint64_t id = 0;
@@ -66,18 +67,14 @@ TEST_CASE("qaview-serve listens on loopback, stops on SIGTERM and keeps its ques
     }
     CHECK(serve.process.stop(std::chrono::seconds(60)) == 0);
   }
-  CHECK(std::filesystem::exists(data / "questions.sqlite"));
-  ServeProcess again(data);
-  REQUIRE(again.port > 0);
-  auto c = test::loopback_client(again.port);
-  const auto q = c.Get(("/api/questions/" + std::to_string(id)).c_str());
-  REQUIRE(q);
-  REQUIRE(q->status == 200);
-  const auto b = json::parse(q->body);
-  CHECK(b["text"] == "Is there anyone in the robotics lab?");
-  CHECK(b["status"] == "failed");
-  CHECK(b["reason"].get<std::string>().find("server stopped") != std::string::npos);
-  CHECK(again.process.stop(std::chrono::seconds(60)) == 0);
+  // What a restart would read (the restart itself: test_serve_http, test_serve_load).
+  const serve::QuestionStore store(data / "questions.sqlite");
+  const auto kept = store.load(10);
+  REQUIRE(kept.size() == 1);
+  CHECK(kept[0].id == id);
+  CHECK(kept[0].query.question == "Is there anyone in the robotics lab?");
+  CHECK(kept[0].status == serve::QuestionStatus::Failed);
+  CHECK(kept[0].reason.find("server stopped") != std::string::npos);
 }
 
 TEST_CASE("qaview-serve refuses bad usage with exit code 2", "[serve][tool]") {
