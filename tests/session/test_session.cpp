@@ -137,6 +137,7 @@ TEST_CASE("a question that is not one is a status, not an error", "[session]") {
 TEST_CASE("the same seed gives the same run", "[session]") {
   session::SessionOptions o;
   o.start = execution::Pose2D{21.0, 5.5, 0.0};
+  o.executor.max_time_s = 25;  // some 50 depth frames, goals and re-estimations: enough to differ
   auto a = session::Session::simulated(example_sources(), o);
   auto b = session::Session::simulated(example_sources(), o);
   const auto q = pipeline::Query::about({"mail_room", "mail"});
@@ -149,6 +150,16 @@ TEST_CASE("the same seed gives the same run", "[session]") {
   CHECK(ra.path.size() == rb.path.size());
   CHECK(ra.distance_m == rb.distance_m);
   CHECK(ra.steps.size() == rb.steps.size());
+  CHECK(ra.steps.size() > 10);
+  for (std::size_t i = 0; i < std::min(ra.steps.size(), rb.steps.size()); ++i) {
+    INFO("step " << i);
+    CHECK(ra.steps[i].time == rb.steps[i].time);
+    CHECK(ra.steps[i].pose.x == rb.steps[i].pose.x);
+    CHECK(ra.steps[i].pose.y == rb.steps[i].pose.y);
+    CHECK(ra.steps[i].best_viewpoint_id == rb.steps[i].best_viewpoint_id);
+    CHECK(ra.steps[i].best_score == rb.steps[i].best_score);
+    CHECK(ra.steps[i].cause == rb.steps[i].cause);
+  }
 }
 
 TEST_CASE("a session drives a caller's robot through its interfaces", "[session]") {
