@@ -14,6 +14,7 @@
 #include "qaview/execution/live_scorer.hpp"
 #include "qaview/execution/robot.hpp"
 #include "qaview/execution/trace.hpp"
+#include "qaview/experiment/judge.hpp"
 #include "qaview/language/corpus.hpp"
 #include "qaview/language/question_parser.hpp"
 #include "qaview/language/similarity.hpp"

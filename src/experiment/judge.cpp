@@ -1,0 +1,93 @@
+#include "qaview/experiment/judge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "qaview/core/error.hpp"
+
+namespace qaview::experiment {
+
+namespace {
+
+/// Centre of the voxel with finest-resolution key `k` (keys 32768 + n cover [n·res, (n+1)·res)).
+Eigen::Vector3d key_centre(const octomap::OcTreeKey& k, double resolution) {
+  return {(static_cast<double>(k[0]) - 32768.0 + 0.5) * resolution,
+          (static_cast<double>(k[1]) - 32768.0 + 0.5) * resolution,
+          (static_cast<double>(k[2]) - 32768.0 + 0.5) * resolution};
+}
+
+void check_frame(const sim::RgbFrame& frame) {
+  const auto n = static_cast<std::size_t>(frame.labels.width) * static_cast<std::size_t>(frame.labels.height);
+  if (frame.labels.width != frame.intrinsics.width || frame.labels.height != frame.intrinsics.height)
+    throw InvalidArgument("frame", "label image size differs from the intrinsics");
+  if (frame.labels.instance.size() != n || frame.depth_m.size() != n || frame.voxels.size() != n)
+    throw InvalidArgument("frame", "label, depth or voxel image does not have width x height pixels");
+}
+
+std::uint64_t pack(const octomap::OcTreeKey& k) {
+  return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) | k[2];
+}
+
+}  // namespace
+
+Validation JudgeOptions::validate() const {
+  if (min_target_pixels < 1) return invalid("min_target_pixels", "must be >= 1");
+  if (!(min_prior_mass_fraction > 0 && min_prior_mass_fraction <= 1))
+    return invalid("min_prior_mass_fraction", "must be in (0, 1]");
+  if (!(max_distance_m > 0)) return invalid("max_distance_m", "must be > 0");
+  if (!(depth_tolerance_m >= 0)) return invalid("depth_tolerance_m", "must be >= 0");
+  return std::nullopt;
+}
+
+double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field, double resolution,
+                           const JudgeOptions& options) {
+  throw_if_invalid(options.validate(), "JudgeOptions");
+  check_frame(frame);
+  if (!(field.total_weight > 0)) return 0;
+  const Eigen::Isometry3d optical_from_map = frame.camera.pose.inverse();
+  const auto& in = frame.intrinsics;
+  double shown = 0;
+  for (const auto& v : field.voxels) {
+    const Eigen::Vector3d p = optical_from_map * key_centre(v.key, resolution);
+    if (p.z() <= 0 || p.norm() > options.max_distance_m) continue;
+    const long u = std::lround(in.fx * p.x() / p.z() + in.cx);
+    const long r = std::lround(in.fy * p.y() / p.z() + in.cy);
+    if (u < 0 || r < 0 || u >= in.width || r >= in.height) continue;
+    const float d =
+        frame.depth_m[static_cast<std::size_t>(r) * static_cast<std::size_t>(in.width) + static_cast<std::size_t>(u)];
+    // Nothing in range along the pixel, or the first surface lies at or behind the voxel.
+    if (d <= 0 || !std::isfinite(d) || d + options.depth_tolerance_m >= p.z()) shown += v.weight;
+  }
+  return std::min(1.0, shown / field.total_weight);
+}
+
+double pixel_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field) {
+  check_frame(frame);
+  if (!(field.total_weight > 0)) return 0;
+  std::unordered_set<std::uint64_t> seen;
+  for (std::size_t i = 0; i < frame.depth_m.size(); ++i)
+    if (frame.depth_m[i] > 0) seen.insert(pack(frame.voxels[i]));
+  double shown = 0;
+  for (const auto& v : field.voxels)
+    if (seen.count(pack(v.key))) shown += v.weight;
+  return std::min(1.0, shown / field.total_weight);
+}
+
+Verdict judge(const sim::RgbFrame& frame, bool truth_yes, std::span<const sim::InstanceId> targets,
+              const world::InformationField& prior_field, const world::InformationField& true_field, double resolution,
+              const JudgeOptions& options) {
+  throw_if_invalid(options.validate(), "JudgeOptions");
+  check_frame(frame);
+  Verdict v;
+  v.truth_yes = truth_yes;
+  for (const auto id : frame.labels.instance)
+    if (id != 0 && std::find(targets.begin(), targets.end(), id) != targets.end()) ++v.target_pixels;
+  v.prior_mass_shown = shown_mass_fraction(frame, prior_field, resolution, options);
+  v.true_mass_shown = pixel_mass_fraction(frame, true_field);
+  v.decisive =
+      truth_yes ? v.target_pixels >= options.min_target_pixels : v.prior_mass_shown >= options.min_prior_mass_fraction;
+  return v;
+}
+
+}  // namespace qaview::experiment
