@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "qaview/core/error.hpp"
@@ -46,19 +47,37 @@ double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationF
   check_frame(frame);
   if (!(field.total_weight > 0)) return 0;
   const Eigen::Isometry3d optical_from_map = frame.camera.pose.inverse();
+  const Eigen::Vector3d origin = frame.camera.pose.translation();
   const auto& in = frame.intrinsics;
-  double shown = 0;
+  // Per cell (the x, y key of a column): its field mass and whether any of its voxels is shown.
+  struct Cell {
+    double weight = 0;
+    bool shown = false;
+  };
+  std::unordered_map<std::uint32_t, Cell> cells;
   for (const auto& v : field.voxels) {
-    const Eigen::Vector3d p = optical_from_map * key_centre(v.key, resolution);
-    if (p.z() <= 0 || p.norm() > options.max_distance_m) continue;
+    Cell& cell = cells[(static_cast<std::uint32_t>(v.key[0]) << 16) | v.key[1]];
+    cell.weight += v.weight;
+    if (cell.shown) continue;
+    const Eigen::Vector3d centre = key_centre(v.key, resolution);
+    const Eigen::Vector3d p = optical_from_map * centre;
+    const double range = p.norm();
+    if (p.z() <= 0 || range > options.max_distance_m) continue;
     const long u = std::lround(in.fx * p.x() / p.z() + in.cx);
     const long r = std::lround(in.fy * p.y() / p.z() + in.cy);
     if (u < 0 || r < 0 || u >= in.width || r >= in.height) continue;
     const float d =
         frame.depth_m[static_cast<std::size_t>(r) * static_cast<std::size_t>(in.width) + static_cast<std::size_t>(u)];
+    // A ray to the centre of a voxel on a floor or a table top crosses half a voxel of it first:
+    // resolution / 2 / sin(elevation) along the ray (elevation at least ~6 degrees), in depth.
+    const double sin_elevation = std::max(0.1, std::abs(centre.z() - origin.z()) / range);
+    const double tolerance = options.depth_tolerance_m + 0.5 * resolution / sin_elevation * p.z() / range;
     // Nothing in range along the pixel, or the first surface lies at or behind the voxel.
-    if (d <= 0 || !std::isfinite(d) || d + options.depth_tolerance_m >= p.z()) shown += v.weight;
+    if (d <= 0 || !std::isfinite(d) || d + tolerance >= p.z()) cell.shown = true;
   }
+  double shown = 0;
+  for (const auto& [key, cell] : cells)
+    if (cell.shown) shown += cell.weight;
   return std::min(1.0, shown / field.total_weight);
 }
 

@@ -1,6 +1,7 @@
 // The judge of Experiment I on hand-made scenes: a person in full view behind an open doorway is
 // a decisive "yes", behind a closed door not; an empty room seen through the doorway is a
-// decisive "no" (the prior's person block shown), behind the door not; a screen hiding half of
+// decisive "no" (the prior's person block shown, and the floor where the person would stand),
+// behind the door not; a screen hiding half of
 // the block shows half its mass and half the person's pixels; the true mass on the pixels is the
 // front face's share of the person's voxels.
 #include <catch2/catch.hpp>
@@ -50,6 +51,18 @@ world::InformationField person_block(const sim::TrueWorld& truth) {
   return f;
 }
 
+/// A field on the floor voxels of the patch x 4.4 .. 4.8, y 1.8 .. 2.2 (where the person would
+/// stand), one voxel per column: seen from the camera at a grazing angle.
+world::InformationField floor_patch(const sim::TrueWorld& truth) {
+  world::InformationField f;
+  for (double x = 4.4 + kRes / 2; x < 4.8; x += kRes)
+    for (double y = 1.8 + kRes / 2; y < 2.2; y += kRes) {
+      f.voxels.push_back({truth.voxels().octree().coordToKey(octomap::point3d(x, y, -kRes / 2)), 1.0});
+      f.total_weight += 1.0;
+    }
+  return f;
+}
+
 sim::RgbFrame shot(const sim::TrueWorld& truth) {
   return sim::RgbCamera(truth).render(kPose);
 }
@@ -89,6 +102,10 @@ TEST_CASE("judge: an empty room seen through the doorway is a decisive no, behin
   const auto behind = experiment::judge(shot(*closed), false, {}, field, field, kRes);
   CHECK_FALSE(behind.decisive);
   CHECK(behind.prior_mass_shown == 0);
+  // The cells where the person would stand, seen as floor about 18 degrees below the camera.
+  const auto floor = floor_patch(*empty);
+  CHECK(experiment::shown_mass_fraction(shot(*empty), floor, kRes) == Approx(1.0));
+  CHECK(experiment::shown_mass_fraction(shot(*closed), floor, kRes) == 0);
   // Too far: the same image with a range below the block's distance shows nothing of it.
   experiment::JudgeOptions near;
   near.max_distance_m = 3.0;

@@ -7,10 +7,13 @@
 ///   their desk, anyone in the room, the stapler) cover at least `min_target_pixels` pixels of
 ///   its label image.
 /// - True answer "no": decisive when the image shows, unoccluded, at least
-///   `min_prior_mass_fraction` of the target-prior mass of the location (the prior's
-///   information field: the cells where the target would be). A field voxel counts as shown
-///   when its centre projects into the image within `max_distance_m` and the pixel's true depth
-///   does not end in front of it (the label image's depth, within `depth_tolerance_m`).
+///   `min_prior_mass_fraction` of the target-prior mass of the location: the prior's information
+///   field summed per cell (the map columns where the target would be), a cell shown when any of
+///   its field voxels is (a target standing or lying there would be in the image). A field voxel
+///   counts as shown when its centre projects into the image within `max_distance_m` and the
+///   pixel's true depth does not end in front of it: within `depth_tolerance_m`, plus the half
+///   voxel a ray crosses before the centre of a floor or table-top voxel (resolution / 2 /
+///   sin(elevation), the elevation taken as at least 5.7 degrees).
 ///
 /// Beside the verdict, the fraction of the TRUE information mass the image shows: the weights,
 /// in the field computed on the true world, of the voxels the image's pixels show.
@@ -39,12 +42,13 @@ struct Verdict {
   bool truth_yes = false;         ///< the true answer judged against
   bool decisive = false;          ///< the image answers the question (see the file comment)
   std::size_t target_pixels = 0;  ///< pixels showing a true target instance
-  double prior_mass_shown = 0;    ///< fraction of the prior field's mass shown unoccluded, [0, 1]
+  double prior_mass_shown = 0;    ///< fraction of the prior field's mass on cells shown unoccluded, [0, 1]
   double true_mass_shown = 0;     ///< fraction of the true field's mass on voxels the pixels show, [0, 1]
 };
 
-/// The fraction of `field`'s mass (keys of an octree of resolution `resolution`, metres) shown
-/// unoccluded by `frame` (its pose, intrinsics and per-pixel depth); 0 for an empty field.
+/// The fraction of `field`'s mass (keys of an octree of resolution `resolution`, metres) on the
+/// cells `frame` shows unoccluded (its pose, intrinsics and per-pixel depth; see the file
+/// comment); 0 for an empty field.
 double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field, double resolution,
                            const JudgeOptions& options = {});
 
