@@ -15,6 +15,8 @@
 #include "qaview/execution/robot.hpp"
 #include "qaview/execution/trace.hpp"
 #include "qaview/experiment/judge.hpp"
+#include "qaview/experiment/nearest.hpp"
+#include "qaview/experiment/trial.hpp"
 #include "qaview/language/corpus.hpp"
 #include "qaview/language/question_parser.hpp"
 #include "qaview/language/similarity.hpp"

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// One trial of Experiment I: a question asked in one ground-truth world from one start, answered
+/// by several methods on the same world, each image judged from the truth (judge.hpp).
+///
+/// Methods (benchmarks/answering/README.md):
+/// - `qaview`: the closed loop (session::Session with the default options: v* refined while driving);
+/// - `prior_only`: v* on the prior M3D, driven to with only navigation failures fed back (the
+///   depth sensor delivers nothing, so M3D never changes), the image taken on arrival;
+/// - `nearest`: the viewpoint nearest the location's centre that faces it, the next one when
+///   navigation fails (nearest.hpp), no scoring;
+/// - `oracle`: the loop with the TRUE world as M3D (full knowledge: v* is the best viewpoint
+///   scored on the truth), driven to with navigation failures fed back, image on arrival.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "qaview/core/validation.hpp"
+#include "qaview/execution/executor.hpp"
+#include "qaview/experiment/judge.hpp"
+#include "qaview/experiment/nearest.hpp"
+#include "qaview/pipeline/answer.hpp"
+#include "qaview/render/image.hpp"
+#include "qaview/session/session.hpp"
+
+namespace qaview::experiment {
+
+/// A way of choosing the viewpoint whose image answers the question.
+enum class Method { Qaview, PriorOnly, Nearest, Oracle };
+/// `qaview`, `prior_only`, `nearest`, `oracle`.
+std::string to_string(Method method);
+/// Every method, in report order.
+std::vector<Method> all_methods();
+
+/// One question in one world. The truth files lie beside `world` (qaview-make-building's names).
+struct Trial {
+  std::filesystem::path world;       ///< world.yaml (with truth.bt, truth.labels, truth.json beside it)
+  std::filesystem::path topomap;     ///< viewpoints (empty: built from the world, which is slow)
+  pipeline::Query query;             ///< the question asked
+  world::Descriptor judged;          ///< the descriptor the judge weighs (location, target) on the prior and truth
+  bool truth_yes = false;            ///< the true answer
+  std::vector<std::string> targets;  ///< label instances of the true targets ("yes" only)
+  std::optional<execution::Pose2D> start;  ///< the robot's start; default: session::default_starts()
+};
+
+/// Options of a trial. Defaults: the paper's scoring and robot, the documented judge.
+struct TrialOptions {
+  session::SessionOptions session;  ///< the scene, the closed loop and the simulation (all methods)
+  JudgeOptions judge;
+  NearestOptions nearest;  ///< the `nearest` baseline
+  bool figure = false;     ///< also draw execution::run_figure() of every run (MethodOutcome::figure)
+  /// std::nullopt when valid, else the field at fault (`session.executor.hysteresis`, `judge.max_distance_m`).
+  Validation validate() const;
+};
+
+/// What one method did on one trial.
+struct MethodOutcome {
+  Method method = Method::Qaview;
+  execution::ExecutorResult result;     ///< the run (status, path, sim time, goal changes, timing)
+  std::optional<sim::RgbFrame> frame;   ///< the returned image with its labels (answered runs)
+  Verdict verdict;                      ///< the judge's verdict (not decisive without an image)
+  double wall_s = 0;                    ///< wall seconds of the method, loading included
+  std::optional<render::Image> figure;  ///< the run's Fig. 4 picture (TrialOptions::figure, a scored run)
+};
+
+/// Runs `method` on `trial`: loads the scene (with the truth as M3D for the oracle), the truth and
+/// the simulated robot, answers the question and judges the image. Throws the loaders' typed
+/// errors, InvalidArgument for invalid options, an unknown target instance (`targets`), a start
+/// where the robot does not fit (`start`); Cancelled never (a set cancel flag is a status).
+MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options = {},
+                         const std::atomic<bool>* cancel = nullptr);
+
+/// The scene the trial's methods score on for `method` (the prior, or the truth for the
+/// oracle), as run_method() loads it.
+pipeline::Scene load_trial_scene(const Trial& trial, Method method, const TrialOptions& options = {});
+
+}  // namespace qaview::experiment

@@ -1,0 +1,97 @@
+// A CI-sized Experiment I: the stapler question (Q5) in two worlds whose printer room the prior
+// describes rightly (door open, no visitor in it), one with the stapler and one without, the
+// robot starting in the corridor in front of the printer room's door so that the runs are short.
+// Every method answers the first, qaview and nearest the second; the scenario's truth holds,
+// the oracle's and qaview's images are decisive, prior-only integrates no depth frame, and every
+// verdict agrees with its measurements. (The full experiment: benchmarks/answering/bench_answering.)
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+#include <algorithm>
+#include <filesystem>
+#include <numbers>
+
+#include "building_generator.hpp"
+#include "qaview/experiment/trial.hpp"
+#include "qaview/sim/true_world.hpp"
+#include "qaview/world/knowledge_base.hpp"
+#include "scenarios.hpp"
+
+using namespace qaview;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The first seed from which two consecutive worlds have the printer room's door open and no
+/// visitor standing in it.
+std::uint64_t seed_with_open_printer_room() {
+  const fs::path data = QAVIEW_EXAMPLE_DATA_DIR;
+  const auto tables = world::read_knowledge_base_csv(data / "people.csv", data / "locations.csv", data / "targets.csv");
+  auto open = [&](std::uint64_t seed) {
+    examples::BuildingOptions o;
+    o.seed = seed;
+    const auto b = examples::generate_building(tables, o);
+    const bool closed = std::find(b.truth.closed_doors.begin(), b.truth.closed_doors.end(), "door_printer_room") !=
+                        b.truth.closed_doors.end();
+    const bool visitor = std::any_of(b.truth.people_present.begin(), b.truth.people_present.end(),
+                                     [](const auto& p) { return p.doorway == "door_printer_room"; });
+    return !closed && !visitor;
+  };
+  for (std::uint64_t s = 1;; ++s)
+    if (open(s) && open(s + 1)) return s;
+}
+
+void check_verdict(const experiment::MethodOutcome& out, const experiment::JudgeOptions& judge) {
+  INFO(experiment::to_string(out.method) << ": " << out.result.message);
+  REQUIRE(out.result.answered());
+  REQUIRE(out.frame);
+  const auto& v = out.verdict;
+  if (v.truth_yes)
+    CHECK(v.decisive == (v.target_pixels >= judge.min_target_pixels));
+  else
+    CHECK(v.decisive == (v.prior_mass_shown >= judge.min_prior_mass_fraction));
+  CHECK(v.prior_mass_shown >= 0);
+  CHECK(v.prior_mass_shown <= 1);
+  CHECK(v.true_mass_shown >= 0);
+  CHECK(v.true_mass_shown <= 1);
+}
+
+}  // namespace
+
+TEST_CASE("small experiment: the stapler question with and without the stapler", "[experiment]") {
+  const fs::path dir = fs::temp_directory_path() / ("qaview-test-small-experiment-" + std::to_string(getpid()));
+  experiment::bench::ScenarioMaker maker(dir, seed_with_open_printer_room());
+  const experiment::TrialOptions options;
+  for (int i = 0; i < 2; ++i) {
+    auto s = maker.make("Q5", i);
+    INFO("run " << i << " seed " << s.seed);
+    const bool yes = i == 0;
+    CHECK(s.trial.truth_yes == yes);
+    CHECK(s.start == "reception");
+    // The corridor, 0.9 m in front of the printer room's door (x 30.85 .. 31.75 at y = 4.4), facing it.
+    s.trial.start = execution::Pose2D{31.3, 5.3, -std::numbers::pi / 2};
+    const auto truth = sim::TrueWorld::load(s.trial.world.parent_path() / "truth.bt");
+    if (yes) {
+      REQUIRE(s.trial.targets == std::vector<std::string>{"stapler_printer_room"});
+      CHECK(truth.labels().find_instance("stapler_printer_room"));
+    } else {
+      CHECK(s.trial.targets.empty());
+    }
+    // All four methods on the "yes" world; qaview and nearest on the "no" one (the test's time).
+    const auto methods = yes ? experiment::all_methods()
+                             : std::vector<experiment::Method>{experiment::Method::Qaview, experiment::Method::Nearest};
+    for (const auto method : methods) {
+      const auto out = experiment::run_method(s.trial, method, options);
+      check_verdict(out, options.judge);
+      if (method == experiment::Method::Qaview || method == experiment::Method::Oracle) {
+        CHECK(out.verdict.decisive);
+      } else {
+        // Prior-only and nearest integrate no depth frame, so their M3D never changes.
+        CHECK(out.result.discovered.empty());
+        CHECK(out.result.timing.frames == 0);
+      }
+      if (method == experiment::Method::Qaview) CHECK(out.result.timing.frames > 0);
+    }
+  }
+  fs::remove_all(dir);
+}
