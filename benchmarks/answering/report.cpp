@@ -71,10 +71,15 @@ std::map<RunKey, const Record*> by_method(const std::vector<Record>& records, co
 
 }  // namespace
 
+bool failed(const Record& r) {
+  return r.status.rfind("error", 0) == 0;
+}
+
 Tallies tally(const std::vector<Record>& records) {
   const auto oracle = by_method(records, "oracle");
   Tallies t;
   for (const auto& r : records) {
+    if (failed(r)) continue;  // the scenario could not be run (e.g. a start the truth refuses)
     const auto it = oracle.find({r.question, r.index});
     const bool od = it == oracle.end() ? true : it->second->decisive;
     t[r.question][r.method].add(r, od);
@@ -126,7 +131,10 @@ json targets(const std::vector<Record>& records) {
   int differ = 0, differ_qa = 0, differ_prior = 0;  // runs where the truth differs near the target
   int timed = 0;                                    // runs both qaview and the oracle answered
   double qa_time = 0, or_time = 0;
+  int errors = 0;
+  for (const auto& r : records) errors += failed(r);
   for (const auto& [key, q] : qa) {
+    if (failed(*q)) continue;
     const auto o = oracle.find(key);
     if (o != oracle.end() && o->second->decisive) {
       ++answerable;
@@ -146,6 +154,7 @@ json targets(const std::vector<Record>& records) {
     }
   }
   json t;
+  t["method_runs_failed"] = errors;
   t["answerable_runs"] = answerable;
   t["qaview_decisive_on_answerable"] = qa_dec;
   t["oracle_decisive_on_answerable"] = or_dec;

@@ -40,6 +40,9 @@ struct Tally {
   nlohmann::json to_json() const;
 };
 
+/// True for a run that could not be made (status `error: ...`); tallies and targets leave it out.
+bool failed(const Record& r);
+
 /// Question id (and `all`) -> method -> tally.
 using Tallies = std::map<std::string, std::map<std::string, Tally>>;
 Tallies tally(const std::vector<Record>& records);

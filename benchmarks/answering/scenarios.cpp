@@ -75,7 +75,8 @@ std::vector<std::string> force_room(examples::Building& b, const Room& room, boo
   return changes;
 }
 
-/// A random place of the topological map in an accessible location, away from the true people.
+/// A random place of the topological map in an accessible location, away from the true people
+/// and objects.
 std::optional<execution::Pose2D> random_start(const pipeline::Scene& scene, const examples::Building& b,
                                               std::uint64_t seed) {
   std::vector<execution::Pose2D> candidates;
@@ -86,6 +87,9 @@ std::optional<execution::Pose2D> random_start(const pipeline::Scene& scene, cons
       if (world::contains(l.area, p)) ok = l.accessible;
     for (const auto& person : b.truth.people_present)
       if ((person.center - p).norm() < 1.0) ok = false;
+    // Nor next to a true object (the truth's furniture and additions the prior may not know).
+    for (const auto& o : b.truth.objects)
+      if (o.present && (o.center - p).norm() < 1.0) ok = false;
     if (ok) candidates.push_back(s);
   }
   if (candidates.empty()) return std::nullopt;
