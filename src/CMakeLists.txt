@@ -26,6 +26,6 @@ target_link_libraries(qaview
   PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc PROJ::proj PkgConfig::GMPP)
 qaview_set_warnings(qaview)
 
-foreach(module core render world topology visibility language pipeline execution sim session experiment)
+foreach(module core render world topology visibility language pipeline execution sim session serve experiment)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()
