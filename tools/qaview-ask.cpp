@@ -25,7 +25,7 @@ namespace {
 /// One line per event a person watching the robot cares about (frames are only counted).
 void print_event(const execution::ExecutorEvent& e) {
   using execution::EventKind;
-  if (e.kind == EventKind::FrameIntegrated) return;
+  if (e.kind == EventKind::FrameIntegrated || e.kind == EventKind::Moved) return;
   std::cerr << "qaview-ask: t = " << e.time << " s at (" << e.pose.x << ", " << e.pose.y
             << "): " << execution::to_string(e.kind);
   if (e.viewpoint) std::cerr << " viewpoint " << e.viewpoint->viewpoint_id << " score " << e.viewpoint->score;

@@ -62,6 +62,8 @@ std::string to_string(EventKind kind) {
       return "image_captured";
     case EventKind::Finished:
       return "finished";
+    case EventKind::Moved:
+      return "moved";
   }
   return "unknown";
 }
@@ -201,8 +203,10 @@ ExecutorResult Executor::run(const pipeline::Query& query, Robot robot, const Ev
     const Pose2D now_pose = robot.navigator.pose();
     const double moved = std::hypot(now_pose.x - pose.x, now_pose.y - pose.y);
     r.distance_m += moved;
-    if (moved > 0.01 || std::abs(now_pose.theta - pose.theta) > 0.01) r.path.push_back(now_pose);
+    const bool turned_or_moved = moved > 0.01 || std::abs(now_pose.theta - pose.theta) > 0.01;
+    if (turned_or_moved) r.path.push_back(now_pose);
     pose = now_pose;
+    if (turned_or_moved) emit(EventKind::Moved, {}, {});
     if (std::hypot(pose.x - progress_pose.x, pose.y - progress_pose.y) > 0.05 ||
         std::abs(pose.theta - progress_pose.theta) > 0.05) {
       progress_pose = pose;

@@ -68,10 +68,13 @@ enum class EventKind {
   Arrived,           ///< the navigator reached the goal; settling frames follow
   ImageCaptured,     ///< the answer image was taken at `viewpoint`
   Finished,          ///< the run ended; `message` is the status and its reason
+  /// The robot moved this tick (more than 1 cm or 0.01 rad); `pose` is where it is now. For
+  /// observers that follow the robot between depth frames (memory::Recorder).
+  Moved,
 };
 
 /// `started`, `goal_sent`, `best_changed`, `navigation_failed`, `frame_integrated`, `arrived`,
-/// `image_captured`, `finished`.
+/// `image_captured`, `finished`, `moved`.
 std::string to_string(EventKind kind);
 
 /// One event of a run.

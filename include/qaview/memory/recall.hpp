@@ -1,0 +1,101 @@
+#pragma once
+/// @file
+/// Answering a past-tense question from the image memory (the paper's Sec. V-C, Fig. 6): the
+/// question's descriptors are scored on the latest M3D over the *visited* viewpoints only (those
+/// the memory holds an image of, as of a time), and the stored image of the best one is the
+/// answer — at once, without driving. For comparison, the viewpoint the robot would drive to
+/// now (v* over every viewpoint) is computed too.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "qaview/core/progress.hpp"
+#include "qaview/core/validation.hpp"
+#include "qaview/execution/robot.hpp"
+#include "qaview/memory/image_memory.hpp"
+#include "qaview/pipeline/answer.hpp"
+#include "qaview/pipeline/scene.hpp"
+
+namespace qaview::memory {
+
+/// Options of recall().
+struct RecallOptions {
+  pipeline::AnswerOptions answer;  ///< scoring (the paper's Eq. 3) and parsing
+  std::optional<double> at;        ///< answer as of this time (UNIX seconds); nullopt: now
+  bool would_go = true;            ///< also score every viewpoint for `would_go` (costs a full scoring)
+  int would_see = 5;               ///< when no visited viewpoint sees it: how many viewpoints that would to name, >= 0
+  Validation validate() const;
+};
+
+/// How a recall ended.
+enum class RecallStatus {
+  Answered,      ///< the stored image of the best visited viewpoint
+  MemoryEmpty,   ///< no image recorded (as of `at`)
+  NotVisible,    ///< no visited viewpoint sees the location (would_see names those that would)
+  NotAQuestion,  ///< the parser found no question one viewpoint can answer
+};
+
+/// `answered`, `memory_empty`, `not_visible`, `not_a_question`.
+std::string to_string(RecallStatus status);
+
+/// Wall seconds of a recall.
+struct RecallTiming {
+  double parse_s = 0;     ///< descriptors
+  double memory_s = 0;    ///< reading the latest records
+  double score_s = 0;     ///< fields and scoring the visited viewpoints
+  double would_go_s = 0;  ///< scoring every viewpoint
+  double image_s = 0;     ///< reading the stored image
+  double total_s = 0;
+};
+
+/// The outcome of a recall.
+struct RecallResult {
+  RecallStatus status = RecallStatus::MemoryEmpty;
+  std::string message;  ///< why, for people
+  std::string question;
+  /// False when the question was not in the past tense: answered from memory anyway, and said so.
+  bool retrospective = true;
+  std::optional<language::ParseResult> parse;
+  std::vector<language::ScoredDescriptor> descriptors;  ///< P(z | q)
+  std::vector<Observation> visited;                     ///< the latest record of each visited viewpoint
+  visibility::ScoreResult scores;                       ///< the visited viewpoints' scores, best first
+  std::optional<Observation> observation;               ///< the record of the best (Answered)
+  std::optional<visibility::ViewpointScore> best;       ///< its score
+  std::optional<render::Image> image;                   ///< its stored image (Answered)
+  std::optional<visibility::ViewpointScore> would_go;   ///< v* over every viewpoint now
+  std::vector<visibility::ViewpointScore> would_see;    ///< NotVisible: unvisited viewpoints that see it
+  std::optional<double> at;                             ///< the time asked about
+  RecallTiming timing;
+  bool answered() const noexcept { return status == RecallStatus::Answered; }
+};
+
+/// Answers `query` from `memory` on `scene` (its M3D should be the robot's latest: load the
+/// scene with the memory's m3d_path() as octomap when it exists). Throws InvalidArgument for
+/// invalid options or an `at` in the future, the memory's IoError when the chosen image is
+/// missing, Cancelled; every other outcome is a status.
+RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+                    const RecallOptions& options = {}, const Progress& progress = {});
+
+/// The result as JSON: `status`, `message`, `question`, `retrospective`, `descriptor` (the most
+/// probable: location, target, probability), `descriptors`, `viewpoint` ({viewpoint_id, place_id,
+/// x, y, theta, score} of the best visited viewpoint, or null), `time` (ISO 8601 of its image, or
+/// null), `image` (`image_path`, or null), `record` (the stored record), `would_go` (a viewpoint
+/// or null), `would_see`, `visited` (how many), `at` (ISO 8601 or null), `timing`. Members
+/// sorted by name. Documented in docs/formats/recall-json.md.
+std::string to_json(const RecallResult& result, const std::string& image_path = {});
+
+/// A summary for people: status, descriptor, the best visited viewpoint, its time, would-go.
+std::string to_text(const RecallResult& result);
+
+/// The paper's Fig. 6: the map, the path the records trace (`path`, in time order) with arrows
+/// for its direction, the visited viewpoints as small arrows coloured by score, the chosen
+/// viewpoint's field of view, the would-go viewpoint in another colour, the location outlined,
+/// and the retrieved image beside. Throws InvalidArgument for a result that scored nothing.
+render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& result,
+                            const std::vector<execution::Pose2D>& path);
+
+/// The path of the records up to `at` (their robot poses in time order), for recall_figure.
+std::vector<execution::Pose2D> recorded_path(const ImageMemory& memory, std::optional<double> at = std::nullopt);
+
+}  // namespace qaview::memory

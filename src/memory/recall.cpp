@@ -1,0 +1,148 @@
+#include "qaview/memory/recall.hpp"
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+#include "qaview/core/stopwatch.hpp"
+
+namespace qaview::memory {
+
+Validation RecallOptions::validate() const {
+  if (auto v = nested("answer.scorer", answer.scorer.validate())) return v;
+  if (would_see < 0) return invalid("would_see", "must be >= 0");
+  return std::nullopt;
+}
+
+std::string to_string(RecallStatus status) {
+  switch (status) {
+    case RecallStatus::Answered:
+      return "answered";
+    case RecallStatus::MemoryEmpty:
+      return "memory_empty";
+    case RecallStatus::NotVisible:
+      return "not_visible";
+    case RecallStatus::NotAQuestion:
+      return "not_a_question";
+  }
+  return "unknown";
+}
+
+namespace {
+
+/// The combined scores of `viewpoints` for the descriptors (pipeline::answer's combination).
+visibility::ScoreResult score_viewpoints(const pipeline::Scene& scene, std::vector<topology::Viewpoint> viewpoints,
+                                         const std::vector<language::ScoredDescriptor>& descriptors,
+                                         const pipeline::AnswerOptions& options, const Progress& progress) {
+  const visibility::ViewpointScorer scorer(scene.voxels, std::move(viewpoints), scene.camera, options.scorer);
+  std::vector<visibility::ScoreResult> per_z;
+  std::vector<double> probabilities;
+  const std::size_t n = options.combination == pipeline::Combination::Best ? 1 : descriptors.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    per_z.push_back(scorer.score(pipeline::scene_field(scene, scene.voxels, descriptors[k].descriptor()), progress));
+    probabilities.push_back(descriptors[k].score);
+  }
+  return pipeline::combine_scores(per_z, probabilities, options.combination);
+}
+
+}  // namespace
+
+RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+                    const RecallOptions& options, const Progress& progress) {
+  throw_if_invalid(options.validate(), "RecallOptions");
+  const Stopwatch total;
+  Stopwatch lap;
+  RecallResult r;
+  r.question = query.question;
+  r.at = options.at;
+  r.descriptors = pipeline::query_descriptors(scene, query, options.answer.parser, &r.parse);
+  r.timing.parse_s = lap.restart();
+  const auto finish = [&](RecallStatus status, std::string message) {
+    r.status = status;
+    r.message = std::move(message);
+    r.timing.total_s = total.seconds();
+    return r;
+  };
+  if (r.parse && !r.parse->valid) return finish(RecallStatus::NotAQuestion, r.parse->reason);
+  if (r.descriptors.empty()) return finish(RecallStatus::NotAQuestion, "no descriptor to score");
+  r.retrospective = !r.parse || r.parse->retrospective();
+
+  r.visited = memory.latest(options.at);
+  r.timing.memory_s = lap.restart();
+  progress.throw_if_cancelled();
+
+  if (options.would_go || r.visited.empty()) {
+    const auto all = score_viewpoints(scene, scene.topomap.viewpoints(), r.descriptors, options.answer, progress);
+    r.would_go = all.best;
+    for (const auto& v : all.ranked) {
+      if (static_cast<int>(r.would_see.size()) >= options.would_see || v.score <= 0) break;
+      r.would_see.push_back(v);
+    }
+    r.timing.would_go_s = lap.restart();
+  }
+  const std::string tense =
+      r.retrospective ? "" : " (the question is not in the past tense: answered from memory anyway)";
+  if (r.visited.empty())
+    return finish(RecallStatus::MemoryEmpty, std::string("the memory holds no image") +
+                                                 (options.at ? " as of " + iso8601(*options.at) : "") + tense);
+
+  std::vector<topology::Viewpoint> viewpoints;
+  viewpoints.reserve(r.visited.size());
+  for (const auto& o : r.visited)
+    viewpoints.push_back({o.viewpoint_id, o.place_id, o.viewpoint_x, o.viewpoint_y, o.viewpoint_theta});
+  r.scores = score_viewpoints(scene, std::move(viewpoints), r.descriptors, options.answer, progress);
+  r.timing.score_s = lap.restart();
+  if (!r.scores.best) {
+    r.would_see.erase(std::remove_if(r.would_see.begin(), r.would_see.end(),
+                                     [&](const visibility::ViewpointScore& v) {
+                                       return std::any_of(
+                                           r.visited.begin(), r.visited.end(),
+                                           [&](const Observation& o) { return o.viewpoint_id == v.viewpoint_id; });
+                                     }),
+                      r.would_see.end());
+    std::string which;
+    for (const auto& v : r.would_see) which += (which.empty() ? "" : ", ") + std::to_string(v.viewpoint_id);
+    return finish(RecallStatus::NotVisible,
+                  "none of the " + std::to_string(r.visited.size()) + " visited viewpoints sees the location" +
+                      (which.empty() ? std::string(" (nor does any other)") : " (viewpoints " + which + " would)") +
+                      tense);
+  }
+  r.best = r.scores.best;
+  const auto it = std::find_if(r.visited.begin(), r.visited.end(),
+                               [&](const Observation& o) { return o.viewpoint_id == r.best->viewpoint_id; });
+  r.observation = *it;
+  r.image = memory.load_image(*it);
+  r.timing.image_s = lap.restart();
+  return finish(RecallStatus::Answered,
+                "the image of viewpoint " + std::to_string(it->viewpoint_id) + " taken " + iso8601(it->time) + tense);
+}
+
+std::vector<execution::Pose2D> recorded_path(const ImageMemory& memory, std::optional<double> at) {
+  std::vector<Observation> all = memory.all();
+  std::stable_sort(all.begin(), all.end(), [](const Observation& a, const Observation& b) { return a.time < b.time; });
+  std::vector<execution::Pose2D> path;
+  for (const auto& o : all)
+    if (!at || o.time <= *at) path.push_back(o.pose);
+  return path;
+}
+
+std::string to_text(const RecallResult& r) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(4);
+  out << "status: " << to_string(r.status) << ": " << r.message << "\n";
+  if (!r.descriptors.empty())
+    out << "descriptor: location " << r.descriptors.front().location << ", target " << r.descriptors.front().target
+        << " (P = " << r.descriptors.front().score << ")\n";
+  out << "visited viewpoints: " << r.visited.size() << "\n";
+  if (r.observation && r.best)
+    out << "best visited viewpoint " << r.best->viewpoint_id << " at (" << r.best->x << ", " << r.best->y << ", "
+        << r.best->theta << ") score " << r.best->score << ", image taken " << iso8601(r.observation->time) << "\n";
+  if (r.would_go)
+    out << "would drive to viewpoint " << r.would_go->viewpoint_id << " at (" << r.would_go->x << ", " << r.would_go->y
+        << ", " << r.would_go->theta << ") score " << r.would_go->score << "\n";
+  out << "time: memory " << r.timing.memory_s << " s, score " << r.timing.score_s << " s, would-go "
+      << r.timing.would_go_s << " s, total " << r.timing.total_s << " s\n";
+  return out.str();
+}
+
+}  // namespace qaview::memory

@@ -1,0 +1,142 @@
+// The recall's JSON and the paper's Fig. 6.
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "qaview/core/error.hpp"
+#include "qaview/memory/recall.hpp"
+#include "qaview/render/map_render.hpp"
+#include "qaview/visibility/score_figure.hpp"
+
+namespace qaview::memory {
+
+using nlohmann::json;
+
+namespace {
+
+json viewpoint_json(const std::optional<visibility::ViewpointScore>& v) {
+  if (!v) return nullptr;
+  return json{{"viewpoint_id", v->viewpoint_id},
+              {"place_id", v->place_id},
+              {"x", v->x},
+              {"y", v->y},
+              {"theta", v->theta},
+              {"score", v->score}};
+}
+
+json record_json(const Observation& o) {
+  return json{{"id", o.id},
+              {"viewpoint_id", o.viewpoint_id},
+              {"place_id", o.place_id},
+              {"pose", {{"x", o.pose.x}, {"y", o.pose.y}, {"theta", o.pose.theta}}},
+              {"time", iso8601(o.time)},
+              {"unix_time", o.time},
+              {"robot_stamp", o.robot_stamp},
+              {"m3d_version", o.m3d_version},
+              {"source", o.source},
+              {"file", o.image},
+              {"width", o.width},
+              {"height", o.height}};
+}
+
+}  // namespace
+
+std::string to_json(const RecallResult& r, const std::string& image_path) {
+  json j;
+  j["status"] = to_string(r.status);
+  j["message"] = r.message;
+  j["question"] = r.question;
+  j["retrospective"] = r.retrospective;
+  j["descriptor"] = r.descriptors.empty() ? json(nullptr)
+                                          : json{{"location", r.descriptors.front().location},
+                                                 {"target", r.descriptors.front().target},
+                                                 {"probability", r.descriptors.front().score}};
+  j["descriptors"] = json::array();
+  for (const auto& d : r.descriptors)
+    j["descriptors"].push_back({{"location", d.location}, {"target", d.target}, {"probability", d.score}});
+  j["viewpoint"] = viewpoint_json(r.best);
+  j["time"] = r.observation ? json(iso8601(r.observation->time)) : json(nullptr);
+  j["image"] = r.answered() && !image_path.empty() ? json(image_path) : json(nullptr);
+  j["record"] = r.observation ? record_json(*r.observation) : json(nullptr);
+  j["would_go"] = viewpoint_json(r.would_go);
+  j["would_see"] = json::array();
+  for (const auto& v : r.would_see) j["would_see"].push_back(viewpoint_json(v));
+  j["visited"] = r.visited.size();
+  j["at"] = r.at ? json(iso8601(*r.at)) : json(nullptr);
+  j["timing"] = {{"parse_s", r.timing.parse_s},       {"memory_s", r.timing.memory_s}, {"score_s", r.timing.score_s},
+                 {"would_go_s", r.timing.would_go_s}, {"image_s", r.timing.image_s},   {"total_s", r.timing.total_s}};
+  return j.dump(2) + "\n";
+}
+
+render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
+                            const std::vector<execution::Pose2D>& path) {
+  if (r.descriptors.empty() || r.visited.empty())
+    throw InvalidArgument("result", "the recall scored nothing (" + to_string(r.status) + ")");
+  const world::OccupancyMap& map = scene.map;
+  const int scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);
+  world::MultiPolygon area;
+  for (const auto& d : r.descriptors) {
+    const world::Location* l = scene.region && scene.region->id == d.location ? &*scene.region
+                               : scene.world ? scene.world->semantics.find_location(d.location)
+                                             : nullptr;
+    if (l) area.insert(area.end(), l->area.begin(), l->area.end());
+  }
+  visibility::ScoreFigureOptions fo;
+  fo.scale = scale;
+  fo.crop = false;
+  fo.arrow_length_m = 0.35;
+  // The visited viewpoints coloured by score and the chosen one's field of view.
+  render::Image img = visibility::render_score_figure(map, r.scores, scene.camera, &area, fo);
+  const render::MapView view(map.geometry(), scale);
+  const double ppm = view.pixels_per_metre();
+  // The path, with an arrow every metre or so for its direction.
+  const render::Rgb path_colour{20, 90, 230};
+  std::vector<Eigen::Vector2d> line;
+  for (const auto& p : path) line.emplace_back(p.x, p.y);
+  if (line.size() > 1) render::draw_polyline(img, view, line, path_colour, std::max(1, scale / 3));
+  double since = 1e9;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    since += (line[i] - line[i - 1]).norm();
+    if (since < 1.0) continue;
+    since = 0;
+    const auto d = line[i] - line[i - 1];
+    if (d.norm() < 1e-6) continue;
+    const auto px = view.to_pixel(line[i]);
+    img.arrow(px.x(), px.y(), view.to_pixel_angle(std::atan2(d.y(), d.x())), 0.5 * ppm, path_colour,
+              std::max(2, scale / 2));
+  }
+  // The viewpoint the robot would drive to now.
+  if (r.would_go) {
+    const auto px = view.to_pixel({r.would_go->x, r.would_go->y});
+    img.arrow(px.x(), px.y(), view.to_pixel_angle(r.would_go->theta), 0.7 * ppm, {0, 170, 60}, std::max(2, scale / 2));
+    img.disc(px.x(), px.y(), std::max(2.0, 0.12 * ppm), {0, 170, 60});
+  }
+  // Crop to the path, the location and the visited viewpoints.
+  double x0 = img.width(), y0 = img.height(), x1 = 0, y1 = 0;
+  const auto extend = [&](const Eigen::Vector2d& w) {
+    const auto p = view.to_pixel(w);
+    x0 = std::min(x0, p.x());
+    y0 = std::min(y0, p.y());
+    x1 = std::max(x1, p.x());
+    y1 = std::max(y1, p.y());
+  };
+  for (const auto& p : line) extend(p);
+  for (const auto& polygon : area)
+    for (const auto& q : polygon.outer) extend(q);
+  for (const auto& o : r.visited) extend({o.viewpoint_x, o.viewpoint_y});
+  if (r.would_go) extend({r.would_go->x, r.would_go->y});
+  const double margin = 2.0 * ppm;
+  img = img.cropped(static_cast<int>(x0 - margin), static_cast<int>(y0 - margin), static_cast<int>(x1 + margin),
+                    static_cast<int>(y1 + margin));
+  if (!r.image || r.image->width() == 0) return img;
+  const render::Image& answer = *r.image;
+  const int h = std::max(240, img.height());
+  const int w = static_cast<int>(std::lround(static_cast<double>(answer.width()) * h / answer.height()));
+  render::Image out(img.width() + 12 + w, std::max(img.height(), h), {255, 255, 255});
+  out.paste(img, 0, 0);
+  out.paste(answer.resized(w, h), img.width() + 12, 0);
+  return out;
+}
+
+}  // namespace qaview::memory
