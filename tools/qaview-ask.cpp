@@ -15,6 +15,7 @@
 #include "qaview/execution/trace.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/session/session.hpp"
+#include "simulated_robot_options.hpp"
 #include "tool_support.hpp"
 
 namespace po = boost::program_options;
@@ -38,18 +39,14 @@ int ask_main(int argc, char** argv) {
       "qaview-ask: answer a question by driving the simulated robot in the world's ground truth\n"
       "  qaview-ask --world W.yaml [--truth T.bt] [--truth-json T.json] [--start X,Y,THETA] [--seed N]\n"
       "             \"QUESTION\" --image ANSWER.png [--trace TRACE.json] [--png FIGURE.png] [--progress]\nOptions");
-  std::string world, truth, truth_labels, truth_json, start, question, asker, image, trace, png;
-  std::uint64_t seed = 1;
+  tools::SimulatedRobotOptions robot_options;
+  std::string question, asker, image, trace, png;
   double max_time = 0;
   bool progress = false;
+  options.add_options()("help,h", "show this help");
+  robot_options.add(options);
   // clang-format off
-  options.add_options()("help,h", "show this help")
-      ("world", po::value(&world)->required(), "the world manifest (world.yaml): what the robot knows")
-      ("truth", po::value(&truth), "the true OctoMap the robot drives in (default: truth.bt beside the world)")
-      ("truth-labels", po::value(&truth_labels), "its labels (default: those truth.json names, else the .labels beside it)")
-      ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
-      ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
-      ("seed", po::value(&seed)->default_value(1), "seed of the prior, the topological map and the depth noise")
+  options.add_options()
       ("asker", po::value(&asker), "who asks (a person of the knowledge base), for 'my office'")
       ("max-time", po::value(&max_time), "time budget in simulated seconds (default 900)")
       ("question", po::value(&question)->required(), "the question (positional)")
@@ -63,24 +60,12 @@ int ask_main(int argc, char** argv) {
   po::variables_map vm;
   if (!tools::parse_command_line(argc, argv, options, vm, &positional)) return tools::kOk;
 
-  session::SimulatedSources in;
-  in.scene.world = world;
-  in.truth = truth;
-  in.labels = truth_labels;
-  in.truth_json = truth_json;
-  session::SessionOptions o;
-  o.scene.prior.seed = seed;
-  o.scene.topomap.gibbs.seed = seed;
+  const session::SimulatedSources in = robot_options.sources();
+  session::SessionOptions o = robot_options.session_options();
   if (vm.count("max-time")) o.executor.max_time_s = max_time;
-  if (vm.count("start")) {
-    const auto p = tools::parse_numbers(start, 3, "start");
-    o.start = execution::Pose2D{p[0], p[1], p[2]};
-  }
   const Progress report = tools::tool_progress(progress);
   const bool show_events = tools::progress_wanted(progress);
 
-  o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
-  o.simulation->seed = seed;
   session::Session robot = session::Session::simulated(in, o, report);
   pipeline::Query query = pipeline::Query::ask(question);
   query.asker = asker;

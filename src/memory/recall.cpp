@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <sstream>
+#include <unordered_set>
 
 #include "qaview/core/stopwatch.hpp"
 
@@ -71,15 +72,22 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
   r.timing.memory_s = lap.restart();
   progress.throw_if_cancelled();
 
-  if (options.would_go || r.visited.empty()) {
+  // Every viewpoint scored now: where the robot would drive, and which unvisited viewpoints see
+  // the location (named when no visited one does).
+  bool scored_all = false;
+  const auto score_all = [&] {
     const auto all = score_viewpoints(scene, scene.topomap.viewpoints(), r.descriptors, options.answer, progress);
     r.would_go = all.best;
+    std::unordered_set<int> visited;
+    for (const auto& o : r.visited) visited.insert(o.viewpoint_id);
     for (const auto& v : all.ranked) {
       if (static_cast<int>(r.would_see.size()) >= options.would_see || v.score <= 0) break;
-      r.would_see.push_back(v);
+      if (!visited.count(v.viewpoint_id)) r.would_see.push_back(v);
     }
     r.timing.would_go_s = lap.restart();
-  }
+    scored_all = true;
+  };
+  if (options.would_go) score_all();
   const std::string tense =
       r.retrospective ? "" : " (the question is not in the past tense: answered from memory anyway)";
   if (r.visited.empty())
@@ -93,13 +101,7 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
   r.scores = score_viewpoints(scene, std::move(viewpoints), r.descriptors, options.answer, progress);
   r.timing.score_s = lap.restart();
   if (!r.scores.best) {
-    r.would_see.erase(std::remove_if(r.would_see.begin(), r.would_see.end(),
-                                     [&](const visibility::ViewpointScore& v) {
-                                       return std::any_of(
-                                           r.visited.begin(), r.visited.end(),
-                                           [&](const Observation& o) { return o.viewpoint_id == v.viewpoint_id; });
-                                     }),
-                      r.would_see.end());
+    if (!scored_all) score_all();
     std::string which;
     for (const auto& v : r.would_see) which += (which.empty() ? "" : ", ") + std::to_string(v.viewpoint_id);
     return finish(RecallStatus::NotVisible,

@@ -44,6 +44,20 @@ std::vector<language::ScoredDescriptor> query_descriptors(const Scene& scene, co
   return {d};
 }
 
+namespace {
+
+/// The target whose prior weighs `target`: a state of a place ("occupied", "empty") shows in
+/// whoever is there, so a state target without a prior of its own is weighed by `person`'s.
+std::string field_target(const world::World& w, const std::string& target) {
+  const auto* t = w.knowledge.find_target(target);
+  if (!t || t->kind != world::TargetKind::State) return target;
+  for (const auto& p : w.semantics.targets)
+    if (p.target == target) return target;
+  return "person";
+}
+
+}  // namespace
+
 world::InformationField scene_field(const Scene& scene, const world::VoxelMap& voxels, const world::Descriptor& z) {
   const world::MapGeometry& grid = scene.map.geometry();
   if (scene.region && (z.location.empty() || z.location == scene.region->id)) {
@@ -51,7 +65,7 @@ world::InformationField scene_field(const Scene& scene, const world::VoxelMap& v
     if (z.target == "any")
       cells.assign(grid.size(), 1.0 / static_cast<double>(grid.size()));
     else if (scene.world)
-      cells = world::target_distribution(grid, scene.world->semantics, z.target);
+      cells = world::target_distribution(grid, scene.world->semantics, field_target(*scene.world, z.target));
     else
       throw InvalidArgument("target", "a target other than 'any' needs a world (its target priors)");
     return world::compute_information_field(voxels, grid, *scene.region, cells);
@@ -59,7 +73,8 @@ world::InformationField scene_field(const Scene& scene, const world::VoxelMap& v
   if (!scene.world) throw InvalidArgument("location", "no location '" + z.location + "' in the scene's region");
   if (!scene.world->semantics.find_location(z.location))
     throw InvalidArgument("location", "no location '" + z.location + "' in the world's semantic map");
-  return world::compute_information_field(voxels, grid, scene.world->semantics, z);
+  return world::compute_information_field(voxels, grid, scene.world->semantics,
+                                          world::Descriptor{z.location, field_target(*scene.world, z.target)});
 }
 
 visibility::ScoreResult combine_scores(const std::vector<visibility::ScoreResult>& results,

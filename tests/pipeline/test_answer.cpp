@@ -41,6 +41,23 @@ TEST_CASE("a descriptor scores exactly as ViewpointScorer on the scene") {
   CHECK(r.rays_per_viewpoint == 10000u);
 }
 
+TEST_CASE("a state of a place without a prior is weighed by where people would be") {
+  // "occupied" / "empty" are targets of kind state with no prior in the example building.
+  const auto& s = example_scene();
+  const auto occupied = pipeline::scene_field(s, s.voxels, {"conference_room", "occupied"});
+  const auto person = pipeline::scene_field(s, s.voxels, {"conference_room", "person"});
+  CHECK(occupied.voxels.size() > 0);
+  CHECK(occupied.voxels.size() == person.voxels.size());
+  CHECK(occupied.total_weight == person.total_weight);
+  CHECK(pipeline::scene_field(s, s.voxels, {"conference_room", "empty"}).total_weight == person.total_weight);
+  const auto r = pipeline::answer(s, pipeline::Query::ask("Was the breakout area occupied?"));
+  REQUIRE(r.valid());
+  CHECK(r.descriptors.front().descriptor.target == "occupied");
+  CHECK(r.score.best);
+  // An object without a prior is still refused.
+  CHECK_THROWS_AS(pipeline::scene_field(s, s.voxels, {"conference_room", "no_such_target"}), InvalidArgument);
+}
+
 TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 2), best") {
   const auto q = pipeline::Query::ask("Is Mike in his office?");
   pipeline::AnswerOptions max, sum, best;

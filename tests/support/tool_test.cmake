@@ -25,3 +25,13 @@ function(expect_matches text regex)
     message(FATAL_ERROR "expected to match '${regex}':\n${text}")
   endif()
 endfunction()
+
+# png_size(<file> <out var>): "WIDTHxHEIGHT" of a PNG, from its IHDR chunk (bytes 16..23, big-endian).
+function(png_size file out_var)
+  file(READ "${file}" hex OFFSET 16 LIMIT 8 HEX)
+  string(SUBSTRING "${hex}" 0 8 wh)
+  string(SUBSTRING "${hex}" 8 8 hh)
+  math(EXPR width "0x${wh}")
+  math(EXPR height "0x${hh}")
+  set(${out_var} "${width}x${height}" PARENT_SCOPE)
+endfunction()

@@ -21,3 +21,11 @@ if(TARGET qaview-render AND TARGET qaview-make-building)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_render_test.cmake)
   set_tests_properties(tools_qaview_render PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET qaview-patrol AND TARGET qaview-recall AND TARGET qaview-make-building)
+  add_test(NAME tools_qaview_memory
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_PATROL=$<TARGET_FILE:qaview-patrol> -DQAVIEW_RECALL=$<TARGET_FILE:qaview-recall>
+            -DMAKE_BUILDING=$<TARGET_FILE:qaview-make-building> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-memory
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_memory_test.cmake)
+  set_tests_properties(tools_qaview_memory PROPERTIES TIMEOUT 300)
+endif()

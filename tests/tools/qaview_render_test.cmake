@@ -9,16 +9,6 @@ file(MAKE_DIRECTORY "${WORK_DIR}")
 qaview_run(0 "${MAKE_BUILDING}" --out "${WORK_DIR}/b" --seed 1)
 set(w "${WORK_DIR}/b/world.yaml")
 
-# PNG width and height from the IHDR chunk (bytes 16..23, big-endian).
-function(png_size file out_var)
-  file(READ "${file}" hex OFFSET 16 LIMIT 8 HEX)
-  string(SUBSTRING "${hex}" 0 8 wh)
-  string(SUBSTRING "${hex}" 8 8 hh)
-  math(EXPR width "0x${wh}")
-  math(EXPR height "0x${hh}")
-  set(${out_var} "${width}x${height}" PARENT_SCOPE)
-endfunction()
-
 qaview_run(0 "${QAVIEW_RENDER}" --world "${w}" --pose 8.2,5.6,-1.86 --image "${WORK_DIR}/office.png"
            --depth "${WORK_DIR}/depth.png" --labels "${WORK_DIR}/labels.png")
 expect_contains("${out}" "labels ${WORK_DIR}/b/truth.labels")

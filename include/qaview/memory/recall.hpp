@@ -23,8 +23,10 @@ namespace qaview::memory {
 struct RecallOptions {
   pipeline::AnswerOptions answer;  ///< scoring (the paper's Eq. 3) and parsing
   std::optional<double> at;        ///< answer as of this time (UNIX seconds); nullopt: now
-  bool would_go = true;            ///< also score every viewpoint for `would_go` (costs a full scoring)
-  int would_see = 5;               ///< when no visited viewpoint sees it: how many viewpoints that would to name, >= 0
+  /// Also score every viewpoint for `would_go` (costs a full scoring). A recall whose visited
+  /// viewpoints see nothing scores them anyway, to name those that would (`would_see`).
+  bool would_go = true;
+  int would_see = 5;  ///< how many unvisited viewpoints that see the location to name, best first, >= 0
   Validation validate() const;
 };
 
@@ -64,7 +66,7 @@ struct RecallResult {
   std::optional<visibility::ViewpointScore> best;       ///< its score
   std::optional<render::Image> image;                   ///< its stored image (Answered)
   std::optional<visibility::ViewpointScore> would_go;   ///< v* over every viewpoint now
-  std::vector<visibility::ViewpointScore> would_see;    ///< NotVisible: unvisited viewpoints that see it
+  std::vector<visibility::ViewpointScore> would_see;    ///< unvisited viewpoints that see it, best first
   std::optional<double> at;                             ///< the time asked about
   RecallTiming timing;
   bool answered() const noexcept { return status == RecallStatus::Answered; }

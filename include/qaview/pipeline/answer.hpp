@@ -90,6 +90,8 @@ std::vector<language::ScoredDescriptor> query_descriptors(const Scene& scene, co
 
 /// P(I | x, z) on `voxels` for one descriptor of the scene: over the world's location and target
 /// priors, or over the scene's region (`any` = uniform; other targets need the world's priors).
+/// A state of a place (a target of kind `state`: "Was the breakout area occupied?") without a
+/// prior of its own shows in whoever is there: it is weighed by the `person` prior.
 /// Throws InvalidArgument for an unknown location or a target without a prior.
 world::InformationField scene_field(const Scene& scene, const world::VoxelMap& voxels, const world::Descriptor& z);
 

@@ -1,0 +1,245 @@
+// A patrol of the simulated robot past the breakout area on the example building records the
+// viewpoints it passes; recall answers past-tense questions from those images only (the paper's
+// Sec. V-C): the best visited viewpoint's stored image, its time, the would-go viewpoint; the
+// statuses memory empty, not visible (naming the viewpoints that would see it), not
+// retrospective; the JSON and the Fig. 6 picture; a task's executor events record too.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <octomap/OcTree.h>
+#include <nlohmann/json.hpp>
+
+#include "example_world.hpp"
+#include "qaview/core/angles.hpp"
+#include "qaview/core/error.hpp"
+#include "qaview/memory/patrol.hpp"
+#include "qaview/memory/recall.hpp"
+#include "qaview/session/session.hpp"
+
+using namespace qaview;
+using memory::RecallStatus;
+
+namespace {
+
+/// A robot at the south end of the central corridor, facing north.
+session::Session corridor_session(session::SessionOptions o = {}) {
+  session::SimulatedSources in;
+  in.scene.world = test::example_world_dir() / "world.yaml";
+  o.start = execution::Pose2D{19.1, 5.5, std::numbers::pi / 2};
+  return session::Session::simulated(in, o);
+}
+
+/// One patrol north along the central corridor past the breakout area, recorded into `dir`
+/// (done once per process: the tests below read it).
+struct Patrolled {
+  test::TempDir dir;
+  session::Session session = corridor_session();
+  std::filesystem::path path = dir / "mem.sqlite";
+  memory::PatrolResult result;
+  memory::RecorderStats stats;
+  double before = 0, after = 0;  // UNIX seconds around the patrol
+  Patrolled() {
+    auto mem = memory::ImageMemory::open_writer(path, memory::map_identity(session.scene()));
+    memory::RecorderOptions ro;
+    ro.source = "patrol";
+    const execution::Robot robot = session.robot();
+    memory::Recorder recorder(mem, session.scene().topomap.viewpoints(), robot.camera, ro);
+    world::VoxelMap voxels(std::make_unique<octomap::OcTree>(session.scene().voxels.octree()));
+    before = memory::unix_now();
+    result = memory::patrol(robot, memory::route_goals({{19.1, 5.5}, {19.1, 16.5}}), recorder, &voxels);
+    after = memory::unix_now();
+    stats = recorder.stats();
+    mem.save_m3d(voxels);
+  }
+};
+
+const Patrolled& patrolled() {
+  static const Patrolled p;
+  return p;
+}
+
+memory::ImageMemory reader() {
+  const auto& p = patrolled();
+  return memory::ImageMemory::open_reader(p.path, memory::map_identity(p.session.scene()).hash);
+}
+
+}  // namespace
+
+TEST_CASE("a patrol records the viewpoints it passes within the tolerances", "[memory][patrol]") {
+  const auto& p = patrolled();
+  REQUIRE(p.result.legs.size() == 2);
+  for (const auto& leg : p.result.legs) CHECK(leg.status == execution::NavigationStatus::Reached);
+  CHECK(p.result.distance_m == Approx(11.0).margin(1.0));
+  CHECK(p.result.frames > 10);  // the M3D was updated by depth frames
+  CHECK(p.stats.failures == 0);
+  const auto mem = reader();
+  CHECK(mem.m3d_version() == 1);
+  CHECK(std::filesystem::exists(mem.m3d_path()));
+  const auto all = mem.all();
+  CHECK(all.size() == p.stats.recorded);
+  CHECK(all.size() >= 8);  // about one place per metre of the corridor
+  const memory::RecorderOptions tol;
+  for (const auto& o : all) {
+    CHECK(std::hypot(o.pose.x - o.viewpoint_x, o.pose.y - o.viewpoint_y) <= tol.position_tolerance_m + 1e-9);
+    CHECK(std::abs(wrap_pi(o.pose.theta - o.viewpoint_theta)) <= radians(tol.yaw_tolerance_deg) + 1e-9);
+    CHECK(o.source == "patrol");
+    CHECK(o.m3d_version == 0);  // recorded on the prior M3D (version 0), saved after
+    CHECK(o.time >= p.before - 1);
+    CHECK(o.time <= p.after + 1);
+    CHECK(o.width == 640);
+    CHECK(std::filesystem::exists(mem.image_path(o)));
+  }
+  // Driving north, the visited viewpoints look north (within the yaw tolerance).
+  for (const auto& o : all) CHECK(std::abs(wrap_pi(o.viewpoint_theta - std::numbers::pi / 2)) < 0.5);
+}
+
+TEST_CASE("recall answers from the best visited viewpoint's stored image", "[memory][recall]") {
+  const auto& p = patrolled();
+  const auto mem = reader();
+  const auto r = memory::recall(p.session.scene(), mem, pipeline::Query::ask("Was the breakout area occupied?"));
+  REQUIRE(r.status == RecallStatus::Answered);
+  CHECK(r.retrospective);
+  REQUIRE(!r.descriptors.empty());
+  CHECK(r.descriptors.front().location == "breakout_area");
+  CHECK(r.visited.size() == mem.latest().size());
+  REQUIRE(r.best);
+  REQUIRE(r.observation);
+  CHECK(r.best->viewpoint_id == r.observation->viewpoint_id);
+  CHECK(r.best->score > 0);
+  // The best of the visited ones only: every visited viewpoint was scored, none higher.
+  CHECK(r.scores.ranked.size() == r.visited.size());
+  for (const auto& s : r.scores.ranked) {
+    CHECK(s.score <= r.best->score);
+    CHECK(std::any_of(r.visited.begin(), r.visited.end(),
+                      [&](const memory::Observation& o) { return o.viewpoint_id == s.viewpoint_id; }));
+  }
+  // The would-go viewpoint is the best of all of them, so at least as good.
+  REQUIRE(r.would_go);
+  CHECK(r.would_go->score >= r.best->score - 1e-12);
+  // The image is the stored one, as the camera took it.
+  REQUIRE(r.image);
+  const auto stored = mem.load_image(*r.observation);
+  CHECK(r.image->width() == stored.width());
+  CHECK(r.image->pixels() == stored.pixels());
+  CHECK_THAT(r.message, !Catch::Contains("past tense"));
+
+  const auto j = nlohmann::json::parse(memory::to_json(r, "out/answer.png"));
+  CHECK(j["status"] == "answered");
+  CHECK(j["descriptor"]["location"] == "breakout_area");
+  CHECK(j["viewpoint"]["viewpoint_id"] == r.best->viewpoint_id);
+  for (const char* k : {"x", "y", "theta", "score"}) CHECK(j["viewpoint"].contains(k));
+  CHECK(j["image"] == "out/answer.png");
+  CHECK(j["would_go"]["viewpoint_id"] == r.would_go->viewpoint_id);
+  CHECK(memory::parse_time(j["time"].get<std::string>()) == Approx(r.observation->time).margin(0.001));
+
+  // Fig. 6: the map part beside the retrieved image (as tall as the figure or 240 px).
+  const auto fig = memory::recall_figure(p.session.scene(), r, memory::recorded_path(mem));
+  CHECK(fig.width() > 320);
+  CHECK(fig.height() >= 240);
+}
+
+TEST_CASE("a present-tense question is answered from memory and says so", "[memory][recall]") {
+  const auto& p = patrolled();
+  const auto mem = reader();
+  memory::RecallOptions o;
+  o.would_go = false;  // not needed here (a full scoring)
+  const auto r = memory::recall(p.session.scene(), mem, pipeline::Query::ask("Is the breakout area occupied?"), o);
+  CHECK(r.status == RecallStatus::Answered);
+  CHECK_FALSE(r.would_go);
+  CHECK_FALSE(r.retrospective);
+  CHECK_THAT(r.message, Catch::Contains("not in the past tense"));
+  CHECK(nlohmann::json::parse(memory::to_json(r))["retrospective"] == false);
+}
+
+TEST_CASE("recall before the first image finds the memory empty, after the patrol it does not", "[memory][recall]") {
+  const auto& p = patrolled();
+  const auto mem = reader();
+  memory::RecallOptions o;
+  o.at = p.before - 3600;
+  o.would_go = false;  // a full scoring each, not needed here
+  const auto q = pipeline::Query::ask("Was the breakout area occupied?");
+  const auto r = memory::recall(p.session.scene(), mem, q, o);
+  CHECK(r.status == RecallStatus::MemoryEmpty);
+  CHECK_FALSE(r.image);
+  CHECK(r.visited.empty());
+  CHECK_THAT(r.message, Catch::Contains("as of"));
+  o.at = p.after + 1;
+  CHECK(memory::recall(p.session.scene(), mem, q, o).status == RecallStatus::Answered);
+  o.at = memory::unix_now() + 86400;  // tomorrow
+  CHECK_THROWS_AS(memory::recall(p.session.scene(), mem, q, o), InvalidArgument);
+}
+
+TEST_CASE("a location no visited viewpoint sees is not answered and the viewpoints that would are named",
+          "[memory][recall]") {
+  const auto& p = patrolled();
+  const auto mem = reader();
+  // The mail room's door opens onto the south corridor, behind the robot's start.
+  const auto r = memory::recall(p.session.scene(), mem, pipeline::Query::ask("Was there mail in the mail room?"));
+  REQUIRE(r.status == RecallStatus::NotVisible);
+  CHECK_FALSE(r.image);
+  CHECK_FALSE(r.best);
+  REQUIRE_FALSE(r.would_see.empty());
+  for (const auto& v : r.would_see) {
+    CHECK(v.score > 0);
+    CHECK(std::none_of(r.visited.begin(), r.visited.end(),
+                       [&](const memory::Observation& o) { return o.viewpoint_id == v.viewpoint_id; }));
+    CHECK_THAT(r.message, Catch::Contains(std::to_string(v.viewpoint_id)));
+  }
+  const auto j = nlohmann::json::parse(memory::to_json(r, "x.png"));
+  CHECK(j["status"] == "not_visible");
+  CHECK(j["image"].is_null());
+  CHECK(j["viewpoint"].is_null());
+  CHECK(j["would_see"].size() == r.would_see.size());
+  // The figure still draws the path and the visited viewpoints (without an image).
+  CHECK(memory::recall_figure(p.session.scene(), r, memory::recorded_path(mem)).width() > 0);
+}
+
+TEST_CASE("an empty memory and a sentence that is no question are statuses", "[memory][recall]") {
+  const auto& p = patrolled();
+  test::TempDir dir;
+  { auto w = memory::ImageMemory::open_writer(dir / "m.sqlite", memory::map_identity(p.session.scene())); }
+  const auto empty = memory::ImageMemory::open_reader(dir / "m.sqlite", "");
+  memory::RecallOptions o;
+  o.would_go = false;
+  const auto r = memory::recall(p.session.scene(), empty, pipeline::Query::ask("Was the kitchen occupied?"), o);
+  CHECK(r.status == RecallStatus::MemoryEmpty);
+  CHECK_THROWS_AS(memory::recall_figure(p.session.scene(), r, {}), InvalidArgument);
+  const auto mem = reader();
+  CHECK(memory::recall(p.session.scene(), mem, pipeline::Query::ask("Please open the door.")).status ==
+        RecallStatus::NotAQuestion);
+}
+
+TEST_CASE("a memory is bound to its map: another topological map's is refused", "[memory][recall]") {
+  const auto& p = patrolled();
+  pipeline::SceneSources in;
+  in.world = test::example_world_dir() / "world.yaml";
+  pipeline::SceneOptions so;
+  so.topomap.gibbs.seed = 2;  // other viewpoints
+  const auto other = pipeline::load_scene(in, so);
+  const auto id = memory::map_identity(other);
+  CHECK(id.hash != memory::map_identity(p.session.scene()).hash);
+  CHECK_THROWS_AS(memory::ImageMemory::open_reader(p.path, id.hash), memory::ForeignMapError);
+  CHECK_THROWS_WITH(memory::ImageMemory::open_reader(p.path, id.hash), Catch::Contains(p.path.string()));
+}
+
+TEST_CASE("every task records: the executor's events drive the recorder", "[memory][recorder]") {
+  session::SessionOptions so;
+  so.executor.max_time_s = 15;  // the first simulated seconds of a task suffice (whatever its status)
+  auto s = corridor_session(so);
+  test::TempDir dir;
+  auto mem = memory::ImageMemory::open_writer(dir / "mem.sqlite", memory::map_identity(s.scene()));
+  memory::Recorder recorder(mem, s.scene().topomap.viewpoints(), s.robot().camera);
+  std::size_t events = 0;
+  // A short task: the breakout area beside the start.
+  const auto r =
+      s.ask(pipeline::Query::about({"breakout_area", "person"}), recorder.events([&](const auto&) { ++events; }));
+  CHECK(r.distance_m > 1.0);
+  CHECK(events > 0);  // the caller's callback still runs
+  CHECK(recorder.stats().recorded > 0);
+  CHECK(recorder.stats().failures == 0);
+  CHECK(mem.all().size() == recorder.stats().recorded);
+  for (const auto& o : mem.all()) CHECK(o.source == "task");
+}

@@ -1,0 +1,101 @@
+// qaview-recall: answer a past-tense question from the robot's image memory — the stored image
+// of the visited viewpoint that sees the location best on the latest M3D, without driving.
+//
+//   qaview-recall --world W.yaml --memory MEM.sqlite "QUESTION" --image OUT.png [--at TIME]
+//                 [--json OUT.json] [--png FIGURE.png] [--seed N] [--no-would-go]
+//
+// Exit codes: 0 = answered (the image written), 1 = error (nothing written), 2 = bad usage,
+// 3 = not a question one viewpoint can answer, 4 = no answer in memory (empty, or no visited
+// viewpoint sees the location: --json and --png are written, --image is not; an empty memory
+// writes no --png either). A malformed --at is bad usage (2), one in the future an error (1).
+#include <iostream>
+#include <string>
+
+#include "qaview/core/atomic_file.hpp"
+#include "qaview/core/output_set.hpp"
+#include "qaview/memory/recall.hpp"
+#include "qaview/render/image.hpp"
+#include "tool_support.hpp"
+
+namespace po = boost::program_options;
+using namespace qaview;
+
+namespace {
+
+int recall_main(int argc, char** argv) {
+  po::options_description options(
+      "qaview-recall: answer a past-tense question from the robot's image memory\n"
+      "  qaview-recall --world W.yaml --memory MEM.sqlite \"QUESTION\" --image OUT.png [--at TIME]\n"
+      "                [--json OUT.json] [--png FIGURE.png] [--seed N] [--no-would-go]\nOptions");
+  std::string world, memory_path, question, asker, at, image, json, png;
+  std::uint64_t seed = 1;
+  bool progress = false, no_would_go = false;
+  // clang-format off
+  options.add_options()("help,h", "show this help")
+      ("world", po::value(&world)->required(), "the world manifest (world.yaml) the memory was recorded in")
+      ("memory", po::value(&memory_path)->required(), "the image memory (qaview-patrol, a robot's recorder)")
+      ("question", po::value(&question)->required(), "the question (positional)")
+      ("at", po::value(&at), "answer as of this time: ISO 8601 (2026-12-16T09:30:00Z) or UNIX seconds")
+      ("asker", po::value(&asker), "who asks (a person of the knowledge base), for 'my office'")
+      ("seed", po::value(&seed)->default_value(1), "seed of the prior and topological map (as when recorded)")
+      ("image", po::value(&image)->required(), "the answer: the stored image of the best visited viewpoint (PNG)")
+      ("json", po::value(&json), "the answer as JSON: status, descriptor, viewpoint, time, image, would_go")
+      ("png", po::value(&png), "the paper's Fig. 6: path, visited viewpoints by score, the chosen view, the image")
+      ("no-would-go", po::bool_switch(&no_would_go), "skip scoring every viewpoint for where the robot would drive now")
+      ("progress", po::bool_switch(&progress), "show progress on stderr");
+  // clang-format on
+  po::positional_options_description positional;
+  positional.add("question", 1);
+  po::variables_map vm;
+  if (!tools::parse_command_line(argc, argv, options, vm, &positional)) return tools::kOk;
+  memory::RecallOptions ro;
+  ro.would_go = !no_would_go;
+  if (vm.count("at")) {
+    try {
+      ro.at = memory::parse_time(at, "at");
+    } catch (const InvalidArgument&) {  // a malformed time is bad usage; one in the future an error
+      throw po::validation_error(po::validation_error::invalid_option_value, "at", at);
+    }
+  }
+  const Progress report = tools::tool_progress(progress);
+
+  pipeline::SceneSources in;
+  in.world = world;
+  const std::filesystem::path m3d(memory_path + ".m3d.bt");
+  if (std::filesystem::exists(m3d)) in.octomap = m3d;  // the robot's latest M3D
+  pipeline::SceneOptions so;
+  so.prior.seed = seed;
+  so.topomap.gibbs.seed = seed;
+  const pipeline::Scene scene = pipeline::load_scene(in, so, report);
+  const memory::ImageMemory mem = memory::ImageMemory::open_reader(memory_path, memory::map_identity(scene).hash);
+  pipeline::Query query = pipeline::Query::ask(question);
+  query.asker = asker;
+  const memory::RecallResult r = memory::recall(scene, mem, query, ro, report);
+  if (r.status == memory::RecallStatus::NotAQuestion) {
+    std::cerr << "qaview-recall: " << r.message << " (nothing written)\n";
+    return tools::kNotAQuestion;
+  }
+  std::cout << memory::to_text(r);
+  OutputSet outputs;
+  if (r.answered()) outputs.add(image, [&](const std::filesystem::path& p) { render::write_png(p, *r.image); });
+  outputs.add(json, [&](const std::filesystem::path& p) { write_text_file(p, memory::to_json(r, image)); });
+  const bool scored = !r.visited.empty();  // an empty memory has nothing to draw
+  if (!png.empty() && !scored) std::cerr << "qaview-recall: the memory holds no image: no figure written\n";
+  if (scored)
+    outputs.add(png, [&](const std::filesystem::path& p) {
+      render::write_png(p, memory::recall_figure(scene, r, memory::recorded_path(mem, ro.at)));
+    });
+  outputs.commit();
+  if (!r.answered()) {
+    std::cerr << "qaview-recall: not answered (" << memory::to_string(r.status) << "): " << r.message
+              << " (no image written)\n";
+    return tools::kNotAnswered;
+  }
+  return tools::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return tools::run("qaview-recall", [&] { return recall_main(argc, argv); });
+}

@@ -1,0 +1,43 @@
+#include "simulated_robot_options.hpp"
+
+#include "tool_support.hpp"
+
+namespace po = boost::program_options;
+
+namespace qaview::tools {
+
+void SimulatedRobotOptions::add(po::options_description& options) {
+  // clang-format off
+  options.add_options()
+      ("world", po::value(&world)->required(), "the world manifest (world.yaml): what the robot knows")
+      ("truth", po::value(&truth), "the true OctoMap the robot drives in (default: truth.bt beside the world)")
+      ("truth-labels", po::value(&truth_labels), "its labels (default: those truth.json names, else the .labels beside it)")
+      ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
+      ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
+      ("seed", po::value(&seed)->default_value(1), "seed of the prior, the topological map and the depth noise");
+  // clang-format on
+}
+
+session::SimulatedSources SimulatedRobotOptions::sources() const {
+  session::SimulatedSources in;
+  in.scene.world = world;
+  in.truth = truth;
+  in.labels = truth_labels;
+  in.truth_json = truth_json;
+  return in;
+}
+
+session::SessionOptions SimulatedRobotOptions::session_options() const {
+  session::SessionOptions o;
+  o.scene.prior.seed = seed;
+  o.scene.topomap.gibbs.seed = seed;
+  if (!start.empty()) {
+    const auto p = parse_numbers(start, 3, "start");
+    o.start = execution::Pose2D{p[0], p[1], p[2]};
+  }
+  o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
+  o.simulation->seed = seed;
+  return o;
+}
+
+}  // namespace qaview::tools

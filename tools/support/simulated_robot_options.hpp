@@ -1,0 +1,27 @@
+#pragma once
+// The options of the tools that drive the simulated robot in the world's ground truth
+// (qaview-ask, qaview-patrol): the world, its truth files, the start and the seed, read into a
+// session's sources and options.
+
+#include <boost/program_options.hpp>
+#include <cstdint>
+#include <string>
+
+#include "qaview/session/session.hpp"
+
+namespace qaview::tools {
+
+/// What the options read; add() declares them, session() turns them into a simulated session.
+struct SimulatedRobotOptions {
+  std::string world, truth, truth_labels, truth_json, start;
+  std::uint64_t seed = 1;
+
+  /// Declares --world, --truth, --truth-labels, --truth-json, --start and --seed.
+  void add(boost::program_options::options_description& options);
+  /// The sources and options of the session (start parsed: a validation_error naming `start`);
+  /// the simulation from the world's manifest, seeded.
+  session::SimulatedSources sources() const;
+  session::SessionOptions session_options() const;
+};
+
+}  // namespace qaview::tools
