@@ -11,6 +11,7 @@
 #   sim/         a simulated robot with depth and colour cameras in a true world
 #   session/     a robot, its scene and the closed loop wired together (qaview-ask)
 #   memory/      the crash-safe image memory, recording, patrols and recall (qaview-recall)
+#   experiment/  Experiment I: the judge from the ground truth and the methods compared
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
 set_target_properties(qaview PROPERTIES
@@ -26,6 +27,6 @@ target_link_libraries(qaview
   PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc PROJ::proj PkgConfig::GMPP)
 qaview_set_warnings(qaview)
 
-foreach(module core render world topology visibility language pipeline execution sim session memory)
+foreach(module core render world topology visibility language pipeline execution sim session memory experiment)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()
