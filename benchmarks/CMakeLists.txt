@@ -8,6 +8,6 @@ function(qaview_add_benchmark name)
   qaview_set_warnings(${name})
 endfunction()
 
-foreach(module topology visibility language sim execution)
+foreach(module topology visibility language sim execution memory)
   add_subdirectory(${module})
 endforeach()

@@ -66,6 +66,18 @@ int recall_main(int argc, char** argv) {
   pipeline::SceneOptions so;
   so.prior.seed = seed;
   so.topomap.gibbs.seed = seed;
+  // The outputs are checked against the inputs and the output policy before any work.
+  const auto check_outputs = [&](OutputSet& outputs) {
+    outputs.add_inputs(pipeline::scene_files(in));
+    outputs.add_inputs({memory_path, m3d});
+  };
+  {
+    OutputSet planned;
+    check_outputs(planned);
+    for (const auto& [path, ext] : {std::pair{image, ".png"}, {json, ".json"}, {png, ".png"}})
+      planned.add(path, [](const std::filesystem::path&) {}, {ext});
+    planned.check();
+  }
   const pipeline::Scene scene = pipeline::load_scene(in, so, report);
   const memory::ImageMemory mem = memory::ImageMemory::open_reader(memory_path, memory::map_identity(scene).hash);
   pipeline::Query query = pipeline::Query::ask(question);
@@ -77,14 +89,18 @@ int recall_main(int argc, char** argv) {
   }
   std::cout << memory::to_text(r);
   OutputSet outputs;
-  if (r.answered()) outputs.add(image, [&](const std::filesystem::path& p) { render::write_png(p, *r.image); });
-  outputs.add(json, [&](const std::filesystem::path& p) { write_text_file(p, memory::to_json(r, image)); });
+  check_outputs(outputs);
+  if (r.answered())
+    outputs.add(image, [&](const std::filesystem::path& p) { render::write_png(p, *r.image); }, {".png"});
+  outputs.add(json, [&](const std::filesystem::path& p) { write_text_file(p, memory::to_json(r, image)); }, {".json"});
   const bool scored = !r.visited.empty();  // an empty memory has nothing to draw
   if (!png.empty() && !scored) std::cerr << "qaview-recall: the memory holds no image: no figure written\n";
   if (scored)
-    outputs.add(png, [&](const std::filesystem::path& p) {
-      render::write_png(p, memory::recall_figure(scene, r, memory::recorded_path(mem, ro.at)));
-    });
+    outputs.add(png,
+                [&](const std::filesystem::path& p) {
+                  render::write_png(p, memory::recall_figure(scene, r, memory::recorded_path(mem, ro.at)));
+                },
+                {".png"});
   outputs.commit();
   if (!r.answered()) {
     std::cerr << "qaview-recall: not answered (" << memory::to_string(r.status) << "): " << r.message

@@ -300,6 +300,11 @@ ImageMemory ImageMemory::open_writer(const fs::path& path, const MapIdentity& ma
     throw FormatError(path.string(), "meta", "not a qaview memory (an empty database)");
   }
   impl->check_meta(map.hash);
+  // The path driven (added in a later version: created in older memories too).
+  exec(impl->db,
+       "CREATE TABLE IF NOT EXISTS track(time REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL);"
+       "CREATE INDEX IF NOT EXISTS track_time ON track(time);",
+       impl->ps());
   fs::create_directories(impl->images, ec);
   if (ec || !fs::is_directory(impl->images))
     throw IoError(impl->images.string(), "cannot create the image folder: " + ec.message());
@@ -430,6 +435,43 @@ std::vector<Observation> ImageMemory::all() const {
   Statement s(impl_->db, sql.c_str(), impl_->ps());
   std::vector<Observation> out;
   while (s.step()) out.push_back(read_row(s));
+  return out;
+}
+
+void ImageMemory::add_track(std::span<const TrackPoint> points) {
+  Impl& m = *impl_;
+  if (!m.writable) throw InvalidArgument("memory", m.ps() + " is open read-only");
+  if (points.empty()) return;
+  const double now = unix_now();
+  for (const auto& p : points)
+    if (!std::isfinite(p.time) || p.time > now + m.options.future_tolerance_s)
+      throw InvalidArgument("time", "a track point's time is not finite or in the future");
+  exec(m.db, "BEGIN IMMEDIATE", m.ps());
+  try {
+    {
+      Statement s(m.db, "INSERT INTO track(time, x, y, theta) VALUES(?1, ?2, ?3, ?4)", m.ps());
+      for (const auto& p : points) {
+        s.bind(1, p.time).bind(2, p.pose.x).bind(3, p.pose.y).bind(4, p.pose.theta);
+        s.step();
+        s.reset();
+      }
+    }
+    Statement old(m.db, "DELETE FROM track WHERE time < ?1", m.ps());
+    old.bind(1, now - m.options.retention.max_age_s);
+    old.step();
+    exec(m.db, "COMMIT", m.ps());
+  } catch (...) {
+    sqlite3_exec(m.db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<TrackPoint> ImageMemory::track(std::optional<double> as_of) const {
+  std::vector<TrackPoint> out;
+  if (!impl_->has_table("track")) return out;  // a memory no writer of this version opened
+  Statement s(impl_->db, "SELECT time, x, y, theta FROM track WHERE time <= ?1 ORDER BY time, rowid", impl_->ps());
+  s.bind(1, as_of ? *as_of : std::numeric_limits<double>::max());
+  while (s.step()) out.push_back({s.real(0), {s.real(1), s.real(2), s.real(3)}});
   return out;
 }
 

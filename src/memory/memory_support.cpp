@@ -71,7 +71,7 @@ double parse_time(const std::string& text, const std::string& parameter) {
   if (tm.tm_mon > 11 || tm.tm_mday < 1 || tm.tm_mday > 31 || tm.tm_hour > 23 || tm.tm_min > 59 || tm.tm_sec > 60)
     throw InvalidArgument(parameter, "'" + text + "' is not a valid date and time");
   double t = static_cast<double>(timegm(&tm));
-  if (m[7].matched) t += std::stod("0" + m[7].str());
+  if (m[7].matched) t += std::stod(m[7].str().insert(0, 1, '0'));  // ".250" -> "0.250"
   if (m[8].matched && m[8].str() != "Z") {
     const std::string z = m[8].str();
     const int sign = z[0] == '-' ? -1 : 1;

@@ -1,11 +1,13 @@
 #include "qaview/memory/recall.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <unordered_set>
 
 #include "qaview/core/stopwatch.hpp"
+#include "qaview/visibility/score_ranking.hpp"
 
 namespace qaview::memory {
 
@@ -31,11 +33,10 @@ std::string to_string(RecallStatus status) {
 
 namespace {
 
-/// The combined scores of `viewpoints` for the descriptors (pipeline::answer's combination).
-visibility::ScoreResult score_viewpoints(const pipeline::Scene& scene, std::vector<topology::Viewpoint> viewpoints,
-                                         const std::vector<language::ScoredDescriptor>& descriptors,
-                                         const pipeline::AnswerOptions& options, const Progress& progress) {
-  const visibility::ViewpointScorer scorer(scene.voxels, std::move(viewpoints), scene.camera, options.scorer);
+/// The combined scores of `scorer`'s viewpoints for the descriptors (pipeline::answer's combination).
+visibility::ScoreResult score_with(const visibility::ViewpointScorer& scorer, const pipeline::Scene& scene,
+                                   const std::vector<language::ScoredDescriptor>& descriptors,
+                                   const pipeline::AnswerOptions& options, const Progress& progress) {
   std::vector<visibility::ScoreResult> per_z;
   std::vector<double> probabilities;
   const std::size_t n = options.combination == pipeline::Combination::Best ? 1 : descriptors.size();
@@ -46,10 +47,38 @@ visibility::ScoreResult score_viewpoints(const pipeline::Scene& scene, std::vect
   return pipeline::combine_scores(per_z, probabilities, options.combination);
 }
 
-}  // namespace
+/// The same over `viewpoints` with a scorer built for them.
+visibility::ScoreResult score_viewpoints(const pipeline::Scene& scene, std::vector<topology::Viewpoint> viewpoints,
+                                         const std::vector<language::ScoredDescriptor>& descriptors,
+                                         const pipeline::AnswerOptions& options, const Progress& progress) {
+  const visibility::ViewpointScorer scorer(scene.voxels, std::move(viewpoints), scene.camera, options.scorer);
+  return score_with(scorer, scene, descriptors, options, progress);
+}
 
-RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
-                    const RecallOptions& options, const Progress& progress) {
+/// The scores of the visited viewpoints among `all` (the same viewpoints: the memory is bound to
+/// the map's), re-ranked.
+visibility::ScoreResult visited_among(const visibility::ScoreResult& all, const std::vector<Observation>& visited) {
+  std::unordered_set<int> ids;
+  for (const auto& o : visited) ids.insert(o.viewpoint_id);
+  visibility::ScoreResult out;
+  out.status = all.status;
+  out.stats = all.stats;
+  for (const auto& v : all.ranked)
+    if (ids.count(v.viewpoint_id)) out.ranked.push_back(v);
+  visibility::rank_scores(out);
+  return out;
+}
+
+/// How a recall gets its scores: every viewpoint's, and the visited ones'.
+struct Scoring {
+  std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&)> all;
+  std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&,
+                                        const std::vector<Observation>&)>
+      visited;
+};
+
+RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+                         const RecallOptions& options, const Progress& progress, const Scoring& scoring) {
   throw_if_invalid(options.validate(), "RecallOptions");
   const Stopwatch total;
   Stopwatch lap;
@@ -76,7 +105,7 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
   // the location (named when no visited one does).
   bool scored_all = false;
   const auto score_all = [&] {
-    const auto all = score_viewpoints(scene, scene.topomap.viewpoints(), r.descriptors, options.answer, progress);
+    const auto all = scoring.all(r.descriptors);
     r.would_go = all.best;
     std::unordered_set<int> visited;
     for (const auto& o : r.visited) visited.insert(o.viewpoint_id);
@@ -94,11 +123,7 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
     return finish(RecallStatus::MemoryEmpty, std::string("the memory holds no image") +
                                                  (options.at ? " as of " + iso8601(*options.at) : "") + tense);
 
-  std::vector<topology::Viewpoint> viewpoints;
-  viewpoints.reserve(r.visited.size());
-  for (const auto& o : r.visited)
-    viewpoints.push_back({o.viewpoint_id, o.place_id, o.viewpoint_x, o.viewpoint_y, o.viewpoint_theta});
-  r.scores = score_viewpoints(scene, std::move(viewpoints), r.descriptors, options.answer, progress);
+  r.scores = scoring.visited(r.descriptors, r.visited);
   r.timing.score_s = lap.restart();
   if (!r.scores.best) {
     if (!scored_all) score_all();
@@ -119,10 +144,59 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
                 "the image of viewpoint " + std::to_string(it->viewpoint_id) + " taken " + iso8601(it->time) + tense);
 }
 
+}  // namespace
+
+RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+                    const RecallOptions& options, const Progress& progress) {
+  Scoring scoring;
+  scoring.all = [&](const std::vector<language::ScoredDescriptor>& d) {
+    return score_viewpoints(scene, scene.topomap.viewpoints(), d, options.answer, progress);
+  };
+  scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
+    std::vector<topology::Viewpoint> viewpoints;
+    viewpoints.reserve(visited.size());
+    for (const auto& o : visited)
+      viewpoints.push_back({o.viewpoint_id, o.place_id, o.viewpoint_x, o.viewpoint_y, o.viewpoint_theta});
+    return score_viewpoints(scene, std::move(viewpoints), d, options.answer, progress);
+  };
+  return recall_with(scene, memory, query, options, progress, scoring);
+}
+
+Recaller::Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions& scorer, bool index,
+                   const Progress& progress)
+    : scene_(scene),
+      scorer_(std::make_unique<visibility::ViewpointScorer>(scene.voxels, scene.topomap.viewpoints(), scene.camera,
+                                                            scorer)) {
+  if (index) scorer_->build_index(progress);
+}
+
+Recaller::~Recaller() = default;
+Recaller::Recaller(Recaller&&) noexcept = default;
+
+RecallResult Recaller::recall(const ImageMemory& memory, const pipeline::Query& query, const RecallOptions& options,
+                              const Progress& progress) const {
+  // Every viewpoint is scored once (a sparse sum per viewpoint with the index); the visited
+  // ones are picked from it, and would-go is its best.
+  std::optional<visibility::ScoreResult> all;
+  const auto score_all = [&](const std::vector<language::ScoredDescriptor>& d) -> const visibility::ScoreResult& {
+    if (!all) all = score_with(*scorer_, scene_, d, options.answer, progress);
+    return *all;
+  };
+  Scoring scoring;
+  scoring.all = score_all;
+  scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
+    return visited_among(score_all(d), visited);
+  };
+  return recall_with(scene_, memory, query, options, progress, scoring);
+}
+
 std::vector<execution::Pose2D> recorded_path(const ImageMemory& memory, std::optional<double> at) {
+  std::vector<execution::Pose2D> path;
+  for (const auto& p : memory.track(at)) path.push_back(p.pose);
+  if (!path.empty()) return path;
+  // No track (a caller's records only): the poses of the records.
   std::vector<Observation> all = memory.all();
   std::stable_sort(all.begin(), all.end(), [](const Observation& a, const Observation& b) { return a.time < b.time; });
-  std::vector<execution::Pose2D> path;
   for (const auto& o : all)
     if (!at || o.time <= *at) path.push_back(o.pose);
   return path;
@@ -136,12 +210,23 @@ std::string to_text(const RecallResult& r) {
     out << "descriptor: location " << r.descriptors.front().location << ", target " << r.descriptors.front().target
         << " (P = " << r.descriptors.front().score << ")\n";
   out << "visited viewpoints: " << r.visited.size() << "\n";
+  const auto score = [](double v) {
+    std::ostringstream s;
+    s << std::setprecision(4) << v;  // scores are small: significant digits, not decimals
+    return s.str();
+  };
   if (r.observation && r.best)
     out << "best visited viewpoint " << r.best->viewpoint_id << " at (" << r.best->x << ", " << r.best->y << ", "
-        << r.best->theta << ") score " << r.best->score << ", image taken " << iso8601(r.observation->time) << "\n";
+        << r.best->theta << ") score " << score(r.best->score) << ", image taken " << iso8601(r.observation->time)
+        << "\n";
   if (r.would_go)
     out << "would drive to viewpoint " << r.would_go->viewpoint_id << " at (" << r.would_go->x << ", " << r.would_go->y
-        << ", " << r.would_go->theta << ") score " << r.would_go->score << "\n";
+        << ", " << r.would_go->theta << ") score " << score(r.would_go->score) << "\n";
+  if (r.status == RecallStatus::NotVisible && !r.would_see.empty()) {
+    out << "viewpoints that would see it:";
+    for (const auto& v : r.would_see) out << " " << v.viewpoint_id << " (score " << score(v.score) << ")";
+    out << "\n";
+  }
   out << "time: memory " << r.timing.memory_s << " s, score " << r.timing.score_s << " s, would-go "
       << r.timing.would_go_s << " s, total " << r.timing.total_s << " s\n";
   return out.str();

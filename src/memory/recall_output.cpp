@@ -1,6 +1,8 @@
 // The recall's JSON and the paper's Fig. 6.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +40,53 @@ json record_json(const Observation& o) {
               {"file", o.image},
               {"width", o.width},
               {"height", o.height}};
+}
+
+constexpr render::Rgb kWouldGo{0, 170, 60};
+
+/// The map part with a legend below it and, beside it, the retrieved image under a caption.
+render::Image with_legend_and_image(const render::Image& map_part, const RecallResult& r, render::Rgb fov,
+                                    render::Rgb path, int scale) {
+  const int ts = std::max(2, scale / 2);  // text scale
+  const int line = render::text_height(ts) + 3 * ts;
+  const struct {
+    std::string text;
+    render::Rgb colour;
+  } rows[] = {{"ROBOT PATH AND DIRECTION", path},
+              {"VISITED VIEWPOINTS BY SCORE", render::colormap(0.5)},
+              {"BEST VISITED VIEWPOINT AND ITS VIEW", fov},
+              {"WOULD DRIVE TO NOW", kWouldGo}};
+  int legend_w = 0;
+  for (const auto& row : rows) legend_w = std::max(legend_w, 4 * ts + render::text_width(row.text, ts));
+  const int left_w = std::max(map_part.width(), legend_w + 2 * ts);
+  const int left_h = map_part.height() + static_cast<int>(std::size(rows)) * line + 2 * ts;
+  int right_w = 0, right_h = 0, image_h = 0;
+  if (r.image && r.image->width() > 0) {
+    image_h = std::max(240, left_h - line);
+    right_w = static_cast<int>(std::lround(static_cast<double>(r.image->width()) * image_h / r.image->height()));
+    right_h = image_h + line;
+  }
+  render::Image out(left_w + (right_w > 0 ? 12 + right_w : 0), std::max(left_h, right_h), {255, 255, 255});
+  out.paste(map_part, 0, 0);
+  int y = map_part.height() + 2 * ts;
+  for (const auto& row : rows) {
+    for (int dy = 0; dy < render::text_height(ts); ++dy)
+      for (int dx = 0; dx < 3 * ts; ++dx) out.set(ts + dx, y + dy, row.colour);
+    render::draw_text(out, 5 * ts, y, row.text, {0, 0, 0}, ts);
+    y += line;
+  }
+  if (right_w > 0) {
+    const int x0 = left_w + 12;
+    std::string caption = "RETRIEVED IMAGE OF VIEWPOINT " + std::to_string(r.observation->viewpoint_id);
+    if (r.best) {
+      char score[32];
+      std::snprintf(score, sizeof score, " SCORE %.3g", r.best->score);
+      caption += score;
+    }
+    render::draw_text(out, x0, ts, caption, {0, 0, 0}, ts);
+    out.paste(r.image->resized(right_w, image_h), x0, line);
+  }
+  return out;
 }
 
 }  // namespace
@@ -109,8 +158,8 @@ render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
   // The viewpoint the robot would drive to now.
   if (r.would_go) {
     const auto px = view.to_pixel({r.would_go->x, r.would_go->y});
-    img.arrow(px.x(), px.y(), view.to_pixel_angle(r.would_go->theta), 0.7 * ppm, {0, 170, 60}, std::max(2, scale / 2));
-    img.disc(px.x(), px.y(), std::max(2.0, 0.12 * ppm), {0, 170, 60});
+    img.arrow(px.x(), px.y(), view.to_pixel_angle(r.would_go->theta), 0.7 * ppm, kWouldGo, std::max(2, scale / 2));
+    img.disc(px.x(), px.y(), std::max(2.0, 0.12 * ppm), kWouldGo);
   }
   // Crop to the path, the location and the visited viewpoints.
   double x0 = img.width(), y0 = img.height(), x1 = 0, y1 = 0;
@@ -129,14 +178,7 @@ render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
   const double margin = 2.0 * ppm;
   img = img.cropped(static_cast<int>(x0 - margin), static_cast<int>(y0 - margin), static_cast<int>(x1 + margin),
                     static_cast<int>(y1 + margin));
-  if (!r.image || r.image->width() == 0) return img;
-  const render::Image& answer = *r.image;
-  const int h = std::max(240, img.height());
-  const int w = static_cast<int>(std::lround(static_cast<double>(answer.width()) * h / answer.height()));
-  render::Image out(img.width() + 12 + w, std::max(img.height(), h), {255, 255, 255});
-  out.paste(img, 0, 0);
-  out.paste(answer.resized(w, h), img.width() + 12, 0);
-  return out;
+  return with_legend_and_image(img, r, fo.fov, path_colour, scale);
 }
 
 }  // namespace qaview::memory

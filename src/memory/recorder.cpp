@@ -12,6 +12,8 @@ Validation RecorderOptions::validate() const {
   if (!(position_tolerance_m > 0)) return invalid("position_tolerance_m", "must be > 0 metres");
   if (!(yaw_tolerance_deg > 0 && yaw_tolerance_deg <= 180)) return invalid("yaw_tolerance_deg", "must be in (0, 180]");
   if (!(leave_factor >= 1)) return invalid("leave_factor", "must be >= 1");
+  if (!(track_step_m > 0)) return invalid("track_step_m", "must be > 0 metres");
+  if (!(track_turn_deg > 0)) return invalid("track_turn_deg", "must be > 0 degrees");
   return std::nullopt;
 }
 
@@ -49,8 +51,28 @@ Observation Recorder::record(const topology::Viewpoint& v, const execution::Came
   return o;
 }
 
+Recorder::~Recorder() {
+  flush_track();
+}
+
+void Recorder::flush_track() {
+  if (track_.empty()) return;
+  try {
+    memory_.add_track(track_);
+  } catch (const Error& e) {
+    ++stats_.failures;
+    stats_.last_error = e.what();
+  }
+  track_.clear();
+}
+
 std::vector<Observation> Recorder::observe(const execution::Pose2D& pose, double stamp) {
-  (void)stamp;
+  if (options_.track &&
+      (!last_track_ || std::hypot(pose.x - last_track_->x, pose.y - last_track_->y) >= options_.track_step_m ||
+       std::abs(wrap_pi(pose.theta - last_track_->theta)) >= radians(options_.track_turn_deg))) {
+    last_track_ = pose;
+    track_.push_back({time_(stamp), pose});
+  }
   const double tol = options_.position_tolerance_m, yaw_tol = radians(options_.yaw_tolerance_deg);
   const double leave = options_.leave_factor;
   // The entered viewpoint of each place with the smallest yaw error.
@@ -72,6 +94,7 @@ std::vector<Observation> Recorder::observe(const execution::Pose2D& pose, double
     if (!fresh && dyaw < it->second.first) it->second = {dyaw, i};
   }
   std::vector<Observation> out;
+  if (!entered.empty() || track_.size() >= 32) flush_track();  // the path up to the image first
   for (const auto& [place, entry] : entered) {
     const std::size_t i = entry.second;
     inside_[i] = 1;

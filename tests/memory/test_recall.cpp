@@ -12,22 +12,25 @@
 #include <octomap/OcTree.h>
 #include <nlohmann/json.hpp>
 
-#include "example_world.hpp"
+#include "example_scene.hpp"
 #include "qaview/core/angles.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/memory/patrol.hpp"
 #include "qaview/memory/recall.hpp"
 #include "qaview/session/session.hpp"
+#include "qaview/topology/topomap_io.hpp"
 
 using namespace qaview;
 using memory::RecallStatus;
 
 namespace {
 
-/// A robot at the south end of the central corridor, facing north.
-session::Session corridor_session(session::SessionOptions o = {}) {
+/// A robot at the south end of the central corridor, facing north (on the world's viewpoints,
+/// or those of `topomap`).
+session::Session corridor_session(session::SessionOptions o = {}, const std::filesystem::path& topomap = {}) {
   session::SimulatedSources in;
   in.scene.world = test::example_world_dir() / "world.yaml";
+  in.scene.topomap = topomap;
   o.start = execution::Pose2D{19.1, 5.5, std::numbers::pi / 2};
   return session::Session::simulated(in, o);
 }
@@ -59,6 +62,19 @@ struct Patrolled {
 const Patrolled& patrolled() {
   static const Patrolled p;
   return p;
+}
+
+/// The topological map of the places within 6 m of the breakout area's east side, written to
+/// `dir` (small: quick to score and to index).
+std::filesystem::path small_topomap(const test::TempDir& dir) {
+  const auto& full = test::example_scene();  // the same viewpoints as the sessions'
+  topology::TopologicalMap small;
+  small.id = "small";
+  small.metric_map_id = full.topomap.metric_map_id;
+  for (const auto& place : full.topomap.places)
+    if ((place.position - Eigen::Vector2d(19.1, 11.0)).norm() < 6.0) small.places.push_back(place);
+  topology::save_topological_map_json(small, dir / "small.json");
+  return dir / "small.json";
 }
 
 memory::ImageMemory reader() {
@@ -226,10 +242,10 @@ TEST_CASE("a memory is bound to its map: another topological map's is refused", 
 }
 
 TEST_CASE("every task records: the executor's events drive the recorder", "[memory][recorder]") {
+  test::TempDir dir;
   session::SessionOptions so;
   so.executor.max_time_s = 15;  // the first simulated seconds of a task suffice (whatever its status)
-  auto s = corridor_session(so);
-  test::TempDir dir;
+  auto s = corridor_session(so, small_topomap(dir));  // few viewpoints: a quick loop
   auto mem = memory::ImageMemory::open_writer(dir / "mem.sqlite", memory::map_identity(s.scene()));
   memory::Recorder recorder(mem, s.scene().topomap.viewpoints(), s.robot().camera);
   std::size_t events = 0;
@@ -242,4 +258,50 @@ TEST_CASE("every task records: the executor's events drive the recorder", "[memo
   CHECK(recorder.stats().failures == 0);
   CHECK(mem.all().size() == recorder.stats().recorded);
   for (const auto& o : mem.all()) CHECK(o.source == "task");
+}
+
+TEST_CASE("a Recaller with the visibility index answers as recall() does", "[memory][recall]") {
+  // A small map (the places within 6 m of the breakout area's east side) and images of some of
+  // its viewpoints, so that the index builds quickly.
+  test::TempDir dir;
+  pipeline::SceneSources in;
+  in.world = test::example_world_dir() / "world.yaml";
+  in.topomap = small_topomap(dir);
+  const auto scene = pipeline::load_scene(in);
+  REQUIRE(scene.topomap.places.size() > 4);
+  {
+    auto w = memory::ImageMemory::open_writer(dir / "m.sqlite", memory::map_identity(scene));
+    const auto vps = scene.topomap.viewpoints();
+    for (std::size_t i = 0; i < vps.size(); i += 3) {
+      memory::Observation o;
+      o.viewpoint_id = vps[i].id;
+      o.place_id = vps[i].place_id;
+      o.viewpoint_x = vps[i].x;
+      o.viewpoint_y = vps[i].y;
+      o.viewpoint_theta = vps[i].theta;
+      o.pose = {vps[i].x, vps[i].y, vps[i].theta};
+      o.time = memory::unix_now() - 60;
+      w.record(o, render::Image(8, 6, {static_cast<std::uint8_t>(i), 1, 2}));
+    }
+  }
+  const auto mem = memory::ImageMemory::open_reader(dir / "m.sqlite", memory::map_identity(scene).hash);
+  const memory::Recaller recaller(scene);
+  for (const char* q : {"Was the breakout area occupied?", "Was there mail in the mail room?"}) {
+    INFO(q);
+    const auto query = pipeline::Query::ask(q);
+    const auto a = memory::recall(scene, mem, query);
+    const auto b = recaller.recall(mem, query);
+    CHECK(a.status == b.status);
+    CHECK(a.visited.size() == b.visited.size());
+    REQUIRE(a.scores.ranked.size() == b.scores.ranked.size());
+    for (std::size_t i = 0; i < a.scores.ranked.size(); ++i) {
+      CHECK(a.scores.ranked[i].viewpoint_id == b.scores.ranked[i].viewpoint_id);
+      CHECK(a.scores.ranked[i].score == Approx(b.scores.ranked[i].score).epsilon(1e-9));
+    }
+    REQUIRE(a.would_go.has_value() == b.would_go.has_value());
+    if (a.would_go) CHECK(a.would_go->viewpoint_id == b.would_go->viewpoint_id);
+    CHECK(a.would_see.size() == b.would_see.size());
+    CHECK(a.answered() == b.answered());
+    if (a.answered()) CHECK(a.observation->id == b.observation->id);
+  }
 }

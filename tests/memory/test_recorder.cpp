@@ -40,7 +40,8 @@ TEST_CASE("a viewpoint is recorded once per pass within the position and yaw tol
   // Place 0 at (1, 1) looking east (id 0) and north (id 1); place 1 at (3, 1) looking east (id 2).
   const double half_pi = std::numbers::pi / 2;
   std::vector<topology::Viewpoint> vps{{0, 0, 1.0, 1.0, 0.0}, {1, 0, 1.0, 1.0, half_pi}, {2, 1, 3.0, 1.0, 0.0}};
-  memory::RecorderOptions o;                    // 0.25 m, 22.5°, leave at 1.5 ×
+  memory::RecorderOptions o;  // 22.5°, leave at 1.5 ×
+  o.position_tolerance_m = 0.25;
   const double t0 = memory::unix_now() - 3600;  // within the retention's age limit
   memory::Recorder rec(mem, vps, camera, o, [t0](double stamp) { return t0 + stamp; });
 
@@ -76,6 +77,16 @@ TEST_CASE("a viewpoint is recorded once per pass within the position and yaw tol
   CHECK(camera.captures == 4);
   CHECK(mem.all().size() == 4);
   CHECK(mem.latest().size() == 3);
+  // The path driven: a pose every 0.25 m or 30° of turning, written before each image.
+  const auto before = mem.track().size();
+  CHECK(before >= 4);
+  rec.flush_track();
+  const auto track = mem.track();
+  CHECK(track.size() >= before);
+  CHECK(track.front().pose.x == Approx(0.7));
+  CHECK(track.back().pose.x == Approx(2.8));
+  for (std::size_t i = 1; i < track.size(); ++i) CHECK(track[i].time >= track[i - 1].time);
+  CHECK(mem.track(t0 + 1.5).size() < track.size());  // as of a time
 }
 
 TEST_CASE("a failing camera is counted by the recorder, never thrown", "[memory][recorder]") {

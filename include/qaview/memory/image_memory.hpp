@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,12 @@ struct Observation {
   int width = 0, height = 0;     ///< the image's size, pixels
 };
 
+/// A pose of the path the robot drove (for the paper's Fig. 6).
+struct TrackPoint {
+  double time = 0;  ///< UNIX seconds (UTC)
+  execution::Pose2D pose;
+};
+
 /// What opening a writer found and mended.
 struct OpenReport {
   std::size_t orphans_removed = 0;      ///< image files no record names (a crash before the commit)
@@ -140,6 +147,12 @@ public:
   std::vector<Observation> history(int viewpoint_id) const;
   /// Every record, by id (for tests and tools; a large memory has many).
   std::vector<Observation> all() const;
+  /// Appends poses of the path driven (one transaction) and drops those older than the
+  /// retention's max_age_s. Throws InvalidArgument for a reader or a time not finite or in the
+  /// future, IoError when the write fails.
+  void add_track(std::span<const TrackPoint> points);
+  /// The path driven up to `as_of` (nullopt: all), oldest first.
+  std::vector<TrackPoint> track(std::optional<double> as_of = std::nullopt) const;
   /// The image of a record. Throws IoError naming the file when it is missing, FormatError when
   /// it is not a PNG.
   render::Image load_image(const Observation& observation) const;

@@ -6,6 +6,7 @@
 /// answer — at once, without driving. For comparison, the viewpoint the robot would drive to
 /// now (v* over every viewpoint) is computed too.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,6 +80,31 @@ struct RecallResult {
 RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
                     const RecallOptions& options = {}, const Progress& progress = {});
 
+/// Answers many recalls on one scene: the scorer over every viewpoint of the map is built once,
+/// with its visibility index (P(x | v) does not depend on the question: cast once, about a second
+/// on the example building), so a recall costs the fields, a sparse sum per viewpoint, the
+/// memory's query and the image — and would-go comes free. For a robot stack or a server that
+/// answers past-tense questions as they come. Holds a reference to the scene (which must outlive
+/// it); recall() is const and may run concurrently (one ImageMemory per thread).
+class Recaller {
+public:
+  /// Throws InvalidArgument for invalid scorer options; Cancelled while building the index.
+  explicit Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions& scorer = {}, bool index = true,
+                    const Progress& progress = {});
+  ~Recaller();
+  Recaller(Recaller&&) noexcept;
+
+  /// As memory::recall() (the same result: the visited viewpoints are picked from the scores of
+  /// every viewpoint), with the scorer options given at construction (options.answer.scorer is
+  /// not used).
+  RecallResult recall(const ImageMemory& memory, const pipeline::Query& query, const RecallOptions& options = {},
+                      const Progress& progress = {}) const;
+
+private:
+  const pipeline::Scene& scene_;
+  std::unique_ptr<visibility::ViewpointScorer> scorer_;
+};
+
 /// The result as JSON: `status`, `message`, `question`, `retrospective`, `descriptor` (the most
 /// probable: location, target, probability), `descriptors`, `viewpoint` ({viewpoint_id, place_id,
 /// x, y, theta, score} of the best visited viewpoint, or null), `time` (ISO 8601 of its image, or
@@ -97,7 +123,8 @@ std::string to_text(const RecallResult& result);
 render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& result,
                             const std::vector<execution::Pose2D>& path);
 
-/// The path of the records up to `at` (their robot poses in time order), for recall_figure.
+/// The path driven up to `at`, for recall_figure: the memory's track (the recorder keeps it), or
+/// when it has none the robot poses of the records in time order.
 std::vector<execution::Pose2D> recorded_path(const ImageMemory& memory, std::optional<double> at = std::nullopt);
 
 }  // namespace qaview::memory

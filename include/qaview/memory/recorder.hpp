@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,17 +22,24 @@ namespace qaview::memory {
 
 /// When a pass counts as a visit.
 struct RecorderOptions {
-  /// The robot is within this distance of the viewpoint's position, metres, > 0. 0.25 m: a
-  /// quarter of the places' spacing on the example building, and 2.5 ticks of driving at 0.5 m/s
-  /// with the executor's 0.1 s ticks, so a straight pass through a place is not missed.
-  double position_tolerance_m = 0.25;
+  /// The robot is within this distance of the viewpoint's position, metres, > 0. 0.5 m: about
+  /// half the spacing of the places along the example building's corridors (the topological
+  /// map's places lie across a corridor too, so a pass along its centre line comes within 0.5 m
+  /// of about one place a metre), and 5 ticks of driving at 0.5 m/s with 0.1 s ticks.
+  double position_tolerance_m = 0.5;
   /// ... and its yaw within this of the viewpoint's, degrees, in (0, 180]. 22.5°: half the
-  /// spacing of 8 yaws per place, so a pass visits the one viewpoint that looks its way.
+  /// spacing of 8 yaws per place (of 12 yaws, the nearer of two), so a pass visits the viewpoint
+  /// of a place that looks its way.
   double yaw_tolerance_deg = 22.5;
   /// A visited viewpoint is visited again only after the robot was farther than
   /// leave_factor × the tolerances (a robot that stands still records once), >= 1.
   double leave_factor = 1.5;
   std::string source = "task";  ///< recorded as Observation::source
+  /// The path driven is kept too (ImageMemory::track, for the Fig. 6 picture): a pose joins it
+  /// when the robot moved this far from the last one kept, metres, > 0 ...
+  double track_step_m = 0.25;
+  double track_turn_deg = 30;  ///< ... or turned this far, degrees, > 0
+  bool track = true;           ///< false: no track
   Validation validate() const;
 };
 
@@ -68,6 +76,12 @@ public:
   /// An executor event callback that observes the pose of every event (Moved, FrameIntegrated,
   /// ...) and then calls `next` (if set).
   execution::EventCallback events(execution::EventCallback next = {});
+  /// Writes the track poses kept since the last write (done at every record and every 32 poses;
+  /// the destructor does it too). Failures are counted in stats(), never thrown.
+  void flush_track();
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
 
   /// The M3D version written into the records from now on (default: the memory's).
   void set_m3d_version(std::int64_t version) noexcept { m3d_version_ = version; }
@@ -83,6 +97,8 @@ private:
   TimeMapping time_;
   std::int64_t m3d_version_ = 0;
   RecorderStats stats_;
+  std::vector<TrackPoint> track_;                ///< not yet written
+  std::optional<execution::Pose2D> last_track_;  ///< the last pose kept
 };
 
 }  // namespace qaview::memory
