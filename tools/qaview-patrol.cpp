@@ -12,6 +12,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "qaview/core/output_set.hpp"
 #include "qaview/memory/patrol.hpp"
 #include "qaview/session/session.hpp"
 #include "simulated_robot_options.hpp"
@@ -68,7 +69,18 @@ int patrol_main(int argc, char** argv) {
       vm.count("route") ? parse_route(route) : std::vector<Eigen::Vector2d>{};
   if (vm.count("places") && places < 1) throw po::error("--places must be >= 1");
   if (!(max_time > 0)) throw po::error("--max-time must be > 0");
-  const session::SessionOptions o = robot_options.session_options();
+  session::SessionOptions o = robot_options.session_options();
+  {
+    // The memory is checked against the inputs and the output policy before any work.
+    const session::SimulatedSources in = robot_options.sources();
+    OutputSet planned;
+    planned.add_inputs(pipeline::scene_files(in.scene));
+    const session::TruthFiles t = session::resolve_truth(in);
+    planned.add_inputs({t.truth, t.labels, t.truth_json});
+    planned.add(memory_path, [](const std::filesystem::path&) {}, {".sqlite", ".db"});
+    planned.check();
+  }
+  robot_options.add_simulation(o);
   const std::uint64_t seed = robot_options.seed;
 
   const Progress report = tools::tool_progress(progress);

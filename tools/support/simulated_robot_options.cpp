@@ -35,9 +35,12 @@ session::SessionOptions SimulatedRobotOptions::session_options() const {
     const auto p = parse_numbers(start, 3, "start");
     o.start = execution::Pose2D{p[0], p[1], p[2]};
   }
+  return o;
+}
+
+void SimulatedRobotOptions::add_simulation(session::SessionOptions& o) const {
   o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
   o.simulation->seed = seed;
-  return o;
 }
 
 }  // namespace qaview::tools

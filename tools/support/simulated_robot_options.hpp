@@ -18,10 +18,11 @@ struct SimulatedRobotOptions {
 
   /// Declares --world, --truth, --truth-labels, --truth-json, --start and --seed.
   void add(boost::program_options::options_description& options);
-  /// The sources and options of the session (start parsed: a validation_error naming `start`);
-  /// the simulation from the world's manifest, seeded.
+  /// The sources and options of the session (start parsed: a validation_error naming `start`).
   session::SimulatedSources sources() const;
   session::SessionOptions session_options() const;
+  /// Sets the simulation from the world's manifest (read now), seeded.
+  void add_simulation(session::SessionOptions& options) const;
 };
 
 }  // namespace qaview::tools
