@@ -13,6 +13,7 @@
 // viewpoints scored from scratch) and by a Recaller (the visibility index built once).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -82,7 +83,7 @@ double ms(double s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::size_t frames = 200, history = 100000;
+  std::size_t frames = 200, history = 100000, visited_n = 10000;
   int scale = 2, repeats = 5;
   std::string json_out;
   for (int i = 1; i < argc; ++i) {
@@ -93,6 +94,8 @@ int main(int argc, char** argv) {
       frames = std::stoul(v);
     else if (!std::strcmp(a, "--history") && (v = next()))
       history = std::stoul(v);
+    else if (!std::strcmp(a, "--visited") && (v = next()))
+      visited_n = std::stoul(v);
     else if (!std::strcmp(a, "--scale") && (v = next()))
       scale = std::stoi(v);
     else if (!std::strcmp(a, "--repeats") && (v = next()))
@@ -100,8 +103,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(a, "--json") && (v = next()))
       json_out = v;
     else {
-      std::fprintf(stderr,
-                   "usage: bench_memory [--frames N] [--scale K] [--history H] [--repeats R] [--json OUT.json]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_memory [--frames N] [--scale K] [--visited V] [--history H] [--repeats R] [--json OUT.json]\n");
       return 2;
     }
   }
@@ -123,10 +127,12 @@ int main(int argc, char** argv) {
       render_s.push_back(w.seconds());
     }
     const memory::MapIdentity map{std::string(64, '0'), "bench"};
-    std::vector<double> png_s, record_s, record_nosync_s;
+    std::vector<double> png_s, png_cpu, record_s, record_cpu, record_nosync_s;
     for (std::size_t i = 0; i < images.size(); ++i) {
       const Stopwatch w;
+      const double c0 = bench::cpu_now();
       render::write_png(scratch.path / ("frame" + std::to_string(i) + ".png"), images[i]);
+      png_cpu.push_back(bench::cpu_now() - c0);
       png_s.push_back(w.seconds());
     }
     memory::MemoryStats recorded;
@@ -142,7 +148,9 @@ int main(int argc, char** argv) {
         o.time = t0 + static_cast<double>(i);
         o.source = "bench";
         const Stopwatch w;
+        const double c0 = bench::cpu_now();
         mem.record(o, images[i]);
+        if (sync) record_cpu.push_back(bench::cpu_now() - c0);
         (sync ? record_s : record_nosync_s).push_back(w.seconds());
       }
       if (sync) recorded = mem.stats();
@@ -151,7 +159,10 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < images.size(); ++i)
       png_bytes += fs::file_size(scratch.path / ("frame" + std::to_string(i) + ".png"));
     const double png_ms = ms(median(png_s)), rec_ms = ms(median(record_s)), nosync_ms = ms(median(record_nosync_s));
+    const double png_cpu_ms = ms(median(png_cpu)), rec_cpu_ms = ms(median(record_cpu));
     out["recording"] = {{"frames", images.size()},
+                        {"png_write_cpu_median_ms", png_cpu_ms},
+                        {"record_cpu_median_ms", rec_cpu_ms},
                         {"render_median_ms", ms(median(render_s))},
                         {"png_write_median_ms", png_ms},
                         {"record_median_ms", rec_ms},
@@ -162,9 +173,12 @@ int main(int argc, char** argv) {
                         {"database_bytes_per_record", static_cast<double>(recorded.database_bytes) / recorded.records}};
     std::printf("recording, %zu frames of 640 x 480 (camera render %.1f ms median, not part of it):\n", images.size(),
                 ms(median(render_s)));
-    std::printf("  bare PNG write (render::write_png)  %7.2f ms median  (baseline)\n", png_ms);
-    std::printf("  ImageMemory::record, fsync          %7.2f ms median  %.2f x the PNG write  (target <= 5 ms)\n",
-                rec_ms, rec_ms / png_ms);
+    std::printf("  bare PNG write (render::write_png)  %7.2f ms median wall, %.2f ms CPU  (baseline)\n", png_ms,
+                png_cpu_ms);
+    std::printf(
+        "  ImageMemory::record, fsync          %7.2f ms median wall, %.2f ms CPU  %.2f x the PNG write  (target <= 5 "
+        "ms)\n",
+        rec_ms, rec_cpu_ms, rec_ms / png_ms);
     std::printf("  ImageMemory::record, no fsync       %7.2f ms median  %.2f x\n", nosync_ms, nosync_ms / png_ms);
     std::printf("  %.0f bytes per stored image (PNG level 1; write_png: %.0f), %.0f database bytes per record\n",
                 static_cast<double>(recorded.image_bytes) / recorded.images,
@@ -194,7 +208,7 @@ int main(int argc, char** argv) {
       // One small picture per viewpoint (its history repeats it: the records differ, the files
       // are shared by content), so the folder stays small; recall reads one image.
       for (std::size_t k = 0; k < history; ++k) {
-        const auto& v = viewpoints[k % viewpoints.size()];
+        const auto& v = viewpoints[k % std::min(visited_n, viewpoints.size())];
         render::Image img(32, 24, {static_cast<std::uint8_t>(v.id), static_cast<std::uint8_t>(v.id >> 8), 7});
         memory::Observation o;
         o.viewpoint_id = v.id;
@@ -237,11 +251,22 @@ int main(int argc, char** argv) {
     const memory::Recaller recaller(scene);
     const double index_s = stage.restart();
     int recaller_best = -1;
-    for (int r = 0; r < repeats; ++r) {
+    std::vector<double> part_memory, part_score_all, part_image, recaller_cpu;
+    double cold_ms = 0;
+    for (int r = 0; r <= repeats; ++r) {  // the first is cold (the fields not yet computed)
       const Stopwatch w;
+      const double c0 = bench::cpu_now();
       const auto b = recaller.recall(mem, query);  // would-go included
+      if (r == 0) {
+        cold_ms = ms(w.seconds());
+        continue;
+      }
+      recaller_cpu.push_back(bench::cpu_now() - c0);
       recaller_s.push_back(w.seconds());
       recaller_best = b.best ? b.best->viewpoint_id : -1;
+      part_memory.push_back(b.timing.memory_s);
+      part_score_all.push_back(b.timing.would_go_s + b.timing.score_s);
+      part_image.push_back(b.timing.image_s);
     }
     const double base_ms = ms(median(baseline_s));
     out["recall"] = {{"scale", scale},
@@ -251,7 +276,14 @@ int main(int argc, char** argv) {
                      {"latest_query_median_ms", ms(median(latest_s))},
                      {"recall_one_shot_median_ms", ms(median(oneshot_s))},
                      {"recaller_index_build_s", index_s},
+                     {"recaller_first_recall_ms", cold_ms},
                      {"recaller_recall_median_ms", ms(median(recaller_s))},
+                     {"recaller_recall_cpu_median_ms", ms(median(recaller_cpu))},
+                     {"recaller_parts_median_ms",
+                      {{"memory_latest", ms(median(part_memory))},
+                       {"fields_and_index_sums", ms(median(part_score_all))},
+                       {"image", ms(median(part_image))}}},
+                     {"database_bytes_per_record", static_cast<double>(stats.database_bytes) / stats.records},
                      {"baseline_score_all_from_scratch_median_ms", base_ms},
                      {"one_shot_over_baseline", ms(median(oneshot_s)) / base_ms},
                      {"recaller_over_baseline", ms(median(recaller_s)) / base_ms},
@@ -262,9 +294,14 @@ int main(int argc, char** argv) {
     std::printf("  baseline: scorer on all %zu viewpoints   %8.2f ms median\n", viewpoints.size(), base_ms);
     std::printf("  recall(), visited from scratch           %8.2f ms median  %.3f x the baseline\n",
                 ms(median(oneshot_s)), ms(median(oneshot_s)) / base_ms);
-    std::printf("  Recaller (index built once in %.2f s)     %8.2f ms median  %.4f x the baseline  (target <= 50 ms)\n",
-                index_s, ms(median(recaller_s)), ms(median(recaller_s)) / base_ms);
-    std::printf("  best viewpoint %d (Recaller: %d)\n", best, recaller_best);
+    std::printf(
+        "  Recaller (index built once in %.2f s)     %8.2f ms median  %.4f x the baseline  (target <= 50 ms), again\n",
+        index_s, ms(median(recaller_s)), ms(median(recaller_s)) / base_ms);
+    std::printf("    the first recall (its fields computed): %.2f ms\n", cold_ms);
+    std::printf("    its parts: memory.latest() %.2f ms, fields and index sums %.2f ms, image %.2f ms; CPU %.2f ms\n",
+                ms(median(part_memory)), ms(median(part_score_all)), ms(median(part_image)), ms(median(recaller_cpu)));
+    std::printf("  best viewpoint %d (Recaller: %d); %.0f database bytes per record\n", best, recaller_best,
+                static_cast<double>(stats.database_bytes) / stats.records);
     out["machine"]["load_average_end"] = bench::load_average();
     out["machine"]["peak_rss_mb"] = bench::peak_rss_mb();
     std::printf("load average %.2f, peak RSS %.0f MB\n", bench::load_average(), bench::peak_rss_mb());

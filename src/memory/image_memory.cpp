@@ -229,9 +229,7 @@ struct ImageMemory::Impl {
   /// Age policy over the whole memory: records older than max_age_s go, except each viewpoint's latest.
   std::vector<std::string> prune_old(double now) {
     std::vector<std::string> released;
-    Statement s(db,
-                "DELETE FROM observations WHERE time < ?1 AND id NOT IN (SELECT id FROM (SELECT id, MAX(time) FROM "
-                "observations GROUP BY viewpoint_id)) RETURNING image",
+    Statement s(db, "DELETE FROM observations WHERE time < ?1 AND id NOT IN (SELECT id FROM latest) RETURNING image",
                 ps());
     s.bind(1, now - options.retention.max_age_s);
     while (s.step()) released.push_back(s.text(0));
@@ -300,11 +298,19 @@ ImageMemory ImageMemory::open_writer(const fs::path& path, const MapIdentity& ma
     throw FormatError(path.string(), "meta", "not a qaview memory (an empty database)");
   }
   impl->check_meta(map.hash);
-  // The path driven (added in a later version: created in older memories too).
+  // The path driven and the latest record of each viewpoint (added in a later version: created
+  // in older memories too; `latest` is kept in the transaction of every record).
+  const bool had_latest = impl->has_table("latest");
   exec(impl->db,
        "CREATE TABLE IF NOT EXISTS track(time REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL);"
-       "CREATE INDEX IF NOT EXISTS track_time ON track(time);",
+       "CREATE INDEX IF NOT EXISTS track_time ON track(time);"
+       "CREATE TABLE IF NOT EXISTS latest(viewpoint_id INTEGER PRIMARY KEY, id INTEGER NOT NULL, time REAL NOT NULL);",
        impl->ps());
+  if (!had_latest)
+    exec(impl->db,
+         "INSERT OR REPLACE INTO latest(viewpoint_id, id, time) SELECT viewpoint_id, id, MAX(time) FROM observations"
+         " GROUP BY viewpoint_id",
+         impl->ps());
   fs::create_directories(impl->images, ec);
   if (ec || !fs::is_directory(impl->images))
     throw IoError(impl->images.string(), "cannot create the image folder: " + ec.message());
@@ -344,7 +350,7 @@ Observation ImageMemory::record(Observation o, const render::Image& image) {
   if (!std::isfinite(o.time)) throw InvalidArgument("time", "must be finite");
   if (o.time > now + m.options.future_tolerance_s)
     throw InvalidArgument("time", "is in the future (" + iso8601(o.time) + ", now " + iso8601(now) + ")");
-  const std::vector<std::uint8_t> bytes = detail::encode_png(image, m.options.png_level);
+  const std::vector<std::uint8_t> bytes = detail::encode_png(image, m.options.png_level, m.options.png_filter);
   detail::Sha256 sha;
   sha.update(bytes);
   o.image = sha.hex() + ".png";
@@ -381,6 +387,14 @@ Observation ImageMemory::record(Observation o, const render::Image& image) {
       s.step();
     }
     o.id = sqlite3_last_insert_rowid(m.db);
+    {
+      Statement up(m.db,
+                   "INSERT INTO latest(viewpoint_id, id, time) VALUES(?1, ?2, ?3) ON CONFLICT(viewpoint_id) DO UPDATE"
+                   " SET id = excluded.id, time = excluded.time WHERE excluded.time >= latest.time",
+                   m.ps());
+      up.bind(1, o.viewpoint_id).bind(2, o.id).bind(3, o.time);
+      up.step();
+    }
     const auto& r = m.options.retention;
     // The latest per viewpoint stays: keep the newest `per_viewpoint` (1 without history), and
     // drop the older ones past the age limit.
@@ -410,12 +424,22 @@ std::vector<Observation> ImageMemory::latest(std::optional<double> as_of) const 
   const double now = unix_now();
   if (as_of && *as_of > now + impl_->options.future_tolerance_s)
     throw InvalidArgument("at", "is in the future (" + iso8601(*as_of) + ", now " + iso8601(now) + ")");
-  // SQLite takes the bare columns of a MAX() aggregate from the row holding the maximum.
+  std::vector<Observation> out;
+  if (!as_of && impl_->has_table("latest")) {  // now: the table the writer keeps
+    // In the order of latest's key, each record by its rowid: no sort.
+    std::string columns = std::string(" ") + kColumns;
+    for (std::size_t at = 0; (at = columns.find(' ', at)) != std::string::npos; at += 3) columns.insert(at + 1, "o.");
+    const std::string sql =
+        "SELECT" + columns + " FROM latest l JOIN observations o ON o.id = l.id ORDER BY l.viewpoint_id";
+    Statement s(impl_->db, sql.c_str(), impl_->ps());
+    while (s.step()) out.push_back(read_row(s));
+    return out;
+  }
+  // As of a time: SQLite takes the bare columns of a MAX() aggregate from the row holding it.
   const std::string sql = std::string("SELECT ") + kColumns +
                           ", MAX(time) FROM observations WHERE time <= ?1 GROUP BY viewpoint_id ORDER BY viewpoint_id";
   Statement s(impl_->db, sql.c_str(), impl_->ps());
   s.bind(1, as_of ? *as_of : std::numeric_limits<double>::max());
-  std::vector<Observation> out;
   while (s.step()) out.push_back(read_row(s));
   return out;
 }

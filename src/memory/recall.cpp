@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <functional>
 #include <iomanip>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <unordered_set>
 
@@ -33,18 +35,40 @@ std::string to_string(RecallStatus status) {
 
 namespace {
 
-/// The combined scores of `scorer`'s viewpoints for the descriptors (pipeline::answer's combination).
+using FieldSource = std::function<std::shared_ptr<const world::InformationField>(const world::Descriptor&)>;
+
+/// The combined scores of `scorer`'s viewpoints for the descriptors (pipeline::answer's
+/// combination). Descriptors weighed by the same field ("occupied" and "empty" share the person
+/// prior's) are scored once: for Eq. 3 (max) their weight is the largest probability, for Eq. 2
+/// (sum) the sum, which combines to the same scores.
 visibility::ScoreResult score_with(const visibility::ViewpointScorer& scorer, const pipeline::Scene& scene,
                                    const std::vector<language::ScoredDescriptor>& descriptors,
-                                   const pipeline::AnswerOptions& options, const Progress& progress) {
-  std::vector<visibility::ScoreResult> per_z;
-  std::vector<double> probabilities;
+                                   const pipeline::AnswerOptions& options, const Progress& progress,
+                                   const FieldSource& field_of = {}) {
+  std::vector<world::Descriptor> fields;
+  std::vector<visibility::ScoreResult> per_field;
+  std::vector<double> weights;
   const std::size_t n = options.combination == pipeline::Combination::Best ? 1 : descriptors.size();
   for (std::size_t k = 0; k < n; ++k) {
-    per_z.push_back(scorer.score(pipeline::scene_field(scene, scene.voxels, descriptors[k].descriptor()), progress));
-    probabilities.push_back(descriptors[k].score);
+    const world::Descriptor f = pipeline::field_descriptor(scene, descriptors[k].descriptor());
+    const double p = descriptors[k].score;
+    const auto same = std::find(fields.begin(), fields.end(), f);
+    if (same != fields.end()) {
+      double& w = weights[static_cast<std::size_t>(same - fields.begin())];
+      w = options.combination == pipeline::Combination::Sum ? w + p : std::max(w, p);
+      continue;
+    }
+    fields.push_back(f);
+    weights.push_back(p);
+    per_field.push_back(field_of ? scorer.score(*field_of(f), progress)
+                                 : scorer.score(pipeline::scene_field(scene, scene.voxels, f), progress));
   }
-  return pipeline::combine_scores(per_z, probabilities, options.combination);
+  if (per_field.size() > 1 || weights.front() == 1.0)
+    return pipeline::combine_scores(per_field, weights, options.combination);
+  visibility::ScoreResult r = std::move(per_field.front());  // one field: its scores, weighed
+  for (auto& v : r.ranked) v.score *= weights.front();
+  visibility::rank_scores(r);
+  return r;
 }
 
 /// The same over `viewpoints` with a scorer built for them.
@@ -162,11 +186,17 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
   return recall_with(scene, memory, query, options, progress, scoring);
 }
 
+struct Recaller::FieldCache {
+  std::mutex mutex;
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const world::InformationField>> fields;
+};
+
 Recaller::Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions& scorer, bool index,
                    const Progress& progress)
     : scene_(scene),
       scorer_(std::make_unique<visibility::ViewpointScorer>(scene.voxels, scene.topomap.viewpoints(), scene.camera,
-                                                            scorer)) {
+                                                            scorer)),
+      fields_(std::make_unique<FieldCache>()) {
   if (index) scorer_->build_index(progress);
 }
 
@@ -178,8 +208,16 @@ RecallResult Recaller::recall(const ImageMemory& memory, const pipeline::Query& 
   // Every viewpoint is scored once (a sparse sum per viewpoint with the index); the visited
   // ones are picked from it, and would-go is its best.
   std::optional<visibility::ScoreResult> all;
+  const FieldSource field_of = [this](const world::Descriptor& f) {
+    // The fields of the scene's M3D, computed once per descriptor for the Recaller's life.
+    const std::scoped_lock lock(fields_->mutex);
+    auto& cached = fields_->fields[{f.location, f.target}];
+    if (!cached)
+      cached = std::make_shared<const world::InformationField>(pipeline::scene_field(scene_, scene_.voxels, f));
+    return cached;
+  };
   const auto score_all = [&](const std::vector<language::ScoredDescriptor>& d) -> const visibility::ScoreResult& {
-    if (!all) all = score_with(*scorer_, scene_, d, options.answer, progress);
+    if (!all) all = score_with(*scorer_, scene_, d, options.answer, progress, field_of);
     return *all;
   };
   Scoring scoring;

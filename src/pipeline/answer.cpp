@@ -58,6 +58,11 @@ std::string field_target(const world::World& w, const std::string& target) {
 
 }  // namespace
 
+world::Descriptor field_descriptor(const Scene& scene, const world::Descriptor& z) {
+  if (!scene.world) return z;
+  return {z.location, field_target(*scene.world, z.target)};
+}
+
 world::InformationField scene_field(const Scene& scene, const world::VoxelMap& voxels, const world::Descriptor& z) {
   const world::MapGeometry& grid = scene.map.geometry();
   if (scene.region && (z.location.empty() || z.location == scene.region->id)) {

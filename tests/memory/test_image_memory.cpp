@@ -287,3 +287,54 @@ TEST_CASE("times are ISO 8601 or UNIX seconds", "[memory]") {
   CHECK_THROWS_AS(memory::parse_time("yesterday", "at"), InvalidArgument);
   CHECK_THROWS_WITH(memory::parse_time("2026-13-01T00:00", "at"), Catch::Contains("at"));
 }
+
+TEST_CASE("a folder that cannot be written is an error naming it, and nothing is lost", "[memory]") {
+  test::TempDir dir;
+  const auto path = dir / "mem.sqlite";
+  { ImageMemory::open_writer(path, kMap).record(at(1, memory::unix_now() - 10), picture(1)); }
+  const auto images = memory::images_dir_of(path);
+  // A memory whose parent is not a folder cannot be created.
+  std::ofstream(dir / "file") << "x";
+  CHECK_THROWS_AS(ImageMemory::open_writer(dir / "file" / "mem.sqlite", kMap), IoError);
+  CHECK_THROWS_WITH(ImageMemory::open_writer(dir / "file" / "mem.sqlite", kMap), Catch::Contains("file"));
+  if (::geteuid() != 0) {
+    // Read-only image folder (permissions do not stop root).
+    std::filesystem::permissions(images, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    {
+      auto m = ImageMemory::open_writer(path, kMap);
+      CHECK_THROWS_AS(m.record(at(2, memory::unix_now() - 5), picture(2)), IoError);
+    }
+    std::filesystem::permissions(images, std::filesystem::perms::owner_all);
+  }
+  // The image folder replaced by a file: the writer cannot make it.
+  std::filesystem::rename(images, dir / "images.saved");
+  std::ofstream(images) << "not a folder";
+  CHECK_THROWS_AS(ImageMemory::open_writer(path, kMap), IoError);
+  CHECK_THROWS_WITH(ImageMemory::open_writer(path, kMap), Catch::Contains(images.string()));
+  std::filesystem::remove(images);
+  std::filesystem::rename(dir / "images.saved", images);
+  const auto m = ImageMemory::open_reader(path, kMap.hash);
+  REQUIRE(m.all().size() == 1);
+  CHECK(std::filesystem::exists(m.image_path(m.all().front())));
+}
+
+TEST_CASE("the latest records now equal the latest as of now, through retention and out-of-order times", "[memory]") {
+  test::TempDir dir;
+  memory::MemoryOptions o;
+  o.retention.per_viewpoint = 2;
+  auto m = ImageMemory::open_writer(dir / "mem.sqlite", kMap, o);
+  const double t0 = memory::unix_now() - 1000;
+  std::mt19937 rng(5);
+  for (int k = 0; k < 60; ++k)  // times out of order, some equal
+    m.record(at(k % 7, t0 + static_cast<double>(rng() % 40)), picture(k % 11));
+  const auto ids = [](const std::vector<Observation>& v) {
+    std::vector<std::int64_t> out;
+    for (const auto& x : v) out.push_back(x.viewpoint_id * 100000 + static_cast<std::int64_t>(x.time));
+    return out;
+  };
+  const auto now = m.latest();
+  CHECK(now.size() == 7);
+  CHECK(ids(now) == ids(m.latest(memory::unix_now())));
+  // A reader of the same memory, and a writer reopening it, agree.
+  CHECK(ids(ImageMemory::open_reader(dir / "mem.sqlite", kMap.hash).latest()) == ids(now));
+}

@@ -1,6 +1,7 @@
 // Crash safety, tested: a recorder process killed with SIGKILL at random moments, many times,
 // leaves a memory that opens, holds every record that committed (the child reports each id once
-// record() returned) and names no missing image; the next writer sweeps what the kill left.
+// record() returned) and names no missing image, with and without fsync of the images; the next
+// writer sweeps what the kill left.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -32,6 +33,7 @@ constexpr int kViewpoints = 12;
   try {
     memory::MemoryOptions o;
     o.retention.per_viewpoint = per_viewpoint;
+    o.sync_images = round % 4 < 2;  // without fsync too: a killed process loses nothing written
     auto m = ImageMemory::open_writer(path, kMap, o);
     const double t0 = memory::unix_now() - 3e5 + round * 1e4;  // within the 7-day age limit
     for (int k = 0;; ++k) {

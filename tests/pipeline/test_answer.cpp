@@ -54,6 +54,8 @@ TEST_CASE("a state of a place without a prior is weighed by where people would b
   REQUIRE(r.valid());
   CHECK(r.descriptors.front().descriptor.target == "occupied");
   CHECK(r.score.best);
+  CHECK(pipeline::field_descriptor(s, {"conference_room", "empty"}) == world::Descriptor{"conference_room", "person"});
+  CHECK(pipeline::field_descriptor(s, {"kitchen", "food"}) == world::Descriptor{"kitchen", "food"});
   // An object without a prior is still refused.
   CHECK_THROWS_AS(pipeline::scene_field(s, s.voxels, {"conference_room", "no_such_target"}), InvalidArgument);
 }

@@ -129,7 +129,14 @@ qaview_run(1 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" --seed 2 "Was t
 expect_contains("${err}" "another map")
 qaview_run(2 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was the breakout area occupied?"
            --at yesterday --image "${WORK_DIR}/x.png")
-file(GLOB left "${WORK_DIR}/x*" "${WORK_DIR}/*.tmp-*")
+# The output policy, before any work: an output that is an input, a memory in a missing folder.
+qaview_run(1 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was the breakout area occupied?"
+           --image "${WORK_DIR}/x.png" --json "${w}")
+expect_contains("${err}" "world.yaml")
+qaview_run(1 "${QAVIEW_PATROL}" --world "${w}" --memory "${WORK_DIR}/missing/m.sqlite" --tour)
+expect_contains("${err}" "missing")
+qaview_run(1 "${QAVIEW_PATROL}" --world "${w}" --memory "${w}" --tour)
+file(GLOB left "${WORK_DIR}/x*" "${WORK_DIR}/*.tmp-*" "${WORK_DIR}/missing")
 if(left)
   message(FATAL_ERROR "a failed run left ${left}")
 endif()

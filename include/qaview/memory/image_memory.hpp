@@ -67,7 +67,10 @@ struct MemoryOptions {
   /// fsync every image file and its folder before the record commits (survives a power loss, not
   /// only a crash of the process); false is faster and still safe against a killed process.
   bool sync_images = true;
-  int png_level = 1;                ///< zlib compression of the stored PNGs, 0-9
+  int png_level = 1;  ///< zlib compression of the stored PNGs, 0-9
+  /// libpng's adaptive row filters: smaller files of photographs, about twice the encoding time;
+  /// off (unfiltered rows) is the fastest, and as small for the simulated images.
+  bool png_filter = false;
   double future_tolerance_s = 300;  ///< a record stamped later than now + this is refused, seconds, >= 0
   int busy_timeout_ms = 5000;       ///< how long a reader or the writer waits for a lock, >= 0
   Validation validate() const;

@@ -83,7 +83,8 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
 /// Answers many recalls on one scene: the scorer over every viewpoint of the map is built once,
 /// with its visibility index (P(x | v) does not depend on the question: cast once, about a second
 /// on the example building), so a recall costs the fields, a sparse sum per viewpoint, the
-/// memory's query and the image — and would-go comes free. For a robot stack or a server that
+/// memory's query and the image — and would-go comes free; the fields are kept, so a question
+/// asked again costs only the sums. For a robot stack or a server that
 /// answers past-tense questions as they come. Holds a reference to the scene (which must outlive
 /// it); recall() is const and may run concurrently (one ImageMemory per thread).
 class Recaller {
@@ -103,6 +104,10 @@ public:
 private:
   const pipeline::Scene& scene_;
   std::unique_ptr<visibility::ViewpointScorer> scorer_;
+  /// The information fields computed so far: the scene's M3D does not change under a Recaller,
+  /// so a question asked again costs only the sums.
+  struct FieldCache;
+  std::unique_ptr<FieldCache> fields_;
 };
 
 /// The result as JSON: `status`, `message`, `question`, `retrospective`, `descriptor` (the most

@@ -30,8 +30,9 @@ void flush_nothing(png_structp) {}
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_png(const render::Image& image, int level) {
+std::vector<std::uint8_t> encode_png(const render::Image& image, int level, bool filter) {
   std::vector<std::uint8_t> out;
+  out.reserve(static_cast<std::size_t>(image.width()) * static_cast<std::size_t>(image.height()));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
@@ -44,6 +45,9 @@ std::vector<std::uint8_t> encode_png(const render::Image& image, int level) {
   }
   png_set_write_fn(png, &out, write_bytes, flush_nothing);
   png_set_compression_level(png, level);
+  // Unfiltered rows encode about twice as fast as libpng's adaptive filtering and, for the
+  // flat-shaded simulated images, compress as well.
+  if (!filter) png_set_filter(png, 0, PNG_FILTER_NONE);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()), static_cast<png_uint_32>(image.height()), 8,
                PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);

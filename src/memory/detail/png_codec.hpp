@@ -10,8 +10,9 @@
 
 namespace qaview::memory::detail {
 
-/// The image as 8-bit RGB PNG bytes; `level` is zlib's compression level (0-9).
-std::vector<std::uint8_t> encode_png(const render::Image& image, int level);
+/// The image as 8-bit RGB PNG bytes; `level` is zlib's compression level (0-9); `filter`: libpng's
+/// adaptive row filters (else none).
+std::vector<std::uint8_t> encode_png(const render::Image& image, int level, bool filter);
 /// Decodes 8-bit RGB PNG bytes (as encode_png writes them; grey or alpha are converted).
 /// Throws FormatError naming `name` for bytes that are not such a PNG.
 render::Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name);
