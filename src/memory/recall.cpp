@@ -1,0 +1,273 @@
+#include "qaview/memory/recall.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <unordered_set>
+
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/visibility/score_ranking.hpp"
+
+namespace qaview::memory {
+
+Validation RecallOptions::validate() const {
+  if (auto v = nested("answer.scorer", answer.scorer.validate())) return v;
+  if (would_see < 0) return invalid("would_see", "must be >= 0");
+  return std::nullopt;
+}
+
+std::string to_string(RecallStatus status) {
+  switch (status) {
+    case RecallStatus::Answered:
+      return "answered";
+    case RecallStatus::MemoryEmpty:
+      return "memory_empty";
+    case RecallStatus::NotVisible:
+      return "not_visible";
+    case RecallStatus::NotAQuestion:
+      return "not_a_question";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using FieldSource = std::function<std::shared_ptr<const world::InformationField>(const world::Descriptor&)>;
+
+/// The combined scores of `scorer`'s viewpoints for the descriptors (pipeline::answer's
+/// combination). Descriptors weighed by the same field ("occupied" and "empty" share the person
+/// prior's) are scored once: for Eq. 3 (max) their weight is the largest probability, for Eq. 2
+/// (sum) the sum, which combines to the same scores.
+visibility::ScoreResult score_with(const visibility::ViewpointScorer& scorer, const pipeline::Scene& scene,
+                                   const std::vector<language::ScoredDescriptor>& descriptors,
+                                   const pipeline::AnswerOptions& options, const Progress& progress,
+                                   const FieldSource& field_of = {}) {
+  std::vector<world::Descriptor> fields;
+  std::vector<visibility::ScoreResult> per_field;
+  std::vector<double> weights;
+  const std::size_t n = options.combination == pipeline::Combination::Best ? 1 : descriptors.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const world::Descriptor f = pipeline::field_descriptor(scene, descriptors[k].descriptor());
+    const double p = descriptors[k].score;
+    const auto same = std::find(fields.begin(), fields.end(), f);
+    if (same != fields.end()) {
+      double& w = weights[static_cast<std::size_t>(same - fields.begin())];
+      w = options.combination == pipeline::Combination::Sum ? w + p : std::max(w, p);
+      continue;
+    }
+    fields.push_back(f);
+    weights.push_back(p);
+    per_field.push_back(field_of ? scorer.score(*field_of(f), progress)
+                                 : scorer.score(pipeline::scene_field(scene, scene.voxels, f), progress));
+  }
+  if (per_field.size() > 1 || weights.front() == 1.0)
+    return pipeline::combine_scores(per_field, weights, options.combination);
+  visibility::ScoreResult r = std::move(per_field.front());  // one field: its scores, weighed
+  for (auto& v : r.ranked) v.score *= weights.front();
+  visibility::rank_scores(r);
+  return r;
+}
+
+/// The same over `viewpoints` with a scorer built for them.
+visibility::ScoreResult score_viewpoints(const pipeline::Scene& scene, std::vector<topology::Viewpoint> viewpoints,
+                                         const std::vector<language::ScoredDescriptor>& descriptors,
+                                         const pipeline::AnswerOptions& options, const Progress& progress) {
+  const visibility::ViewpointScorer scorer(scene.voxels, std::move(viewpoints), scene.camera, options.scorer);
+  return score_with(scorer, scene, descriptors, options, progress);
+}
+
+/// The scores of the visited viewpoints among `all` (the same viewpoints: the memory is bound to
+/// the map's), re-ranked.
+visibility::ScoreResult visited_among(const visibility::ScoreResult& all, const std::vector<Observation>& visited) {
+  std::unordered_set<int> ids;
+  for (const auto& o : visited) ids.insert(o.viewpoint_id);
+  visibility::ScoreResult out;
+  out.status = all.status;
+  out.stats = all.stats;
+  for (const auto& v : all.ranked)
+    if (ids.count(v.viewpoint_id)) out.ranked.push_back(v);
+  visibility::rank_scores(out);
+  return out;
+}
+
+/// How a recall gets its scores: every viewpoint's, and the visited ones'.
+struct Scoring {
+  std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&)> all;
+  std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&,
+                                        const std::vector<Observation>&)>
+      visited;
+};
+
+RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+                         const RecallOptions& options, const Progress& progress, const Scoring& scoring) {
+  throw_if_invalid(options.validate(), "RecallOptions");
+  const Stopwatch total;
+  Stopwatch lap;
+  RecallResult r;
+  r.question = query.question;
+  r.at = options.at;
+  r.descriptors = pipeline::query_descriptors(scene, query, options.answer.parser, &r.parse);
+  r.timing.parse_s = lap.restart();
+  const auto finish = [&](RecallStatus status, std::string message) {
+    r.status = status;
+    r.message = std::move(message);
+    r.timing.total_s = total.seconds();
+    return r;
+  };
+  if (r.parse && !r.parse->valid) return finish(RecallStatus::NotAQuestion, r.parse->reason);
+  if (r.descriptors.empty()) return finish(RecallStatus::NotAQuestion, "no descriptor to score");
+  r.retrospective = !r.parse || r.parse->retrospective();
+
+  r.visited = memory.latest(options.at);
+  r.timing.memory_s = lap.restart();
+  progress.throw_if_cancelled();
+
+  // Every viewpoint scored now: where the robot would drive, and which unvisited viewpoints see
+  // the location (named when no visited one does).
+  bool scored_all = false;
+  const auto score_all = [&] {
+    const auto all = scoring.all(r.descriptors);
+    r.would_go = all.best;
+    std::unordered_set<int> visited;
+    for (const auto& o : r.visited) visited.insert(o.viewpoint_id);
+    for (const auto& v : all.ranked) {
+      if (static_cast<int>(r.would_see.size()) >= options.would_see || v.score <= 0) break;
+      if (!visited.count(v.viewpoint_id)) r.would_see.push_back(v);
+    }
+    r.timing.would_go_s = lap.restart();
+    scored_all = true;
+  };
+  if (options.would_go) score_all();
+  const std::string tense =
+      r.retrospective ? "" : " (the question is not in the past tense: answered from memory anyway)";
+  if (r.visited.empty())
+    return finish(RecallStatus::MemoryEmpty, std::string("the memory holds no image") +
+                                                 (options.at ? " as of " + iso8601(*options.at) : "") + tense);
+
+  r.scores = scoring.visited(r.descriptors, r.visited);
+  r.timing.score_s = lap.restart();
+  if (!r.scores.best) {
+    if (!scored_all) score_all();
+    std::string which;
+    for (const auto& v : r.would_see) which += (which.empty() ? "" : ", ") + std::to_string(v.viewpoint_id);
+    return finish(RecallStatus::NotVisible,
+                  "none of the " + std::to_string(r.visited.size()) + " visited viewpoints sees the location" +
+                      (which.empty() ? std::string(" (nor does any other)") : " (viewpoints " + which + " would)") +
+                      tense);
+  }
+  r.best = r.scores.best;
+  const auto it = std::find_if(r.visited.begin(), r.visited.end(),
+                               [&](const Observation& o) { return o.viewpoint_id == r.best->viewpoint_id; });
+  r.observation = *it;
+  r.image = memory.load_image(*it);
+  r.timing.image_s = lap.restart();
+  return finish(RecallStatus::Answered,
+                "the image of viewpoint " + std::to_string(it->viewpoint_id) + " taken " + iso8601(it->time) + tense);
+}
+
+}  // namespace
+
+RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+                    const RecallOptions& options, const Progress& progress) {
+  Scoring scoring;
+  scoring.all = [&](const std::vector<language::ScoredDescriptor>& d) {
+    return score_viewpoints(scene, scene.topomap.viewpoints(), d, options.answer, progress);
+  };
+  scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
+    std::vector<topology::Viewpoint> viewpoints;
+    viewpoints.reserve(visited.size());
+    for (const auto& o : visited)
+      viewpoints.push_back({o.viewpoint_id, o.place_id, o.viewpoint_x, o.viewpoint_y, o.viewpoint_theta});
+    return score_viewpoints(scene, std::move(viewpoints), d, options.answer, progress);
+  };
+  return recall_with(scene, memory, query, options, progress, scoring);
+}
+
+struct Recaller::FieldCache {
+  std::mutex mutex;
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const world::InformationField>> fields;
+};
+
+Recaller::Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions& scorer, bool index,
+                   const Progress& progress)
+    : scene_(scene),
+      scorer_(std::make_unique<visibility::ViewpointScorer>(scene.voxels, scene.topomap.viewpoints(), scene.camera,
+                                                            scorer)),
+      fields_(std::make_unique<FieldCache>()) {
+  if (index) scorer_->build_index(progress);
+}
+
+Recaller::~Recaller() = default;
+Recaller::Recaller(Recaller&&) noexcept = default;
+
+RecallResult Recaller::recall(const ImageMemory& memory, const pipeline::Query& query, const RecallOptions& options,
+                              const Progress& progress) const {
+  // Every viewpoint is scored once (a sparse sum per viewpoint with the index); the visited
+  // ones are picked from it, and would-go is its best.
+  std::optional<visibility::ScoreResult> all;
+  const FieldSource field_of = [this](const world::Descriptor& f) {
+    // The fields of the scene's M3D, computed once per descriptor for the Recaller's life.
+    const std::scoped_lock lock(fields_->mutex);
+    auto& cached = fields_->fields[{f.location, f.target}];
+    if (!cached)
+      cached = std::make_shared<const world::InformationField>(pipeline::scene_field(scene_, scene_.voxels, f));
+    return cached;
+  };
+  const auto score_all = [&](const std::vector<language::ScoredDescriptor>& d) -> const visibility::ScoreResult& {
+    if (!all) all = score_with(*scorer_, scene_, d, options.answer, progress, field_of);
+    return *all;
+  };
+  Scoring scoring;
+  scoring.all = score_all;
+  scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
+    return visited_among(score_all(d), visited);
+  };
+  return recall_with(scene_, memory, query, options, progress, scoring);
+}
+
+std::vector<execution::Pose2D> recorded_path(const ImageMemory& memory, std::optional<double> at) {
+  std::vector<execution::Pose2D> path;
+  for (const auto& p : memory.track(at)) path.push_back(p.pose);
+  if (!path.empty()) return path;
+  // No track (a caller's records only): the poses of the records.
+  std::vector<Observation> all = memory.all();
+  std::stable_sort(all.begin(), all.end(), [](const Observation& a, const Observation& b) { return a.time < b.time; });
+  for (const auto& o : all)
+    if (!at || o.time <= *at) path.push_back(o.pose);
+  return path;
+}
+
+std::string to_text(const RecallResult& r) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(4);
+  out << "status: " << to_string(r.status) << ": " << r.message << "\n";
+  if (!r.descriptors.empty())
+    out << "descriptor: location " << r.descriptors.front().location << ", target " << r.descriptors.front().target
+        << " (P = " << r.descriptors.front().score << ")\n";
+  out << "visited viewpoints: " << r.visited.size() << "\n";
+  const auto score = [](double v) {
+    std::ostringstream s;
+    s << std::setprecision(4) << v;  // scores are small: significant digits, not decimals
+    return s.str();
+  };
+  if (r.observation && r.best)
+    out << "best visited viewpoint " << r.best->viewpoint_id << " at (" << r.best->x << ", " << r.best->y << ", "
+        << r.best->theta << ") score " << score(r.best->score) << ", image taken " << iso8601(r.observation->time)
+        << "\n";
+  if (r.would_go)
+    out << "would drive to viewpoint " << r.would_go->viewpoint_id << " at (" << r.would_go->x << ", " << r.would_go->y
+        << ", " << r.would_go->theta << ") score " << score(r.would_go->score) << "\n";
+  if (r.status == RecallStatus::NotVisible && !r.would_see.empty()) {
+    out << "viewpoints that would see it:";
+    for (const auto& v : r.would_see) out << " " << v.viewpoint_id << " (score " << score(v.score) << ")";
+    out << "\n";
+  }
+  out << "time: memory " << r.timing.memory_s << " s, score " << r.timing.score_s << " s, would-go "
+      << r.timing.would_go_s << " s, total " << r.timing.total_s << " s\n";
+  return out.str();
+}
+
+}  // namespace qaview::memory
