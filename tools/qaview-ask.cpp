@@ -73,9 +73,7 @@ int ask_main(int argc, char** argv) {
   std::optional<execution::ExecutorResult> r;
   const auto outputs = [&](bool with_image) {
     OutputSet set;
-    set.add_inputs(pipeline::scene_files(in.scene));
-    const session::TruthFiles t = session::resolve_truth(in);
-    set.add_inputs({t.truth, t.labels, t.truth_json});
+    set.add_inputs(tools::session_inputs(in));
     if (with_image)
       set.add(image, [&](const std::filesystem::path& p) { render::write_png(p, r->image->image); }, {".png"});
     set.add(trace, [&](const std::filesystem::path& p) { write_text_file(p, execution::to_json(*r)); }, {".json"});

@@ -74,9 +74,7 @@ int patrol_main(int argc, char** argv) {
     // The memory is checked against the inputs and the output policy before any work.
     const session::SimulatedSources in = robot_options.sources();
     OutputSet planned;
-    planned.add_inputs(pipeline::scene_files(in.scene));
-    const session::TruthFiles t = session::resolve_truth(in);
-    planned.add_inputs({t.truth, t.labels, t.truth_json});
+    planned.add_inputs(tools::session_inputs(in));
     planned.add(memory_path, [](const std::filesystem::path&) {}, {".sqlite", ".db"});
     planned.check();
   }

@@ -2,7 +2,7 @@
 //
 //   qaview-serve --world W.yaml [--data DIR] [--truth T.bt] [--start X,Y,THETA] [--seed N]
 //                [--bind 127.0.0.1] [--port 8080] [--web DIR] [--max-queue N] [--threads N]
-//                [--token-file F] [--rate N]
+//                [--token-file F] [--rate N] [--memory MEM.sqlite]
 //
 // Drives the simulated robot in the world's ground truth (truth.bt beside world.yaml). Prints
 // the address it listens on ("qaview-serve: listening on http://127.0.0.1:PORT/") once ready;
@@ -12,12 +12,16 @@
 #include <csignal>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/output_set.hpp"
+#include "qaview/serve/memory_link.hpp"
 #include "qaview/serve/server.hpp"
 #include "qaview/session/session.hpp"
+#include "simulated_robot_options.hpp"
 #include "tool_support.hpp"
 
 namespace po = boost::program_options;
@@ -49,14 +53,10 @@ int serve_main(int argc, char** argv) {
       ("threads", po::value(&threads)->default_value(64), "HTTP threads (each open event stream holds one)")
       ("token-file", po::value(&token_file), "submitting and cancelling need the token in this file's first line")
       ("rate", po::value(&rate)->default_value(20), "submissions and cancellations a client may make a minute; 0 = no limit")
-      ("memory", po::value(&memory), "a memory for past-tense questions (not available yet: see the README)");
+      ("memory", po::value(&memory), "an image memory (MEM.sqlite, created when missing): every question's drive is recorded into it, past-tense questions are answered from it");
   // clang-format on
   po::variables_map vm;
   if (!tools::parse_command_line(argc, argv, options, vm)) return tools::kOk;
-  if (!memory.empty()) {
-    std::cerr << "qaview-serve: --memory is not supported yet (the memory module is not in this build)\n";
-    return tools::kUsage;
-  }
 
   serve::ServerOptions so;
   so.bind = bind;
@@ -104,9 +104,22 @@ int serve_main(int argc, char** argv) {
   }
   o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
   o.simulation->seed = seed.value;
+  if (!memory.empty()) {
+    OutputSet planned;  // the memory is written: it must not be one of the inputs
+    planned.add_inputs(tools::session_inputs(in));
+    planned.add(memory, [](const std::filesystem::path&) {}, {".sqlite", ".db"});
+    planned.check();
+  }
   std::cerr << "qaview-serve: loading " << world << " and its ground truth ...\n";
   session::Session robot = session::Session::simulated(in, o, tools::tool_progress(false));
-  serve::Server server(robot, so);
+  std::optional<serve::MemoryLink> link;
+  if (!memory.empty()) {
+    std::cerr << "qaview-serve: opening the memory " << memory << " and indexing the viewpoints for recall ...\n";
+    link.emplace(robot, memory, memory::RecorderOptions{}, true, tools::tool_progress(false));
+  }
+  serve::Server server =
+      link ? serve::Server(robot.scene(), link->ask(), robot.robot().navigator.pose(), so, link->past())
+           : serve::Server(robot, so);
   const int bound = server.start();
   std::cout << "qaview-serve: listening on http://" << bind << ":" << bound << "/" << std::endl;
   std::thread waiter([&] {

@@ -257,7 +257,10 @@ ApiResponse Api::Impl::submit_past(Question q, const language::ParseResult& pars
         "answered";
   } else {
     try {
-      if (auto a = past(q.query, parse)) {
+      if (auto a = past(q.query, parse); a && !a->answered) {
+        q.status = QuestionStatus::Failed;
+        q.reason = a->message;
+      } else if (a) {
         q.status = QuestionStatus::Answered;
         q.reason = a->message;
         q.best = a->viewpoint;

@@ -77,9 +77,17 @@ TEST_CASE("qaview-serve listens on loopback, stops on SIGTERM and keeps its ques
   CHECK(kept[0].reason.find("server stopped") != std::string::npos);
 }
 
+TEST_CASE("qaview-serve refuses a memory that is one of its inputs before any work", "[serve][tool]") {
+  const auto world = test::example_world_dir() / "world.yaml";
+  const auto before = std::filesystem::last_write_time(world);
+  const auto size = std::filesystem::file_size(world);
+  test::ChildProcess memory({QAVIEW_SERVE_EXE, "--world", world.string(), "--memory", world.string()});
+  CHECK(memory.wait(std::chrono::seconds(60)) == 1);
+  CHECK(std::filesystem::last_write_time(world) == before);
+  CHECK(std::filesystem::file_size(world) == size);
+}
+
 TEST_CASE("qaview-serve refuses bad usage with exit code 2", "[serve][tool]") {
-  test::ChildProcess memory({QAVIEW_SERVE_EXE, "--world", "w.yaml", "--memory", "m.sqlite"});
-  CHECK(memory.wait(std::chrono::seconds(30)) == 2);
   test::ChildProcess missing({QAVIEW_SERVE_EXE, "--port", "8080"});
   CHECK(missing.wait(std::chrono::seconds(30)) == 2);
   test::ChildProcess port({QAVIEW_SERVE_EXE, "--world", "w.yaml", "--port", "70000"});

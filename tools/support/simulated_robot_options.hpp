@@ -5,7 +5,9 @@
 
 #include <boost/program_options.hpp>
 #include <cstdint>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "qaview/session/session.hpp"
 
@@ -24,5 +26,9 @@ struct SimulatedRobotOptions {
   /// Sets the simulation from the world's manifest (read now), seeded.
   void add_simulation(session::SessionOptions& options) const;
 };
+
+/// Every file a simulated session over `sources` reads (the scene's files and the truth's), for
+/// a tool's output policy (OutputSet::add_inputs).
+std::vector<std::filesystem::path> session_inputs(const session::SimulatedSources& sources);
 
 }  // namespace qaview::tools

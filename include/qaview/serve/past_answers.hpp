@@ -17,7 +17,9 @@ namespace qaview::serve {
 
 /// What a memory recalls for a past-tense question.
 struct RecallAnswer {
-  std::string message;                                  ///< for people: what was found and when
+  /// False: the memory holds nothing that answers it (`message` says why; the question fails).
+  bool answered = true;
+  std::string message;                                  ///< for people: what was found and when, or why not
   std::optional<execution::CameraImage> image;          ///< the recorded image that answers it, if any
   std::optional<visibility::ViewpointScore> viewpoint;  ///< where that image was taken
 };
