@@ -40,6 +40,7 @@ qaview_require(Threads libc6-dev)
 qaview_require(PROJ libproj-dev CONFIG)                     # world: IMDF import (WGS84 to a local plane)
 qaview_require_pkg(GMPP GraphicsMagick++ libgraphicsmagick++1-dev)  # world: map images, as nav2 reads them
 qaview_require_pkg(HTTPLIB cpp-httplib libcpp-httplib-dev)  # serve: the web server (src/serve only)
+qaview_require(OpenSSL libssl-dev COMPONENTS Crypto)       # memory: SHA-256 names of stored images
 # WordNet 3.0 data (Debian wordnet-base): read at run time by the parser's WordNet step, not
 # linked. Without it the step is off (QuestionParser::wordnet_status) and its tests are skipped.
 if(NOT EXISTS /usr/share/wordnet/index.noun)

@@ -11,3 +11,4 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/recall_output.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recorder.cpp
 )
+target_link_libraries(qaview PRIVATE OpenSSL::Crypto)

@@ -12,6 +12,7 @@
 #include <random>
 #include <thread>
 
+#include "memory/detail/sha256.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/memory/image_memory.hpp"
 #include "qaview/world/knowledge_base.hpp"
@@ -337,4 +338,18 @@ TEST_CASE("the latest records now equal the latest as of now, through retention 
   CHECK(ids(now) == ids(m.latest(memory::unix_now())));
   // A reader of the same memory, and a writer reopening it, agree.
   CHECK(ids(ImageMemory::open_reader(dir / "mem.sqlite", kMap.hash).latest()) == ids(now));
+}
+
+TEST_CASE("images and maps are named by SHA-256 (FIPS 180-4 test vectors)", "[memory]") {
+  const auto digest = [](const std::string& text, std::size_t pieces) {
+    memory::detail::Sha256 sha;
+    const std::size_t step = text.size() / pieces + 1;
+    for (std::size_t i = 0; i < text.size(); i += step) sha.update(text.data() + i, std::min(step, text.size() - i));
+    return sha.hex();
+  };
+  CHECK(digest("", 1) == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(digest("abc", 1) == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  const std::string two_blocks = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  CHECK(digest(two_blocks, 1) == "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(digest(two_blocks, 7) == digest(two_blocks, 1));  // incremental updates agree
 }

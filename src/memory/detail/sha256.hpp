@@ -1,7 +1,8 @@
 #pragma once
-// SHA-256 (FIPS 180-4), for naming stored images by their content and a map by its cells.
-#include <array>
+// SHA-256, for naming stored images by their content and a map by its cells: OpenSSL's EVP digest
+// (libcrypto), behind a small class so that no OpenSSL header leaves this module's sources.
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 
@@ -11,6 +12,9 @@ namespace qaview::memory::detail {
 class Sha256 {
 public:
   Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
   void update(std::span<const std::uint8_t> bytes);
   void update(const void* data, std::size_t size) {
     update(std::span<const std::uint8_t>(static_cast<const std::uint8_t*>(data), size));
@@ -19,11 +23,8 @@ public:
   std::string hex();
 
 private:
-  void block(const std::uint8_t* p);
-  std::array<std::uint32_t, 8> h_;
-  std::array<std::uint8_t, 64> buffer_{};
-  std::size_t buffered_ = 0;
-  std::uint64_t length_ = 0;
+  struct Context;
+  std::unique_ptr<Context> ctx_;
 };
 
 }  // namespace qaview::memory::detail
