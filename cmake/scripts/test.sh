@@ -9,11 +9,13 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build"
 args=(-DCMAKE_BUILD_TYPE=Release)
+ctest_args=()
 case "${1:-}" in
   --sanitize)
     build="$root/build-asan"
     args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DQAVIEW_SANITIZE=ON -DQAVIEW_BUILD_BENCHMARKS=OFF)
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+    ctest_args=(-LE whole_job)  # the whole main job runs in the Release suite (tests/examples)
     ;;
   --static)
     build="$root/build-static"
@@ -28,4 +30,4 @@ case "${1:-}" in
   *) echo "usage: test.sh [--sanitize | --static]" >&2; exit 2 ;;
 esac
 bash "$here/build.sh" "$build" "${args[@]}"
-ctest --test-dir "$build" --output-on-failure --no-tests=error --parallel "$(nproc)"
+ctest --test-dir "$build" --output-on-failure --no-tests=error --parallel "$(nproc)" "${ctest_args[@]}"

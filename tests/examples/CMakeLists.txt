@@ -20,5 +20,8 @@ if(TARGET qaview-make-building AND TARGET qaview-info AND TARGET qaview-topomap 
   add_test(NAME examples_main_job
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/main_job.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/main-job)
-  set_tests_properties(examples_main_job PROPERTIES TIMEOUT 600)
+  # The whole main job (a generated floor, its prior, topological map, scores and a full drive)
+  # repeats what the session, tool and hostile tests check piece by piece; the sanitizer run
+  # (test.sh --sanitize) leaves it out by this label to keep CI within its time.
+  set_tests_properties(examples_main_job PROPERTIES TIMEOUT 600 LABELS whole_job)
 endif()
