@@ -71,9 +71,10 @@ int ask_main(int argc, char** argv) {
   // is written only when the question was answered.
   std::optional<session::Session> robot;
   std::optional<execution::ExecutorResult> r;
+  const std::vector<std::filesystem::path> inputs = tools::session_inputs(in);
   const auto outputs = [&](bool with_image) {
     OutputSet set;
-    set.add_inputs(tools::session_inputs(in));
+    set.add_inputs(inputs);
     if (with_image)
       set.add(image, [&](const std::filesystem::path& p) { render::write_png(p, r->image->image); }, {".png"});
     set.add(trace, [&](const std::filesystem::path& p) { write_text_file(p, execution::to_json(*r)); }, {".json"});

@@ -111,16 +111,13 @@ std::string to_text(const ExecutorResult& r) {
 render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& r) {
   if (r.descriptors.empty()) throw InvalidArgument("result", "the run scored nothing (not a question)");
   const world::OccupancyMap& map = scene.map;
-  const int scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);
+  const int scale = visibility::default_figure_scale(map);
   visibility::ScoreResult scores = r.final_scores;
   if (r.final_viewpoint) scores.best = r.final_viewpoint;  // the answer's field of view
   world::MultiPolygon area;
-  for (const auto& d : r.descriptors) {
-    const world::Location* l = scene.region && scene.region->id == d.location ? &*scene.region
-                               : scene.world ? scene.world->semantics.find_location(d.location)
-                                             : nullptr;
-    if (l) area.insert(area.end(), l->area.begin(), l->area.end());
-  }
+  for (const auto& d : r.descriptors)
+    if (const world::Location* l = scene.find_location(d.location))
+      area.insert(area.end(), l->area.begin(), l->area.end());
   visibility::ScoreFigureOptions fo;
   fo.scale = scale;
   fo.crop = false;
@@ -138,22 +135,11 @@ render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& r) 
     img.disc(s.x(), s.y(), 2.0 * scale, {255, 255, 255});
   }
   // Crop to the path, the location and the scored viewpoints.
-  double x0 = img.width(), y0 = img.height(), x1 = 0, y1 = 0;
-  const auto extend = [&](const Eigen::Vector2d& w) {
-    const auto p = view.to_pixel(w);
-    x0 = std::min(x0, p.x());
-    y0 = std::min(y0, p.y());
-    x1 = std::max(x1, p.x());
-    y1 = std::max(y1, p.y());
-  };
-  for (const auto& p : path) extend(p);
-  for (const auto& polygon : area)
-    for (const auto& q : polygon.outer) extend(q);
+  std::vector<Eigen::Vector2d> keep = path;
+  for (const auto& polygon : area) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
   for (const auto& v : r.final_scores.ranked)
-    if (v.score > 0) extend({v.x, v.y});
-  const double margin = 2.0 * view.pixels_per_metre();
-  img = img.cropped(static_cast<int>(x0 - margin), static_cast<int>(y0 - margin), static_cast<int>(x1 + margin),
-                    static_cast<int>(y1 + margin));
+    if (v.score > 0) keep.emplace_back(v.x, v.y);
+  img = render::cropped_to(img, view, keep, 2.0);
   if (!r.image || r.image->image.width() == 0) return img;
   // The answer beside the map, as tall as the map (at least 240 px).
   const render::Image& answer = r.image->image;

@@ -123,14 +123,11 @@ render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
   if (r.descriptors.empty() || r.visited.empty())
     throw InvalidArgument("result", "the recall scored nothing (" + to_string(r.status) + ")");
   const world::OccupancyMap& map = scene.map;
-  const int scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);
+  const int scale = visibility::default_figure_scale(map);
   world::MultiPolygon area;
-  for (const auto& d : r.descriptors) {
-    const world::Location* l = scene.region && scene.region->id == d.location ? &*scene.region
-                               : scene.world ? scene.world->semantics.find_location(d.location)
-                                             : nullptr;
-    if (l) area.insert(area.end(), l->area.begin(), l->area.end());
-  }
+  for (const auto& d : r.descriptors)
+    if (const world::Location* l = scene.find_location(d.location))
+      area.insert(area.end(), l->area.begin(), l->area.end());
   visibility::ScoreFigureOptions fo;
   fo.scale = scale;
   fo.crop = false;
@@ -162,22 +159,11 @@ render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
     img.disc(px.x(), px.y(), std::max(2.0, 0.12 * ppm), kWouldGo);
   }
   // Crop to the path, the location and the visited viewpoints.
-  double x0 = img.width(), y0 = img.height(), x1 = 0, y1 = 0;
-  const auto extend = [&](const Eigen::Vector2d& w) {
-    const auto p = view.to_pixel(w);
-    x0 = std::min(x0, p.x());
-    y0 = std::min(y0, p.y());
-    x1 = std::max(x1, p.x());
-    y1 = std::max(y1, p.y());
-  };
-  for (const auto& p : line) extend(p);
-  for (const auto& polygon : area)
-    for (const auto& q : polygon.outer) extend(q);
-  for (const auto& o : r.visited) extend({o.viewpoint_x, o.viewpoint_y});
-  if (r.would_go) extend({r.would_go->x, r.would_go->y});
-  const double margin = 2.0 * ppm;
-  img = img.cropped(static_cast<int>(x0 - margin), static_cast<int>(y0 - margin), static_cast<int>(x1 + margin),
-                    static_cast<int>(y1 + margin));
+  std::vector<Eigen::Vector2d> keep = line;
+  for (const auto& polygon : area) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
+  for (const auto& o : r.visited) keep.emplace_back(o.viewpoint_x, o.viewpoint_y);
+  if (r.would_go) keep.emplace_back(r.would_go->x, r.would_go->y);
+  img = render::cropped_to(img, view, keep, 2.0);
   return with_legend_and_image(img, r, fo.fov, path_colour, scale);
 }
 

@@ -218,9 +218,7 @@ render::Image answer_figure(const Scene& scene, const AnswerResult& result,
   if (!result.valid() || result.descriptors.empty())
     throw InvalidArgument("result", "nothing was scored: the question is not one a viewpoint can answer");
   const std::string& id = result.descriptors.front().descriptor.location;
-  const world::Location* l = scene.region && scene.region->id == id ? &*scene.region
-                             : scene.world                          ? scene.world->semantics.find_location(id)
-                                                                    : nullptr;
+  const world::Location* l = scene.find_location(id);
   return visibility::render_score_figure(scene.map, result.score, scene.camera, l ? &l->area : nullptr, options);
 }
 

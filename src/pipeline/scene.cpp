@@ -59,6 +59,11 @@ world::OccupancyMap derive_map(Scene& scene, const std::filesystem::path& octoma
 
 }  // namespace
 
+const world::Location* Scene::find_location(const std::string& id) const {
+  if (region && region->id == id) return &*region;
+  return world ? world->semantics.find_location(id) : nullptr;
+}
+
 Scene load_scene(const SceneSources& sources, const SceneOptions& options, const Progress& progress) {
   const Stopwatch clock;
   if (sources.world.empty() && sources.octomap.empty())

@@ -139,6 +139,24 @@ void fill_polygon(Image& image, const MapView& view, const world::Polygon& polyg
       if (world::contains(polygon, view.to_world({x + 0.5, y + 0.5}))) image.blend(x, y, colour, alpha);
 }
 
+Image cropped_to(const Image& image, const MapView& view, const std::vector<Eigen::Vector2d>& points, double margin_m) {
+  if (points.empty() || image.width() == 0 || image.height() == 0) return image;
+  double x0 = image.width(), y0 = image.height(), x1 = 0, y1 = 0;
+  for (const Eigen::Vector2d& w : points) {
+    const Eigen::Vector2d p = view.to_pixel(w);
+    x0 = std::min(x0, p.x());
+    y0 = std::min(y0, p.y());
+    x1 = std::max(x1, p.x());
+    y1 = std::max(y1, p.y());
+  }
+  const double margin = margin_m * view.pixels_per_metre();
+  const int cx0 = std::clamp(static_cast<int>(x0 - margin), 0, image.width() - 1);
+  const int cy0 = std::clamp(static_cast<int>(y0 - margin), 0, image.height() - 1);
+  const int cx1 = std::clamp(static_cast<int>(x1 + margin), cx0, image.width() - 1);
+  const int cy1 = std::clamp(static_cast<int>(y1 + margin), cy0, image.height() - 1);
+  return image.cropped(cx0, cy0, cx1, cy1);
+}
+
 void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, double radius_px, Rgb colour) {
   const auto q = drawing_coords(view, p);
   image.disc(q.x(), q.y(), radius_px, colour);

@@ -12,7 +12,7 @@ namespace qaview::serve {
 struct MemoryLink::Impl {
   session::Session& session;
   std::filesystem::path path;
-  std::string map_hash;
+  memory::MapIdentity map;  // hashes every cell of the map: computed once
   memory::ImageMemory writer;
   execution::Robot robot;
   memory::Recorder recorder;
@@ -23,14 +23,14 @@ struct MemoryLink::Impl {
        const Progress& progress)
       : session(s),
         path(p),
-        map_hash(memory::map_identity(s.scene()).hash),
-        writer(memory::ImageMemory::open_writer(p, memory::map_identity(s.scene()))),
+        map(memory::map_identity(s.scene())),
+        writer(memory::ImageMemory::open_writer(p, map)),
         robot(s.robot()),
         recorder(writer, s.scene().topomap.viewpoints(), robot.camera, std::move(o)),
         recaller(s.scene(), {}, index, progress) {}
 
   std::optional<RecallAnswer> answer(const pipeline::Query& query) {
-    const memory::ImageMemory reader = memory::ImageMemory::open_reader(path, map_hash);
+    const memory::ImageMemory reader = memory::ImageMemory::open_reader(path, map.hash);
     const std::lock_guard lock(recall_mutex);
     const memory::RecallResult r = recaller.recall(reader, query);
     RecallAnswer a;

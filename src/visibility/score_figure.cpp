@@ -17,13 +17,17 @@ Validation ScoreFigureOptions::validate() const {
   return std::nullopt;
 }
 
+int default_figure_scale(const world::OccupancyMap& map) noexcept {
+  return std::clamp(static_cast<int>(std::lround(1600.0 / std::max({map.width(), map.height(), 1}))), 1, 8);
+}
+
 render::Image render_score_figure(const world::OccupancyMap& map, const ScoreResult& result,
                                   const world::CameraParameters& camera, const world::MultiPolygon* region,
                                   const ScoreFigureOptions& options) {
   throw_if_invalid(options.validate(), "ScoreFigureOptions");
   if (map.width() == 0 || map.height() == 0) throw InvalidArgument("map", "is empty");
   int scale = options.scale;
-  if (scale == 0) scale = std::clamp(static_cast<int>(std::lround(1600.0 / std::max(map.width(), map.height()))), 1, 8);
+  if (scale == 0) scale = default_figure_scale(map);
   const render::MapView view(map.geometry(), scale);
   render::Image image = render::render_occupancy(map, view);
   if (region)
@@ -57,28 +61,11 @@ render::Image render_score_figure(const world::OccupancyMap& map, const ScoreRes
   }
   if (!options.crop) return image;
   // Crop to the viewpoints and the region, with a margin.
-  double x0 = image.width(), y0 = image.height(), x1 = 0, y1 = 0;
-  auto extend = [&](const Eigen::Vector2d& w) {
-    const auto p = view.to_pixel(w);
-    x0 = std::min(x0, p.x());
-    y0 = std::min(y0, p.y());
-    x1 = std::max(x1, p.x());
-    y1 = std::max(y1, p.y());
-  };
-  for (const auto& v : result.ranked) extend({v.x, v.y});
+  std::vector<Eigen::Vector2d> keep;
+  for (const auto& v : result.ranked) keep.emplace_back(v.x, v.y);
   if (region)
-    for (const auto& polygon : *region)
-      for (const auto& q : polygon.outer) extend(q);
-  if (x1 < x0) return image;
-  const double margin = options.margin_m * view.pixels_per_metre();
-  const int cx0 = std::clamp(static_cast<int>(x0 - margin), 0, image.width() - 1);
-  const int cy0 = std::clamp(static_cast<int>(y0 - margin), 0, image.height() - 1);
-  const int cx1 = std::clamp(static_cast<int>(x1 + margin), cx0, image.width() - 1);
-  const int cy1 = std::clamp(static_cast<int>(y1 + margin), cy0, image.height() - 1);
-  render::Image out(cx1 - cx0 + 1, cy1 - cy0 + 1);
-  for (int y = cy0; y <= cy1; ++y)
-    for (int x = cx0; x <= cx1; ++x) out.set(x - cx0, y - cy0, image.at(x, y));
-  return out;
+    for (const auto& polygon : *region) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
+  return render::cropped_to(image, view, keep, options.margin_m);
 }
 
 }  // namespace qaview::visibility

@@ -77,6 +77,10 @@ struct Scene {
   TopomapSource topomap_source = TopomapSource::Built;
   std::optional<DerivedMap> derived_map;  ///< set when M2D was derived from the octree
   double load_seconds = 0;                ///< wall time of load_scene()
+
+  /// The location `id`: the region when it is the one given, else the world's location of that
+  /// id; nullptr when neither has it.
+  const world::Location* find_location(const std::string& id) const;
 };
 
 /// Every file load_scene() reads for `sources` (world::world_files() and the given octomap,

@@ -84,6 +84,11 @@ void fill_polygon(Image& image, const MapView& view, const world::Polygon& polyg
 /// Draws a filled disc of `radius_px` pixels at a map-frame point.
 void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, double radius_px, Rgb colour);
 
+/// The part of `image` (drawn with `view`) that holds the map-frame `points` with `margin_m`
+/// metres around them, clamped to the image (at least one pixel); `image` itself when there are
+/// no points.
+Image cropped_to(const Image& image, const MapView& view, const std::vector<Eigen::Vector2d>& points, double margin_m);
+
 /// Draws `text` in a 3 × 5-pixel capital font (letters, digits, `_`, `-`, `.`, space; anything
 /// else as `?`), each glyph scaled by `scale` ≥ 1, with its top-left corner at pixel (x, y).
 void draw_text(Image& image, int x, int y, std::string_view text, Rgb colour, int scale = 1);

@@ -28,6 +28,10 @@ struct ScoreFigureOptions {
   Validation validate() const;
 };
 
+/// The scale `ScoreFigureOptions::scale` = 0 stands for: pixels per cell such that the map's
+/// longest side is about 1600 px, in [1, 8].
+int default_figure_scale(const world::OccupancyMap& map) noexcept;
+
 /// Renders `result` over `map`: arrows coloured by score / best score with render::colormap
 /// (dark = 0, yellow = best; zero-score arrows drawn first, the best last and thicker), the field
 /// of view of v* (θ ± HFOV/2), and the outline of `region` when given; cropped to the viewpoints
