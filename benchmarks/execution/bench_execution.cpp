@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
                         {"voxels_flipped", r.flipped},
                         {"flip_group_voxels", live_options.flip_group_voxels},
                         {"index_mb", 1e-6 * static_cast<double>(r.index_bytes)},
-                        {"ray_reach_mb", 1e-6 * static_cast<double>(r.reach_bytes)},
+                        {"hit_records_mb", 1e-6 * static_cast<double>(r.reach_bytes)},
                         {"live", stats_ms(r.live_s)},
                         {"insert", stats_ms(r.insert_s)},
                         {"field", stats_ms(r.field_s)},
@@ -269,7 +269,7 @@ int main(int argc, char** argv) {
                         {"median_rays_cast", bench::median(r.rays)}};
     std::printf(
         "  median per frame: %.0f voxels flipped, their box %.1f m3, %.0f viewpoints and %.0f rays re-cast; "
-        "index update = caster %.1f ms + casting %.1f ms; index %.0f MB + ray reach %.0f MB\n",
+        "index update = caster %.1f ms + casting %.1f ms; index %.0f MB + hit records %.0f MB\n",
         bench::median(r.flips), bench::median(r.box_volume), bench::median(r.recast), bench::median(r.rays),
         1e3 * bench::median(r.caster_s), 1e3 * bench::median(r.cast_s), 1e-6 * static_cast<double>(r.index_bytes),
         1e-6 * static_cast<double>(r.reach_bytes));

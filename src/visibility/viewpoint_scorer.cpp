@@ -76,9 +76,12 @@ struct ViewpointScorer::Impl {
   bool indexed = false;
   detail::VisibilityIndex index;
   VisibilityIndexStats index_stats;
-  // Per unit, the reach of each of its rays as last cast (empty: not cast, e.g. outside the
-  // map): an update re-casts only the rays that reach a changed box (detail::ReachFilter).
-  std::vector<std::vector<std::uint16_t>> reach;
+  // Per unit, the first hit of each of its rays as last cast (detail::HitRecord codes; empty:
+  // not cast, e.g. outside the map, or the camera's range does not fit a record): an update
+  // re-casts only the rays that reach a changed box (detail::ReachFilter), and only after the
+  // change.
+  std::vector<std::vector<std::uint32_t>> hits;
+  bool record_hits = false;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
@@ -97,6 +100,7 @@ struct ViewpointScorer::Impl {
     }
     compute_inside();
     units = unit_caster.units(views);
+    record_hits = detail::HitRecord::fits(camera.max_range_m, t.getResolution());
   }
 
   /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
@@ -129,35 +133,34 @@ struct ViewpointScorer::Impl {
     return inside[u.views[0]] ? unit_caster.cast(*caster, u, s) : 0;
   }
 
-  /// Metres per unit of a ray's reach, and the slack of the reach test: a voxel's diagonal (the
-  /// hit voxel is entered within half of it beyond its centre; the rest covers float rounding).
-  double reach_quantum() const noexcept { return tree->getResolution() / 4; }
+  /// The slack of the reach test: a voxel's diagonal (the hit voxel is entered within half of it
+  /// before its centre; the rest covers float rounding).
   double reach_slack() const noexcept { return std::sqrt(3.0) * tree->getResolution(); }
-  void record_reach(const CastUnit& u, const std::vector<std::uint32_t>& rays, const std::vector<RayHit>& hits,
-                    std::vector<std::uint16_t>& out) const {
-    const Eigen::Vector3d o = unit_caster.origin(u).cast<double>();
-    for (std::size_t i = 0; i < rays.size(); ++i) out[rays[i]] = detail::reach_of(o, hits[i], *tree, reach_quantum());
+  detail::HitRecord hit_record(const CastUnit& u) const {
+    return detail::HitRecord(*tree, unit_caster.origin(u).cast<double>());
   }
 
   /// Casts the given units and returns their views' visible voxels with ray counts; records
-  /// their rays' reach.
+  /// their rays' hits.
   std::vector<ViewKeyCounts> cast_units(const std::vector<std::size_t>& which, std::size_t& rays,
                                         const Progress& progress) {
     std::vector<std::vector<ViewKeyCounts>> per_unit(which.size());
     std::vector<std::size_t> unit_rays(which.size(), 0);
     tbb::enumerable_thread_specific<CastBuffers> buffers;
-    reach.resize(units.size());
+    hits.resize(units.size());
     parallel(which.size(), [&](std::size_t k) {
       progress.throw_if_cancelled();
       CastBuffers& s = buffers.local();
       const CastUnit& u = units[which[k]];
       unit_rays[k] = cast_unit(u, s);
-      auto& r = reach[which[k]];
+      auto& r = hits[which[k]];
       r.clear();
       if (unit_rays[k] == 0) return;
-      r.resize(s.hits.size());
-      const Eigen::Vector3d o = unit_caster.origin(u).cast<double>();
-      for (std::size_t n = 0; n < s.hits.size(); ++n) r[n] = detail::reach_of(o, s.hits[n], *tree, reach_quantum());
+      if (record_hits) {
+        const detail::HitRecord record = hit_record(u);
+        r.resize(s.hits.size());
+        for (std::size_t n = 0; n < s.hits.size(); ++n) r[n] = record.encode(s.hits[n]);
+      }
       unit_caster.count_hits(u, s, per_unit[k]);
     });
     std::vector<ViewKeyCounts> out;
@@ -197,8 +200,8 @@ struct ViewpointScorer::Impl {
     index_stats.entries = index.entries();
     index_stats.voxels = index.voxels();
     index_stats.memory_bytes = index.memory_bytes();
-    index_stats.reach_bytes = reach.capacity() * sizeof(reach[0]);
-    for (const auto& r : reach) index_stats.reach_bytes += r.capacity() * sizeof(std::uint16_t);
+    index_stats.reach_bytes = hits.capacity() * sizeof(hits[0]);
+    for (const auto& r : hits) index_stats.reach_bytes += r.capacity() * sizeof(std::uint32_t);
   }
 };
 
@@ -304,7 +307,7 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   }
   std::vector<world::Box3> grown;
   for (const auto& b : boxes)
-    if (!b.empty()) grown.push_back(detail::grown_by_a_voxel(b, m.tree->getResolution()));
+    if (!b.empty()) grown.push_back(detail::grown_for_rounding(b, m.tree->getResolution()));
   const auto old_inside = m.inside;
   m.update_inside(changed);
   // Units re-cast whole / ray by ray. The OctoMap caster reads the live tree: it cannot cast
@@ -315,12 +318,24 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   const auto& per_ray = plan.per_ray;
   std::vector<detail::RayDelta> deltas(per_ray.size());
   tbb::enumerable_thread_specific<CastBuffers> buffers;
+  tbb::enumerable_thread_specific<detail::ThroughScratch> through;
   Stopwatch lap;
+  // Before the change: the recorded hits, or (without a record) the rays cast on the old mesh.
+  std::size_t rays = 0;
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
-    const detail::ReachFilter filter{m.reach[per_ray[k]], m.reach_quantum(), m.reach_slack()};
-    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays, filter);
-    m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
+    const auto& recorded = m.hits[per_ray[k]];
+    if (recorded.empty()) {
+      detail::rays_through(m.unit_caster, u, grown, deltas[k].rays, {}, &through.local());
+      m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
+      return;
+    }
+    const detail::HitRecord record = m.hit_record(u);
+    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays, {recorded, &record, m.reach_slack()},
+                         &through.local());
+    deltas[k].before.resize(deltas[k].rays.size());
+    for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
+      deltas[k].before[i] = record.decode(recorded[deltas[k].rays[i]]);
   });
   double cast_s = lap.restart();
   if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
@@ -328,7 +343,11 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
     m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].after);
-    if (!m.reach[per_ray[k]].empty()) m.record_reach(u, deltas[k].rays, deltas[k].after, m.reach[per_ray[k]]);
+    auto& recorded = m.hits[per_ray[k]];
+    if (recorded.empty()) return;
+    const detail::HitRecord record = m.hit_record(u);
+    for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
+      recorded[deltas[k].rays[i]] = record.encode(deltas[k].after[i]);
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
   std::vector<std::vector<detail::ViewDelta>> nets(per_ray.size());
@@ -341,9 +360,8 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
     for (const auto& [vi, net] : nets[k])
       if (!m.index.merge(vi, net)) failed[k] = 1;
   });
-  std::size_t rays = 0;
   for (std::size_t k = 0; k < per_ray.size(); ++k) {
-    rays += 2 * deltas[k].rays.size();
+    rays += (m.hits[per_ray[k]].empty() ? 2 : 1) * deltas[k].rays.size();
     if (failed[k]) whole.push_back(per_ray[k]);
   }
   auto fresh = m.cast_units(whole, rays, {});

@@ -3,6 +3,7 @@
 // plan, and the net deltas of re-cast rays.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -97,11 +98,11 @@ TEST_CASE("may_see: every viewpoint with a ray into the box, never one facing aw
   CHECK(visibility::detail::may_see({1, 1, 5, 0.1, -kPi + 0.1}, cam, ahead));
 }
 
-TEST_CASE("grown_by_a_voxel: one voxel and 1e-6 m on every side") {
-  const auto g = visibility::detail::grown_by_a_voxel(box({1, 2, 3}, {2, 3, 4}), 0.05);
-  CHECK(g.min.x() == Approx(0.95 - 1e-6));
-  CHECK(g.min.z() == Approx(2.95 - 1e-6));
-  CHECK(g.max.y() == Approx(3.05 + 1e-6));
+TEST_CASE("grown_for_rounding: 1 % of a voxel and 1e-6 m on every side") {
+  const auto g = visibility::detail::grown_for_rounding(box({1, 2, 3}, {2, 3, 4}), 0.05);
+  CHECK(g.min.x() == Approx(1 - 0.0005 - 1e-6).epsilon(1e-12));
+  CHECK(g.min.z() == Approx(3 - 0.0005 - 1e-6).epsilon(1e-12));
+  CHECK(g.max.y() == Approx(3 + 0.0005 + 1e-6).epsilon(1e-12));
 }
 
 TEST_CASE("plan_update: units that moved in or out go whole, units that may see the box per ray") {
@@ -150,7 +151,7 @@ TEST_CASE("rays_through: every ray that meets the box, and few others") {
       REQUIRE(std::is_sorted(out.begin(), out.end()));
       const std::set<std::uint32_t> chosen(out.begin(), out.end());
       for (std::uint32_t n = 0; n < rays.size(); ++n)
-        if (meets(rays[n], b, 100.0)) {
+        if (meets(rays[n], b, cam.max_range_m)) {
           INFO("trial " << trial << " ray " << n);
           REQUIRE(chosen.count(n) == 1);
           ++checked;
@@ -294,56 +295,78 @@ TEST_CASE("net_deltas of a panorama: each view counts only the rays of its windo
   CHECK(nets[0].view == 1);
 }
 
-TEST_CASE("reach_of: the hit voxel centre's distance rounded up to the quantum, none without a hit") {
+TEST_CASE("HitRecord: a hit relative to the origin voxel decodes exactly, with its reach, and no hit is unbounded") {
   octomap::OcTree tree(0.1);
-  visibility::RayHit h;
-  h.hit = true;
-  h.key = tree.coordToKey(3.05, 0.05, 1.05);
-  // Never short of the distance, at most one quantum (and float rounding) beyond it.
-  for (double dx : {0.0, 0.001, -0.001, 0.0123, 0.5}) {
-    const Eigen::Vector3d o(0.05 + dx, 0.05, 1.05);
-    const double d = 3.0 - dx, r = visibility::detail::reach_of(o, h, tree, 0.025) * 0.025;
-    INFO("dx " << dx);
-    CHECK(r >= d - 1e-6);
-    CHECK(r <= d + 0.025 + 1e-6);
+  const Eigen::Vector3d o(0.07, -0.02, 1.05);
+  const visibility::detail::HitRecord record(tree, o);
+  const octomap::OcTreeKey ko = tree.coordToKey(o.x(), o.y(), o.z());
+  const int m = visibility::detail::HitRecord::kMaxOffset;
+  for (const auto& d : std::vector<std::array<int, 3>>{{0, 0, 0}, {30, -4, 2}, {-m, m, -m}, {m, -m, m}, {1, 1, -1}}) {
+    visibility::RayHit h;
+    h.hit = true;
+    h.key =
+        octomap::OcTreeKey(static_cast<octomap::key_type>(ko[0] + d[0]), static_cast<octomap::key_type>(ko[1] + d[1]),
+                           static_cast<octomap::key_type>(ko[2] + d[2]));
+    INFO("offset " << d[0] << " " << d[1] << " " << d[2]);
+    const std::uint32_t c = record.encode(h);
+    CHECK(c != visibility::detail::HitRecord::kNoHit);
+    const visibility::RayHit back = record.decode(c);
+    CHECK(back.hit);
+    CHECK(back.key == h.key);
+    Eigen::Vector3d centre;  // in double (octomap's keyToCoord rounds to float)
+    for (int a = 0; a < 3; ++a) centre[a] = (int(h.key[a]) - 32768 + 0.5) * 0.1;
+    CHECK(record.reach_m(c) == Approx((centre - o).norm()).epsilon(1e-12));
   }
-  const Eigen::Vector3d o(0.05, 0.05, 1.05);
-  h.hit = false;
-  CHECK(visibility::detail::reach_of(o, h, tree, 0.025) == visibility::detail::kUnboundedReach);
-  h.hit = true;
-  CHECK(visibility::detail::reach_of(o, h, tree, 1e-5) == visibility::detail::kUnboundedReach);  // too far to record
+  const visibility::RayHit none;
+  CHECK(record.encode(none) == visibility::detail::HitRecord::kNoHit);
+  CHECK_FALSE(record.decode(visibility::detail::HitRecord::kNoHit).hit);
+  CHECK(std::isinf(record.reach_m(visibility::detail::HitRecord::kNoHit)));
+  // A camera's range fits when its hits lie within the offsets.
+  CHECK(visibility::detail::HitRecord::fits(4.5, 0.05));
+  CHECK(visibility::detail::HitRecord::fits(50.0, 0.1));
+  CHECK_FALSE(visibility::detail::HitRecord::fits(50.0, 0.05));
 }
 
-TEST_CASE("rays_through with reach: a ray blocked before the box is skipped, one that hits it is kept") {
+TEST_CASE("rays_through with recorded hits: a ray blocked before the box is skipped, one that hits it is kept") {
   const auto cam = test::small_camera();
   const UnitCaster uc(cam, false);
   CastUnit u;
   u.views = {0};
-  const double q = 0.025, slack = std::sqrt(3.0) * 0.1;
+  octomap::OcTree tree(0.1);
+  const double slack = std::sqrt(3.0) * 0.1;
   // The flipped voxel 3.0..3.1 m ahead at the camera's height, grown by a voxel.
-  const double h = uc.origin(u).z();
+  const Eigen::Vector3d o = uc.origin(u).cast<double>();
+  const double h = o.z();
   const auto flipped = box({2.9, -0.15, h - 0.15}, {3.2, 0.15, h + 0.15});
   std::vector<std::uint32_t> geometric, out;
   visibility::detail::rays_through(uc, u, one(flipped), geometric);
   REQUIRE_FALSE(geometric.empty());
   const std::size_t n = uc.grid().cells().size();
-  const auto with_reach = [&](std::uint16_t r) {
-    const std::vector<std::uint16_t> reach(n, r);
-    visibility::detail::rays_through(uc, u, one(flipped), out, {reach, q, slack});
+  const visibility::detail::HitRecord record(tree, o);
+  // The code of a hit on the voxel containing the point x metres straight ahead.
+  const auto hit_ahead = [&](double x) {
+    visibility::RayHit hit;
+    hit.hit = true;
+    hit.key = tree.coordToKey(o.x() + x, o.y(), o.z());
+    return record.encode(hit);
+  };
+  const auto with_hits = [&](std::uint32_t code) {
+    const std::vector<std::uint32_t> hits(n, code);
+    visibility::detail::rays_through(uc, u, one(flipped), out, {hits, &record, slack});
     return out;
   };
   // A wall 1 m ahead stops every ray: none reaches the box.
-  CHECK(with_reach(40).empty());
-  // Just short of the box's near face (2.9 m) minus the slack: still none.
-  CHECK(with_reach(static_cast<std::uint16_t>(std::floor((2.9 - slack) / q)) - 1).empty());
-  // Their hit is the flipped voxel itself (centre 3.05 m ahead): every ray through the box.
-  CHECK(with_reach(static_cast<std::uint16_t>(std::ceil(3.05 / q))) == geometric);
-  // No hit (or none recorded): every ray through the box.
-  CHECK(with_reach(visibility::detail::kUnboundedReach) == geometric);
+  CHECK(with_hits(hit_ahead(1.0)).empty());
+  // Short of the box's near face (2.9 m) by more than the slack: still none.
+  CHECK(with_hits(hit_ahead(2.9 - slack - 0.15)).empty());
+  // Their hit is the flipped voxel itself (3.0..3.1 m ahead): every ray through the box.
+  CHECK(with_hits(hit_ahead(3.05)) == geometric);
+  // No hit: every ray through the box.
+  CHECK(with_hits(visibility::detail::HitRecord::kNoHit) == geometric);
   // Mixed: only the rays whose hit lies beyond the box's near side.
-  std::vector<std::uint16_t> reach(n, 40);
-  for (std::size_t k = 0; k < geometric.size(); k += 2) reach[geometric[k]] = 200;  // 5 m
-  visibility::detail::rays_through(uc, u, one(flipped), out, {reach, q, slack});
+  std::vector<std::uint32_t> hits(n, hit_ahead(1.0));
+  for (std::size_t k = 0; k < geometric.size(); k += 2) hits[geometric[k]] = hit_ahead(5.0);
+  visibility::detail::rays_through(uc, u, one(flipped), out, {hits, &record, slack});
   REQUIRE(out.size() == (geometric.size() + 1) / 2);
   for (std::size_t k = 0; k < out.size(); ++k) CHECK(out[k] == geometric[2 * k]);
 }

@@ -253,11 +253,14 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
 }
 
 TEST_CASE("incremental updates equal full rebuilds on random changes") {
-  // Embree re-casts only the rays through the change (default and panoramic rays); the OctoMap
-  // caster reads the live tree, so it re-casts the affected viewpoints whole.
-  for (int variant = 0; variant < 3; ++variant) {
+  // Embree re-casts only the rays through the change (default and panoramic rays) against their
+  // recorded hits, or (variant 3: a range too long for a record) cast before and after; the
+  // OctoMap caster reads the live tree, so it re-casts the affected viewpoints whole.
+  for (int variant = 0; variant < 4; ++variant) {
     const bool panoramic = variant == 1;
     const auto backend = variant == 2 ? visibility::RayCasterBackend::Octomap : visibility::RayCasterBackend::Embree;
+    auto camera = test::small_camera();
+    if (variant == 3) camera.max_range_m = 60.0;  // 600 voxels of 0.1 m: beyond HitRecord::kMaxOffset
     std::mt19937_64 rng(panoramic ? 11 : 5);
     test::Scene scene;
     scene.res = 0.1;
@@ -273,8 +276,13 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
     o.panoramic = panoramic;
     o.backend = backend;
     o.embree.chunk_voxels = 16;
-    ViewpointScorer inc(tree, views, test::small_camera(), o);
-    inc.build_index();
+    ViewpointScorer inc(tree, views, camera, o);
+    const auto& built = inc.build_index();
+    // Hit records: 4 bytes per ray cast (none when the range is too long for one).
+    if (variant == 3)
+      CHECK(built.reach_bytes < views.size() * 64);
+    else
+      CHECK(built.reach_bytes >= 4 * built.rays_cast);
     // The field: every voxel of the room, weight by height.
     std::uniform_int_distribution<int> cell(-28, 27), size(1, 8), height(0, 20);
     Vector3d last_lo(2.9, -1.0, 0.5), last_hi(3.0, 0.0, 1.5);
@@ -310,7 +318,7 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
           }
       CHECK_FALSE(changed.empty());
       const auto st = inc.update(changed);
-      ViewpointScorer full(tree, views, test::small_camera(), o);
+      ViewpointScorer full(tree, views, camera, o);
       full.build_index();
       INFO("round " << round << " variant " << variant);
       CHECK(st.viewpoints_recast <= views.size());

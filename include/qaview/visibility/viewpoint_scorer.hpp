@@ -97,8 +97,8 @@ struct VisibilityIndexStats {
   std::size_t entries = 0;       ///< Σ over viewpoints of the distinct visible voxels
   std::size_t voxels = 0;        ///< voxels with an id: visible from some viewpoint at build time or since
   std::size_t memory_bytes = 0;  ///< lists, ray counts and key table
-  /// The per-ray first-hit records that let an update skip rays blocked before a change (2 bytes
-  /// per ray of every viewpoint cast), bytes by capacity.
+  /// The per-ray first-hit records that let an update skip the rays blocked before a change and
+  /// cast the others only after it (4 bytes per ray of every viewpoint cast), bytes by capacity.
   std::size_t reach_bytes = 0;
   std::size_t rays_cast = 0;
   double build_seconds = 0;
@@ -107,10 +107,12 @@ struct VisibilityIndexStats {
 /// What an incremental update did.
 struct IndexUpdateStats {
   std::size_t viewpoints_recast = 0;  ///< viewpoints whose view can reach the changed box
-  std::size_t rays_cast = 0;          ///< rays cast (with Embree: each selected ray twice, before and after)
-  double caster_seconds = 0;          ///< re-meshing + BVH rebuild
-  double cast_seconds = 0;            ///< re-casting the affected viewpoints
-  double seconds = 0;                 ///< total
+  /// Rays cast: each selected ray once, after the change (its hit before it is recorded; twice
+  /// when the camera's range is too long for a record, or with the OctoMap caster whole views).
+  std::size_t rays_cast = 0;
+  double caster_seconds = 0;  ///< re-meshing + BVH rebuild
+  double cast_seconds = 0;    ///< re-casting the affected viewpoints
+  double seconds = 0;         ///< total
 };
 
 /// Scores candidate viewpoints against information fields on one voxel map.
@@ -159,7 +161,8 @@ public:
 
   /// The octree changed inside `changed` (map frame, voxel bounds, e.g. VoxelUpdate::changed):
   /// updates the caster and the index. With Embree only the rays that can pass through the box
-  /// are cast, before and after the caster update, and the net change merged; with the OctoMap
+  /// (before their recorded first hit) are cast, after the caster update, and the net change
+  /// against their recorded hits merged; with the OctoMap
   /// caster (which reads the live tree) the viewpoints that can see the box are re-cast whole.
   /// The result equals a full rebuild. Without an index only the caster is updated. An empty box
   /// does nothing.

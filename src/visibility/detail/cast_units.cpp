@@ -1,6 +1,7 @@
 #include "visibility/detail/cast_units.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <unordered_map>
 
@@ -59,6 +60,25 @@ RayAngles::RayAngles(const std::vector<Eigen::Vector2d>& offsets, const std::vec
     column_yaw[col] = offsets[n].x();
     row_pitch[row] = offsets[n].y();
   }
+  if (!column_yaw.empty()) {
+    yaw_lo = *std::min_element(column_yaw.begin(), column_yaw.end());
+    yaw_hi = *std::max_element(column_yaw.begin(), column_yaw.end());
+  }
+  const auto by_angle = [](const std::vector<double>& a, std::vector<std::uint32_t>& order,
+                           std::vector<double>& sorted) {
+    order.resize(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return a[x] < a[y]; });
+    sorted.resize(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) sorted[i] = a[order[i]];
+  };
+  by_angle(column_yaw, columns_by_yaw, sorted_yaw);
+  by_angle(row_pitch, rows_by_pitch, sorted_tan_pitch);
+  for (double& t : sorted_tan_pitch) t = std::tan(t);  // pitches within ±90°: the order stays
+  ray_at.assign(column_yaw.size() * row_pitch.size(), kNoRay);
+  for (std::size_t n = 0; n < cells.size(); ++n)
+    ray_at[static_cast<std::size_t>(cells[n].x()) * row_pitch.size() + static_cast<std::size_t>(cells[n].y())] =
+        static_cast<std::uint32_t>(n);
 }
 
 bool in_window(const CastUnit& u, std::size_t k, int column, const PanoramicRayGrid& pano) noexcept {

@@ -38,9 +38,17 @@ std::vector<CastUnit> make_cast_units(const std::vector<topology::Viewpoint>& vi
 /// Whether panorama column `column` lies within the window of view k of panoramic unit `u`.
 bool in_window(const CastUnit& u, std::size_t k, int column, const PanoramicRayGrid& pano) noexcept;
 
-/// Yaw offset (from the unit's yaw) of each column of a ray set, and pitch of each row, radians.
+/// Yaw offset (from the unit's yaw) of each column of a ray set, and pitch of each row, radians;
+/// which ray lies at each (column, row).
 struct RayAngles {
+  static constexpr std::uint32_t kNoRay = ~std::uint32_t{0};
   std::vector<double> column_yaw, row_pitch;
+  double yaw_lo = 0, yaw_hi = 0;      ///< the smallest and largest column yaw
+  std::vector<std::uint32_t> ray_at;  ///< column * rows + row → the ray's index, or kNoRay
+  /// The columns in ascending yaw and the rows in ascending pitch, with their angles (for
+  /// finding the columns or rows within an interval by binary search).
+  std::vector<std::uint32_t> columns_by_yaw, rows_by_pitch;
+  std::vector<double> sorted_yaw, sorted_tan_pitch;
   RayAngles() = default;
   /// From a ray set's per-ray offsets (yaw, pitch) and cells (column, row).
   RayAngles(const std::vector<Eigen::Vector2d>& offsets, const std::vector<Eigen::Vector2i>& cells);
@@ -70,6 +78,8 @@ public:
     return make_cast_units(views, panorama());
   }
 
+  /// The camera's range, metres: no ray reaches farther.
+  double max_range_m() const noexcept { return camera_.max_range_m; }
   /// The camera centre of unit `u`, map frame, metres (as cast: float).
   Eigen::Vector3f origin(const CastUnit& u) const noexcept { return grid_.origin(u.x, u.y); }
   /// Column and row of each ray of unit `u`'s ray set, in ray order.

@@ -1,6 +1,7 @@
 #include "visibility/detail/incremental_update.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -9,15 +10,21 @@
 namespace qaview::visibility::detail {
 
 AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) noexcept {
-  AzimuthSpan a{std::atan2(0.5 * (box.min.y() + box.max.y()) - o.y(), 0.5 * (box.min.x() + box.max.x()) - o.x()), 1e9,
-                -1e9};
-  for (int k = 0; k < 4; ++k) {
-    const double px = (k & 1 ? box.max.x() : box.min.x()) - o.x(), py = (k & 2 ? box.max.y() : box.min.y()) - o.y();
-    const double rel = wrap_pi(std::atan2(py, px) - a.centre);
-    a.lo = std::min(a.lo, rel);
-    a.hi = std::max(a.hi, rel);
+  const Eigen::Vector2d c(0.5 * (box.min.x() + box.max.x()) - o.x(), 0.5 * (box.min.y() + box.max.y()) - o.y());
+  // The corners seen farthest clockwise and counter-clockwise: from outside the footprint they
+  // span less than a half turn, so the sign of a cross product orders them.
+  const auto corner = [&](int k) {
+    return Eigen::Vector2d((k & 1 ? box.max.x() : box.min.x()) - o.x(), (k & 2 ? box.max.y() : box.min.y()) - o.y());
+  };
+  const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); };
+  Eigen::Vector2d cw = corner(0), ccw = cw;
+  for (int k = 1; k < 4; ++k) {
+    const Eigen::Vector2d p = corner(k);
+    if (cross(cw, p) < 0) cw = p;
+    if (cross(ccw, p) > 0) ccw = p;
   }
-  return a;
+  return {std::atan2(c.y(), c.x()), std::min(0.0, std::atan2(cross(c, cw), c.dot(cw))),
+          std::max(0.0, std::atan2(cross(c, ccw), c.dot(ccw)))};
 }
 
 bool may_see(const topology::Viewpoint& v, const world::CameraParameters& camera, const world::Box3& box) noexcept {
@@ -35,10 +42,10 @@ bool may_see(const topology::Viewpoint& v, const world::CameraParameters& camera
   return false;
 }
 
-world::Box3 grown_by_a_voxel(const world::Box3& changed, double resolution) noexcept {
+world::Box3 grown_for_rounding(const world::Box3& changed, double resolution) noexcept {
   world::Box3 grown = changed;
-  grown.min.array() -= resolution + 1e-6;
-  grown.max.array() += resolution + 1e-6;
+  grown.min.array() -= 0.01 * resolution + 1e-6;
+  grown.max.array() += 0.01 * resolution + 1e-6;
   return grown;
 }
 
@@ -83,73 +90,111 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
   return plan;
 }
 
-std::uint16_t reach_of(const Eigen::Vector3d& origin, const RayHit& hit, const octomap::OcTree& tree,
-                       double quantum) noexcept {
-  if (!hit.hit) return kUnboundedReach;
-  const octomap::point3d c = tree.keyToCoord(hit.key);
-  const double d = (Eigen::Vector3d(c.x(), c.y(), c.z()) - origin).norm();
-  const double units = std::ceil(d / quantum);
-  return units < static_cast<double>(kUnboundedReach) ? static_cast<std::uint16_t>(units) : kUnboundedReach;
-}
-
-void rays_through(const Eigen::Vector3d& o, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out,
-                  const ReachFilter& filter) {
+void rays_through(const Eigen::Vector3d& o, double yaw0, const RayAngles& angles, double max_range_m,
+                  std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out, const ReachFilter& filter,
+                  ThroughScratch& s) {
   out.clear();
-  const auto& [column_yaw, row_pitch] = angles;
+  const auto& column_yaw = angles.column_yaw;
+  const auto& row_pitch = angles.row_pitch;
   const std::size_t columns = column_yaw.size(), rows = row_pitch.size();
   constexpr double kEps = 1e-4;  // float directions vs their exact angles
+  constexpr double kPi = std::numbers::pi;
   constexpr float kNever = std::numeric_limits<float>::infinity();
-  // Per (column, row): the distance to the nearest box that admits it, marked box by box.
-  std::vector<float> nearest(columns * rows, kNever);
-  std::vector<std::uint32_t> col_ok, row_ok;
+  if (s.nearest.size() != columns * rows) s.nearest.assign(columns * rows, kNever);
+  s.marked.clear();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double yaw0_wrapped = wrap_pi(yaw0);
+  // tan(atan2(z, d)) for d >= 0, ±infinity straight up or down.
+  const auto slope = [](double z, double d) { return d > 0 ? z / d : (z > 0 ? kInf : z < 0 ? -kInf : 0.0); };
+  // Appends the indices `order[i]` of the sorted angles within [a, b].
+  const auto within = [](const std::vector<double>& sorted, const std::vector<std::uint32_t>& order, double a, double b,
+                         std::vector<std::uint32_t>& to) {
+    const auto first = std::lower_bound(sorted.begin(), sorted.end(), a);
+    const auto last = std::upper_bound(first, sorted.end(), b);
+    for (auto it = first; it != last; ++it) to.push_back(order[static_cast<std::size_t>(it - sorted.begin())]);
+  };
+  // The horizontal wedge of a ray set narrower than a half turn: boxes wholly outside one of its
+  // edges' half-planes are skipped before any trigonometry.
+  const bool wedge = angles.yaw_hi - angles.yaw_lo < kPi - 4 * kEps;
+  const double a_lo = yaw0 + angles.yaw_lo - kEps, a_hi = yaw0 + angles.yaw_hi + kEps;
+  const Eigen::Vector2d d_lo(std::cos(a_lo), std::sin(a_lo)), d_hi(std::cos(a_hi), std::sin(a_hi));
   for (const world::Box3& box : boxes) {
     if (box.empty()) continue;
     const bool over = o.x() >= box.min.x() && o.x() <= box.max.x() && o.y() >= box.min.y() && o.y() <= box.max.y();
     const double dmin = std::hypot(std::max({box.min.x() - o.x(), 0.0, o.x() - box.max.x()}),
                                    std::max({box.min.y() - o.y(), 0.0, o.y() - box.max.y()}));
+    const double near = std::hypot(dmin, std::max({box.min.z() - o.z(), 0.0, o.z() - box.max.z()}));
+    if (near > max_range_m + 1e-6) continue;  // beyond every ray's range
+    if (wedge && !over) {
+      bool right_of_lo = true, left_of_hi = true;
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d p((k & 1 ? box.max.x() : box.min.x()) - o.x(),
+                                (k & 2 ? box.max.y() : box.min.y()) - o.y());
+        right_of_lo = right_of_lo && d_lo.x() * p.y() - d_lo.y() * p.x() < 0;
+        left_of_hi = left_of_hi && d_hi.x() * p.y() - d_hi.y() * p.x() > 0;
+      }
+      if (right_of_lo || left_of_hi) continue;  // outside the wedge
+    }
     const double dmax = std::hypot(std::max(std::abs(box.min.x() - o.x()), std::abs(box.max.x() - o.x())),
                                    std::max(std::abs(box.min.y() - o.y()), std::abs(box.max.y() - o.y())));
+    // The elevation interval [atan2(zb, ·), atan2(zt, ·)] widened by kEps, as tangents (rows by
+    // the tangent of their pitch: no trigonometry per box).
     const double zt = box.max.z() - o.z(), zb = box.min.z() - o.z();
-    const double elev_hi = std::atan2(zt, zt > 0 ? dmin : dmax), elev_lo = std::atan2(zb, zb < 0 ? dmin : dmax);
+    const double t_hi = slope(zt, zt > 0 ? dmin : dmax), t_lo = slope(zb, zb < 0 ? dmin : dmax);
+    const double e = std::tan(kEps);
+    const double up = 1 - t_hi * e, down = 1 + t_lo * e;
+    const double t_hi_wide = std::isfinite(t_hi) && up > 0 ? (t_hi + e) / up : kInf;
+    const double t_lo_wide = std::isfinite(t_lo) && down > 0 ? (t_lo - e) / down : -kInf;
     // Rounded down: a ray cannot enter the box closer than this.
-    const float near3 =
-        static_cast<float>(std::hypot(dmin, std::max({box.min.z() - o.z(), 0.0, o.z() - box.max.z()})) * (1 - 1e-6));
-    row_ok.clear();
-    for (std::size_t r = 0; r < rows; ++r)
-      if (row_pitch[r] >= elev_lo - kEps && row_pitch[r] <= elev_hi + kEps)
-        row_ok.push_back(static_cast<std::uint32_t>(r));
-    if (row_ok.empty()) continue;
-    col_ok.clear();
+    const float near3 = static_cast<float>(near * (1 - 1e-6));
+    s.row_ok.clear();
+    within(angles.sorted_tan_pitch, angles.rows_by_pitch, t_lo_wide, t_hi_wide, s.row_ok);
+    if (s.row_ok.empty()) continue;
+    s.col_ok.clear();
     if (over) {
-      for (std::size_t c = 0; c < columns; ++c) col_ok.push_back(static_cast<std::uint32_t>(c));
+      for (std::size_t c = 0; c < columns; ++c) s.col_ok.push_back(static_cast<std::uint32_t>(c));
     } else {
+      // The box's azimuth interval relative to yaw0 (narrower than a half turn outside the box),
+      // and its copies a turn away.
       const auto [ac, lo, hi] = azimuth_span(o, box);
-      for (std::size_t c = 0; c < columns; ++c) {
-        const double rel = wrap_pi(yaw0 + column_yaw[c] - ac);
-        if (rel >= lo - kEps && rel <= hi + kEps) col_ok.push_back(static_cast<std::uint32_t>(c));
-      }
+      double c = ac - yaw0_wrapped;
+      if (c >= kPi)
+        c -= 2 * kPi;
+      else if (c < -kPi)
+        c += 2 * kPi;
+      for (const double turn : {-2 * kPi, 0.0, 2 * kPi})
+        within(angles.sorted_yaw, angles.columns_by_yaw, c + lo - kEps + turn, c + hi + kEps + turn, s.col_ok);
     }
-    for (std::uint32_t c : col_ok)
-      for (std::uint32_t r : row_ok) {
-        float& n = nearest[c * rows + r];
+    for (std::uint32_t c : s.col_ok)
+      for (std::uint32_t r : s.row_ok) {
+        const std::uint32_t cell = c * static_cast<std::uint32_t>(rows) + r;
+        float& n = s.nearest[cell];
+        if (n == kNever) s.marked.push_back(cell);
         n = std::min(n, near3);
       }
   }
-  const bool by_reach = !filter.reach.empty();
-  for (std::size_t n = 0; n < cells.size(); ++n) {
-    const float d = nearest[static_cast<std::size_t>(cells[n].x()) * rows + static_cast<std::size_t>(cells[n].y())];
-    if (d == kNever) continue;
-    if (by_reach && filter.reach[n] != kUnboundedReach &&
-        static_cast<double>(d) > filter.reach[n] * filter.quantum + filter.slack)
+  // The kept rays as bits by ray index, read out in order (no sort).
+  const bool by_reach = !filter.hits.empty();
+  s.kept.assign((columns * rows + 63) / 64, 0);
+  for (const std::uint32_t cell : s.marked) {
+    const float d = s.nearest[cell];
+    s.nearest[cell] = kNever;  // ready for the next call
+    const std::uint32_t n = angles.ray_at[cell];
+    if (n == RayAngles::kNoRay) continue;
+    if (by_reach && static_cast<double>(d) > filter.record->reach_m(filter.hits[n]) + filter.slack)
       continue;  // blocked before every box it could pass through
-    out.push_back(static_cast<std::uint32_t>(n));
+    s.kept[n / 64] |= std::uint64_t{1} << (n % 64);
   }
+  for (std::size_t w = 0; w < s.kept.size(); ++w)
+    for (std::uint64_t bits = s.kept[w]; bits != 0; bits &= bits - 1)
+      out.push_back(static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits))));
 }
 
 void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
-                  std::vector<std::uint32_t>& out, const ReachFilter& filter) {
-  rays_through(caster.origin(u).cast<double>(), u.yaw, caster.cells(u), caster.angles(u), boxes, out, filter);
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter, ThroughScratch* scratch) {
+  ThroughScratch local;
+  rays_through(caster.origin(u).cast<double>(), u.yaw, caster.angles(u), caster.max_range_m(), boxes, out, filter,
+               scratch ? *scratch : local);
 }
 
 std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d, const PanoramicRayGrid* pano) {

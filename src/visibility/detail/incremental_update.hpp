@@ -20,6 +20,7 @@
 #include "qaview/world/camera.hpp"
 #include "qaview/world/voxel_map.hpp"
 #include "visibility/detail/cast_units.hpp"
+#include "visibility/detail/hit_record.hpp"
 #include "visibility/detail/visibility_index.hpp"
 
 namespace qaview::visibility::detail {
@@ -35,8 +36,10 @@ AzimuthSpan azimuth_span(const Eigen::Vector3d& o, const world::Box3& box) noexc
 /// within the range) can pass through `box` (map frame, metres).
 bool may_see(const topology::Viewpoint& v, const world::CameraParameters& camera, const world::Box3& box) noexcept;
 
-/// `changed` grown by one voxel (+1e-6 m) on every side: any face that changed lies within it.
-world::Box3 grown_by_a_voxel(const world::Box3& changed, double resolution) noexcept;
+/// `changed` (voxel bounds) grown by 1 % of a voxel + 1e-6 m on every side, for rounding: a ray's
+/// first hit can change only where the ray meets a flipped voxel's closed box (every face that
+/// appeared or vanished lies on its boundary).
+world::Box3 grown_for_rounding(const world::Box3& changed, double resolution) noexcept;
 
 /// Which units an update re-casts: whole (from scratch) or only their rays through the box.
 struct UpdatePlan {
@@ -55,40 +58,39 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
                        const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
                        bool per_ray_possible);
 
-/// A ray's reach: how far from its origin its first hit lies, as the distance to the hit voxel's
-/// centre rounded up to a multiple of a quantum (e.g. resolution / 4), in 16 bits. Rays without a
-/// hit, and hits too far to record, have kUnbounded. A change can alter a ray's first hit only
-/// where the ray passes before (or through) its hit voxel, i.e. within reach + half a voxel
-/// diagonal: that is what lets an update skip the rays blocked before a changed box.
-inline constexpr std::uint16_t kUnboundedReach = 0xFFFF;
-
-/// The reach of `hit` cast from `origin` (map frame, metres) in `tree`, in units of `quantum` m.
-std::uint16_t reach_of(const Eigen::Vector3d& origin, const RayHit& hit, const octomap::OcTree& tree,
-                       double quantum) noexcept;
-
-/// Which rays can still be affected by a change, given each ray's reach: ray n is kept only when
-/// the nearest point of a box it may pass through lies within reach[n] * quantum + slack metres of
-/// the origin (slack >= a voxel's half diagonal keeps it exact). An empty `reach` keeps every ray.
+/// Which rays can still be affected by a change, given each ray's recorded first hit: ray n is
+/// kept only when the nearest point of a box it may pass through lies within the reach of its hit
+/// (HitRecord::reach_m) + slack metres of the origin (slack >= a voxel's half diagonal keeps it
+/// exact). An empty `hits` keeps every ray.
 struct ReachFilter {
-  std::span<const std::uint16_t> reach;  ///< per ray of the set, in ray order
-  double quantum = 0;                    ///< metres per unit of reach
-  double slack = 0;                      ///< metres
+  std::span<const std::uint32_t> hits;  ///< per ray of the set, in ray order (HitRecord codes)
+  const HitRecord* record = nullptr;    ///< decodes `hits`; required when `hits` is not empty
+  double slack = 0;                     ///< metres
 };
 
-/// Indices of the rays of a ray set (per-ray `cells`, per-column/row `angles`, yaws relative to
-/// `yaw0`) from `origin` that can pass through one of `boxes`: for each box, those whose column
-/// lies within its azimuth interval and whose row within its elevation interval (a superset);
-/// with `filter`, of those only the rays whose reach extends to such a box; sorted, each once.
-void rays_through(const Eigen::Vector3d& origin, double yaw0, const std::vector<Eigen::Vector2i>& cells,
-                  const RayAngles& angles, std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out,
-                  const ReachFilter& filter = {});
+/// Per-thread scratch space of rays_through (reused across calls to avoid a pass over every ray).
+struct ThroughScratch {
+  std::vector<float> nearest;         // per (column, row): distance to the nearest box admitting it
+  std::vector<std::uint32_t> marked;  // the (column, row) cells set in `nearest`
+  std::vector<std::uint32_t> col_ok, row_ok;
+  std::vector<std::uint64_t> kept;  // bits by ray index
+};
 
-/// The same for the ray set of unit `u` as `caster` casts it.
+/// Indices of the rays of a ray set (per-column/row `angles`, yaws relative to `yaw0`) from
+/// `origin` that can pass through one of `boxes` within `max_range_m`: for each box, those whose
+/// column lies within its azimuth interval and whose row within its elevation interval (a
+/// superset); with `filter`, of those only the rays whose reach extends to such a box; sorted,
+/// each once.
+void rays_through(const Eigen::Vector3d& origin, double yaw0, const RayAngles& angles, double max_range_m,
+                  std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out, const ReachFilter& filter,
+                  ThroughScratch& scratch);
+
+/// The same for the ray set of unit `u` as `caster` casts it (up to the camera's range).
 void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
-                  std::vector<std::uint32_t>& out, const ReachFilter& filter = {});
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter = {}, ThroughScratch* scratch = nullptr);
 
 /// The per-ray part of an update of one unit: the selected rays (indices into its ray set) and
-/// their hits before and after the change.
+/// their hits before (as recorded, or cast) and after the change.
 struct RayDelta {
   std::vector<std::uint32_t> rays;
   std::vector<RayHit> before, after;
