@@ -10,7 +10,8 @@ if ! command -v clang++ >/dev/null; then
   exit 0
 fi
 build="$root/build-fuzz"
-CC=clang CXX=clang++ bash "$here/build.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQAVIEW_BUILD_FUZZERS=ON \
+CC=clang CXX=clang++ bash "$here/build.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DQAVIEW_BUILD_FUZZERS=ON \
   -DQAVIEW_BUILD_TESTS=OFF -DQAVIEW_BUILD_TOOLS=OFF -DQAVIEW_BUILD_EXAMPLES=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0

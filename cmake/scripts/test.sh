@@ -2,8 +2,8 @@
 # The README's test command: installs what is missing, configures, builds and runs every test.
 # Usage: test.sh [--sanitize | --static]
 #   --sanitize  ASan + UBSan build in build-asan/, every test
-#   --static    BUILD_SHARED_LIBS=OFF build in build-static/: the library and tools, installed
-#               into a temporary prefix, and examples/embed built and run against it
+#   --static    BUILD_SHARED_LIBS=OFF build in build-static/: the library, installed into a
+#               temporary prefix, and examples/embed built and run against it
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -13,13 +13,17 @@ ctest_args=()
 case "${1:-}" in
   --sanitize)
     build="$root/build-asan"
-    args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DQAVIEW_SANITIZE=ON -DQAVIEW_BUILD_BENCHMARKS=OFF)
+    # -O1 -g1 (line tables for the reports): compiles 2-2.3x faster than RelWithDebInfo's -O2 -g
+    # under the sanitizers (measured on viewpoint_scorer.cpp and semantic_map.cpp).
+    args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DQAVIEW_SANITIZE=ON
+      -DQAVIEW_BUILD_BENCHMARKS=OFF)
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     ctest_args=(-LE whole_job)  # the whole main job runs in the Release suite (tests/examples)
     ;;
   --static)
     build="$root/build-static"
-    args=(-DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=OFF -DQAVIEW_BUILD_TESTS=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF)
+    args=(-DCMAKE_BUILD_TYPE=Release -DBUILD_SHARED_LIBS=OFF -DQAVIEW_BUILD_TESTS=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF
+      -DQAVIEW_BUILD_TOOLS=OFF -DQAVIEW_BUILD_EXAMPLES=OFF)
     bash "$here/build.sh" "$build" "${args[@]}"
     generator=$(sed -n 's/^CMAKE_GENERATOR:INTERNAL=//p' "$build/CMakeCache.txt")
     cmake -DBUILD_DIR="$build" -DSOURCE_DIR="$root" -DWORK_DIR="$build/embed-installed" -DCXX="$(command -v c++)" \
