@@ -1,7 +1,6 @@
 # Sources of the memory module: the crash-safe image memory (SQLite records, PNG files named by
 # their hash), the recorder that fills it while the robot drives, patrols, and recall.
 target_sources(qaview PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/detail/png_codec.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/sha256.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/sqlite.cpp
   ${CMAKE_CURRENT_LIST_DIR}/image_memory.cpp

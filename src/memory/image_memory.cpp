@@ -12,7 +12,6 @@
 #include <set>
 #include <sstream>
 
-#include "memory/detail/png_codec.hpp"
 #include "memory/detail/sha256.hpp"
 #include "memory/detail/sqlite.hpp"
 #include "qaview/core/atomic_file.hpp"
@@ -350,7 +349,7 @@ Observation ImageMemory::record(Observation o, const render::Image& image) {
   if (!std::isfinite(o.time)) throw InvalidArgument("time", "must be finite");
   if (o.time > now + m.options.future_tolerance_s)
     throw InvalidArgument("time", "is in the future (" + iso8601(o.time) + ", now " + iso8601(now) + ")");
-  const std::vector<std::uint8_t> bytes = detail::encode_png(image, m.options.png_level, m.options.png_filter);
+  const std::vector<std::uint8_t> bytes = render::encode_png(image, {m.options.png_level, m.options.png_filter});
   detail::Sha256 sha;
   sha.update(bytes);
   o.image = sha.hex() + ".png";
@@ -508,7 +507,7 @@ render::Image ImageMemory::load_image(const Observation& o) const {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw IoError(file.string(), "the image of record " + std::to_string(o.id) + " is missing");
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return detail::decode_png(bytes, file.string());
+  return render::decode_png(bytes, file.string());
 }
 
 fs::path ImageMemory::m3d_path() const {

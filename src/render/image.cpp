@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -197,12 +198,69 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   write_png_rows(path, image.width(), image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) { return rgb_row(image, y); });
 }
 
-std::vector<std::uint8_t> encode_png(const Image& image) {
+std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options) {
+  if (options.level < -1 || options.level > 9)
+    throw InvalidArgument("level", "must be in [-1, 9] (got " + std::to_string(options.level) + ")");
   std::vector<std::uint8_t> out;
+  out.reserve(static_cast<std::size_t>(image.width()) * static_cast<std::size_t>(image.height()));
   encode_png_rows(
-      "png", [&](png_structp png) { png_set_write_fn(png, &out, append_bytes, nullptr); }, image.width(),
-      image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) { return rgb_row(image, y); });
+      "png",
+      [&](png_structp png) {
+        png_set_write_fn(png, &out, append_bytes, nullptr);
+        if (options.level >= 0) png_set_compression_level(png, options.level);
+        if (!options.filter) png_set_filter(png, 0, PNG_FILTER_NONE);
+      },
+      image.width(), image.height(), 8, PNG_COLOR_TYPE_RGB, [&](int y) { return rgb_row(image, y); });
   return out;
+}
+
+namespace {
+
+struct ByteReader {
+  std::span<const std::uint8_t> bytes;
+  std::size_t offset = 0;
+};
+
+void read_bytes(png_structp png, png_bytep out, png_size_t n) {
+  auto* r = static_cast<ByteReader*>(png_get_io_ptr(png));
+  if (r->offset + n > r->bytes.size()) png_error(png, "truncated");
+  std::memcpy(out, r->bytes.data() + r->offset, n);
+  r->offset += n;
+}
+
+}  // namespace
+
+Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name) {
+  if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) throw FormatError(name, "header", "not a PNG file");
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw FormatError(name, "header", "libpng initialisation failed");
+  }
+  ByteReader reader{bytes, 0};
+  Image image;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw FormatError(name, "data", "corrupt or truncated PNG");
+  }
+  png_set_read_fn(png, &reader, read_bytes);
+  png_read_info(png, info);
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_strip_alpha(png);
+  png_set_gray_to_rgb(png);
+  png_read_update_info(png, info);
+  const int w = static_cast<int>(png_get_image_width(png, info));
+  const int h = static_cast<int>(png_get_image_height(png, info));
+  std::vector<png_byte> row(static_cast<std::size_t>(w) * 3);
+  image = Image(w, h);
+  for (int y = 0; y < h; ++y) {
+    png_read_row(png, row.data(), nullptr);
+    for (int x = 0; x < w; ++x) image.set(x, y, {row[3 * x], row[3 * x + 1], row[3 * x + 2]});
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return image;
 }
 
 void write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> values) {

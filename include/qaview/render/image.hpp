@@ -81,9 +81,23 @@ Rgb colormap(double v);
 /// Throws qaview::IoError on failure.
 void write_png(const std::filesystem::path& path, const Image& image);
 
-/// `image` as the bytes of an 8-bit RGB PNG file (for sending over a network).
-/// Throws qaview::IoError (`png`) when libpng fails.
-std::vector<std::uint8_t> encode_png(const Image& image);
+/// How encode_png() compresses (defaults: libpng's).
+struct PngOptions {
+  int level = -1;  ///< zlib's compression level, 0 (none, fastest) to 9; -1: zlib's default (6)
+  /// libpng's adaptive row filters; false: none (about twice as fast to encode, and flat-shaded
+  /// images such as the simulated camera's compress as well).
+  bool filter = true;
+};
+
+/// `image` as the bytes of an 8-bit RGB PNG file (for sending over a network, or naming an image
+/// by the hash of its bytes). Throws qaview::InvalidArgument (`level`) for a level outside
+/// [-1, 9], qaview::IoError (`png`) when libpng fails.
+std::vector<std::uint8_t> encode_png(const Image& image, const PngOptions& options = {});
+
+/// Decodes the bytes of a PNG file as 8-bit RGB (grey, palette, alpha and 16-bit samples are
+/// converted). Throws qaview::FormatError naming `name` for bytes that are not a PNG file or a
+/// corrupt or truncated one.
+Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name);
 
 /// Writes a 16-bit greyscale PNG, atomically: `values` row-major, top row first, one per pixel
 /// (e.g. a depth image in millimetres with 0 = no return, or an image of label ids).
