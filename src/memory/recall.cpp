@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <future>
 #include <iomanip>
 #include <map>
 #include <mutex>
@@ -121,15 +122,25 @@ RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory
   if (r.descriptors.empty()) return finish(RecallStatus::NotAQuestion, "no descriptor to score");
   r.retrospective = !r.parse || r.parse->retrospective();
 
+  // Every viewpoint scored now: where the robot would drive, and which unvisited viewpoints see
+  // the location (named when no visited one does). That score does not depend on the memory, so
+  // with would-go it runs on another thread while the memory is queried: a recall then takes the
+  // longer of the two, not their sum.
+  double would_go_s = 0;
+  std::future<visibility::ScoreResult> all_scores;
+  if (options.would_go)
+    all_scores = std::async(std::launch::async, [&] {
+      const Stopwatch w;
+      auto all = scoring.all(r.descriptors);
+      would_go_s = w.seconds();
+      return all;
+    });
   r.visited = memory.latest(options.at);
   r.timing.memory_s = lap.restart();
-  progress.throw_if_cancelled();
-
-  // Every viewpoint scored now: where the robot would drive, and which unvisited viewpoints see
-  // the location (named when no visited one does).
   bool scored_all = false;
   const auto score_all = [&] {
-    const auto all = scoring.all(r.descriptors);
+    const Stopwatch w;
+    const auto all = all_scores.valid() ? all_scores.get() : scoring.all(r.descriptors);
     r.would_go = all.best;
     std::unordered_set<int> visited;
     for (const auto& o : r.visited) visited.insert(o.viewpoint_id);
@@ -137,10 +148,12 @@ RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory
       if (static_cast<int>(r.would_see.size()) >= options.would_see || v.score <= 0) break;
       if (!visited.count(v.viewpoint_id)) r.would_see.push_back(v);
     }
-    r.timing.would_go_s = lap.restart();
+    r.timing.would_go_s = std::max(would_go_s, w.seconds());
+    lap.restart();
     scored_all = true;
   };
   if (options.would_go) score_all();
+  progress.throw_if_cancelled();
   const std::string tense =
       r.retrospective ? "" : " (the question is not in the past tense: answered from memory anyway)";
   if (r.visited.empty())

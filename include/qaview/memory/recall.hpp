@@ -47,7 +47,7 @@ struct RecallTiming {
   double parse_s = 0;     ///< descriptors
   double memory_s = 0;    ///< reading the latest records
   double score_s = 0;     ///< fields and scoring the visited viewpoints
-  double would_go_s = 0;  ///< scoring every viewpoint
+  double would_go_s = 0;  ///< scoring every viewpoint (on another thread while the memory is read)
   double image_s = 0;     ///< reading the stored image
   double total_s = 0;
 };
