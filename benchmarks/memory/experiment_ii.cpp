@@ -33,6 +33,7 @@
 #include "qaview/render/image.hpp"
 #include "qaview/sim/simulation.hpp"
 #include "qaview/world/knowledge_base.hpp"
+#include "simulated_world.hpp"
 
 using namespace qaview;
 using json = nlohmann::json;
@@ -122,16 +123,11 @@ int main(int argc, char** argv) {
     const Stopwatch wall;
     fs::create_directories(out);
     write_world(out / "world", seed);
-    pipeline::SceneSources in;
-    in.world = out / "world" / "world.yaml";
-    pipeline::SceneOptions so;
-    so.prior.seed = seed;
-    so.topomap.gibbs.seed = seed;
-    pipeline::Scene scene = pipeline::load_scene(in, so);
-    auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(out / "world" / "truth.bt"));
-    const json truth_json = json::parse(std::ifstream(out / "world" / "truth.json"));
-    auto sim_options = sim::SimulationOptions::from_manifest(scene.world->manifest);
-    sim_options.seed = seed;
+    bench::SimulatedWorld simulated = bench::load_simulated_world(out / "world", seed);
+    pipeline::Scene& scene = simulated.scene;
+    const auto& truth = simulated.truth;
+    const json& truth_json = simulated.truth_json;
+    const sim::SimulationOptions& sim_options = simulated.sim_options;
 
     json results = json::array();
     std::printf(
