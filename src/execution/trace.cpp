@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/detail/viewpoint_json.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/visibility/score_figure.hpp"
@@ -17,14 +18,7 @@ namespace {
 
 using nlohmann::json;
 
-json viewpoint_json(const visibility::ViewpointScore& v) {
-  return {{"viewpoint_id", v.viewpoint_id},
-          {"place_id", v.place_id},
-          {"x", v.x},
-          {"y", v.y},
-          {"theta", v.theta},
-          {"score", v.score}};
-}
+using pipeline::detail::viewpoint_json;
 
 json pose_json(const Pose2D& p) {
   return json::array({p.x, p.y, p.theta});

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/detail/viewpoint_json.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/memory/recall.hpp"
 #include "qaview/render/map_render.hpp"
@@ -18,13 +19,7 @@ using nlohmann::json;
 namespace {
 
 json viewpoint_json(const std::optional<visibility::ViewpointScore>& v) {
-  if (!v) return nullptr;
-  return json{{"viewpoint_id", v->viewpoint_id},
-              {"place_id", v->place_id},
-              {"x", v->x},
-              {"y", v->y},
-              {"theta", v->theta},
-              {"score", v->score}};
+  return v ? pipeline::detail::viewpoint_json(*v) : json(nullptr);
 }
 
 json record_json(const Observation& o) {
