@@ -238,13 +238,20 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name) {
     png_destroy_read_struct(&png, &info, nullptr);
     throw FormatError(name, "header", "libpng initialisation failed");
   }
-  ByteReader reader{bytes, 0};
-  Image image;
+  // libpng reports errors by longjmp, which skips destructors: everything that allocates after
+  // setjmp lives in this state, owned from before it (and only reached through the pointer).
+  struct State {
+    ByteReader reader;
+    std::vector<png_byte> row;
+    Image image;
+  };
+  const auto state = std::make_unique<State>();
+  state->reader = {bytes, 0};
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     throw FormatError(name, "data", "corrupt or truncated PNG");
   }
-  png_set_read_fn(png, &reader, read_bytes);
+  png_set_read_fn(png, &state->reader, read_bytes);
   png_read_info(png, info);
   png_set_expand(png);
   png_set_strip_16(png);
@@ -253,14 +260,15 @@ Image decode_png(std::span<const std::uint8_t> bytes, const std::string& name) {
   png_read_update_info(png, info);
   const int w = static_cast<int>(png_get_image_width(png, info));
   const int h = static_cast<int>(png_get_image_height(png, info));
-  std::vector<png_byte> row(static_cast<std::size_t>(w) * 3);
-  image = Image(w, h);
+  state->row.resize(static_cast<std::size_t>(w) * 3);
+  state->image = Image(w, h);
   for (int y = 0; y < h; ++y) {
-    png_read_row(png, row.data(), nullptr);
-    for (int x = 0; x < w; ++x) image.set(x, y, {row[3 * x], row[3 * x + 1], row[3 * x + 2]});
+    png_read_row(png, state->row.data(), nullptr);
+    const png_byte* row = state->row.data();
+    for (int x = 0; x < w; ++x) state->image.set(x, y, {row[3 * x], row[3 * x + 1], row[3 * x + 2]});
   }
   png_destroy_read_struct(&png, &info, nullptr);
-  return image;
+  return std::move(state->image);
 }
 
 void write_png16(const std::filesystem::path& path, int width, int height, std::span<const std::uint16_t> values) {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Ctrl-C stops any long tool within one second and leaves no output (issue 15): each case starts a
-# tool on a map big enough to keep it busy, sends SIGINT (or SIGTERM) to its PID after a delay
-# that lands in a given stage, and checks the exit code, "cancelled" on stderr, the time from the
-# signal to the exit, and that the scratch folder did not change.
+# tool on a map big enough to keep it busy, sends SIGINT (or SIGTERM) to its PID a delay after the
+# tool is ready for it (so that the signal lands in a given stage), and checks the exit code,
+# "cancelled" on stderr, the time from the signal to the exit, and that the scratch folder did
+# not change.
 # Usage: hostile_cancel.sh <folder of the qaview-* tools> <scratch folder, recreated> [<real data folder>]
 source "$(dirname "${BASH_SOURCE[0]}")/hostile_lib.sh"
 BIN=$(cd "$1" && pwd)
@@ -28,6 +29,15 @@ interrupt() {
   before=$(snapshot)
   "$@" >"$LOG/out" 2>"$LOG/err" </dev/null &
   local pid=$!
+  # The delay counts from when the tool catches SIGINT (tools::run installs the handlers as main
+  # starts): before that a background command ignores SIGINT, and loading the shared libraries
+  # alone takes a few tenths of a second (more under the sanitizers). At most 10 s.
+  local caught
+  for _ in $(seq 500); do
+    caught=$(awk '/^SigCgt:/ {print $2}' "/proc/$pid/status" 2>/dev/null)
+    [[ -n "$caught" ]] && (( (16#$caught >> 1) & 1 )) && break
+    sleep 0.02
+  done
   sleep "$delay"
   if ! kill -0 "$pid" 2>/dev/null; then
     echo "FAIL case $CASES: $*: ended before the signal (after ${delay} s): the case does not test cancelling"

@@ -27,9 +27,22 @@ extern "C" void on_cancel_signal(int sig) {
   std::signal(sig, SIG_DFL);  // a second Ctrl-C ends the tool at once
 }
 
+/// Installs the handlers once (a second call would re-arm them after a first Ctrl-C).
+void install_cancel_handlers() {
+  static const bool installed = [] {
+    std::signal(SIGINT, on_cancel_signal);
+    std::signal(SIGTERM, on_cancel_signal);
+    return true;
+  }();
+  (void)installed;
+}
+
 }  // namespace
 
 int run(const char* tool, const std::function<int()>& body) {
+  // Before any work: a Ctrl-C while the inputs still load sets the flag that the first check of
+  // the long work reads (a shell starts a background command with SIGINT ignored until then).
+  install_cancel_handlers();
   try {
     return body();
   } catch (const po::error& e) {
@@ -91,8 +104,7 @@ Progress stderr_progress(bool enabled) {
 
 Progress tool_progress(bool forced) {
   Progress p = stderr_progress(progress_wanted(forced));
-  std::signal(SIGINT, on_cancel_signal);
-  std::signal(SIGTERM, on_cancel_signal);
+  install_cancel_handlers();
   p.cancel = &g_cancel;
   return p;
 }

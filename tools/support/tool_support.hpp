@@ -24,7 +24,9 @@ enum ExitCode : int {
 };
 
 /// Runs `body` and maps exceptions to exit codes: qaview::Error → 1 (message on stderr, prefixed
-/// with the tool name), bad options → 2 (with the usage hint), anything else → 1.
+/// with the tool name), bad options → 2 (with the usage hint), anything else → 1. Installs the
+/// SIGINT / SIGTERM handlers of tool_progress() first, so that a Ctrl-C while the inputs still
+/// load cancels the work at its first check.
 int run(const char* tool, const std::function<int()>& body);
 
 /// Parses the command line; prints `options` and returns false when --help was given.
@@ -41,8 +43,8 @@ Progress stderr_progress(bool enabled);
 bool progress_wanted(bool forced);
 
 /// The progress of a tool's long work: a bar on stderr when progress_wanted(forced), and a cancel
-/// flag that SIGINT and SIGTERM set (installed by this call), so Ctrl-C stops the work with
-/// qaview::Cancelled and no output is committed.
+/// flag that SIGINT and SIGTERM set (their handlers installed once, by run() or this call), so
+/// Ctrl-C stops the work with qaview::Cancelled and no output is committed.
 Progress tool_progress(bool forced);
 
 /// `count` comma-separated numbers ("X,Y" or "X,Y,THETA"), finite; a boost::program_options
