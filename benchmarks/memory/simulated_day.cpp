@@ -261,11 +261,12 @@ int main(int argc, char** argv) {
       }
     };
 
+    if (pool.empty()) throw Error("no place outside the inaccessible locations to run errands to");
     std::vector<Checkpoint> points;
     std::mt19937_64 rng(seed);
     std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
     double t = 0, distance = 0, next = every_min * 60;
-    int errands = 0;
+    int errands = 0, stalled = 0;
     std::printf(
         "| patrol time | distance | viewpoints visited | a stored image answers | the recall retrieves one |\n");
     std::printf("|---|---|---|---|---|\n");
@@ -282,6 +283,9 @@ int main(int argc, char** argv) {
       t += r.time_s;
       distance += r.distance_m;
       ++errands;
+      // Errands whose every goal fails at once take no time: give up rather than loop.
+      stalled = r.time_s > 0 ? 0 : stalled + 1;
+      if (stalled > 20) throw Error("20 errands in a row took no time: the robot cannot move");
       if (t + 1e-6 < next && t < hours * 3600) continue;
       next += every_min * 60;
       // Checkpoint: the memory as a reader sees it, recalled on the M3D the day has built.
