@@ -60,10 +60,6 @@ RayAngles::RayAngles(const std::vector<Eigen::Vector2d>& offsets, const std::vec
     column_yaw[col] = offsets[n].x();
     row_pitch[row] = offsets[n].y();
   }
-  if (!column_yaw.empty()) {
-    yaw_lo = *std::min_element(column_yaw.begin(), column_yaw.end());
-    yaw_hi = *std::max_element(column_yaw.begin(), column_yaw.end());
-  }
   const auto by_angle = [](const std::vector<double>& a, std::vector<std::uint32_t>& order,
                            std::vector<double>& sorted) {
     order.resize(a.size());

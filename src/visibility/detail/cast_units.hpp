@@ -43,7 +43,6 @@ bool in_window(const CastUnit& u, std::size_t k, int column, const PanoramicRayG
 struct RayAngles {
   static constexpr std::uint32_t kNoRay = ~std::uint32_t{0};
   std::vector<double> column_yaw, row_pitch;
-  double yaw_lo = 0, yaw_hi = 0;      ///< the smallest and largest column yaw
   std::vector<std::uint32_t> ray_at;  ///< column * rows + row → the ray's index, or kNoRay
   /// The columns in ascending yaw and the rows in ascending pitch, with their angles (for
   /// finding the columns or rows within an interval by binary search).

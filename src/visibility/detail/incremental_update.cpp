@@ -97,6 +97,7 @@ void rays_through(const Eigen::Vector3d& o, double yaw0, const RayAngles& angles
   const auto& column_yaw = angles.column_yaw;
   const auto& row_pitch = angles.row_pitch;
   const std::size_t columns = column_yaw.size(), rows = row_pitch.size();
+  if (columns == 0 || rows == 0) return;
   constexpr double kEps = 1e-4;  // float directions vs their exact angles
   constexpr double kPi = std::numbers::pi;
   constexpr float kNever = std::numeric_limits<float>::infinity();
@@ -115,8 +116,9 @@ void rays_through(const Eigen::Vector3d& o, double yaw0, const RayAngles& angles
   };
   // The horizontal wedge of a ray set narrower than a half turn: boxes wholly outside one of its
   // edges' half-planes are skipped before any trigonometry.
-  const bool wedge = angles.yaw_hi - angles.yaw_lo < kPi - 4 * kEps;
-  const double a_lo = yaw0 + angles.yaw_lo - kEps, a_hi = yaw0 + angles.yaw_hi + kEps;
+  const double yaw_lo = angles.sorted_yaw.front(), yaw_hi = angles.sorted_yaw.back();
+  const bool wedge = yaw_hi - yaw_lo < kPi - 4 * kEps;
+  const double a_lo = yaw0 + yaw_lo - kEps, a_hi = yaw0 + yaw_hi + kEps;
   const Eigen::Vector2d d_lo(std::cos(a_lo), std::sin(a_lo)), d_hi(std::cos(a_hi), std::sin(a_hi));
   for (const world::Box3& box : boxes) {
     if (box.empty()) continue;
