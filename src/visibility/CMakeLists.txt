@@ -10,6 +10,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/detail/cast_units.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/field_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/incremental_update.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/interest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/visibility_index.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/voxel_chunks.cpp
 )

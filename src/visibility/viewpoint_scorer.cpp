@@ -22,6 +22,7 @@
 #include "visibility/detail/cast_units.hpp"
 #include "visibility/detail/field_table.hpp"
 #include "visibility/detail/incremental_update.hpp"
+#include "visibility/detail/interest.hpp"
 #include "visibility/detail/key_table.hpp"
 #include "visibility/detail/visibility_index.hpp"
 
@@ -41,6 +42,9 @@ Validation ScorerOptions::validate() const {
   if (threads < 0) return invalid("threads", "must be >= 0 (got " + std::to_string(threads) + ")");
   if (backend == RayCasterBackend::Embree && !ignore_unknown)
     return invalid("ignore_unknown", "the Embree backend needs ignore_unknown = true (use the OctoMap backend)");
+  for (std::size_t i = 0; i < interest.size(); ++i)
+    if (interest[i].empty() || !interest[i].min.allFinite() || !interest[i].max.allFinite())
+      return invalid("interest[" + std::to_string(i) + "]", "must be a finite, non-empty box");
   return nested("embree", embree.validate());
 }
 
@@ -82,6 +86,11 @@ struct ViewpointScorer::Impl {
   // change.
   std::vector<std::vector<std::uint32_t>> hits;
   bool record_hits = false;
+  // With interest boxes (ScorerOptions::interest): per unit, its rays that can pass through one
+  // and the bounds of their segments up to where they leave the last (detail/interest.hpp).
+  detail::Interest interest;
+  std::vector<std::vector<std::uint32_t>> relevant;
+  std::vector<world::Box3> unit_bounds;
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
@@ -101,6 +110,25 @@ struct ViewpointScorer::Impl {
     compute_inside();
     units = unit_caster.units(views);
     record_hits = detail::HitRecord::fits(camera.max_range_m, t.getResolution());
+    if (!options.interest.empty()) find_relevant_rays();
+  }
+
+  /// With interest boxes: each unit's relevant rays and their bounds.
+  void find_relevant_rays() {
+    interest = detail::Interest(options.interest, *tree);
+    relevant.assign(units.size(), {});
+    unit_bounds.assign(units.size(), world::Box3{});
+    tbb::enumerable_thread_specific<std::vector<Eigen::Vector3f>> dirs;
+    parallel(units.size(), [&](std::size_t u) {
+      // A single view that cannot see a box (range, horizontal field of view) has no ray into it.
+      if (!units[u].panoramic && std::none_of(interest.grown().begin(), interest.grown().end(), [&](const auto& b) {
+            return detail::may_see(views[units[u].views[0]], camera, b);
+          }))
+        return;
+      auto ui = detail::unit_interest(unit_caster, units[u], interest, tree->getResolution(), dirs.local());
+      relevant[u] = std::move(ui.rays);
+      unit_bounds[u] = ui.bounds;
+    });
   }
 
   /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
@@ -128,9 +156,18 @@ struct ViewpointScorer::Impl {
     if (!within) compute_inside();
   }
 
-  /// Casts every ray of a unit into s.hits; the number of rays (0 when outside the map).
-  std::size_t cast_unit(const CastUnit& u, CastBuffers& s) const {
-    return inside[u.views[0]] ? unit_caster.cast(*caster, u, s) : 0;
+  /// Casts the rays of unit `ui` into s.hits (with interest boxes only the relevant ones, the
+  /// others no hit); the number of rays cast (0 when outside the map or none is relevant).
+  std::size_t cast_unit(std::size_t ui, CastBuffers& s) const {
+    const CastUnit& u = units[ui];
+    if (!inside[u.views[0]]) return 0;
+    if (!interest.restricts()) return unit_caster.cast(*caster, u, s);
+    const auto& rays = relevant[ui];
+    s.hits.assign(unit_caster.cells(u).size(), RayHit{});
+    if (rays.empty()) return 0;
+    unit_caster.cast_selected(*caster, u, rays, s, s.sub_hits);
+    for (std::size_t i = 0; i < rays.size(); ++i) s.hits[rays[i]] = s.sub_hits[i];
+    return rays.size();
   }
 
   /// The slack of the reach test: a voxel's diagonal (the hit voxel is entered within half of it
@@ -152,7 +189,7 @@ struct ViewpointScorer::Impl {
       progress.throw_if_cancelled();
       CastBuffers& s = buffers.local();
       const CastUnit& u = units[which[k]];
-      unit_rays[k] = cast_unit(u, s);
+      unit_rays[k] = cast_unit(which[k], s);
       auto& r = hits[which[k]];
       r.clear();
       if (unit_rays[k] == 0) return;
@@ -161,6 +198,7 @@ struct ViewpointScorer::Impl {
         r.resize(s.hits.size());
         for (std::size_t n = 0; n < s.hits.size(); ++n) r[n] = record.encode(s.hits[n]);
       }
+      detail::keep_interest_hits(s.hits, interest);
       unit_caster.count_hits(u, s, per_unit[k]);
     });
     std::vector<ViewKeyCounts> out;
@@ -247,13 +285,14 @@ std::vector<octomap::OcTreeKey> ViewpointScorer::visible_voxels(std::size_t view
   if (m.indexed) {
     keys = m.index.keys(viewpoint_index);
   } else {
-    for (const CastUnit& u : m.units) {
+    for (std::size_t ui = 0; ui < m.units.size(); ++ui) {
+      const CastUnit& u = m.units[ui];
       const auto it = std::find(u.views.begin(), u.views.end(), viewpoint_index);
       if (it == u.views.end()) continue;
       CastBuffers s;
-      if (m.cast_unit(u, s) == 0) break;
+      if (m.cast_unit(ui, s) == 0) break;
       m.unit_caster.for_each_view_hits(
-          u, s, [](PackedKey) { return true; },
+          u, s, [&](PackedKey p) { return m.interest.contains(p); },
           [&](std::size_t k, const std::vector<PackedKey>& hits) {
             if (u.views[k] == viewpoint_index) keys = hits;
           });
@@ -313,26 +352,45 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   // Units re-cast whole / ray by ray. The OctoMap caster reads the live tree: it cannot cast
   // "before", so its units go whole.
   detail::UpdatePlan plan =
-      detail::plan_update(m.units, m.views, m.camera, old_inside, m.inside, grown, m.embree != nullptr);
+      detail::plan_update(m.units, m.views, m.camera, old_inside, m.inside, grown, m.embree != nullptr, m.unit_bounds);
   auto& whole = plan.whole;
   const auto& per_ray = plan.per_ray;
   std::vector<detail::RayDelta> deltas(per_ray.size());
   tbb::enumerable_thread_specific<CastBuffers> buffers;
   tbb::enumerable_thread_specific<detail::ThroughScratch> through;
+  tbb::enumerable_thread_specific<std::vector<world::Box3>> unit_boxes;
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> selected;
   Stopwatch lap;
+  // The rays of unit k through the boxes: with interest boxes only the relevant ones, through
+  // the boxes within their bounds.
+  const auto select = [&](std::size_t k, const detail::ReachFilter& filter) {
+    const std::size_t ui = per_ray[k];
+    if (!m.interest.restricts()) {
+      detail::rays_through(m.unit_caster, m.units[ui], grown, deltas[k].rays, filter, &through.local());
+      return;
+    }
+    auto& near = unit_boxes.local();
+    near.clear();
+    for (const auto& b : grown)
+      if (b.intersects(m.unit_bounds[ui])) near.push_back(b);
+    auto& all = selected.local();
+    detail::rays_through(m.unit_caster, m.units[ui], near, all, filter, &through.local());
+    deltas[k].rays.clear();
+    std::set_intersection(all.begin(), all.end(), m.relevant[ui].begin(), m.relevant[ui].end(),
+                          std::back_inserter(deltas[k].rays));
+  };
   // Before the change: the recorded hits, or (without a record) the rays cast on the old mesh.
   std::size_t rays = 0;
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];
     const auto& recorded = m.hits[per_ray[k]];
     if (recorded.empty()) {
-      detail::rays_through(m.unit_caster, u, grown, deltas[k].rays, {}, &through.local());
+      select(k, {});
       m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
       return;
     }
     const detail::HitRecord record = m.hit_record(u);
-    detail::rays_through(m.unit_caster, u, grown, deltas[k].rays, {recorded, &record, m.reach_slack()},
-                         &through.local());
+    select(k, {recorded, &record, m.reach_slack()});
     deltas[k].before.resize(deltas[k].rays.size());
     for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
       deltas[k].before[i] = record.decode(recorded[deltas[k].rays[i]]);
@@ -344,10 +402,14 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
     const CastUnit& u = m.units[per_ray[k]];
     m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].after);
     auto& recorded = m.hits[per_ray[k]];
-    if (recorded.empty()) return;
-    const detail::HitRecord record = m.hit_record(u);
-    for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
-      recorded[deltas[k].rays[i]] = record.encode(deltas[k].after[i]);
+    if (!recorded.empty()) {
+      const detail::HitRecord record = m.hit_record(u);
+      for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
+        recorded[deltas[k].rays[i]] = record.encode(deltas[k].after[i]);
+    }
+    // Hits outside the interest never enter the index (the records keep them for the reach test).
+    detail::keep_interest_hits(deltas[k].before, m.interest);
+    detail::keep_interest_hits(deltas[k].after, m.interest);
   });
   // Net count changes per view (parallel), ids for voxels new to the index (in key order), merge.
   std::vector<std::vector<detail::ViewDelta>> nets(per_ray.size());
@@ -397,6 +459,9 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     scores[i].inside_map = m.inside[i] != 0;
   }
   const FieldTable f = detail::make_field_table(field);
+  for (PackedKey p : f.keys)
+    if (!m.interest.contains(p))
+      throw InvalidArgument("field", "a weighted voxel lies outside every box of ScorerOptions::interest");
   const std::size_t inside_count = static_cast<std::size_t>(std::count(m.inside.begin(), m.inside.end(), 1));
   if (m.views.empty()) {
     result.status = ScoreStatus::NoViewpoints;
@@ -447,7 +512,7 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
         progress.throw_if_cancelled();
         const CastUnit& u = m.units[which[k]];
         CastBuffers& sc = buffers.local();
-        unit_rays[k] = m.cast_unit(u, sc);
+        unit_rays[k] = m.cast_unit(which[k], sc);
         if (unit_rays[k] == 0) return;
         // Only hits inside the field's key box can carry weight: de-duplicate just those.
         m.unit_caster.for_each_view_hits(

@@ -255,13 +255,18 @@ TEST_CASE("bad input: camera parameters, options, duplicate ids") {
 TEST_CASE("incremental updates equal full rebuilds on random changes") {
   // Embree re-casts only the rays through the change (default and panoramic rays) against their
   // recorded hits, or (variant 3: a range too long for a record) cast before and after; the
-  // OctoMap caster reads the live tree, so it re-casts the affected viewpoints whole.
-  for (int variant = 0; variant < 4; ++variant) {
-    const bool panoramic = variant == 1;
-    const auto backend = variant == 2 ? visibility::RayCasterBackend::Octomap : visibility::RayCasterBackend::Embree;
+  // OctoMap caster reads the live tree, so it re-casts the affected viewpoints whole. Variants 4-6
+  // repeat 0, 1 and 3 with interest boxes (a corner of the room and a slab of a wall): their
+  // scores of a field inside the boxes equal a full scorer's without boxes, and their visible
+  // voxels are the full scorer's inside the boxes.
+  for (int variant = 0; variant < 7; ++variant) {
+    const bool with_interest = variant >= 4;
+    const int base = with_interest ? (variant == 4 ? 0 : variant == 5 ? 1 : 3) : variant;
+    const bool panoramic = base == 1;
+    const auto backend = base == 2 ? visibility::RayCasterBackend::Octomap : visibility::RayCasterBackend::Embree;
     auto camera = test::small_camera();
-    if (variant == 3) camera.max_range_m = 60.0;  // 600 voxels of 0.1 m: beyond HitRecord::kMaxOffset
-    std::mt19937_64 rng(panoramic ? 11 : 5);
+    if (base == 3) camera.max_range_m = 60.0;  // 600 voxels of 0.1 m: beyond HitRecord::kMaxOffset
+    std::mt19937_64 rng(panoramic ? 11 : 5 + variant);
     test::Scene scene;
     scene.res = 0.1;
     scene.add({-3.0, -3.0, -0.1}, {3.0, 3.0, 0.0});  // floor
@@ -276,10 +281,29 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
     o.panoramic = panoramic;
     o.backend = backend;
     o.embree.chunk_voxels = 16;
-    ViewpointScorer inc(tree, views, camera, o);
+    visibility::ScorerOptions with = o;
+    if (with_interest) {
+      with.interest.resize(2);
+      with.interest[0].min = {0.4, -1.0, -50.0};
+      with.interest[0].max = {2.95, 2.0, 50.0};
+      with.interest[1].min = {-3.0, -2.0, 1.0};
+      with.interest[1].max = {-2.9, -1.2, 1.6};
+    }
+    const auto of_interest = [&](const octomap::OcTreeKey& k) {
+      if (!with_interest) return true;
+      const Vector3d c(tree.keyToCoord(k[0]), tree.keyToCoord(k[1]), tree.keyToCoord(k[2]));
+      return std::any_of(with.interest.begin(), with.interest.end(), [&](const world::Box3& b) {
+        return (c.array() >= b.min.array()).all() && (c.array() <= b.max.array()).all();
+      });
+    };
+    ViewpointScorer inc(tree, views, camera, with);
     const auto& built = inc.build_index();
+    if (with_interest) {
+      ViewpointScorer everything(tree, views, camera, o);
+      CHECK(built.rays_cast < everything.build_index().rays_cast * 3 / 4);
+    }
     // Hit records: 4 bytes per ray cast (none when the range is too long for one).
-    if (variant == 3)
+    if (base == 3)
       CHECK(built.reach_bytes < views.size() * 64);
     else
       CHECK(built.reach_bytes >= 4 * built.rays_cast);
@@ -322,12 +346,17 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
       full.build_index();
       INFO("round " << round << " variant " << variant);
       CHECK(st.viewpoints_recast <= views.size());
-      for (std::size_t i = 0; i < views.size(); ++i) REQUIRE(inc.visible_voxels(i) == full.visible_voxels(i));
+      for (std::size_t i = 0; i < views.size(); ++i) {
+        auto expected = full.visible_voxels(i);
+        std::erase_if(expected, [&](const octomap::OcTreeKey& k) { return !of_interest(k); });
+        REQUIRE(inc.visible_voxels(i) == expected);
+      }
       world::InformationField field;
       for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
-        if (tree.isNodeOccupied(*it) && it.getDepth() == tree.getTreeDepth())
+        if (tree.isNodeOccupied(*it) && it.getDepth() == tree.getTreeDepth() && of_interest(it.getKey()))
           field.voxels.push_back({it.getKey(), 0.1 + it.getCoordinate().z()});
       require_same_scores(inc.score(field), full.score(field));
+      CHECK(inc.score(field).best.has_value());
     }
   }
 }
@@ -418,4 +447,31 @@ TEST_CASE("an update skips the rays blocked before the change and re-casts those
   CHECK(door.rays_cast > 0);
   check_rebuild();
   CHECK(s.score(back_wall_field(tree)).best.has_value());
+}
+
+TEST_CASE("interest boxes: a field outside them and an invalid box are refused") {
+  const auto tree = door_scene(false).tree();
+  const auto views = views_at({{0.013, 0.021}}, 4);
+  visibility::ScorerOptions o;
+  o.interest.resize(1);
+  o.interest[0].min = {3.9, -3.0, -1.0};
+  o.interest[0].max = {4.2, 3.0, 3.0};
+  ViewpointScorer s(tree, views, test::small_camera(), o);
+  s.build_index();
+  // The back wall lies in the box: the same scores as without it.
+  require_same_scores(s.score(back_wall_field(tree)),
+                      ViewpointScorer(tree, views, test::small_camera()).score(back_wall_field(tree)));
+  // Only the view facing the back wall has rays into the box.
+  CHECK(s.index_stats().rays_cast > 0);
+  CHECK(s.index_stats().rays_cast <=
+        static_cast<std::size_t>(test::small_camera().rays_h * test::small_camera().rays_v));
+  world::InformationField floor;
+  floor.voxels.push_back({tree.coordToKey(0.05, 0.05, -0.05), 1.0});
+  floor.total_weight = 1;
+  CHECK_THROWS_AS(s.score(floor), InvalidArgument);
+  CHECK_THROWS_WITH(s.score(floor), Catch::Contains("interest"));
+  o.interest[0].max.x() = 3.0;  // max below min
+  CHECK_THROWS_WITH(ViewpointScorer(tree, views, test::small_camera(), o), Catch::Contains("interest[0]"));
+  o.interest[0].max.x() = INFINITY;
+  CHECK_THROWS_WITH(ViewpointScorer(tree, views, test::small_camera(), o), Catch::Contains("interest[0]"));
 }

@@ -34,6 +34,10 @@ struct LiveScorerOptions {
   /// side, and only the rays through the groups' boxes are re-cast (flips are scattered over a
   /// frame's view; rays through their hull would be ~30x more). A power of two in [1, 1024].
   int flip_group_voxels = 8;
+  /// Index only the rays that can reach a descriptor's location, and only their hits there
+  /// (ScorerOptions::interest = the locations' columns): the scores are the same, the index and
+  /// its updates far smaller. False indexes every ray of the candidates (for comparison).
+  bool index_locations_only = true;
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
 };

@@ -32,6 +32,13 @@ struct ScorerOptions {
   bool prune = true;           ///< skip viewpoints farther than the range from every voxel with P > 0
   int threads = 0;             ///< worker threads, 0 = all hardware threads
   EmbreeOptions embree;        ///< mesh and BVH options of the Embree caster
+  /// Where the fields to be scored can carry weight: boxes in the map frame, metres (empty, the
+  /// default: anywhere). With boxes, only the rays that can pass through one within the range are
+  /// cast, only the hits whose voxel centre lies in one are indexed (visible_voxels() returns
+  /// those), and an update skips the changes a ray meets only after leaving the last box: for a
+  /// question about one location the index and its updates shrink to the rays towards it
+  /// (execution::LiveScorer). score() refuses a field with a weighted voxel outside every box.
+  std::vector<world::Box3> interest;
   /// std::nullopt when valid, else the field at fault and why (`embree.chunk_voxels` for the
   /// Embree options).
   Validation validate() const;

@@ -92,11 +92,15 @@ UnitCaster::UnitCaster(const world::CameraParameters& camera, bool panoramic)
   }
 }
 
-std::size_t UnitCaster::cast(const RayCaster& caster, const CastUnit& u, CastBuffers& s) const {
+void UnitCaster::directions(const CastUnit& u, std::vector<Eigen::Vector3f>& dirs) const {
   if (u.panoramic)
-    pano_->directions(u.yaw, s.dirs);
+    pano_->directions(u.yaw, dirs);
   else
-    grid_.directions(u.yaw, s.dirs);
+    grid_.directions(u.yaw, dirs);
+}
+
+std::size_t UnitCaster::cast(const RayCaster& caster, const CastUnit& u, CastBuffers& s) const {
+  directions(u, s.dirs);
   s.hits.resize(s.dirs.size());
   caster.cast_from(origin(u), s.dirs, camera_.max_range_m, s.hits);
   return s.dirs.size();

@@ -56,7 +56,7 @@ struct RayAngles {
 /// Per-thread buffers of casting: ray directions, hits, and the hit keys per view.
 struct CastBuffers {
   std::vector<Eigen::Vector3f> dirs, sub_dirs;
-  std::vector<RayHit> hits;
+  std::vector<RayHit> hits, sub_hits;
   std::vector<std::vector<PackedKey>> by_column;
   std::vector<PackedKey> keys, tmp;
   SeenSet seen;
@@ -88,6 +88,8 @@ public:
   /// Yaw offset of each column and pitch of each row of unit `u`'s ray set.
   const RayAngles& angles(const CastUnit& u) const noexcept { return u.panoramic ? pano_angles_ : grid_angles_; }
 
+  /// The directions of `u`'s rays (unit vectors, ray order), as cast.
+  void directions(const CastUnit& u, std::vector<Eigen::Vector3f>& dirs) const;
   /// Casts every ray of `u` into s.hits; returns the number of rays.
   std::size_t cast(const RayCaster& caster, const CastUnit& u, CastBuffers& s) const;
   /// Casts only the rays of `u` with the given indices (ray order) into `hits`.

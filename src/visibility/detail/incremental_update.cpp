@@ -66,21 +66,24 @@ world::Box3 bounding_box(std::span<const world::Box3> boxes) noexcept {
 UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<topology::Viewpoint>& views,
                        const world::CameraParameters& camera, const std::vector<std::uint8_t>& was_inside,
                        const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
-                       bool per_ray_possible) {
+                       bool per_ray_possible, std::span<const world::Box3> unit_bounds) {
   UpdatePlan plan;
   const world::Box3 all = bounding_box(boxes);
   // A view that cannot see the boxes' hull sees none of them: the common case, tested first.
-  const auto sees_one = [&](const topology::Viewpoint& v) {
+  const auto sees_one = [&](const topology::Viewpoint& v, const world::Box3* within) {
     if (all.empty() || !may_see(v, camera, all)) return false;
-    if (boxes.size() == 1) return true;
-    return std::any_of(boxes.begin(), boxes.end(),
-                       [&](const world::Box3& b) { return !b.empty() && may_see(v, camera, b); });
+    if (boxes.size() == 1 && !within) return true;
+    return std::any_of(boxes.begin(), boxes.end(), [&](const world::Box3& b) {
+      return !b.empty() && (!within || b.intersects(*within)) && may_see(v, camera, b);
+    });
   };
   for (std::size_t u = 0; u < units.size(); ++u) {
+    const world::Box3* within = unit_bounds.empty() ? nullptr : &unit_bounds[u];
+    const bool bounded_out = within && (within->empty() || !within->intersects(all));
     bool moved = false, sees = false;
     for (std::size_t vi : units[u].views) {
       moved = moved || was_inside[vi] != inside[vi];
-      sees = sees || (inside[vi] && sees_one(views[vi]));
+      sees = sees || (!bounded_out && inside[vi] && sees_one(views[vi], within));
     }
     if (moved || (sees && !per_ray_possible))
       plan.whole.push_back(u);

@@ -53,10 +53,12 @@ world::Box3 bounding_box(std::span<const world::Box3> boxes) noexcept;
 /// A unit goes whole when one of its viewpoints moved into or out of the map's bounds
 /// (`was_inside` vs `inside`), or when one may see one of `boxes` and `per_ray_possible` is false
 /// (the caster reads the live map: it cannot cast "before"); else per ray when one may see one.
+/// With `unit_bounds` (one per unit, see UnitInterest::bounds), a unit sees only the boxes that
+/// meet its bounds.
 UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<topology::Viewpoint>& views,
                        const world::CameraParameters& camera, const std::vector<std::uint8_t>& was_inside,
                        const std::vector<std::uint8_t>& inside, std::span<const world::Box3> boxes,
-                       bool per_ray_possible);
+                       bool per_ray_possible, std::span<const world::Box3> unit_bounds = {});
 
 /// Which rays can still be affected by a change, given each ray's recorded first hit: ray n is
 /// kept only when the nearest point of a box it may pass through lies within the reach of its hit
