@@ -6,7 +6,8 @@
 // frames (which must classify the same voxels). Also: the whole run's wall time and simulated
 // seconds per wall second, and the per-frame cost at 4x and 16x the building's size.
 //
-// Run: <build>/benchmarks/execution/bench_execution [--json OUT.json] [--scratch-every N] [--no-growth]
+// Run: <build>/benchmarks/execution/bench_execution [--json OUT.json] [--scratch-every N] [--group VOXELS]
+//      [--all-rays] [--no-growth] [--verbose]   (--verbose: every replayed frame's breakdown on stderr)
 // Reference result: reference.json beside this file; figures in README.md.
 #include <algorithm>
 #include <cstdio>
@@ -95,7 +96,7 @@ struct Replay {
 
 Replay replay(const pipeline::Scene& scene, const pipeline::Query& query,
               const std::vector<execution::DepthFrame>& frames, int scratch_every,
-              const execution::LiveScorerOptions& options) {
+              const execution::LiveScorerOptions& options, bool verbose = false) {
   Replay r;
   world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene.voxels.octree()));
   const auto descriptors = pipeline::query_descriptors(scene, query, {});
@@ -121,6 +122,13 @@ Replay replay(const pipeline::Scene& scene, const pipeline::Query& query,
     r.flips.push_back(static_cast<double>(fi.voxels_flipped));
     r.box_volume.push_back(fi.flipped.empty() ? 0.0 : (fi.flipped.max - fi.flipped.min).prod());
     r.flipped += fi.voxels_flipped;
+    if (verbose)
+      std::fprintf(stderr,
+                   "frame %zu: live %.1f ms (insert %.1f, field %.1f, caster %.1f, casting %.1f); %zu flips in %zu "
+                   "groups, %zu viewpoints and %zu rays re-cast\n",
+                   i, 1e3 * r.live_s.back(), 1e3 * fi.insert_s, 1e3 * fi.field_s, 1e3 * fi.index.caster_seconds,
+                   1e3 * fi.index.cast_seconds, fi.voxels_flipped, fi.flip_groups, fi.index.viewpoints_recast,
+                   fi.index.rays_cast);
     if (scratch_every > 0 && i % static_cast<std::size_t>(scratch_every) == 0) {
       const Stopwatch f;
       const auto fresh = execution::score_from_scratch(scene, m3d, live);
@@ -177,7 +185,7 @@ InsertComparison compare_insert(const octomap::OcTree& prior, const std::vector<
 int main(int argc, char** argv) {
   std::string json_path;
   int scratch_every = 10;
-  bool growth = true;
+  bool growth = true, verbose = false;
   execution::LiveScorerOptions live_options;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
@@ -188,9 +196,15 @@ int main(int argc, char** argv) {
       live_options.flip_group_voxels = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-growth"))
       growth = false;
+    else if (!std::strcmp(argv[i], "--all-rays"))
+      live_options.index_locations_only = false;
+    else if (!std::strcmp(argv[i], "--verbose"))
+      verbose = true;
     else {
-      std::fprintf(stderr,
-                   "usage: bench_execution [--json OUT.json] [--scratch-every N] [--group VOXELS] [--no-growth]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_execution [--json OUT.json] [--scratch-every N] [--group VOXELS] [--all-rays] [--no-growth] "
+          "[--verbose]\n");
       return 2;
     }
   }
@@ -244,13 +258,14 @@ int main(int argc, char** argv) {
     pipeline::SceneSources in;
     in.world = world1;
     const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
-    const Replay r = replay(scene, query, frames, scratch_every, live_options);
+    const Replay r = replay(scene, query, frames, scratch_every, live_options, verbose);
     const double live = bench::median(r.live_s), scratch = bench::median(r.scratch_s);
     out["per_frame"] = {{"frames", frames.size()},
                         {"viewpoints", r.viewpoints},
                         {"candidates", r.candidates},
                         {"voxels_flipped", r.flipped},
                         {"flip_group_voxels", live_options.flip_group_voxels},
+                        {"index_locations_only", live_options.index_locations_only},
                         {"index_mb", 1e-6 * static_cast<double>(r.index_bytes)},
                         {"hit_records_mb", 1e-6 * static_cast<double>(r.reach_bytes)},
                         {"live", stats_ms(r.live_s)},

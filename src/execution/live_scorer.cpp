@@ -30,9 +30,9 @@ struct LiveScorer::Impl {
   LiveScorerOptions options;
   std::vector<language::ScoredDescriptor> descriptors;
   std::vector<world::InformationField> fields;
-  std::vector<std::vector<std::uint8_t>> masks;  // per descriptor: the location's M2D cells
-  std::vector<topology::Viewpoint> all;          // the scene's viewpoints
-  std::vector<topology::Viewpoint> candidates;   // those within range of a location
+  std::vector<world::FieldInputs> inputs;       // per descriptor: the location's cells, the target's prior
+  std::vector<topology::Viewpoint> all;         // the scene's viewpoints
+  std::vector<topology::Viewpoint> candidates;  // those within range of a location
   std::unordered_set<int> candidate_ids;
   std::unordered_set<int> unreachable;  // every viewpoint marked unreachable (candidates or not)
   std::size_t inaccessible = 0;
@@ -69,9 +69,7 @@ world::Box3 columns_box(const world::MapGeometry& grid, const std::vector<std::u
   world::Box3 box;
   if (x1 < 0) return box;
   for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector2d aligned =
-        grid.origin + grid.resolution * Eigen::Vector2d(k & 1 ? x1 + 1 : x0, k & 2 ? y1 + 1 : y0);
-    const Eigen::Vector2d p = grid.from_aligned(aligned);
+    const Eigen::Vector2d p = grid.from_grid(Eigen::Vector2d(k & 1 ? x1 + 1 : x0, k & 2 ? y1 + 1 : y0));
     box.extend(Eigen::Vector3d(p.x(), p.y(), z_lo));
     box.extend(Eigen::Vector3d(p.x(), p.y(), z_hi));
   }
@@ -124,8 +122,8 @@ LiveScorer::LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d,
   std::vector<world::BoundingBox> boxes;
   for (const auto& d : m.descriptors) {
     const world::Location& l = m.location_of(d.descriptor());
-    m.fields.push_back(pipeline::scene_field(scene, m3d, d.descriptor()));
-    m.masks.push_back(world::location_mask(scene.map.geometry(), l));
+    m.inputs.push_back(pipeline::scene_field_inputs(scene, d.descriptor()));
+    m.fields.push_back(world::compute_information_field(m3d, scene.map.geometry(), m.inputs.back()));
     boxes.push_back(world::bounding_box(l.area));
   }
   // Candidates: a camera farther than the range (horizontally) from every location's box cannot
@@ -143,8 +141,8 @@ LiveScorer::LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d,
   if (options.index_locations_only) {
     // Every voxel of a field lies in its location's columns, at any height the octree holds.
     const double half = 32768.0 * m3d.resolution();
-    for (const auto& mask : m.masks) {
-      const world::Box3 b = columns_box(scene.map.geometry(), mask, -half, half);
+    for (const auto& in : m.inputs) {
+      const world::Box3 b = columns_box(scene.map.geometry(), in.mask, -half, half);
       if (!b.empty()) scorer_options.interest.push_back(b);
     }
   }
@@ -196,18 +194,10 @@ FrameIntegration LiveScorer::integrate(const DepthFrame& frame) {
   out.flipped = u.occupancy_changed;
   out.flipped_keys = u.flipped;
   if (!u.flipped.empty()) {
-    // A field changes only when occupancy flips in its location's columns.
-    const world::MapGeometry& grid = m.scene->map.geometry();
-    for (std::size_t k = 0; k < m.descriptors.size(); ++k) {
-      const bool touched = std::any_of(u.flipped.begin(), u.flipped.end(), [&](const octomap::OcTreeKey& key) {
-        const Eigen::Vector3d c = m.m3d->center(key);
-        const Eigen::Vector2i cell = grid.world_to_cell(c.head<2>());
-        return grid.contains(cell.x(), cell.y()) && m.masks[k][grid.index(cell.x(), cell.y())] != 0;
-      });
-      if (!touched) continue;
-      m.fields[k] = pipeline::scene_field(*m.scene, *m.m3d, m.descriptors[k].descriptor());
-      ++out.fields_recomputed;
-    }
+    // A field changes only in the columns of its location where occupancy flipped.
+    for (std::size_t k = 0; k < m.descriptors.size(); ++k)
+      if (world::update_information_field(m.fields[k], *m.m3d, m.scene->map.geometry(), m.inputs[k], u.flipped))
+        ++out.fields_recomputed;
     out.field_s = lap.restart();
     const auto boxes = group_boxes(*m.m3d, u.flipped, m.options.flip_group_voxels);
     out.flip_groups = boxes.size();

@@ -63,7 +63,7 @@ world::Descriptor field_descriptor(const Scene& scene, const world::Descriptor& 
   return {z.location, field_target(*scene.world, z.target)};
 }
 
-world::InformationField scene_field(const Scene& scene, const world::VoxelMap& voxels, const world::Descriptor& z) {
+world::FieldInputs scene_field_inputs(const Scene& scene, const world::Descriptor& z) {
   const world::MapGeometry& grid = scene.map.geometry();
   if (scene.region && (z.location.empty() || z.location == scene.region->id)) {
     std::vector<double> cells;
@@ -73,13 +73,17 @@ world::InformationField scene_field(const Scene& scene, const world::VoxelMap& v
       cells = world::target_distribution(grid, scene.world->semantics, field_target(*scene.world, z.target));
     else
       throw InvalidArgument("target", "a target other than 'any' needs a world (its target priors)");
-    return world::compute_information_field(voxels, grid, *scene.region, cells);
+    return world::field_inputs(grid, *scene.region, std::move(cells));
   }
   if (!scene.world) throw InvalidArgument("location", "no location '" + z.location + "' in the scene's region");
-  if (!scene.world->semantics.find_location(z.location))
-    throw InvalidArgument("location", "no location '" + z.location + "' in the world's semantic map");
-  return world::compute_information_field(voxels, grid, scene.world->semantics,
-                                          world::Descriptor{z.location, field_target(*scene.world, z.target)});
+  const world::Location* l = scene.world->semantics.find_location(z.location);
+  if (!l) throw InvalidArgument("location", "no location '" + z.location + "' in the world's semantic map");
+  return world::field_inputs(
+      grid, *l, world::target_distribution(grid, scene.world->semantics, field_target(*scene.world, z.target)));
+}
+
+world::InformationField scene_field(const Scene& scene, const world::VoxelMap& voxels, const world::Descriptor& z) {
+  return world::compute_information_field(voxels, scene.map.geometry(), scene_field_inputs(scene, z));
 }
 
 visibility::ScoreResult combine_scores(const std::vector<visibility::ScoreResult>& results,

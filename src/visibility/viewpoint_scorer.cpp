@@ -91,6 +91,7 @@ struct ViewpointScorer::Impl {
   detail::Interest interest;
   std::vector<std::vector<std::uint32_t>> relevant;
   std::vector<world::Box3> unit_bounds;
+  world::Box3 relevant_hull;  // of every unit's bounds: the caster matters only inside it
 
   Impl(const octomap::OcTree& t, std::vector<topology::Viewpoint> v, const world::CameraParameters& c, ScorerOptions o)
       : tree(&t), views(std::move(v)), camera(c), options(std::move(o)), unit_caster(c, options.panoramic) {
@@ -129,6 +130,24 @@ struct ViewpointScorer::Impl {
       relevant[u] = std::move(ui.rays);
       unit_bounds[u] = ui.bounds;
     });
+    relevant_hull = detail::bounding_box(unit_bounds);
+  }
+
+  /// Brings the caster up to date after a change inside `boxes` (their hull `changed`). With
+  /// interest boxes, only for the boxes within some unit's bounds: a relevant ray meets the mesh
+  /// elsewhere only after leaving the last interest box, where no hit matters.
+  void update_caster(std::span<const world::Box3> boxes, const world::Box3& changed) {
+    if (!embree) return;
+    if (!interest.restricts()) {
+      embree->update(*tree, changed.min, changed.max);
+      return;
+    }
+    world::Box3 needed;
+    for (const auto& b : boxes)
+      if (b.intersects(relevant_hull) &&
+          std::any_of(unit_bounds.begin(), unit_bounds.end(), [&](const world::Box3& u) { return b.intersects(u); }))
+        needed.extend(b);
+    if (!needed.empty()) embree->update(*tree, needed.min, needed.max);
   }
 
   /// Recomputes the tree's bounds (a walk over every leaf) and which viewpoints lie inside.
@@ -339,7 +358,7 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   if (changed.empty()) return st;
   const Stopwatch total;
   if (!m.indexed) {
-    if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
+    m.update_caster(boxes, changed);
     m.update_inside(changed);
     st.caster_seconds = st.seconds = total.seconds();
     return st;
@@ -396,7 +415,7 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
       deltas[k].before[i] = record.decode(recorded[deltas[k].rays[i]]);
   });
   double cast_s = lap.restart();
-  if (m.embree) m.embree->update(*m.tree, changed.min, changed.max);
+  m.update_caster(boxes, changed);
   st.caster_seconds = lap.restart();
   m.parallel(per_ray.size(), [&](std::size_t k) {
     const CastUnit& u = m.units[per_ray[k]];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <unordered_map>
 
@@ -17,28 +18,37 @@ InformationField compute_information_field(const VoxelMap& voxels, const MapGeom
   return compute_information_field(voxels, grid, *location, target_distribution(grid, semantics, z.target));
 }
 
-InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const Location& location,
-                                           const std::vector<double>& target_cells) {
+FieldInputs field_inputs(const MapGeometry& grid, const Location& location, std::vector<double> target_cells) {
   if (target_cells.size() != grid.size())
     throw InvalidArgument("target_cells", "has " + std::to_string(target_cells.size()) + " values for a grid of " +
                                               std::to_string(grid.size()) + " cells");
-  const std::vector<std::uint8_t> mask = location_mask(grid, location);
-
+  FieldInputs in;
+  in.mask = location_mask(grid, location);
+  in.target_cells = std::move(target_cells);
   // Only the voxels above l's bounding box can have P(I|x,l) = 1.
-  Box3 box;
   for (const Polygon& polygon : location.area) {
     const BoundingBox b = bounding_box(polygon);
     if (b.empty()) continue;
-    box.extend(Eigen::Vector3d(b.min.x() - grid.resolution, b.min.y() - grid.resolution, -1e9));
-    box.extend(Eigen::Vector3d(b.max.x() + grid.resolution, b.max.y() + grid.resolution, 1e9));
+    in.box.extend(Eigen::Vector3d(b.min.x() - grid.resolution, b.min.y() - grid.resolution, -1e9));
+    in.box.extend(Eigen::Vector3d(b.max.x() + grid.resolution, b.max.y() + grid.resolution, 1e9));
   }
+  return in;
+}
 
+InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const Location& location,
+                                           const std::vector<double>& target_cells) {
+  return compute_information_field(voxels, grid, field_inputs(grid, location, target_cells));
+}
+
+InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const FieldInputs& in) {
+  const std::vector<std::uint8_t>& mask = in.mask;
+  const std::vector<double>& target_cells = in.target_cells;
   // One pass over the occupied voxels: keep those over cells of l with t's mass, and count the
   // occupied voxels of each such column.
   InformationField field;
   std::vector<std::size_t> cell_of;  // parallel to field.voxels
   std::unordered_map<std::size_t, std::uint32_t> column_voxels;
-  voxels.for_each_occupied_in(box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& centre) {
+  voxels.for_each_occupied_in(in.box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& centre) {
     const Eigen::Vector2i c = grid.world_to_cell(centre.head<2>());
     if (!grid.contains(c.x(), c.y())) return;
     const std::size_t index = grid.index(c.x(), c.y());
@@ -55,6 +65,71 @@ InformationField compute_information_field(const VoxelMap& voxels, const MapGeom
             [](const WeightedVoxel& a, const WeightedVoxel& b) { return key_less(a.key, b.key); });
   for (const WeightedVoxel& v : field.voxels) field.total_weight += v.weight;
   return field;
+}
+
+bool update_information_field(InformationField& field, const VoxelMap& voxels, const MapGeometry& grid,
+                              const FieldInputs& in, const std::vector<octomap::OcTreeKey>& flipped) {
+  const auto cell_of = [&](const octomap::OcTreeKey& key) -> std::int64_t {
+    const Eigen::Vector2i c = grid.world_to_cell(voxels.center(key).head<2>());
+    if (!grid.contains(c.x(), c.y())) return -1;
+    const std::size_t index = grid.index(c.x(), c.y());
+    return in.mask[index] != 0 && in.target_cells[index] > 0.0 ? static_cast<std::int64_t>(index) : -1;
+  };
+  std::vector<std::int64_t> touched;
+  for (const auto& key : flipped)
+    if (const std::int64_t c = cell_of(key); c >= 0) touched.push_back(c);
+  if (touched.empty()) return false;
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  // The touched columns' occupied voxels now, with their weights: one octree query per tile of
+  // 8 x 8 cells holding touched ones (a query per column costs more than the voxels it finds).
+  constexpr int kTile = 8;
+  std::map<std::pair<int, int>, Box3> tiles;
+  for (const std::int64_t index : touched) {
+    const int cx = static_cast<int>(index % grid.width), cy = static_cast<int>(index / grid.width);
+    Box3& b = tiles[{cx / kTile, cy / kTile}];
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d p = grid.from_grid(Eigen::Vector2d(cx + (k & 1), cy + (k >> 1)));
+      b.extend(Eigen::Vector3d(p.x() - 1e-6, p.y() - 1e-6, in.box.min.z()));
+      b.extend(Eigen::Vector3d(p.x() + 1e-6, p.y() + 1e-6, in.box.max.z()));
+    }
+  }
+  std::vector<WeightedVoxel> fresh;
+  std::vector<std::int64_t> fresh_cell;
+  for (const auto& [tile, box] : tiles)
+    voxels.for_each_occupied_in(box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& centre) {
+      const Eigen::Vector2i c = grid.world_to_cell(centre.head<2>());
+      if (!grid.contains(c.x(), c.y())) return;
+      const auto index = static_cast<std::int64_t>(grid.index(c.x(), c.y()));
+      if (!std::binary_search(touched.begin(), touched.end(), index)) return;
+      fresh.push_back({key, 0.0});
+      fresh_cell.push_back(index);
+    });
+  std::unordered_map<std::int64_t, std::uint32_t> column_voxels;
+  for (const std::int64_t c : fresh_cell) ++column_voxels[c];
+  for (std::size_t i = 0; i < fresh.size(); ++i)
+    fresh[i].weight = in.target_cells[static_cast<std::size_t>(fresh_cell[i])] / column_voxels[fresh_cell[i]];
+  std::sort(fresh.begin(), fresh.end(),
+            [](const WeightedVoxel& a, const WeightedVoxel& b) { return key_less(a.key, b.key); });
+  // The other columns' voxels as they were, merged with the touched ones in key order.
+  std::vector<WeightedVoxel> kept;
+  kept.reserve(field.voxels.size() + fresh.size());
+  // The voxels of one key column (sorted by x, y, then z: consecutive) share their cell.
+  bool drop = false;
+  for (std::size_t i = 0; i < field.voxels.size(); ++i) {
+    const octomap::OcTreeKey& k = field.voxels[i].key;
+    if (i == 0 || k[0] != field.voxels[i - 1].key[0] || k[1] != field.voxels[i - 1].key[1])
+      drop = std::binary_search(touched.begin(), touched.end(), cell_of(k));
+    if (!drop) kept.push_back(field.voxels[i]);
+  }
+  std::vector<WeightedVoxel> merged;
+  merged.reserve(kept.size() + fresh.size());
+  std::merge(kept.begin(), kept.end(), fresh.begin(), fresh.end(), std::back_inserter(merged),
+             [](const WeightedVoxel& a, const WeightedVoxel& b) { return key_less(a.key, b.key); });
+  field.voxels = std::move(merged);
+  field.total_weight = 0.0;
+  for (const WeightedVoxel& v : field.voxels) field.total_weight += v.weight;
+  return true;
 }
 
 }  // namespace qaview::world

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <map>
+#include <random>
 
 #include "qaview/core/error.hpp"
 #include "qaview/world/information_field.hpp"
@@ -146,4 +147,54 @@ TEST_CASE("information field from a semantic map and a descriptor", "[informatio
     CHECK_THROWS_AS(compute_information_field(m, g, s, Descriptor{"nowhere", "any"}), qaview::InvalidArgument);
     CHECK_THROWS_AS(compute_information_field(m, g, s, Descriptor{"cse101", "unicorn"}), qaview::InvalidArgument);
   }
+}
+
+TEST_CASE("information field: an update after flips equals a recomputation", "[information_field]") {
+  // A rotated grid of 0.1 m cells over 0.05 m voxels (four voxel columns per cell), a location
+  // with a hole in its mask (cells without target mass), and random voxels flipping both ways.
+  MapGeometry g = grid(20, 12, 0.1);
+  g.yaw = 0.3;
+  g.origin = V2(-0.4, 0.2);
+  const Location l = square("l", -0.5, 0.0, 1.2, 1.4);
+  std::vector<double> t(g.size(), 0.0);
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx)
+      if ((cx + cy) % 5 != 0) t[g.index(cx, cy)] = 0.01 * (1 + (cx * 7 + cy) % 4);
+  VoxelMap m(0.05);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> x(-1.0, 1.8), y(-0.5, 2.0), z(0.0, 1.5);
+  for (int i = 0; i < 600; ++i) m.set_occupied(V3(x(rng), y(rng), z(rng)));
+  const FieldInputs in = field_inputs(g, l, t);
+  InformationField live = compute_information_field(m, g, in);
+  REQUIRE_FALSE(live.voxels.empty());
+  int updates = 0;
+  for (int round = 0; round < 20; ++round) {
+    std::vector<octomap::OcTreeKey> flipped;
+    const bool idle = round % 4 == 3;  // nothing flips: nothing to do
+    for (int i = 0; i < (idle ? 0 : 15); ++i) {
+      const V3 p(x(rng), y(rng), z(rng));
+      const auto key = m.key(p);
+      REQUIRE(key);
+      const auto* n = m.octree().search(*key);
+      const bool occupied = n && m.octree().isNodeOccupied(n);
+      m.set_occupied(p, !occupied);
+      flipped.push_back(*key);
+    }
+    const bool changed = update_information_field(live, m, g, in, flipped);
+    const InformationField fresh = compute_information_field(m, g, in);
+    INFO("round " << round);
+    if (idle) CHECK_FALSE(changed);
+    updates += changed ? 1 : 0;
+    REQUIRE(live.voxels.size() == fresh.voxels.size());
+    for (std::size_t i = 0; i < fresh.voxels.size(); ++i) {
+      REQUIRE(live.voxels[i].key == fresh.voxels[i].key);
+      REQUIRE(live.voxels[i].weight == fresh.voxels[i].weight);
+    }
+    CHECK(live.total_weight == fresh.total_weight);
+  }
+  CHECK(updates == 15);  // every round that flipped touched the location
+  // A flip outside the location's cells changes nothing.
+  const V3 far(5.0, 5.0, 1.0);
+  m.set_occupied(far);
+  CHECK_FALSE(update_information_field(live, m, g, in, {*m.key(far)}));
 }

@@ -94,6 +94,10 @@ std::vector<language::ScoredDescriptor> query_descriptors(const Scene& scene, co
 /// prior of its own shows in whoever is there: it is weighed by the `person` prior.
 /// Throws InvalidArgument for an unknown location or a target without a prior.
 world::InformationField scene_field(const Scene& scene, const world::VoxelMap& voxels, const world::Descriptor& z);
+/// What scene_field() computes once per descriptor (the location's cells, the target's prior):
+/// world::compute_information_field(voxels, scene.map.geometry(), scene_field_inputs(scene, z))
+/// equals scene_field(scene, voxels, z). Throws as scene_field().
+world::FieldInputs scene_field_inputs(const Scene& scene, const world::Descriptor& z);
 /// The descriptor whose prior scene_field() weighs `z` with (z itself, or the `person` prior's for
 /// a state target): descriptors with the same one have the same field.
 world::Descriptor field_descriptor(const Scene& scene, const world::Descriptor& z);

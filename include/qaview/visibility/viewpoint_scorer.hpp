@@ -179,7 +179,8 @@ public:
   /// than through their hull when the changes are scattered over a depth frame.
   IndexUpdateStats update(std::span<const world::Box3> changed);
 
-  /// The caster in use.
+  /// The caster in use. With interest boxes, update() keeps it up to date only where the rays
+  /// towards them go (before they leave the last box).
   const RayCaster& caster() const noexcept;
 
 private:

@@ -2,6 +2,7 @@
 /// @file
 /// The information field P(I=1 | x, z) over the voxels of M3D for a descriptor z = (l, t).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,29 @@ struct InformationField {
 /// empty result (no occupied voxel in l) is not an error.
 InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid,
                                            const SemanticMap& semantics, const Descriptor& z);
+
+/// What a field needs besides M3D, computed once per descriptor: the location's cells, the
+/// target's prior per cell and the box above the location. A field recomputed after every change
+/// of M3D (execution::LiveScorer) then costs one pass over the occupied voxels in the box.
+struct FieldInputs {
+  std::vector<std::uint8_t> mask;    ///< location_mask() of the location
+  std::vector<double> target_cells;  ///< the target's distribution per cell (row-major, cy = 0 first)
+  Box3 box;                          ///< the voxels that can lie over the location's cells
+};
+
+/// The inputs for `location` and a per-cell target distribution. Throws InvalidArgument when
+/// target_cells.size() != grid.size().
+FieldInputs field_inputs(const MapGeometry& grid, const Location& location, std::vector<double> target_cells);
+
+/// compute_information_field() from prepared inputs (of the same grid).
+InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const FieldInputs& inputs);
+
+/// Brings `field` (compute_information_field() of `inputs` on `voxels`) up to date after the
+/// occupancy of the voxels `flipped` changed: only the columns of their cells are recomputed,
+/// and the result equals compute_information_field(voxels, grid, inputs). Returns false when no
+/// flipped voxel lies over a cell of the field (the field is unchanged).
+bool update_information_field(InformationField& field, const VoxelMap& voxels, const MapGeometry& grid,
+                              const FieldInputs& inputs, const std::vector<octomap::OcTreeKey>& flipped);
 
 /// The same for an ad-hoc location (e.g. a region YAML) and an explicit per-cell target distribution
 /// (row-major, cy = 0 first, as target_distribution(); not required to sum to 1). Throws
