@@ -16,7 +16,10 @@ add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
 set_target_properties(qaview PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  EXPORT_NAME qaview POSITION_INDEPENDENT_CODE ON)
+  EXPORT_NAME qaview POSITION_INDEPENDENT_CODE ON
+  # No -Dqaview_EXPORTS (nothing uses it): the shared and static builds then compile the same
+  # commands, which ccache shares (cmake/scripts/build.sh).
+  DEFINE_SYMBOL "")
 target_compile_features(qaview PUBLIC cxx_std_20)
 target_include_directories(qaview PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages qaview needs, only those that are missing.
 # Run as root (or with sudo available). Idempotent.
 set -euo pipefail
-packages=(build-essential cmake ninja-build pkg-config clang-format
+packages=(build-essential cmake ninja-build pkg-config clang-format ccache
   libeigen3-dev liboctomap-dev libembree-dev libcgal-dev libboost-program-options-dev catch2
   libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev libpng-dev libtbb-dev liblink-grammar-dev libicu-dev
   libgraphicsmagick++1-dev libproj-dev libssl-dev wordnet-base libcpp-httplib-dev)
