@@ -152,6 +152,14 @@ int main(int argc, char** argv) {
                              {"targets", s.trial.targets},
                              {"forced", s.changes},
                              {"differs", s.differs}});
+        // What the methods share, loaded once (a failure is every method's).
+        std::optional<experiment::TrialWorld> world;
+        std::string load_error;
+        try {
+          world.emplace(experiment::load_trial_world(s.trial, options));
+        } catch (const Error& e) {
+          load_error = std::string("error: ") + e.what();
+        }
         for (const auto& m : args.methods) {
           auto o = options;
           o.figure = !args.figures.empty() && wants_figure(s, m, drawn);
@@ -163,32 +171,33 @@ int main(int argc, char** argv) {
           r.start = s.start;
           r.truth_yes = s.trial.truth_yes;
           r.differs = s.differs;
-          try {
-            const auto out = experiment::run_method(s.trial, by_name.at(m), o);
-            r.status = execution::to_string(out.result.status);
-            r.verdict = out.verdict;
-            r.decisive = out.verdict.decisive;
-            r.sim_s = out.result.sim_time_s;
-            r.path_m = out.result.distance_m;
-            r.goal_changes = out.result.goal_changes;
-            r.wall_s = out.wall_s;
-            r.load_s = out.wall_s - out.result.timing.wall_s;
-            r.setup_s = out.result.timing.setup_s;
-            r.integrate_s = out.result.timing.integrate_s;
-            r.score_s = out.result.timing.score_s;
-            r.frames = out.result.timing.frames;
-            const std::string stem = q + "_" + std::to_string(i) + "_" + m;
-            if (out.figure) {
-              render::write_png(fs::path(args.figures) / ("fig4_" + stem + ".png"), *out.figure);
-              if (drawn[q + "_" + std::to_string(i)]++ == 0) ++drawn[q];
+          if (!world) r.status = load_error;
+          if (world) try {
+              const auto out = experiment::run_method(s.trial, *world, by_name.at(m), o);
+              r.status = execution::to_string(out.result.status);
+              r.verdict = out.verdict;
+              r.decisive = out.verdict.decisive;
+              r.sim_s = out.result.sim_time_s;
+              r.path_m = out.result.distance_m;
+              r.goal_changes = out.result.goal_changes;
+              r.wall_s = out.wall_s;
+              r.load_s = out.wall_s - out.result.timing.wall_s;
+              r.setup_s = out.result.timing.setup_s;
+              r.integrate_s = out.result.timing.integrate_s;
+              r.score_s = out.result.timing.score_s;
+              r.frames = out.result.timing.frames;
+              const std::string stem = q + "_" + std::to_string(i) + "_" + m;
+              if (out.figure) {
+                render::write_png(fs::path(args.figures) / ("fig4_" + stem + ".png"), *out.figure);
+                if (drawn[q + "_" + std::to_string(i)]++ == 0) ++drawn[q];
+              }
+              if (out.frame && m == "qaview") {
+                auto& cell = s.trial.truth_yes ? column.yes : column.no;
+                if (cell.size() < 2) cell.push_back(out.frame->camera.image);
+              }
+            } catch (const Error& e) {
+              r.status = std::string("error: ") + e.what();
             }
-            if (out.frame && m == "qaview") {
-              auto& cell = s.trial.truth_yes ? column.yes : column.no;
-              if (cell.size() < 2) cell.push_back(out.frame->camera.image);
-            }
-          } catch (const Error& e) {
-            r.status = std::string("error: ") + e.what();
-          }
           records.push_back(r);
           std::printf(
               "%s #%d seed %llu %-9s truth %s %-10s %-12s dec %d px %5zu prior %.2f true %.2f sim %5.1f s path "

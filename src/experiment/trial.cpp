@@ -68,58 +68,70 @@ Validation TrialOptions::validate() const {
   return std::nullopt;
 }
 
-pipeline::Scene load_trial_scene(const Trial& trial, Method method, const TrialOptions& options) {
-  auto sources = sources_of(trial).scene;
-  if (method == Method::Oracle) sources.octomap = session::resolve_truth(sources_of(trial)).truth;
-  return pipeline::load_scene(sources, options.session.scene);
-}
-
-MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options,
-                         const std::atomic<bool>* cancel) {
+TrialWorld load_trial_world(const Trial& trial, const TrialOptions& options) {
   throw_if_invalid(options.validate(), "TrialOptions");
   if (trial.world.empty()) throw InvalidArgument("world", "a trial needs a world");
   const Stopwatch wall;
+  const auto files = session::resolve_truth(sources_of(trial));
+  TrialWorld w{pipeline::load_scene(sources_of(trial).scene, options.session.scene),
+               std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(files.truth, files.labels)),
+               {},
+               {},
+               {},
+               0};
+  for (const auto& name : trial.targets) {
+    const auto id = w.truth->labels().find_instance(name);
+    if (!id) throw InvalidArgument("targets", "no label instance '" + name + "' in " + files.labels.string());
+    w.targets.push_back(*id);
+  }
+  w.prior_field = pipeline::scene_field(w.prior, w.prior.voxels, trial.judged);
+  w.true_field = pipeline::scene_field(w.prior, w.truth->voxels(), trial.judged);
+  w.load_s = wall.seconds();
+  return w;
+}
+
+MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method method, const TrialOptions& options,
+                         const std::atomic<bool>* cancel) {
+  throw_if_invalid(options.validate(), "TrialOptions");
+  const Stopwatch wall;
   MethodOutcome out;
   out.method = method;
-  const auto files = session::resolve_truth(sources_of(trial));
-  auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(files.truth, files.labels));
-  std::vector<sim::InstanceId> targets;
-  for (const auto& name : trial.targets) {
-    const auto id = truth->labels().find_instance(name);
-    if (!id) throw InvalidArgument("targets", "no label instance '" + name + "' in " + files.labels.string());
-    targets.push_back(*id);
-  }
-  pipeline::Scene scene = load_trial_scene(trial, method, options);
-  // The judge's fields: the prior's (where the target would be) and the truth's.
-  std::optional<pipeline::Scene> prior_scene;
-  if (method == Method::Oracle) prior_scene.emplace(load_trial_scene(trial, Method::Qaview, options));
-  const pipeline::Scene& prior = prior_scene ? *prior_scene : scene;
-  const auto prior_field = pipeline::scene_field(prior, prior.voxels, trial.judged);
-  const auto true_field = pipeline::scene_field(prior, truth->voxels(), trial.judged);
-
+  const pipeline::Scene& scene = world.prior;
   const auto sim_options = options.session.simulation ? *options.session.simulation
                                                       : sim::SimulationOptions::from_manifest(scene.world->manifest);
-  auto simulation = start_simulation(scene, truth, trial, sim_options);
+  auto simulation = start_simulation(scene, world.truth, trial, sim_options);
   NoDepth no_depth;
   auto robot = simulation->robot();
-  session::SessionOptions session_options = options.session;
-  if (method != Method::Qaview) session_options.executor.settle_frames = 0;  // no frames arrive
+  execution::ExecutorOptions executor_options = options.session.executor;
+  if (method != Method::Qaview) executor_options.settle_frames = 0;  // no frames arrive
   execution::Robot driven{robot.navigator, method == Method::Qaview ? robot.depth : no_depth, robot.camera,
                           robot.clock};
   if (method == Method::Nearest) {
     out.result = drive_to_nearest(scene, trial.judged.location, driven, options.nearest, cancel);
   } else {
-    session::Session session(std::move(scene), driven, session_options);
-    out.result = session.ask(trial.query, {}, cancel);
+    // The oracle scores the true world: full knowledge, nothing to discover.
+    execution::Executor executor(scene, method == Method::Oracle ? world.truth->voxels() : scene.voxels,
+                                 executor_options);
+    out.result = executor.run(trial.query, driven, {}, cancel);
     if (options.figure && out.result.status != execution::ExecutorStatus::NotAQuestion)
-      out.figure = execution::run_figure(session.scene(), out.result);
+      out.figure = execution::run_figure(scene, out.result);
   }
   if (out.result.answered() && simulation->last_capture()) out.frame = *simulation->last_capture();
   out.verdict.truth_yes = trial.truth_yes;
   if (out.frame)
-    out.verdict =
-        judge(*out.frame, trial.truth_yes, targets, prior_field, true_field, truth->resolution(), options.judge);
+    out.verdict = judge(*out.frame, trial.truth_yes, world.targets, world.prior_field, world.true_field,
+                        world.truth->resolution(), options.judge);
   out.wall_s = wall.seconds();
+  return out;
+}
+
+MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options,
+                         const std::atomic<bool>* cancel) {
+  throw_if_invalid(options.validate(), "TrialOptions");
+  const TrialWorld world = load_trial_world(trial, options);
+  MethodOutcome out = run_method(trial, world, method, options, cancel);
+  out.wall_s += world.load_s;
+  out.result.timing.load_s = world.load_s;
   return out;
 }
 

@@ -26,6 +26,7 @@
 #include "qaview/pipeline/answer.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/session/session.hpp"
+#include "qaview/sim/true_world.hpp"
 
 namespace qaview::experiment {
 
@@ -63,19 +64,34 @@ struct MethodOutcome {
   execution::ExecutorResult result;     ///< the run (status, path, sim time, goal changes, timing)
   std::optional<sim::RgbFrame> frame;   ///< the returned image with its labels (answered runs)
   Verdict verdict;                      ///< the judge's verdict (not decisive without an image)
-  double wall_s = 0;                    ///< wall seconds of the method, loading included
+  double wall_s = 0;                    ///< wall seconds of the method (see run_method() for the loading)
   std::optional<render::Image> figure;  ///< the run's Fig. 4 picture (TrialOptions::figure, a scored run)
 };
 
-/// Runs `method` on `trial`: loads the scene (with the truth as M3D for the oracle), the truth and
-/// the simulated robot, answers the question and judges the image. Throws the loaders' typed
-/// errors, InvalidArgument for invalid options, an unknown target instance (`targets`), a start
-/// where the robot does not fit (`start`); Cancelled never (a set cancel flag is a status).
-MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options = {},
+/// What every method of one trial uses, loaded once: the prior scene, the true world (the
+/// oracle's M3D and the simulated robot's world), the true targets and the judge's fields.
+struct TrialWorld {
+  pipeline::Scene prior;                        ///< W, the prior M3D and the viewpoints
+  std::shared_ptr<const sim::TrueWorld> truth;  ///< truth.bt with its labels
+  std::vector<sim::InstanceId> targets;         ///< Trial::targets as label instances
+  world::InformationField prior_field;          ///< the judged descriptor on the prior (where the target would be)
+  world::InformationField true_field;           ///< the same on the truth
+  double load_s = 0;                            ///< wall seconds of load_trial_world()
+};
+
+/// Loads what the trial's methods share. Throws the loaders' typed errors, InvalidArgument for a
+/// trial without a world or an unknown target instance (`targets`).
+TrialWorld load_trial_world(const Trial& trial, const TrialOptions& options = {});
+
+/// Runs `method` on `trial` in `world` (load_trial_world() of the same trial and options): a
+/// fresh simulated robot, the question answered, the image judged. Throws InvalidArgument for
+/// invalid options or a start where the robot does not fit (`start`); Cancelled never (a set
+/// cancel flag is a status). MethodOutcome::wall_s excludes the shared loading.
+MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method method, const TrialOptions& options = {},
                          const std::atomic<bool>* cancel = nullptr);
 
-/// The scene the trial's methods score on for `method` (the prior, or the truth for the
-/// oracle), as run_method() loads it.
-pipeline::Scene load_trial_scene(const Trial& trial, Method method, const TrialOptions& options = {});
+/// The same, loading the trial's world first (MethodOutcome::wall_s includes it).
+MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options = {},
+                         const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace qaview::experiment
