@@ -8,6 +8,13 @@ add_library(qaview_catch_main_real_data OBJECT support/catch_main_real_data.cpp)
 target_link_libraries(qaview_catch_main_real_data PUBLIC Catch2::Catch2)
 target_compile_definitions(qaview_catch_main_real_data PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Test sources compile at -O1 in Release builds: the work they test runs in the library (at
+# the build type's flags), and Catch2's expansions compile ~30 % faster (test_executor.cpp:
+# 18.7 s at -O3, 12.8 s at -O1).
+function(qaview_test_optimisation target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,MinSizeRel>:-O1>)
+endfunction()
+
 # ctest splits a discovered test name at ';' into names that match nothing: refuse them.
 function(qaview_check_test_names)
   foreach(src ${ARGN})
@@ -27,6 +34,7 @@ function(qaview_add_test name)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
   qaview_set_warnings(${name})
+  qaview_test_optimisation(${name})
   # --warn NoTests: a test whose name filter matches no case fails instead of passing silently.
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
 endfunction()
@@ -41,6 +49,7 @@ function(qaview_add_real_data_test name)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
   qaview_set_warnings(${name})
+  qaview_test_optimisation(${name})
   catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endfunction()
 

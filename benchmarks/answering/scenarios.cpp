@@ -11,6 +11,7 @@
 #include "qaview/core/error.hpp"
 #include "qaview/pipeline/scene.hpp"
 #include "qaview/session/session.hpp"
+#include "qaview/sim/simulation.hpp"
 #include "qaview/topology/topomap_io.hpp"
 #include "qaview/world/geometry.hpp"
 #include "qaview/world/knowledge_base.hpp"
@@ -75,10 +76,11 @@ std::vector<std::string> force_room(examples::Building& b, const Room& room, boo
   return changes;
 }
 
-/// A random place of the topological map in an accessible location, away from the true people
-/// and objects.
-std::optional<execution::Pose2D> random_start(const pipeline::Scene& scene, const examples::Building& b,
-                                              std::uint64_t seed) {
+/// Random places of the topological map in accessible locations, away from the true people and
+/// objects, in the order a generator seeded by `seed` draws them (with repetitions), each with a
+/// random heading; up to `count`.
+std::vector<execution::Pose2D> random_starts(const pipeline::Scene& scene, const examples::Building& b,
+                                             std::uint64_t seed, std::size_t count) {
   std::vector<execution::Pose2D> candidates;
   for (const auto& s : session::default_starts(scene)) {
     const Eigen::Vector2d p(s.x, s.y);
@@ -92,11 +94,32 @@ std::optional<execution::Pose2D> random_start(const pipeline::Scene& scene, cons
       if (o.present && (o.center - p).norm() < 1.0) ok = false;
     if (ok) candidates.push_back(s);
   }
-  if (candidates.empty()) return std::nullopt;
+  std::vector<execution::Pose2D> out;
+  if (candidates.empty()) return out;
   std::mt19937_64 rng(seed);
-  auto start = candidates[rng() % candidates.size()];
-  start.theta = std::uniform_real_distribution<double>(-3.14159, 3.14159)(rng);
-  return start;
+  for (std::size_t i = 0; i < count; ++i) {
+    auto start = candidates[rng() % candidates.size()];
+    start.theta = std::uniform_real_distribution<double>(-3.14159, 3.14159)(rng);
+    out.push_back(start);
+  }
+  return out;
+}
+
+/// The first of `starts` where the simulated robot fits in the world's truth (a large true
+/// obstacle can reach a place 1 m from its centre).
+std::optional<execution::Pose2D> fitting_start(const pipeline::Scene& scene, const fs::path& truth_file,
+                                               const std::vector<execution::Pose2D>& starts) {
+  const auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(truth_file));
+  const auto options = sim::SimulationOptions::from_manifest(scene.world->manifest);
+  for (const auto& start : starts) {
+    try {
+      sim::Simulation check(*scene.world, truth, start, options);
+      return start;
+    } catch (const InvalidArgument& e) {
+      if (e.parameter() != "start") throw;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -212,7 +235,7 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
   s.trial.targets = targets;
   s.start = "reception";
   if (i % 4 >= 2) {
-    s.trial.start = random_start(*first, b, s.seed);
+    s.trial.start = fitting_start(*first, world_dir / "truth.bt", random_starts(*first, b, s.seed, 32));
     if (s.trial.start) s.start = "random";
   }
   return s;

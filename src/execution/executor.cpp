@@ -74,15 +74,11 @@ struct Executor::Impl {
   world::VoxelMap m3d;
 };
 
-Executor::Executor(const pipeline::Scene& scene, ExecutorOptions options)
-    : Executor(scene, scene.voxels, std::move(options)) {}
-
-Executor::Executor(const pipeline::Scene& scene, const world::VoxelMap& m3d, ExecutorOptions options)
-    : impl_(std::make_unique<Impl>()) {
+Executor::Executor(const pipeline::Scene& scene, ExecutorOptions options) : impl_(std::make_unique<Impl>()) {
   throw_if_invalid(options.validate(), "ExecutorOptions");
   impl_->scene = &scene;
   impl_->options = std::move(options);
-  impl_->m3d = world::VoxelMap(std::make_unique<octomap::OcTree>(m3d.octree()));
+  impl_->m3d = world::VoxelMap(std::make_unique<octomap::OcTree>(scene.voxels.octree()));
 }
 
 Executor::~Executor() = default;

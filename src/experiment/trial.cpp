@@ -1,12 +1,16 @@
 #include "qaview/experiment/trial.hpp"
 
+#include <algorithm>
 #include <memory>
+#include <unordered_map>
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/execution/trace.hpp"
 #include "qaview/experiment/nearest.hpp"
 #include "qaview/sim/simulation.hpp"
+#include "qaview/visibility/viewpoint_scorer.hpp"
+#include "qaview/world/geometry.hpp"
 
 namespace qaview::experiment {
 
@@ -39,6 +43,50 @@ std::unique_ptr<sim::Simulation> start_simulation(const pipeline::Scene& scene,
     }
   }
   throw InvalidArgument("start", "the robot fits in the truth at none of the places nearest the reception");
+}
+
+/// The oracle's goals: every viewpoint outside `accessible: false` locations, ranked by what the
+/// judge rewards scored on the true world (full knowledge) — the true targets' voxels when the
+/// answer is "yes", the target's prior over the true occupied voxels when it is "no" — those
+/// that see any of it, best first.
+std::vector<topology::Viewpoint> oracle_goals(const Trial& trial, const TrialWorld& w, const TrialOptions& options) {
+  const pipeline::Scene& scene = w.prior;
+  const world::Location* location = scene.find_location(trial.judged.location);
+  if (!location) throw InvalidArgument("judged", "no location '" + trial.judged.location + "' in the scene");
+  const world::BoundingBox area = world::bounding_box(location->area);
+  // The location's columns, a map cell wider (a voxel over an edge cell has its centre there).
+  const double margin = scene.map.geometry().resolution + w.truth->resolution();
+  world::Box3 columns;
+  columns.min = {area.min.x() - margin, area.min.y() - margin, -1e4};
+  columns.max = {area.max.x() + margin, area.max.y() + margin, 1e4};
+  world::InformationField field;
+  if (trial.truth_yes) {
+    w.truth->voxels().for_each_occupied_in(columns, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d&) {
+      const sim::InstanceId id = w.truth->instance_at(key);
+      if (std::find(w.targets.begin(), w.targets.end(), id) != w.targets.end()) field.voxels.push_back({key, 1.0});
+    });
+    std::sort(
+        field.voxels.begin(), field.voxels.end(),
+        [](const world::WeightedVoxel& a, const world::WeightedVoxel& b) { return world::key_less(a.key, b.key); });
+    field.total_weight = static_cast<double>(field.voxels.size());
+  } else {
+    field = w.true_field;
+  }
+  if (field.voxels.empty()) return {};
+  visibility::ScorerOptions scorer_options = options.session.executor.live.scorer;
+  scorer_options.interest = {columns};
+  const auto viewpoints = scene.topomap.viewpoints();
+  visibility::ViewpointScorer scorer(w.truth->voxels(), viewpoints, scene.camera, scorer_options);
+  if (!options.session.executor.live.allow_inaccessible && scene.world)
+    for (const auto& v : viewpoints)
+      for (const auto& l : scene.world->semantics.locations)
+        if (!l.accessible && world::contains(l.area, Eigen::Vector2d(v.x, v.y))) scorer.set_reachable(v.id, false);
+  std::unordered_map<int, const topology::Viewpoint*> by_id;
+  for (const auto& v : viewpoints) by_id[v.id] = &v;
+  std::vector<topology::Viewpoint> goals;
+  for (const auto& s : scorer.score(field).ranked)
+    if (s.reachable && s.score > 0) goals.push_back(*by_id.at(s.viewpoint_id));
+  return goals;
 }
 
 }  // namespace
@@ -108,10 +156,11 @@ MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method met
                           robot.clock};
   if (method == Method::Nearest) {
     out.result = drive_to_nearest(scene, trial.judged.location, driven, options.nearest, cancel);
+  } else if (method == Method::Oracle) {
+    const auto goals = oracle_goals(trial, world, options);
+    out.result = drive_to_first_reached(goals, driven, options.nearest, cancel);
   } else {
-    // The oracle scores the true world: full knowledge, nothing to discover.
-    execution::Executor executor(scene, method == Method::Oracle ? world.truth->voxels() : scene.voxels,
-                                 executor_options);
+    execution::Executor executor(scene, executor_options);
     out.result = executor.run(trial.query, driven, {}, cancel);
     if (options.figure && out.result.status != execution::ExecutorStatus::NotAQuestion)
       out.figure = execution::run_figure(scene, out.result);

@@ -144,8 +144,6 @@ class Executor {
 public:
   /// `scene` must outlive the executor. Throws InvalidArgument for invalid options.
   explicit Executor(const pipeline::Scene& scene, ExecutorOptions options = {});
-  /// Starts from `m3d` (copied; e.g. the map the robot already has) instead of the scene's M3D.
-  Executor(const pipeline::Scene& scene, const world::VoxelMap& m3d, ExecutorOptions options = {});
   ~Executor();
   Executor(Executor&&) noexcept;
   Executor& operator=(Executor&&) noexcept;

@@ -9,8 +9,10 @@
 ///   depth sensor delivers nothing, so M3D never changes), the image taken on arrival;
 /// - `nearest`: the viewpoint nearest the location's centre that faces it, the next one when
 ///   navigation fails (nearest.hpp), no scoring;
-/// - `oracle`: the loop with the TRUE world as M3D (full knowledge: v* is the best viewpoint
-///   scored on the truth), driven to with navigation failures fed back, image on arrival.
+/// - `oracle`: full knowledge, no loop: every viewpoint outside `accessible: false` locations
+///   scored on the TRUE world for what the judge rewards (the true targets' voxels when the
+///   answer is "yes", the target's prior over the true occupied voxels when it is "no"), driven
+///   to best first (the next one when navigation fails), image on arrival.
 
 #include <atomic>
 #include <cstdint>
