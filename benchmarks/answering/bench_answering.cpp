@@ -171,8 +171,10 @@ int main(int argc, char** argv) {
           r.start = s.start;
           r.truth_yes = s.trial.truth_yes;
           r.differs = s.differs;
-          if (!world) r.status = load_error;
-          if (world) try {
+          if (!world) {
+            r.status = load_error;
+          } else {
+            try {
               const auto out = experiment::run_method(s.trial, *world, by_name.at(m), o);
               r.status = execution::to_string(out.result.status);
               r.verdict = out.verdict;
@@ -198,6 +200,7 @@ int main(int argc, char** argv) {
             } catch (const Error& e) {
               r.status = std::string("error: ") + e.what();
             }
+          }
           records.push_back(r);
           std::printf(
               "%s #%d seed %llu %-9s truth %s %-10s %-12s dec %d px %5zu prior %.2f true %.2f sim %5.1f s path "

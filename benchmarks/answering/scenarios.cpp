@@ -110,16 +110,10 @@ std::vector<execution::Pose2D> random_starts(const pipeline::Scene& scene, const
 std::optional<execution::Pose2D> fitting_start(const pipeline::Scene& scene, const fs::path& truth_file,
                                                const std::vector<execution::Pose2D>& starts) {
   const auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(truth_file));
-  const auto options = sim::SimulationOptions::from_manifest(scene.world->manifest);
-  for (const auto& start : starts) {
-    try {
-      sim::Simulation check(*scene.world, truth, start, options);
-      return start;
-    } catch (const InvalidArgument& e) {
-      if (e.parameter() != "start") throw;
-    }
-  }
-  return std::nullopt;
+  const auto fits = sim::first_fitting_simulation(*scene.world, truth, starts,
+                                                  sim::SimulationOptions::from_manifest(scene.world->manifest));
+  if (!fits) return std::nullopt;
+  return fits->navigator().pose();  // the start it was made at
 }
 
 }  // namespace

@@ -55,27 +55,6 @@ double distance_to(const world::BoundingBox& b, const Eigen::Vector2d& p) {
   return std::hypot(dx, dy);
 }
 
-/// The box (map frame) of the columns of a mask's cells between z_lo and z_hi; empty for an
-/// empty mask.
-world::Box3 columns_box(const world::MapGeometry& grid, const std::vector<std::uint8_t>& mask, double z_lo,
-                        double z_hi) {
-  int x0 = grid.width, y0 = grid.height, x1 = -1, y1 = -1;
-  for (int cy = 0; cy < grid.height; ++cy)
-    for (int cx = 0; cx < grid.width; ++cx)
-      if (mask[grid.index(cx, cy)]) {
-        x0 = std::min(x0, cx), x1 = std::max(x1, cx);
-        y0 = std::min(y0, cy), y1 = std::max(y1, cy);
-      }
-  world::Box3 box;
-  if (x1 < 0) return box;
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector2d p = grid.from_grid(Eigen::Vector2d(k & 1 ? x1 + 1 : x0, k & 2 ? y1 + 1 : y0));
-    box.extend(Eigen::Vector3d(p.x(), p.y(), z_lo));
-    box.extend(Eigen::Vector3d(p.x(), p.y(), z_hi));
-  }
-  return box;
-}
-
 /// The boxes (voxel bounds, map frame) of the flipped voxels grouped by cubes of `side` voxels
 /// (a power of two), in key order.
 std::vector<world::Box3> group_boxes(const world::VoxelMap& m3d, const std::vector<octomap::OcTreeKey>& keys,
@@ -138,24 +117,17 @@ LiveScorer::LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d,
     }
   }
   visibility::ScorerOptions scorer_options = options.scorer;
-  if (options.index_locations_only) {
-    // Every voxel of a field lies in its location's columns, at any height the octree holds.
-    const double half = 32768.0 * m3d.resolution();
-    for (const auto& in : m.inputs) {
-      const world::Box3 b = columns_box(scene.map.geometry(), in.mask, -half, half);
-      if (!b.empty()) scorer_options.interest.push_back(b);
-    }
-  }
+  if (options.index_locations_only)
+    for (const auto& in : m.inputs)  // every voxel of a field lies in the box above its location
+      if (!in.box.empty()) scorer_options.interest.push_back(in.box);
   m.scorer = std::make_unique<visibility::ViewpointScorer>(m3d, m.candidates, scene.camera, scorer_options);
   // Inaccessible locations: looked into from outside, never driven to.
   if (!options.allow_inaccessible && scene.world)
     for (const auto& v : m.all)
-      for (const auto& l : scene.world->semantics.locations)
-        if (!l.accessible && world::contains(l.area, Eigen::Vector2d(v.x, v.y))) {
-          set_reachable(v.id, false);
-          ++m.inaccessible;
-          break;
-        }
+      if (!scene.world->semantics.accessible_at({v.x, v.y})) {
+        set_reachable(v.id, false);
+        ++m.inaccessible;
+      }
   m.scorer->build_index(progress);
 }
 

@@ -35,13 +35,9 @@ std::unique_ptr<sim::Simulation> start_simulation(const pipeline::Scene& scene,
   if (trial.start) return std::make_unique<sim::Simulation>(*scene.world, truth, *trial.start, options);
   // As session::Session::simulated: the first default start where the robot fits in the truth.
   const auto starts = session::default_starts(scene);
-  for (std::size_t i = 0; i < starts.size() && i < 64; ++i) {
-    try {
-      return std::make_unique<sim::Simulation>(*scene.world, truth, starts[i], options);
-    } catch (const InvalidArgument& e) {
-      if (e.parameter() != "start") throw;
-    }
-  }
+  if (auto s = sim::first_fitting_simulation(
+          *scene.world, truth, std::span(starts).first(std::min<std::size_t>(starts.size(), 64)), options))
+    return s;
   throw InvalidArgument("start", "the robot fits in the truth at none of the places nearest the reception");
 }
 
@@ -79,8 +75,7 @@ std::vector<topology::Viewpoint> oracle_goals(const Trial& trial, const TrialWor
   visibility::ViewpointScorer scorer(w.truth->voxels(), viewpoints, scene.camera, scorer_options);
   if (!options.session.executor.live.allow_inaccessible && scene.world)
     for (const auto& v : viewpoints)
-      for (const auto& l : scene.world->semantics.locations)
-        if (!l.accessible && world::contains(l.area, Eigen::Vector2d(v.x, v.y))) scorer.set_reachable(v.id, false);
+      if (!scene.world->semantics.accessible_at({v.x, v.y})) scorer.set_reachable(v.id, false);
   std::unordered_map<int, const topology::Viewpoint*> by_id;
   for (const auto& v : viewpoints) by_id[v.id] = &v;
   std::vector<topology::Viewpoint> goals;
@@ -176,8 +171,7 @@ MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method met
 
 MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options,
                          const std::atomic<bool>* cancel) {
-  throw_if_invalid(options.validate(), "TrialOptions");
-  const TrialWorld world = load_trial_world(trial, options);
+  const TrialWorld world = load_trial_world(trial, options);  // validates the options
   MethodOutcome out = run_method(trial, world, method, options, cancel);
   out.wall_s += world.load_s;
   out.result.timing.load_s = world.load_s;

@@ -140,13 +140,8 @@ Session Session::simulated(const SimulatedSources& sources, const SessionOptions
     // The first default start where the robot fits in the truth (the simulation's own check).
     const auto starts = default_starts(*impl->scene);
     constexpr std::size_t kTries = 64;
-    for (std::size_t i = 0; i < starts.size() && i < kTries && !impl->simulation; ++i) {
-      try {
-        impl->simulation = std::make_unique<sim::Simulation>(*impl->scene->world, truth, starts[i], sim_options);
-      } catch (const InvalidArgument& e) {
-        if (e.parameter() != "start") throw;
-      }
-    }
+    impl->simulation = sim::first_fitting_simulation(
+        *impl->scene->world, truth, std::span(starts).first(std::min(starts.size(), kTries)), sim_options);
     if (!impl->simulation)
       throw InvalidArgument("start", "the robot fits in the truth at none of the " + std::to_string(kTries) +
                                          " places nearest the reception (give a start)");

@@ -230,4 +230,17 @@ std::size_t Simulation::frames_dropped() const noexcept {
   return impl_->dropped;
 }
 
+std::unique_ptr<Simulation> first_fitting_simulation(const world::World& world, std::shared_ptr<const TrueWorld> truth,
+                                                     std::span<const execution::Pose2D> starts,
+                                                     const SimulationOptions& options) {
+  for (const auto& start : starts) {
+    try {
+      return std::make_unique<Simulation>(world, truth, start, options);
+    } catch (const InvalidArgument& e) {
+      if (e.parameter() != "start") throw;
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace qaview::sim

@@ -478,9 +478,10 @@ ScoreResult ViewpointScorer::score(const world::InformationField& field, const P
     scores[i].inside_map = m.inside[i] != 0;
   }
   const FieldTable f = detail::make_field_table(field);
-  for (PackedKey p : f.keys)
-    if (!m.interest.contains(p))
-      throw InvalidArgument("field", "a weighted voxel lies outside every box of ScorerOptions::interest");
+  if (m.interest.restricts())
+    for (PackedKey p : f.keys)
+      if (!m.interest.contains(p))
+        throw InvalidArgument("field", "a weighted voxel lies outside every box of ScorerOptions::interest");
   const std::size_t inside_count = static_cast<std::size_t>(std::count(m.inside.begin(), m.inside.end(), 1));
   if (m.views.empty()) {
     result.status = ScoreStatus::NoViewpoints;

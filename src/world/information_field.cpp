@@ -40,47 +40,65 @@ InformationField compute_information_field(const VoxelMap& voxels, const MapGeom
   return compute_information_field(voxels, grid, field_inputs(grid, location, target_cells));
 }
 
+namespace {
+
+/// The cell (row-major index) of the field's column under `centre`, or -1 when the voxel carries no
+/// weight (outside the grid, the location's cells, or the target's mass).
+std::int64_t field_cell(const MapGeometry& grid, const FieldInputs& in, const Eigen::Vector3d& centre) {
+  const Eigen::Vector2i c = grid.world_to_cell(centre.head<2>());
+  if (!grid.contains(c.x(), c.y())) return -1;
+  const std::size_t index = grid.index(c.x(), c.y());
+  return in.mask[index] != 0 && in.target_cells[index] > 0.0 ? static_cast<std::int64_t>(index) : -1;
+}
+
+bool by_key(const WeightedVoxel& a, const WeightedVoxel& b) noexcept {
+  return key_less(a.key, b.key);
+}
+
+/// Spreads each cell's target mass over the voxels of its column (`cells[i]`: voxel i's cell) and
+/// sorts the voxels by key.
+void weigh_by_column(std::vector<WeightedVoxel>& voxels, const std::vector<std::int64_t>& cells,
+                     const std::vector<double>& target_cells) {
+  std::unordered_map<std::int64_t, std::uint32_t> column_voxels;
+  for (const std::int64_t c : cells) ++column_voxels[c];
+  for (std::size_t i = 0; i < voxels.size(); ++i)
+    voxels[i].weight = target_cells[static_cast<std::size_t>(cells[i])] / column_voxels[cells[i]];
+  std::sort(voxels.begin(), voxels.end(), by_key);
+}
+
+double total_weight(const std::vector<WeightedVoxel>& voxels) {
+  double total = 0.0;
+  for (const WeightedVoxel& v : voxels) total += v.weight;
+  return total;
+}
+
+}  // namespace
+
 InformationField compute_information_field(const VoxelMap& voxels, const MapGeometry& grid, const FieldInputs& in) {
-  const std::vector<std::uint8_t>& mask = in.mask;
-  const std::vector<double>& target_cells = in.target_cells;
-  // One pass over the occupied voxels: keep those over cells of l with t's mass, and count the
-  // occupied voxels of each such column.
+  // One pass over the occupied voxels: keep those over cells of l with t's mass.
   InformationField field;
-  std::vector<std::size_t> cell_of;  // parallel to field.voxels
-  std::unordered_map<std::size_t, std::uint32_t> column_voxels;
+  std::vector<std::int64_t> cells;  // parallel to field.voxels
   voxels.for_each_occupied_in(in.box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& centre) {
-    const Eigen::Vector2i c = grid.world_to_cell(centre.head<2>());
-    if (!grid.contains(c.x(), c.y())) return;
-    const std::size_t index = grid.index(c.x(), c.y());
-    if (mask[index] == 0 || !(target_cells[index] > 0.0)) return;
+    const std::int64_t cell = field_cell(grid, in, centre);
+    if (cell < 0) return;
     field.voxels.push_back({key, 0.0});
-    cell_of.push_back(index);
-    ++column_voxels[index];
+    cells.push_back(cell);
   });
-  for (std::size_t i = 0; i < field.voxels.size(); ++i) {
-    const std::size_t index = cell_of[i];
-    field.voxels[i].weight = target_cells[index] / column_voxels[index];
-  }
-  std::sort(field.voxels.begin(), field.voxels.end(),
-            [](const WeightedVoxel& a, const WeightedVoxel& b) { return key_less(a.key, b.key); });
-  for (const WeightedVoxel& v : field.voxels) field.total_weight += v.weight;
+  weigh_by_column(field.voxels, cells, in.target_cells);
+  field.total_weight = total_weight(field.voxels);
   return field;
 }
 
 bool update_information_field(InformationField& field, const VoxelMap& voxels, const MapGeometry& grid,
                               const FieldInputs& in, const std::vector<octomap::OcTreeKey>& flipped) {
-  const auto cell_of = [&](const octomap::OcTreeKey& key) -> std::int64_t {
-    const Eigen::Vector2i c = grid.world_to_cell(voxels.center(key).head<2>());
-    if (!grid.contains(c.x(), c.y())) return -1;
-    const std::size_t index = grid.index(c.x(), c.y());
-    return in.mask[index] != 0 && in.target_cells[index] > 0.0 ? static_cast<std::int64_t>(index) : -1;
-  };
+  const auto cell_of = [&](const octomap::OcTreeKey& key) { return field_cell(grid, in, voxels.center(key)); };
   std::vector<std::int64_t> touched;
   for (const auto& key : flipped)
     if (const std::int64_t c = cell_of(key); c >= 0) touched.push_back(c);
   if (touched.empty()) return false;
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  const auto is_touched = [&](std::int64_t c) { return std::binary_search(touched.begin(), touched.end(), c); };
   // The touched columns' occupied voxels now, with their weights: one octree query per tile of
   // 8 x 8 cells holding touched ones (a query per column costs more than the voxels it finds).
   constexpr int kTile = 8;
@@ -95,40 +113,31 @@ bool update_information_field(InformationField& field, const VoxelMap& voxels, c
     }
   }
   std::vector<WeightedVoxel> fresh;
-  std::vector<std::int64_t> fresh_cell;
+  std::vector<std::int64_t> fresh_cells;
   for (const auto& [tile, box] : tiles)
     voxels.for_each_occupied_in(box, [&](const octomap::OcTreeKey& key, const Eigen::Vector3d& centre) {
-      const Eigen::Vector2i c = grid.world_to_cell(centre.head<2>());
-      if (!grid.contains(c.x(), c.y())) return;
-      const auto index = static_cast<std::int64_t>(grid.index(c.x(), c.y()));
-      if (!std::binary_search(touched.begin(), touched.end(), index)) return;
+      const std::int64_t cell = field_cell(grid, in, centre);
+      if (cell < 0 || !is_touched(cell)) return;
       fresh.push_back({key, 0.0});
-      fresh_cell.push_back(index);
+      fresh_cells.push_back(cell);
     });
-  std::unordered_map<std::int64_t, std::uint32_t> column_voxels;
-  for (const std::int64_t c : fresh_cell) ++column_voxels[c];
-  for (std::size_t i = 0; i < fresh.size(); ++i)
-    fresh[i].weight = in.target_cells[static_cast<std::size_t>(fresh_cell[i])] / column_voxels[fresh_cell[i]];
-  std::sort(fresh.begin(), fresh.end(),
-            [](const WeightedVoxel& a, const WeightedVoxel& b) { return key_less(a.key, b.key); });
-  // The other columns' voxels as they were, merged with the touched ones in key order.
+  weigh_by_column(fresh, fresh_cells, in.target_cells);
+  // The other columns' voxels as they were, merged with the touched ones in key order. The voxels
+  // of one key column (sorted by x, y, then z: consecutive) share their cell.
   std::vector<WeightedVoxel> kept;
-  kept.reserve(field.voxels.size() + fresh.size());
-  // The voxels of one key column (sorted by x, y, then z: consecutive) share their cell.
+  kept.reserve(field.voxels.size());
   bool drop = false;
   for (std::size_t i = 0; i < field.voxels.size(); ++i) {
     const octomap::OcTreeKey& k = field.voxels[i].key;
     if (i == 0 || k[0] != field.voxels[i - 1].key[0] || k[1] != field.voxels[i - 1].key[1])
-      drop = std::binary_search(touched.begin(), touched.end(), cell_of(k));
+      drop = is_touched(cell_of(k));
     if (!drop) kept.push_back(field.voxels[i]);
   }
   std::vector<WeightedVoxel> merged;
   merged.reserve(kept.size() + fresh.size());
-  std::merge(kept.begin(), kept.end(), fresh.begin(), fresh.end(), std::back_inserter(merged),
-             [](const WeightedVoxel& a, const WeightedVoxel& b) { return key_less(a.key, b.key); });
+  std::merge(kept.begin(), kept.end(), fresh.begin(), fresh.end(), std::back_inserter(merged), by_key);
   field.voxels = std::move(merged);
-  field.total_weight = 0.0;
-  for (const WeightedVoxel& v : field.voxels) field.total_weight += v.weight;
+  field.total_weight = total_weight(field.voxels);
   return true;
 }
 

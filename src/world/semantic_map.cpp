@@ -14,6 +14,7 @@
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/strings.hpp"
+#include "qaview/world/geometry.hpp"
 #include "world/detail/polygon_validation.hpp"
 
 namespace qaview::world {
@@ -425,6 +426,11 @@ std::string_view structure_kind_name(StructureKind kind) noexcept {
 const Location* SemanticMap::find_location(std::string_view id) const noexcept {
   const auto it = std::find_if(locations.begin(), locations.end(), [&](const Location& l) { return l.id == id; });
   return it == locations.end() ? nullptr : &*it;
+}
+
+bool SemanticMap::accessible_at(const Eigen::Vector2d& p) const {
+  return std::none_of(locations.begin(), locations.end(),
+                      [&](const Location& l) { return !l.accessible && contains(l.area, p); });
 }
 
 std::vector<std::string> SemanticMap::target_symbols() const {

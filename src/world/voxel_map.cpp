@@ -47,6 +47,20 @@ void Box3::extend(const Box3& other) noexcept {
   max = max.cwiseMax(other.max);
 }
 
+std::optional<KeyRange> keys_with_centres_in(const Box3& box, double res) noexcept {
+  if (box.empty() || !box.min.allFinite() || !box.max.allFinite()) return std::nullopt;
+  // centre(k) = (k - 2^15 + 0.5)·res.
+  KeyRange r;
+  for (unsigned a = 0; a < 3; ++a) {
+    const double kmin = std::ceil(box.min[a] / res - 0.5) + 32768.0;
+    const double kmax = std::floor(box.max[a] / res - 0.5) + 32768.0;
+    if (kmax < 0.0 || kmin > 65535.0 || kmin > kmax) return std::nullopt;
+    r.lo[a] = static_cast<octomap::key_type>(std::max(kmin, 0.0));
+    r.hi[a] = static_cast<octomap::key_type>(std::min(kmax, 65535.0));
+  }
+  return r;
+}
+
 bool Box3::intersects(const Box3& other) const noexcept {
   if (empty() || other.empty()) return false;
   return (min.array() <= other.max.array()).all() && (other.min.array() <= max.array()).all();
@@ -421,18 +435,9 @@ void VoxelMap::for_each_occupied(
 
 void VoxelMap::for_each_occupied_in(
     const Box3& box, const std::function<void(const octomap::OcTreeKey&, const Eigen::Vector3d&)>& f) const {
-  if (box.empty() || !box.min.allFinite() || !box.max.allFinite()) return;
-  // Keys of the voxels whose centres lie in the box: centre(k) = (k - 2^15 + 0.5)·res.
-  const double res = resolution();
-  octomap::OcTreeKey lo, hi;
-  for (unsigned a = 0; a < 3; ++a) {
-    const double kmin = std::ceil(box.min[a] / res - 0.5) + 32768.0;
-    const double kmax = std::floor(box.max[a] / res - 0.5) + 32768.0;
-    if (kmax < 0.0 || kmin > 65535.0 || kmin > kmax) return;
-    lo[a] = static_cast<octomap::key_type>(std::max(kmin, 0.0));
-    hi[a] = static_cast<octomap::key_type>(std::min(kmax, 65535.0));
-  }
-  visit_occupied(*tree_, tree_->begin_leafs_bbx(lo, hi), tree_->end_leafs_bbx(), lo, hi, f);
+  const auto keys = keys_with_centres_in(box, resolution());
+  if (!keys) return;
+  visit_occupied(*tree_, tree_->begin_leafs_bbx(keys->lo, keys->hi), tree_->end_leafs_bbx(), keys->lo, keys->hi, f);
 }
 
 std::size_t VoxelMap::occupied_count() const {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
@@ -99,5 +100,12 @@ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A simulation from the first of `starts` at which the robot fits in the truth (the others are
+/// refused by the simulation's own check, InvalidArgument `start`), or nullptr when none does.
+/// Every other error propagates.
+std::unique_ptr<Simulation> first_fitting_simulation(const world::World& world, std::shared_ptr<const TrueWorld> truth,
+                                                     std::span<const execution::Pose2D> starts,
+                                                     const SimulationOptions& options);
 
 }  // namespace qaview::sim

@@ -68,6 +68,9 @@ struct SemanticMap {
 
   /// The location with the given id, or nullptr.
   const Location* find_location(std::string_view id) const noexcept;
+  /// False when `p` (map frame) lies inside a location marked `accessible: false` (the robot looks
+  /// into it from outside, never drives there).
+  bool accessible_at(const Eigen::Vector2d& p) const;
   /// Distinct target symbols with at least one prior, sorted.
   std::vector<std::string> target_symbols() const;
   friend bool operator==(const SemanticMap&, const SemanticMap&) = default;

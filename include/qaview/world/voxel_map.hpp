@@ -33,6 +33,15 @@ struct Box3 {
   bool intersects(const Box3& other) const noexcept;
 };
 
+/// An inclusive range of finest-resolution octree keys on each axis.
+struct KeyRange {
+  octomap::OcTreeKey lo, hi;
+};
+
+/// The keys (at `resolution`, the octree's 16 levels) of the voxels whose centres lie in `box`
+/// (closed); std::nullopt when no centre does, or the box is empty or not finite.
+std::optional<KeyRange> keys_with_centres_in(const Box3& box, double resolution) noexcept;
+
 /// Strict weak ordering of octree keys: by x, then y, then z. Voxels of one vertical column are
 /// therefore adjacent and ordered bottom to top. Used to sort sparse voxel sets (InformationField).
 inline bool key_less(const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) noexcept {

@@ -7,21 +7,14 @@ namespace qaview::visibility::detail {
 
 Interest::Interest(std::span<const world::Box3> boxes, const octomap::OcTree& tree) {
   const double res = tree.getResolution();
-  // Key k has its centre at (k - 2^15 + 0.5) · res: the keys whose centre lies in [a, b].
-  const auto first = [&](double a) { return std::ceil(a / res - 0.5) + 32768.0; };
-  const auto last = [&](double b) { return std::floor(b / res - 0.5) + 32768.0; };
   for (const world::Box3& b : boxes) {
     world::Box3 g = b;
     g.min.array() -= res;
     g.max.array() += res;
     grown_.push_back(g);
-    KeyBox k;
-    for (int a = 0; a < 3; ++a) {
-      const double lo = std::clamp(first(b.min[a]), 0.0, 65535.0), hi = std::clamp(last(b.max[a]), 0.0, 65535.0);
-      k.lo[a] = static_cast<unsigned>(lo);
-      k.hi[a] = static_cast<unsigned>(hi);
-      if (first(b.min[a]) > last(b.max[a])) k.lo[a] = 1, k.hi[a] = 0;  // no centre inside: empty
-    }
+    KeyBox k;  // empty unless some voxel centre lies in the box
+    if (const auto keys = world::keys_with_centres_in(b, res))
+      for (int a = 0; a < 3; ++a) k.lo[a] = keys->lo[a], k.hi[a] = keys->hi[a];
     keys_.push_back(k);
   }
 }
