@@ -231,11 +231,24 @@ TEST_CASE("under load every response is well-formed and a full queue says 503", 
   o.queue.max_waiting = 4;
   serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
   const int port = server.start();
+  // The question the clients read exists before they start (a GET of a question not yet
+  // submitted is a 404, which would be a race of the test, not of the server).
+  std::vector<std::uint64_t> accepted;
+  {
+    auto c = test::loopback_client(port);
+    accepted.push_back(submit(c, "Is there anyone in the robotics lab?"));
+  }
+  const std::string read_path = "/api/questions/" + std::to_string(accepted.front());
   constexpr int kClients = 16, kRequests = 40;
   std::mutex mutex;
-  std::vector<std::uint64_t> accepted;
   std::vector<double> status_ms;
+  std::vector<std::string> unexpected_what;
   std::atomic<int> refused{0}, malformed{0}, unexpected{0}, lost{0};
+  const auto note_unexpected = [&](const std::string& what, int status) {
+    ++unexpected;
+    std::lock_guard lock(mutex);
+    unexpected_what.push_back(what + " -> " + std::to_string(status));
+  };
   std::vector<std::thread> clients;
   for (int k = 0; k < kClients; ++k)
     clients.emplace_back([&, k] {
@@ -257,10 +270,10 @@ TEST_CASE("under load every response is well-formed and a full queue says 503", 
             ++refused;
             if (r->get_header_value("Retry-After").empty()) ++malformed;
           } else {
-            ++unexpected;
+            note_unexpected("POST /api/questions", r->status);
           }
         } else {
-          const std::string path = i % 3 == 0 ? "/api/robot" : i % 3 == 1 ? "/api/questions" : "/api/questions/1";
+          const std::string path = i % 3 == 0 ? "/api/robot" : i % 3 == 1 ? "/api/questions" : read_path;
           Stopwatch watch;
           const auto r = c.Get(path.c_str());
           const double ms = 1000 * watch.seconds();
@@ -268,7 +281,7 @@ TEST_CASE("under load every response is well-formed and a full queue says 503", 
             ++lost;
             continue;
           }
-          if (r->status != 200) ++unexpected;
+          if (r->status != 200) note_unexpected("GET " + path, r->status);
           if (json::parse(r->body, nullptr, false).is_discarded()) ++malformed;
           std::lock_guard lock(mutex);
           status_ms.push_back(ms);
@@ -278,6 +291,7 @@ TEST_CASE("under load every response is well-formed and a full queue says 503", 
   for (auto& t : clients) t.join();
   CHECK(lost == 0);
   CHECK(malformed == 0);
+  for (const auto& what : unexpected_what) UNSCOPED_INFO(what);
   CHECK(unexpected == 0);
   CHECK(refused > 0);  // 160 submissions to a queue of 4 served by a robot taking ~50 ms each
   REQUIRE_FALSE(accepted.empty());
