@@ -39,6 +39,7 @@
 #include "qaview/session/session.hpp"
 #include "qaview/sim/depth_camera.hpp"
 #include "qaview/sim/grid_planner.hpp"
+#include "qaview/sim/obstacle_columns.hpp"
 #include "qaview/sim/rgb_camera.hpp"
 #include "qaview/sim/robot_view.hpp"
 #include "qaview/sim/sim_robot.hpp"

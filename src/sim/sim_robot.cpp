@@ -55,23 +55,7 @@ SimRobot::SimRobot(const world::OccupancyMap& map, const world::SemanticMap& sem
       pose_(start) {
   options_.planner.robot_radius_m = options_.radius_m;
   // The true obstacle columns: occupied voxels whose box reaches into the robot's height band.
-  const double res = truth.resolution();
-  const double z_lo = options_.floor_z_m, z_hi = options_.floor_z_m + options_.height_m;
-  std::vector<std::pair<int, int>> columns;
-  int x0 = 65536, y0 = 65536, x1 = -1, y1 = -1;
-  truth.voxels().for_each_occupied([&](const octomap::OcTreeKey& k, const Eigen::Vector3d& c) {
-    if (c.z() + 0.5 * res <= z_lo + 1e-9 || c.z() - 0.5 * res >= z_hi) return;
-    columns.emplace_back(k[0], k[1]);
-    x0 = std::min<int>(x0, k[0]), x1 = std::max<int>(x1, k[0]);
-    y0 = std::min<int>(y0, k[1]), y1 = std::max<int>(y1, k[1]);
-  });
-  if (!columns.empty()) {
-    kx0_ = x0, ky0_ = y0, nx_ = x1 - x0 + 1, ny_ = y1 - y0 + 1;
-    true_columns_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0);
-    for (const auto& [x, y] : columns)
-      true_columns_[static_cast<std::size_t>(y - ky0_) * static_cast<std::size_t>(nx_) +
-                    static_cast<std::size_t>(x - kx0_)] = 1;
-  }
+  columns_ = truth.obstacle_columns(options_.floor_z_m, options_.floor_z_m + options_.height_m);
   const Eigen::Vector2d p(start.x, start.y);
   const auto& g = planner_.geometry();
   const Eigen::Vector2i cell = g.world_to_cell(p);
@@ -85,12 +69,10 @@ SimRobot::SimRobot(const world::OccupancyMap& map, const world::SemanticMap& sem
 
 double SimRobot::true_clearance(const Eigen::Vector2d& p, double limit_m) const {
   const double res = truth_->resolution();
-  const Eigen::Vector2d origin((kx0_ - kKeyOffset) * res, (ky0_ - kKeyOffset) * res);
-  return detail::square_clearance(p, origin, res, limit_m, [&](int cx, int cy) {
-    return cx >= 0 && cy >= 0 && cx < nx_ && cy < ny_ &&
-           true_columns_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(cx)] !=
-               0;
-  });
+  const ObstacleColumns& c = *columns_;
+  const Eigen::Vector2d origin((c.kx0 - kKeyOffset) * res, (c.ky0 - kKeyOffset) * res);
+  return detail::square_clearance(p, origin, res, limit_m,
+                                  [&](int cx, int cy) { return c.at(cx + c.kx0, cy + c.ky0); });
 }
 
 bool SimRobot::step_is_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
@@ -254,12 +236,9 @@ void SimRobot::step(double dt) {
       const double reach = options_.radius_m + planner_.options().clearance_margin_m;
       for (double y = next.y() - reach; y <= next.y() + reach; y += 0.5 * res)
         for (double x = next.x() - reach; x <= next.x() + reach; x += 0.5 * res) {
-          const int kx = static_cast<int>(std::floor(x / res)) + kKeyOffset - kx0_;
-          const int ky = static_cast<int>(std::floor(y / res)) + kKeyOffset - ky0_;
-          if (kx >= 0 && ky >= 0 && kx < nx_ && ky < ny_ &&
-              true_columns_[static_cast<std::size_t>(ky) * static_cast<std::size_t>(nx_) +
-                            static_cast<std::size_t>(kx)])
-            touched.emplace_back(x, y);
+          const int kx = static_cast<int>(std::floor(x / res)) + kKeyOffset;
+          const int ky = static_cast<int>(std::floor(y / res)) + kKeyOffset;
+          if (columns_->at(kx, ky)) touched.emplace_back(x, y);
         }
       planner_.add_obstacles(touched);
       if (++bumps_this_goal_ > kMaxBumpsPerGoal) {

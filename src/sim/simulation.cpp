@@ -101,7 +101,7 @@ struct Simulation::Impl {
         depth_sensor(*this),
         camera(*this),
         navigator(*this) {
-    const world::Box3 b = truth->voxels().bounds();
+    const world::Box3& b = truth->bounds();
     const world::BoundingBox grid = map.geometry().bounds();
     const Eigen::Vector2d lo = grid.min, hi = grid.max;
     if (!b.empty() && (b.max.x() < lo.x() || b.min.x() > hi.x() || b.max.y() < lo.y() || b.min.y() > hi.y()))

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -54,8 +55,16 @@ SurfaceHit enter_voxel(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir
   return h;
 }
 
+struct TrueWorld::ColumnCache {
+  std::mutex mutex;
+  std::vector<std::shared_ptr<const ObstacleColumns>> bands;
+};
+
 TrueWorld::TrueWorld(world::VoxelMap voxels, std::optional<TruthLabels> labels, visibility::RayCasterBackend backend)
-    : voxels_(std::move(voxels)), labels_(voxels_.resolution()) {
+    : voxels_(std::move(voxels)),
+      labels_(voxels_.resolution()),
+      bounds_(voxels_.bounds()),
+      columns_(std::make_unique<ColumnCache>()) {
   if (labels) {
     if (std::abs(labels->resolution() - voxels_.resolution()) > 1e-9 * voxels_.resolution())
       throw InvalidArgument("TrueWorld::labels", resolution_mismatch(labels->resolution(), voxels_.resolution()));
@@ -87,6 +96,14 @@ std::filesystem::path TrueWorld::sidecar_labels_path(const std::filesystem::path
   auto p = truth;
   p.replace_extension(".labels");
   return p;
+}
+
+std::shared_ptr<const ObstacleColumns> TrueWorld::obstacle_columns(double z_lo, double z_hi) const {
+  std::lock_guard lock(columns_->mutex);
+  for (const auto& c : columns_->bands)
+    if (c->z_lo == z_lo && c->z_hi == z_hi) return c;
+  columns_->bands.push_back(std::make_shared<const ObstacleColumns>(sim::obstacle_columns(voxels_, z_lo, z_hi)));
+  return columns_->bands.back();
 }
 
 TrueWorld::TrueWorld(TrueWorld&&) noexcept = default;

@@ -3,6 +3,7 @@ qaview_add_test(test_sim_truth_labels test_truth_labels.cpp)
 qaview_add_test(test_sim_depth_camera test_depth_camera.cpp)
 qaview_add_test(test_sim_rgb_camera test_rgb_camera.cpp)
 qaview_add_test(test_sim_grid_planner test_grid_planner.cpp)
+qaview_add_test(test_sim_obstacle_columns test_obstacle_columns.cpp)
 qaview_add_test(test_sim_simulation test_simulation.cpp)
 qaview_add_test(test_sim_example_drive test_example_drive.cpp)
 

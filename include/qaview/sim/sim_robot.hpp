@@ -15,6 +15,7 @@
 /// So the robot never overlaps a true obstacle, whatever it knows.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -99,9 +100,7 @@ private:
   const TrueWorld* truth_;
   RobotOptions options_;
   GridPlanner planner_;
-  // True obstacle columns (voxel keys), as a raster from (kx0_, ky0_).
-  std::vector<std::uint8_t> true_columns_;
-  int kx0_ = 0, ky0_ = 0, nx_ = 0, ny_ = 0;
+  std::shared_ptr<const ObstacleColumns> columns_;  // what the robot's body collides with
 
   execution::Pose2D pose_;
   execution::NavigationState state_;

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "qaview/sim/obstacle_columns.hpp"
 #include "qaview/sim/truth_labels.hpp"
 #include "qaview/visibility/ray_caster.hpp"
 #include "qaview/world/voxel_map.hpp"
@@ -68,6 +69,12 @@ public:
   InstanceId instance_at(const octomap::OcTreeKey& key) const noexcept { return labels_.instance_at(key); }
   /// The ray caster over the truth.
   const visibility::RayCaster& caster() const noexcept { return *caster_; }
+  /// The box of every voxel of the truth (computed once: the truth never changes).
+  const world::Box3& bounds() const noexcept { return bounds_; }
+  /// What a robot whose body spans the height band (z_lo, z_hi) collides with. Made on the first
+  /// call for a band and kept, so that the simulations of one truth (a scenario's methods, the
+  /// starts tried) share it; safe to call from several threads.
+  std::shared_ptr<const ObstacleColumns> obstacle_columns(double z_lo, double z_hi) const;
 
   /// Casts rays from `origin` (map frame) along unit `directions` up to `max_range_m` (ray
   /// length, metres) and writes the first surface of each into `hits` (same size): a hit farther
@@ -82,6 +89,9 @@ private:
   TruthLabels labels_;
   bool has_labels_ = false;
   std::unique_ptr<visibility::RayCaster> caster_;
+  world::Box3 bounds_;
+  struct ColumnCache;
+  std::unique_ptr<ColumnCache> columns_;  // the bands asked for so far
 };
 
 }  // namespace qaview::sim
