@@ -51,6 +51,27 @@ if(QAVIEW_BUILD_TESTS)
   qaview_require(Catch2 catch2)
 endif()
 
+# The executables' allocator (tools, examples, tests, benchmarks; never the library, whose users
+# choose their own): jemalloc (Debian libjemalloc-dev) when found. OctoMap allocates and frees
+# millions of small nodes, and glibc's malloc spent about a fifth of Experiment I consolidating
+# them (benchmarks/answering/README.md). Not with the sanitizers or the fuzzers, which bring their
+# own allocator. QAVIEW_JEMALLOC=OFF keeps glibc's.
+option(QAVIEW_JEMALLOC "Link the executables with jemalloc when it is found" ON)
+if(NOT TARGET qaview_allocator)
+  add_library(qaview_allocator INTERFACE)
+  if(QAVIEW_JEMALLOC AND NOT QAVIEW_SANITIZE AND NOT QAVIEW_BUILD_FUZZERS)
+    find_library(QAVIEW_JEMALLOC_LIBRARY NAMES jemalloc)
+    if(QAVIEW_JEMALLOC_LIBRARY)
+      # --no-as-needed: nothing names jemalloc's symbols, it replaces malloc by being loaded first.
+      target_link_libraries(qaview_allocator INTERFACE -Wl,--push-state,--no-as-needed ${QAVIEW_JEMALLOC_LIBRARY}
+                                                       -Wl,--pop-state)
+      message(STATUS "qaview: the executables use jemalloc (${QAVIEW_JEMALLOC_LIBRARY})")
+    else()
+      message(STATUS "qaview: jemalloc not found (Debian package libjemalloc-dev): the executables use glibc's malloc")
+    endif()
+  endif()
+endif()
+
 # OctoMap ships variables, not an imported target: wrap them in one.
 if(NOT TARGET qaview_octomap)
   add_library(qaview_octomap INTERFACE IMPORTED)

@@ -1,8 +1,9 @@
 include(Catch)
 
-# Catch2's main, compiled once.
+# Catch2's implementation, compiled once for every test executable, and the mains (small).
+add_library(qaview_catch_impl OBJECT support/catch_impl.cpp)
+target_link_libraries(qaview_catch_impl PUBLIC Catch2::Catch2)
 add_library(qaview_catch_main OBJECT support/catch_main.cpp)
-target_link_libraries(qaview_catch_main PUBLIC Catch2::Catch2)
 # Main of real-data tests: skips (exit 77) when ../shared/data is absent.
 add_library(qaview_catch_main_real_data OBJECT support/catch_main_real_data.cpp)
 target_link_libraries(qaview_catch_main_real_data PUBLIC Catch2::Catch2)
@@ -14,6 +15,7 @@ target_compile_definitions(qaview_catch_main_real_data PRIVATE QAVIEW_SOURCE_DIR
 function(qaview_test_optimisation target)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release,MinSizeRel>:-O1>)
 endfunction()
+qaview_test_optimisation(qaview_catch_impl)
 
 # ctest splits a discovered test name at ';' into names that match nothing: refuse them.
 function(qaview_check_test_names)
@@ -28,8 +30,9 @@ endfunction()
 # qaview_add_test(<name> <sources>...): a Catch2 test executable, one ctest test per TEST_CASE.
 function(qaview_add_test name)
   qaview_check_test_names(${ARGN})
-  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main>)
-  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main>
+                 $<TARGET_OBJECTS:qaview_catch_impl>)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2 qaview_allocator)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -43,8 +46,9 @@ endfunction()
 # is reported as skipped, with the reason, when that folder is absent.
 function(qaview_add_real_data_test name)
   qaview_check_test_names(${ARGN})
-  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main_real_data>)
-  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main_real_data>
+                 $<TARGET_OBJECTS:qaview_catch_impl>)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2 qaview_allocator)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config clang-format ccache
   libeigen3-dev liboctomap-dev libembree-dev libcgal-dev libboost-program-options-dev catch2
   libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev libpng-dev libtbb-dev liblink-grammar-dev libicu-dev
-  libgraphicsmagick++1-dev libproj-dev libssl-dev wordnet-base libcpp-httplib-dev)
+  libgraphicsmagick++1-dev libproj-dev libssl-dev wordnet-base libcpp-httplib-dev libjemalloc-dev)
 if [[ "${QAVIEW_WITH_CLANG:-1}" == 1 ]]; then packages+=(clang libclang-rt-14-dev); fi
 # Optional: only the serve module's browser test (tests/serve/test_browser.cpp) uses them, and it
 # is skipped, with the reason, without them; a failure to install them is not an error.

@@ -12,9 +12,11 @@ qaview_add_test(test_language_text test_text.cpp)
 
 # Tests that need the WordNet 3.0 data (Debian wordnet-base): every case reports skipped, with
 # the reason, when /usr/share/wordnet is absent (their main exits with 77).
+add_library(qaview_catch_main_wordnet OBJECT catch_main_wordnet.cpp)
+target_include_directories(qaview_catch_main_wordnet PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 function(qaview_add_wordnet_test name)
-  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/catch_main_wordnet.cpp)
-  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main_wordnet> $<TARGET_OBJECTS:qaview_catch_impl>)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2 qaview_allocator)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   qaview_set_warnings(${name})

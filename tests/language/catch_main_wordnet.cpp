@@ -1,7 +1,6 @@
 // Main of the tests that need the WordNet 3.0 data (Debian wordnet-base, /usr/share/wordnet).
 // When it is absent every test case exits with 77, which ctest reports as skipped.
-#define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
+#include "catch_run.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -17,5 +16,5 @@ int main(int argc, char** argv) {
                  index.string().c_str());
     return 77;
   }
-  return Catch::Session().run(argc, argv);
+  return qaview::test::run_catch(argc, argv);
 }

@@ -5,8 +5,9 @@
 // milliseconds); QAVIEW_BROWSER_SIM=1 drives the simulated robot on the example building
 // instead (a whole run: about a minute). Without chromium and chromedriver (Debian `chromium`,
 // `chromium-driver`) every case exits with 77, which ctest reports as skipped, with the reason.
-#define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
+
+#include "catch_run.hpp"
 
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -214,5 +215,5 @@ int main(int argc, char** argv) {
                  chromedriver().empty() ? "; chromedriver is missing" : "");
     return 77;
   }
-  return Catch::Session().run(argc, argv);
+  return qaview::test::run_catch(argc, argv);
 }

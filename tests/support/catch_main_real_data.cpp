@@ -1,7 +1,6 @@
 // Main of the tests on the real building data in ../shared/data/uw-cse. When that folder is
 // absent (a user's fresh clone) every test case exits with 77, which ctest reports as skipped.
-#define CATCH_CONFIG_RUNNER
-#include <catch2/catch.hpp>
+#include "catch_run.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -19,5 +18,5 @@ int main(int argc, char** argv) {
                  qaview::test::expected_shared_data_dir().string().c_str());
     return 77;
   }
-  return Catch::Session().run(argc, argv);
+  return qaview::test::run_catch(argc, argv);
 }
