@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -126,6 +127,7 @@ struct ScenarioMaker::Impl {
   fs::path dir;
   std::uint64_t first_seed = 1;
   world::KnowledgeBaseContents tables;
+  std::mutex mutex;                      // guards the three below while the first scene is made
   std::optional<pipeline::Scene> first;  // the viewpoints, built once (M2D is the same for every seed)
   std::string first_map;
   fs::path topomap;
@@ -143,9 +145,7 @@ ScenarioMaker::ScenarioMaker(fs::path dir, std::uint64_t first_seed) : impl_(std
 ScenarioMaker::~ScenarioMaker() = default;
 
 Scenario ScenarioMaker::make(const std::string& qid, int i) {
-  auto& tables = impl_->tables;
-  auto& first = impl_->first;
-  auto& first_map = impl_->first_map;
+  const auto& tables = impl_->tables;
   const auto& topomap = impl_->topomap;
   const auto& dir = impl_->dir;
   const auto first_seed = impl_->first_seed;
@@ -214,15 +214,21 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
   if (yes == targets.empty())
     throw InvalidArgument("truth", "the forced truth of " + world_dir.string() + " did not hold");
   const std::string map = read_file(world_dir / "floor.pgm");
-  if (!first) {
-    pipeline::SceneSources sources;
-    sources.world = world_dir / "world.yaml";
-    first.emplace(pipeline::load_scene(sources));
-    topology::save_topological_map_json(first->topomap, topomap);
-    first_map = map;
+  const pipeline::Scene* first = nullptr;
+  {
+    // Once made, the first scene is only read.
+    std::lock_guard lock(impl_->mutex);
+    if (!impl_->first) {
+      pipeline::SceneSources sources;
+      sources.world = world_dir / "world.yaml";
+      impl_->first.emplace(pipeline::load_scene(sources));
+      topology::save_topological_map_json(impl_->first->topomap, topomap);
+      impl_->first_map = map;
+    }
+    first = &*impl_->first;
+    if (map == impl_->first_map) s.trial.topomap = topomap;
   }
   s.trial.world = world_dir / "world.yaml";
-  if (map == first_map) s.trial.topomap = topomap;
   s.trial.query = pipeline::Query::ask(s.question.text);
   s.trial.judged = s.question.judged;
   s.trial.truth_yes = yes;

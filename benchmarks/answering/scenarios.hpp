@@ -44,7 +44,8 @@ class ScenarioMaker {
 public:
   ScenarioMaker(std::filesystem::path dir, std::uint64_t first_seed);
   ~ScenarioMaker();
-  /// Writes the world of run `index` of question `id` (of question_ids()) and returns it.
+  /// Writes the world of run `index` of question `id` (of question_ids()) and returns it. Safe to
+  /// call from several threads at once (each run has its own folder).
   Scenario make(const std::string& id, int index);
 
 private:
