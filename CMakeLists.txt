@@ -13,7 +13,7 @@ option(QAVIEW_BUILD_TOOLS "Build the qaview-* command-line tools" ON)
 option(QAVIEW_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(QAVIEW_BUILD_EXAMPLES "Build the example-building generator" ON)
 option(QAVIEW_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(QAVIEW_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(QAVIEW_BUILD_FUZZERS "Build libFuzzer targets (needs clang and QAVIEW_SANITIZE)" OFF)
 option(BUILD_SHARED_LIBS "Build qaview as a shared library" ON)
 option(QAVIEW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 
@@ -27,10 +27,12 @@ if(QAVIEW_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-if(QAVIEW_BUILD_FUZZERS)
-  # Coverage instrumentation for the library too, so libFuzzer sees inside the parsers.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+# The fuzz targets live in the sanitizer build, beside the tests: one build of the library for
+# both. Only the parsers' sources get libFuzzer's coverage instrumentation (src/CMakeLists.txt),
+# so the tests run at the sanitizers' speed; the sanitizer runtime answers the coverage hooks
+# in the test executables.
+if(QAVIEW_BUILD_FUZZERS AND NOT QAVIEW_SANITIZE)
+  message(FATAL_ERROR "qaview: QAVIEW_BUILD_FUZZERS needs QAVIEW_SANITIZE=ON (cmake/scripts/fuzz.sh sets both)")
 endif()
 
 add_subdirectory(src)

@@ -33,3 +33,11 @@ qaview_set_warnings(qaview)
 foreach(module core render world topology visibility language pipeline execution sim session memory serve experiment)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()
+
+# The parsers the fuzz targets (tests/fuzz) drive, instrumented for libFuzzer's coverage in a
+# fuzzing build; the rest of the library is not (the tests of that build run at the sanitizers' speed).
+if(QAVIEW_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  get_target_property(qaview_sources qaview SOURCES)
+  list(FILTER qaview_sources INCLUDE REGEX "/language/|/world/(occupancy_map|semantic_map|voxel_map|detail/image_io|detail/map_pixels|detail/polygon_validation)\\.cpp$")
+  set_source_files_properties(${qaview_sources} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endif()

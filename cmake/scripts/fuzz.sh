@@ -1,18 +1,15 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (when present) and runs each for a bounded time.
+# Runs each libFuzzer target of the sanitizer build (sanitizer-build.sh, clang) for a bounded time.
 # Usage: fuzz.sh [seconds-per-target]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seconds=${1:-30}
-if ! command -v clang++ >/dev/null; then
-  echo "fuzz: clang++ not found, skipping the fuzz targets" >&2
+build=$(bash "$here/sanitizer-build.sh")  # the fuzz targets are built there with clang
+if ! compgen -G "$build/tests/fuzz/fuzz_*" >/dev/null; then
+  echo "fuzz: no fuzz targets in $build (they need clang), skipping" >&2
   exit 0
 fi
-build="$root/build-fuzz"
-CC=clang CXX=clang++ bash "$here/build.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DQAVIEW_BUILD_FUZZERS=ON \
-  -DQAVIEW_BUILD_TESTS=OFF -DQAVIEW_BUILD_TOOLS=OFF -DQAVIEW_BUILD_EXAMPLES=OFF -DQAVIEW_BUILD_BENCHMARKS=OFF
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 for fuzzer in "$build"/tests/fuzz/fuzz_*; do

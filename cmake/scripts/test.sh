@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, configures, builds and runs every test.
 # Usage: test.sh [--sanitize | --static]
-#   --sanitize  ASan + UBSan build in build-asan/, every test
+#   --sanitize  ASan + UBSan build in build-asan/ (sanitizer-build.sh), every test
 #   --static    BUILD_SHARED_LIBS=OFF build in build-static/: the library, installed into a
 #               temporary prefix, and examples/embed built and run against it
 set -euo pipefail
@@ -9,16 +9,13 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build"
 args=(-DCMAKE_BUILD_TYPE=Release)
-ctest_args=()
 case "${1:-}" in
   --sanitize)
-    build="$root/build-asan"
-    # -O1 -g1 (line tables for the reports): compiles 2-2.3x faster than RelWithDebInfo's -O2 -g
-    # under the sanitizers (measured on viewpoint_scorer.cpp and semantic_map.cpp).
-    args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DQAVIEW_SANITIZE=ON
-      -DQAVIEW_BUILD_BENCHMARKS=OFF)
+    build=$(bash "$here/sanitizer-build.sh")
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-    ctest_args=(-LE whole_job)  # the whole main job runs in the Release suite (tests/examples)
+    # The whole main job runs in the Release suite (tests/examples); the fuzz targets in fuzz.sh.
+    ctest --test-dir "$build" --output-on-failure --no-tests=error --parallel "$(nproc)" -LE whole_job
+    exit 0
     ;;
   --static)
     build="$root/build-static"
@@ -34,4 +31,4 @@ case "${1:-}" in
   *) echo "usage: test.sh [--sanitize | --static]" >&2; exit 2 ;;
 esac
 bash "$here/build.sh" "$build" "${args[@]}"
-ctest --test-dir "$build" --output-on-failure --no-tests=error --parallel "$(nproc)" "${ctest_args[@]}"
+ctest --test-dir "$build" --output-on-failure --no-tests=error --parallel "$(nproc)"

@@ -275,8 +275,11 @@ TEST_CASE("incremental updates equal full rebuilds on random changes") {
     scene.add({-3.0, -3.0, 0.0}, {3.0, -2.9, 2.5});
     scene.add({-3.0, 2.9, 0.0}, {3.0, 3.0, 2.5});
     auto tree = scene.tree();
-    auto views = views_at({{-1.5, -1.5}, {1.5, -1.5}, {0.2, 0.3}, {-1.2, 1.8}, {1.7, 1.1}}, 12);
-    views.push_back({1000, 1, -1.5, -1.5, 0.1});  // off the place's panoramic column lattice: cast alone
+    // No camera on the room's diagonals: a ray through an exact voxel corner (from (-1.5, -1.5)
+    // at 45 degrees to (2.9, 2.9)) hits either voxel, by the triangles' floating-point order,
+    // which a re-meshed chunk may change (seen with clang).
+    auto views = views_at({{-1.48, -1.5}, {1.5, -1.46}, {0.2, 0.3}, {-1.2, 1.8}, {1.7, 1.1}}, 12);
+    views.push_back({1000, 1, -1.48, -1.5, 0.1});  // off the place's panoramic column lattice: cast alone
     visibility::ScorerOptions o;
     o.panoramic = panoramic;
     o.backend = backend;

@@ -64,8 +64,10 @@ json polygon(const std::vector<json>& rings) {
   return {{"type", "Polygon"}, {"coordinates", coordinates}};
 }
 
-void write_collection(const fs::path& path, json features) {
-  std::ofstream(path) << json{{"type", "FeatureCollection"}, {"features", std::move(features)}}.dump(1);
+// A vector, not a json: `{feature(...)}` with one feature would be a copy of it for one compiler
+// and a one-element array for another.
+void write_collection(const fs::path& path, const std::vector<json>& features) {
+  std::ofstream(path) << json{{"type", "FeatureCollection"}, {"features", json(features)}}.dump(1);
 }
 
 // The plan (map metres): a 20 m x 10 m floor of level L1.

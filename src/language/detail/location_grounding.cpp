@@ -7,7 +7,6 @@ namespace qaview::language::detail {
 
 namespace {
 
-constexpr double kTypo = 0.8;      // token similarity above which a word is the same word misspelt
 constexpr double kNearBest = 0.1;  // candidates this close to the best are all in question
 
 bool all_digits(const std::string& s) {
