@@ -17,6 +17,7 @@
 #include "qaview/core/strings.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "world/detail/batch_insert.hpp"
+#include "world/detail/checked_key.hpp"
 
 // OctoMap's file functions (readBinary, AbstractOcTree::read/write, writeBinary, and the node
 // writers writeBinaryData) print to stderr from inside liboctomap. The library never prints, so
@@ -350,7 +351,7 @@ std::optional<octomap::OcTreeKey> VoxelMap::key(const Eigen::Vector3d& p) const 
   if (!p.allFinite()) return std::nullopt;
   octomap::OcTreeKey k;
   for (int i = 0; i < 3; ++i)
-    if (!tree_->coordToKeyChecked(p[i], k[static_cast<unsigned>(i)])) return std::nullopt;
+    if (!detail::checked_key(*tree_, p[i], k[static_cast<unsigned>(i)])) return std::nullopt;
   return k;
 }
 

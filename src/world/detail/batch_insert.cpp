@@ -9,6 +9,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "world/detail/checked_key.hpp"
+
 namespace qaview::world::detail {
 namespace {
 
@@ -52,8 +54,9 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
   const std::size_t n = points.size() + ground.size();
   std::vector<octomap::point3d> ends(n);
   std::vector<std::uint8_t> hits(n);
-  octomap::OcTreeKey lo, hi, k;
-  if (!tree.coordToKeyChecked(origin, lo)) return {};
+  std::vector<std::uint8_t> inside(n);  // the end has a key (else its ray gives no key at all)
+  octomap::OcTreeKey lo, hi, k(0, 0, 0);
+  if (!checked_key(tree, origin, lo)) return {};
   hi = lo;
   const auto grow = [&](const octomap::OcTreeKey& key) {
     for (int a = 0; a < 3; ++a) {
@@ -71,7 +74,8 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
       ends[i] = origin + (p - origin).normalized() * static_cast<float>(max_range);
       hits[i] = 0;
     }
-    if (tree.coordToKeyChecked(ends[i], k)) grow(k);
+    inside[i] = checked_key(tree, ends[i], k);
+    if (inside[i]) grow(k);
   }
   // computeRayKeys never leaves the box of its two end keys (ends outside the octree produce no
   // keys at all), so the box of the origin and the in-range ends holds every key.
@@ -89,6 +93,7 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
       octomap::KeyRay& ray = rays.local();
       octomap::OcTreeKey end_key;
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        if (!inside[i]) continue;
         if (tree.computeRayKeys(origin, ends[i], ray))
           for (const auto& key : ray)
             std::atomic_ref<std::uint8_t>(marks[index(key)]).fetch_or(1, std::memory_order_relaxed);
@@ -109,6 +114,7 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
   } else {
     // A frame spread over a huge box (no range limit): collect, sort, keep one item per key.
     for (std::size_t i = 0; i < n; ++i) {
+      if (!inside[i]) continue;
       octomap::KeyRay& ray = rays.local();
       if (tree.computeRayKeys(origin, ends[i], ray))
         for (const auto& key : ray) items.push_back({morton(key), key, false});
