@@ -51,12 +51,14 @@ if(QAVIEW_BUILD_TESTS)
   qaview_require(Catch2 catch2)
 endif()
 
-# The executables' allocator (tools, examples, tests, benchmarks; never the library, whose users
-# choose their own): jemalloc (Debian libjemalloc-dev) when found. OctoMap allocates and frees
-# millions of small nodes, and glibc's malloc spent about a fifth of Experiment I consolidating
-# them (benchmarks/answering/README.md). Not with the sanitizers or the fuzzers, which bring their
-# own allocator. QAVIEW_JEMALLOC=OFF keeps glibc's.
-option(QAVIEW_JEMALLOC "Link the executables with jemalloc when it is found" ON)
+# An allocator for the programs that measured faster with it (qaview_allocator; never the
+# library, whose users choose their own): jemalloc (Debian libjemalloc-dev) when found, for
+# bench_answering. Experiment I builds and frees a few million OctoMap nodes per scenario, and
+# glibc's malloc spent about a fifth of its time consolidating them (10 scenarios: 123 s with
+# glibc, 95 s with jemalloc). The closed loop's per-frame path measured 10-15 % slower with
+# jemalloc (bench_execution: median 37-41 ms against 32-35 ms), so the tools, the tests and the
+# other benchmarks keep glibc's. Not with the sanitizers or the fuzzers, which bring their own.
+option(QAVIEW_JEMALLOC "Link bench_answering with jemalloc when it is found" ON)
 if(NOT TARGET qaview_allocator)
   add_library(qaview_allocator INTERFACE)
   if(QAVIEW_JEMALLOC AND NOT QAVIEW_SANITIZE AND NOT QAVIEW_BUILD_FUZZERS)
@@ -65,9 +67,9 @@ if(NOT TARGET qaview_allocator)
       # --no-as-needed: nothing names jemalloc's symbols, it replaces malloc by being loaded first.
       target_link_libraries(qaview_allocator INTERFACE -Wl,--push-state,--no-as-needed ${QAVIEW_JEMALLOC_LIBRARY}
                                                        -Wl,--pop-state)
-      message(STATUS "qaview: the executables use jemalloc (${QAVIEW_JEMALLOC_LIBRARY})")
+      message(STATUS "qaview: bench_answering uses jemalloc (${QAVIEW_JEMALLOC_LIBRARY})")
     else()
-      message(STATUS "qaview: jemalloc not found (Debian package libjemalloc-dev): the executables use glibc's malloc")
+      message(STATUS "qaview: jemalloc not found (Debian package libjemalloc-dev): bench_answering uses glibc's malloc")
     endif()
   endif()
 endif()

@@ -32,7 +32,7 @@ function(qaview_add_test name)
   qaview_check_test_names(${ARGN})
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main>
                  $<TARGET_OBJECTS:qaview_catch_impl>)
-  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2 qaview_allocator)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -48,7 +48,7 @@ function(qaview_add_real_data_test name)
   qaview_check_test_names(${ARGN})
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:qaview_catch_main_real_data>
                  $<TARGET_OBJECTS:qaview_catch_impl>)
-  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2 qaview_allocator)
+  target_link_libraries(${name} PRIVATE qaview::qaview Catch2::Catch2)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -7,7 +7,7 @@ qaview_set_warnings(qaview_tool_support)
 # qaview_add_tool(<name>): tools/<name>.cpp → executable <name>, installed.
 function(qaview_add_tool name)
   add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-  target_link_libraries(${name} PRIVATE qaview_tool_support qaview_allocator)
+  target_link_libraries(${name} PRIVATE qaview_tool_support)
   qaview_set_warnings(${name})
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()

@@ -5,6 +5,6 @@
 # Results and figures: README.md beside this file.
 if(TARGET qaview_example_building)
   qaview_add_benchmark(bench_answering bench_answering.cpp scenarios.cpp report.cpp figures.cpp)
-  target_link_libraries(bench_answering PRIVATE qaview_example_building nlohmann_json::nlohmann_json)
+  target_link_libraries(bench_answering PRIVATE qaview_example_building nlohmann_json::nlohmann_json qaview_allocator)
   target_compile_definitions(bench_answering PRIVATE QAVIEW_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/building/data")
 endif()

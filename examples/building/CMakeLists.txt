@@ -8,7 +8,7 @@ qaview_set_warnings(qaview_example_building)
 
 if(TARGET qaview_tool_support)
   add_executable(qaview-make-building main.cpp)
-  target_link_libraries(qaview-make-building PRIVATE qaview_example_building qaview_tool_support qaview_allocator)
+  target_link_libraries(qaview-make-building PRIVATE qaview_example_building qaview_tool_support)
   target_compile_definitions(qaview-make-building PRIVATE
     QAVIEW_EXAMPLE_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   set_target_properties(qaview-make-building PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)

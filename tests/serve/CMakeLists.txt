@@ -18,7 +18,7 @@ endif()
 qaview_check_test_names(test_browser.cpp)
 add_executable(test_serve_browser test_browser.cpp $<TARGET_OBJECTS:qaview_catch_impl>)
 target_link_libraries(test_serve_browser PRIVATE qaview::qaview Catch2::Catch2 PkgConfig::HTTPLIB
-                                                 nlohmann_json::nlohmann_json qaview_allocator)
+                                                 nlohmann_json::nlohmann_json)
 target_include_directories(test_serve_browser PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_serve_browser PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                       QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
