@@ -8,6 +8,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build-asan"
+# Before the compiler is chosen: on a fresh machine it installs clang (build.sh runs it again, a no-op).
 bash "$here/install-deps.sh" >&2
 # -O1 -g1 (line tables for the reports): compiles 2-2.3x faster than RelWithDebInfo's -O2 -g
 # under the sanitizers (measured on viewpoint_scorer.cpp and semantic_map.cpp).
