@@ -59,52 +59,57 @@ std::vector<Vector3f> random_frame(std::mt19937& rng, const Vector3d& origin, in
   return pts;
 }
 
+/// Inserts one frame into `ours` with insert_point_cloud and into `ref` with insertPointCloud and
+/// requires the same state for every voxel within `margin` and exactly the reported changes.
+void check_frame(VoxelMap& ours, octomap::OcTree& ref, const std::vector<Vector3f>& pts, const Vector3d& origin,
+                 double max_range, double margin) {
+  // The voxels the frame can touch: octomap's own update sets.
+  octomap::Pointcloud cloud;
+  for (const auto& p : pts) cloud.push_back(p.x(), p.y(), p.z());
+  const octomap::point3d o(origin.x(), origin.y(), origin.z());
+  octomap::KeySet free_keys, occupied_keys;
+  ref.computeUpdate(cloud, o, free_keys, occupied_keys, max_range);
+  std::vector<octomap::OcTreeKey> touched(free_keys.begin(), free_keys.end());
+  touched.insert(touched.end(), occupied_keys.begin(), occupied_keys.end());
+  std::vector<VoxelState> before;
+  for (const auto& k : touched) before.push_back(ours.key_state(k));
+
+  const VoxelUpdate u = ours.insert_point_cloud(pts, origin, max_range);
+  ref.insertPointCloud(cloud, o, max_range);
+  VoxelMap ref_view(std::make_unique<octomap::OcTree>(ref));
+  REQUIRE(states(ours, margin) == states(ref_view, margin));
+  CHECK(ours.occupied_count() == ref_view.occupied_count());
+  // The reported changes are exactly the voxels whose state changed.
+  std::size_t changed = 0, flipped = 0;
+  for (std::size_t i = 0; i < touched.size(); ++i) {
+    const VoxelState after = ours.key_state(touched[i]);
+    REQUIRE(after == ref_view.key_state(touched[i]));
+    changed += before[i] != after;
+    flipped += (before[i] == VoxelState::Occupied) != (after == VoxelState::Occupied);
+  }
+  CHECK(u.voxels_changed == changed);
+  CHECK(u.flipped.size() == flipped);
+  if (flipped > 0) {
+    CHECK_FALSE(u.occupancy_changed.empty());
+    for (const auto& k : u.flipped) {
+      const Vector3d c = ours.center(k);
+      CHECK((c.array() >= u.occupancy_changed.min.array()).all());
+      CHECK((c.array() <= u.occupancy_changed.max.array()).all());
+    }
+  }
+}
+
 /// Random frames from origins in the room (points up to `longest` metres away), inserted both ways.
 void check_frames(std::unique_ptr<octomap::OcTree> start, double max_range, float longest, unsigned seed) {
   // Every voxel a ray reaches lies within the reach of the origin.
   const double margin = (max_range > 0 ? std::min<double>(max_range, longest) : longest) + 0.1;
   auto copy = std::make_unique<octomap::OcTree>(*start);
   VoxelMap ours(std::move(start));
-  octomap::OcTree& ref = *copy;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> pos(0.5, 3.5);
   for (int frame = 0; frame < 12; ++frame) {
     const Vector3d origin(pos(rng), pos(rng), 1.25);
-    const auto pts = random_frame(rng, origin, 400, longest);
-    // The voxels the frame can touch: octomap's own update sets.
-    octomap::Pointcloud cloud;
-    for (const auto& p : pts) cloud.push_back(p.x(), p.y(), p.z());
-    const octomap::point3d o(origin.x(), origin.y(), origin.z());
-    octomap::KeySet free_keys, occupied_keys;
-    ref.computeUpdate(cloud, o, free_keys, occupied_keys, max_range);
-    std::vector<octomap::OcTreeKey> touched(free_keys.begin(), free_keys.end());
-    touched.insert(touched.end(), occupied_keys.begin(), occupied_keys.end());
-    std::vector<VoxelState> before;
-    for (const auto& k : touched) before.push_back(ours.key_state(k));
-
-    const VoxelUpdate u = ours.insert_point_cloud(pts, origin, max_range);
-    ref.insertPointCloud(cloud, o, max_range);
-    VoxelMap ref_view(std::make_unique<octomap::OcTree>(ref));
-    REQUIRE(states(ours, margin) == states(ref_view, margin));
-    CHECK(ours.occupied_count() == ref_view.occupied_count());
-    // The reported changes are exactly the voxels whose state changed.
-    std::size_t changed = 0, flipped = 0;
-    for (std::size_t i = 0; i < touched.size(); ++i) {
-      const VoxelState after = ours.key_state(touched[i]);
-      REQUIRE(after == ref_view.key_state(touched[i]));
-      changed += before[i] != after;
-      flipped += (before[i] == VoxelState::Occupied) != (after == VoxelState::Occupied);
-    }
-    CHECK(u.voxels_changed == changed);
-    CHECK(u.flipped.size() == flipped);
-    if (flipped > 0) {
-      CHECK_FALSE(u.occupancy_changed.empty());
-      for (const auto& k : u.flipped) {
-        const Vector3d c = ours.center(k);
-        CHECK((c.array() >= u.occupancy_changed.min.array()).all());
-        CHECK((c.array() <= u.occupancy_changed.max.array()).all());
-      }
-    }
+    check_frame(ours, *copy, random_frame(rng, origin, 400, longest), origin, max_range, margin);
   }
 }
 
@@ -118,6 +123,22 @@ TEST_CASE("batched insert equals insertPointCloud on an empty tree") {
 TEST_CASE("batched insert equals insertPointCloud on a pruned, saturated room") {
   check_frames(room(0.05), 1.5, 2.5f, 3);
   check_frames(room(0.05), -1.0, 2.0f, 4);
+}
+
+TEST_CASE("batched insert equals insertPointCloud for rays along the axes and the diagonals") {
+  // Direction components that are exactly 0 (no step on that axis) and exact ties between the
+  // axes' next voxel borders (diagonals from a voxel centre or a voxel corner).
+  for (const Vector3d origin : {Vector3d(2.025, 2.025, 1.275), Vector3d(2.0, 2.0, 1.25)}) {
+    auto start = room(0.05);
+    auto copy = std::make_unique<octomap::OcTree>(*start);
+    VoxelMap ours(std::move(start));
+    std::vector<Vector3f> pts;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (dx || dy || dz) pts.push_back((origin + 0.8 * Vector3d(dx, dy, dz)).cast<float>());
+    check_frame(ours, *copy, pts, origin, 4.5, 1.5);
+  }
 }
 
 TEST_CASE("a hit on a saturated wall changes nothing, a saturated object needs several misses to clear") {

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "world/detail/checked_key.hpp"
@@ -46,6 +48,43 @@ VoxelState state_of(float log_odds, float threshold) noexcept {
   return log_odds >= threshold ? VoxelState::Occupied : VoxelState::Free;
 }
 
+/// Calls visit(key) for every key octomap's computeRayKeys(origin, end) puts into its KeyRay,
+/// in the same order: the same 3D DDA (Amanatides & Woo) with the same float and double
+/// arithmetic, so the keys are identical, but without the KeyRay buffer. Both ends must have
+/// keys (checked by the caller).
+template <class Visit>
+void ray_keys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
+              const octomap::OcTreeKey& key_origin, const octomap::OcTreeKey& key_end, Visit&& visit) {
+  if (key_origin == key_end) return;
+  visit(key_origin);
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  octomap::OcTreeKey current = key_origin;
+  for (unsigned i = 0; i < 3; ++i) {
+    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (step[i] != 0) {
+      double border = tree.keyToCoord(current[i]);
+      border += static_cast<float>(step[i] * resolution * 0.5);
+      t_max[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    } else {
+      t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  while (true) {
+    const unsigned dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0u : 2u) : (t_max[1] < t_max[2] ? 1u : 2u);
+    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (current == key_end) return;
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return;
+    visit(current);
+  }
+}
+
 /// The rays of one frame as (key, hit) items, de-duplicated with occupied end points winning.
 std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
                         std::span<const Eigen::Vector3f> ground, const octomap::point3d& origin, double max_range) {
@@ -81,44 +120,59 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
   // keys at all), so the box of the origin and the in-range ends holds every key.
   const std::size_t sx = hi[0] - lo[0] + 1u, sy = hi[1] - lo[1] + 1u, sz = hi[2] - lo[2] + 1u;
   const std::size_t cells = sx * sy * sz;
-  constexpr std::size_t kMaxGridCells = std::size_t{64} << 20;  // 64 MB of marks; else sort and merge
+  constexpr std::size_t kMaxGridCells = std::size_t{64} << 20;  // 2 x 64 MB of marks; else sort and merge
   std::vector<Item> items;
-  tbb::enumerable_thread_specific<octomap::KeyRay> rays;
   if (cells <= kMaxGridCells) {
-    std::vector<std::uint8_t> marks(cells, 0);
+    // Two mark grids, free and occupied: every write stores the same constant, so plain
+    // (relaxed atomic) stores from both threads lose nothing, and no read-modify-write is needed.
+    std::vector<std::uint8_t> free_marks(cells, 0), hit_marks(cells, 0);
     const auto index = [&](const octomap::OcTreeKey& key) {
       return (static_cast<std::size_t>(key[2] - lo[2]) * sy + (key[1] - lo[1])) * sx + (key[0] - lo[0]);
     };
+    const auto mark = [](std::vector<std::uint8_t>& grid, std::size_t c) {
+      std::atomic_ref<std::uint8_t>(grid[c]).store(1, std::memory_order_relaxed);
+    };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-      octomap::KeyRay& ray = rays.local();
-      octomap::OcTreeKey end_key;
+      octomap::OcTreeKey origin_key, end_key;
+      tree.coordToKeyChecked(origin, origin_key);
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        if (!inside[i]) continue;
-        if (tree.computeRayKeys(origin, ends[i], ray))
-          for (const auto& key : ray)
-            std::atomic_ref<std::uint8_t>(marks[index(key)]).fetch_or(1, std::memory_order_relaxed);
-        if (hits[i] && tree.coordToKeyChecked(ends[i], end_key))
-          std::atomic_ref<std::uint8_t>(marks[index(end_key)])
-              .fetch_or(hits[i] == 1 ? 2 : 1, std::memory_order_relaxed);
+        if (!inside[i] || !tree.coordToKeyChecked(ends[i], end_key)) continue;
+        ray_keys(tree, origin, ends[i], origin_key, end_key,
+                 [&](const octomap::OcTreeKey& key) { mark(free_marks, index(key)); });
+        if (hits[i]) mark(hits[i] == 1 ? hit_marks : free_marks, index(end_key));
       }
     });
-    for (std::size_t z = 0, c = 0; z < sz; ++z)
-      for (std::size_t y = 0; y < sy; ++y)
-        for (std::size_t x = 0; x < sx; ++x, ++c)
-          if (const std::uint8_t m = marks[c]) {
-            const octomap::OcTreeKey key(static_cast<octomap::key_type>(lo[0] + x),
-                                         static_cast<octomap::key_type>(lo[1] + y),
-                                         static_cast<octomap::key_type>(lo[2] + z));
-            items.push_back({morton(key), key, (m & 2) != 0});
-          }
+    // The marked voxels in key order (x fastest), eight cells at a time where none is marked.
+    for (std::size_t c = 0; c < cells;) {
+      if (c + 8 <= cells) {
+        std::uint64_t f, h;
+        std::memcpy(&f, free_marks.data() + c, 8);
+        std::memcpy(&h, hit_marks.data() + c, 8);
+        if ((f | h) == 0) {
+          c += 8;
+          continue;
+        }
+      }
+      const std::size_t end = std::min(cells, c + 8);
+      for (; c < end; ++c) {
+        if (!free_marks[c] && !hit_marks[c]) continue;
+        const std::size_t x = c % sx, y = (c / sx) % sy, z = c / (sx * sy);
+        const octomap::OcTreeKey key(static_cast<octomap::key_type>(lo[0] + x),
+                                     static_cast<octomap::key_type>(lo[1] + y),
+                                     static_cast<octomap::key_type>(lo[2] + z));
+        items.push_back({morton(key), key, hit_marks[c] != 0});
+      }
+    }
   } else {
     // A frame spread over a huge box (no range limit): collect, sort, keep one item per key.
+    octomap::OcTreeKey origin_key;
+    tree.coordToKeyChecked(origin, origin_key);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!inside[i]) continue;
-      octomap::KeyRay& ray = rays.local();
-      if (tree.computeRayKeys(origin, ends[i], ray))
-        for (const auto& key : ray) items.push_back({morton(key), key, false});
-      if (hits[i] && tree.coordToKeyChecked(ends[i], k)) items.push_back({morton(k), k, hits[i] == 1});
+      if (!inside[i] || !tree.coordToKeyChecked(ends[i], k)) continue;
+      ray_keys(tree, origin, ends[i], origin_key, k, [&](const octomap::OcTreeKey& key) {
+        items.push_back({morton(key), key, false});
+      });
+      if (hits[i]) items.push_back({morton(k), k, hits[i] == 1});
     }
     std::sort(items.begin(), items.end(),
               [](const Item& a, const Item& b) { return a.code != b.code ? a.code < b.code : a.hit > b.hit; });

@@ -1,9 +1,9 @@
 #pragma once
 // Private: a depth frame into an octree as one batched update, with exactly the result of
 // octomap::OccupancyOcTreeBase::insertPointCloud (discretize off, no bounding box):
-//   1. every ray is traced with the tree's own computeRayKeys (the same keys), into a dense byte
-//      grid over the frame's key box (free = 1, occupied = 2; occupied end points win, as in
-//      computeUpdate), in parallel;
+//   1. every ray is traced with computeRayKeys' own DDA (the same arithmetic, so the same keys),
+//      into two dense byte grids over the frame's key box (free and occupied; occupied end points
+//      win, as in computeUpdate), in parallel;
 //   2. the marked voxels are sorted in the octree's depth-first (Morton) order;
 //   3. the tree is updated in one depth-first pass that descends from the deepest node shared
 //      with the previous voxel, with insertPointCloud's per-voxel rule (log-odds hit / miss,
