@@ -83,7 +83,8 @@ struct ViewpointScorer::Impl {
   // Per unit, the first hit of each of its rays as last cast (detail::HitRecord codes; empty:
   // not cast, e.g. outside the map, or the camera's range does not fit a record): an update
   // re-casts only the rays that reach a changed box (detail::ReachFilter), and only after the
-  // change.
+  // change. With interest boxes only the relevant rays are recorded, in the order of
+  // `relevant[u]`.
   std::vector<std::vector<std::uint32_t>> hits;
   bool record_hits = false;
   // With interest boxes (ScorerOptions::interest): per unit, its rays that can pass through one
@@ -214,8 +215,14 @@ struct ViewpointScorer::Impl {
       if (unit_rays[k] == 0) return;
       if (record_hits) {
         const detail::HitRecord record = hit_record(u);
-        r.resize(s.hits.size());
-        for (std::size_t n = 0; n < s.hits.size(); ++n) r[n] = record.encode(s.hits[n]);
+        if (interest.restricts()) {
+          const auto& kept = relevant[which[k]];
+          r.resize(kept.size());
+          for (std::size_t i = 0; i < kept.size(); ++i) r[i] = record.encode(s.hits[kept[i]]);
+        } else {
+          r.resize(s.hits.size());
+          for (std::size_t n = 0; n < s.hits.size(); ++n) r[n] = record.encode(s.hits[n]);
+        }
       }
       detail::keep_interest_hits(s.hits, interest);
       unit_caster.count_hits(u, s, per_unit[k]);
@@ -380,39 +387,48 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
   tbb::enumerable_thread_specific<std::vector<world::Box3>> unit_boxes;
   tbb::enumerable_thread_specific<std::vector<std::uint32_t>> selected;
   Stopwatch lap;
-  // The rays of unit k through the boxes: with interest boxes only the relevant ones, through
-  // the boxes within their bounds.
+  // The rays of unit k through the boxes (with a record, their slots in it): with interest boxes
+  // only the relevant ones, through the boxes within their bounds.
   const auto select = [&](std::size_t k, const detail::ReachFilter& filter) {
     const std::size_t ui = per_ray[k];
+    auto& d = deltas[k];
     if (!m.interest.restricts()) {
-      detail::rays_through(m.unit_caster, m.units[ui], grown, deltas[k].rays, filter, &through.local());
+      detail::rays_through(m.unit_caster, m.units[ui], grown, d.rays, filter, &through.local());
+      d.slots = d.rays;
       return;
     }
     auto& near = unit_boxes.local();
     near.clear();
     for (const auto& b : grown)
       if (b.intersects(m.unit_bounds[ui])) near.push_back(b);
+    if (!filter.hits.empty()) {  // the record holds just the relevant rays
+      detail::rays_through(m.unit_caster, m.units[ui], near, d.rays, filter, &through.local(), &d.slots);
+      return;
+    }
     auto& all = selected.local();
     detail::rays_through(m.unit_caster, m.units[ui], near, all, filter, &through.local());
-    deltas[k].rays.clear();
+    d.rays.clear();
     std::set_intersection(all.begin(), all.end(), m.relevant[ui].begin(), m.relevant[ui].end(),
-                          std::back_inserter(deltas[k].rays));
+                          std::back_inserter(d.rays));
   };
   // Before the change: the recorded hits, or (without a record) the rays cast on the old mesh.
   std::size_t rays = 0;
   m.parallel(per_ray.size(), [&](std::size_t k) {
-    const CastUnit& u = m.units[per_ray[k]];
-    const auto& recorded = m.hits[per_ray[k]];
+    const std::size_t ui = per_ray[k];
+    const CastUnit& u = m.units[ui];
+    const auto& recorded = m.hits[ui];
     if (recorded.empty()) {
       select(k, {});
       m.unit_caster.cast_selected(*m.caster, u, deltas[k].rays, buffers.local(), deltas[k].before);
       return;
     }
     const detail::HitRecord record = m.hit_record(u);
-    select(k, {recorded, &record, m.reach_slack()});
+    select(k, {recorded, &record, m.reach_slack(),
+               m.interest.restricts() ? std::span<const std::uint32_t>(m.relevant[ui])
+                                      : std::span<const std::uint32_t>{}});
     deltas[k].before.resize(deltas[k].rays.size());
     for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
-      deltas[k].before[i] = record.decode(recorded[deltas[k].rays[i]]);
+      deltas[k].before[i] = record.decode(recorded[deltas[k].slots[i]]);
   });
   double cast_s = lap.restart();
   m.update_caster(boxes, changed);
@@ -424,7 +440,7 @@ IndexUpdateStats ViewpointScorer::update(std::span<const world::Box3> boxes) {
     if (!recorded.empty()) {
       const detail::HitRecord record = m.hit_record(u);
       for (std::size_t i = 0; i < deltas[k].rays.size(); ++i)
-        recorded[deltas[k].rays[i]] = record.encode(deltas[k].after[i]);
+        recorded[deltas[k].slots[i]] = record.encode(deltas[k].after[i]);
     }
     // Hits outside the interest never enter the index (the records keep them for the reach test).
     detail::keep_interest_hits(deltas[k].before, m.interest);

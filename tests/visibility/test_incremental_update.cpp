@@ -352,7 +352,7 @@ TEST_CASE("rays_through with recorded hits: a ray blocked before the box is skip
   };
   const auto with_hits = [&](std::uint32_t code) {
     const std::vector<std::uint32_t> hits(n, code);
-    visibility::detail::rays_through(uc, u, one(flipped), out, {hits, &record, slack});
+    visibility::detail::rays_through(uc, u, one(flipped), out, {hits, &record, slack, {}});
     return out;
   };
   // A wall 1 m ahead stops every ray: none reaches the box.
@@ -366,7 +366,24 @@ TEST_CASE("rays_through with recorded hits: a ray blocked before the box is skip
   // Mixed: only the rays whose hit lies beyond the box's near side.
   std::vector<std::uint32_t> hits(n, hit_ahead(1.0));
   for (std::size_t k = 0; k < geometric.size(); k += 2) hits[geometric[k]] = hit_ahead(5.0);
-  visibility::detail::rays_through(uc, u, one(flipped), out, {hits, &record, slack});
+  visibility::detail::rays_through(uc, u, one(flipped), out, {hits, &record, slack, {}});
   REQUIRE(out.size() == (geometric.size() + 1) / 2);
   for (std::size_t k = 0; k < out.size(); ++k) CHECK(out[k] == geometric[2 * k]);
+  // A sparse record of every third ray of the set (its entries in ray order, the same mixed
+  // hits): only those rays can be kept, each with its entry.
+  std::vector<std::uint32_t> recorded_rays, sparse_hits, slots;
+  for (std::uint32_t r = 0; r < n; r += 3) {
+    recorded_rays.push_back(r);
+    sparse_hits.push_back(hits[r]);
+  }
+  visibility::detail::ThroughScratch scratch;
+  visibility::detail::rays_through(uc, u, one(flipped), out, {sparse_hits, &record, slack, recorded_rays}, &scratch,
+                                   &slots);
+  std::vector<std::uint32_t> expected;
+  for (std::size_t k = 0; k < geometric.size(); k += 2)
+    if (geometric[k] % 3 == 0) expected.push_back(geometric[k]);
+  REQUIRE_FALSE(expected.empty());
+  CHECK(out == expected);
+  REQUIRE(slots.size() == out.size());
+  for (std::size_t k = 0; k < out.size(); ++k) CHECK(recorded_rays[slots[k]] == out[k]);
 }

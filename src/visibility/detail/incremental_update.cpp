@@ -95,8 +95,9 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
 
 void rays_through(const Eigen::Vector3d& o, double yaw0, const RayAngles& angles, double max_range_m,
                   std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out, const ReachFilter& filter,
-                  ThroughScratch& s) {
+                  ThroughScratch& s, std::vector<std::uint32_t>* slots) {
   out.clear();
+  if (slots) slots->clear();
   const auto& column_yaw = angles.column_yaw;
   const auto& row_pitch = angles.row_pitch;
   const std::size_t columns = column_yaw.size(), rows = row_pitch.size();
@@ -179,27 +180,47 @@ void rays_through(const Eigen::Vector3d& o, double yaw0, const RayAngles& angles
       }
   }
   // The kept rays as bits by ray index, read out in order (no sort).
-  const bool by_reach = !filter.hits.empty();
+  const bool sparse = !filter.hits.empty() && !filter.rays.empty();
+  const bool by_reach = !filter.hits.empty() && !sparse;
+  // A ray blocked before every box it could pass through is not kept.
+  const auto reaches = [&](float d, std::uint32_t code) {
+    return static_cast<double>(d) <= filter.record->reach_m(code) + filter.slack;
+  };
   s.kept.assign((columns * rows + 63) / 64, 0);
+  if (sparse && s.ray_nearest.size() != columns * rows) s.ray_nearest.resize(columns * rows);
   for (const std::uint32_t cell : s.marked) {
     const float d = s.nearest[cell];
     s.nearest[cell] = kNever;  // ready for the next call
     const std::uint32_t n = angles.ray_at[cell];
     if (n == RayAngles::kNoRay) continue;
-    if (by_reach && static_cast<double>(d) > filter.record->reach_m(filter.hits[n]) + filter.slack)
-      continue;  // blocked before every box it could pass through
+    if (by_reach && !reaches(d, filter.hits[n])) continue;
+    if (sparse) s.ray_nearest[n] = d;
     s.kept[n / 64] |= std::uint64_t{1} << (n % 64);
   }
+  // Read out in ray order; a sparse filter's rays are sorted too, so its entries are found by a
+  // search forward from the last one.
+  auto next = filter.rays.begin();
   for (std::size_t w = 0; w < s.kept.size(); ++w)
-    for (std::uint64_t bits = s.kept[w]; bits != 0; bits &= bits - 1)
-      out.push_back(static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits))));
+    for (std::uint64_t bits = s.kept[w]; bits != 0; bits &= bits - 1) {
+      const auto n = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
+      if (sparse) {
+        next = std::lower_bound(next, filter.rays.end(), n);
+        if (next == filter.rays.end()) return;
+        if (*next != n) continue;
+        const auto slot = static_cast<std::uint32_t>(next - filter.rays.begin());
+        if (!reaches(s.ray_nearest[n], filter.hits[slot])) continue;
+        if (slots) slots->push_back(slot);
+      }
+      out.push_back(n);
+    }
 }
 
 void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
-                  std::vector<std::uint32_t>& out, const ReachFilter& filter, ThroughScratch* scratch) {
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter, ThroughScratch* scratch,
+                  std::vector<std::uint32_t>* slots) {
   ThroughScratch local;
   rays_through(caster.origin(u).cast<double>(), u.yaw, caster.angles(u), caster.max_range_m(), boxes, out, filter,
-               scratch ? *scratch : local);
+               scratch ? *scratch : local, slots);
 }
 
 std::vector<ViewDelta> net_deltas(const CastUnit& u, const RayDelta& d, const PanoramicRayGrid* pano) {

@@ -64,10 +64,13 @@ UpdatePlan plan_update(const std::vector<CastUnit>& units, const std::vector<top
 /// kept only when the nearest point of a box it may pass through lies within the reach of its hit
 /// (HitRecord::reach_m) + slack metres of the origin (slack >= a voxel's half diagonal keeps it
 /// exact). An empty `hits` keeps every ray.
+/// With `rays` (sorted ray indices, one per entry of `hits`: a sparse record), only those rays
+/// are kept at all.
 struct ReachFilter {
-  std::span<const std::uint32_t> hits;  ///< per ray of the set, in ray order (HitRecord codes)
+  std::span<const std::uint32_t> hits;  ///< HitRecord codes: per ray of the set, or per entry of `rays`
   const HitRecord* record = nullptr;    ///< decodes `hits`; required when `hits` is not empty
   double slack = 0;                     ///< metres
+  std::span<const std::uint32_t> rays;  ///< empty: `hits` is dense (ray order)
 };
 
 /// Per-thread scratch space of rays_through (reused across calls to avoid a pass over every ray).
@@ -76,25 +79,28 @@ struct ThroughScratch {
   std::vector<std::uint32_t> marked;  // the (column, row) cells set in `nearest`
   std::vector<std::uint32_t> col_ok, row_ok;
   std::vector<std::uint64_t> kept;  // bits by ray index
+  std::vector<float> ray_nearest;   // per ray index, for a sparse filter: `nearest` of its cell
 };
 
 /// Indices of the rays of a ray set (per-column/row `angles`, yaws relative to `yaw0`) from
 /// `origin` that can pass through one of `boxes` within `max_range_m`: for each box, those whose
 /// column lies within its azimuth interval and whose row within its elevation interval (a
 /// superset); with `filter`, of those only the rays whose reach extends to such a box; sorted,
-/// each once.
+/// each once. With a sparse filter, `slots` (if given) receives each kept ray's entry in it.
 void rays_through(const Eigen::Vector3d& origin, double yaw0, const RayAngles& angles, double max_range_m,
                   std::span<const world::Box3> boxes, std::vector<std::uint32_t>& out, const ReachFilter& filter,
-                  ThroughScratch& scratch);
+                  ThroughScratch& scratch, std::vector<std::uint32_t>* slots = nullptr);
 
 /// The same for the ray set of unit `u` as `caster` casts it (up to the camera's range).
 void rays_through(const UnitCaster& caster, const CastUnit& u, std::span<const world::Box3> boxes,
-                  std::vector<std::uint32_t>& out, const ReachFilter& filter = {}, ThroughScratch* scratch = nullptr);
+                  std::vector<std::uint32_t>& out, const ReachFilter& filter = {}, ThroughScratch* scratch = nullptr,
+                  std::vector<std::uint32_t>* slots = nullptr);
 
 /// The per-ray part of an update of one unit: the selected rays (indices into its ray set) and
 /// their hits before (as recorded, or cast) and after the change.
 struct RayDelta {
   std::vector<std::uint32_t> rays;
+  std::vector<std::uint32_t> slots;  ///< where each ray's hit is recorded (a sparse record's entries)
   std::vector<RayHit> before, after;
 };
 
