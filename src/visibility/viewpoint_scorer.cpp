@@ -120,14 +120,14 @@ struct ViewpointScorer::Impl {
     interest = detail::Interest(options.interest, *tree);
     relevant.assign(units.size(), {});
     unit_bounds.assign(units.size(), world::Box3{});
-    tbb::enumerable_thread_specific<std::vector<Eigen::Vector3f>> dirs;
+    tbb::enumerable_thread_specific<detail::InterestScratch> scratch;
     parallel(units.size(), [&](std::size_t u) {
       // A single view that cannot see a box (range, horizontal field of view) has no ray into it.
       if (!units[u].panoramic && std::none_of(interest.grown().begin(), interest.grown().end(), [&](const auto& b) {
             return detail::may_see(views[units[u].views[0]], camera, b);
           }))
         return;
-      auto ui = detail::unit_interest(unit_caster, units[u], interest, tree->getResolution(), dirs.local());
+      auto ui = detail::unit_interest(unit_caster, units[u], interest, tree->getResolution(), scratch.local());
       relevant[u] = std::move(ui.rays);
       unit_bounds[u] = ui.bounds;
     });

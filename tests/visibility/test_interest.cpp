@@ -3,6 +3,7 @@
 // bounds of their segments).
 #include <catch2/catch.hpp>
 
+#include <numbers>
 #include <vector>
 
 #include "scenes.hpp"
@@ -64,8 +65,10 @@ TEST_CASE("unit_interest: every ray that meets a grown box, and bounds holding t
   const auto units = caster.units(views);
   const std::vector<world::Box3> boxes{box({3.0, -0.5, 0.0}, {3.5, 0.5, 1.5})};
   const Interest in(boxes, tree);
+  visibility::detail::InterestScratch scratch;
+  const auto facing = visibility::detail::unit_interest(caster, units[0], in, 0.1, scratch);
   std::vector<Eigen::Vector3f> dirs;
-  const auto facing = visibility::detail::unit_interest(caster, units[0], in, 0.1, dirs);
+  caster.directions(units[0], dirs);
   REQUIRE_FALSE(facing.rays.empty());
   CHECK(facing.rays.size() < dirs.size());  // the box is narrower than the field of view
   // Exactly the rays whose segment meets the grown box, by an independent slab test on the
@@ -83,7 +86,38 @@ TEST_CASE("unit_interest: every ray that meets a grown box, and bounds holding t
   CHECK((facing.bounds.min.array() <= o.array()).all());
   CHECK(facing.bounds.max.x() >= 3.6);
   CHECK(facing.bounds.max.x() < 3.6 + 0.3);
-  const auto away = visibility::detail::unit_interest(caster, units[1], in, 0.1, dirs);
+  const auto away = visibility::detail::unit_interest(caster, units[1], in, 0.1, scratch);
   CHECK(away.rays.empty());
   CHECK(away.bounds.empty());
+}
+
+TEST_CASE(
+    "unit_interest on panoramas: the rays a slab test over every ray finds, for boxes around and over the camera") {
+  octomap::OcTree tree(0.1);
+  auto camera = test::small_camera();
+  const visibility::detail::UnitCaster caster(camera, true);
+  std::vector<topology::Viewpoint> views;
+  for (int k = 0; k < 12; ++k) views.push_back({k, 1, 0.3, -0.2, k * std::numbers::pi / 6});
+  const auto units = caster.units(views);
+  REQUIRE(units.size() == 1);
+  REQUIRE(units[0].panoramic);
+  std::vector<Eigen::Vector3f> dirs;
+  caster.directions(units[0], dirs);
+  const Eigen::Vector3d o = caster.origin(units[0]).cast<double>();
+  const std::vector<std::vector<world::Box3>> cases{
+      {box({3.0, -0.5, 0.0}, {3.5, 0.5, 1.5})},                                            // ahead
+      {box({-4.0, 1.0, 0.5}, {-3.0, 2.5, 2.0}), box({1.0, -6.0, 0.0}, {2.0, -5.5, 0.2})},  // two, behind
+      {box({-0.5, -1.0, 0.0}, {1.0, 0.5, 0.3})},                                           // under the camera
+      {box({-9.0, -9.0, 0.0}, {-8.5, -8.5, 1.0})}};                                        // out of range
+  visibility::detail::InterestScratch scratch;
+  for (const auto& boxes : cases) {
+    const Interest in(boxes, tree);
+    const auto got = visibility::detail::unit_interest(caster, units[0], in, 0.1, scratch);
+    std::vector<std::uint32_t> expected;
+    for (std::size_t n = 0; n < dirs.size(); ++n)
+      if (in.exit_distance(o, dirs[n].cast<double>().normalized(), camera.max_range_m) >= 0)
+        expected.push_back(static_cast<std::uint32_t>(n));
+    CHECK(got.rays == expected);
+    CHECK(got.bounds.empty() == expected.empty());
+  }
 }

@@ -99,6 +99,14 @@ void UnitCaster::directions(const CastUnit& u, std::vector<Eigen::Vector3f>& dir
     grid_.directions(u.yaw, dirs);
 }
 
+void UnitCaster::directions(const CastUnit& u, const std::vector<std::uint32_t>& rays,
+                            std::vector<Eigen::Vector3f>& dirs) const {
+  if (u.panoramic)
+    pano_->directions(u.yaw, rays, dirs);
+  else
+    grid_.directions(u.yaw, rays, dirs);
+}
+
 std::size_t UnitCaster::cast(const RayCaster& caster, const CastUnit& u, CastBuffers& s) const {
   directions(u, s.dirs);
   s.hits.resize(s.dirs.size());
@@ -108,10 +116,7 @@ std::size_t UnitCaster::cast(const RayCaster& caster, const CastUnit& u, CastBuf
 
 void UnitCaster::cast_selected(const RayCaster& caster, const CastUnit& u, const std::vector<std::uint32_t>& rays,
                                CastBuffers& s, std::vector<RayHit>& hits) const {
-  if (u.panoramic)
-    pano_->directions(u.yaw, rays, s.sub_dirs);
-  else
-    grid_.directions(u.yaw, rays, s.sub_dirs);
+  directions(u, rays, s.sub_dirs);
   hits.resize(rays.size());
   if (!rays.empty()) caster.cast_from(origin(u), s.sub_dirs, camera_.max_range_m, hits);
 }

@@ -90,6 +90,8 @@ public:
 
   /// The directions of `u`'s rays (unit vectors, ray order), as cast.
   void directions(const CastUnit& u, std::vector<Eigen::Vector3f>& dirs) const;
+  /// The directions of the rays of `u` with the given indices, as cast.
+  void directions(const CastUnit& u, const std::vector<std::uint32_t>& rays, std::vector<Eigen::Vector3f>& dirs) const;
   /// Casts every ray of `u` into s.hits; returns the number of rays.
   std::size_t cast(const RayCaster& caster, const CastUnit& u, CastBuffers& s) const;
   /// Casts only the rays of `u` with the given indices (ray order) into `hits`.

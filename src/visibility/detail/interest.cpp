@@ -41,16 +41,17 @@ double Interest::exit_distance(const Eigen::Vector3d& o, const Eigen::Vector3d& 
 }
 
 UnitInterest unit_interest(const UnitCaster& caster, const CastUnit& u, const Interest& interest, double resolution,
-                           std::vector<Eigen::Vector3f>& dirs) {
+                           InterestScratch& s) {
   UnitInterest out;
-  caster.directions(u, dirs);
+  rays_through(caster, u, interest.grown(), s.candidates, {}, &s.through);
+  caster.directions(u, s.candidates, s.dirs);
   const Eigen::Vector3d o = caster.origin(u).cast<double>();
   const double range = caster.max_range_m();
-  for (std::size_t n = 0; n < dirs.size(); ++n) {
-    const Eigen::Vector3d d = dirs[n].cast<double>().normalized();
+  for (std::size_t i = 0; i < s.candidates.size(); ++i) {
+    const Eigen::Vector3d d = s.dirs[i].cast<double>().normalized();
     const double exit = interest.exit_distance(o, d, range);
     if (exit < 0) continue;
-    out.rays.push_back(static_cast<std::uint32_t>(n));
+    out.rays.push_back(s.candidates[i]);
     out.bounds.extend(o);
     out.bounds.extend(Eigen::Vector3d(o + exit * d));
   }

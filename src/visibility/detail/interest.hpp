@@ -17,6 +17,7 @@
 
 #include "qaview/world/voxel_map.hpp"
 #include "visibility/detail/cast_units.hpp"
+#include "visibility/detail/incremental_update.hpp"
 #include "visibility/detail/key_table.hpp"
 
 namespace qaview::visibility::detail {
@@ -66,9 +67,17 @@ struct UnitInterest {
   world::Box3 bounds;               ///< empty when no ray is relevant
 };
 
-/// The relevant rays of unit `u` as `caster` casts it; `dirs` is scratch space.
+/// Scratch space of unit_interest (reused across units).
+struct InterestScratch {
+  std::vector<std::uint32_t> candidates;
+  std::vector<Eigen::Vector3f> dirs;
+  ThroughScratch through;
+};
+
+/// The relevant rays of unit `u` as `caster` casts it. Only the rays whose angles admit a grown
+/// box (rays_through, a superset) are tested exactly.
 UnitInterest unit_interest(const UnitCaster& caster, const CastUnit& u, const Interest& interest, double resolution,
-                           std::vector<Eigen::Vector3f>& dirs);
+                           InterestScratch& scratch);
 
 /// Marks every hit outside the interest as no hit.
 void keep_interest_hits(std::span<RayHit> hits, const Interest& interest) noexcept;
