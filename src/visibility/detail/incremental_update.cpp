@@ -198,14 +198,23 @@ void rays_through(const Eigen::Vector3d& o, double yaw0, const RayAngles& angles
     s.kept[n / 64] |= std::uint64_t{1} << (n % 64);
   }
   // Read out in ray order; a sparse filter's rays are sorted too, so its entries are found by a
-  // search forward from the last one.
+  // galloping search forward from the last one (kept rays come in runs: a few steps each).
   auto next = filter.rays.begin();
+  const auto end = filter.rays.end();
+  const auto forward = [&](std::uint32_t n) {
+    auto lo = next, hi = next;
+    for (std::ptrdiff_t step = 1; hi != end && *hi < n; step *= 2) {
+      lo = hi;
+      hi = end - hi > step ? hi + step : end;
+    }
+    return std::lower_bound(lo, hi, n);
+  };
   for (std::size_t w = 0; w < s.kept.size(); ++w)
     for (std::uint64_t bits = s.kept[w]; bits != 0; bits &= bits - 1) {
       const auto n = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)));
       if (sparse) {
-        next = std::lower_bound(next, filter.rays.end(), n);
-        if (next == filter.rays.end()) return;
+        next = forward(n);
+        if (next == end) return;
         if (*next != n) continue;
         const auto slot = static_cast<std::uint32_t>(next - filter.rays.begin());
         if (!reaches(s.ray_nearest[n], filter.hits[slot])) continue;
