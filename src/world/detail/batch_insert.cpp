@@ -94,9 +94,10 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
   std::vector<octomap::point3d> ends(n);
   std::vector<std::uint8_t> hits(n);
   std::vector<std::uint8_t> inside(n);  // the end has a key (else its ray gives no key at all)
-  octomap::OcTreeKey lo, hi, k(0, 0, 0);
-  if (!checked_key(tree, origin, lo)) return {};
-  hi = lo;
+  std::vector<octomap::OcTreeKey> end_keys(n);
+  octomap::OcTreeKey origin_key;
+  if (!checked_key(tree, origin, origin_key)) return {};
+  octomap::OcTreeKey lo = origin_key, hi = origin_key;
   const auto grow = [&](const octomap::OcTreeKey& key) {
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], key[a]);
@@ -113,8 +114,8 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
       ends[i] = origin + (p - origin).normalized() * static_cast<float>(max_range);
       hits[i] = 0;
     }
-    inside[i] = checked_key(tree, ends[i], k);
-    if (inside[i]) grow(k);
+    inside[i] = checked_key(tree, ends[i], end_keys[i]);
+    if (inside[i]) grow(end_keys[i]);
   }
   // computeRayKeys never leaves the box of its two end keys (ends outside the octree produce no
   // keys at all), so the box of the origin and the in-range ends holds every key.
@@ -133,13 +134,11 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
       std::atomic_ref<std::uint8_t>(grid[c]).store(1, std::memory_order_relaxed);
     };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-      octomap::OcTreeKey origin_key, end_key;
-      tree.coordToKeyChecked(origin, origin_key);
       for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        if (!inside[i] || !tree.coordToKeyChecked(ends[i], end_key)) continue;
-        ray_keys(tree, origin, ends[i], origin_key, end_key,
+        if (!inside[i]) continue;
+        ray_keys(tree, origin, ends[i], origin_key, end_keys[i],
                  [&](const octomap::OcTreeKey& key) { mark(free_marks, index(key)); });
-        if (hits[i]) mark(hits[i] == 1 ? hit_marks : free_marks, index(end_key));
+        if (hits[i]) mark(hits[i] == 1 ? hit_marks : free_marks, index(end_keys[i]));
       }
     });
     // The marked voxels in key order (x fastest), eight cells at a time where none is marked.
@@ -165,10 +164,9 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
     }
   } else {
     // A frame spread over a huge box (no range limit): collect, sort, keep one item per key.
-    octomap::OcTreeKey origin_key;
-    tree.coordToKeyChecked(origin, origin_key);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!inside[i] || !tree.coordToKeyChecked(ends[i], k)) continue;
+      if (!inside[i]) continue;
+      const octomap::OcTreeKey& k = end_keys[i];
       ray_keys(tree, origin, ends[i], origin_key, k, [&](const octomap::OcTreeKey& key) {
         items.push_back({morton(key), key, false});
       });
