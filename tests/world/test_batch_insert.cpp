@@ -128,7 +128,7 @@ TEST_CASE("batched insert equals insertPointCloud on a pruned, saturated room") 
 TEST_CASE("batched insert equals insertPointCloud for rays along the axes and the diagonals") {
   // Direction components that are exactly 0 (no step on that axis) and exact ties between the
   // axes' next voxel borders (diagonals from a voxel centre or a voxel corner).
-  for (const Vector3d origin : {Vector3d(2.025, 2.025, 1.275), Vector3d(2.0, 2.0, 1.25)}) {
+  for (const Vector3d& origin : {Vector3d(2.025, 2.025, 1.275), Vector3d(2.0, 2.0, 1.25)}) {
     auto start = room(0.05);
     auto copy = std::make_unique<octomap::OcTree>(*start);
     VoxelMap ours(std::move(start));
@@ -139,6 +139,20 @@ TEST_CASE("batched insert equals insertPointCloud for rays along the axes and th
           if (dx || dy || dz) pts.push_back((origin + 0.8 * Vector3d(dx, dy, dz)).cast<float>());
     check_frame(ours, *copy, pts, origin, 4.5, 1.5);
   }
+}
+
+TEST_CASE("batched insert equals insertPointCloud for a frame whose key box is too large for the mark grids") {
+  // Rays without a range limit spanning 50 x 50 x 50 m at 0.1 m: 125 M cells, more than the 64 M
+  // of the grids, so the keys are collected, sorted and merged instead.
+  auto start = std::make_unique<octomap::OcTree>(0.1);
+  auto copy = std::make_unique<octomap::OcTree>(*start);
+  VoxelMap ours(std::move(start));
+  const Vector3d origin(0.05, 0.05, 1.05);
+  const std::vector<Vector3f> pts = {Vector3f(25.0f, 25.0f, 25.0f), Vector3f(-25.0f, -25.0f, -25.0f),
+                                     Vector3f(3.0f, -1.0f, 1.05f), Vector3f(0.05f, 0.05f, 1.95f)};
+  check_frame(ours, *copy, pts, origin, -1.0, 0.5);
+  CHECK(ours.state({25.0, 25.0, 25.0}) == VoxelState::Occupied);
+  CHECK(ours.state({-12.475, -12.475, -11.975}) == VoxelState::Free);  // half way along the second ray
 }
 
 TEST_CASE("a hit on a saturated wall changes nothing, a saturated object needs several misses to clear") {
