@@ -4,6 +4,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/truth_labels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/truth_labels_file.cpp
   ${CMAKE_CURRENT_LIST_DIR}/true_world.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/truth_files.cpp
   ${CMAKE_CURRENT_LIST_DIR}/depth_camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rgb_camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/grid_planner.cpp
