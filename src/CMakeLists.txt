@@ -6,7 +6,8 @@
 #   topology/    places and viewpoints by Gibbs sampling
 #   visibility/  ray casting and viewpoint scoring
 #   language/    questions to descriptors z = (l, t)
-#   pipeline/    question → descriptors → fields → scores: one call
+#   base/        the shared vocabulary: the scene, the query and its one parse, combinations
+#   pipeline/    question → descriptors → fields → scores: one call (the facade)
 #   execution/   the robot interfaces and the closed loop over them
 #   sim/         a simulated robot with depth and colour cameras in a true world
 #   session/     a robot, its scene and the closed loop wired together (qaview-ask)
@@ -30,7 +31,7 @@ target_link_libraries(qaview
   PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc PROJ::proj PkgConfig::GMPP)
 qaview_set_warnings(qaview)
 
-foreach(module core render world topology visibility language pipeline execution sim session memory serve experiment)
+foreach(module core render world topology visibility language base pipeline execution sim session memory serve experiment)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
 endforeach()
 

@@ -74,7 +74,7 @@ endfunction()
 # One folder per module; each lists its test executables explicitly:
 #   qaview_add_test(test_<module>_<name> test_<name>.cpp)        unit tests
 #   qaview_add_real_data_test(<module>_real_<name> real_<name>.cpp)   tests on ../shared/data
-foreach(module core render world topology visibility language pipeline execution sim session memory serve experiment
+foreach(module core render world topology visibility language base pipeline execution sim session memory serve experiment
        tools examples hostile)
   add_subdirectory(${module})
 endforeach()

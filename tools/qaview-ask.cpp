@@ -87,9 +87,8 @@ int ask_main(int argc, char** argv) {
 
   robot_options.add_simulation(o);
   robot.emplace(session::Session::simulated(in, o, report));
-  pipeline::Query query = pipeline::Query::ask(question);
-  query.asker = asker;
-  r.emplace(robot->ask(query, show_events ? execution::EventCallback(print_event) : execution::EventCallback{},
+  r.emplace(robot->ask(base::Query::ask(question, asker),
+                       show_events ? execution::EventCallback(print_event) : execution::EventCallback{},
                        report.cancel));
   if (r->status == execution::ExecutorStatus::NotAQuestion) {
     std::cerr << "qaview-ask: " << r->message << " (nothing written)\n";

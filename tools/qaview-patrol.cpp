@@ -83,7 +83,7 @@ int patrol_main(int argc, char** argv) {
 
   const Progress report = tools::tool_progress(progress);
   session::Session s = session::Session::simulated(robot_options.sources(), o, report);
-  const pipeline::Scene& scene = s.scene();
+  const base::Scene& scene = s.scene();
 
   memory::MemoryOptions mo;
   mo.retention.keep_history = !no_history;

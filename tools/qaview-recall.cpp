@@ -59,16 +59,16 @@ int recall_main(int argc, char** argv) {
   }
   const Progress report = tools::tool_progress(progress);
 
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = world;
   const std::filesystem::path m3d(memory_path + ".m3d.bt");
   if (std::filesystem::exists(m3d)) in.octomap = m3d;  // the robot's latest M3D
-  pipeline::SceneOptions so;
+  base::SceneOptions so;
   so.prior.seed = seed;
   so.topomap.gibbs.seed = seed;
   // The outputs are checked against the inputs and the output policy before any work.
   const auto check_outputs = [&](OutputSet& outputs) {
-    outputs.add_inputs(pipeline::scene_files(in));
+    outputs.add_inputs(base::scene_files(in));
     outputs.add_inputs({memory_path, m3d});
   };
   {
@@ -78,11 +78,9 @@ int recall_main(int argc, char** argv) {
       planned.add(path, [](const std::filesystem::path&) {}, {ext});
     planned.check();
   }
-  const pipeline::Scene scene = pipeline::load_scene(in, so, report);
+  const base::Scene scene = base::load_scene(in, so, report);
   const memory::ImageMemory mem = memory::ImageMemory::open_reader(memory_path, memory::map_identity(scene).hash);
-  pipeline::Query query = pipeline::Query::ask(question);
-  query.asker = asker;
-  const memory::RecallResult r = memory::recall(scene, mem, query, ro, report);
+  const memory::RecallResult r = memory::recall(scene, mem, base::Query::ask(question, asker), ro, report);
   if (r.status == memory::RecallStatus::NotAQuestion) {
     std::cerr << "qaview-recall: " << r.message << " (nothing written)\n";
     return tools::kNotAQuestion;

@@ -25,11 +25,11 @@ namespace {
 
 int score_main(int argc, char** argv) {
   po::options_description options("qaview-score: score the viewpoints of a scene for a question or a descriptor");
-  pipeline::SceneSources in;
-  std::string world, octomap, region, topomap, map, location, target, question, json_out, png_out, backend, combine,
-      start;
+  base::SceneSources in;
+  std::string world, octomap, region, topomap, map, location, target, question, asker, json_out, png_out, backend,
+      combine, start;
   int top = 10, threads = 0;
-  pipeline::SceneOptions scene_options;
+  base::SceneOptions scene_options;
   bool panoramic = false, progress = false, ignore_unknown = true;
   // clang-format off
   options.add_options()("help,h", "show this help")
@@ -42,6 +42,7 @@ int score_main(int argc, char** argv) {
       ("location", po::value(&location), "location symbol l (with --world), or the region's id")
       ("target", po::value(&target)->default_value("any"), "target symbol t ('any' = uniform)")
       ("question", po::value(&question), "a question (with --world): its descriptors replace --location/--target")
+      ("asker", po::value(&asker), "who asks the question (a person of the knowledge base), for 'my office'")
       ("combine", po::value(&combine)->default_value("best"),
        "with --question: best (the most probable descriptor), max (Eq. 3: max over z of P(I|v,z) P(z|q)) or sum (Eq. 2)")
       ("top", po::value(&top)->default_value(10), "print the K best viewpoints")
@@ -68,11 +69,11 @@ int score_main(int argc, char** argv) {
   if (backend != "embree" && backend != "octomap") throw po::error("--backend must be embree or octomap");
   pipeline::AnswerOptions ao;
   if (combine == "best")
-    ao.combination = pipeline::Combination::Best;
+    ao.combination = base::Combination::Best;
   else if (combine == "max")
-    ao.combination = pipeline::Combination::Max;
+    ao.combination = base::Combination::Max;
   else if (combine == "sum")
-    ao.combination = pipeline::Combination::Sum;
+    ao.combination = base::Combination::Sum;
   else
     throw po::error("--combine must be best, max or sum");
   ao.scorer.backend =
@@ -93,24 +94,23 @@ int score_main(int argc, char** argv) {
     scene_options.topomap.gibbs.start_point = Eigen::Vector2d(xy[0], xy[1]);
   }
   // The outputs are checked against the inputs and the output policy before any work.
-  std::optional<pipeline::Scene> scene;
+  std::optional<base::Scene> scene;
   std::optional<pipeline::AnswerResult> answer;
   OutputSet outputs;
-  outputs.add_inputs(pipeline::scene_files(in));
+  outputs.add_inputs(base::scene_files(in));
   outputs.add(json_out, [&](const std::filesystem::path& p) { write_text_file(p, pipeline::to_json(*answer)); },
               {".json"});
   outputs.add(png_out,
               [&](const std::filesystem::path& p) { render::write_png(p, pipeline::answer_figure(*scene, *answer)); },
               {".png"});
   outputs.check();
-  scene.emplace(pipeline::load_scene(in, scene_options, report));
+  scene.emplace(base::load_scene(in, scene_options, report));
   if (scene->derived_map)
     std::cerr << "qaview-score: 2D map derived from the octree (" << world::to_string(scene->derived_map->free_space)
               << "): " << scene->derived_map->free_cells << " free, " << scene->derived_map->occupied_cells
               << " occupied, " << scene->derived_map->unknown_cells << " unknown cells\n";
-  pipeline::Query query = question.empty()
-                              ? pipeline::Query::about({scene->region ? scene->region->id : location, target})
-                              : pipeline::Query::ask(question);
+  base::Query query = question.empty() ? base::Query::about({scene->region ? scene->region->id : location, target})
+                                       : base::Query::ask(question, asker);
   answer.emplace(pipeline::answer(*scene, query, ao, report));
   const pipeline::AnswerResult& r = *answer;
   if (!r.valid()) {

@@ -18,8 +18,8 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/output_set.hpp"
-#include "qaview/serve/memory_link.hpp"
 #include "qaview/serve/server.hpp"
+#include "qaview/session/memory_link.hpp"
 #include "qaview/session/session.hpp"
 #include "simulated_robot_options.hpp"
 #include "tool_support.hpp"
@@ -112,14 +112,13 @@ int serve_main(int argc, char** argv) {
   }
   std::cerr << "qaview-serve: loading " << world << " and its ground truth ...\n";
   session::Session robot = session::Session::simulated(in, o, tools::tool_progress(false));
-  std::optional<serve::MemoryLink> link;
+  std::optional<session::MemoryLink> link;
   if (!memory.empty()) {
     std::cerr << "qaview-serve: opening the memory " << memory << " and indexing the viewpoints for recall ...\n";
     link.emplace(robot, memory, memory::RecorderOptions{}, true, tools::tool_progress(false));
   }
-  serve::Server server =
-      link ? serve::Server(robot.scene(), link->ask(), robot.robot().navigator.pose(), so, link->past())
-           : serve::Server(robot, so);
+  serve::Server server(robot.scene(), link ? link->ask() : robot.ask_function(), robot.robot().navigator.pose(), so,
+                       link ? link->past() : session::PastAnswers{});
   const int bound = server.start();
   std::cout << "qaview-serve: listening on http://" << bind << ":" << bound << "/" << std::endl;
   std::thread waiter([&] {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "building_generator.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/core/error.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/session/session.hpp"
 #include "qaview/sim/simulation.hpp"
 #include "qaview/topology/topomap_io.hpp"
@@ -80,8 +80,8 @@ std::vector<std::string> force_room(examples::Building& b, const Room& room, boo
 /// Random places of the topological map in accessible locations, away from the true people and
 /// objects, in the order a generator seeded by `seed` draws them (with repetitions), each with a
 /// random heading; up to `count`.
-std::vector<execution::Pose2D> random_starts(const pipeline::Scene& scene, const examples::Building& b,
-                                             std::uint64_t seed, std::size_t count) {
+std::vector<execution::Pose2D> random_starts(const base::Scene& scene, const examples::Building& b, std::uint64_t seed,
+                                             std::size_t count) {
   std::vector<execution::Pose2D> candidates;
   for (const auto& s : session::default_starts(scene)) {
     const Eigen::Vector2d p(s.x, s.y);
@@ -108,7 +108,7 @@ std::vector<execution::Pose2D> random_starts(const pipeline::Scene& scene, const
 
 /// The first of `starts` where the simulated robot fits in the world's truth (a large true
 /// obstacle can reach a place 1 m from its centre).
-std::optional<execution::Pose2D> fitting_start(const pipeline::Scene& scene, const fs::path& truth_file,
+std::optional<execution::Pose2D> fitting_start(const base::Scene& scene, const fs::path& truth_file,
                                                const std::vector<execution::Pose2D>& starts) {
   const auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(truth_file));
   const auto fits = sim::first_fitting_simulation(*scene.world, truth, starts,
@@ -127,8 +127,8 @@ struct ScenarioMaker::Impl {
   fs::path dir;
   std::uint64_t first_seed = 1;
   world::KnowledgeBaseContents tables;
-  std::mutex mutex;                      // guards the three below while the first scene is made
-  std::optional<pipeline::Scene> first;  // the viewpoints, built once (M2D is the same for every seed)
+  std::mutex mutex;                  // guards the three below while the first scene is made
+  std::optional<base::Scene> first;  // the viewpoints, built once (M2D is the same for every seed)
   std::string first_map;
   fs::path topomap;
 };
@@ -214,14 +214,14 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
   if (yes == targets.empty())
     throw InvalidArgument("truth", "the forced truth of " + world_dir.string() + " did not hold");
   const std::string map = read_file(world_dir / "floor.pgm");
-  const pipeline::Scene* first = nullptr;
+  const base::Scene* first = nullptr;
   {
     // Once made, the first scene is only read.
     std::lock_guard lock(impl_->mutex);
     if (!impl_->first) {
-      pipeline::SceneSources sources;
+      base::SceneSources sources;
       sources.world = world_dir / "world.yaml";
-      impl_->first.emplace(pipeline::load_scene(sources));
+      impl_->first.emplace(base::load_scene(sources));
       topology::save_topological_map_json(impl_->first->topomap, topomap);
       impl_->first_map = map;
     }
@@ -229,7 +229,7 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
     if (map == impl_->first_map) s.trial.topomap = topomap;
   }
   s.trial.world = world_dir / "world.yaml";
-  s.trial.query = pipeline::Query::ask(s.question.text);
+  s.trial.query = base::Query::ask(s.question.text);
   s.trial.judged = s.question.judged;
   s.trial.truth_yes = yes;
   s.trial.targets = targets;

@@ -94,12 +94,11 @@ struct Replay {
   std::size_t candidates = 0, viewpoints = 0, index_bytes = 0, reach_bytes = 0;
 };
 
-Replay replay(const pipeline::Scene& scene, const pipeline::Query& query,
-              const std::vector<execution::DepthFrame>& frames, int scratch_every,
-              const execution::LiveScorerOptions& options, bool verbose = false) {
+Replay replay(const base::Scene& scene, const base::Query& query, const std::vector<execution::DepthFrame>& frames,
+              int scratch_every, const execution::LiveScorerOptions& options, bool verbose = false) {
   Replay r;
   world::VoxelMap m3d(std::make_unique<octomap::OcTree>(scene.voxels.octree()));
-  const auto descriptors = pipeline::query_descriptors(scene, query, {});
+  const auto descriptors = base::query_descriptors(base::parse_query(scene, query));
   execution::LiveScorer live(scene, m3d, descriptors, options);
   r.index_bytes = live.index_stats().memory_bytes;
   r.reach_bytes = live.index_stats().reach_bytes;
@@ -212,7 +211,7 @@ int main(int argc, char** argv) {
   out["machine"] = {{"threads", tbb::info::default_concurrency()}, {"load_average", bench::load_average()}};
   const fs::path tmp = fs::temp_directory_path() / ("qaview-bench-execution-" + std::to_string(::getpid()));
   fs::create_directories(tmp);
-  const auto query = pipeline::Query::ask("Is there food in the kitchen?");
+  const auto query = base::Query::ask("Is there food in the kitchen?");
 
   // 1. The whole run, as qaview-ask does it, recording the frames.
   const fs::path world1 = write_example(tmp / "x1", 1);
@@ -223,7 +222,7 @@ int main(int argc, char** argv) {
     session::SimulatedSources in;
     in.scene.world = world1;
     const auto files = session::resolve_truth(in);
-    pipeline::Scene scene = pipeline::load_scene(in.scene, seeded(1).scene);
+    base::Scene scene = base::load_scene(in.scene, seeded(1).scene);
     auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(files.truth, files.labels));
     auto sim_options = sim::SimulationOptions::from_manifest(scene.world->manifest);
     sim_options.seed = 1;
@@ -255,9 +254,9 @@ int main(int argc, char** argv) {
 
   // 2. The recorded frames replayed: live integration against a from-scratch re-score.
   {
-    pipeline::SceneSources in;
+    base::SceneSources in;
     in.world = world1;
-    const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
+    const base::Scene scene = base::load_scene(in, seeded(1).scene);
     const Replay r = replay(scene, query, frames, scratch_every, live_options, verbose);
     const double live = bench::median(r.live_s), scratch = bench::median(r.scratch_s);
     out["per_frame"] = {{"frames", frames.size()},
@@ -301,9 +300,9 @@ int main(int argc, char** argv) {
 
   // 3. OctoMap's own insertPointCloud on the same frames, into a copy of the same prior.
   {
-    pipeline::SceneSources in;
+    base::SceneSources in;
     in.world = world1;
-    const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
+    const base::Scene scene = base::load_scene(in, seeded(1).scene);
     const InsertComparison c = compare_insert(scene.voxels.octree(), frames);
     const double ours = bench::median(c.ours_s), theirs = bench::median(c.octomap_s);
     out["insert_vs_octomap"] = {{"frames", frames.size()},
@@ -324,10 +323,10 @@ int main(int argc, char** argv) {
   if (growth)
     for (const int scale : {4, 16}) {
       const fs::path w = write_example(tmp / ("x" + std::to_string(scale)), scale);
-      pipeline::SceneSources in;
+      base::SceneSources in;
       in.world = w;
       const Stopwatch load;
-      const pipeline::Scene scene = pipeline::load_scene(in, seeded(1).scene);
+      const base::Scene scene = base::load_scene(in, seeded(1).scene);
       const double load_s = load.seconds();
       const std::size_t n = std::min<std::size_t>(frames.size(), 40);
       const std::vector<execution::DepthFrame> some(frames.begin(), frames.begin() + static_cast<long>(n));

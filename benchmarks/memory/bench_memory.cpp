@@ -27,6 +27,7 @@
 
 #include "bench_support.hpp"
 #include "building_generator.hpp"
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/memory/recall.hpp"
 #include "qaview/memory/recorder.hpp"
@@ -191,10 +192,10 @@ int main(int argc, char** argv) {
     bo.scale = scale;
     const auto big = examples::generate_building(tables(), bo);
     examples::write_building(big, scratch.path / "big");
-    pipeline::SceneSources in;
+    base::SceneSources in;
     in.world = scratch.path / "big" / "world.yaml";
     Stopwatch stage;
-    const pipeline::Scene scene = pipeline::load_scene(in);
+    const base::Scene scene = base::load_scene(in);
     const double load_s = stage.restart();
     const auto& viewpoints = scene.topomap.viewpoints();
     memory::MemoryOptions mo;
@@ -229,7 +230,7 @@ int main(int argc, char** argv) {
         "recall: scale %d building, %zu viewpoints (loaded in %.1f s); memory of %zu records, %zu visited "
         "viewpoints, %zu image files (filled in %.1f s)\n",
         scale, viewpoints.size(), load_s, stats.records, stats.viewpoints, stats.images, fill_s);
-    const auto query = pipeline::Query::ask("Was the breakout area occupied?");
+    const auto query = base::Query::ask("Was the breakout area occupied?");
     std::vector<double> latest_s, oneshot_s, recaller_s, baseline_s;
     memory::RecallOptions ro;
     ro.would_go = false;  // one-shot: the visited viewpoints only
@@ -244,7 +245,7 @@ int main(int argc, char** argv) {
       best = a.best ? a.best->viewpoint_id : -1;
       // Baseline: the scorer on every viewpoint from scratch (the work of qaview-score).
       const visibility::ViewpointScorer all(scene.voxels, viewpoints, scene.camera);
-      for (const auto& d : a.descriptors) (void)all.score(pipeline::scene_field(scene, scene.voxels, d.descriptor()));
+      for (const auto& d : a.descriptors) (void)all.score(base::scene_field(scene, scene.voxels, d.descriptor()));
       baseline_s.push_back(w.restart());
     }
     stage.restart();

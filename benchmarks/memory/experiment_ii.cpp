@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "building_generator.hpp"
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/experiment/judge.hpp"
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
     fs::create_directories(out);
     write_world(out / "world", seed);
     bench::SimulatedWorld simulated = bench::load_simulated_world(out / "world", seed);
-    pipeline::Scene& scene = simulated.scene;
+    base::Scene& scene = simulated.scene;
     const auto& truth = simulated.truth;
     const json& truth_json = simulated.truth_json;
     const sim::SimulationOptions& sim_options = simulated.sim_options;
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
       const auto mem = memory::ImageMemory::open_reader(mem_path, memory::map_identity(scene).hash);
       world::VoxelMap prior = std::move(scene.voxels);
       scene.voxels = world::VoxelMap::load(mem.m3d_path());
-      const memory::RecallResult r = memory::recall(scene, mem, pipeline::Query::ask(c.question));
+      const memory::RecallResult r = memory::recall(scene, mem, base::Query::ask(c.question));
       const render::Image figure =
           r.visited.empty() ? render::Image() : memory::recall_figure(scene, r, memory::recorded_path(mem));
       scene.voxels = std::move(prior);
@@ -167,8 +168,8 @@ int main(int argc, char** argv) {
       // with the judge of Experiment I against a true "yes" (a person in the location).
       const auto targets = true_people(truth_json, *truth, c.location);
       const world::Descriptor judged{c.location, "person"};
-      const auto prior_field = pipeline::scene_field(scene, scene.voxels, judged);
-      const auto true_field = pipeline::scene_field(scene, truth->voxels(), judged);
+      const auto prior_field = base::scene_field(scene, scene.voxels, judged);
+      const auto true_field = base::scene_field(scene, truth->voxels(), judged);
       const auto verdict = [&](const execution::Pose2D& pose) {
         return experiment::judge(sim.rgb_camera().render(pose), !targets.empty(), targets, prior_field, true_field,
                                  truth->resolution());

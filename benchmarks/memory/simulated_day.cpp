@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "building_generator.hpp"
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
           out / "world");
     }
     bench::SimulatedWorld simulated = bench::load_simulated_world(out / "world", seed);
-    pipeline::Scene& scene = simulated.scene;
+    base::Scene& scene = simulated.scene;
     const auto& truth = simulated.truth;
     const json& truth_json = simulated.truth_json;
     const sim::SimulationOptions& sim_options = simulated.sim_options;
@@ -197,12 +198,12 @@ int main(int argc, char** argv) {
       a.id = l.id;
       a.box = world::bounding_box(l.area);
       try {
-        a.prior_field = pipeline::scene_field(scene, scene.voxels, z);
+        a.prior_field = base::scene_field(scene, scene.voxels, z);
       } catch (const InvalidArgument&) {
         continue;  // no person prior here
       }
       if (a.prior_field.voxels.empty()) continue;
-      a.true_field = pipeline::scene_field(scene, truth->voxels(), z);
+      a.true_field = base::scene_field(scene, truth->voxels(), z);
       a.open = l.accessible;
       for (const auto& d : truth_json.at("doors"))
         a.open = a.open || (d.at("location") == l.id && d.at("state") == "open");
@@ -306,7 +307,7 @@ int main(int argc, char** argv) {
           const bool exists = std::any_of(latest.begin(), latest.end(), [&](const memory::Observation& o) {
             return verdicts.at({o.id, k}).decisive;
           });
-          const memory::RecallResult rr = recaller.recall(reader, pipeline::Query::about({asked[k].id, "person"}));
+          const memory::RecallResult rr = recaller.recall(reader, base::Query::about({asked[k].id, "person"}));
           const bool got = rr.observation && verdicts.count({rr.observation->id, k}) &&
                            verdicts.at({rr.observation->id, k}).decisive;
           c.answerable += exists;

@@ -9,14 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "qaview/pipeline/scene.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/sim/simulation.hpp"
 
 namespace qaview::bench {
 
 /// A scene with the truth it is simulated in.
 struct SimulatedWorld {
-  pipeline::Scene scene;
+  base::Scene scene;
   std::shared_ptr<const sim::TrueWorld> truth;
   nlohmann::json truth_json;  ///< truth.json: doors, windows, people, objects
   sim::SimulationOptions sim_options;
@@ -25,12 +25,12 @@ struct SimulatedWorld {
 /// Loads `dir`/world.yaml (with the prior and topological map of `seed`) and its truth.bt and
 /// truth.json, as the example generator wrote them.
 inline SimulatedWorld load_simulated_world(const std::filesystem::path& dir, std::uint64_t seed) {
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = dir / "world.yaml";
-  pipeline::SceneOptions so;
+  base::SceneOptions so;
   so.prior.seed = seed;
   so.topomap.gibbs.seed = seed;
-  SimulatedWorld w{pipeline::load_scene(in, so),
+  SimulatedWorld w{base::load_scene(in, so),
                    std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(dir / "truth.bt")),
                    nlohmann::json::parse(std::ifstream(dir / "truth.json")),
                    {}};

@@ -17,7 +17,7 @@
 #include "bench_support.hpp"
 #include "building_generator.hpp"
 #include "load_clients.hpp"
-#include "qaview/pipeline/scene.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/serve/server.hpp"
 #include "scripted_robot.hpp"
 
@@ -71,9 +71,9 @@ int main(int argc, char** argv) {
   const fs::path data = QAVIEW_EXAMPLE_DATA_DIR;
   const auto tables = world::read_knowledge_base_csv(data / "people.csv", data / "locations.csv", data / "targets.csv");
   examples::write_building(examples::generate_building(tables), tmp / "building");
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = tmp / "building" / "world.yaml";
-  const pipeline::Scene scene = pipeline::load_scene(in);
+  const base::Scene scene = base::load_scene(in);
 
   test::ScriptedRobot robot;
   robot.step = std::chrono::milliseconds(5);

@@ -129,7 +129,7 @@ int drive(qe::Robot robot) {
 }
 
 /// The room: a 4 m x 3 m map at 0.05 m with walls on the border, one location with a desk.
-qaview::pipeline::Scene room_scene() {
+qaview::base::Scene room_scene() {
   using namespace qaview::world;
   MapGeometry g;
   g.width = 80;
@@ -152,7 +152,7 @@ qaview::pipeline::Scene room_scene() {
   desk.polygon = Polygon{{{3.0, 1.2}, {3.6, 1.2}, {3.6, 1.8}, {3.0, 1.8}}, {}};
   semantics.structures.push_back(desk);
 
-  qaview::pipeline::Scene scene;
+  qaview::base::Scene scene;
   scene.voxels = build_prior(map, semantics);
   scene.map = map;
   scene.region = room;
@@ -187,7 +187,7 @@ int closed_loop() {
   LineRobot robot;
   LineClock clock(robot);
   qe::Executor executor(scene);
-  const auto r = executor.run(qaview::pipeline::Query::about({"room", "any"}), {robot, robot, robot, clock});
+  const auto r = executor.run(qaview::base::Query::about({"room", "any"}), {robot, robot, robot, clock});
   std::printf("closed loop: %s at x = %.2f m, y = %.2f m after %.1f s, %zu depth frames, %zu places unreachable\n",
               qe::to_string(r.status).c_str(), r.final_viewpoint ? r.final_viewpoint->x : -1.0,
               r.final_viewpoint ? r.final_viewpoint->y : -1.0, r.sim_time_s, r.timing.frames,

@@ -19,6 +19,10 @@ Validation ExecutorOptions::validate() const {
     return invalid("max_distance_m", "must be finite and > 0 metres");
   if (!(std::isfinite(navigation_timeout_s) && navigation_timeout_s > 0))
     return invalid("navigation_timeout_s", "must be finite and > 0 seconds");
+  if (!(progress_m > 0 && progress_m <= 10)) return invalid("progress_m", "must be in (0, 10] metres");
+  if (!(progress_rad > 0 && progress_rad <= 10)) return invalid("progress_rad", "must be in (0, 10] radians");
+  if (!(moved_m >= 0 && moved_m <= 10)) return invalid("moved_m", "must be in [0, 10] metres");
+  if (!(moved_rad >= 0 && moved_rad <= 10)) return invalid("moved_rad", "must be in [0, 10] radians");
   return std::nullopt;
 }
 
@@ -69,12 +73,12 @@ std::string to_string(EventKind kind) {
 }
 
 struct Executor::Impl {
-  const pipeline::Scene* scene;
+  const base::Scene* scene;
   ExecutorOptions options;
   world::VoxelMap m3d;
 };
 
-Executor::Executor(const pipeline::Scene& scene, ExecutorOptions options) : impl_(std::make_unique<Impl>()) {
+Executor::Executor(const base::Scene& scene, ExecutorOptions options) : impl_(std::make_unique<Impl>()) {
   throw_if_invalid(options.validate(), "ExecutorOptions");
   impl_->scene = &scene;
   impl_->options = std::move(options);
@@ -115,213 +119,326 @@ std::uint64_t pack(const octomap::OcTreeKey& k) {
   return (std::uint64_t{k[0]} << 32) | (std::uint64_t{k[1]} << 16) | k[2];
 }
 
-}  // namespace
+/// One run of the loop: its state, and its phases and stop rules as named steps, in the order
+/// execute() takes them (as Ceres' minimiser reads). A stop rule that ends the run calls
+/// finish(), which sets the status and its reason; execute() then returns the result.
+class Run {
+public:
+  Run(const base::Scene& scene, world::VoxelMap& m3d, const ExecutorOptions& options, const base::Query& query,
+      Robot robot, const EventCallback& on_event, const std::atomic<bool>* cancel)
+      : scene_(scene),
+        m3d_(m3d),
+        o_(options),
+        query_(query),
+        robot_(robot),
+        on_event_(on_event),
+        cancel_(cancel),
+        t0_(robot.clock.now()),
+        pose_(robot.navigator.pose()) {
+    r_.question = query.question;
+  }
 
-ExecutorResult Executor::run(const pipeline::Query& query, Robot robot, const EventCallback& on_event,
-                             const std::atomic<bool>* cancel) {
-  Impl& m = *impl_;
-  const ExecutorOptions& o = m.options;
-  const Stopwatch wall;
-  ExecutorResult r;
-  r.question = query.question;
-  const double t0 = robot.clock.now();
-  const auto elapsed = [&] { return robot.clock.now() - t0; };
-  Pose2D pose = robot.navigator.pose();
-  const auto emit = [&](EventKind kind, std::string message, std::optional<visibility::ViewpointScore> v = {},
-                        const FrameIntegration* frame = nullptr) {
-    if (!on_event) return;
-    ExecutorEvent e;
-    e.kind = kind;
-    e.time = elapsed();
-    e.pose = pose;
-    e.viewpoint = std::move(v);
-    e.message = std::move(message);
-    e.frame = frame;
-    on_event(e);
-  };
-  std::unordered_map<std::uint64_t, bool> start_occupied;  // voxels that flipped: occupied at the start?
-  const auto finish = [&](ExecutorStatus status, std::string message) {
-    for (const auto& [packed, was] : start_occupied) {
+  ExecutorResult execute() {
+    if (!start()) return std::move(r_);
+    while (!ended()) {
+      if (cancelled()) break;
+      wait_for_tick();
+      follow_pose();
+      std::string cause = integrate_frames();
+      bool goal_failed = false;
+      if (const auto failure = follow_navigation()) {
+        goal_failed = true;
+        cause = "navigation failed: " + *failure;
+      }
+      if (!cause.empty() && !re_estimate(cause, goal_failed)) break;
+      if (settled()) {
+        capture();
+        break;
+      }
+      if (out_of_time() || out_of_distance()) break;
+    }
+    return std::move(r_);
+  }
+
+private:
+  // --- phases ---------------------------------------------------------------------------------
+
+  /// The query's descriptors, the live scorer on the robot's M3D, the first v* and goal. False
+  /// when the run ended there (not a question, nothing to see).
+  bool start() {
+    const Stopwatch setup;
+    r_.parse = query_.parse;
+    r_.descriptors = base::query_descriptors(query_);
+    if (r_.parse && !r_.parse->valid) {
+      r_.timing.setup_s = setup.seconds();
+      finish(ExecutorStatus::NotAQuestion,
+             std::string(language::to_string(r_.parse->verdict)) + ": " + r_.parse->reason);
+      return false;
+    }
+    live_.emplace(scene_, m3d_, r_.descriptors, o_.live);
+    r_.timing.setup_s = setup.seconds();
+    const Stopwatch lap;
+    r_.final_scores = live_->scores();
+    r_.timing.score_s += lap.seconds();
+    const auto& best = r_.final_scores.best;
+    r_.final_viewpoint = best;
+    r_.path.push_back(pose_);
+    r_.steps.push_back({elapsed(), pose_, best ? best->viewpoint_id : -1, best ? best->score : 0.0,
+                        best ? best->viewpoint_id : -1, best.has_value(), "start", "v* on the starting M3D"});
+    emit(EventKind::Started, r_.final_scores.message, best);
+    if (!best) {
+      nothing_to_see();
+      return false;
+    }
+    goal_ = *best;
+    goal_id_ = robot_.navigator.send_goal(goal_pose(goal_));
+    emit(EventKind::GoalSent, "first goal: v* on the starting M3D", goal_);
+    progress_pose_ = pose_;
+    progress_time_ = elapsed();
+    next_tick_ = robot_.clock.now();
+    return true;
+  }
+
+  /// Sleeps on the robot's clock until the next tick (a simulated clock advances the world).
+  void wait_for_tick() {
+    next_tick_ += o_.tick_s;
+    robot_.clock.sleep_until(next_tick_);
+  }
+
+  /// Reads the pose: the distance driven, the path and EventKind::Moved (a move beyond moved_m /
+  /// moved_rad), and the last progress toward the goal (beyond progress_m / progress_rad).
+  void follow_pose() {
+    const Pose2D now = robot_.navigator.pose();
+    const double moved = std::hypot(now.x - pose_.x, now.y - pose_.y);
+    r_.distance_m += moved;
+    const bool turned_or_moved = moved > o_.moved_m || std::abs(now.theta - pose_.theta) > o_.moved_rad;
+    if (turned_or_moved) r_.path.push_back(now);
+    pose_ = now;
+    if (turned_or_moved) emit(EventKind::Moved, {}, {});
+    if (std::hypot(pose_.x - progress_pose_.x, pose_.y - progress_pose_.y) > o_.progress_m ||
+        std::abs(pose_.theta - progress_pose_.theta) > o_.progress_rad) {
+      progress_pose_ = pose_;
+      progress_time_ = elapsed();
+    }
+  }
+
+  /// Integrates every depth frame that arrived into M3D (and the fields and index); frames at
+  /// the goal count toward settling. The re-estimation's cause when occupancy flipped, else "".
+  std::string integrate_frames() {
+    std::size_t flips = 0;
+    while (auto frame = robot_.depth.poll()) {
+      const FrameIntegration fi = live_->integrate(*frame);
+      ++r_.timing.frames;
+      r_.timing.integrate_s += fi.total_s;
+      for (const auto& k : fi.flipped_keys)
+        start_occupied_.try_emplace(pack(k), m3d_.key_state(k) != world::VoxelState::Occupied);
+      flips += fi.voxels_flipped;
+      if (arrived_) ++settled_;
+      emit(EventKind::FrameIntegrated, std::to_string(fi.voxels_flipped) + " voxels flipped", {}, &fi);
+    }
+    return flips > 0 ? "frame: " + std::to_string(flips) + " voxels flipped" : std::string{};
+  }
+
+  /// The navigator's word on the goal: a failure (failed, cancelled on its own, or no progress
+  /// for navigation_timeout_s) marks the goal's place unreachable and is returned; a goal reached
+  /// starts settling.
+  std::optional<std::string> follow_navigation() {
+    const NavigationState nav = robot_.navigator.state();
+    if (nav.goal_id != goal_id_) return std::nullopt;
+    std::string failure;
+    if (nav.status == NavigationStatus::Failed) failure = nav.reason.empty() ? "navigation failed" : nav.reason;
+    if (nav.status == NavigationStatus::Cancelled) failure = "the navigator cancelled the goal";
+    if (nav.status == NavigationStatus::Active && elapsed() - progress_time_ > o_.navigation_timeout_s) {
+      robot_.navigator.cancel();
+      failure = "no progress for " + std::to_string(static_cast<int>(o_.navigation_timeout_s)) + " s";
+    }
+    if (!failure.empty()) {
+      live_->mark_place_unreachable(goal_.place_id);
+      r_.unreachable_places.push_back(goal_.place_id);
+      emit(EventKind::NavigationFailed, failure, goal_);
+      arrived_ = false;
+      return failure;
+    }
+    if (nav.status == NavigationStatus::Reached && !arrived_) {
+      arrived_ = true;
+      settled_ = 0;
+      emit(EventKind::Arrived, "reached viewpoint " + std::to_string(goal_.viewpoint_id), goal_);
+    }
+    return std::nullopt;
+  }
+
+  /// Re-estimates v* on the updated M3D and reachability, and changes the goal when change_goal()
+  /// says why. False when the run ended (no viewpoint sees the location any more).
+  bool re_estimate(const std::string& cause, bool goal_failed) {
+    const Stopwatch lap;
+    r_.final_scores = live_->scores();
+    r_.timing.score_s += lap.seconds();
+    const auto& best = r_.final_scores.best;
+    r_.final_viewpoint = best;
+    ReEstimation step{
+        elapsed(), pose_, best ? best->viewpoint_id : -1, best ? best->score : 0.0, goal_.viewpoint_id, false,
+        cause,     {}};
+    if (!best) {
+      r_.steps.push_back(step);
+      robot_.navigator.cancel();
+      nothing_to_see();
+      return false;
+    }
+    if (best->viewpoint_id == goal_.viewpoint_id) {
+      goal_ = *best;
+      step.reason = "v* unchanged";
+    } else if (const std::string why = change_goal(*best, goal_failed); !why.empty()) {
+      goal_ = *best;
+      goal_id_ = robot_.navigator.send_goal(goal_pose(goal_));
+      ++r_.goal_changes;
+      arrived_ = false;
+      settled_ = 0;
+      step.goal_viewpoint_id = goal_.viewpoint_id;
+      step.goal_changed = true;
+      step.reason = why;
+      emit(EventKind::GoalSent, why, goal_);
+    } else {
+      const double goal_score = score_of(r_.final_scores, goal_.viewpoint_id).value_or(0.0);
+      step.reason = "kept the goal: v* " + std::to_string(best->viewpoint_id) + " is within the hysteresis (" +
+                    percent(goal_score > 0 ? best->score / goal_score - 1 : 0) + ")";
+      emit(EventKind::BestChanged, step.reason, best);
+    }
+    r_.steps.push_back(step);
+    return true;
+  }
+
+  /// Why the goal gives way to a new v* `best`: it failed, it no longer sees the location, or
+  /// `best` beats it by more than the hysteresis; "" keeps the goal.
+  std::string change_goal(const visibility::ViewpointScore& best, bool goal_failed) const {
+    const double goal_score = score_of(r_.final_scores, goal_.viewpoint_id).value_or(0.0);
+    if (goal_failed) return "the goal was unreachable";
+    if (goal_score <= 0) return "the goal no longer sees the location";
+    if (best.score > goal_score * (1 + o_.hysteresis))
+      return "viewpoint " + std::to_string(best.viewpoint_id) + " beats the goal by " +
+             percent(best.score / goal_score - 1);
+    return {};
+  }
+
+  /// Takes the answer image at the goal and ends the run (answered, or camera_failed).
+  void capture() {
+    r_.final_viewpoint = goal_;
+    try {
+      r_.image = robot_.camera.capture();
+    } catch (const Error& e) {
+      finish(ExecutorStatus::CameraFailed, e.what());
+      return;
+    }
+    emit(EventKind::ImageCaptured, "image taken at viewpoint " + std::to_string(goal_.viewpoint_id), goal_);
+    finish(ExecutorStatus::Answered,
+           "image of viewpoint " + std::to_string(goal_.viewpoint_id) + " (score " + std::to_string(goal_.score) + ")");
+  }
+
+  // --- stop rules -----------------------------------------------------------------------------
+
+  /// The cancel flag is set: the goal is cancelled, the run ends `cancelled`.
+  bool cancelled() {
+    if (!cancel_ || !cancel_->load()) return false;
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::Cancelled, "cancelled");
+    return true;
+  }
+
+  /// At the goal with settle_frames depth frames integrated there, v* unchanged: time for the image.
+  bool settled() const { return arrived_ && settled_ >= o_.settle_frames; }
+
+  /// max_time_s of the robot's clock ran out.
+  bool out_of_time() {
+    if (!(elapsed() > o_.max_time_s)) return false;
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::TimeBudget, "no answer within " + std::to_string(o_.max_time_s) + " s");
+    return true;
+  }
+
+  /// max_distance_m driven.
+  bool out_of_distance() {
+    if (!(r_.distance_m > o_.max_distance_m)) return false;
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::DistanceBudget, "no answer within " + std::to_string(o_.max_distance_m) + " m");
+    return true;
+  }
+
+  /// No viewpoint the robot may drive to sees the location: `unreachable` when places failed on
+  /// the way, else `nothing_visible`.
+  void nothing_to_see() {
+    if (!r_.unreachable_places.empty()) {
+      finish(ExecutorStatus::Unreachable, "every viewpoint that could see the location is unreachable (" +
+                                              std::to_string(r_.unreachable_places.size()) + " places failed)");
+      return;
+    }
+    const bool empty = r_.final_scores.status == visibility::ScoreStatus::EmptyField;
+    finish(ExecutorStatus::NothingVisible, empty ? "the location has no occupied voxel to look at"
+                                                 : "no viewpoint the robot may drive to sees the location");
+  }
+
+  // --- bookkeeping ----------------------------------------------------------------------------
+
+  bool ended() const noexcept { return ended_; }
+
+  /// Ends the run: the status, its reason, what the robot discovered, the times, and the
+  /// Finished event.
+  void finish(ExecutorStatus status, std::string message) {
+    for (const auto& [packed, was] : start_occupied_) {
       const octomap::OcTreeKey k(static_cast<octomap::key_type>(packed >> 32),
                                  static_cast<octomap::key_type>((packed >> 16) & 0xffff),
                                  static_cast<octomap::key_type>(packed & 0xffff));
-      if ((m.m3d.key_state(k) == world::VoxelState::Occupied) != was) r.discovered.push_back(m.m3d.center(k));
+      if ((m3d_.key_state(k) == world::VoxelState::Occupied) != was) r_.discovered.push_back(m3d_.center(k));
     }
-    r.status = status;
-    r.message = std::move(message);
-    r.sim_time_s = elapsed();
-    r.timing.wall_s = wall.seconds();
-    emit(EventKind::Finished, to_string(status) + ": " + r.message, r.final_viewpoint);
-    return r;
-  };
-
-  // The question's descriptors, and the scores on the robot's current M3D.
-  const Stopwatch setup;
-  r.descriptors = pipeline::query_descriptors(*m.scene, query, o.parser, &r.parse);
-  if (r.parse && !r.parse->valid) {
-    r.timing.setup_s = setup.seconds();
-    return finish(ExecutorStatus::NotAQuestion,
-                  std::string(language::to_string(r.parse->verdict)) + ": " + r.parse->reason);
+    r_.status = status;
+    r_.message = std::move(message);
+    r_.sim_time_s = elapsed();
+    r_.timing.wall_s = wall_.seconds();
+    emit(EventKind::Finished, to_string(status) + ": " + r_.message, r_.final_viewpoint);
+    ended_ = true;
   }
-  LiveScorer live(*m.scene, m.m3d, r.descriptors, o.live);
-  r.timing.setup_s = setup.seconds();
-  Stopwatch lap;
-  r.final_scores = live.scores();
-  r.timing.score_s += lap.seconds();
-  std::optional<visibility::ViewpointScore> best = r.final_scores.best;
-  r.final_viewpoint = best;
-  r.path.push_back(pose);
-  r.steps.push_back({elapsed(), pose, best ? best->viewpoint_id : -1, best ? best->score : 0.0,
-                     best ? best->viewpoint_id : -1, best.has_value(), "start", "v* on the starting M3D"});
-  emit(EventKind::Started, r.final_scores.message, best);
-  const auto nothing_to_see = [&] {
-    const bool empty = r.final_scores.status == visibility::ScoreStatus::EmptyField;
-    if (!r.unreachable_places.empty())
-      return finish(ExecutorStatus::Unreachable, "every viewpoint that could see the location is unreachable (" +
-                                                     std::to_string(r.unreachable_places.size()) + " places failed)");
-    return finish(ExecutorStatus::NothingVisible, empty ? "the location has no occupied voxel to look at"
-                                                        : "no viewpoint the robot may drive to sees the location");
-  };
-  if (!best) return nothing_to_see();
 
-  visibility::ViewpointScore goal = *best;
-  std::uint64_t goal_id = robot.navigator.send_goal(goal_pose(goal));
-  emit(EventKind::GoalSent, "first goal: v* on the starting M3D", goal);
+  double elapsed() const { return robot_.clock.now() - t0_; }
 
-  bool arrived = false;
-  int settled = 0;
-  Pose2D progress_pose = pose;
-  double progress_time = elapsed();
-  double next_tick = robot.clock.now();
-  while (true) {
-    if (cancel && cancel->load()) {
-      robot.navigator.cancel();
-      return finish(ExecutorStatus::Cancelled, "cancelled");
-    }
-    next_tick += o.tick_s;
-    robot.clock.sleep_until(next_tick);
-    const Pose2D now_pose = robot.navigator.pose();
-    const double moved = std::hypot(now_pose.x - pose.x, now_pose.y - pose.y);
-    r.distance_m += moved;
-    const bool turned_or_moved = moved > 0.01 || std::abs(now_pose.theta - pose.theta) > 0.01;
-    if (turned_or_moved) r.path.push_back(now_pose);
-    pose = now_pose;
-    if (turned_or_moved) emit(EventKind::Moved, {}, {});
-    if (std::hypot(pose.x - progress_pose.x, pose.y - progress_pose.y) > 0.05 ||
-        std::abs(pose.theta - progress_pose.theta) > 0.05) {
-      progress_pose = pose;
-      progress_time = elapsed();
-    }
-
-    // Depth frames into M3D.
-    std::string cause;
-    std::size_t flips = 0;
-    while (auto frame = robot.depth.poll()) {
-      const FrameIntegration fi = live.integrate(*frame);
-      ++r.timing.frames;
-      r.timing.integrate_s += fi.total_s;
-      for (const auto& k : fi.flipped_keys)
-        start_occupied.try_emplace(pack(k), m.m3d.key_state(k) != world::VoxelState::Occupied);
-      flips += fi.voxels_flipped;
-      if (arrived) ++settled;
-      emit(EventKind::FrameIntegrated, std::to_string(fi.voxels_flipped) + " voxels flipped", {}, &fi);
-    }
-    if (flips > 0) cause = "frame: " + std::to_string(flips) + " voxels flipped";
-
-    // Navigation.
-    bool goal_failed = false;
-    const NavigationState nav = robot.navigator.state();
-    if (nav.goal_id == goal_id) {
-      std::string failure;
-      if (nav.status == NavigationStatus::Failed) failure = nav.reason.empty() ? "navigation failed" : nav.reason;
-      if (nav.status == NavigationStatus::Cancelled) failure = "the navigator cancelled the goal";
-      if (nav.status == NavigationStatus::Active && elapsed() - progress_time > o.navigation_timeout_s) {
-        robot.navigator.cancel();
-        failure = "no progress for " + std::to_string(static_cast<int>(o.navigation_timeout_s)) + " s";
-      }
-      if (!failure.empty()) {
-        goal_failed = true;
-        live.mark_place_unreachable(goal.place_id);
-        r.unreachable_places.push_back(goal.place_id);
-        emit(EventKind::NavigationFailed, failure, goal);
-        cause = "navigation failed: " + failure;
-        arrived = false;
-      } else if (nav.status == NavigationStatus::Reached && !arrived) {
-        arrived = true;
-        settled = 0;
-        emit(EventKind::Arrived, "reached viewpoint " + std::to_string(goal.viewpoint_id), goal);
-      }
-    }
-
-    // Re-estimate v* when the map or the reachability changed.
-    if (!cause.empty()) {
-      lap.restart();
-      r.final_scores = live.scores();
-      r.timing.score_s += lap.seconds();
-      best = r.final_scores.best;
-      r.final_viewpoint = best;
-      ReEstimation step{
-          elapsed(), pose, best ? best->viewpoint_id : -1, best ? best->score : 0.0, goal.viewpoint_id, false,
-          cause,     {}};
-      if (!best) {
-        r.steps.push_back(step);
-        robot.navigator.cancel();
-        return nothing_to_see();
-      }
-      const double goal_score = score_of(r.final_scores, goal.viewpoint_id).value_or(0.0);
-      if (best->viewpoint_id != goal.viewpoint_id) {
-        std::string why;
-        if (goal_failed)
-          why = "the goal was unreachable";
-        else if (goal_score <= 0)
-          why = "the goal no longer sees the location";
-        else if (best->score > goal_score * (1 + o.hysteresis))
-          why = "viewpoint " + std::to_string(best->viewpoint_id) + " beats the goal by " +
-                percent(best->score / goal_score - 1);
-        if (!why.empty()) {
-          goal = *best;
-          goal_id = robot.navigator.send_goal(goal_pose(goal));
-          ++r.goal_changes;
-          arrived = false;
-          settled = 0;
-          step.goal_viewpoint_id = goal.viewpoint_id;
-          step.goal_changed = true;
-          step.reason = why;
-          emit(EventKind::GoalSent, why, goal);
-        } else {
-          step.reason = "kept the goal: v* " + std::to_string(best->viewpoint_id) + " is within the hysteresis (" +
-                        percent(goal_score > 0 ? best->score / goal_score - 1 : 0) + ")";
-          emit(EventKind::BestChanged, step.reason, best);
-        }
-      } else {
-        goal = *best;
-        step.reason = "v* unchanged";
-      }
-      r.steps.push_back(step);
-    }
-
-    // On arrival, once v* held over the settling frames: the answer.
-    if (arrived && settled >= o.settle_frames) {
-      r.final_viewpoint = goal;
-      try {
-        r.image = robot.camera.capture();
-      } catch (const Error& e) {
-        return finish(ExecutorStatus::CameraFailed, e.what());
-      }
-      emit(EventKind::ImageCaptured, "image taken at viewpoint " + std::to_string(goal.viewpoint_id), goal);
-      break;
-    }
-    if (elapsed() > o.max_time_s) {
-      robot.navigator.cancel();
-      return finish(ExecutorStatus::TimeBudget, "no answer within " + std::to_string(o.max_time_s) + " s");
-    }
-    if (r.distance_m > o.max_distance_m) {
-      robot.navigator.cancel();
-      return finish(ExecutorStatus::DistanceBudget, "no answer within " + std::to_string(o.max_distance_m) + " m");
-    }
+  void emit(EventKind kind, std::string message, std::optional<visibility::ViewpointScore> v = {},
+            const FrameIntegration* frame = nullptr) const {
+    if (!on_event_) return;
+    ExecutorEvent e;
+    e.kind = kind;
+    e.time = elapsed();
+    e.pose = pose_;
+    e.viewpoint = std::move(v);
+    e.message = std::move(message);
+    e.frame = frame;
+    on_event_(e);
   }
-  return finish(ExecutorStatus::Answered, "image of viewpoint " + std::to_string(goal.viewpoint_id) + " (score " +
-                                              std::to_string(goal.score) + ")");
+
+  const base::Scene& scene_;
+  world::VoxelMap& m3d_;
+  const ExecutorOptions& o_;
+  const base::Query& query_;
+  Robot robot_;
+  const EventCallback& on_event_;
+  const std::atomic<bool>* cancel_;
+  const Stopwatch wall_;
+  const double t0_;
+  Pose2D pose_;
+  ExecutorResult r_;
+  std::optional<LiveScorer> live_;
+  std::unordered_map<std::uint64_t, bool> start_occupied_;  // voxels that flipped: occupied at the start?
+  visibility::ViewpointScore goal_;
+  std::uint64_t goal_id_ = 0;
+  bool arrived_ = false;
+  int settled_ = 0;  // depth frames integrated since the goal was reached
+  Pose2D progress_pose_;
+  double progress_time_ = 0;
+  double next_tick_ = 0;
+  bool ended_ = false;
+};
+
+}  // namespace
+
+ExecutorResult Executor::run(const base::Query& query, Robot robot, const EventCallback& on_event,
+                             const std::atomic<bool>* cancel) {
+  return Run(*impl_->scene, impl_->m3d, impl_->options, query, robot, on_event, cancel).execute();
 }
 
 }  // namespace qaview::execution

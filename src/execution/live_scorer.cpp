@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/visibility/score_ranking.hpp"
@@ -25,7 +26,7 @@ Validation LiveScorerOptions::validate() const {
 }
 
 struct LiveScorer::Impl {
-  const pipeline::Scene* scene;
+  const base::Scene* scene;
   world::VoxelMap* m3d;
   LiveScorerOptions options;
   std::vector<language::ScoredDescriptor> descriptors;
@@ -85,7 +86,7 @@ std::vector<world::Box3> group_boxes(const world::VoxelMap& m3d, const std::vect
 
 }  // namespace
 
-LiveScorer::LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d,
+LiveScorer::LiveScorer(const base::Scene& scene, world::VoxelMap& m3d,
                        std::vector<language::ScoredDescriptor> descriptors, const LiveScorerOptions& options,
                        const Progress& progress)
     : impl_(std::make_unique<Impl>()) {
@@ -101,7 +102,7 @@ LiveScorer::LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d,
   std::vector<world::BoundingBox> boxes;
   for (const auto& d : m.descriptors) {
     const world::Location& l = m.location_of(d.descriptor());
-    m.inputs.push_back(pipeline::scene_field_inputs(scene, d.descriptor()));
+    m.inputs.push_back(base::scene_field_inputs(scene, d.descriptor()));
     m.fields.push_back(world::compute_information_field(m3d, scene.map.geometry(), m.inputs.back()));
     boxes.push_back(world::bounding_box(l.area));
   }
@@ -188,7 +189,7 @@ visibility::ScoreResult LiveScorer::scores() const {
     per_z.push_back(m.scorer->score(m.fields[k]));
     probabilities.push_back(m.descriptors[k].score);
   }
-  visibility::ScoreResult out = pipeline::combine_scores(per_z, probabilities, m.options.combination);
+  visibility::ScoreResult out = base::combine_scores(per_z, probabilities, m.options.combination);
   // The viewpoints out of range of every location: score 0, as pruned.
   for (const auto& v : m.all) {
     if (m.candidate_ids.count(v.id)) continue;
@@ -250,8 +251,8 @@ const visibility::VisibilityIndexStats& LiveScorer::index_stats() const {
   return impl_->scorer->index_stats();
 }
 
-visibility::ScoreResult score_from_scratch(const pipeline::Scene& scene, const world::VoxelMap& m3d,
-                                           const LiveScorer& live, const LiveScorerOptions& options) {
+visibility::ScoreResult score_from_scratch(const base::Scene& scene, const world::VoxelMap& m3d, const LiveScorer& live,
+                                           const LiveScorerOptions& options) {
   const auto all = scene.topomap.viewpoints();
   visibility::ViewpointScorer scorer(m3d, all, scene.camera, options.scorer);
   for (const auto& v : all)
@@ -259,10 +260,10 @@ visibility::ScoreResult score_from_scratch(const pipeline::Scene& scene, const w
   std::vector<visibility::ScoreResult> per_z;
   std::vector<double> probabilities;
   for (const auto& d : live.descriptors()) {
-    per_z.push_back(scorer.score(pipeline::scene_field(scene, m3d, d.descriptor())));
+    per_z.push_back(scorer.score(base::scene_field(scene, m3d, d.descriptor())));
     probabilities.push_back(d.score);
   }
-  return pipeline::combine_scores(per_z, probabilities, options.combination);
+  return base::combine_scores(per_z, probabilities, options.combination);
 }
 
 }  // namespace qaview::execution

@@ -8,17 +8,17 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/detail/viewpoint_json.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/visibility/score_figure.hpp"
+#include "visibility/detail/viewpoint_json.hpp"
 
 namespace qaview::execution {
 namespace {
 
 using nlohmann::json;
 
-using pipeline::detail::viewpoint_json;
+using visibility::detail::viewpoint_json;
 
 json pose_json(const Pose2D& p) {
   return json::array({p.x, p.y, p.theta});
@@ -102,7 +102,7 @@ std::string to_text(const ExecutorResult& r) {
   return out.str();
 }
 
-render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& r) {
+render::Image run_figure(const base::Scene& scene, const ExecutorResult& r) {
   if (r.descriptors.empty()) throw InvalidArgument("result", "the run scored nothing (not a question)");
   const world::OccupancyMap& map = scene.map;
   const int scale = visibility::default_figure_scale(map);

@@ -20,7 +20,7 @@ Validation NearestOptions::validate() const {
   return std::nullopt;
 }
 
-Eigen::Vector2d location_centre(const pipeline::Scene& scene, const std::string& location) {
+Eigen::Vector2d location_centre(const base::Scene& scene, const std::string& location) {
   if (!scene.world) throw InvalidArgument("location", "the scene has no world to find '" + location + "' in");
   const world::Location* l = scene.world->semantics.find_location(location);
   if (l == nullptr) throw InvalidArgument("location", "no location '" + location + "' in the world");
@@ -29,7 +29,7 @@ Eigen::Vector2d location_centre(const pipeline::Scene& scene, const std::string&
   return 0.5 * (box.min + box.max);
 }
 
-std::vector<topology::Viewpoint> facing_viewpoints(const pipeline::Scene& scene, const Eigen::Vector2d& centre,
+std::vector<topology::Viewpoint> facing_viewpoints(const base::Scene& scene, const Eigen::Vector2d& centre,
                                                    const NearestOptions& options) {
   throw_if_invalid(options.validate(), "NearestOptions");
   const double max_bearing = radians(options.max_bearing_deg);
@@ -111,7 +111,7 @@ execution::ExecutorResult drive_to_first_reached(std::span<const topology::Viewp
   return finish(execution::ExecutorStatus::Unreachable, "none of the viewpoints tried was reached");
 }
 
-execution::ExecutorResult drive_to_nearest(const pipeline::Scene& scene, const std::string& location,
+execution::ExecutorResult drive_to_nearest(const base::Scene& scene, const std::string& location,
                                            execution::Robot robot, const NearestOptions& options,
                                            const std::atomic<bool>* cancel) {
   const auto candidates = facing_viewpoints(scene, location_centre(scene, location), options);

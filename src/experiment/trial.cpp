@@ -4,6 +4,7 @@
 #include <memory>
 #include <unordered_map>
 
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/execution/trace.hpp"
@@ -29,9 +30,8 @@ session::SimulatedSources sources_of(const Trial& trial) {
   return s;
 }
 
-std::unique_ptr<sim::Simulation> start_simulation(const pipeline::Scene& scene,
-                                                  std::shared_ptr<const sim::TrueWorld> truth, const Trial& trial,
-                                                  const sim::SimulationOptions& options) {
+std::unique_ptr<sim::Simulation> start_simulation(const base::Scene& scene, std::shared_ptr<const sim::TrueWorld> truth,
+                                                  const Trial& trial, const sim::SimulationOptions& options) {
   if (trial.start) return std::make_unique<sim::Simulation>(*scene.world, truth, *trial.start, options);
   // As session::Session::simulated: the first default start where the robot fits in the truth.
   const auto starts = session::default_starts(scene);
@@ -46,7 +46,7 @@ std::unique_ptr<sim::Simulation> start_simulation(const pipeline::Scene& scene,
 /// answer is "yes", the target's prior over the true occupied voxels when it is "no" — those
 /// that see any of it, best first.
 std::vector<topology::Viewpoint> oracle_goals(const Trial& trial, const TrialWorld& w, const TrialOptions& options) {
-  const pipeline::Scene& scene = w.prior;
+  const base::Scene& scene = w.prior;
   const world::Location* location = scene.find_location(trial.judged.location);
   if (!location) throw InvalidArgument("judged", "no location '" + trial.judged.location + "' in the scene");
   const world::BoundingBox area = world::bounding_box(location->area);
@@ -116,7 +116,7 @@ TrialWorld load_trial_world(const Trial& trial, const TrialOptions& options) {
   if (trial.world.empty()) throw InvalidArgument("world", "a trial needs a world");
   const Stopwatch wall;
   const auto files = session::resolve_truth(sources_of(trial));
-  TrialWorld w{pipeline::load_scene(sources_of(trial).scene, options.session.scene),
+  TrialWorld w{base::load_scene(sources_of(trial).scene, options.session.scene),
                std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(files.truth, files.labels)),
                {},
                {},
@@ -127,8 +127,8 @@ TrialWorld load_trial_world(const Trial& trial, const TrialOptions& options) {
     if (!id) throw InvalidArgument("targets", "no label instance '" + name + "' in " + files.labels.string());
     w.targets.push_back(*id);
   }
-  w.prior_field = pipeline::scene_field(w.prior, w.prior.voxels, trial.judged);
-  w.true_field = pipeline::scene_field(w.prior, w.truth->voxels(), trial.judged);
+  w.prior_field = base::scene_field(w.prior, w.prior.voxels, trial.judged);
+  w.true_field = base::scene_field(w.prior, w.truth->voxels(), trial.judged);
   w.load_s = wall.seconds();
   return w;
 }
@@ -139,7 +139,7 @@ MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method met
   const Stopwatch wall;
   MethodOutcome out;
   out.method = method;
-  const pipeline::Scene& scene = world.prior;
+  const base::Scene& scene = world.prior;
   const auto sim_options = options.session.simulation ? *options.session.simulation
                                                       : sim::SimulationOptions::from_manifest(scene.world->manifest);
   auto simulation = start_simulation(scene, world.truth, trial, sim_options);
@@ -156,7 +156,7 @@ MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method met
     out.result = drive_to_first_reached(goals, driven, options.nearest, cancel);
   } else {
     execution::Executor executor(scene, executor_options);
-    out.result = executor.run(trial.query, driven, {}, cancel);
+    out.result = executor.run(base::parse_query(scene, trial.query, options.session.parser), driven, {}, cancel);
     if (options.figure && out.result.status != execution::ExecutorStatus::NotAQuestion)
       out.figure = execution::run_figure(scene, out.result);
   }

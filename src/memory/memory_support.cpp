@@ -10,7 +10,7 @@
 
 namespace qaview::memory {
 
-MapIdentity map_identity(const pipeline::Scene& scene) {
+MapIdentity map_identity(const base::Scene& scene) {
   detail::Sha256 sha;
   const auto& g = scene.map.geometry();
   const auto add_double = [&](double v) { sha.update(&v, sizeof v); };

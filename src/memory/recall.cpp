@@ -9,13 +9,14 @@
 #include <sstream>
 #include <unordered_set>
 
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/visibility/score_ranking.hpp"
 
 namespace qaview::memory {
 
 Validation RecallOptions::validate() const {
-  if (auto v = nested("answer.scorer", answer.scorer.validate())) return v;
+  if (auto v = nested("scorer", scorer.validate())) return v;
   if (would_see < 0) return invalid("would_see", "must be >= 0");
   return std::nullopt;
 }
@@ -38,34 +39,34 @@ namespace {
 
 using FieldSource = std::function<std::shared_ptr<const world::InformationField>(const world::Descriptor&)>;
 
-/// The combined scores of `scorer`'s viewpoints for the descriptors (pipeline::answer's
-/// combination). Descriptors weighed by the same field ("occupied" and "empty" share the person
-/// prior's) are scored once: for Eq. 3 (max) their weight is the largest probability, for Eq. 2
-/// (sum) the sum, which combines to the same scores.
-visibility::ScoreResult score_with(const visibility::ViewpointScorer& scorer, const pipeline::Scene& scene,
+/// The combined scores of `scorer`'s viewpoints for the descriptors (the options'
+/// combination, as pipeline::answer combines them). Descriptors weighed by the same field ("occupied" and "empty" share
+/// the person prior's) are scored once: for Eq. 3 (max) their weight is the largest probability, for Eq. 2 (sum) the
+/// sum, which combines to the same scores.
+visibility::ScoreResult score_with(const visibility::ViewpointScorer& scorer, const base::Scene& scene,
                                    const std::vector<language::ScoredDescriptor>& descriptors,
-                                   const pipeline::AnswerOptions& options, const Progress& progress,
+                                   const RecallOptions& options, const Progress& progress,
                                    const FieldSource& field_of = {}) {
   std::vector<world::Descriptor> fields;
   std::vector<visibility::ScoreResult> per_field;
   std::vector<double> weights;
-  const std::size_t n = options.combination == pipeline::Combination::Best ? 1 : descriptors.size();
+  const std::size_t n = options.combination == base::Combination::Best ? 1 : descriptors.size();
   for (std::size_t k = 0; k < n; ++k) {
-    const world::Descriptor f = pipeline::field_descriptor(scene, descriptors[k].descriptor());
+    const world::Descriptor f = base::field_descriptor(scene, descriptors[k].descriptor());
     const double p = descriptors[k].score;
     const auto same = std::find(fields.begin(), fields.end(), f);
     if (same != fields.end()) {
       double& w = weights[static_cast<std::size_t>(same - fields.begin())];
-      w = options.combination == pipeline::Combination::Sum ? w + p : std::max(w, p);
+      w = options.combination == base::Combination::Sum ? w + p : std::max(w, p);
       continue;
     }
     fields.push_back(f);
     weights.push_back(p);
     per_field.push_back(field_of ? scorer.score(*field_of(f), progress)
-                                 : scorer.score(pipeline::scene_field(scene, scene.voxels, f), progress));
+                                 : scorer.score(base::scene_field(scene, scene.voxels, f), progress));
   }
   if (per_field.size() > 1 || weights.front() == 1.0)
-    return pipeline::combine_scores(per_field, weights, options.combination);
+    return base::combine_scores(per_field, weights, options.combination);
   visibility::ScoreResult r = std::move(per_field.front());  // one field: its scores, weighed
   for (auto& v : r.ranked) v.score *= weights.front();
   visibility::rank_scores(r);
@@ -73,9 +74,9 @@ visibility::ScoreResult score_with(const visibility::ViewpointScorer& scorer, co
 }
 
 /// The same over `viewpoints` with a scorer built for them.
-visibility::ScoreResult score_viewpoints(const pipeline::Scene& scene, std::vector<topology::Viewpoint> viewpoints,
+visibility::ScoreResult score_viewpoints(const base::Scene& scene, std::vector<topology::Viewpoint> viewpoints,
                                          const std::vector<language::ScoredDescriptor>& descriptors,
-                                         const pipeline::AnswerOptions& options, const Progress& progress) {
+                                         const RecallOptions& options, const Progress& progress) {
   const visibility::ViewpointScorer scorer(scene.voxels, std::move(viewpoints), scene.camera, options.scorer);
   return score_with(scorer, scene, descriptors, options, progress);
 }
@@ -102,7 +103,7 @@ struct Scoring {
       visited;
 };
 
-RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, const base::Query& query,
                          const RecallOptions& options, const Progress& progress, const Scoring& scoring) {
   throw_if_invalid(options.validate(), "RecallOptions");
   const Stopwatch total;
@@ -110,7 +111,9 @@ RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory
   RecallResult r;
   r.question = query.question;
   r.at = options.at;
-  r.descriptors = pipeline::query_descriptors(scene, query, options.answer.parser, &r.parse);
+  const base::Query parsed = base::parse_query(scene, query, options.parser);
+  r.parse = parsed.parse;
+  r.descriptors = base::query_descriptors(parsed);
   r.timing.parse_s = lap.restart();
   const auto finish = [&](RecallStatus status, std::string message) {
     r.status = status;
@@ -183,18 +186,18 @@ RecallResult recall_with(const pipeline::Scene& scene, const ImageMemory& memory
 
 }  // namespace
 
-RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+RecallResult recall(const base::Scene& scene, const ImageMemory& memory, const base::Query& query,
                     const RecallOptions& options, const Progress& progress) {
   Scoring scoring;
   scoring.all = [&](const std::vector<language::ScoredDescriptor>& d) {
-    return score_viewpoints(scene, scene.topomap.viewpoints(), d, options.answer, progress);
+    return score_viewpoints(scene, scene.topomap.viewpoints(), d, options, progress);
   };
   scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
     std::vector<topology::Viewpoint> viewpoints;
     viewpoints.reserve(visited.size());
     for (const auto& o : visited)
       viewpoints.push_back({o.viewpoint_id, o.place_id, o.viewpoint_x, o.viewpoint_y, o.viewpoint_theta});
-    return score_viewpoints(scene, std::move(viewpoints), d, options.answer, progress);
+    return score_viewpoints(scene, std::move(viewpoints), d, options, progress);
   };
   return recall_with(scene, memory, query, options, progress, scoring);
 }
@@ -204,7 +207,7 @@ struct Recaller::FieldCache {
   std::map<std::pair<std::string, std::string>, std::shared_ptr<const world::InformationField>> fields;
 };
 
-Recaller::Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions& scorer, bool index,
+Recaller::Recaller(const base::Scene& scene, const visibility::ScorerOptions& scorer, bool index,
                    const Progress& progress)
     : scene_(scene),
       scorer_(std::make_unique<visibility::ViewpointScorer>(scene.voxels, scene.topomap.viewpoints(), scene.camera,
@@ -216,7 +219,7 @@ Recaller::Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions
 Recaller::~Recaller() = default;
 Recaller::Recaller(Recaller&&) noexcept = default;
 
-RecallResult Recaller::recall(const ImageMemory& memory, const pipeline::Query& query, const RecallOptions& options,
+RecallResult Recaller::recall(const ImageMemory& memory, const base::Query& query, const RecallOptions& options,
                               const Progress& progress) const {
   // Every viewpoint is scored once (a sparse sum per viewpoint with the index); the visited
   // ones are picked from it, and would-go is its best.
@@ -225,12 +228,11 @@ RecallResult Recaller::recall(const ImageMemory& memory, const pipeline::Query& 
     // The fields of the scene's M3D, computed once per descriptor for the Recaller's life.
     const std::scoped_lock lock(fields_->mutex);
     auto& cached = fields_->fields[{f.location, f.target}];
-    if (!cached)
-      cached = std::make_shared<const world::InformationField>(pipeline::scene_field(scene_, scene_.voxels, f));
+    if (!cached) cached = std::make_shared<const world::InformationField>(base::scene_field(scene_, scene_.voxels, f));
     return cached;
   };
   const auto score_all = [&](const std::vector<language::ScoredDescriptor>& d) -> const visibility::ScoreResult& {
-    if (!all) all = score_with(*scorer_, scene_, d, options.answer, progress, field_of);
+    if (!all) all = score_with(*scorer_, scene_, d, options, progress, field_of);
     return *all;
   };
   Scoring scoring;

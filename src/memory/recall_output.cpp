@@ -6,11 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/detail/viewpoint_json.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/memory/recall.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/visibility/score_figure.hpp"
+#include "visibility/detail/viewpoint_json.hpp"
 
 namespace qaview::memory {
 
@@ -19,7 +19,7 @@ using nlohmann::json;
 namespace {
 
 json viewpoint_json(const std::optional<visibility::ViewpointScore>& v) {
-  return v ? pipeline::detail::viewpoint_json(*v) : json(nullptr);
+  return v ? visibility::detail::viewpoint_json(*v) : json(nullptr);
 }
 
 json record_json(const Observation& o) {
@@ -113,7 +113,7 @@ std::string to_json(const RecallResult& r, const std::string& image_path) {
   return j.dump(2) + "\n";
 }
 
-render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
+render::Image recall_figure(const base::Scene& scene, const RecallResult& r,
                             const std::vector<execution::Pose2D>& path) {
   if (r.descriptors.empty() || r.visited.empty())
     throw InvalidArgument("result", "the recall scored nothing (" + to_string(r.status) + ")");

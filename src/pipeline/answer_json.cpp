@@ -1,8 +1,8 @@
 // JSON of an AnswerResult (nlohmann_json stays private to the library).
 #include <nlohmann/json.hpp>
 
-#include "pipeline/detail/viewpoint_json.hpp"
 #include "qaview/pipeline/answer.hpp"
+#include "visibility/detail/viewpoint_json.hpp"
 
 namespace qaview::pipeline {
 namespace {
@@ -16,7 +16,7 @@ std::string backend_name(visibility::RayCasterBackend b) {
 }  // namespace
 
 std::string to_json(const visibility::ViewpointScore& score) {
-  return detail::scored_viewpoint_json(score).dump();
+  return visibility::detail::scored_viewpoint_json(score).dump();
 }
 
 std::string to_json(const AnswerResult& r) {
@@ -35,15 +35,15 @@ std::string to_json(const AnswerResult& r) {
                                 {"field_voxels", d.field_voxels},
                                 {"field_weight", d.field_weight},
                                 {"status", visibility::to_string(d.status)},
-                                {"best", d.best ? detail::scored_viewpoint_json(*d.best) : json(nullptr)}});
+                                {"best", d.best ? visibility::detail::scored_viewpoint_json(*d.best) : json(nullptr)}});
   if (!r.descriptors.empty()) {
     j["location"] = r.descriptors.front().descriptor.location;
     j["target"] = r.descriptors.front().descriptor.target;
     j["field"] = {{"voxels", r.descriptors.front().field_voxels}, {"total_weight", r.descriptors.front().field_weight}};
   }
-  j["best"] = s.best ? detail::scored_viewpoint_json(*s.best) : json(nullptr);
+  j["best"] = s.best ? visibility::detail::scored_viewpoint_json(*s.best) : json(nullptr);
   j["viewpoints"] = json::array();
-  for (const auto& v : s.ranked) j["viewpoints"].push_back(detail::scored_viewpoint_json(v));
+  for (const auto& v : s.ranked) j["viewpoints"].push_back(visibility::detail::scored_viewpoint_json(v));
   j["places"] = json::array();
   for (const auto& p : s.places)
     j["places"].push_back({{"place_id", p.place_id},

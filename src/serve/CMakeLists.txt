@@ -1,12 +1,11 @@
 # Sources of the serve module: the web server (cpp-httplib, kept in these sources only) over a
-# session, its JSON API, the question queue, the link to an image memory and the page's folder (web/).
+# session, its JSON API, the question queue and the page's folder (web/).
 target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/question_queue.cpp
   ${CMAKE_CURRENT_LIST_DIR}/question_store.cpp
   ${CMAKE_CURRENT_LIST_DIR}/api_json.cpp
   ${CMAKE_CURRENT_LIST_DIR}/api.cpp
   ${CMAKE_CURRENT_LIST_DIR}/server.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/memory_link.cpp
 )
 # The page's files in the source tree, found by default_web_dir() when running from the build tree.
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/server.cpp PROPERTIES

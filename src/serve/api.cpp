@@ -100,10 +100,10 @@ json alternative(const world::SemanticMap* semantics, const language::ScoredDesc
 }  // namespace
 
 struct Api::Impl {
-  const pipeline::Scene& scene;
+  const base::Scene& scene;
   QuestionQueue& queue;
   ApiOptions options;
-  PastAnswers past;
+  session::PastAnswers past;
   std::optional<language::QuestionParser> parser;
   mutable detail::RateLimiter limiter;
 
@@ -116,7 +116,7 @@ struct Api::Impl {
   mutable std::uint64_t cached_version = 0;
   mutable PngBytes cached_map;
 
-  Impl(const pipeline::Scene& s, QuestionQueue& q, execution::Pose2D start, ApiOptions o, PastAnswers p)
+  Impl(const base::Scene& s, QuestionQueue& q, execution::Pose2D start, ApiOptions o, session::PastAnswers p)
       : scene(s),
         queue(q),
         options(std::move(o)),
@@ -129,7 +129,7 @@ struct Api::Impl {
   ApiResponse route(const ApiRequest& request) const;
   std::optional<ApiResponse> refuse_change(const ApiRequest& request) const;
   ApiResponse submit(const ApiRequest& request) const;
-  ApiResponse submit_past(Question question, const language::ParseResult& parse) const;
+  ApiResponse submit_past(Question question) const;
   ApiResponse question_route(const std::vector<std::string>& parts, const ApiRequest& request) const;
   ApiResponse robot() const;
   ApiResponse map_png() const;
@@ -220,7 +220,9 @@ ApiResponse Api::Impl::submit(const ApiRequest& request) const {
                                      {"questions", std::move(alternatives)}});
     }
     q.descriptors = parse.descriptors;
-    if (parse.retrospective()) return submit_past(std::move(q), parse);
+    const bool past_tense = parse.retrospective();
+    q.query.parse = parse;  // the one parse, with the asker: the worker and the memory use it
+    if (past_tense) return submit_past(std::move(q));
   } else if (body.contains("descriptor")) {
     const json& d = body["descriptor"];
     if (!d.is_object() || !d.contains("location") || !d["location"].is_string() ||
@@ -248,7 +250,7 @@ ApiResponse Api::Impl::submit(const ApiRequest& request) const {
           {"id", *id}, {"status", "queued"}, {"position", position}, {"url", "/api/questions/" + std::to_string(*id)}});
 }
 
-ApiResponse Api::Impl::submit_past(Question q, const language::ParseResult& parse) const {
+ApiResponse Api::Impl::submit_past(Question q) const {
   q.from_memory = true;
   if (!past) {
     q.status = QuestionStatus::NoMemory;
@@ -257,7 +259,7 @@ ApiResponse Api::Impl::submit_past(Question q, const language::ParseResult& pars
         "answered";
   } else {
     try {
-      if (auto a = past(q.query, parse); a && !a->answered) {
+      if (auto a = past(q.query); a && !a->answered) {
         q.status = QuestionStatus::Failed;
         q.reason = a->message;
       } else if (a) {
@@ -332,7 +334,7 @@ ApiResponse Api::Impl::robot() const {
 namespace {
 
 /// The map with the last run's scores, the current v* and the robot (see GET /api/map.png).
-render::Image map_picture(const pipeline::Scene& scene, int max_pixels, const execution::Pose2D& pose,
+render::Image map_picture(const base::Scene& scene, int max_pixels, const execution::Pose2D& pose,
                           const std::optional<visibility::ViewpointScore>& best,
                           const visibility::ScoreResult& scores) {
   const auto& map = scene.map;
@@ -383,8 +385,8 @@ ApiResponse Api::Impl::map_png() const {
   return png_response(png);
 }
 
-Api::Api(const pipeline::Scene& scene, QuestionQueue& queue, execution::Pose2D start, ApiOptions options,
-         PastAnswers past) {
+Api::Api(const base::Scene& scene, QuestionQueue& queue, execution::Pose2D start, ApiOptions options,
+         session::PastAnswers past) {
   throw_if_invalid(options.validate(), "ApiOptions");
   impl_ = std::make_unique<Impl>(scene, queue, start, std::move(options), std::move(past));
 }

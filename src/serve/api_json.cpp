@@ -1,7 +1,7 @@
 #include "serve/api_json.hpp"
 
 #include "qaview/core/error.hpp"
-#include "qaview/pipeline/answer.hpp"
+#include "visibility/detail/viewpoint_json.hpp"
 
 namespace qaview::serve::detail {
 
@@ -46,7 +46,7 @@ json pose_object(const execution::Pose2D& pose) {
 }
 
 json viewpoint_object(const visibility::ViewpointScore& v) {
-  return json::parse(pipeline::to_json(v));  // the members of the score JSON's viewpoints
+  return visibility::detail::scored_viewpoint_json(v);  // the members of the score JSON's viewpoints
 }
 
 json question_object(const Question& q, std::size_t position) {
@@ -108,6 +108,7 @@ json question_record(const Question& q) {
               {"reason", q.reason},
               {"outcome", q.outcome},
               {"descriptors", std::move(descriptors)},
+              {"parse", q.query.parse ? json::parse(language::to_json(*q.query.parse)) : json(nullptr)},
               {"best", q.best ? viewpoint_object(*q.best) : json(nullptr)},
               {"pose", q.pose ? pose_object(*q.pose) : json(nullptr)},
               {"events", std::move(events)},
@@ -124,6 +125,9 @@ Question question_from_record(const json& r) {
   q.query.asker = r.at("asker").get<std::string>();
   if (const json& d = r.at("descriptor"); !d.is_null())
     q.query.descriptor = world::Descriptor{d.at("location").get<std::string>(), d.at("target").get<std::string>()};
+  // Records stored before the parse travelled with its question have no `parse`.
+  if (const auto p = r.find("parse"); p != r.end() && !p->is_null())
+    q.query.parse = language::parse_result_from_json(p->dump());
   q.status = status_from(r.at("status").get<std::string>());
   q.reason = r.at("reason").get<std::string>();
   q.outcome = r.at("outcome").get<std::string>();

@@ -92,8 +92,8 @@ std::unique_ptr<QuestionStore> open_store(const std::filesystem::path& data_dir)
 }  // namespace
 
 struct Server::Impl {
-  const pipeline::Scene& scene;
-  AskFunction ask;
+  const base::Scene& scene;
+  session::AskFunction ask;
   ServerOptions options;
   std::unique_ptr<QuestionStore> store;
   QuestionQueue queue;
@@ -108,7 +108,8 @@ struct Server::Impl {
   std::condition_variable stopped_cv;
   bool stopped = false;
 
-  Impl(const pipeline::Scene& s, AskFunction a, execution::Pose2D start, ServerOptions o, PastAnswers past)
+  Impl(const base::Scene& s, session::AskFunction a, execution::Pose2D start, ServerOptions o,
+       session::PastAnswers past)
       : scene(s),
         ask(std::move(a)),
         options(std::move(o)),
@@ -250,15 +251,8 @@ void Server::Impl::work() {
   while (auto q = queue.take()) run_one(*q);
 }
 
-Server::Server(session::Session& session, ServerOptions options, PastAnswers past)
-    : Server(
-          session.scene(),
-          [&session](const pipeline::Query& query, const execution::EventCallback& on_event,
-                     const std::atomic<bool>* cancel) { return session.ask(query, on_event, cancel); },
-          session.robot().navigator.pose(), std::move(options), std::move(past)) {}
-
-Server::Server(const pipeline::Scene& scene, AskFunction ask, execution::Pose2D start, ServerOptions options,
-               PastAnswers past) {
+Server::Server(const base::Scene& scene, session::AskFunction ask, execution::Pose2D start, ServerOptions options,
+               session::PastAnswers past) {
   throw_if_invalid(options.validate(), "ServerOptions");
   if (!ask) throw InvalidArgument("ask", "must be set");
   impl_ = std::make_unique<Impl>(scene, std::move(ask), start, std::move(options), std::move(past));

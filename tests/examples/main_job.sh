@@ -32,6 +32,14 @@ ask="$build/tools/qaview-ask"
 "$ask" --world "$work/building/world.yaml" --start 0,0,0 "Is there food in the kitchen?" --image "$work/no.png" >/dev/null 2>&1
 [[ $? == 1 ]] || { echo "main_job: a start inside a wall should exit 1" >&2; exit 1; }
 [[ ! -e "$work/no.png" ]] || { echo "main_job: a failed qaview-ask wrote its image" >&2; exit 1; }
+# An asker's "my office" is theirs: the question is parsed once, with the asker, and the loop
+# drives for (cse101, empty) (answered, or the short time budget ran out: not "not a question").
+"$ask" --world "$work/building/world.yaml" --asker "Michael Chung" "Is my office empty?" --max-time 20 \
+  --image "$work/office.png" --trace "$work/office.json" >/dev/null 2>&1
+rc=$?
+[[ $rc == 0 || $rc == 4 ]] || { echo "main_job: an asker's 'my office' question exited $rc" >&2; exit 1; }
+grep -q '"location": *"cse101"' "$work/office.json" || { echo "main_job: 'my office' is not the asker's cse101" >&2; exit 1; }
+grep -q '"asker": *"Michael Chung"' "$work/office.json" || { echo "main_job: the trace lost the asker" >&2; exit 1; }
 # The printer room's door is closed in this truth: the robot cannot see in (exit 4, the trace says why).
 "$ask" --world "$work/building/world.yaml" "Is there a stapler in the printer room?" --image "$work/no.png" \
   --trace "$work/closed.json" >/dev/null 2>&1

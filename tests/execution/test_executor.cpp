@@ -49,8 +49,8 @@ TEST_CASE("the loop answers a question about the kitchen on the robot double") {
   test::FakeRobot robot(truth(), kStart);
   execution::Executor executor(example_scene(), quick());
   std::vector<execution::EventKind> kinds;
-  const auto r = executor.run(pipeline::Query::ask("Is there food in the kitchen?"), robot.robot(),
-                              [&](const execution::ExecutorEvent& e) { kinds.push_back(e.kind); });
+  const auto r = executor.run(base::parse_query(example_scene(), base::Query::ask("Is there food in the kitchen?")),
+                              robot.robot(), [&](const execution::ExecutorEvent& e) { kinds.push_back(e.kind); });
   INFO(r.message);
   REQUIRE(r.status == ExecutorStatus::Answered);
   REQUIRE(r.image);
@@ -98,15 +98,15 @@ TEST_CASE("after every frame the live scores equal a from-scratch score of the c
   robot.clock.sleep_until(40.0);
   REQUIRE(robot.frames.size() > 100);
   // Every fourth place, so that the from-scratch scores after each frame stay quick to compute.
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = test::example_world_dir() / "world.yaml";
-  pipeline::Scene thin = pipeline::load_scene(in);
+  base::Scene thin = base::load_scene(in);
   std::vector<topology::Place> kept;
   for (std::size_t i = 0; i < thin.topomap.places.size(); i += 4) kept.push_back(thin.topomap.places[i]);
   thin.topomap.places = kept;
   thin.topomap.edges.clear();
   world::VoxelMap m3d(std::make_unique<octomap::OcTree>(thin.voxels.octree()));
-  const auto descriptors = pipeline::query_descriptors(thin, pipeline::Query::ask("Is Mike in his office?"), {});
+  const auto descriptors = base::query_descriptors(base::parse_query(thin, base::Query::ask("Is Mike in his office?")));
   REQUIRE(descriptors.size() == 2);
   execution::LiveScorer live(thin, m3d, descriptors);
   CHECK(live.candidates().size() < thin.topomap.viewpoints().size());
@@ -133,7 +133,8 @@ TEST_CASE("a goal navigation cannot reach marks its place unreachable and the ne
     return std::hypot(g.x - first->x, g.y - first->y) < 1e-6;  // every viewpoint of the first place
   };
   execution::Executor executor(example_scene(), quick());
-  const auto r = executor.run(pipeline::Query::ask("Is there food in the kitchen?"), robot.robot());
+  const auto r = executor.run(base::parse_query(example_scene(), base::Query::ask("Is there food in the kitchen?")),
+                              robot.robot());
   INFO(r.message);
   REQUIRE(r.status == ExecutorStatus::Answered);
   REQUIRE(r.unreachable_places.size() == 1);
@@ -151,7 +152,7 @@ TEST_CASE("every goal failing ends with unreachable, a silent navigator times ou
     robot.fails = [](const execution::Pose2D&) { return true; };
     auto o = quick();
     execution::Executor executor(example_scene(), o);
-    const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot());
+    const auto r = executor.run(base::Query::about({"kitchen", "food"}), robot.robot());
     CHECK(r.status == ExecutorStatus::Unreachable);
     CHECK(r.unreachable_places.size() > 3);
     CHECK_FALSE(r.image);
@@ -163,7 +164,7 @@ TEST_CASE("every goal failing ends with unreachable, a silent navigator times ou
     o.navigation_timeout_s = 3;
     o.max_time_s = 20;
     execution::Executor executor(example_scene(), o);
-    const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot());
+    const auto r = executor.run(base::Query::about({"kitchen", "food"}), robot.robot());
     CHECK((r.status == ExecutorStatus::TimeBudget || r.status == ExecutorStatus::Unreachable));
     CHECK(r.sim_time_s <= 20.2);
     CHECK(r.unreachable_places.size() >= 3);  // each goal timed out after 3 s
@@ -177,7 +178,7 @@ TEST_CASE("cancel stops the run within a tick and cancels the goal") {
   execution::Executor executor(example_scene(), quick());
   double cancelled_at = -1;
   const auto r = executor.run(
-      pipeline::Query::about({"kitchen", "food"}), robot.robot(),
+      base::Query::about({"kitchen", "food"}), robot.robot(),
       [&](const execution::ExecutorEvent& e) {
         if (e.kind == execution::EventKind::FrameIntegrated && e.time > 2.0 && !cancel) {
           cancel = true;
@@ -195,31 +196,35 @@ TEST_CASE("what the loop cannot answer ends with a status, never an exception") 
   robot.nan_points = true;
   execution::Executor executor(example_scene(), quick());
   SECTION("not a question") {
-    const auto r = executor.run(pipeline::Query::ask("What time is it?"), robot.robot());
+    const auto r =
+        executor.run(base::parse_query(example_scene(), base::Query::ask("What time is it?")), robot.robot());
     CHECK(r.status == ExecutorStatus::NotAQuestion);
     CHECK(robot.state.goal_id == 0);  // no goal was sent
   }
   SECTION("NaN and out-of-range points are dropped") {
     std::size_t dropped = 0;
-    const auto r = executor.run(pipeline::Query::about({"kitchen", "food"}), robot.robot(),
-                                [&](const execution::ExecutorEvent& e) {
-                                  if (e.frame) dropped += e.frame->dropped_points;
-                                });
+    const auto r =
+        executor.run(base::Query::about({"kitchen", "food"}), robot.robot(), [&](const execution::ExecutorEvent& e) {
+          if (e.frame) dropped += e.frame->dropped_points;
+        });
     CHECK(r.status == ExecutorStatus::Answered);
     CHECK(dropped == 2 * r.timing.frames);
   }
   SECTION("no viewpoint within range of the location") {
-    pipeline::SceneSources in;
+    base::SceneSources in;
     in.world = test::example_world_dir() / "world.yaml";
-    auto far = pipeline::load_scene(in);
+    auto far = base::load_scene(in);
     std::erase_if(far.topomap.places, [](const topology::Place& p) { return p.position.x() < 33; });
     far.topomap.edges.clear();
     execution::Executor e2(far, quick());
-    const auto r = e2.run(pipeline::Query::about({"conference_room", "any"}), robot.robot());
+    const auto r = e2.run(base::Query::about({"conference_room", "any"}), robot.robot());
     CHECK(r.status == ExecutorStatus::NothingVisible);
     CHECK(robot.state.goal_id == 0);
   }
-  CHECK_THROWS_AS(executor.run(pipeline::Query{}, robot.robot()), InvalidArgument);
+  CHECK_THROWS_AS(executor.run(base::Query{}, robot.robot()), InvalidArgument);
+  // The loop never parses: a question must arrive parsed (with its asker), where it was asked.
+  CHECK_THROWS_WITH(executor.run(base::Query::ask("Is there food in the kitchen?"), robot.robot()),
+                    Catch::Contains("Query::parse"));
 }
 
 TEST_CASE("invalid executor options name the field") {

@@ -17,8 +17,8 @@ constexpr double kPi = std::numbers::pi;
 
 /// Three places on the x axis at 1, 3 and 6 m, each with four views (0, 90, 180, 270 degrees);
 /// a centre at (4, 0) is ahead of the views at yaw 0 of the first two and the view at 180 of the third.
-pipeline::Scene scene_with_views() {
-  pipeline::Scene s;
+base::Scene scene_with_views() {
+  base::Scene s;
   int id = 0;
   for (int p = 0; p < 3; ++p) {
     topology::Place place;

@@ -6,6 +6,7 @@
 #include <thread>
 #include <vector>
 
+#include "qaview/core/error.hpp"
 #include "qaview/language/question_parser.hpp"
 #include "small_kb.hpp"
 
@@ -108,6 +109,20 @@ TEST_CASE("the JSON names the asker") {
   const std::string j = language::to_json(parser().parse("Is anyone in my office?", "Ada"));
   CHECK(j.find("\"asker\": \"Ada Quist\"") != std::string::npos);
   CHECK(j.find("\"asker_error\": \"\"") != std::string::npos);
+}
+
+TEST_CASE("a parse written as JSON reads back as the same parse") {
+  const ParseResult r = parser().parse("Is anyone in my office?", "Ada");
+  REQUIRE(r.valid);
+  const ParseResult back = language::parse_result_from_json(language::to_json(r));
+  CHECK(language::to_json(back) == language::to_json(r));
+  CHECK(back.valid);
+  CHECK(back.asker == "Ada Quist");
+  REQUIRE(back.descriptors.size() == r.descriptors.size());
+  CHECK(back.descriptors.front().location == r.descriptors.front().location);
+  CHECK(back.descriptors.front().score == r.descriptors.front().score);
+  CHECK_THROWS_WITH(language::parse_result_from_json("{\"valid\": true}"), Catch::Contains("parse"));
+  CHECK_THROWS_AS(language::parse_result_from_json("not json"), FormatError);
 }
 
 TEST_CASE("parse with askers is safe from several threads") {

@@ -115,7 +115,7 @@ TEST_CASE("a patrol records the viewpoints it passes within the tolerances", "[m
 TEST_CASE("recall answers from the best visited viewpoint's stored image", "[memory][recall]") {
   const auto& p = patrolled();
   const auto mem = reader();
-  const auto r = memory::recall(p.session.scene(), mem, pipeline::Query::ask("Was the breakout area occupied?"));
+  const auto r = memory::recall(p.session.scene(), mem, base::Query::ask("Was the breakout area occupied?"));
   REQUIRE(r.status == RecallStatus::Answered);
   CHECK(r.retrospective);
   REQUIRE(!r.descriptors.empty());
@@ -162,7 +162,7 @@ TEST_CASE("a present-tense question is answered from memory and says so", "[memo
   const auto mem = reader();
   memory::RecallOptions o;
   o.would_go = false;  // not needed here (a full scoring)
-  const auto r = memory::recall(p.session.scene(), mem, pipeline::Query::ask("Is the breakout area occupied?"), o);
+  const auto r = memory::recall(p.session.scene(), mem, base::Query::ask("Is the breakout area occupied?"), o);
   CHECK(r.status == RecallStatus::Answered);
   CHECK_FALSE(r.would_go);
   CHECK_FALSE(r.retrospective);
@@ -176,7 +176,7 @@ TEST_CASE("recall before the first image finds the memory empty, after the patro
   memory::RecallOptions o;
   o.at = p.before - 3600;
   o.would_go = false;  // a full scoring each, not needed here
-  const auto q = pipeline::Query::ask("Was the breakout area occupied?");
+  const auto q = base::Query::ask("Was the breakout area occupied?");
   const auto r = memory::recall(p.session.scene(), mem, q, o);
   CHECK(r.status == RecallStatus::MemoryEmpty);
   CHECK_FALSE(r.image);
@@ -193,7 +193,7 @@ TEST_CASE("a location no visited viewpoint sees is not answered and the viewpoin
   const auto& p = patrolled();
   const auto mem = reader();
   // The mail room's door opens onto the south corridor, behind the robot's start.
-  const auto r = memory::recall(p.session.scene(), mem, pipeline::Query::ask("Was there mail in the mail room?"));
+  const auto r = memory::recall(p.session.scene(), mem, base::Query::ask("Was there mail in the mail room?"));
   REQUIRE(r.status == RecallStatus::NotVisible);
   CHECK_FALSE(r.image);
   CHECK_FALSE(r.best);
@@ -220,21 +220,21 @@ TEST_CASE("an empty memory and a sentence that is no question are statuses", "[m
   const auto empty = memory::ImageMemory::open_reader(dir / "m.sqlite", "");
   memory::RecallOptions o;
   o.would_go = false;
-  const auto r = memory::recall(p.session.scene(), empty, pipeline::Query::ask("Was the kitchen occupied?"), o);
+  const auto r = memory::recall(p.session.scene(), empty, base::Query::ask("Was the kitchen occupied?"), o);
   CHECK(r.status == RecallStatus::MemoryEmpty);
   CHECK_THROWS_AS(memory::recall_figure(p.session.scene(), r, {}), InvalidArgument);
   const auto mem = reader();
-  CHECK(memory::recall(p.session.scene(), mem, pipeline::Query::ask("Please open the door.")).status ==
+  CHECK(memory::recall(p.session.scene(), mem, base::Query::ask("Please open the door.")).status ==
         RecallStatus::NotAQuestion);
 }
 
 TEST_CASE("a memory is bound to its map: another topological map's is refused", "[memory][recall]") {
   const auto& p = patrolled();
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = test::example_world_dir() / "world.yaml";
-  pipeline::SceneOptions so;
+  base::SceneOptions so;
   so.topomap.gibbs.seed = 2;  // other viewpoints
-  const auto other = pipeline::load_scene(in, so);
+  const auto other = base::load_scene(in, so);
   const auto id = memory::map_identity(other);
   CHECK(id.hash != memory::map_identity(p.session.scene()).hash);
   CHECK_THROWS_AS(memory::ImageMemory::open_reader(p.path, id.hash), memory::ForeignMapError);
@@ -251,7 +251,7 @@ TEST_CASE("every task records: the executor's events drive the recorder", "[memo
   std::size_t events = 0;
   // A short task: the breakout area beside the start.
   const auto r =
-      s.ask(pipeline::Query::about({"breakout_area", "person"}), recorder.events([&](const auto&) { ++events; }));
+      s.ask(base::Query::about({"breakout_area", "person"}), recorder.events([&](const auto&) { ++events; }));
   CHECK(r.distance_m > 1.0);
   CHECK(events > 0);  // the caller's callback still runs
   CHECK(recorder.stats().recorded > 0);
@@ -264,10 +264,10 @@ TEST_CASE("a Recaller with the visibility index answers as recall() does", "[mem
   // A small map (the places within 6 m of the breakout area's east side) and images of some of
   // its viewpoints, so that the index builds quickly.
   test::TempDir dir;
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = test::example_world_dir() / "world.yaml";
   in.topomap = small_topomap(dir);
-  const auto scene = pipeline::load_scene(in);
+  const auto scene = base::load_scene(in);
   REQUIRE(scene.topomap.places.size() > 4);
   {
     auto w = memory::ImageMemory::open_writer(dir / "m.sqlite", memory::map_identity(scene));
@@ -288,7 +288,7 @@ TEST_CASE("a Recaller with the visibility index answers as recall() does", "[mem
   const memory::Recaller recaller(scene);
   for (const char* q : {"Was the breakout area occupied?", "Was there mail in the mail room?"}) {
     INFO(q);
-    const auto query = pipeline::Query::ask(q);
+    const auto query = base::Query::ask(q);
     const auto a = memory::recall(scene, mem, query);
     const auto b = recaller.recall(mem, query);
     CHECK(a.status == b.status);

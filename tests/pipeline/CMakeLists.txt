@@ -1,6 +1,4 @@
 # Tests of the pipeline module (on the example building written to a temporary folder).
-qaview_add_test(test_pipeline_scene test_scene.cpp)
-qaview_link_example_building(test_pipeline_scene)
 qaview_add_test(test_pipeline_answer test_answer.cpp)
 qaview_link_example_building(test_pipeline_answer)
 qaview_add_real_data_test(pipeline_real_scene_octomap real_scene_octomap.cpp)

@@ -12,8 +12,8 @@
 
 #include <Eigen/Geometry>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/pipeline/answer.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "qaview/world/prior.hpp"
 #include "qaview/world/semantic_map.hpp"
@@ -30,7 +30,7 @@ double angle_gap(double a, double b) {
 
 /// Writes map, prior octree and region of one copy of the floor into `dir` and scores it.
 struct Scored {
-  pipeline::Scene scene;
+  base::Scene scene;
   pipeline::AnswerResult answer;
 };
 
@@ -44,14 +44,14 @@ Scored score_copy(const world::OccupancyMap& map, const std::vector<Eigen::Vecto
     r << "coordinates:\n";
     for (const auto& p : region) r << "- [" << p.x() << ", " << p.y() << "]\n";
   }
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.octomap = dir / "floor.bt";
   in.map = dir / "floor.yaml";
   in.region = dir / "room.yaml";
-  pipeline::SceneOptions options;
+  base::SceneOptions options;
   options.topomap.gibbs.start_point = start;
-  Scored out{pipeline::load_scene(in, options), {}};
-  out.answer = pipeline::answer(out.scene, pipeline::Query::about({out.scene.region->id, "any"}));
+  Scored out{base::load_scene(in, options), {}};
+  out.answer = pipeline::answer(out.scene, base::Query::about({out.scene.region->id, "any"}));
   return out;
 }
 

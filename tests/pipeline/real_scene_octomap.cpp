@@ -2,19 +2,19 @@
 // with no 2D map: the occupied-only rule (every unobstructed column free), as before issue #14.
 #include <catch2/catch.hpp>
 
-#include "qaview/pipeline/scene.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "test_support.hpp"
 
 using namespace qaview;
 
 TEST_CASE("real corridor model, no map: assumed free, places on free cells reachable from (0, 0)", "[real][scene]") {
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.octomap = test::uw_cse() / "real-floor4_corridor-model.bt";
   in.region = test::uw_cse() / "CSE491-region.yaml";
-  pipeline::SceneOptions options;
+  base::SceneOptions options;
   options.topomap.gibbs.start_point = Eigen::Vector2d(0.0, 0.0);  // where the original seeded its sampler
-  const auto scene = pipeline::load_scene(in, options);
+  const auto scene = base::load_scene(in, options);
   REQUIRE(scene.derived_map);
   CHECK(scene.derived_map->free_space == world::FreeSpace::AssumeFree);  // the tree holds no free voxel
   CHECK(scene.derived_map->unknown_cells == 0);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "example_scene.hpp"
+#include "qaview/base/scene_field.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/pipeline/answer.hpp"
 
@@ -24,13 +25,13 @@ double score_of(const visibility::ScoreResult& r, int viewpoint_id) {
 
 TEST_CASE("a descriptor scores exactly as ViewpointScorer on the scene") {
   const world::Descriptor z{"kitchen", "food"};
-  const auto r = pipeline::answer(example_scene(), pipeline::Query::about(z));
+  const auto r = pipeline::answer(example_scene(), base::Query::about(z));
   REQUIRE(r.valid());
   REQUIRE(r.descriptors.size() == 1);
   CHECK(r.descriptors[0].probability == 1.0);
   const visibility::ViewpointScorer scorer(example_scene().voxels, example_scene().topomap.viewpoints(),
                                            example_scene().camera);
-  const auto direct = scorer.score(pipeline::scene_field(example_scene(), example_scene().voxels, z));
+  const auto direct = scorer.score(base::scene_field(example_scene(), example_scene().voxels, z));
   REQUIRE(r.score.ranked.size() == direct.ranked.size());
   for (std::size_t i = 0; i < direct.ranked.size(); ++i) {
     CHECK(r.score.ranked[i].viewpoint_id == direct.ranked[i].viewpoint_id);
@@ -44,27 +45,27 @@ TEST_CASE("a descriptor scores exactly as ViewpointScorer on the scene") {
 TEST_CASE("a state of a place without a prior is weighed by where people would be") {
   // "occupied" / "empty" are targets of kind state with no prior in the example building.
   const auto& s = example_scene();
-  const auto occupied = pipeline::scene_field(s, s.voxels, {"conference_room", "occupied"});
-  const auto person = pipeline::scene_field(s, s.voxels, {"conference_room", "person"});
+  const auto occupied = base::scene_field(s, s.voxels, {"conference_room", "occupied"});
+  const auto person = base::scene_field(s, s.voxels, {"conference_room", "person"});
   CHECK(occupied.voxels.size() > 0);
   CHECK(occupied.voxels.size() == person.voxels.size());
   CHECK(occupied.total_weight == person.total_weight);
-  CHECK(pipeline::scene_field(s, s.voxels, {"conference_room", "empty"}).total_weight == person.total_weight);
-  const auto r = pipeline::answer(s, pipeline::Query::ask("Was the breakout area occupied?"));
+  CHECK(base::scene_field(s, s.voxels, {"conference_room", "empty"}).total_weight == person.total_weight);
+  const auto r = pipeline::answer(s, base::Query::ask("Was the breakout area occupied?"));
   REQUIRE(r.valid());
   CHECK(r.descriptors.front().descriptor.target == "occupied");
   CHECK(r.score.best);
-  CHECK(pipeline::field_descriptor(s, {"conference_room", "empty"}) == world::Descriptor{"conference_room", "person"});
-  CHECK(pipeline::field_descriptor(s, {"kitchen", "food"}) == world::Descriptor{"kitchen", "food"});
+  CHECK(base::field_descriptor(s, {"conference_room", "empty"}) == world::Descriptor{"conference_room", "person"});
+  CHECK(base::field_descriptor(s, {"kitchen", "food"}) == world::Descriptor{"kitchen", "food"});
   // An object without a prior is still refused.
-  CHECK_THROWS_AS(pipeline::scene_field(s, s.voxels, {"conference_room", "no_such_target"}), InvalidArgument);
+  CHECK_THROWS_AS(base::scene_field(s, s.voxels, {"conference_room", "no_such_target"}), InvalidArgument);
 }
 
 TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 2), best") {
-  const auto q = pipeline::Query::ask("Is Mike in his office?");
+  const auto q = base::Query::ask("Is Mike in his office?");
   pipeline::AnswerOptions max, sum, best;
-  sum.combination = pipeline::Combination::Sum;
-  best.combination = pipeline::Combination::Best;
+  sum.combination = base::Combination::Sum;
+  best.combination = base::Combination::Best;
   const auto rm = pipeline::answer(example_scene(), q, max);
   const auto rs = pipeline::answer(example_scene(), q, sum);
   const auto rb = pipeline::answer(example_scene(), q, best);
@@ -75,7 +76,7 @@ TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 
   // Each descriptor alone, to check the combination viewpoint by viewpoint.
   std::vector<visibility::ScoreResult> alone;
   for (const auto& d : rm.descriptors)
-    alone.push_back(pipeline::answer(example_scene(), pipeline::Query::about(d.descriptor)).score);
+    alone.push_back(pipeline::answer(example_scene(), base::Query::about(d.descriptor)).score);
   for (const auto& v : rm.score.ranked) {
     const double a = score_of(alone[0], v.viewpoint_id) * rm.descriptors[0].probability;
     const double b = score_of(alone[1], v.viewpoint_id) * rm.descriptors[1].probability;
@@ -92,7 +93,7 @@ TEST_CASE("an ambiguous question weighs both descriptors: max (Eq. 3), sum (Eq. 
 }
 
 TEST_CASE("a question that is not one a viewpoint answers scores nothing") {
-  const auto r = pipeline::answer(example_scene(), pipeline::Query::ask("What time is it?"));
+  const auto r = pipeline::answer(example_scene(), base::Query::ask("What time is it?"));
   CHECK_FALSE(r.valid());
   REQUIRE(r.parse);
   CHECK(r.parse->verdict == language::Verdict::NotInformation);
@@ -104,14 +105,14 @@ TEST_CASE("a question that is not one a viewpoint answers scores nothing") {
 }
 
 TEST_CASE("bad queries are typed errors") {
-  CHECK_THROWS_AS(pipeline::answer(example_scene(), pipeline::Query{}), InvalidArgument);
-  CHECK_THROWS_WITH(pipeline::answer(example_scene(), pipeline::Query::about({"no_such_room", "any"})),
+  CHECK_THROWS_AS(pipeline::answer(example_scene(), base::Query{}), InvalidArgument);
+  CHECK_THROWS_WITH(pipeline::answer(example_scene(), base::Query::about({"no_such_room", "any"})),
                     Catch::Contains("no_such_room"));
-  CHECK_THROWS_AS(pipeline::combine_scores({}, {}, pipeline::Combination::Max), InvalidArgument);
+  CHECK_THROWS_AS(base::combine_scores({}, {}, base::Combination::Max), InvalidArgument);
 }
 
 TEST_CASE("to_json and to_text describe the answer") {
-  const auto r = pipeline::answer(example_scene(), pipeline::Query::ask("Is there food in the kitchen?"));
+  const auto r = pipeline::answer(example_scene(), base::Query::ask("Is there food in the kitchen?"));
   REQUIRE(r.valid());
   const auto j = nlohmann::json::parse(pipeline::to_json(r));
   CHECK(j["status"] == "ok");
@@ -127,4 +128,15 @@ TEST_CASE("to_json and to_text describe the answer") {
   CHECK_THAT(text, Catch::Contains("  3. viewpoint"));
   const auto img = pipeline::answer_figure(example_scene(), r);
   CHECK(img.width() > 100);
+}
+
+TEST_CASE("the facade parses a question once, with its asker") {
+  const auto r = pipeline::answer(example_scene(), base::Query::ask("Is my office empty?", "Michael Chung"));
+  REQUIRE(r.parse);
+  INFO(r.parse->reason);
+  REQUIRE(r.valid());
+  CHECK(r.parse->asker == "Michael Chung");
+  REQUIRE_FALSE(r.descriptors.empty());
+  CHECK(r.descriptors.front().descriptor.location == "cse101");
+  CHECK_FALSE(pipeline::answer(example_scene(), base::Query::ask("Is my office empty?")).valid());
 }

@@ -17,7 +17,7 @@ struct ScriptedRobot {
   std::atomic<int> runs{0};
   int image_width = 6, image_height = 4;  ///< the answer image: a gradient of this size
 
-  execution::ExecutorResult operator()(const pipeline::Query& q, const execution::EventCallback& on_event,
+  execution::ExecutorResult operator()(const base::Query& q, const execution::EventCallback& on_event,
                                        const std::atomic<bool>* cancel) {
     ++runs;
     using execution::EventKind;

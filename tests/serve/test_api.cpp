@@ -35,7 +35,7 @@ serve::ApiOptions unlimited() {
 struct Fixture {
   serve::QuestionQueue queue;
   serve::Api api;
-  explicit Fixture(serve::PastAnswers past = {}, serve::QueueOptions q = {}, serve::ApiOptions o = unlimited())
+  explicit Fixture(session::PastAnswers past = {}, serve::QueueOptions q = {}, serve::ApiOptions o = unlimited())
       : queue(q), api(test::example_scene(), queue, execution::Pose2D{1, 2, 0}, o, std::move(past)) {}
   serve::ApiResponse post(const std::string& body) const { return api.handle(request("POST", "/api/questions", body)); }
   serve::ApiResponse get(const std::string& path) const { return api.handle(request("GET", path)); }
@@ -217,11 +217,12 @@ TEST_CASE("past-tense questions are answered at once from the memory, or say the
     CHECK(f.queue.waiting() == 0);
   }
   int calls = 0;
-  Fixture f([&](const pipeline::Query& q, const language::ParseResult& parse) -> std::optional<serve::RecallAnswer> {
+  Fixture f([&](const base::Query& q) -> std::optional<session::RecallAnswer> {
     ++calls;
-    CHECK(parse.retrospective());
+    REQUIRE(q.parse);  // the API's one parse travels with the query
+    CHECK(q.parse->retrospective());
     CHECK(q.question == "Was there anyone in the robotics lab?");
-    serve::RecallAnswer a;
+    session::RecallAnswer a;
     a.message = "seen at 10:02";
     a.image = execution::CameraImage{render::Image(4, 3), Eigen::Isometry3d::Identity(), 42.0};
     return a;

@@ -171,7 +171,8 @@ TEST_CASE("a person asks in the page and the answer image arrives", "[serve][bro
     session::SimulatedSources in;
     in.scene.world = test::example_world_dir() / "world.yaml";
     session.emplace(session::Session::simulated(in));
-    server = std::make_unique<serve::Server>(*session, o);
+    server = std::make_unique<serve::Server>(session->scene(), session->ask_function(),
+                                             session->robot().navigator.pose(), o);
   } else {
     server =
         std::make_unique<serve::Server>(test::example_scene(), std::ref(scripted), execution::Pose2D{20, 2, 1.5}, o);

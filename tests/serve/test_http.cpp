@@ -306,6 +306,30 @@ TEST_CASE("under load every response is well-formed and a full queue says 503", 
                 << " ms (not asserted: a loaded CI machine)");
 }
 
+TEST_CASE("an asker's question keeps its asker from the API to the robot's loop", "[serve][http][sim]") {
+  session::SimulatedSources in;
+  in.scene.world = test::example_world_dir() / "world.yaml";
+  session::SessionOptions so;
+  so.executor.max_time_s = 2;  // the wiring is checked, not the drive: the first goal and a few frames
+  auto session = session::Session::simulated(in, so);
+  serve::Server server(session.scene(), session.ask_function(), session.robot().navigator.pose(), loopback_options());
+  auto c = test::loopback_client(server.start());
+  const auto r = c.Post("/api/questions", json{{"text", "Is my office empty?"}, {"asker", "Michael Chung"}}.dump(),
+                        "application/json");
+  REQUIRE(r);
+  INFO(r->body);
+  REQUIRE(r->status == 202);
+  const auto q = test::poll_until_final(c, json::parse(r->body)["id"].get<std::uint64_t>(), 120);
+  INFO(q.dump());
+  // The loop drove for (cse101, empty) until its time budget: it did not parse the text again
+  // without the asker ("unresolved-pronoun").
+  CHECK(q["outcome"] == "time_budget");
+  CHECK(q["reason"].get<std::string>().find("unresolved-pronoun") == std::string::npos);
+  REQUIRE(q["descriptors"].size() >= 1);
+  CHECK(q["descriptors"][0]["location"] == "cse101");
+  CHECK(q["best"].is_object());
+}
+
 TEST_CASE("the simulated robot drives for a question over HTTP", "[serve][http][sim]") {
   session::SimulatedSources in;
   in.scene.world = test::example_world_dir() / "world.yaml";
@@ -315,7 +339,7 @@ TEST_CASE("the simulated robot drives for a question over HTTP", "[serve][http][
   so.executor.max_time_s = 2;
   auto session = session::Session::simulated(in, so);
   const auto start = session.robot().navigator.pose();
-  serve::Server server(session, loopback_options());
+  serve::Server server(session.scene(), session.ask_function(), start, loopback_options());
   auto c = test::loopback_client(server.start());
   CHECK(json::parse(c.Get("/api/robot")->body)["pose"]["x"] == start.x);
   const auto id = submit(c, "Is there anyone in the robotics lab?");

@@ -11,7 +11,8 @@
 #include "http_client.hpp"
 #include "qaview/memory/image_memory.hpp"
 #include "qaview/memory/recall.hpp"
-#include "qaview/serve/memory_link.hpp"
+#include "qaview/serve/server.hpp"
+#include "qaview/session/memory_link.hpp"
 #include "qaview/session/session.hpp"
 
 using namespace qaview;
@@ -32,7 +33,7 @@ json ask_past(httplib::Client& c, const std::string& text) {
 memory::RecallResult recall_now(const session::Session& s, const std::filesystem::path& path,
                                 const std::string& question) {
   const auto reader = memory::ImageMemory::open_reader(path, memory::map_identity(s.scene()).hash);
-  return memory::recall(s.scene(), reader, pipeline::Query::ask(question));
+  return memory::recall(s.scene(), reader, base::Query::ask(question));
 }
 
 }  // namespace
@@ -46,7 +47,7 @@ TEST_CASE("the server records its tasks into the memory and answers past-tense q
   so.start = execution::Pose2D{19.1, 5.5, std::numbers::pi / 2};  // the central corridor, facing north
   so.executor.max_time_s = 15;  // some 7 m along the corridor toward the breakout area
   auto session = session::Session::simulated(in, so);
-  serve::MemoryLink link(session, path, {}, false);
+  session::MemoryLink link(session, path, {}, false);
   serve::ServerOptions o;
   o.port = 0;
   o.api.rate_per_minute = 0;

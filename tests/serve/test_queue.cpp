@@ -18,7 +18,7 @@ namespace {
 
 serve::Question question(const std::string& text) {
   serve::Question q;
-  q.query = pipeline::Query::ask(text);
+  q.query = base::Query::ask(text);
   return q;
 }
 
@@ -150,7 +150,14 @@ TEST_CASE("a stored queue comes back after a restart: the driving question faile
     QuestionQueue queue({}, &store);
     answered = *queue.submit(question("answered"));
     driving = *queue.submit(question("driving"));
-    waiting = *queue.submit(question("waiting"));
+    serve::Question w = question("waiting");
+    language::ParseResult parse;  // the API's one parse travels with a stored question
+    parse.valid = true;
+    parse.verdict = language::Verdict::Valid;
+    parse.asker = "Michael Chung";
+    parse.descriptors.push_back({"cse101", "empty", 1.0, 2.0});
+    w.query.parse = parse;
+    waiting = *queue.submit(std::move(w));
     cancelled = *queue.submit(question("cancelled"));
     REQUIRE(queue.take()->id == answered);
     queue.add_event(answered, R"({"kind": "started"})", std::nullopt, execution::Pose2D{1, 2, 3});
@@ -184,6 +191,9 @@ TEST_CASE("a stored queue comes back after a restart: the driving question faile
   CHECK(d->reason.find("server stopped") != std::string::npos);
   CHECK(queue.get(cancelled)->status == QuestionStatus::Cancelled);
   CHECK(queue.get(waiting)->status == QuestionStatus::Queued);
+  REQUIRE(queue.get(waiting)->query.parse);  // not parsed again (its asker kept) when it is driven
+  CHECK(queue.get(waiting)->query.parse->asker == "Michael Chung");
+  CHECK(queue.get(waiting)->query.parse->descriptors.front().location == "cse101");
   CHECK(queue.position(waiting) == 1);
   // New questions get new ids; the waiting one is driven first.
   const auto next = *queue.submit(question("new"));

@@ -99,7 +99,7 @@ TEST_CASE("a start inside a wall or invalid options are refused", "[session]") {
 
 TEST_CASE("food in the kitchen: the robot drives there and the image shows the kitchen's food", "[session]") {
   auto& s = example_session();
-  const auto r = s.ask(pipeline::Query::ask("Is there food in the kitchen?"));
+  const auto r = s.ask(base::Query::ask("Is there food in the kitchen?"));
   REQUIRE(r.status == ExecutorStatus::Answered);
   REQUIRE(r.image);
   CHECK(r.image->image.width() > 0);
@@ -129,9 +129,25 @@ TEST_CASE("food in the kitchen: the robot drives there and the image shows the k
 }
 
 TEST_CASE("a question that is not one is a status, not an error", "[session]") {
-  const auto r = example_session().ask(pipeline::Query::ask("Please open the door."));
+  const auto r = example_session().ask(base::Query::ask("Please open the door."));
   CHECK(r.status == ExecutorStatus::NotAQuestion);
   CHECK_FALSE(r.image);
+}
+
+TEST_CASE("an asker's 'my office' is the asker's office: the question is parsed once, with its asker", "[session]") {
+  session::SessionOptions o;
+  o.executor.max_time_s = 5;  // the descriptors and the first goal are what is checked
+  auto s = session::Session::simulated(example_sources(), o);
+  const auto r = s.ask(base::Query::ask("Is my office empty?", "Michael Chung"));
+  INFO(r.message);
+  CHECK(r.status != ExecutorStatus::NotAQuestion);
+  REQUIRE(r.parse);
+  CHECK(r.parse->asker == "Michael Chung");
+  REQUIRE_FALSE(r.descriptors.empty());
+  CHECK(r.descriptors.front().location == "cse101");
+  CHECK(r.descriptors.front().target == "empty");
+  // Without an asker the same words are no question one viewpoint can answer.
+  CHECK(s.ask(base::Query::ask("Is my office empty?")).status == ExecutorStatus::NotAQuestion);
 }
 
 TEST_CASE("the same seed gives the same run", "[session]") {
@@ -140,7 +156,7 @@ TEST_CASE("the same seed gives the same run", "[session]") {
   o.executor.max_time_s = 25;  // some 50 depth frames, goals and re-estimations: enough to differ
   auto a = session::Session::simulated(example_sources(), o);
   auto b = session::Session::simulated(example_sources(), o);
-  const auto q = pipeline::Query::about({"mail_room", "mail"});
+  const auto q = base::Query::about({"mail_room", "mail"});
   const auto ra = a.ask(q), rb = b.ask(q);
   REQUIRE(ra.final_viewpoint);
   REQUIRE(rb.final_viewpoint);
@@ -164,16 +180,16 @@ TEST_CASE("the same seed gives the same run", "[session]") {
 
 TEST_CASE("a session drives a caller's robot through its interfaces", "[session]") {
   // The caller's robot here is a simulation the caller built; the session sees only the interfaces.
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = test::example_world_dir() / "world.yaml";
-  pipeline::Scene scene = pipeline::load_scene(in);
+  base::Scene scene = base::load_scene(in);
   auto truth = std::make_shared<const sim::TrueWorld>(sim::TrueWorld::load(test::example_world_dir() / "truth.bt"));
   sim::Simulation robot(*scene.world, truth, {21.0, 5.5, 0.0},
                         sim::SimulationOptions::from_manifest(scene.world->manifest));
   session::Session s(std::move(scene), robot.robot());
   CHECK(s.simulation() == nullptr);
   CHECK(s.truth_files().truth.empty());
-  const auto r = s.ask(pipeline::Query::about({"mail_room", "mail"}));
+  const auto r = s.ask(base::Query::about({"mail_room", "mail"}));
   CHECK(r.status == ExecutorStatus::Answered);
   CHECK(robot.last_capture());  // the image came from the caller's camera
   CHECK(robot.now() == Approx(r.sim_time_s).margin(1.0));

@@ -44,7 +44,7 @@ void SimulatedRobotOptions::add_simulation(session::SessionOptions& o) const {
 }
 
 std::vector<std::filesystem::path> session_inputs(const session::SimulatedSources& sources) {
-  std::vector<std::filesystem::path> files = pipeline::scene_files(sources.scene);
+  std::vector<std::filesystem::path> files = base::scene_files(sources.scene);
   const session::TruthFiles t = session::resolve_truth(sources);
   for (const auto& f : {t.truth, t.labels, t.truth_json})
     if (!f.empty()) files.push_back(f);

@@ -12,19 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "qaview/base/query.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/live_scorer.hpp"
 #include "qaview/execution/robot.hpp"
-#include "qaview/pipeline/answer.hpp"
-#include "qaview/pipeline/scene.hpp"
 
 namespace qaview::execution {
 
 /// Options of the executor. Defaults: the paper's scoring (Eq. 3), and values chosen on the
 /// example building (docs/design/executor.md says why).
 struct ExecutorOptions {
-  LiveScorerOptions live;          ///< combination, ray casting, ground clearance, accessibility
-  language::ParserOptions parser;  ///< question parsing
+  LiveScorerOptions live;  ///< combination, ray casting, ground clearance, accessibility
   /// Hysteresis: the goal changes only when another viewpoint's score exceeds the current goal's
   /// by this fraction (0.15 = 15 %), or the goal's score fell to 0, so the robot does not
   /// oscillate between near-equal viewpoints. In [0, 10].
@@ -35,9 +34,18 @@ struct ExecutorOptions {
   int settle_frames = 2;
   double max_time_s = 900;       ///< time budget (robot clock seconds from the start), > 0
   double max_distance_m = 2000;  ///< distance budget (metres driven), > 0
-  /// A goal that stays active while the robot moves less than 0.05 m for this long counts as
-  /// failed (a navigator that never reports), > 0 seconds.
+  /// A goal that stays active while the robot moves less than `progress_m` (and turns less than
+  /// `progress_rad`) for this long counts as failed (a navigator that never reports), > 0 seconds.
   double navigation_timeout_s = 60;
+  /// Progress toward a goal, for navigation_timeout_s: a move of more than this far (metres) or a
+  /// turn of more than `progress_rad` (radians) since the last progress, > 0 and <= 10.
+  double progress_m = 0.05;
+  double progress_rad = 0.05;
+  /// A tick whose pose moved more than this far (metres) or turned more than `moved_rad`
+  /// (radians) adds the pose to the path and emits EventKind::Moved, >= 0 and <= 10: about the
+  /// noise of a standing robot's localisation.
+  double moved_m = 0.01;
+  double moved_rad = 0.01;
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
 };
@@ -68,8 +76,8 @@ enum class EventKind {
   Arrived,           ///< the navigator reached the goal; settling frames follow
   ImageCaptured,     ///< the answer image was taken at `viewpoint`
   Finished,          ///< the run ended; `message` is the status and its reason
-  /// The robot moved this tick (more than 1 cm or 0.01 rad); `pose` is where it is now. For
-  /// observers that follow the robot between depth frames (memory::Recorder).
+  /// The robot moved this tick (more than ExecutorOptions::moved_m or moved_rad); `pose` is where
+  /// it is now. For observers that follow the robot between depth frames (memory::Recorder).
   Moved,
 };
 
@@ -143,16 +151,18 @@ struct ExecutorResult {
 class Executor {
 public:
   /// `scene` must outlive the executor. Throws InvalidArgument for invalid options.
-  explicit Executor(const pipeline::Scene& scene, ExecutorOptions options = {});
+  explicit Executor(const base::Scene& scene, ExecutorOptions options = {});
   ~Executor();
   Executor(Executor&&) noexcept;
   Executor& operator=(Executor&&) noexcept;
 
-  /// Answers one question (or descriptor) by driving `robot`. Events go to `on_event`; a set
-  /// `cancel` flag ends the run (status Cancelled, the goal cancelled) within one tick. Throws
-  /// only for misuse (an empty query, a question without a world) and for the robot's interfaces'
-  /// own errors other than the camera's; every other outcome is a status.
-  ExecutorResult run(const pipeline::Query& query, Robot robot, const EventCallback& on_event = {},
+  /// Answers one question (or descriptor) by driving `robot`. A question arrives parsed
+  /// (base::parse_query, with its asker): the loop uses that parse and never parses the text.
+  /// Events go to `on_event`; a set `cancel` flag ends the run (status Cancelled, the goal
+  /// cancelled) within one tick. Throws only for misuse (an empty query, a question not parsed:
+  /// InvalidArgument naming `Query::parse`) and for the robot's interfaces' own errors other than
+  /// the camera's; every other outcome is a status.
+  ExecutorResult run(const base::Query& query, Robot robot, const EventCallback& on_event = {},
                      const std::atomic<bool>* cancel = nullptr);
 
   /// The robot's current M3D.

@@ -8,12 +8,12 @@
 #include <cstddef>
 #include <vector>
 
+#include "qaview/base/combination.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
 #include "qaview/language/question_parser.hpp"
-#include "qaview/pipeline/answer.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "qaview/world/voxel_map.hpp"
 
@@ -21,8 +21,8 @@ namespace qaview::execution {
 
 /// Options of LiveScorer.
 struct LiveScorerOptions {
-  pipeline::Combination combination = pipeline::Combination::Max;  ///< Eq. 3 (the paper)
-  visibility::ScorerOptions scorer;                                ///< ray casting (Embree by default)
+  base::Combination combination = base::Combination::Max;  ///< Eq. 3 (the paper)
+  visibility::ScorerOptions scorer;                        ///< ray casting (Embree by default)
   /// Returns less than this above the floor (metres) are the floor, which M3D does not hold: they
   /// clear the space up to them and mark nothing occupied (octomap_server's ground points).
   double ground_clearance_m = 0.05;
@@ -72,7 +72,7 @@ public:
   /// floor to the top of M3D) are cast; the others cannot see it and score 0. Builds the index
   /// (progress stage "index"). Throws InvalidArgument for invalid options, no descriptors, or a
   /// descriptor the scene has no location or target prior for; Cancelled.
-  LiveScorer(const pipeline::Scene& scene, world::VoxelMap& m3d, std::vector<language::ScoredDescriptor> descriptors,
+  LiveScorer(const base::Scene& scene, world::VoxelMap& m3d, std::vector<language::ScoredDescriptor> descriptors,
              const LiveScorerOptions& options = {}, const Progress& progress = {});
   ~LiveScorer();
   LiveScorer(LiveScorer&&) noexcept;
@@ -114,7 +114,7 @@ private:
 /// The scores a from-scratch scorer gives on `m3d` for the same descriptors, combination and
 /// reachability as `live` (every viewpoint of the scene cast, pruning on): what LiveScorer's
 /// scores() must equal after every frame. For tests and benchmarks.
-visibility::ScoreResult score_from_scratch(const pipeline::Scene& scene, const world::VoxelMap& m3d,
-                                           const LiveScorer& live, const LiveScorerOptions& options = {});
+visibility::ScoreResult score_from_scratch(const base::Scene& scene, const world::VoxelMap& m3d, const LiveScorer& live,
+                                           const LiveScorerOptions& options = {});
 
 }  // namespace qaview::execution

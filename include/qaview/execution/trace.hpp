@@ -4,8 +4,8 @@
 
 #include <string>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/execution/executor.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/render/image.hpp"
 
 namespace qaview::execution {
@@ -24,7 +24,7 @@ std::string to_json(const ExecutorResult& result);
 /// circle), the voxels the robot found changed against its starting M3D (red), the answer
 /// viewpoint's field of view (red lines) and, when there is one, the captured image beside the
 /// map. Throws InvalidArgument for a run that scored nothing (not a question).
-render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& result);
+render::Image run_figure(const base::Scene& scene, const ExecutorResult& result);
 
 /// Short lines for people: descriptor, status, final viewpoint and score, simulated time and
 /// distance, re-estimations and goal changes with their reasons.

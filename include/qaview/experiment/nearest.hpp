@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/executor.hpp"
 #include "qaview/execution/robot.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/topology/topological_map.hpp"
 
 namespace qaview::experiment {
@@ -35,11 +35,11 @@ struct NearestOptions {
 /// The centre of a location: the middle of its area's bounding box (session::default_starts()
 /// uses the same for the reception). Throws InvalidArgument (`location`) for an unknown location
 /// or one without an area, or a scene without a world.
-Eigen::Vector2d location_centre(const pipeline::Scene& scene, const std::string& location);
+Eigen::Vector2d location_centre(const base::Scene& scene, const std::string& location);
 
 /// The scene's viewpoints that face `centre` (see NearestOptions), nearest first (ties in the
 /// map's order).
-std::vector<topology::Viewpoint> facing_viewpoints(const pipeline::Scene& scene, const Eigen::Vector2d& centre,
+std::vector<topology::Viewpoint> facing_viewpoints(const base::Scene& scene, const Eigen::Vector2d& centre,
                                                    const NearestOptions& options = {});
 
 /// Drives `robot` to the first of `candidates` the navigator reaches (skipping places that
@@ -55,7 +55,7 @@ execution::ExecutorResult drive_to_first_reached(std::span<const topology::Viewp
 
 /// drive_to_first_reached() over facing_viewpoints(location_centre(scene, location)). Throws as
 /// location_centre() and drive_to_first_reached().
-execution::ExecutorResult drive_to_nearest(const pipeline::Scene& scene, const std::string& location,
+execution::ExecutorResult drive_to_nearest(const base::Scene& scene, const std::string& location,
                                            execution::Robot robot, const NearestOptions& options = {},
                                            const std::atomic<bool>* cancel = nullptr);
 

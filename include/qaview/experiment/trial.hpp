@@ -21,11 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "qaview/base/query.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/executor.hpp"
 #include "qaview/experiment/judge.hpp"
 #include "qaview/experiment/nearest.hpp"
-#include "qaview/pipeline/answer.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/session/session.hpp"
 #include "qaview/sim/true_world.hpp"
@@ -43,7 +43,7 @@ std::vector<Method> all_methods();
 struct Trial {
   std::filesystem::path world;       ///< world.yaml (with truth.bt, truth.labels, truth.json beside it)
   std::filesystem::path topomap;     ///< viewpoints (empty: built from the world, which is slow)
-  pipeline::Query query;             ///< the question asked
+  base::Query query;                 ///< the question asked
   world::Descriptor judged;          ///< the descriptor the judge weighs (location, target) on the prior and truth
   bool truth_yes = false;            ///< the true answer
   std::vector<std::string> targets;  ///< label instances of the true targets ("yes" only)
@@ -73,7 +73,7 @@ struct MethodOutcome {
 /// What every method of one trial uses, loaded once: the prior scene, the true world (the
 /// oracle's M3D and the simulated robot's world), the true targets and the judge's fields.
 struct TrialWorld {
-  pipeline::Scene prior;                        ///< W, the prior M3D and the viewpoints
+  base::Scene prior;                            ///< W, the prior M3D and the viewpoints
   std::shared_ptr<const sim::TrueWorld> truth;  ///< truth.bt with its labels
   std::vector<sim::InstanceId> targets;         ///< Trial::targets as label instances
   world::InformationField prior_field;          ///< the judged descriptor on the prior (where the target would be)

@@ -160,4 +160,9 @@ std::string_view to_string(MatchedVia via) noexcept;
 /// "tokens": [{"text", "tag"}], "tree"} (docs/formats/parse-json.md).
 std::string to_json(const ParseResult& result);
 
+/// The ParseResult that to_json() wrote (ScoredDescriptor::similarity, which to_json() leaves
+/// out, is 0): for a parse kept with a question (the server's stored queue). Throws FormatError
+/// (file `parse`, the key at fault) for text that is not such JSON.
+ParseResult parse_result_from_json(std::string_view text);
+
 }  // namespace qaview::language

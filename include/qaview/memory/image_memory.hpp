@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/render/image.hpp"
 
 namespace qaview::memory {
@@ -51,7 +51,7 @@ struct MapIdentity {
 };
 
 /// The identity of a scene's map (map_hash over scene.map and scene.topomap).
-MapIdentity map_identity(const pipeline::Scene& scene);
+MapIdentity map_identity(const base::Scene& scene);
 
 /// Which images are kept besides the latest one of each viewpoint (which is always kept).
 struct RetentionOptions {

@@ -11,19 +11,24 @@
 #include <string>
 #include <vector>
 
+#include "qaview/base/combination.hpp"
+#include "qaview/base/query.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
+#include "qaview/language/question_parser.hpp"
 #include "qaview/memory/image_memory.hpp"
-#include "qaview/pipeline/answer.hpp"
-#include "qaview/pipeline/scene.hpp"
+#include "qaview/visibility/viewpoint_scorer.hpp"
 
 namespace qaview::memory {
 
 /// Options of recall().
 struct RecallOptions {
-  pipeline::AnswerOptions answer;  ///< scoring (the paper's Eq. 3) and parsing
-  std::optional<double> at;        ///< answer as of this time (UNIX seconds); nullopt: now
+  visibility::ScorerOptions scorer;                        ///< ray casting and scoring
+  language::ParserOptions parser;                          ///< parsing a query that arrives unparsed
+  base::Combination combination = base::Combination::Max;  ///< Eq. 3 (the paper)
+  std::optional<double> at;                                ///< answer as of this time (UNIX seconds); nullopt: now
   /// Also score every viewpoint for `would_go` (costs a full scoring). A recall whose visited
   /// viewpoints see nothing scores them anyway, to name those that would (`would_see`).
   bool would_go = true;
@@ -77,7 +82,7 @@ struct RecallResult {
 /// scene with the memory's m3d_path() as octomap when it exists). Throws InvalidArgument for
 /// invalid options or an `at` in the future, the memory's IoError when the chosen image is
 /// missing, Cancelled; every other outcome is a status.
-RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, const pipeline::Query& query,
+RecallResult recall(const base::Scene& scene, const ImageMemory& memory, const base::Query& query,
                     const RecallOptions& options = {}, const Progress& progress = {});
 
 /// Answers many recalls on one scene: the scorer over every viewpoint of the map is built once,
@@ -90,19 +95,19 @@ RecallResult recall(const pipeline::Scene& scene, const ImageMemory& memory, con
 class Recaller {
 public:
   /// Throws InvalidArgument for invalid scorer options; Cancelled while building the index.
-  explicit Recaller(const pipeline::Scene& scene, const visibility::ScorerOptions& scorer = {}, bool index = true,
+  explicit Recaller(const base::Scene& scene, const visibility::ScorerOptions& scorer = {}, bool index = true,
                     const Progress& progress = {});
   ~Recaller();
   Recaller(Recaller&&) noexcept;
 
   /// As memory::recall() (the same result: the visited viewpoints are picked from the scores of
-  /// every viewpoint), with the scorer options given at construction (options.answer.scorer is
+  /// every viewpoint), with the scorer options given at construction (options.scorer is
   /// not used).
-  RecallResult recall(const ImageMemory& memory, const pipeline::Query& query, const RecallOptions& options = {},
+  RecallResult recall(const ImageMemory& memory, const base::Query& query, const RecallOptions& options = {},
                       const Progress& progress = {}) const;
 
 private:
-  const pipeline::Scene& scene_;
+  const base::Scene& scene_;
   std::unique_ptr<visibility::ViewpointScorer> scorer_;
   /// The information fields computed so far: the scene's M3D does not change under a Recaller,
   /// so a question asked again costs only the sums.
@@ -125,7 +130,7 @@ std::string to_text(const RecallResult& result);
 /// for its direction, the visited viewpoints as small arrows coloured by score, the chosen
 /// viewpoint's field of view, the would-go viewpoint in another colour, the location outlined,
 /// and the retrieved image beside. Throws InvalidArgument for a result that scored nothing.
-render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& result,
+render::Image recall_figure(const base::Scene& scene, const RecallResult& result,
                             const std::vector<execution::Pose2D>& path);
 
 /// The path driven up to `at`, for recall_figure: the memory's track (the recorder keeps it), or

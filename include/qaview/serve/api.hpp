@@ -12,11 +12,11 @@
 #include <optional>
 #include <string>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
-#include "qaview/pipeline/scene.hpp"
-#include "qaview/serve/past_answers.hpp"
 #include "qaview/serve/question_queue.hpp"
+#include "qaview/session/hooks.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 namespace qaview::serve {
@@ -53,7 +53,7 @@ struct ApiOptions {
   /// Retry-After beyond), <= 0: no limit; `rate_burst` of them at once, >= 1.
   double rate_per_minute = 20;
   double rate_burst = 5;
-  language::ParserOptions parser;  ///< parsing of submitted questions
+  language::ParserOptions parser;  ///< parsing of submitted questions (once, with their asker)
   /// std::nullopt when valid, else the field at fault.
   Validation validate() const;
 };
@@ -65,8 +65,8 @@ public:
   /// Questions need the scene's world (its knowledge base); without one only descriptors are
   /// accepted. `past` answers past-tense questions; empty: they end `no_memory`. Throws
   /// InvalidArgument for invalid options.
-  Api(const pipeline::Scene& scene, QuestionQueue& queue, execution::Pose2D start, ApiOptions options = {},
-      PastAnswers past = {});
+  Api(const base::Scene& scene, QuestionQueue& queue, execution::Pose2D start, ApiOptions options = {},
+      session::PastAnswers past = {});
   ~Api();
   Api(const Api&) = delete;
   Api& operator=(const Api&) = delete;

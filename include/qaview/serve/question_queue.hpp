@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "qaview/base/query.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
-#include "qaview/pipeline/answer.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 namespace qaview::serve {
@@ -48,7 +48,7 @@ using PngBytes = std::shared_ptr<const std::vector<std::uint8_t>>;
 /// One question and what became of it.
 struct Question {
   std::uint64_t id = 0;  ///< 1, 2, … in submission order
-  pipeline::Query query;
+  base::Query query;
   QuestionStatus status = QuestionStatus::Queued;
   std::string reason;   ///< why it failed / was cancelled; the executor's message when answered
   std::string outcome;  ///< execution::to_string of the run's status once it ran (`answered`, `unreachable`, …)

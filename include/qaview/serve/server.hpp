@@ -8,7 +8,7 @@
 ///
 /// ```cpp
 /// auto session = session::Session::simulated({.scene = {.world = "world.yaml"}});
-/// serve::Server server(session, {.port = 0});
+/// serve::Server server(session.scene(), session.ask_function(), session.robot().navigator.pose(), {.port = 0});
 /// const int port = server.start();  // listening on 127.0.0.1:port
 /// server.wait();                     // until stop() (e.g. from a signal handler's thread)
 /// ```
@@ -20,16 +20,12 @@
 #include <memory>
 #include <string>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/executor.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/serve/api.hpp"
-#include "qaview/serve/past_answers.hpp"
 #include "qaview/serve/question_queue.hpp"
-
-namespace qaview::session {
-class Session;
-}
+#include "qaview/session/hooks.hpp"
 
 namespace qaview::serve {
 
@@ -55,22 +51,17 @@ struct ServerOptions {
   Validation validate() const;
 };
 
-/// Answers one query by driving the robot: the signature of session::Session::ask.
-using AskFunction = std::function<execution::ExecutorResult(const pipeline::Query&, const execution::EventCallback&,
-                                                            const std::atomic<bool>*)>;
-
 /// The server. See the file comment. Not copyable or movable; the destructor stops it.
 class Server {
 public:
-  /// A server over a session (the caller's robot or the simulated one); `session` must outlive
-  /// the server. `past` answers past-tense questions (empty: they end `no_memory`). Throws
-  /// InvalidArgument for invalid options, IoError for a data folder it cannot keep its database in.
-  Server(session::Session& session, ServerOptions options = {}, PastAnswers past = {});
-  /// A server over any robot: `ask` runs a query (on the worker thread only), `scene` is what
-  /// the questions are parsed and the map is drawn on, `start` the robot's pose before the first
-  /// question. `scene` must outlive the server.
-  Server(const pipeline::Scene& scene, AskFunction ask, execution::Pose2D start, ServerOptions options = {},
-         PastAnswers past = {});
+  /// A server over any robot: `ask` runs a query (on the worker thread only; a session's
+  /// Session::ask_function(), or a session::MemoryLink's ask()), `scene` is what the questions are
+  /// parsed (once, by the API, with their asker) and the map is drawn on, `start` the robot's
+  /// pose before the first question. `past` answers past-tense questions (empty: they end
+  /// `no_memory`). `scene` must outlive the server. Throws InvalidArgument for invalid options or
+  /// an empty `ask`, IoError for a data folder it cannot keep its database in.
+  Server(const base::Scene& scene, session::AskFunction ask, execution::Pose2D start, ServerOptions options = {},
+         session::PastAnswers past = {});
   ~Server();
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;

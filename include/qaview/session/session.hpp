@@ -11,17 +11,19 @@
 #include <optional>
 #include <vector>
 
+#include "qaview/base/scene.hpp"
 #include "qaview/core/progress.hpp"
 #include "qaview/execution/executor.hpp"
 #include "qaview/execution/robot.hpp"
-#include "qaview/pipeline/scene.hpp"
+#include "qaview/session/hooks.hpp"
 #include "qaview/sim/simulation.hpp"
+#include "qaview/sim/truth_files.hpp"
 
 namespace qaview::session {
 
 /// Where a simulated session's world and ground truth come from. Empty paths take the defaults.
 struct SimulatedSources {
-  pipeline::SceneSources scene;      ///< what the robot knows (a world; its prior M3D unless an octomap is given)
+  base::SceneSources scene;          ///< what the robot knows (a world; its prior M3D unless an octomap is given)
   std::filesystem::path truth;       ///< the true OctoMap; default `truth.bt` beside the world manifest
   std::filesystem::path labels;      ///< its labels; default truth.json's `labels`, else the truth's sidecar
   std::filesystem::path truth_json;  ///< the truth's description; default `truth.json` beside the truth, if it exists
@@ -29,7 +31,8 @@ struct SimulatedSources {
 
 /// Options of a session. Defaults: the paper's scoring and robot.
 struct SessionOptions {
-  pipeline::SceneOptions scene;                      ///< the prior and the topological map when they are built
+  base::SceneOptions scene;                          ///< the prior and the topological map when they are built
+  language::ParserOptions parser;                    ///< parsing a question that arrives unparsed (ask())
   execution::ExecutorOptions executor;               ///< the closed loop
   std::optional<sim::SimulationOptions> simulation;  ///< default: SimulationOptions::from_manifest(world)
   std::optional<execution::Pose2D> start;            ///< the simulated robot's start; default: see default_starts()
@@ -42,18 +45,13 @@ struct SessionOptions {
 /// waited at the front desk), or in the map's order when there is no reception. A simulated
 /// session starts at the first of them where the robot fits in the truth. Throws InvalidArgument
 /// (`start`) when the topological map has no place.
-std::vector<execution::Pose2D> default_starts(const pipeline::Scene& scene);
+std::vector<execution::Pose2D> default_starts(const base::Scene& scene);
 
-/// The truth files a simulated session uses once the defaults are applied.
-struct TruthFiles {
-  std::filesystem::path truth;
-  std::filesystem::path labels;      ///< empty: no labels
-  std::filesystem::path truth_json;  ///< empty: none
-};
+/// The truth files a simulated session uses.
+using TruthFiles = sim::TruthFiles;
 
-/// Applies the defaults of SimulatedSources. When a truth.json is used it must be a
-/// `qaview-ground-truth` file in the `map` frame (FormatError naming the key otherwise); a missing
-/// truth file is an IoError naming it.
+/// The defaults of SimulatedSources applied (sim::resolve_truth, with the world manifest's folder,
+/// else the octomap's): throws as that does.
 TruthFiles resolve_truth(const SimulatedSources& sources);
 
 /// A robot, its scene and its closed loop. Questions are answered one after the other; the M3D
@@ -61,10 +59,10 @@ TruthFiles resolve_truth(const SimulatedSources& sources);
 class Session {
 public:
   /// A session over the caller's robot (its interfaces must outlive the session).
-  Session(pipeline::Scene scene, execution::Robot robot, const SessionOptions& options = {});
+  Session(base::Scene scene, execution::Robot robot, const SessionOptions& options = {});
 
   /// A session over a simulated robot in the world's ground truth: loads the scene
-  /// (pipeline::load_scene), the truth (sim::TrueWorld::load) and starts the robot. Throws the
+  /// (base::load_scene), the truth (sim::TrueWorld::load) and starts the robot. Throws the
   /// loaders' typed errors, InvalidArgument for invalid options, a start inside a wall or outside
   /// the map (`start`), a truth that does not overlap the map (`truth`); Cancelled.
   static Session simulated(const SimulatedSources& sources, const SessionOptions& options = {},
@@ -74,11 +72,15 @@ public:
   Session& operator=(Session&&) noexcept;
   ~Session();
 
-  /// Answers one question (or descriptor) with the closed loop; see execution::Executor::run.
-  execution::ExecutorResult ask(const pipeline::Query& query, const execution::EventCallback& on_event = {},
+  /// Answers one question (or descriptor) with the closed loop; see execution::Executor::run. A
+  /// question not parsed yet is parsed here, once, with its asker (base::parse_query with
+  /// SessionOptions::parser); a parsed one (e.g. by the web API) is used as it is.
+  execution::ExecutorResult ask(const base::Query& query, const execution::EventCallback& on_event = {},
                                 const std::atomic<bool>* cancel = nullptr);
+  /// ask() as an AskFunction (for serve::Server); the session must outlive it.
+  AskFunction ask_function();
 
-  const pipeline::Scene& scene() const noexcept;
+  const base::Scene& scene() const noexcept;
   execution::Executor& executor() noexcept;
   /// The robot the session drives.
   execution::Robot robot() noexcept;

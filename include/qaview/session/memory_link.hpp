@@ -1,21 +1,20 @@
 #pragma once
 /// @file
-/// The server's link to an image memory (`qaview-serve --memory`): every question the robot
+/// A session's link to an image memory (`qaview-serve --memory`): every question the robot
 /// drives for is recorded into the memory (the images of the viewpoints it passes, as the
-/// paper's robot kept them), and past-tense questions are answered from it at once.
+/// paper's robot kept them), and past-tense questions are answered from it at once. It wires the
+/// session, a memory::Recorder and a memory::Recaller together, and offers the two hooks of
+/// hooks.hpp (e.g. for serve::Server).
 
 #include <filesystem>
 #include <memory>
 
+#include "qaview/core/progress.hpp"
 #include "qaview/memory/recorder.hpp"
-#include "qaview/serve/past_answers.hpp"
-#include "qaview/serve/server.hpp"
+#include "qaview/session/hooks.hpp"
+#include "qaview/session/session.hpp"
 
 namespace qaview::session {
-class Session;
-}
-
-namespace qaview::serve {
 
 /// A memory written by the robot's tasks and read by the server's past-tense answers. Not
 /// copyable or movable; `session` must outlive it, and it must outlive the server using it.
@@ -26,14 +25,14 @@ public:
   /// visibility index: a recall then costs milliseconds instead of a scoring). Throws the memory's errors (IoError for
   /// a second writer or a folder it cannot write, FormatError, ForeignMapError for another map's memory),
   /// InvalidArgument for invalid options, Cancelled.
-  MemoryLink(session::Session& session, const std::filesystem::path& path, memory::RecorderOptions recorder = {},
+  MemoryLink(Session& session, const std::filesystem::path& path, memory::RecorderOptions recorder = {},
              bool recall_index = true, const Progress& progress = {});
   ~MemoryLink();
   MemoryLink(const MemoryLink&) = delete;
   MemoryLink& operator=(const MemoryLink&) = delete;
 
   /// session.ask with every event's pose observed by the recorder (source `task`). Call it from
-  /// one thread at a time (the server's worker).
+  /// one thread at a time (e.g. the server's worker).
   AskFunction ask();
   /// Past-tense answers: each call opens a reader of the memory (readers run beside the writer)
   /// and recalls on the session's scene; calls are serialised. An answer that the memory cannot
@@ -49,4 +48,4 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace qaview::serve
+}  // namespace qaview::session

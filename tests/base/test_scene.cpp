@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "example_world.hpp"
+#include "qaview/base/scene.hpp"
 #include "qaview/core/error.hpp"
-#include "qaview/pipeline/scene.hpp"
 #include "qaview/topology/topomap_io.hpp"
 #include "qaview/world/prior.hpp"
 #include "scanned_building.hpp"
@@ -14,12 +14,12 @@ using namespace qaview;
 namespace fs = std::filesystem;
 
 TEST_CASE("a world alone: the prior, the world's map and camera, viewpoints built with camera.yaws") {
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = test::example_world_dir() / "world.yaml";
-  const auto scene = pipeline::load_scene(in);
+  const auto scene = base::load_scene(in);
   REQUIRE(scene.world);
-  CHECK(scene.voxel_source == pipeline::VoxelSource::Prior);
-  CHECK(scene.topomap_source == pipeline::TopomapSource::Built);
+  CHECK(scene.voxel_source == base::VoxelSource::Prior);
+  CHECK(scene.topomap_source == base::TopomapSource::Built);
   CHECK(scene.voxels.occupied_count() == world::build_prior(*scene.world).occupied_count());
   CHECK(scene.map.geometry().width == scene.world->map.width());
   CHECK(scene.camera.hfov_deg == 97.0);
@@ -30,9 +30,9 @@ TEST_CASE("a world alone: the prior, the world's map and camera, viewpoints buil
 
 TEST_CASE("an octomap and a region: the octree's projection as the map, the given topomap") {
   const test::TempDir dir;
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.world = test::example_world_dir() / "world.yaml";
-  const auto full = pipeline::load_scene(in);
+  const auto full = base::load_scene(in);
   topology::TopologicalMap small = full.topomap;
   small.places.resize(5);
   small.edges.clear();
@@ -41,14 +41,14 @@ TEST_CASE("an octomap and a region: the octree's projection as the map, the give
     std::ofstream r(dir / "kitchen.yaml");
     r << "coordinates: [[10.0, 12.0], [15.0, 12.0], [15.0, 17.4], [10.0, 17.4]]\n";
   }
-  pipeline::SceneSources only;
+  base::SceneSources only;
   only.octomap = test::example_world_dir() / "truth.bt";
   only.region = dir / "kitchen.yaml";
   only.topomap = dir / "t.json";
-  const auto scene = pipeline::load_scene(only);
+  const auto scene = base::load_scene(only);
   CHECK_FALSE(scene.world);
-  CHECK(scene.voxel_source == pipeline::VoxelSource::Octomap);
-  CHECK(scene.topomap_source == pipeline::TopomapSource::Topomap);
+  CHECK(scene.voxel_source == base::VoxelSource::Octomap);
+  CHECK(scene.topomap_source == base::TopomapSource::Topomap);
   CHECK(scene.topomap.places.size() == 5u);
   REQUIRE(scene.region);
   CHECK(scene.region->id == "kitchen");
@@ -63,7 +63,7 @@ namespace {
 struct PlaceCount {
   std::size_t on_free = 0, inside = 0, outside = 0, views = 0;
 };
-PlaceCount count_places(const pipeline::Scene& scene) {
+PlaceCount count_places(const base::Scene& scene) {
   PlaceCount c;
   const auto& g = scene.map.geometry();
   for (const auto& p : scene.topomap.places) {
@@ -85,12 +85,12 @@ TEST_CASE("an octomap built from scans, no map: viewpoints only in the known fre
     std::ofstream r(dir / "room-b.yaml");
     r << "coordinates: [[5.1, 0.2], [9.8, 0.2], [9.8, 5.8], [5.1, 5.8]]\n";
   }
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.octomap = dir / "scans.bt";
   in.region = dir / "room-b.yaml";
-  pipeline::SceneOptions options;
+  base::SceneOptions options;
   options.topomap.gibbs.start_point = Eigen::Vector2d(2.0, 2.0);  // room A
-  const auto scene = pipeline::load_scene(in, options);
+  const auto scene = base::load_scene(in, options);
   REQUIRE(scene.derived_map);
   CHECK(scene.derived_map->free_space == world::FreeSpace::Derive);
   CHECK(scene.derived_map->unknown_cells > 0);
@@ -102,7 +102,7 @@ TEST_CASE("an octomap built from scans, no map: viewpoints only in the known fre
 
   // Started on the ground outside the window: the places keep to that patch of known free space.
   options.topomap.gibbs.start_point = Eigen::Vector2d(2.25, -1.5);
-  const auto outside = pipeline::load_scene(in, options);
+  const auto outside = base::load_scene(in, options);
   const PlaceCount o = count_places(outside);
   REQUIRE_FALSE(outside.topomap.places.empty());
   CHECK(o.on_free == outside.topomap.places.size());
@@ -111,7 +111,7 @@ TEST_CASE("an octomap built from scans, no map: viewpoints only in the known fre
   // The occupied-only rule on the same tree spreads places over the unknown bounding box too.
   options.topomap.gibbs.start_point = Eigen::Vector2d(2.0, 2.0);
   options.projection.free_space = world::FreeSpace::AssumeFree;
-  const auto assumed = pipeline::load_scene(in, options);
+  const auto assumed = base::load_scene(in, options);
   CHECK(assumed.derived_map->unknown_cells == 0);
   CHECK(count_places(assumed).outside > 0);
   WARN("scanned building: " << c.views << " viewpoints (" << scene.topomap.places.size() << " places), all inside; "
@@ -129,29 +129,29 @@ TEST_CASE("an octomap whose height band tells nothing is the octomap file's faul
     std::ofstream r(dir / "r.yaml");
     r << "coordinates: [[0, 0], [1, 0], [1, 1], [0, 1]]\n";
   }
-  pipeline::SceneSources in;
+  base::SceneSources in;
   in.octomap = dir / "floor.bt";
   in.region = dir / "r.yaml";
   try {
-    pipeline::load_scene(in);
+    base::load_scene(in);
     FAIL("no error");
   } catch (const FormatError& e) {
     CHECK_THAT(e.what(), Catch::Contains("floor.bt") && Catch::Contains("octree") &&
                              Catch::Contains("neither free nor occupied"));
   }
-  pipeline::SceneOptions bad;
+  base::SceneOptions bad;
   bad.projection.min_z_m = 3.0;
-  CHECK_THROWS_WITH(pipeline::load_scene(in, bad), Catch::Contains("SceneOptions::projection"));
+  CHECK_THROWS_WITH(base::load_scene(in, bad), Catch::Contains("SceneOptions::projection"));
 }
 
 TEST_CASE("load_scene refuses what it cannot score on, naming what is missing") {
-  CHECK_THROWS_AS(pipeline::load_scene({}), InvalidArgument);
-  pipeline::SceneSources only_octomap;
+  CHECK_THROWS_AS(base::load_scene({}), InvalidArgument);
+  base::SceneSources only_octomap;
   only_octomap.octomap = test::example_world_dir() / "truth.bt";
-  CHECK_THROWS_WITH(pipeline::load_scene(only_octomap), Catch::Contains("region"));
-  pipeline::SceneSources missing;
+  CHECK_THROWS_WITH(base::load_scene(only_octomap), Catch::Contains("region"));
+  base::SceneSources missing;
   missing.world = test::example_world_dir() / "no-such-world.yaml";
-  CHECK_THROWS_AS(pipeline::load_scene(missing), IoError);
-  CHECK(pipeline::to_string(pipeline::VoxelSource::WorldOctomap) == "world octomap");
-  CHECK(pipeline::to_string(pipeline::TopomapSource::Built) == "built");
+  CHECK_THROWS_AS(base::load_scene(missing), IoError);
+  CHECK(base::to_string(base::VoxelSource::WorldOctomap) == "world octomap");
+  CHECK(base::to_string(base::TopomapSource::Built) == "built");
 }

@@ -1,11 +1,11 @@
-#include "qaview/pipeline/scene.hpp"
+#include "qaview/base/scene.hpp"
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/topology/topomap_io.hpp"
 #include "qaview/world/octree_projection.hpp"
 
-namespace qaview::pipeline {
+namespace qaview::base {
 
 std::string to_string(VoxelSource source) {
   switch (source) {
@@ -115,4 +115,4 @@ Scene load_scene(const SceneSources& sources, const SceneOptions& options, const
   return scene;
 }
 
-}  // namespace qaview::pipeline
+}  // namespace qaview::base

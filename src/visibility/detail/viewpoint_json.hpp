@@ -7,7 +7,7 @@
 
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
-namespace qaview::pipeline::detail {
+namespace qaview::visibility::detail {
 
 /// {viewpoint_id, place_id, x, y, theta, score}.
 inline nlohmann::json viewpoint_json(const visibility::ViewpointScore& v) {
@@ -29,4 +29,4 @@ inline nlohmann::json scored_viewpoint_json(const visibility::ViewpointScore& v)
   return j;
 }
 
-}  // namespace qaview::pipeline::detail
+}  // namespace qaview::visibility::detail

@@ -21,7 +21,7 @@
 #include "qaview/world/voxel_map.hpp"
 #include "qaview/world/world.hpp"
 
-namespace qaview::pipeline {
+namespace qaview::base {
 
 /// Where a scene's inputs come from. Give `world`, or `octomap` and `region`; empty paths are
 /// not given. Documented in docs/formats/world-manifest.md.
@@ -99,4 +99,4 @@ std::vector<std::filesystem::path> scene_files(const SceneSources& sources);
 /// file and field), Cancelled.
 Scene load_scene(const SceneSources& sources, const SceneOptions& options = {}, const Progress& progress = {});
 
-}  // namespace qaview::pipeline
+}  // namespace qaview::base

@@ -1,16 +1,15 @@
-#include "qaview/serve/memory_link.hpp"
+#include "qaview/session/memory_link.hpp"
 
 #include <mutex>
 #include <optional>
 
 #include "qaview/memory/image_memory.hpp"
 #include "qaview/memory/recall.hpp"
-#include "qaview/session/session.hpp"
 
-namespace qaview::serve {
+namespace qaview::session {
 
 struct MemoryLink::Impl {
-  session::Session& session;
+  Session& session;
   std::filesystem::path path;
   memory::MapIdentity map;  // hashes every cell of the map: computed once
   memory::ImageMemory writer;
@@ -19,8 +18,7 @@ struct MemoryLink::Impl {
   std::mutex recall_mutex;  // the Recaller keeps the fields it computed
   memory::Recaller recaller;
 
-  Impl(session::Session& s, const std::filesystem::path& p, memory::RecorderOptions o, bool index,
-       const Progress& progress)
+  Impl(Session& s, const std::filesystem::path& p, memory::RecorderOptions o, bool index, const Progress& progress)
       : session(s),
         path(p),
         map(memory::map_identity(s.scene())),
@@ -29,7 +27,7 @@ struct MemoryLink::Impl {
         recorder(writer, s.scene().topomap.viewpoints(), robot.camera, std::move(o)),
         recaller(s.scene(), {}, index, progress) {}
 
-  std::optional<RecallAnswer> answer(const pipeline::Query& query) {
+  std::optional<RecallAnswer> answer(const base::Query& query) {
     const memory::ImageMemory reader = memory::ImageMemory::open_reader(path, map.hash);
     const std::lock_guard lock(recall_mutex);
     const memory::RecallResult r = recaller.recall(reader, query);
@@ -47,7 +45,7 @@ struct MemoryLink::Impl {
   }
 };
 
-MemoryLink::MemoryLink(session::Session& session, const std::filesystem::path& path, memory::RecorderOptions recorder,
+MemoryLink::MemoryLink(Session& session, const std::filesystem::path& path, memory::RecorderOptions recorder,
                        bool recall_index, const Progress& progress)
     : impl_(std::make_unique<Impl>(session, path, std::move(recorder), recall_index, progress)) {}
 
@@ -55,18 +53,18 @@ MemoryLink::~MemoryLink() = default;
 
 AskFunction MemoryLink::ask() {
   Impl* m = impl_.get();
-  return [m](const pipeline::Query& query, const execution::EventCallback& on_event, const std::atomic<bool>* cancel) {
+  return [m](const base::Query& query, const execution::EventCallback& on_event, const std::atomic<bool>* cancel) {
     return m->session.ask(query, m->recorder.events(on_event), cancel);
   };
 }
 
 PastAnswers MemoryLink::past() {
   Impl* m = impl_.get();
-  return [m](const pipeline::Query& query, const language::ParseResult&) { return m->answer(query); };
+  return [m](const base::Query& query) { return m->answer(query); };
 }
 
 memory::RecorderStats MemoryLink::recorder_stats() const {
   return impl_->recorder.stats();
 }
 
-}  // namespace qaview::serve
+}  // namespace qaview::session
