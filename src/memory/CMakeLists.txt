@@ -2,7 +2,6 @@
 # their hash), the recorder that fills it while the robot drives, patrols, and recall.
 target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/detail/sha256.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/detail/sqlite.cpp
   ${CMAKE_CURRENT_LIST_DIR}/image_memory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/memory_support.cpp
   ${CMAKE_CURRENT_LIST_DIR}/patrol.cpp

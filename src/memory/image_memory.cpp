@@ -1,7 +1,6 @@
 #include "qaview/memory/image_memory.hpp"
 
 #include <fcntl.h>
-#include <sqlite3.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -9,18 +8,19 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "core/detail/sqlite.hpp"
 #include "memory/detail/sha256.hpp"
-#include "memory/detail/sqlite.hpp"
 #include "qaview/core/atomic_file.hpp"
 
 namespace qaview::memory {
 
 namespace fs = std::filesystem;
-using detail::exec;
-using detail::Statement;
+namespace sqlite = qaview::detail::sqlite;
+using sqlite::Statement;
 
 Validation RetentionOptions::validate() const {
   if (per_viewpoint < 1) return invalid("per_viewpoint", "must be >= 1");
@@ -119,40 +119,34 @@ struct ImageMemory::Impl {
   MemoryOptions options;
   OpenReport report;
   bool writable = false;
-  sqlite3* db = nullptr;
+  std::optional<sqlite::Connection> db;
   int lock_fd = -1;
 
   ~Impl() {
-    if (db) sqlite3_close_v2(db);
+    db.reset();                          // closed before the lock goes
     if (lock_fd >= 0) ::close(lock_fd);  // releases the writer lock
   }
 
   std::string ps() const { return path.string(); }
 
-  std::optional<std::string> meta(const std::string& key) const {
-    Statement s(db, "SELECT value FROM meta WHERE key = ?1", ps());
+  std::optional<std::string> meta(const std::string& key) {
+    Statement s(*db, "SELECT value FROM meta WHERE key = ?1");
     s.bind(1, key);
     if (!s.step()) return std::nullopt;
     return s.text(0);
   }
 
   void set_meta(const std::string& key, const std::string& value) {
-    Statement s(db, "INSERT INTO meta(key, value) VALUES(?1, ?2) ON CONFLICT(key) DO UPDATE SET value = ?2", ps());
+    Statement s(*db, "INSERT INTO meta(key, value) VALUES(?1, ?2) ON CONFLICT(key) DO UPDATE SET value = ?2");
     s.bind(1, key).bind(2, value);
     s.step();
   }
 
-  bool has_table(const char* name) const {
-    Statement s(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?1", ps());
-    s.bind(1, std::string(name));
-    return s.step();
-  }
+  bool has_table(const char* name) { return db->has_table(name); }
 
   void open_db(int flags) {
-    const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
-    if (rc != SQLITE_OK) detail::throw_sqlite(db, rc, ps(), "cannot open the memory");
-    sqlite3_extended_result_codes(db, 1);
-    sqlite3_busy_timeout(db, options.busy_timeout_ms);
+    db.emplace(ps(), sqlite::Options{flags, options.busy_timeout_ms, true},
+               sqlite::classify(ps(), "cannot open the memory"));
   }
 
   /// The meta table's format, version and map, checked against `expected_hash` (empty: any).
@@ -170,33 +164,27 @@ struct ImageMemory::Impl {
   }
 
   void create_schema(const MapIdentity& m) {
-    exec(db,
-         "BEGIN IMMEDIATE;"
-         "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-         "CREATE TABLE IF NOT EXISTS observations(id INTEGER PRIMARY KEY AUTOINCREMENT,"
-         " viewpoint_id INTEGER NOT NULL, place_id INTEGER NOT NULL, vx REAL NOT NULL, vy REAL NOT NULL,"
-         " vtheta REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL, time REAL NOT NULL,"
-         " robot_stamp REAL NOT NULL, m3d_version INTEGER NOT NULL, source TEXT NOT NULL, image TEXT NOT NULL,"
-         " width INTEGER NOT NULL, height INTEGER NOT NULL);"
-         "CREATE INDEX IF NOT EXISTS observations_viewpoint_time ON observations(viewpoint_id, time);"
-         "CREATE INDEX IF NOT EXISTS observations_time ON observations(time);"
-         "CREATE INDEX IF NOT EXISTS observations_image ON observations(image);",
-         ps());
-    try {
-      set_meta("format", kFormat);
-      set_meta("version", kVersion);
-      set_meta("map_hash", m.hash);
-      set_meta("map_name", m.name);
-      set_meta("m3d_version", "0");
-      exec(db, "COMMIT", ps());
-    } catch (...) {
-      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw;
-    }
+    sqlite::Transaction tx(*db);
+    db->exec(
+        "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+        "CREATE TABLE IF NOT EXISTS observations(id INTEGER PRIMARY KEY AUTOINCREMENT,"
+        " viewpoint_id INTEGER NOT NULL, place_id INTEGER NOT NULL, vx REAL NOT NULL, vy REAL NOT NULL,"
+        " vtheta REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL, time REAL NOT NULL,"
+        " robot_stamp REAL NOT NULL, m3d_version INTEGER NOT NULL, source TEXT NOT NULL, image TEXT NOT NULL,"
+        " width INTEGER NOT NULL, height INTEGER NOT NULL);"
+        "CREATE INDEX IF NOT EXISTS observations_viewpoint_time ON observations(viewpoint_id, time);"
+        "CREATE INDEX IF NOT EXISTS observations_time ON observations(time);"
+        "CREATE INDEX IF NOT EXISTS observations_image ON observations(image);");
+    set_meta("format", kFormat);
+    set_meta("version", kVersion);
+    set_meta("map_hash", m.hash);
+    set_meta("map_name", m.name);
+    set_meta("m3d_version", "0");
+    tx.commit();
   }
 
-  bool referenced(const std::string& image) const {
-    Statement s(db, "SELECT 1 FROM observations WHERE image = ?1 LIMIT 1", ps());
+  bool referenced(const std::string& image) {
+    Statement s(*db, "SELECT 1 FROM observations WHERE image = ?1 LIMIT 1");
     s.bind(1, image);
     return s.step();
   }
@@ -205,7 +193,7 @@ struct ImageMemory::Impl {
   void sweep() {
     std::set<std::string> named;
     {
-      Statement s(db, "SELECT DISTINCT image FROM observations", ps());
+      Statement s(*db, "SELECT DISTINCT image FROM observations");
       while (s.step()) named.insert(s.text(0));
     }
     std::error_code ec;
@@ -228,8 +216,7 @@ struct ImageMemory::Impl {
   /// Age policy over the whole memory: records older than max_age_s go, except each viewpoint's latest.
   std::vector<std::string> prune_old(double now) {
     std::vector<std::string> released;
-    Statement s(db, "DELETE FROM observations WHERE time < ?1 AND id NOT IN (SELECT id FROM latest) RETURNING image",
-                ps());
+    Statement s(*db, "DELETE FROM observations WHERE time < ?1 AND id NOT IN (SELECT id FROM latest) RETURNING image");
     s.bind(1, now - options.retention.max_age_s);
     while (s.step()) released.push_back(s.text(0));
     return released;
@@ -277,7 +264,7 @@ ImageMemory ImageMemory::open_writer(const fs::path& path, const MapIdentity& ma
       maker.path = fresh;
       maker.options = options;
       maker.open_db(SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
-      exec(maker.db, "PRAGMA journal_mode=WAL", maker.ps());
+      maker.db->exec("PRAGMA journal_mode=WAL");
       maker.create_schema(map);
     }
     fs::rename(fresh, path, ec);
@@ -287,12 +274,12 @@ ImageMemory ImageMemory::open_writer(const fs::path& path, const MapIdentity& ma
   if (!is_sqlite_file(path)) throw FormatError(path.string(), "header", "not an SQLite database");
   impl->open_db(SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
   {
-    Statement wal(impl->db, "PRAGMA journal_mode=WAL", impl->ps());
+    Statement wal(*impl->db, "PRAGMA journal_mode=WAL");
     if (!wal.step() || wal.text(0) != "wal") throw IoError(path.string(), "cannot switch the database to WAL mode");
   }
-  exec(impl->db, "PRAGMA synchronous=NORMAL", impl->ps());
+  impl->db->exec("PRAGMA synchronous=NORMAL");
   if (!impl->has_table("meta") && !impl->has_table("observations")) {
-    Statement any(impl->db, "SELECT 1 FROM sqlite_master WHERE type = 'table'", impl->ps());
+    Statement any(*impl->db, "SELECT 1 FROM sqlite_master WHERE type = 'table'");
     if (any.step()) throw FormatError(path.string(), "meta", "not a qaview memory (a database with other tables)");
     throw FormatError(path.string(), "meta", "not a qaview memory (an empty database)");
   }
@@ -300,28 +287,23 @@ ImageMemory ImageMemory::open_writer(const fs::path& path, const MapIdentity& ma
   // The path driven and the latest record of each viewpoint (added in a later version: created
   // in older memories too; `latest` is kept in the transaction of every record).
   const bool had_latest = impl->has_table("latest");
-  exec(impl->db,
-       "CREATE TABLE IF NOT EXISTS track(time REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL);"
-       "CREATE INDEX IF NOT EXISTS track_time ON track(time);"
-       "CREATE TABLE IF NOT EXISTS latest(viewpoint_id INTEGER PRIMARY KEY, id INTEGER NOT NULL, time REAL NOT NULL);",
-       impl->ps());
+  impl->db->exec(
+      "CREATE TABLE IF NOT EXISTS track(time REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL);"
+      "CREATE INDEX IF NOT EXISTS track_time ON track(time);"
+      "CREATE TABLE IF NOT EXISTS latest(viewpoint_id INTEGER PRIMARY KEY, id INTEGER NOT NULL, time REAL NOT NULL);");
   if (!had_latest)
-    exec(impl->db,
-         "INSERT OR REPLACE INTO latest(viewpoint_id, id, time) SELECT viewpoint_id, id, MAX(time) FROM observations"
-         " GROUP BY viewpoint_id",
-         impl->ps());
+    impl->db->exec(
+        "INSERT OR REPLACE INTO latest(viewpoint_id, id, time) SELECT viewpoint_id, id, MAX(time) FROM observations"
+        " GROUP BY viewpoint_id");
   fs::create_directories(impl->images, ec);
   if (ec || !fs::is_directory(impl->images))
     throw IoError(impl->images.string(), "cannot create the image folder: " + ec.message());
   impl->sweep();
-  exec(impl->db, "BEGIN IMMEDIATE", impl->ps());
   std::vector<std::string> released;
-  try {
+  {
+    sqlite::Transaction tx(*impl->db);
     released = impl->prune_old(unix_now());
-    exec(impl->db, "COMMIT", impl->ps());
-  } catch (...) {
-    sqlite3_exec(impl->db, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
+    tx.commit();
   }
   impl->remove_released(released, {});
   return ImageMemory(std::move(impl));
@@ -372,46 +354,41 @@ Observation ImageMemory::record(Observation o, const render::Image& image) {
   }
   std::vector<std::string> released;
   try {
-    exec(m.db, "BEGIN IMMEDIATE", m.ps());
+    sqlite::Transaction tx(*m.db);
     {
       Statement s(
-          m.db,
+          *m.db,
           "INSERT INTO observations(viewpoint_id, place_id, vx, vy, vtheta, x, y, theta, time, robot_stamp,"
-          " m3d_version, source, image, width, height) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15)",
-          m.ps());
+          " m3d_version, source, image, width, height) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15)");
       s.bind(1, o.viewpoint_id).bind(2, o.place_id).bind(3, o.viewpoint_x).bind(4, o.viewpoint_y);
       s.bind(5, o.viewpoint_theta).bind(6, o.pose.x).bind(7, o.pose.y).bind(8, o.pose.theta).bind(9, o.time);
       s.bind(10, o.robot_stamp).bind(11, o.m3d_version).bind(12, o.source).bind(13, o.image);
       s.bind(14, o.width).bind(15, o.height);
       s.step();
     }
-    o.id = sqlite3_last_insert_rowid(m.db);
+    o.id = m.db->last_insert_rowid();
     {
-      Statement up(m.db,
+      Statement up(*m.db,
                    "INSERT INTO latest(viewpoint_id, id, time) VALUES(?1, ?2, ?3) ON CONFLICT(viewpoint_id) DO UPDATE"
-                   " SET id = excluded.id, time = excluded.time WHERE excluded.time >= latest.time",
-                   m.ps());
+                   " SET id = excluded.id, time = excluded.time WHERE excluded.time >= latest.time");
       up.bind(1, o.viewpoint_id).bind(2, o.id).bind(3, o.time);
       up.step();
     }
     const auto& r = m.options.retention;
     // The latest per viewpoint stays: keep the newest `per_viewpoint` (1 without history), and
     // drop the older ones past the age limit.
-    Statement keep(m.db,
+    Statement keep(*m.db,
                    "DELETE FROM observations WHERE viewpoint_id = ?1 AND id NOT IN (SELECT id FROM observations WHERE"
-                   " viewpoint_id = ?1 ORDER BY time DESC, id DESC LIMIT ?2) RETURNING image",
-                   m.ps());
+                   " viewpoint_id = ?1 ORDER BY time DESC, id DESC LIMIT ?2) RETURNING image");
     keep.bind(1, o.viewpoint_id).bind(2, r.keep_history ? r.per_viewpoint : 1);
     while (keep.step()) released.push_back(keep.text(0));
-    Statement old(m.db,
+    Statement old(*m.db,
                   "DELETE FROM observations WHERE viewpoint_id = ?1 AND time < ?2 AND id NOT IN (SELECT id FROM"
-                  " observations WHERE viewpoint_id = ?1 ORDER BY time DESC, id DESC LIMIT 1) RETURNING image",
-                  m.ps());
+                  " observations WHERE viewpoint_id = ?1 ORDER BY time DESC, id DESC LIMIT 1) RETURNING image");
     old.bind(1, o.viewpoint_id).bind(2, now - r.max_age_s);
     while (old.step()) released.push_back(old.text(0));
-    exec(m.db, "COMMIT", m.ps());
-  } catch (...) {
-    sqlite3_exec(m.db, "ROLLBACK", nullptr, nullptr, nullptr);
+    tx.commit();
+  } catch (...) {  // rolled back by now
     if (new_file && !m.referenced(o.image)) fs::remove(file, ec);
     throw;
   }
@@ -430,14 +407,14 @@ std::vector<Observation> ImageMemory::latest(std::optional<double> as_of) const 
     for (std::size_t at = 0; (at = columns.find(' ', at)) != std::string::npos; at += 3) columns.insert(at + 1, "o.");
     const std::string sql =
         "SELECT" + columns + " FROM latest l JOIN observations o ON o.id = l.id ORDER BY l.viewpoint_id";
-    Statement s(impl_->db, sql.c_str(), impl_->ps());
+    Statement s(*impl_->db, sql.c_str());
     while (s.step()) out.push_back(read_row(s));
     return out;
   }
   // As of a time: SQLite takes the bare columns of a MAX() aggregate from the row holding it.
   const std::string sql = std::string("SELECT ") + kColumns +
                           ", MAX(time) FROM observations WHERE time <= ?1 GROUP BY viewpoint_id ORDER BY viewpoint_id";
-  Statement s(impl_->db, sql.c_str(), impl_->ps());
+  Statement s(*impl_->db, sql.c_str());
   s.bind(1, as_of ? *as_of : std::numeric_limits<double>::max());
   while (s.step()) out.push_back(read_row(s));
   return out;
@@ -446,7 +423,7 @@ std::vector<Observation> ImageMemory::latest(std::optional<double> as_of) const 
 std::vector<Observation> ImageMemory::history(int viewpoint_id) const {
   const std::string sql =
       std::string("SELECT ") + kColumns + " FROM observations WHERE viewpoint_id = ?1 ORDER BY time, id";
-  Statement s(impl_->db, sql.c_str(), impl_->ps());
+  Statement s(*impl_->db, sql.c_str());
   s.bind(1, viewpoint_id);
   std::vector<Observation> out;
   while (s.step()) out.push_back(read_row(s));
@@ -455,7 +432,7 @@ std::vector<Observation> ImageMemory::history(int viewpoint_id) const {
 
 std::vector<Observation> ImageMemory::all() const {
   const std::string sql = std::string("SELECT ") + kColumns + " FROM observations ORDER BY id";
-  Statement s(impl_->db, sql.c_str(), impl_->ps());
+  Statement s(*impl_->db, sql.c_str());
   std::vector<Observation> out;
   while (s.step()) out.push_back(read_row(s));
   return out;
@@ -469,30 +446,25 @@ void ImageMemory::add_track(std::span<const TrackPoint> points) {
   for (const auto& p : points)
     if (!std::isfinite(p.time) || p.time > now + m.options.future_tolerance_s)
       throw InvalidArgument("time", "a track point's time is not finite or in the future");
-  exec(m.db, "BEGIN IMMEDIATE", m.ps());
-  try {
-    {
-      Statement s(m.db, "INSERT INTO track(time, x, y, theta) VALUES(?1, ?2, ?3, ?4)", m.ps());
-      for (const auto& p : points) {
-        s.bind(1, p.time).bind(2, p.pose.x).bind(3, p.pose.y).bind(4, p.pose.theta);
-        s.step();
-        s.reset();
-      }
+  sqlite::Transaction tx(*m.db);
+  {
+    Statement s(*m.db, "INSERT INTO track(time, x, y, theta) VALUES(?1, ?2, ?3, ?4)");
+    for (const auto& p : points) {
+      s.bind(1, p.time).bind(2, p.pose.x).bind(3, p.pose.y).bind(4, p.pose.theta);
+      s.step();
+      s.reset();
     }
-    Statement old(m.db, "DELETE FROM track WHERE time < ?1", m.ps());
-    old.bind(1, now - m.options.retention.max_age_s);
-    old.step();
-    exec(m.db, "COMMIT", m.ps());
-  } catch (...) {
-    sqlite3_exec(m.db, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
   }
+  Statement old(*m.db, "DELETE FROM track WHERE time < ?1");
+  old.bind(1, now - m.options.retention.max_age_s);
+  old.step();
+  tx.commit();
 }
 
 std::vector<TrackPoint> ImageMemory::track(std::optional<double> as_of) const {
   std::vector<TrackPoint> out;
   if (!impl_->has_table("track")) return out;  // a memory no writer of this version opened
-  Statement s(impl_->db, "SELECT time, x, y, theta FROM track WHERE time <= ?1 ORDER BY time, rowid", impl_->ps());
+  Statement s(*impl_->db, "SELECT time, x, y, theta FROM track WHERE time <= ?1 ORDER BY time, rowid");
   s.bind(1, as_of ? *as_of : std::numeric_limits<double>::max());
   while (s.step()) out.push_back({s.real(0), {s.real(1), s.real(2), s.real(3)}});
   return out;
@@ -551,8 +523,7 @@ const MemoryOptions& ImageMemory::options() const noexcept {
 
 MemoryStats ImageMemory::stats() const {
   MemoryStats st;
-  Statement s(impl_->db, "SELECT COUNT(*), COUNT(DISTINCT viewpoint_id), COUNT(DISTINCT image) FROM observations",
-              impl_->ps());
+  Statement s(*impl_->db, "SELECT COUNT(*), COUNT(DISTINCT viewpoint_id), COUNT(DISTINCT image) FROM observations");
   if (s.step()) {
     st.records = static_cast<std::size_t>(s.integer(0));
     st.viewpoints = static_cast<std::size_t>(s.integer(1));
