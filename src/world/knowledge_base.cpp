@@ -1,10 +1,7 @@
 #include "qaview/world/knowledge_base.hpp"
 
-#include <sqlite3.h>
-
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cstdint>
 #include <fstream>
 #include <map>
@@ -12,6 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/detail/sqlite.hpp"
 #include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
@@ -278,99 +276,42 @@ constexpr std::array<const char*, 8> kSchema = {
     "location TEXT NOT NULL REFERENCES locations(symbol), PRIMARY KEY(person, role))",
 };
 
-/// How a failed SQLite call becomes an exception (IoError when writing, FormatError when reading).
-using SqlFailure = std::function<void(const std::string& what)>;
+namespace sqlite = qaview::detail::sqlite;
+using sqlite::Statement;
 
-struct DbCloser {
-  void operator()(sqlite3* db) const noexcept { sqlite3_close(db); }
-};
-using DbHandle = std::unique_ptr<sqlite3, DbCloser>;
-
-/// A prepared statement; every value goes through a bind_* call.
-class Statement {
-public:
-  Statement(sqlite3* db, const char* sql, const SqlFailure& fail) : db_(db), fail_(fail) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail_(sqlite3_errmsg(db));
-  }
-  ~Statement() { sqlite3_finalize(stmt_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-
-  Statement& bind(int index, std::string_view text) {
-    check(sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT));
-    return *this;
-  }
-  Statement& bind(int index, std::int64_t value) {
-    check(sqlite3_bind_int64(stmt_, index, value));
-    return *this;
-  }
-  /// Steps once: true when a row is available, false when done.
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) fail_(sqlite3_errmsg(db_));
-    return false;
-  }
-  /// Runs an INSERT (or any statement without rows) and resets it for the next bindings.
-  void run() {
-    while (step()) {
-    }
-    sqlite3_reset(stmt_);
-    sqlite3_clear_bindings(stmt_);
-  }
-  bool is_null(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
-  std::string text(int column) const {
-    const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
-    return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column))) : std::string();
-  }
-  std::int64_t integer(int column) const { return sqlite3_column_int64(stmt_, column); }
-  int type(int column) const { return sqlite3_column_type(stmt_, column); }
-
-private:
-  void check(int rc) {
-    if (rc != SQLITE_OK) fail_(sqlite3_errmsg(db_));
-  }
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-  const SqlFailure& fail_;
-};
-
-void execute(sqlite3* db, const char* sql, const SqlFailure& fail) {
-  Statement(db, sql, fail).run();
-}
-
-void write_database(const KnowledgeBaseContents& c, const std::filesystem::path& tmp, const SqlFailure& fail) {
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(tmp.c_str(), &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
-  DbHandle db(raw);
-  if (rc != SQLITE_OK) fail(raw ? sqlite3_errmsg(raw) : "cannot create the database");
+/// Writes the database to `tmp`; a failure is an IoError naming `file` (the final name).
+void write_database(const KnowledgeBaseContents& c, const std::filesystem::path& tmp, const std::string& file) {
+  sqlite::Connection db(tmp.string(), {SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE}, [&](const sqlite::Failure& f) {
+    throw IoError(file, "cannot write knowledge base: " +
+                            (f.call == sqlite::Call::close ? std::string("cannot close the database") : f.message));
+  });
   // The temporary file is thrown away on failure, so no rollback journal is needed on disk.
-  execute(db.get(), "PRAGMA journal_mode = MEMORY", fail);
-  execute(db.get(), "PRAGMA foreign_keys = ON", fail);
-  execute(db.get(), "BEGIN IMMEDIATE", fail);
-  for (const char* sql : kSchema) execute(db.get(), sql, fail);
+  db.exec("PRAGMA journal_mode = MEMORY");
+  db.exec("PRAGMA foreign_keys = ON");
+  sqlite::Transaction tx(db);
+  for (const char* sql : kSchema) db.exec(sql);
   {
-    Statement meta(db.get(), "INSERT INTO qaview_meta(key, value) VALUES (?1, ?2)", fail);
+    Statement meta(db, "INSERT INTO qaview_meta(key, value) VALUES (?1, ?2)");
     meta.bind(1, "format").bind(2, kFormatName).run();
     meta.bind(1, "schema_version").bind(2, std::to_string(kSchemaVersion)).run();
 
-    Statement location(db.get(), "INSERT INTO locations(symbol, category) VALUES (?1, ?2)", fail);
-    Statement location_name(db.get(), "INSERT INTO location_names(symbol, position, name) VALUES (?1, ?2, ?3)", fail);
+    Statement location(db, "INSERT INTO locations(symbol, category) VALUES (?1, ?2)");
+    Statement location_name(db, "INSERT INTO location_names(symbol, position, name) VALUES (?1, ?2, ?3)");
     for (const auto& l : c.locations) {
       location.bind(1, l.symbol).bind(2, l.category).run();
       for (std::size_t j = 0; j < l.names.size(); ++j)
         location_name.bind(1, l.symbol).bind(2, static_cast<std::int64_t>(j)).bind(3, l.names[j]).run();
     }
-    Statement target(db.get(), "INSERT INTO targets(symbol, kind) VALUES (?1, ?2)", fail);
-    Statement target_name(db.get(), "INSERT INTO target_names(symbol, position, name) VALUES (?1, ?2, ?3)", fail);
+    Statement target(db, "INSERT INTO targets(symbol, kind) VALUES (?1, ?2)");
+    Statement target_name(db, "INSERT INTO target_names(symbol, position, name) VALUES (?1, ?2, ?3)");
     for (const auto& t : c.targets) {
       target.bind(1, t.symbol).bind(2, to_string(t.kind)).run();
       for (std::size_t j = 0; j < t.names.size(); ++j)
         target_name.bind(1, t.symbol).bind(2, static_cast<std::int64_t>(j)).bind(3, t.names[j]).run();
     }
-    Statement person(db.get(), "INSERT INTO people(id, name) VALUES (?1, ?2)", fail);
-    Statement alias(db.get(), "INSERT INTO person_aliases(person, position, alias) VALUES (?1, ?2, ?3)", fail);
-    Statement assignment(db.get(), "INSERT INTO assignments(person, role, location) VALUES (?1, ?2, ?3)", fail);
+    Statement person(db, "INSERT INTO people(id, name) VALUES (?1, ?2)");
+    Statement alias(db, "INSERT INTO person_aliases(person, position, alias) VALUES (?1, ?2, ?3)");
+    Statement assignment(db, "INSERT INTO assignments(person, role, location) VALUES (?1, ?2, ?3)");
     for (std::size_t i = 0; i < c.people.size(); ++i) {
       const auto id = static_cast<std::int64_t>(i + 1);
       const auto& p = c.people[i];
@@ -381,26 +322,9 @@ void write_database(const KnowledgeBaseContents& c, const std::filesystem::path&
     }
   }
   static_assert(kSchemaVersion == 1, "update the user_version PRAGMA below");
-  execute(db.get(), "PRAGMA user_version = 1", fail);  // a PRAGMA cannot take a bound parameter
-  execute(db.get(), "COMMIT", fail);
-  if (sqlite3_close(db.release()) != SQLITE_OK) fail("cannot close the database");
-}
-
-/// `file:` URI of a path, percent-encoding everything but unreserved characters and '/'.
-std::string file_uri(const std::filesystem::path& path) {
-  static constexpr char kHex[] = "0123456789ABCDEF";
-  std::string uri = "file:";
-  for (const char ch : std::filesystem::absolute(path).generic_string()) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~') {
-      uri += ch;
-    } else {
-      uri += '%';
-      uri += kHex[c >> 4U];
-      uri += kHex[c & 0xFU];
-    }
-  }
-  return uri + "?mode=ro&immutable=1";
+  db.exec("PRAGMA user_version = 1");  // a PRAGMA cannot take a bound parameter
+  tx.commit();
+  db.close();
 }
 
 /// Checks the file size against the page size and page count of the SQLite header (offsets 16,
@@ -425,10 +349,15 @@ void check_database_size(const std::array<unsigned char, 100>& header, std::uint
                           std::to_string(be32(28)) + " pages of " + std::to_string(page) + " bytes");
 }
 
-/// Reads every table of an open database into contents (not yet validated).
-KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
+/// Reads every table of the database at `path` into contents (not yet validated). A failure to
+/// open is an IoError, any other a FormatError at the part being read.
+KnowledgeBaseContents read_database(const std::filesystem::path& path, const std::string& file) {
   std::string where = "database";
-  const SqlFailure fail = [&](const std::string& what) { throw FormatError(file, where, what); };
+  sqlite::Connection db(sqlite::immutable_uri(path), {SQLITE_OPEN_READONLY | SQLITE_OPEN_URI},
+                        [&](const sqlite::Failure& f) {
+                          if (f.call == sqlite::Call::open) throw IoError(file, "cannot open: " + f.message);
+                          throw FormatError(file, where, f.message);
+                        });
   const auto require_text = [&](const Statement& row, int column, const char* name) {
     if (row.type(column) != SQLITE_TEXT)
       throw FormatError(file, where, std::string("column '") + name + "' must hold text");
@@ -440,15 +369,11 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
     return row.integer(column);
   };
 
-  {
-    Statement has_meta(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?1", fail);
-    has_meta.bind(1, "qaview_meta");
-    if (!has_meta.step() || has_meta.integer(0) != 1)
-      throw FormatError(file, "table qaview_meta", "missing: not a qaview knowledge base");
-  }
+  if (!db.has_table("qaview_meta"))
+    throw FormatError(file, "table qaview_meta", "missing: not a qaview knowledge base");
   where = "table qaview_meta";
   {
-    Statement format(db, "SELECT value FROM qaview_meta WHERE key = ?1", fail);
+    Statement format(db, "SELECT value FROM qaview_meta WHERE key = ?1");
     format.bind(1, "format");
     const std::string value = format.step() ? format.text(0) : std::string();
     if (value != kFormatName)
@@ -456,7 +381,7 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
                         "is '" + value + "', expected '" + std::string(kFormatName) + "': not a qaview knowledge base");
   }
   {
-    Statement schema(db, "SELECT value FROM qaview_meta WHERE key = ?1", fail);
+    Statement schema(db, "SELECT value FROM qaview_meta WHERE key = ?1");
     schema.bind(1, "schema_version");
     const bool text = schema.step() && schema.type(0) == SQLITE_TEXT;
     const std::string value = text ? schema.text(0) : std::string();
@@ -466,17 +391,13 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
                             std::to_string(kSchemaVersion) + "'");
   }
   where = "user_version";
-  {
-    Statement version(db, "PRAGMA user_version", fail);
-    const std::int64_t v = version.step() ? version.integer(0) : -1;
-    if (v != kSchemaVersion)
-      throw FormatError(file, "user_version",
-                        "unsupported schema version " + std::to_string(v) + " (this qaview reads version " +
-                            std::to_string(kSchemaVersion) + ")");
-  }
+  if (const std::int64_t v = db.user_version(); v != kSchemaVersion)
+    throw FormatError(file, "user_version",
+                      "unsupported schema version " + std::to_string(v) + " (this qaview reads version " +
+                          std::to_string(kSchemaVersion) + ")");
   where = "database";
   {
-    Statement check(db, "PRAGMA quick_check", fail);
+    Statement check(db, "PRAGMA quick_check");
     const std::string verdict = check.step() ? check.text(0) : std::string("no answer");
     if (verdict != "ok") throw FormatError(file, "database", "corrupt: " + verdict);
   }
@@ -484,13 +405,12 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
   KnowledgeBaseContents c;
   std::map<std::string, std::size_t, std::less<>> location_index;
   where = "table locations";
-  for (Statement row(db, "SELECT symbol, category FROM locations ORDER BY symbol", fail); row.step();) {
+  for (Statement row(db, "SELECT symbol, category FROM locations ORDER BY symbol"); row.step();) {
     c.locations.push_back({require_text(row, 0, "symbol"), require_text(row, 1, "category"), {}});
     location_index.emplace(c.locations.back().symbol, c.locations.size() - 1);
   }
   where = "table location_names";
-  for (Statement row(db, "SELECT symbol, name, position FROM location_names ORDER BY symbol, position", fail);
-       row.step();) {
+  for (Statement row(db, "SELECT symbol, name, position FROM location_names ORDER BY symbol, position"); row.step();) {
     require_int(row, 2, "position");
     const auto it = location_index.find(require_text(row, 0, "symbol"));
     if (it == location_index.end()) throw FormatError(file, where, "a name of unknown location '" + row.text(0) + "'");
@@ -499,15 +419,14 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
 
   std::map<std::string, std::size_t, std::less<>> target_index;
   where = "table targets";
-  for (Statement row(db, "SELECT symbol, kind FROM targets ORDER BY symbol", fail); row.step();) {
+  for (Statement row(db, "SELECT symbol, kind FROM targets ORDER BY symbol"); row.step();) {
     const auto kind = target_kind_from_string(require_text(row, 1, "kind"));
     if (!kind) throw FormatError(file, where, "target '" + row.text(0) + "': unknown kind '" + row.text(1) + "'");
     c.targets.push_back({require_text(row, 0, "symbol"), *kind, {}});
     target_index.emplace(c.targets.back().symbol, c.targets.size() - 1);
   }
   where = "table target_names";
-  for (Statement row(db, "SELECT symbol, name, position FROM target_names ORDER BY symbol, position", fail);
-       row.step();) {
+  for (Statement row(db, "SELECT symbol, name, position FROM target_names ORDER BY symbol, position"); row.step();) {
     require_int(row, 2, "position");
     const auto it = target_index.find(require_text(row, 0, "symbol"));
     if (it == target_index.end()) throw FormatError(file, where, "a name of unknown target '" + row.text(0) + "'");
@@ -516,13 +435,12 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
 
   std::map<std::int64_t, std::size_t> person_index;
   where = "table people";
-  for (Statement row(db, "SELECT id, name FROM people ORDER BY name", fail); row.step();) {
+  for (Statement row(db, "SELECT id, name FROM people ORDER BY name"); row.step();) {
     c.people.push_back({require_text(row, 1, "name"), {}, std::nullopt});
     person_index.emplace(require_int(row, 0, "id"), c.people.size() - 1);
   }
   where = "table person_aliases";
-  for (Statement row(db, "SELECT person, alias, position FROM person_aliases ORDER BY person, position", fail);
-       row.step();) {
+  for (Statement row(db, "SELECT person, alias, position FROM person_aliases ORDER BY person, position"); row.step();) {
     require_int(row, 2, "position");
     const auto it = person_index.find(require_int(row, 0, "person"));
     if (it == person_index.end()) throw FormatError(file, where, "an alias of unknown person id " + row.text(0));
@@ -530,7 +448,7 @@ KnowledgeBaseContents read_database(sqlite3* db, const std::string& file) {
   }
   where = "table assignments";
   {
-    Statement row(db, "SELECT person, location FROM assignments WHERE role = ?1", fail);
+    Statement row(db, "SELECT person, location FROM assignments WHERE role = ?1");
     for (row.bind(1, kOfficeRole); row.step();) {
       const auto it = person_index.find(require_int(row, 0, "person"));
       if (it == person_index.end()) throw FormatError(file, where, "an office of unknown person id " + row.text(0));
@@ -571,13 +489,7 @@ KnowledgeBase KnowledgeBase::open(const std::filesystem::path& path) {
     std::error_code ec;
     check_database_size(header, std::filesystem::file_size(path, ec), file);
   }
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(file_uri(path).c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
-  DbHandle db(raw);
-  if (rc != SQLITE_OK)
-    throw IoError(file, std::string("cannot open: ") + (raw ? sqlite3_errmsg(raw) : "out of memory"));
-  KnowledgeBaseContents contents = read_database(db.get(), file);
-  db.reset();
+  KnowledgeBaseContents contents = read_database(path, file);
   if (const auto problem =
           detail::find_kb_problem(contents, [&](KbTable t, std::size_t i) { return database_locate(contents, t, i); }))
     throw FormatError(file, database_locate(contents, problem->table, problem->index),
@@ -591,8 +503,7 @@ void write_knowledge_base(const KnowledgeBaseContents& contents, const std::file
   KnowledgeBaseContents sorted = contents;
   sort_contents(sorted);
   const std::string file = path.string();
-  const SqlFailure fail = [&](const std::string& what) { throw IoError(file, "cannot write knowledge base: " + what); };
-  write_atomically(path, [&](const std::filesystem::path& tmp) { write_database(sorted, tmp, fail); });
+  write_atomically(path, [&](const std::filesystem::path& tmp) { write_database(sorted, tmp, file); });
 }
 
 }  // namespace qaview::world
