@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
-#include <unordered_set>
+
+#include <octomap/OcTreeKey.h>
 
 #include "qaview/core/error.hpp"
 
@@ -24,10 +25,6 @@ void check_frame(const sim::RgbFrame& frame) {
     throw InvalidArgument("frame", "label image size differs from the intrinsics");
   if (frame.labels.instance.size() != n || frame.depth_m.size() != n || frame.voxels.size() != n)
     throw InvalidArgument("frame", "label, depth or voxel image does not have width x height pixels");
-}
-
-std::uint64_t pack(const octomap::OcTreeKey& k) {
-  return (static_cast<std::uint64_t>(k[0]) << 32) | (static_cast<std::uint64_t>(k[1]) << 16) | k[2];
 }
 
 }  // namespace
@@ -84,12 +81,12 @@ double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationF
 double pixel_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field) {
   check_frame(frame);
   if (!(field.total_weight > 0)) return 0;
-  std::unordered_set<std::uint64_t> seen;
+  octomap::KeySet seen;
   for (std::size_t i = 0; i < frame.depth_m.size(); ++i)
-    if (frame.depth_m[i] > 0) seen.insert(pack(frame.voxels[i]));
+    if (frame.depth_m[i] > 0) seen.insert(frame.voxels[i]);
   double shown = 0;
   for (const auto& v : field.voxels)
-    if (seen.count(pack(v.key))) shown += v.weight;
+    if (seen.count(v.key)) shown += v.weight;
   return std::min(1.0, shown / field.total_weight);
 }
 

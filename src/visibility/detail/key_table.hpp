@@ -7,20 +7,21 @@
 
 #include <octomap/OcTreeKey.h>
 
+#include "world/detail/voxel_key.hpp"
+
 namespace qaview::visibility::detail {
 
-/// A voxel key packed into 64 bits: k0 << 32 | k1 << 16 | k2 (so packed order = (x, y, z) order).
-using PackedKey = std::uint64_t;
+// The packing is world/detail/voxel_key.hpp's; pack() and unpack() are its short names here.
+using world::detail::PackedKey;
 
 inline PackedKey pack(const octomap::OcTreeKey& k) noexcept {
-  return (static_cast<PackedKey>(k[0]) << 32) | (static_cast<PackedKey>(k[1]) << 16) | static_cast<PackedKey>(k[2]);
+  return world::detail::pack_key(k);
 }
 inline octomap::OcTreeKey unpack(PackedKey p) noexcept {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(p >> 32), static_cast<octomap::key_type>((p >> 16) & 0xFFFF),
-                            static_cast<octomap::key_type>(p & 0xFFFF));
+  return world::detail::unpack_key(p);
 }
 inline PackedKey pack(unsigned k0, unsigned k1, unsigned k2) noexcept {
-  return (static_cast<PackedKey>(k0) << 32) | (static_cast<PackedKey>(k1) << 16) | static_cast<PackedKey>(k2);
+  return world::detail::pack_key(k0, k1, k2);
 }
 
 /// Linear-probing hash map PackedKey → uint32 value, with backward-shift deletion.
