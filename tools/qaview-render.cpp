@@ -4,7 +4,6 @@
 //                 --image OUT.png [--depth OUT.png] [--labels OUT.png] [--noise-free] [--seed N]
 #include <cstdint>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 #include "qaview/sim/robot_view.hpp"
@@ -13,15 +12,6 @@
 namespace po = boost::program_options;
 
 namespace {
-
-qaview::execution::Pose2D parse_pose(const std::string& s) {
-  std::istringstream in(s);
-  qaview::execution::Pose2D p;
-  char c1 = 0, c2 = 0;
-  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.theta) || c1 != ',' || c2 != ',' || !in.eof())
-    throw po::validation_error(po::validation_error::invalid_option_value, "pose", s);
-  return p;
-}
 
 int render_main(int argc, char** argv) {
   po::options_description options(
@@ -47,7 +37,7 @@ int render_main(int argc, char** argv) {
   o.world = world;
   o.truth = truth;
   o.labels = truth_labels;
-  o.pose = parse_pose(pose);
+  o.pose = qaview::tools::parse_pose(pose, "pose");
   o.image = image;
   o.depth = depth;
   o.label_image = labels;

@@ -147,4 +147,9 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count, co
   return out;
 }
 
+execution::Pose2D parse_pose(const std::string& text, const char* option) {
+  const auto p = parse_numbers(text, 3, option);
+  return execution::Pose2D{p[0], p[1], p[2]};
+}
+
 }  // namespace qaview::tools

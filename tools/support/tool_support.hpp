@@ -11,6 +11,7 @@
 
 #include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
+#include "qaview/execution/robot.hpp"
 
 namespace qaview::tools {
 
@@ -50,6 +51,10 @@ Progress tool_progress(bool forced);
 /// `count` comma-separated numbers ("X,Y" or "X,Y,THETA"), finite; a boost::program_options
 /// validation_error naming `option` otherwise.
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const char* option);
+
+/// A pose "X,Y,THETA" (map-frame metres and radians) of parse_numbers(): a
+/// boost::program_options validation_error naming `option` otherwise.
+execution::Pose2D parse_pose(const std::string& text, const char* option);
 
 /// A `--seed` value: an unsigned 64-bit integer written in decimal. "-1" and other negative or
 /// out-of-range text is a usage error (boost would wrap "-1" to 2^64 - 1).
