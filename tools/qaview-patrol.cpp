@@ -79,7 +79,7 @@ int patrol_main(int argc, char** argv) {
     planned.check();
   }
   robot_options.add_simulation(o);
-  const std::uint64_t seed = robot_options.seed;
+  const std::uint64_t seed = robot_options.seed.value;
 
   const Progress report = tools::tool_progress(progress);
   session::Session s = session::Session::simulated(robot_options.sources(), o, report);

@@ -28,7 +28,7 @@ int recall_main(int argc, char** argv) {
       "  qaview-recall --world W.yaml --memory MEM.sqlite \"QUESTION\" --image OUT.png [--at TIME]\n"
       "                [--json OUT.json] [--png FIGURE.png] [--seed N] [--no-would-go]\nOptions");
   std::string world, memory_path, question, asker, at, image, json, png;
-  std::uint64_t seed = 1;
+  tools::Seed seed{1};
   bool progress = false, no_would_go = false;
   // clang-format off
   options.add_options()("help,h", "show this help")
@@ -37,7 +37,7 @@ int recall_main(int argc, char** argv) {
       ("question", po::value(&question)->required(), "the question (positional)")
       ("at", po::value(&at), "answer as of this time: ISO 8601 (2026-12-16T09:30:00Z) or UNIX seconds")
       ("asker", po::value(&asker), "who asks (a person of the knowledge base), for 'my office'")
-      ("seed", po::value(&seed)->default_value(1), "seed of the prior and topological map (as when recorded)")
+      ("seed", po::value(&seed)->default_value(tools::Seed{1}, "1"), "seed of the prior and topological map (as when recorded)")
       ("image", po::value(&image)->required(), "the answer: the stored image of the best visited viewpoint (PNG)")
       ("json", po::value(&json), "the answer as JSON: status, descriptor, viewpoint, time, image, would_go")
       ("png", po::value(&png), "the paper's Fig. 6: path, visited viewpoints by score, the chosen view, the image")
@@ -64,8 +64,8 @@ int recall_main(int argc, char** argv) {
   const std::filesystem::path m3d(memory_path + ".m3d.bt");
   if (std::filesystem::exists(m3d)) in.octomap = m3d;  // the robot's latest M3D
   pipeline::SceneOptions so;
-  so.prior.seed = seed;
-  so.topomap.gibbs.seed = seed;
+  so.prior.seed = seed.value;
+  so.topomap.gibbs.seed = seed.value;
   // The outputs are checked against the inputs and the output policy before any work.
   const auto check_outputs = [&](OutputSet& outputs) {
     outputs.add_inputs(pipeline::scene_files(in));

@@ -29,3 +29,12 @@ if(TARGET qaview-patrol AND TARGET qaview-recall AND TARGET qaview-make-building
             -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_memory_test.cmake)
   set_tests_properties(tools_qaview_memory PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET qaview-ask AND TARGET qaview-patrol AND TARGET qaview-recall AND TARGET qaview-serve AND TARGET qaview-render)
+  add_test(NAME tools_qaview_seed
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_ASK=$<TARGET_FILE:qaview-ask> -DQAVIEW_PATROL=$<TARGET_FILE:qaview-patrol>
+            -DQAVIEW_RECALL=$<TARGET_FILE:qaview-recall> -DQAVIEW_SERVE=$<TARGET_FILE:qaview-serve>
+            -DQAVIEW_RENDER=$<TARGET_FILE:qaview-render>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-seed -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_seed_test.cmake)
+  set_tests_properties(tools_qaview_seed PROPERTIES TIMEOUT 120)
+endif()

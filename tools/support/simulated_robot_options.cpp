@@ -14,7 +14,7 @@ void SimulatedRobotOptions::add(po::options_description& options) {
       ("truth-labels", po::value(&truth_labels), "its labels (default: those truth.json names, else the .labels beside it)")
       ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
       ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
-      ("seed", po::value(&seed)->default_value(1), "seed of the prior, the topological map and the depth noise");
+      ("seed", po::value(&seed)->default_value(Seed{1}, "1"), "seed of the prior, the topological map and the depth noise");
   // clang-format on
 }
 
@@ -29,18 +29,15 @@ session::SimulatedSources SimulatedRobotOptions::sources() const {
 
 session::SessionOptions SimulatedRobotOptions::session_options() const {
   session::SessionOptions o;
-  o.scene.prior.seed = seed;
-  o.scene.topomap.gibbs.seed = seed;
-  if (!start.empty()) {
-    const auto p = parse_numbers(start, 3, "start");
-    o.start = execution::Pose2D{p[0], p[1], p[2]};
-  }
+  o.scene.prior.seed = seed.value;
+  o.scene.topomap.gibbs.seed = seed.value;
+  if (!start.empty()) o.start = parse_pose(start, "start");
   return o;
 }
 
 void SimulatedRobotOptions::add_simulation(session::SessionOptions& o) const {
   o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
-  o.simulation->seed = seed;
+  o.simulation->seed = seed.value;
 }
 
 std::vector<std::filesystem::path> session_inputs(const session::SimulatedSources& sources) {

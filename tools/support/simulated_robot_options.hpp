@@ -1,22 +1,22 @@
 #pragma once
 // The options of the tools that drive the simulated robot in the world's ground truth
-// (qaview-ask, qaview-patrol): the world, its truth files, the start and the seed, read into a
+// (qaview-ask, qaview-patrol, qaview-serve): the world, its truth files, the start and the seed, read into a
 // session's sources and options.
 
 #include <boost/program_options.hpp>
-#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "qaview/session/session.hpp"
+#include "tool_support.hpp"
 
 namespace qaview::tools {
 
 /// What the options read; add() declares them, session() turns them into a simulated session.
 struct SimulatedRobotOptions {
   std::string world, truth, truth_labels, truth_json, start;
-  std::uint64_t seed = 1;
+  Seed seed{1};  ///< --seed: "-1" and other negative text is bad usage (exit code 2)
 
   /// Declares --world, --truth, --truth-labels, --truth-json, --start and --seed.
   void add(boost::program_options::options_description& options);
