@@ -1,6 +1,7 @@
 // qaview-serve: a web page and JSON API for asking the robot questions (the paper's Fig. 1 a, d).
 //
-//   qaview-serve --world W.yaml [--data DIR] [--truth T.bt] [--start X,Y,THETA] [--seed N]
+//   qaview-serve --world W.yaml [--data DIR] [--truth T.bt] [--truth-labels T.labels] [--truth-json T.json]
+//                [--start X,Y,THETA] [--seed N]
 //                [--bind 127.0.0.1] [--port 8080] [--web DIR] [--max-queue N] [--threads N]
 //                [--token-file F] [--rate N] [--memory MEM.sqlite]
 //
@@ -33,18 +34,15 @@ int serve_main(int argc, char** argv) {
   po::options_description options(
       "qaview-serve: ask the robot from a web page (JSON API + page, the simulated robot in the world's truth)\n"
       "  qaview-serve --world W.yaml [--bind 127.0.0.1] [--port 8080] [--web DIR]\nOptions");
-  std::string world, truth, truth_json, start, bind, web, memory, data, token_file;
-  tools::Seed seed{1};
+  tools::SimulatedRobotOptions robot_options;
+  std::string bind, web, memory, data, token_file;
   int port = 8080, threads = 64;
   double rate = 20;
   std::size_t max_queue = 16;
   // clang-format off
-  options.add_options()("help,h", "show this help")
-      ("world", po::value(&world)->required(), "the world manifest (world.yaml): what the robot knows")
-      ("truth", po::value(&truth), "the true OctoMap the robot drives in (default: truth.bt beside the world)")
-      ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
-      ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
-      ("seed", po::value(&seed), "seed of the prior, the topological map and the depth noise (default 1)")
+  options.add_options()("help,h", "show this help");
+  robot_options.add(options);
+  options.add_options()
       ("bind", po::value(&bind)->default_value("127.0.0.1"), "address to listen on (loopback by default)")
       ("port", po::value(&port)->default_value(8080), "TCP port; 0 = any free port (printed)")
       ("web", po::value(&web), "folder of the page (default: share/qaview/web, or the source tree's web/)")
@@ -91,26 +89,16 @@ int serve_main(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  session::SimulatedSources in;
-  in.scene.world = world;
-  in.truth = truth;
-  in.truth_json = truth_json;
-  session::SessionOptions o;
-  o.scene.prior.seed = seed.value;
-  o.scene.topomap.gibbs.seed = seed.value;
-  if (vm.count("start")) {
-    const auto p = tools::parse_numbers(start, 3, "start");
-    o.start = execution::Pose2D{p[0], p[1], p[2]};
-  }
-  o.simulation = sim::SimulationOptions::from_manifest(world::load_world_manifest(world));
-  o.simulation->seed = seed.value;
+  const session::SimulatedSources in = robot_options.sources();
+  session::SessionOptions o = robot_options.session_options();
+  robot_options.add_simulation(o);
   if (!memory.empty()) {
     OutputSet planned;  // the memory is written: it must not be one of the inputs
     planned.add_inputs(tools::session_inputs(in));
     planned.add(memory, [](const std::filesystem::path&) {}, {".sqlite", ".db"});
     planned.check();
   }
-  std::cerr << "qaview-serve: loading " << world << " and its ground truth ...\n";
+  std::cerr << "qaview-serve: loading " << robot_options.world << " and its ground truth ...\n";
   session::Session robot = session::Session::simulated(in, o, tools::tool_progress(false));
   std::optional<serve::MemoryLink> link;
   if (!memory.empty()) {

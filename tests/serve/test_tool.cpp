@@ -20,9 +20,8 @@ struct ServeProcess {
   test::ChildProcess process;
   int port = 0;
   std::string address;
-  explicit ServeProcess(const std::filesystem::path& data)
-      : process({QAVIEW_SERVE_EXE, "--world", (test::example_world_dir() / "world.yaml").string(), "--port", "0",
-                 "--data", data.string(), "--rate", "0"}) {
+  explicit ServeProcess(const std::filesystem::path& data, const std::vector<std::string>& more = {})
+      : process(arguments(data, more)) {
     const std::regex listening(R"(qaview-serve: listening on http://([0-9.]+):([0-9]+)/)");
     while (const auto line = process.read_line(std::chrono::seconds(120))) {
       std::smatch m;
@@ -32,6 +31,13 @@ struct ServeProcess {
         return;
       }
     }
+  }
+  static std::vector<std::string> arguments(const std::filesystem::path& data, const std::vector<std::string>& more) {
+    const std::string world = (test::example_world_dir() / "world.yaml").string();
+    std::vector<std::string> a{QAVIEW_SERVE_EXE, "--world",     world,    "--port", "0",
+                               "--data",         data.string(), "--rate", "0"};
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
   }
 };
 
@@ -85,6 +91,25 @@ TEST_CASE("qaview-serve refuses a memory that is one of its inputs before any wo
   CHECK(memory.wait(std::chrono::seconds(60)) == 1);
   CHECK(std::filesystem::last_write_time(world) == before);
   CHECK(std::filesystem::file_size(world) == size);
+}
+
+TEST_CASE("qaview-serve takes the simulated robot's options: it starts with --truth-labels and reads them",
+          "[serve][tool]") {
+  const test::TempDir dir;
+  const auto labels = test::example_world_dir() / "truth.labels";
+  REQUIRE(std::filesystem::is_regular_file(labels));
+  {
+    ServeProcess serve(dir.path() / "data", {"--truth-labels", labels.string()});
+    REQUIRE(serve.port > 0);
+    const auto robot = test::loopback_client(serve.port).Get("/api/robot");
+    REQUIRE(robot);
+    CHECK(json::parse(robot->body)["status"] == "idle");
+    CHECK(serve.process.stop(std::chrono::seconds(60)) == 0);
+  }
+  // Labels that do not exist: an error reading them (1), not an unknown option (2).
+  test::ChildProcess missing({QAVIEW_SERVE_EXE, "--world", (test::example_world_dir() / "world.yaml").string(),
+                              "--port", "0", "--truth-labels", (dir.path() / "none.labels").string()});
+  CHECK(missing.wait(std::chrono::seconds(120)) == 1);
 }
 
 TEST_CASE("qaview-serve refuses bad usage with exit code 2", "[serve][tool]") {
