@@ -102,47 +102,41 @@ std::string to_text(const ExecutorResult& r) {
   return out.str();
 }
 
-render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& r) {
-  if (r.descriptors.empty()) throw InvalidArgument("result", "the run scored nothing (not a question)");
-  const world::OccupancyMap& map = scene.map;
-  const int scale = visibility::default_figure_scale(map);
-  visibility::ScoreResult scores = r.final_scores;
-  if (r.final_viewpoint) scores.best = r.final_viewpoint;  // the answer's field of view
+world::MultiPolygon descriptor_areas(const pipeline::Scene& scene,
+                                     const std::vector<language::ScoredDescriptor>& descriptors) {
   world::MultiPolygon area;
-  for (const auto& d : r.descriptors)
+  for (const auto& d : descriptors)
     if (const world::Location* l = scene.find_location(d.location))
       area.insert(area.end(), l->area.begin(), l->area.end());
-  visibility::ScoreFigureOptions fo;
-  fo.scale = scale;
-  fo.crop = false;
-  render::Image img = visibility::render_score_figure(map, scores, scene.camera, &area, fo);
-  const render::MapView view(map.geometry(), scale);
+  return area;
+}
+
+render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& r) {
+  if (r.descriptors.empty()) throw InvalidArgument("result", "the run scored nothing (not a question)");
+  visibility::ScoreResult scores = r.final_scores;
+  if (r.final_viewpoint) scores.best = r.final_viewpoint;  // the answer's field of view
+  const world::MultiPolygon area = descriptor_areas(scene, r.descriptors);
+  render::MapFigure figure(scene.map, visibility::default_figure_scale(scene.map));
+  const int scale = figure.view.scale();
+  visibility::draw_scores(figure.image, figure.view, scores, scene.camera, &area);
   // What the robot found changed (drawn under the path).
   for (const auto& v : r.discovered)
-    render::draw_point(img, view, v.head<2>(), std::max(1.0, 0.5 * scale), {230, 0, 0});
+    render::draw_point(figure.image, figure.view, v.head<2>(), std::max(1.0, 0.5 * scale), {230, 0, 0});
   std::vector<Eigen::Vector2d> path;
   for (const auto& p : r.path) path.emplace_back(p.x, p.y);
-  if (!path.empty()) {
-    render::draw_polyline(img, view, path, {20, 90, 230}, std::max(2, scale / 2));
-    const auto s = view.to_pixel(path.front());
-    for (double rad = 3.0 * scale; rad > 2.0 * scale; rad -= 0.5) img.disc(s.x(), s.y(), rad, {20, 90, 230});
-    img.disc(s.x(), s.y(), 2.0 * scale, {255, 255, 255});
-  }
+  render::PathStyle path_style;
+  path_style.thickness = std::max(2, scale / 2);
+  path_style.start_radius_px = 3.0 * scale;
+  render::draw_path(figure.image, figure.view, path, path_style);
   // Crop to the path, the location and the scored viewpoints.
-  std::vector<Eigen::Vector2d> keep = path;
-  for (const auto& polygon : area) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
+  figure.keep = path;
+  figure.keep_outlines(area);
   for (const auto& v : r.final_scores.ranked)
-    if (v.score > 0) keep.emplace_back(v.x, v.y);
-  img = render::cropped_to(img, view, keep, 2.0);
+    if (v.score > 0) figure.keep.emplace_back(v.x, v.y);
+  const render::Image img = figure.cropped(2.0);
   if (!r.image || r.image->image.width() == 0) return img;
   // The answer beside the map, as tall as the map (at least 240 px).
-  const render::Image& answer = r.image->image;
-  const int h = std::max(240, img.height());
-  const int w = static_cast<int>(std::lround(static_cast<double>(answer.width()) * h / answer.height()));
-  render::Image out(img.width() + 12 + w, std::max(img.height(), h), {255, 255, 255});
-  out.paste(img, 0, 0);
-  out.paste(answer.resized(w, h), img.width() + 12, 0);
-  return out;
+  return render::beside(img, r.image->image, std::max(240, img.height()));
 }
 
 }  // namespace qaview::execution

@@ -8,6 +8,7 @@
 
 #include "pipeline/detail/viewpoint_json.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/execution/trace.hpp"
 #include "qaview/memory/recall.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/visibility/score_figure.hpp"
@@ -53,34 +54,25 @@ render::Image with_legend_and_image(const render::Image& map_part, const RecallR
               {"WOULD DRIVE TO NOW", kWouldGo}};
   int legend_w = 0;
   for (const auto& row : rows) legend_w = std::max(legend_w, 4 * ts + render::text_width(row.text, ts));
-  const int left_w = std::max(map_part.width(), legend_w + 2 * ts);
-  const int left_h = map_part.height() + static_cast<int>(std::size(rows)) * line + 2 * ts;
-  int right_w = 0, right_h = 0, image_h = 0;
-  if (r.image && r.image->width() > 0) {
-    image_h = std::max(240, left_h - line);
-    right_w = static_cast<int>(std::lround(static_cast<double>(r.image->width()) * image_h / r.image->height()));
-    right_h = image_h + line;
-  }
-  render::Image out(left_w + (right_w > 0 ? 12 + right_w : 0), std::max(left_h, right_h), {255, 255, 255});
-  out.paste(map_part, 0, 0);
+  render::Image left(std::max(map_part.width(), legend_w + 2 * ts),
+                     map_part.height() + static_cast<int>(std::size(rows)) * line + 2 * ts, {255, 255, 255});
+  left.paste(map_part, 0, 0);
   int y = map_part.height() + 2 * ts;
   for (const auto& row : rows) {
     for (int dy = 0; dy < render::text_height(ts); ++dy)
-      for (int dx = 0; dx < 3 * ts; ++dx) out.set(ts + dx, y + dy, row.colour);
-    render::draw_text(out, 5 * ts, y, row.text, {0, 0, 0}, ts);
+      for (int dx = 0; dx < 3 * ts; ++dx) left.set(ts + dx, y + dy, row.colour);
+    render::draw_text(left, 5 * ts, y, row.text, {0, 0, 0}, ts);
     y += line;
   }
-  if (right_w > 0) {
-    const int x0 = left_w + 12;
-    std::string caption = "RETRIEVED IMAGE OF VIEWPOINT " + std::to_string(r.observation->viewpoint_id);
-    if (r.best) {
-      char score[32];
-      std::snprintf(score, sizeof score, " SCORE %.3g", r.best->score);
-      caption += score;
-    }
-    render::draw_text(out, x0, ts, caption, {0, 0, 0}, ts);
-    out.paste(r.image->resized(right_w, image_h), x0, line);
+  if (!r.image || r.image->width() == 0) return left;
+  render::Image out = render::beside(left, *r.image, std::max(240, left.height() - line), line);
+  std::string caption = "RETRIEVED IMAGE OF VIEWPOINT " + std::to_string(r.observation->viewpoint_id);
+  if (r.best) {
+    char score[32];
+    std::snprintf(score, sizeof score, " SCORE %.3g", r.best->score);
+    caption += score;
   }
+  render::draw_text(out, left.width() + 12, ts, caption, {0, 0, 0}, ts);
   return out;
 }
 
@@ -117,49 +109,32 @@ render::Image recall_figure(const pipeline::Scene& scene, const RecallResult& r,
                             const std::vector<execution::Pose2D>& path) {
   if (r.descriptors.empty() || r.visited.empty())
     throw InvalidArgument("result", "the recall scored nothing (" + to_string(r.status) + ")");
-  const world::OccupancyMap& map = scene.map;
-  const int scale = visibility::default_figure_scale(map);
-  world::MultiPolygon area;
-  for (const auto& d : r.descriptors)
-    if (const world::Location* l = scene.find_location(d.location))
-      area.insert(area.end(), l->area.begin(), l->area.end());
+  const world::MultiPolygon area = execution::descriptor_areas(scene, r.descriptors);
   visibility::ScoreFigureOptions fo;
-  fo.scale = scale;
-  fo.crop = false;
   fo.arrow_length_m = 0.35;
   // The visited viewpoints coloured by score and the chosen one's field of view.
-  render::Image img = visibility::render_score_figure(map, r.scores, scene.camera, &area, fo);
-  const render::MapView view(map.geometry(), scale);
-  const double ppm = view.pixels_per_metre();
+  render::MapFigure figure(scene.map, visibility::default_figure_scale(scene.map));
+  const int scale = figure.view.scale();
+  const double ppm = figure.view.pixels_per_metre();
+  visibility::draw_scores(figure.image, figure.view, r.scores, scene.camera, &area, fo);
   // The path, with an arrow every metre or so for its direction.
-  const render::Rgb path_colour{20, 90, 230};
   std::vector<Eigen::Vector2d> line;
   for (const auto& p : path) line.emplace_back(p.x, p.y);
-  if (line.size() > 1) render::draw_polyline(img, view, line, path_colour, std::max(1, scale / 3));
-  double since = 1e9;
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    since += (line[i] - line[i - 1]).norm();
-    if (since < 1.0) continue;
-    since = 0;
-    const auto d = line[i] - line[i - 1];
-    if (d.norm() < 1e-6) continue;
-    const auto px = view.to_pixel(line[i]);
-    img.arrow(px.x(), px.y(), view.to_pixel_angle(std::atan2(d.y(), d.x())), 0.5 * ppm, path_colour,
-              std::max(2, scale / 2));
-  }
+  render::PathStyle path_style;
+  path_style.thickness = std::max(1, scale / 3);
+  path_style.arrow_every_m = 1.0;
+  path_style.arrow_thickness = std::max(2, scale / 2);
+  render::draw_path(figure.image, figure.view, line, path_style);
   // The viewpoint the robot would drive to now.
-  if (r.would_go) {
-    const auto px = view.to_pixel({r.would_go->x, r.would_go->y});
-    img.arrow(px.x(), px.y(), view.to_pixel_angle(r.would_go->theta), 0.7 * ppm, kWouldGo, std::max(2, scale / 2));
-    img.disc(px.x(), px.y(), std::max(2.0, 0.12 * ppm), kWouldGo);
-  }
+  if (r.would_go)
+    render::draw_pose(figure.image, figure.view, {r.would_go->x, r.would_go->y}, r.would_go->theta,
+                      {kWouldGo, std::max(2.0, 0.12 * ppm), 0.7 * ppm, std::max(2, scale / 2)});
   // Crop to the path, the location and the visited viewpoints.
-  std::vector<Eigen::Vector2d> keep = line;
-  for (const auto& polygon : area) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
-  for (const auto& o : r.visited) keep.emplace_back(o.viewpoint_x, o.viewpoint_y);
-  if (r.would_go) keep.emplace_back(r.would_go->x, r.would_go->y);
-  img = render::cropped_to(img, view, keep, 2.0);
-  return with_legend_and_image(img, r, fo.fov, path_colour, scale);
+  figure.keep = line;
+  figure.keep_outlines(area);
+  for (const auto& o : r.visited) figure.keep.emplace_back(o.viewpoint_x, o.viewpoint_y);
+  if (r.would_go) figure.keep.emplace_back(r.would_go->x, r.would_go->y);
+  return with_legend_and_image(figure.cropped(2.0), r, fo.fov, path_style.colour, scale);
 }
 
 }  // namespace qaview::memory

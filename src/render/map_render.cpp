@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "qaview/core/error.hpp"
@@ -160,6 +161,56 @@ Image cropped_to(const Image& image, const MapView& view, const std::vector<Eige
 void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, double radius_px, Rgb colour) {
   const auto q = drawing_coords(view, p);
   image.disc(q.x(), q.y(), radius_px, colour);
+}
+
+MapFigure::MapFigure(const world::OccupancyMap& map, int scale, const world::SemanticMap* semantics)
+    : view(map.geometry(), scale), image(render_occupancy(map, view)) {
+  if (semantics) draw_semantics(image, view, *semantics);
+}
+
+void MapFigure::keep_outlines(const world::MultiPolygon& polygons) {
+  for (const auto& polygon : polygons) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
+}
+
+void draw_pose(Image& image, const MapView& view, const Eigen::Vector2d& position, double theta,
+               const PoseMarker& marker) {
+  const auto q = drawing_coords(view, position);
+  image.arrow(q.x(), q.y(), view.to_pixel_angle(theta), marker.arrow_px, marker.colour, marker.thickness);
+  image.disc(q.x(), q.y(), marker.radius_px, marker.colour);
+}
+
+void draw_path(Image& image, const MapView& view, const std::vector<Eigen::Vector2d>& path, const PathStyle& style) {
+  if (path.empty()) return;
+  draw_polyline(image, view, path, style.colour, style.thickness);
+  if (style.arrow_every_m > 0) {
+    double since = std::numeric_limits<double>::infinity();  // an arrow at the first step
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector2d d = path[i] - path[i - 1];
+      since += d.norm();
+      if (since < style.arrow_every_m) continue;
+      since = 0;
+      if (d.norm() < 1e-6) continue;
+      const auto q = drawing_coords(view, path[i]);
+      image.arrow(q.x(), q.y(), view.to_pixel_angle(std::atan2(d.y(), d.x())),
+                  style.arrow_length_m * view.pixels_per_metre(), style.colour, style.arrow_thickness);
+    }
+  }
+  if (style.start_radius_px > 0) {
+    const auto q = drawing_coords(view, path.front());
+    image.disc(q.x(), q.y(), style.start_radius_px, style.colour);
+    image.disc(q.x(), q.y(), style.start_radius_px * 2 / 3, {255, 255, 255});
+  }
+}
+
+Image beside(const Image& left, const Image& right, int right_height, int right_top, int gap) {
+  if (right.width() == 0 || right.height() == 0) return left;
+  if (right_height < 1) throw InvalidArgument("beside right_height", "must be >= 1");
+  const int w =
+      std::max(1, static_cast<int>(std::lround(static_cast<double>(right.width()) * right_height / right.height())));
+  Image out(left.width() + gap + w, std::max(left.height(), right_top + right_height), {255, 255, 255});
+  out.paste(left, 0, 0);
+  out.paste(right.resized(w, right_height), left.width() + gap, right_top);
+  return out;
 }
 
 void draw_text(Image& image, int x, int y, std::string_view text, Rgb colour, int scale) {

@@ -338,28 +338,17 @@ render::Image map_picture(const pipeline::Scene& scene, int max_pixels, const ex
   const auto& map = scene.map;
   const int longest = static_cast<int>(std::max(map.width(), map.height()));
   const int scale = std::max(1, max_pixels / std::max(1, longest));
-  const render::MapView view(map.geometry(), scale);
-  render::Image image;
-  if (!scores.ranked.empty()) {
-    visibility::ScoreFigureOptions f;
-    f.scale = scale;
-    f.crop = false;
-    image = visibility::render_score_figure(map, scores, scene.camera, nullptr, f);
-  } else {
-    image = render::render_occupancy(map, view);
-    if (scene.world) render::draw_semantics(image, view, scene.world->semantics);
-  }
-  const double ppm = view.pixels_per_metre();
-  if (best) {  // the current v*: a red ring and its heading
-    const auto p = view.to_pixel({best->x, best->y});
-    image.disc(p.x(), p.y(), std::max(3.0, 0.25 * ppm), {230, 0, 0});
-    image.arrow(p.x(), p.y(), view.to_pixel_angle(best->theta), std::max(8.0, 0.8 * ppm), {230, 0, 0}, 2);
-  }
+  // The semantic map until there are scores; then the score figure (its region-free arrows).
+  render::MapFigure figure(map, scale, scores.ranked.empty() && scene.world ? &scene.world->semantics : nullptr);
+  if (!scores.ranked.empty()) visibility::draw_scores(figure.image, figure.view, scores, scene.camera);
+  const double ppm = figure.view.pixels_per_metre();
+  if (best)  // the current v*: a red disc and its heading
+    render::draw_pose(figure.image, figure.view, {best->x, best->y}, best->theta,
+                      {{230, 0, 0}, std::max(3.0, 0.25 * ppm), std::max(8.0, 0.8 * ppm), 2});
   // The robot: a blue disc of its radius with its heading.
-  const auto p = view.to_pixel({pose.x, pose.y});
-  image.disc(p.x(), p.y(), std::max(3.0, scene.robot.radius_m * ppm), {20, 60, 220});
-  image.arrow(p.x(), p.y(), view.to_pixel_angle(pose.theta), std::max(8.0, 0.9 * ppm), {20, 60, 220}, 2);
-  return image;
+  render::draw_pose(figure.image, figure.view, {pose.x, pose.y}, pose.theta,
+                    {{20, 60, 220}, std::max(3.0, scene.robot.radius_m * ppm), std::max(8.0, 0.9 * ppm), 2});
+  return std::move(figure.image);
 }
 
 }  // namespace

@@ -21,15 +21,10 @@ int default_figure_scale(const world::OccupancyMap& map) noexcept {
   return std::clamp(static_cast<int>(std::lround(1600.0 / std::max({map.width(), map.height(), 1}))), 1, 8);
 }
 
-render::Image render_score_figure(const world::OccupancyMap& map, const ScoreResult& result,
-                                  const world::CameraParameters& camera, const world::MultiPolygon* region,
-                                  const ScoreFigureOptions& options) {
+void draw_scores(render::Image& image, const render::MapView& view, const ScoreResult& result,
+                 const world::CameraParameters& camera, const world::MultiPolygon* region,
+                 const ScoreFigureOptions& options) {
   throw_if_invalid(options.validate(), "ScoreFigureOptions");
-  if (map.width() == 0 || map.height() == 0) throw InvalidArgument("map", "is empty");
-  int scale = options.scale;
-  if (scale == 0) scale = default_figure_scale(map);
-  const render::MapView view(map.geometry(), scale);
-  render::Image image = render::render_occupancy(map, view);
   if (region)
     for (const auto& polygon : *region) render::draw_outline(image, view, polygon, options.region, 2);
   const double best = result.best ? result.best->score : 0.0;
@@ -57,15 +52,22 @@ render::Image render_score_figure(const world::OccupancyMap& map, const ScoreRes
       image.line(p.x(), p.y(), q.x(), q.y(), options.fov, 2);
     }
     image.arrow(p.x(), p.y(), view.to_pixel_angle(b.theta), std::max(6.0, 1.6 * len), render::colormap(1.0), 3);
-    image.disc(p.x(), p.y(), std::max(2.0, 0.6 * scale), options.fov);
+    image.disc(p.x(), p.y(), std::max(2.0, 0.6 * view.scale()), options.fov);
   }
-  if (!options.crop) return image;
+}
+
+render::Image render_score_figure(const world::OccupancyMap& map, const ScoreResult& result,
+                                  const world::CameraParameters& camera, const world::MultiPolygon* region,
+                                  const ScoreFigureOptions& options) {
+  throw_if_invalid(options.validate(), "ScoreFigureOptions");
+  if (map.width() == 0 || map.height() == 0) throw InvalidArgument("map", "is empty");
+  render::MapFigure figure(map, options.scale == 0 ? default_figure_scale(map) : options.scale);
+  draw_scores(figure.image, figure.view, result, camera, region, options);
+  if (!options.crop) return figure.image;
   // Crop to the viewpoints and the region, with a margin.
-  std::vector<Eigen::Vector2d> keep;
-  for (const auto& v : result.ranked) keep.emplace_back(v.x, v.y);
-  if (region)
-    for (const auto& polygon : *region) keep.insert(keep.end(), polygon.outer.begin(), polygon.outer.end());
-  return render::cropped_to(image, view, keep, options.margin_m);
+  for (const auto& v : result.ranked) figure.keep.emplace_back(v.x, v.y);
+  if (region) figure.keep_outlines(*region);
+  return figure.cropped(options.margin_m);
 }
 
 }  // namespace qaview::visibility

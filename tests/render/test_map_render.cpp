@@ -2,6 +2,8 @@
 // pixels worked out by hand.
 #include <catch2/catch.hpp>
 
+#include <numbers>
+
 #include "qaview/core/error.hpp"
 #include "qaview/render/map_render.hpp"
 
@@ -183,4 +185,105 @@ TEST_CASE("MapView of a rotated grid draws the grid's frame: cells stay pixel bl
       CHECK((img.at(x, y) == render::Rgb{0, 0, 0}) == in);
     }
   CHECK(want > 4);
+}
+
+TEST_CASE("MapFigure starts from the occupancy picture, with the semantics when given, and crops to what it keeps",
+          "[render]") {
+  world::OccupancyMap map(small_grid(), world::kFreeValue);
+  map.set_value(0, 0, world::kOccupiedValue);
+  render::MapFigure plain(map, 2);
+  CHECK(plain.view.scale() == 2);
+  CHECK(plain.image.pixels() == render::render_occupancy(map, render::MapView(map.geometry(), 2)).pixels());
+  CHECK(plain.cropped(0.0).pixels() == plain.image.pixels());  // nothing kept: the whole picture
+  world::SemanticMap semantics;
+  world::Location office;
+  office.id = "o";
+  office.category = "office";
+  office.area = {world::Polygon{{{1.0, 2.0}, {2.0, 2.0}, {2.0, 3.0}, {1.0, 3.0}}, {}}};
+  semantics.locations.push_back(office);
+  render::MapFigure tinted(map, 2, &semantics);
+  render::Image expected = render::render_occupancy(map, tinted.view);
+  render::draw_semantics(expected, tinted.view, semantics);
+  CHECK(tinted.image.pixels() == expected.pixels());
+  CHECK(tinted.image.pixels() != plain.image.pixels());
+  // The office's outline kept with no margin: pixel columns 0..4, rows 2..6 clamped to 0..5.
+  tinted.keep_outlines(semantics.locations.front().area);
+  CHECK(tinted.keep.size() == 4);
+  const render::Image crop = tinted.cropped(0.0);
+  CHECK(crop.width() == 5);
+  CHECK(crop.height() == 4);
+  CHECK_THROWS_AS(render::MapFigure(map, 0), InvalidArgument);
+}
+
+TEST_CASE("draw_pose draws a disc at the position and an arrow along the heading", "[render]") {
+  const render::MapView view(small_grid(), 2);  // 4 pixels per metre
+  render::Image img(view.width(), view.height(), {0, 0, 0});
+  const render::Rgb c{0, 200, 0};
+  // The centre of pixel (1, 4), heading +x: the arrow runs along row 4 to column 5.
+  render::draw_pose(img, view, {1.375, 2.375}, 0.0, {c, 0.0, 4.0, 1});
+  CHECK(img.at(1, 4) == c);
+  for (int x = 1; x <= 5; ++x) CHECK(img.at(x, 4) == c);
+  CHECK(img.at(0, 4) == render::Rgb{0, 0, 0});  // nothing behind it
+  CHECK(img.at(1, 1) == render::Rgb{0, 0, 0});
+  // Heading +y (up the picture): the arrow runs up column 1.
+  render::Image up(view.width(), view.height(), {0, 0, 0});
+  render::draw_pose(up, view, {1.375, 2.375}, std::numbers::pi / 2, {c, 0.0, 4.0, 1});
+  for (int y = 0; y <= 4; ++y) CHECK(up.at(1, y) == c);
+  CHECK(up.at(5, 4) == render::Rgb{0, 0, 0});
+}
+
+TEST_CASE("draw_path draws the line, its start ring and its direction arrows", "[render]") {
+  world::MapGeometry g;
+  g.width = 40;
+  g.height = 20;
+  g.resolution = 0.25;  // 10 m × 5 m, 4 pixels per metre at scale 1
+  const render::MapView view(g, 1);
+  const render::Rgb blue{20, 90, 230}, white{255, 255, 255}, black{0, 0, 0};
+  const std::vector<Vector2d> path{{1.125, 2.625}, {3.125, 2.625}, {5.125, 2.625}, {7.125, 2.625}};  // row 9
+  render::Image line(view.width(), view.height(), black);
+  render::PathStyle plain;
+  plain.thickness = 1;
+  render::draw_path(line, view, path, plain);
+  for (int x = 4; x <= 28; ++x) CHECK(line.at(x, 9) == blue);
+  CHECK(count(line, blue) == 25);
+  // The start ring: outer radius 3 px in the path's colour, white inside (radius 2).
+  render::Image ring(view.width(), view.height(), black);
+  render::PathStyle started = plain;
+  started.start_radius_px = 3.0;
+  render::draw_path(ring, view, path, started);
+  CHECK(ring.at(4, 9) == white);
+  CHECK(ring.at(4, 7) == white);
+  CHECK(ring.at(4, 6) == blue);
+  CHECK(ring.at(1, 9) == blue);
+  // Arrows every 4 m: at the 2nd point (the first step) and the 4th, none at the 3rd.
+  render::Image arrows(view.width(), view.height(), black);
+  render::PathStyle directed = plain;
+  directed.arrow_every_m = 4.0;
+  directed.arrow_length_m = 1.0;  // 4 px: the head's barbs reach back off the line
+  directed.arrow_thickness = 1;
+  render::draw_path(arrows, view, path, directed);
+  const auto off_line = [&](int x0, int x1) {
+    int n = 0;
+    for (int y = 0; y < arrows.height(); ++y)
+      for (int x = x0; x <= x1; ++x) n += y != 9 && arrows.at(x, y) == blue;
+    return n;
+  };
+  CHECK(off_line(10, 15) > 0);   // the head of the arrow at x = 12 (ending at 16)
+  CHECK(off_line(18, 23) == 0);  // none at x = 20
+  CHECK(off_line(26, 31) > 0);   // the arrow at x = 28 (ending at 32)
+}
+
+TEST_CASE("beside puts the second picture right of the first, resized to a height", "[render]") {
+  const render::Image left(10, 8, {1, 1, 1});
+  const render::Image right(4, 2, {2, 2, 2});
+  const render::Image out = render::beside(left, right, 6, 3, 5);  // 12 × 6 from row 3
+  CHECK(out.width() == 10 + 5 + 12);
+  CHECK(out.height() == 9);
+  CHECK(out.at(0, 7) == render::Rgb{1, 1, 1});
+  CHECK(out.at(12, 0) == render::Rgb{255, 255, 255});  // the gap
+  CHECK(out.at(15, 2) == render::Rgb{255, 255, 255});  // above the right picture
+  CHECK(out.at(15, 3) == render::Rgb{2, 2, 2});
+  CHECK(out.at(26, 8) == render::Rgb{2, 2, 2});
+  CHECK(out.at(5, 8) == render::Rgb{255, 255, 255});  // below the left picture
+  CHECK(render::beside(left, render::Image(), 6).pixels() == left.pixels());
 }

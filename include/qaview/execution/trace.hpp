@@ -3,6 +3,7 @@
 /// A run for people and programs: its trace as JSON, and the paper's Fig. 4 for the run.
 
 #include <string>
+#include <vector>
 
 #include "qaview/execution/executor.hpp"
 #include "qaview/pipeline/scene.hpp"
@@ -25,6 +26,11 @@ std::string to_json(const ExecutorResult& result);
 /// viewpoint's field of view (red lines) and, when there is one, the captured image beside the
 /// map. Throws InvalidArgument for a run that scored nothing (not a question).
 render::Image run_figure(const pipeline::Scene& scene, const ExecutorResult& result);
+
+/// The areas of the descriptors' locations that `scene` knows, in order: the region the run and
+/// recall figures outline.
+world::MultiPolygon descriptor_areas(const pipeline::Scene& scene,
+                                     const std::vector<language::ScoredDescriptor>& descriptors);
 
 /// Short lines for people: descriptor, status, final viewpoint and score, simulated time and
 /// distance, re-estimations and goal changes with their reasons.

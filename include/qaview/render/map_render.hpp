@@ -89,6 +89,51 @@ void draw_point(Image& image, const MapView& view, const Eigen::Vector2d& p, dou
 /// no points.
 Image cropped_to(const Image& image, const MapView& view, const std::vector<Eigen::Vector2d>& points, double margin_m);
 
+/// A map figure being drawn: the canvas (M2D, and a semantic map over it when given) at `scale`
+/// pixels per cell, the view that maps it, and the map-frame points its crop must keep. The run,
+/// recall, score and live-map figures all start here.
+struct MapFigure {
+  MapView view;
+  Image image;
+  std::vector<Eigen::Vector2d> keep;  ///< what cropped() keeps in the picture
+
+  /// render_occupancy() of `map` with MapView(map.geometry(), scale), then draw_semantics() of
+  /// `semantics` when given. Throws InvalidArgument for an empty map or `scale` < 1.
+  MapFigure(const world::OccupancyMap& map, int scale, const world::SemanticMap* semantics = nullptr);
+  /// Adds the outer rings of `polygons` to `keep`.
+  void keep_outlines(const world::MultiPolygon& polygons);
+  /// cropped_to(image, view, keep, margin_m): the whole image when `keep` is empty.
+  Image cropped(double margin_m) const { return cropped_to(image, view, keep, margin_m); }
+};
+
+/// How draw_pose() draws a pose.
+struct PoseMarker {
+  Rgb colour;
+  double radius_px = 3.0;  ///< the disc at the position
+  double arrow_px = 8.0;   ///< the arrow along the heading, from the position
+  int thickness = 2;       ///< the arrow's width
+};
+/// Draws a map-frame pose (position, heading `theta`): a disc with an arrow along the heading.
+void draw_pose(Image& image, const MapView& view, const Eigen::Vector2d& position, double theta,
+               const PoseMarker& marker);
+
+/// How draw_path() draws a path.
+struct PathStyle {
+  Rgb colour{20, 90, 230};
+  int thickness = 2;            ///< the line, pixels
+  double arrow_every_m = 0;     ///< > 0: a direction arrow where the path has gone this far past the last one
+  double arrow_length_m = 0.5;  ///< the direction arrows' length, metres
+  int arrow_thickness = 2;      ///< their width, pixels
+  double start_radius_px = 0;   ///< > 0: a ring of this outer radius (white inside, 2/3 of it) at the start
+};
+/// Draws a map-frame path (a polyline through its points) with the marks `style` asks for.
+void draw_path(Image& image, const MapView& view, const std::vector<Eigen::Vector2d>& path, const PathStyle& style);
+
+/// `left` with `right` beside it: `right` resized to `right_height` pixels tall (its aspect kept),
+/// `gap` pixels right of `left`, its top at row `right_top`; white where neither is. `left` alone
+/// when `right` is empty.
+Image beside(const Image& left, const Image& right, int right_height, int right_top = 0, int gap = 12);
+
 /// Draws `text` in a 3 × 5-pixel capital font (letters, digits, `_`, `-`, `.`, space; anything
 /// else as `?`), each glyph scaled by `scale` ≥ 1, with its top-left corner at pixel (x, y).
 void draw_text(Image& image, int x, int y, std::string_view text, Rgb colour, int scale = 1);

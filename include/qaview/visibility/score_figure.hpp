@@ -8,6 +8,7 @@
 
 #include "qaview/core/validation.hpp"
 #include "qaview/render/image.hpp"
+#include "qaview/render/map_render.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "qaview/world/camera.hpp"
 #include "qaview/world/geometry.hpp"
@@ -31,6 +32,13 @@ struct ScoreFigureOptions {
 /// The scale `ScoreFigureOptions::scale` = 0 stands for: pixels per cell such that the map's
 /// longest side is about 1600 px, in [1, 8].
 int default_figure_scale(const world::OccupancyMap& map) noexcept;
+
+/// Draws `result` on a map picture drawn with `view` (a render::MapFigure's): the outline of
+/// `region` when given, the viewpoint arrows and v*'s field of view, as render_score_figure()
+/// does (options' scale and crop do not apply). Throws InvalidArgument for invalid options.
+void draw_scores(render::Image& image, const render::MapView& view, const ScoreResult& result,
+                 const world::CameraParameters& camera, const world::MultiPolygon* region = nullptr,
+                 const ScoreFigureOptions& options = {});
 
 /// Renders `result` over `map`: arrows coloured by score / best score with render::colormap
 /// (dark = 0, yellow = best; zero-score arrows drawn first, the best last and thicker), the field
