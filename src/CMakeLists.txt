@@ -11,6 +11,7 @@
 #   sim/         a simulated robot with depth and colour cameras in a true world
 #   session/     a robot, its scene and the closed loop wired together (qaview-ask)
 #   memory/      the crash-safe image memory, recording, patrols and recall (qaview-recall)
+#   serve/       the question queue, the JSON API and the web server (qaview-serve)
 #   experiment/  Experiment I: the judge from the ground truth and the methods compared
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)

@@ -3,7 +3,7 @@
 /// The robot as qaview drives it: a Navigator, a DepthSensor, a Camera and a Clock.
 ///
 /// These four small interfaces are all a closed loop over a robot needs from its stack (the
-/// executor that runs the loop is yet to come). A simulator or a ROS 2 adapter over nav2
+/// loop itself: execution::Executor, executor.hpp). A simulator or a ROS 2 adapter over nav2
 /// implements them; how a nav2 adapter would map them: docs/design/robot-interfaces.md.
 /// Frames and units follow REP-103 / REP-105:
 /// - every pose and point is in the **map frame** (the frame of M2D, MS and M3D), metres;
