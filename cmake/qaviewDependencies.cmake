@@ -1,56 +1,93 @@
-# Finds every dependency from its Debian package. A missing one stops configure
-# with the name of the package to install (cmake/scripts/install-deps.sh does it).
+# Finds the dependencies of the parts being built, from the one list cmake/dependencies.txt (its
+# Debian packages are what cmake/scripts/install-deps.sh installs). A missing one stops configure
+# with the name of the package to install. The library's rows are always found, the tools' and
+# tests' only when built.
 include_guard(GLOBAL)
 
-macro(qaview_require name package)
-  find_package(${name} ${ARGN} QUIET)
-  if(NOT ${name}_FOUND)
-    message(FATAL_ERROR "qaview: dependency '${name}' not found. "
-      "Install the Debian package '${package}' (apt-get install ${package}), "
-      "or run cmake/scripts/install-deps.sh as root.")
-  endif()
+# qaview_read_dependencies(<file>): reads the table into QAVIEW_DEPENDENCY_ROWS (row numbers) and
+# QAVIEW_DEPENDENCY_<n>_{PART,DEBIAN,KIND,NAME,ARGUMENTS,CONSUMER} ('-' fields are empty;
+# ARGUMENTS is a list). Also used by the installed package's generator (qaviewInstall.cmake).
+function(qaview_read_dependencies file)
+  file(STRINGS "${file}" lines REGEX "^[ \t]*[^# \t]")
+  set(rows "")
+  set(n 0)
+  foreach(line IN LISTS lines)
+    string(REPLACE "|" ";" fields "${line}")
+    list(LENGTH fields count)
+    if(NOT count EQUAL 6)
+      message(FATAL_ERROR "${file}: a row needs 6 fields separated by '|': ${line}")
+    endif()
+    math(EXPR n "${n} + 1")
+    list(APPEND rows ${n})
+    foreach(column PART DEBIAN KIND NAME ARGUMENTS CONSUMER)
+      list(POP_FRONT fields value)
+      string(STRIP "${value}" value)
+      if(value STREQUAL "-")
+        set(value "")
+      endif()
+      if(column STREQUAL "ARGUMENTS")
+        separate_arguments(value UNIX_COMMAND "${value}")
+      endif()
+      set(QAVIEW_DEPENDENCY_${n}_${column} "${value}" PARENT_SCOPE)
+    endforeach()
+  endforeach()
+  set(QAVIEW_DEPENDENCY_ROWS ${rows} PARENT_SCOPE)
+endfunction()
+
+# qaview_require_dependencies(<part>...): finds every row of those parts, each a find_package or
+# a pkg-config module as the imported target PkgConfig::<name>. A macro: what find_package sets
+# stays visible, as when it is called at the top level.
+macro(qaview_require_dependencies)
+  set(_qaview_want_parts ${ARGN})
+  foreach(_qaview_n IN LISTS QAVIEW_DEPENDENCY_ROWS)
+    set(_qaview_name ${QAVIEW_DEPENDENCY_${_qaview_n}_NAME})
+    set(_qaview_arguments ${QAVIEW_DEPENDENCY_${_qaview_n}_ARGUMENTS})
+    set(_qaview_package "${QAVIEW_DEPENDENCY_${_qaview_n}_DEBIAN}")
+    set(_qaview_part ${QAVIEW_DEPENDENCY_${_qaview_n}_PART})
+    set(_qaview_kind "${QAVIEW_DEPENDENCY_${_qaview_n}_KIND}")
+    if(NOT _qaview_part IN_LIST _qaview_want_parts OR NOT _qaview_kind)
+      continue()
+    endif()
+    set(_qaview_hint "")
+    if(_qaview_kind STREQUAL "cmake")
+      find_package(${_qaview_name} ${_qaview_arguments} QUIET)
+      if(NOT ${_qaview_name}_FOUND)
+        message(FATAL_ERROR "qaview: dependency '${_qaview_name}' not found${_qaview_hint}. "
+          "Install the Debian package '${_qaview_package}' (apt-get install ${_qaview_package}), "
+          "or run cmake/scripts/install-deps.sh as root.")
+      endif()
+    elseif(_qaview_kind STREQUAL "pkg")
+      find_package(PkgConfig QUIET)
+      if(PKG_CONFIG_FOUND)
+        pkg_check_modules(${_qaview_name} QUIET IMPORTED_TARGET GLOBAL ${_qaview_arguments})
+      endif()
+      if(NOT TARGET PkgConfig::${_qaview_name})
+        message(FATAL_ERROR "qaview: dependency '${_qaview_arguments}' not found (through pkg-config)${_qaview_hint}. "
+          "Install the Debian packages 'pkg-config ${_qaview_package}' (apt-get install pkg-config ${_qaview_package}), "
+          "or run cmake/scripts/install-deps.sh as root.")
+      endif()
+    else()
+      message(FATAL_ERROR "cmake/dependencies.txt: unknown kind '${_qaview_kind}' of '${_qaview_name}'")
+    endif()
+  endforeach()
 endmacro()
 
-# qaview_require_pkg(<prefix> <pkg-config module> <Debian package>): a library found through
-# pkg-config, as the imported target PkgConfig::<prefix>.
-macro(qaview_require_pkg prefix module package)
-  find_package(PkgConfig QUIET)
-  if(PKG_CONFIG_FOUND)
-    pkg_check_modules(${prefix} QUIET IMPORTED_TARGET GLOBAL ${module})
-  endif()
-  if(NOT ${prefix}_FOUND)
-    message(FATAL_ERROR "qaview: dependency '${module}' not found (through pkg-config). "
-      "Install the Debian packages 'pkg-config ${package}' (apt-get install pkg-config ${package}), "
-      "or run cmake/scripts/install-deps.sh as root.")
-  endif()
-endmacro()
+qaview_read_dependencies(${CMAKE_CURRENT_LIST_DIR}/dependencies.txt)
+set(_qaview_parts core serve imdf)
+if(QAVIEW_BUILD_TOOLS)
+  list(APPEND _qaview_parts tools)
+endif()
+if(QAVIEW_BUILD_TESTS)
+  list(APPEND _qaview_parts tests)
+endif()
+qaview_require_dependencies(${_qaview_parts})
 
-qaview_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
-qaview_require(octomap liboctomap-dev)
-qaview_require(embree libembree-dev 3)
-qaview_require(CGAL libcgal-dev)
-qaview_require(Boost libboost-program-options-dev COMPONENTS program_options)
-qaview_require(yaml-cpp libyaml-cpp-dev)
-qaview_require(nlohmann_json nlohmann-json3-dev)
-qaview_require(SQLite3 libsqlite3-dev)
-qaview_require(PNG libpng-dev)
-qaview_require(TBB libtbb-dev)
-qaview_require(ICU libicu-dev COMPONENTS uc)  # language: NFC normalisation and case folding
-qaview_require(Threads libc6-dev)
-qaview_require(PROJ libproj-dev CONFIG)                     # world: IMDF import (WGS84 to a local plane)
-qaview_require_pkg(GMPP GraphicsMagick++ libgraphicsmagick++1-dev)  # world: map images, as nav2 reads them
-qaview_require_pkg(HTTPLIB cpp-httplib libcpp-httplib-dev)  # serve: the web server (src/serve only)
-qaview_require(OpenSSL libssl-dev COMPONENTS Crypto)       # memory: SHA-256 names of stored images
 # WordNet 3.0 data (Debian wordnet-base): read at run time by the parser's WordNet step, not
 # linked. Without it the step is off (QuestionParser::wordnet_status) and its tests are skipped.
 if(NOT EXISTS /usr/share/wordnet/index.noun)
   message(STATUS "qaview: WordNet data not found in /usr/share/wordnet (Debian package wordnet-base): "
     "the parser's WordNet step will be off at run time and test_language_wordnet skipped")
 endif()
-if(QAVIEW_BUILD_TESTS)
-  qaview_require(Catch2 catch2)
-endif()
-
 # An allocator for the programs that measured faster with it (qaview_allocator; never the
 # library, whose users choose their own): jemalloc (Debian libjemalloc-dev) when found, for
 # bench_answering. Experiment I builds and frees a few million OctoMap nodes per scenario, and

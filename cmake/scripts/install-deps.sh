@@ -1,17 +1,26 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages qaview needs, only those that are missing.
-# Run as root (or with sudo available). Idempotent.
+# Installs the Debian 12 packages qaview needs, only those that are missing. The packages are the
+# debian column of cmake/dependencies.txt (the one list; CMake finds the same rows). Run as root
+# (or with sudo available). Idempotent.
+#   QAVIEW_WITH_CLANG=0    leaves out clang (the fuzzers and the clang sanitizer build)
+#   QAVIEW_WITH_BROWSER=0  leaves out chromium (optional: only the serve module's browser test,
+#                          tests/serve/test_browser.cpp, uses it, and it is skipped, with the
+#                          reason, without it; a failure to install it is not an error)
 set -euo pipefail
-packages=(build-essential cmake ninja-build pkg-config clang-format ccache
-  libeigen3-dev liboctomap-dev libembree-dev libcgal-dev libboost-program-options-dev catch2
-  libyaml-cpp-dev nlohmann-json3-dev libsqlite3-dev libpng-dev libtbb-dev liblink-grammar-dev libicu-dev
-  libgraphicsmagick++1-dev libproj-dev libssl-dev wordnet-base libcpp-httplib-dev libjemalloc-dev)
-if [[ "${QAVIEW_WITH_CLANG:-1}" == 1 ]]; then packages+=(clang libclang-rt-14-dev); fi
-# Optional: only the serve module's browser test (tests/serve/test_browser.cpp) uses them, and it
-# is skipped, with the reason, without them; a failure to install them is not an error.
-# QAVIEW_WITH_BROWSER=0 leaves them out.
+table="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/dependencies.txt"
+packages=()
 optional=()
-if [[ "${QAVIEW_WITH_BROWSER:-1}" == 1 ]]; then optional+=(chromium chromium-driver); fi
+while IFS='|' read -r part debian _; do
+  part=${part//[[:space:]]/}
+  [[ -z "$part" || "$part" == \#* ]] && continue
+  read -r -a names <<<"$debian"
+  case "$part" in
+    clang) [[ "${QAVIEW_WITH_CLANG:-1}" == 1 ]] && packages+=("${names[@]}") ;;
+    browser) [[ "${QAVIEW_WITH_BROWSER:-1}" == 1 ]] && optional+=("${names[@]}") ;;
+    *) packages+=("${names[@]}") ;;
+  esac
+done <"$table"
+[[ ${#packages[@]} -gt 0 ]] || { echo "qaview: no packages read from $table" >&2; exit 1; }
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
