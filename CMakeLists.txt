@@ -16,6 +16,11 @@ option(QAVIEW_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(QAVIEW_BUILD_FUZZERS "Build libFuzzer targets (needs clang and QAVIEW_SANITIZE)" OFF)
 option(BUILD_SHARED_LIBS "Build qaview as a shared library" ON)
 option(QAVIEW_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# The library's components (find_package(qaview COMPONENTS serve imdf)), each its own target
+# beside the core qaview::qaview, with its own dependencies (cmake/dependencies.txt). OFF leaves
+# one out, and the tools, tests and benchmarks that use it are skipped.
+option(QAVIEW_WITH_SERVE "Build the serve component qaview::serve (the web server; needs cpp-httplib)" ON)
+option(QAVIEW_WITH_IMDF "Build the imdf component qaview::imdf (IMDF import; needs PROJ)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(qaviewDependencies)

@@ -1,7 +1,7 @@
 # Finds the dependencies of the parts being built, from the one list cmake/dependencies.txt (its
 # Debian packages are what cmake/scripts/install-deps.sh installs). A missing one stops configure
-# with the name of the package to install. The library's rows are always found, the tools' and
-# tests' only when built.
+# with the name of the package to install. The core's rows are always found; serve's only with
+# QAVIEW_WITH_SERVE, imdf's only with QAVIEW_WITH_IMDF, the tools' and tests' only when built.
 include_guard(GLOBAL)
 
 # qaview_read_dependencies(<file>): reads the table into QAVIEW_DEPENDENCY_ROWS (row numbers) and
@@ -49,6 +49,10 @@ macro(qaview_require_dependencies)
       continue()
     endif()
     set(_qaview_hint "")
+    if(_qaview_part STREQUAL "serve" OR _qaview_part STREQUAL "imdf")
+      string(TOUPPER ${_qaview_part} _qaview_upper)
+      set(_qaview_hint " (the ${_qaview_part} component; -DQAVIEW_WITH_${_qaview_upper}=OFF builds without it)")
+    endif()
     if(_qaview_kind STREQUAL "cmake")
       find_package(${_qaview_name} ${_qaview_arguments} QUIET)
       if(NOT ${_qaview_name}_FOUND)
@@ -73,7 +77,13 @@ macro(qaview_require_dependencies)
 endmacro()
 
 qaview_read_dependencies(${CMAKE_CURRENT_LIST_DIR}/dependencies.txt)
-set(_qaview_parts core serve imdf)
+set(_qaview_parts core)
+if(QAVIEW_WITH_SERVE)
+  list(APPEND _qaview_parts serve)
+endif()
+if(QAVIEW_WITH_IMDF)
+  list(APPEND _qaview_parts imdf)
+endif()
 if(QAVIEW_BUILD_TOOLS)
   list(APPEND _qaview_parts tools)
 endif()

@@ -1,5 +1,7 @@
-# The one library target, qaview::qaview. Each module folder adds its sources
-# with target_sources() so that the folder tree stays a picture of the API:
+# The core library target, qaview::qaview, and the components beside it: qaview::serve (the
+# web server, src/serve; cpp-httplib) and qaview::imdf (IMDF import, src/world/imdf*.cpp; PROJ),
+# each its own library that links the core (QAVIEW_WITH_SERVE / QAVIEW_WITH_IMDF). Each module
+# folder adds its sources with target_sources() so that the folder tree stays a picture of the API:
 #   core/        errors, progress, atomic file output, validation, small helpers
 #   render/      PNG images and map pictures for people to look at
 #   world/       W = (M2D, MS, D) and M3D: maps, annotations, knowledge base, voxels
@@ -11,6 +13,7 @@
 #   sim/         a simulated robot with depth and colour cameras in a true world
 #   session/     a robot, its scene and the closed loop wired together (qaview-ask)
 #   memory/      the crash-safe image memory, recording, patrols and recall (qaview-recall)
+#   serve/       the web server over a session (the serve component)
 #   experiment/  Experiment I: the judge from the ground truth and the methods compared
 add_library(qaview)
 add_library(qaview::qaview ALIAS qaview)
@@ -27,8 +30,33 @@ target_include_directories(qaview PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(qaview
   PUBLIC Eigen3::Eigen qaview_octomap Threads::Threads
-  PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc PROJ::proj PkgConfig::GMPP)
+  PRIVATE embree CGAL::CGAL yaml-cpp nlohmann_json::nlohmann_json SQLite::SQLite3 PNG::PNG TBB::tbb ICU::uc PkgConfig::GMPP)
 qaview_set_warnings(qaview)
+
+# qaview_add_component(<name>): the library qaview_<name> (libqaview_<name>), exported as
+# qaview::<name>, over the core; its sources may use the core's private headers (src/).
+function(qaview_add_component name)
+  add_library(qaview_${name})
+  add_library(qaview::${name} ALIAS qaview_${name})
+  set_target_properties(qaview_${name} PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+    EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON DEFINE_SYMBOL ""
+    # Installed beside libqaview: a consumer's run path names only the libraries it links itself.
+    INSTALL_RPATH "$<IF:$<PLATFORM_ID:Darwin>,@loader_path,$ORIGIN>")
+  target_link_libraries(qaview_${name} PUBLIC qaview)
+  target_include_directories(qaview_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  qaview_set_warnings(qaview_${name})
+endfunction()
+if(QAVIEW_WITH_SERVE)
+  qaview_add_component(serve)  # sources and links: serve/CMakeLists.txt
+else()
+  message(STATUS "qaview: QAVIEW_WITH_SERVE=OFF: no qaview::serve, no qaview-serve, its tests and benchmark skipped")
+endif()
+if(QAVIEW_WITH_IMDF)
+  qaview_add_component(imdf)  # sources and links: world/CMakeLists.txt
+else()
+  message(STATUS "qaview: QAVIEW_WITH_IMDF=OFF: no qaview::imdf, no qaview-import-imdf, its test skipped")
+endif()
 
 foreach(module core render world topology visibility language pipeline execution sim session memory serve experiment)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

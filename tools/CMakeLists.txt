@@ -12,7 +12,21 @@ function(qaview_add_tool name)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
-foreach(tool qaview-info qaview-import-imdf qaview-kb qaview-prior qaview-topomap qaview-score qaview-parse qaview-render
-             qaview-ask qaview-recall qaview-patrol qaview-serve)
+foreach(tool qaview-info qaview-kb qaview-prior qaview-topomap qaview-score qaview-parse qaview-render
+             qaview-ask qaview-recall qaview-patrol)
   qaview_add_tool(${tool})
 endforeach()
+
+# The components' tools link the component (skipped without it).
+if(TARGET qaview::imdf)
+  qaview_add_tool(qaview-import-imdf)
+  target_link_libraries(qaview-import-imdf PRIVATE qaview::imdf)
+else()
+  message(STATUS "qaview: qaview-import-imdf skipped (QAVIEW_WITH_IMDF=OFF)")
+endif()
+if(TARGET qaview::serve)
+  qaview_add_tool(qaview-serve)
+  target_link_libraries(qaview-serve PRIVATE qaview::serve)
+else()
+  message(STATUS "qaview: qaview-serve skipped (QAVIEW_WITH_SERVE=OFF)")
+endif()

@@ -3,8 +3,6 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/csv.cpp
   ${CMAKE_CURRENT_LIST_DIR}/geometry.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/imdf.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/imdf_anchor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/information_field.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base_csv.cpp
@@ -20,3 +18,12 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/detail/map_pixels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/polygon_validation.cpp
 )
+# IMDF import (include/qaview/world/imdf.hpp): the imdf component qaview::imdf, with PROJ
+# (src/CMakeLists.txt); detail/local_projection.hpp is its own.
+if(QAVIEW_WITH_IMDF)
+  target_sources(qaview_imdf PRIVATE
+    ${CMAKE_CURRENT_LIST_DIR}/imdf.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/imdf_anchor.cpp
+  )
+  target_link_libraries(qaview_imdf PRIVATE PROJ::proj yaml-cpp nlohmann_json::nlohmann_json)
+endif()

@@ -1,5 +1,10 @@
 # Tests of the serve module: the queue and the API's handlers without sockets, the server over
 # loopback (a scripted robot, and the simulated one on the example building), a small load test.
+# Every one links the serve component (skipped without it).
+if(NOT TARGET qaview::serve)
+  message(STATUS "qaview: the serve tests skipped (QAVIEW_WITH_SERVE=OFF)")
+  return()
+endif()
 qaview_add_test(test_serve_queue test_queue.cpp)
 qaview_add_test(test_serve_api test_api.cpp)
 qaview_link_example_building(test_serve_api)
@@ -17,7 +22,7 @@ endif()
 # chromedriver is missing; screenshots serve-browser*.png in the build folder).
 qaview_check_test_names(test_browser.cpp)
 add_executable(test_serve_browser test_browser.cpp $<TARGET_OBJECTS:qaview_catch_impl>)
-target_link_libraries(test_serve_browser PRIVATE qaview::qaview Catch2::Catch2 PkgConfig::HTTPLIB
+target_link_libraries(test_serve_browser PRIVATE qaview::serve Catch2::Catch2 PkgConfig::HTTPLIB
                                                  nlohmann_json::nlohmann_json)
 target_include_directories(test_serve_browser PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_serve_browser PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -32,3 +37,9 @@ target_link_libraries(test_serve_memory_link PRIVATE PkgConfig::HTTPLIB nlohmann
 qaview_add_test(test_serve_load test_load.cpp)
 qaview_link_example_building(test_serve_load)
 target_link_libraries(test_serve_load PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+foreach(test test_serve_queue test_serve_api test_serve_http test_serve_memory_link test_serve_load)
+  target_link_libraries(${test} PRIVATE qaview::serve)
+endforeach()
+if(TARGET test_serve_tool)
+  target_link_libraries(test_serve_tool PRIVATE qaview::serve)
+endif()

@@ -1,7 +1,6 @@
 # Tests of the world module.
 qaview_add_test(test_world_batch_insert test_batch_insert.cpp)
 qaview_add_test(test_world_csv test_csv.cpp)
-qaview_add_test(test_world_imdf test_imdf.cpp)
 qaview_add_test(test_world_information_field test_information_field.cpp)
 qaview_add_test(test_world_knowledge_base test_knowledge_base.cpp)
 qaview_add_test(test_world_map_formats test_map_formats.cpp)
@@ -21,5 +20,10 @@ qaview_add_real_data_test(world_real_voxel_map real_voxel_map.cpp)
 target_link_libraries(test_world_knowledge_base PRIVATE SQLite::SQLite3)
 # test_world_map_formats writes JPEG, TIFF, GIF, ... images with GraphicsMagick.
 target_link_libraries(test_world_map_formats PRIVATE PkgConfig::GMPP)
-# test_world_imdf writes the IMDF archive it converts with nlohmann::json.
-target_link_libraries(test_world_imdf PRIVATE nlohmann_json::nlohmann_json)
+# test_world_imdf (the imdf component) writes the IMDF archive it converts with nlohmann::json.
+if(TARGET qaview::imdf)
+  qaview_add_test(test_world_imdf test_imdf.cpp)
+  target_link_libraries(test_world_imdf PRIVATE qaview::imdf nlohmann_json::nlohmann_json)
+else()
+  message(STATUS "qaview: test_world_imdf skipped (QAVIEW_WITH_IMDF=OFF)")
+endif()
