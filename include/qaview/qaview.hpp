@@ -1,6 +1,8 @@
 #pragma once
 /// @file
-/// Umbrella header: everything public in qaview (tests/core checks that it lists every header).
+/// Umbrella header: everything public in qaview's core, qaview::qaview (tests/core checks that it
+/// lists every header of the core). The components have their own: qaview/serve.hpp
+/// (qaview::serve) and qaview/imdf.hpp (qaview::imdf).
 
 #include "qaview/core/angles.hpp"
 #include "qaview/core/atomic_file.hpp"
@@ -30,12 +32,6 @@
 #include "qaview/render/image.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/render/world_summary.hpp"
-#include "qaview/serve/api.hpp"
-#include "qaview/serve/memory_link.hpp"
-#include "qaview/serve/past_answers.hpp"
-#include "qaview/serve/question_queue.hpp"
-#include "qaview/serve/question_store.hpp"
-#include "qaview/serve/server.hpp"
 #include "qaview/session/session.hpp"
 #include "qaview/sim/depth_camera.hpp"
 #include "qaview/sim/grid_planner.hpp"
@@ -61,7 +57,6 @@
 #include "qaview/visibility/viewpoint_scorer.hpp"
 #include "qaview/world/camera.hpp"
 #include "qaview/world/geometry.hpp"
-#include "qaview/world/imdf.hpp"
 #include "qaview/world/information_field.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/occupancy_map.hpp"
