@@ -72,6 +72,7 @@ if(CORE_ONLY)
   # Asking a core-only install for the components fails at configure, naming the reason.
   execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/consumers/serve_imdf" -B "${WORK_DIR}/components"
                           ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX REPLACE "[ \t\n]+" " " err "${err}")  # CMake wraps the message
   if(rc EQUAL 0 OR NOT err MATCHES "component 'serve': this qaview was built without it \\(QAVIEW_WITH_SERVE=OFF\\)"
      OR NOT err MATCHES "component 'imdf': this qaview was built without it \\(QAVIEW_WITH_IMDF=OFF\\)")
     message(FATAL_ERROR "find_package(qaview COMPONENTS serve imdf) on a core-only install: rc ${rc}\n${out}\n${err}")
