@@ -6,6 +6,7 @@
 
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
+#include "world/detail/voxel_key.hpp"
 
 namespace qaview::execution {
 
@@ -113,10 +114,6 @@ std::string percent(double x) {
   s.precision(3);
   s << 100 * x << " %";
   return s.str();
-}
-
-std::uint64_t pack(const octomap::OcTreeKey& k) {
-  return (std::uint64_t{k[0]} << 32) | (std::uint64_t{k[1]} << 16) | k[2];
 }
 
 /// One run of the loop: its state, and its phases and stop rules as named steps, in the order
@@ -231,7 +228,7 @@ private:
       ++r_.timing.frames;
       r_.timing.integrate_s += fi.total_s;
       for (const auto& k : fi.flipped_keys)
-        start_occupied_.try_emplace(pack(k), m3d_.key_state(k) != world::VoxelState::Occupied);
+        start_occupied_.try_emplace(world::detail::pack_key(k), m3d_.key_state(k) != world::VoxelState::Occupied);
       flips += fi.voxels_flipped;
       if (arrived_) ++settled_;
       emit(EventKind::FrameIntegrated, std::to_string(fi.voxels_flipped) + " voxels flipped", {}, &fi);
@@ -383,9 +380,7 @@ private:
   /// Finished event.
   void finish(ExecutorStatus status, std::string message) {
     for (const auto& [packed, was] : start_occupied_) {
-      const octomap::OcTreeKey k(static_cast<octomap::key_type>(packed >> 32),
-                                 static_cast<octomap::key_type>((packed >> 16) & 0xffff),
-                                 static_cast<octomap::key_type>(packed & 0xffff));
+      const octomap::OcTreeKey k = world::detail::unpack_key(packed);
       if ((m3d_.key_state(k) == world::VoxelState::Occupied) != was) r_.discovered.push_back(m3d_.center(k));
     }
     r_.status = status;
@@ -423,7 +418,8 @@ private:
   Pose2D pose_;
   ExecutorResult r_;
   std::optional<LiveScorer> live_;
-  std::unordered_map<std::uint64_t, bool> start_occupied_;  // voxels that flipped: occupied at the start?
+  // Voxels that flipped: occupied at the start? (Packed keys: the order `discovered` lists them in.)
+  std::unordered_map<world::detail::PackedKey, bool> start_occupied_;
   visibility::ViewpointScore goal_;
   std::uint64_t goal_id_ = 0;
   bool arrived_ = false;
