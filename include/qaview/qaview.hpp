@@ -41,6 +41,7 @@
 #include "qaview/session/session.hpp"
 #include "qaview/sim/depth_camera.hpp"
 #include "qaview/sim/grid_planner.hpp"
+#include "qaview/sim/label_detector.hpp"
 #include "qaview/sim/obstacle_columns.hpp"
 #include "qaview/sim/rgb_camera.hpp"
 #include "qaview/sim/robot_view.hpp"

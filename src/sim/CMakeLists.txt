@@ -7,6 +7,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/truth_files.cpp
   ${CMAKE_CURRENT_LIST_DIR}/depth_camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/rgb_camera.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/label_detector.cpp
   ${CMAKE_CURRENT_LIST_DIR}/grid_planner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/obstacle_columns.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_robot.cpp
