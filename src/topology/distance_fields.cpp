@@ -85,9 +85,10 @@ struct EdtOutputs {
 };
 
 /// The separable exact EDT. On return `row_of` holds the nearest site's row (the feature
-/// transform's y) when `out.nearest_x` is set, else the per-column nearest rows.
+/// transform's y) when `out.nearest_x` is set, else the per-column nearest rows. Checks `progress`
+/// for a cancel every block of rows (a 2000 x 2000 map takes some 0.3 s under the sanitizers).
 void edt(int width, int height, const std::vector<std::uint8_t>& sites, bool border_is_site, const EdtOutputs& out,
-         std::vector<std::int32_t>& row_of) {
+         std::vector<std::int32_t>& row_of, const Progress& progress = {}) {
   const std::size_t w = static_cast<std::size_t>(width);
   const std::size_t n = sites.size();
   // Pass 1, along columns: for a binary input the 1D transform is the distance to the nearest site
@@ -96,6 +97,7 @@ void edt(int width, int height, const std::vector<std::uint8_t>& sites, bool bor
   {
     std::vector<std::int32_t> last(w, border_is_site ? -1 : kNone);
     for (int y = 0; y < height; ++y) {
+      if (y % 256 == 0) progress.throw_if_cancelled();
       const std::size_t base = static_cast<std::size_t>(y) * w;
       for (std::size_t x = 0; x < w; ++x) {
         if (sites[base + x]) last[x] = y;
@@ -119,6 +121,7 @@ void edt(int width, int height, const std::vector<std::uint8_t>& sites, bool bor
   const int lo = border_is_site ? -1 : 0;
   const int hi = border_is_site ? width : width - 1;
   tbb::parallel_for(tbb::blocked_range<int>(0, height, 16), [&](const tbb::blocked_range<int>& rows) {
+    progress.throw_if_cancelled();  // TBB cancels the other blocks and rethrows in the caller
     std::vector<int> v(w + 3);
     std::vector<double> z(w + 4);
     std::vector<double> g(w + 2);  // g[x + 1]: squared 1D distance of column x; g[0], g[w + 1]: the border
@@ -305,8 +308,9 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   f.skeleton = detail::make_buffer<std::uint8_t>(n);
   f.skeleton_distance = detail::make_buffer<float>(n, std::numeric_limits<float>::infinity());
   if (n == 0) return f;
+  progress.throw_if_cancelled();
   std::vector<std::int32_t> nearest_x = detail::make_buffer<std::int32_t>(n), nearest_y;
-  edt(w, h, f.obstacle, true, {nullptr, f.obstacle_distance.data(), res, nearest_x.data()}, nearest_y);
+  edt(w, h, f.obstacle, true, {nullptr, f.obstacle_distance.data(), res, nearest_x.data()}, nearest_y, progress);
   progress.throw_if_cancelled();
 
   // Skeleton: pairs of 4-neighbours whose nearest obstacles are far apart. Squared distances in
@@ -319,6 +323,7 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   };
   const auto eligible = [&](std::size_t i) { return !f.obstacle[i] && d_o[i] > min_d; };
   tbb::parallel_for(tbb::blocked_range<int>(0, h, 32), [&](const tbb::blocked_range<int>& rows) {
+    progress.throw_if_cancelled();
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
@@ -350,7 +355,7 @@ DistanceFields compute_distance_fields(const world::OccupancyMap& map, const Ske
   prune(grid, cells, static_cast<int>(std::lround(options.min_spur_length_m / res)), progress);
   progress.throw_if_cancelled();
 
-  edt(w, h, f.skeleton, false, {nullptr, f.skeleton_distance.data(), res, nullptr}, nearest_y);
+  edt(w, h, f.skeleton, false, {nullptr, f.skeleton_distance.data(), res, nullptr}, nearest_y, progress);
   return f;
 }
 
