@@ -284,7 +284,11 @@ private:
     if (best->viewpoint_id == goal_.viewpoint_id) {
       goal_ = *best;
       step.reason = "v* unchanged";
-    } else if (const std::string why = change_goal(*best, goal_failed); !why.empty()) {
+      r_.steps.push_back(step);
+      return true;
+    }
+    const double goal_score = score_of(r_.final_scores, goal_.viewpoint_id).value_or(0.0);
+    if (const std::string why = change_goal(*best, goal_score, goal_failed); !why.empty()) {
       goal_ = *best;
       goal_id_ = robot_.navigator.send_goal(goal_pose(goal_));
       ++r_.goal_changes;
@@ -295,7 +299,6 @@ private:
       step.reason = why;
       emit(EventKind::GoalSent, why, goal_);
     } else {
-      const double goal_score = score_of(r_.final_scores, goal_.viewpoint_id).value_or(0.0);
       step.reason = "kept the goal: v* " + std::to_string(best->viewpoint_id) + " is within the hysteresis (" +
                     percent(goal_score > 0 ? best->score / goal_score - 1 : 0) + ")";
       emit(EventKind::BestChanged, step.reason, best);
@@ -304,10 +307,9 @@ private:
     return true;
   }
 
-  /// Why the goal gives way to a new v* `best`: it failed, it no longer sees the location, or
-  /// `best` beats it by more than the hysteresis; "" keeps the goal.
-  std::string change_goal(const visibility::ViewpointScore& best, bool goal_failed) const {
-    const double goal_score = score_of(r_.final_scores, goal_.viewpoint_id).value_or(0.0);
+  /// Why the goal (now scoring `goal_score`) gives way to a new v* `best`: it failed, it no
+  /// longer sees the location, or `best` beats it by more than the hysteresis; "" keeps the goal.
+  std::string change_goal(const visibility::ViewpointScore& best, double goal_score, bool goal_failed) const {
     if (goal_failed) return "the goal was unreachable";
     if (goal_score <= 0) return "the goal no longer sees the location";
     if (best.score > goal_score * (1 + o_.hysteresis))
