@@ -1,12 +1,20 @@
 // qaview-ask: answer a question by driving the simulated robot in the world's ground truth.
 //
 //   qaview-ask --world W.yaml [--truth TRUTH.bt] [--truth-json TRUTH.json] [--start X,Y,THETA] [--seed N]
-//              "QUESTION" --image ANSWER.png [--trace TRACE.json] [--png FIGURE.png] [--progress]
+//              [--detector noisy|exact|none] "QUESTION" --image ANSWER.png [--images DIR]
+//              [--trace TRACE.json] [--png FIGURE.png] [--progress]
 //
-// Exit codes: 0 = answered (the image written), 1 = error (nothing written), 2 = bad usage,
-// 3 = not a question one viewpoint can answer (nothing written), 4 = a question the robot could
-// not answer (nothing visible, unreachable, a budget ran out, cancelled, the camera failed: the
-// reason on stderr; --trace and --png are written, --image is not).
+// With a detector (the default: the simulated one with its noise model), the robot looks until
+// sure and the first line on stdout is the answer: "Yes: ...", "No: ..." or "Cannot tell ...".
+// --image is the decisive image with the detection drawn, --images DIR every evidence image
+// (DIR/evidence-01.png, ...). With --detector none, the image of v* is the answer (the paper).
+//
+// Exit codes: 0 = answered (yes or no, or without a detector the image of v*; --image written),
+// 1 = error (nothing written), 2 = bad usage, 3 = not a question one viewpoint can answer
+// (nothing written), 4 = not answered: cannot tell (no reachable viewpoint adds mass, a closed
+// door, the look budget), nothing visible, unreachable, a budget ran out, cancelled, the camera
+// or the detector failed (the reason on stderr; --trace, --png and --images are written,
+// --image is not).
 #include <iostream>
 #include <optional>
 #include <string>
@@ -35,13 +43,28 @@ void print_event(const execution::ExecutorEvent& e) {
   std::cerr << "\n";
 }
 
+/// DIR/evidence-01.png, ... (1-based, as the answer line counts images).
+std::filesystem::path evidence_path(const std::string& dir, std::size_t i) {
+  std::string name = std::to_string(i + 1);
+  if (name.size() < 2) name.insert(0, 2 - name.size(), '0');
+  return std::filesystem::path(dir) / ("evidence-" + name + ".png");
+}
+
+/// The answer image: the decisive evidence image with its detections, or the image of v*.
+render::Image decisive_figure(const execution::ExecutorResult& r) {
+  const auto& v = r.verdict;
+  if (v.decisive >= 0) return execution::evidence_figure(v.evidence[static_cast<std::size_t>(v.decisive)]);
+  return r.image->image;
+}
+
 int ask_main(int argc, char** argv) {
   po::options_description options(
       "qaview-ask: answer a question by driving the simulated robot in the world's ground truth\n"
       "  qaview-ask --world W.yaml [--truth T.bt] [--truth-json T.json] [--start X,Y,THETA] [--seed N]\n"
-      "             \"QUESTION\" --image ANSWER.png [--trace TRACE.json] [--png FIGURE.png] [--progress]\nOptions");
+      "             [--detector noisy|exact|none] \"QUESTION\" --image ANSWER.png [--images DIR]\n"
+      "             [--trace TRACE.json] [--png FIGURE.png] [--progress]\nOptions");
   tools::SimulatedRobotOptions robot_options;
-  std::string question, asker, image, trace, png;
+  std::string question, asker, image, images, trace, png;
   double max_time = 0;
   bool progress = false;
   options.add_options()("help,h", "show this help");
@@ -51,7 +74,8 @@ int ask_main(int argc, char** argv) {
       ("asker", po::value(&asker), "who asks (a person of the knowledge base), for 'my office'")
       ("max-time", po::value(&max_time), "time budget in simulated seconds (default 900)")
       ("question", po::value(&question)->required(), "the question (positional)")
-      ("image", po::value(&image)->required(), "the answer: the camera image at v* (PNG)")
+      ("image", po::value(&image)->required(), "the answer: the decisive image with its detection drawn (PNG)")
+      ("images", po::value(&images), "a folder for every evidence image, detections drawn (evidence-01.png, ...)")
       ("trace", po::value(&trace), "the run as JSON: status, descriptor, final viewpoint, steps, timing")
       ("png", po::value(&png), "the paper's Fig. 4 for the run: scores, path, discoveries, v*'s view, the image")
       ("progress", po::bool_switch(&progress), "show progress and the robot's events on stderr");
@@ -76,13 +100,22 @@ int ask_main(int argc, char** argv) {
     OutputSet set;
     set.add_inputs(inputs);
     if (with_image)
-      set.add(image, [&](const std::filesystem::path& p) { render::write_png(p, r->image->image); }, {".png"});
+      set.add(image, [&](const std::filesystem::path& p) { render::write_png(p, decisive_figure(*r)); }, {".png"});
+    if (r && !images.empty())
+      for (std::size_t i = 0; i < r->verdict.evidence.size(); ++i)
+        set.add(evidence_path(images, i),
+                [&, i](const std::filesystem::path& p) {
+                  render::write_png(p, execution::evidence_figure(r->verdict.evidence[i]));
+                },
+                {".png"});
     set.add(trace, [&](const std::filesystem::path& p) { write_text_file(p, execution::to_json(*r)); }, {".json"});
     set.add(png,
             [&](const std::filesystem::path& p) { render::write_png(p, execution::run_figure(robot->scene(), *r)); },
             {".png"});
     return set;
   };
+  if (!images.empty() && std::filesystem::exists(images) && !std::filesystem::is_directory(images))
+    throw po::validation_error(po::validation_error::invalid_option_value, "images", images);
   outputs(true).check();
 
   robot_options.add_simulation(o);
@@ -95,7 +128,8 @@ int ask_main(int argc, char** argv) {
     return tools::kNotAQuestion;
   }
   std::cout << execution::to_text(*r);
-  outputs(r->answered()).commit();
+  if (!images.empty()) std::filesystem::create_directories(images);
+  outputs(r->answered() && r->image).commit();
   if (!r->answered()) {
     std::cerr << "qaview-ask: not answered (" << execution::to_string(r->status) << "): " << r->message
               << " (no image written)\n";

@@ -182,11 +182,18 @@ FrameIntegration LiveScorer::integrate(const DepthFrame& frame) {
 }
 
 visibility::ScoreResult LiveScorer::scores() const {
+  return scores_of(impl_->fields);
+}
+
+visibility::ScoreResult LiveScorer::scores_of(std::span<const world::InformationField> fields) const {
   const Impl& m = *impl_;
+  if (fields.size() != m.descriptors.size())
+    throw InvalidArgument("fields", std::to_string(fields.size()) + " fields for " +
+                                        std::to_string(m.descriptors.size()) + " descriptors");
   std::vector<visibility::ScoreResult> per_z;
   std::vector<double> probabilities;
   for (std::size_t k = 0; k < m.descriptors.size(); ++k) {
-    per_z.push_back(m.scorer->score(m.fields[k]));
+    per_z.push_back(m.scorer->score(fields[k]));
     probabilities.push_back(m.descriptors[k].score);
   }
   visibility::ScoreResult out = base::combine_scores(per_z, probabilities, m.options.combination);
@@ -206,6 +213,15 @@ visibility::ScoreResult LiveScorer::scores() const {
   out.stats.viewpoints = m.all.size();
   visibility::rank_scores(out);
   return out;
+}
+
+std::vector<octomap::OcTreeKey> LiveScorer::visible_voxels(int viewpoint_id) const {
+  const Impl& m = *impl_;
+  for (std::size_t i = 0; i < m.candidates.size(); ++i)
+    if (m.candidates[i].id == viewpoint_id) return m.scorer->visible_voxels(i);
+  if (std::none_of(m.all.begin(), m.all.end(), [&](const auto& v) { return v.id == viewpoint_id; }))
+    throw InvalidArgument("viewpoint_id", "no viewpoint " + std::to_string(viewpoint_id));
+  return {};
 }
 
 void LiveScorer::mark_place_unreachable(int place_id) {

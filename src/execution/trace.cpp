@@ -53,6 +53,35 @@ std::string to_json(const ExecutorResult& r) {
                           {"goal_changed", s.goal_changed},
                           {"cause", s.cause},
                           {"reason", s.reason}});
+  const VerdictReport& v = r.verdict;
+  j["verdict"] = to_string(v.verdict);
+  j["p_present"] = v.p_present;
+  j["prior_present"] = v.prior;
+  j["reason"] = v.reason;
+  j["target"] = v.target;
+  j["mass_seen"] = v.mass_seen;
+  j["evidence"] = json::array();
+  for (std::size_t i = 0; i < v.evidence.size(); ++i) {
+    const Evidence& e = v.evidence[i];
+    json detections = json::array();
+    for (const auto& d : e.detections)
+      detections.push_back(
+          {{"target", d.target}, {"box", {d.box.x0, d.box.y0, d.box.x1, d.box.y1}}, {"confidence", d.confidence}});
+    j["evidence"].push_back({{"viewpoint_id", e.viewpoint_id},
+                             {"x", e.pose.x},
+                             {"y", e.pose.y},
+                             {"theta", e.pose.theta},
+                             {"time_s", e.time_s},
+                             {"detections", detections},
+                             {"field_mass", e.field_mass},
+                             {"decisive", static_cast<int>(i) == v.decisive}});
+  }
+  j["dropped_detections"] = {{"empty_box", v.dropped.empty_box},
+                             {"outside_image", v.dropped.outside_image},
+                             {"bad_confidence", v.dropped.bad_confidence},
+                             {"unknown_target", v.dropped.unknown_target},
+                             {"bad_mask", v.dropped.bad_mask},
+                             {"ignored", v.ignored_detections}};
   j["path"] = json::array();
   for (const auto& p : r.path) j["path"].push_back(pose_json(p));
   j["discovered"] = json::array();
@@ -78,8 +107,55 @@ std::string to_json(const ExecutorResult& r) {
   return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
+std::string answer_line(const ExecutorResult& r) {
+  const VerdictReport& v = r.verdict;
+  const std::string location = r.descriptors.empty() ? std::string("the location") : r.descriptors.front().location;
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  const std::string images = std::to_string(v.evidence.size()) + (v.evidence.size() == 1 ? " image" : " images");
+  switch (v.verdict) {
+    case Verdict::Yes:
+      out << "Yes: " << v.target << " seen in " << location << " (image " << v.decisive + 1 << " of "
+          << v.evidence.size() << ")";
+      break;
+    case Verdict::No:
+      out << "No: no " << v.target << " seen in " << location << " (P(present) = " << v.p_present << " after " << images
+          << ")";
+      break;
+    case Verdict::CannotTell:
+      out << "Cannot tell whether " << v.target << " is in " << location << ": " << v.reason;
+      break;
+    case Verdict::NotChecked:
+      if (r.answered() && r.final_viewpoint)
+        out << "Image of viewpoint " << r.final_viewpoint->viewpoint_id << " (score " << r.final_viewpoint->score
+            << "; not checked: " << v.reason << ")";
+      else
+        out << "No answer: " << to_string(r.status) << ": " << r.message;
+      break;
+  }
+  return out.str();
+}
+
+render::Image evidence_figure(const Evidence& e) {
+  render::Image img = e.image.image;
+  const render::Rgb green{0, 200, 60};
+  const int t = std::max(2, img.width() / 320);
+  for (const auto& d : e.detections) {
+    const double x0 = d.box.x0, y0 = d.box.y0, x1 = d.box.x1 - 1, y1 = d.box.y1 - 1;
+    img.line(x0, y0, x1, y0, green, t);
+    img.line(x1, y0, x1, y1, green, t);
+    img.line(x1, y1, x0, y1, green, t);
+    img.line(x0, y1, x0, y0, green, t);
+    std::ostringstream label;
+    label << d.target << " " << std::fixed << std::setprecision(2) << d.confidence;
+    render::draw_text(img, d.box.x0 + t, std::max(0, d.box.y0 - 7 * t), label.str(), green, t);
+  }
+  return img;
+}
+
 std::string to_text(const ExecutorResult& r) {
   std::ostringstream out;
+  out << answer_line(r) << "\n";
   out << std::fixed << std::setprecision(3);
   if (!r.descriptors.empty()) {
     out << "descriptor";

@@ -26,6 +26,8 @@ Validation SessionOptions::validate() const {
   if (auto v = nested("executor", executor.validate())) return v;
   if (simulation)
     if (auto v = nested("simulation", simulation->validate())) return v;
+  if (detector)
+    if (auto v = nested("detector", detector->validate())) return v;
   if (start && !(std::isfinite(start->x) && std::isfinite(start->y) && std::isfinite(start->theta)))
     return invalid("start", "must be finite");
   return std::nullopt;
@@ -57,6 +59,7 @@ TruthFiles resolve_truth(const SimulatedSources& sources) {
 struct Session::Impl {
   std::unique_ptr<base::Scene> scene;  // the executor refers to it: kept at a fixed address
   std::unique_ptr<sim::Simulation> simulation;
+  std::unique_ptr<sim::SimulationDetector> detector;
   std::optional<execution::Robot> robot;
   TruthFiles truth;
   double load_s = 0;  // loading the scene and the truth
@@ -108,6 +111,10 @@ Session Session::simulated(const SimulatedSources& sources, const SessionOptions
                                          " places nearest the reception (give a start)");
   }
   impl->robot.emplace(impl->simulation->robot());
+  if (options.detector) {
+    impl->detector = std::make_unique<sim::SimulationDetector>(*impl->simulation, *options.detector);
+    impl->robot->detector = impl->detector.get();
+  }
   impl->truth = files;
   impl->load_s = loading.seconds();
   return Session(std::move(impl));
@@ -137,6 +144,9 @@ execution::Executor& Session::executor() noexcept {
 }
 execution::Robot Session::robot() noexcept {
   return *impl_->robot;
+}
+sim::SimulationDetector* Session::detector() noexcept {
+  return impl_->detector.get();
 }
 sim::Simulation* Session::simulation() noexcept {
   return impl_->simulation.get();

@@ -37,6 +37,7 @@ public:
     saw_depth = depth != nullptr;
     return out_;
   }
+  std::vector<std::string> targets() const override { return {"person"}; }
   bool saw_depth = false;
 
 private:

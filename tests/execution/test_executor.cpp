@@ -6,6 +6,7 @@
 #include <atomic>
 
 #include "example_scene.hpp"
+#include "example_truth.hpp"
 #include "fake_robot.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/execution/executor.hpp"
@@ -20,13 +21,8 @@ using test::example_scene;
 
 namespace {
 
-const world::VoxelMap& truth() {
-  static const auto t = world::VoxelMap::load(test::example_world_dir() / "truth.bt");
-  return t;
-}
-
-/// The reception, in the south corridor's east end: a public start.
-const execution::Pose2D kStart{21.0, 5.5, 0.0};
+using test::example_truth;
+using test::kReceptionStart;
 
 execution::ExecutorOptions quick() {
   execution::ExecutorOptions o;
@@ -46,7 +42,7 @@ void check_equal(const visibility::ScoreResult& live, const visibility::ScoreRes
 }  // namespace
 
 TEST_CASE("the loop answers a question about the kitchen on the robot double") {
-  test::FakeRobot robot(truth(), kStart);
+  test::FakeRobot robot(example_truth(), kReceptionStart);
   execution::Executor executor(example_scene(), quick());
   std::vector<execution::EventKind> kinds;
   const auto r = executor.run(base::parse_query(example_scene(), base::Query::ask("Is there food in the kitchen?")),
@@ -92,7 +88,7 @@ TEST_CASE("the loop answers a question about the kitchen on the robot double") {
 
 TEST_CASE("after every frame the live scores equal a from-scratch score of the current M3D") {
   // Frames recorded along a drive of the double from the reception to the kitchen, replayed.
-  test::FakeRobot robot(truth(), kStart);
+  test::FakeRobot robot(example_truth(), kReceptionStart);
   robot.frame_period = 0.25;
   robot.nav.send_goal({14.0, 13.0, 1.57});
   robot.clock.sleep_until(40.0);
@@ -126,7 +122,7 @@ TEST_CASE("after every frame the live scores equal a from-scratch score of the c
 }
 
 TEST_CASE("a goal navigation cannot reach marks its place unreachable and the next best becomes the goal") {
-  test::FakeRobot robot(truth(), kStart);
+  test::FakeRobot robot(example_truth(), kReceptionStart);
   std::optional<execution::Pose2D> first;
   robot.fails = [&](const execution::Pose2D& g) {
     if (!first) first = g;
@@ -148,7 +144,7 @@ TEST_CASE("a goal navigation cannot reach marks its place unreachable and the ne
 
 TEST_CASE("every goal failing ends with unreachable, a silent navigator times out") {
   SECTION("all fail") {
-    test::FakeRobot robot(truth(), kStart);
+    test::FakeRobot robot(example_truth(), kReceptionStart);
     robot.fails = [](const execution::Pose2D&) { return true; };
     auto o = quick();
     execution::Executor executor(example_scene(), o);
@@ -158,7 +154,7 @@ TEST_CASE("every goal failing ends with unreachable, a silent navigator times ou
     CHECK_FALSE(r.image);
   }
   SECTION("never reports") {
-    test::FakeRobot robot(truth(), kStart);
+    test::FakeRobot robot(example_truth(), kReceptionStart);
     robot.never_reports = true;
     auto o = quick();
     o.navigation_timeout_s = 3;
@@ -173,7 +169,7 @@ TEST_CASE("every goal failing ends with unreachable, a silent navigator times ou
 }
 
 TEST_CASE("cancel stops the run within a tick and cancels the goal") {
-  test::FakeRobot robot(truth(), kStart);
+  test::FakeRobot robot(example_truth(), kReceptionStart);
   std::atomic<bool> cancel{false};
   execution::Executor executor(example_scene(), quick());
   double cancelled_at = -1;
@@ -192,7 +188,7 @@ TEST_CASE("cancel stops the run within a tick and cancels the goal") {
 }
 
 TEST_CASE("what the loop cannot answer ends with a status, never an exception") {
-  test::FakeRobot robot(truth(), kStart);
+  test::FakeRobot robot(example_truth(), kReceptionStart);
   robot.nan_points = true;
   execution::Executor executor(example_scene(), quick());
   SECTION("not a question") {

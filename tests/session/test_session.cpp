@@ -126,6 +126,31 @@ TEST_CASE("food in the kitchen: the robot drives there and the image shows the k
     CHECK(j.contains(key));
   CHECK(j["status"] == "answered");
   CHECK(j["descriptor"]["location"] == "kitchen");
+  // With the default (noisy) detector the robot looks until sure: the true food stands on the
+  // kitchen table, behind the first view of the counter, and the answer is yes with an image
+  // that shows it. Checked on the truth's labels rendered again at the decisive image's pose
+  // (not on the detector's word): >= 40 pixels of a food instance, its box inside the frame.
+  CHECK(j["verdict"] == "yes");
+  REQUIRE(r.verdict.verdict == execution::Verdict::Yes);
+  REQUIRE(r.verdict.decisive >= 0);
+  const auto& decisive = r.verdict.evidence.at(static_cast<std::size_t>(r.verdict.decisive));
+  const sim::RgbFrame frame = s.simulation()->rgb_camera().render(decisive.image.pose, decisive.image.stamp);
+  const auto& labels = s.simulation()->truth().labels();
+  std::size_t food = 0;
+  int x0 = frame.labels.width, x1 = -1, y0 = frame.labels.height, y1 = -1;
+  for (int y = 0; y < frame.labels.height; ++y)
+    for (int x = 0; x < frame.labels.width; ++x) {
+      const auto id = frame.labels.instance[static_cast<std::size_t>(y) * frame.labels.width + x];
+      if (id == 0 || labels.class_name_of(id) != "food") continue;
+      ++food;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  CHECK(food >= 40);
+  CHECK(x0 > 0);
+  CHECK(y0 > 0);
+  CHECK(x1 < frame.labels.width - 1);
+  CHECK(y1 < frame.labels.height - 1);
+  CHECK(r.verdict.evidence.size() >= 2);  // the first view (the counter) did not show it
 }
 
 TEST_CASE("a question that is not one is a status, not an error", "[session]") {

@@ -14,7 +14,11 @@ void SimulatedRobotOptions::add(po::options_description& options) {
       ("truth-labels", po::value(&truth_labels), "its labels (default: those truth.json names, else the .labels beside it)")
       ("truth-json", po::value(&truth_json), "the truth's description (default: truth.json beside the truth)")
       ("start", po::value(&start), "the robot's start X,Y,THETA: map-frame metres and radians (default: at the reception)")
-      ("seed", po::value(&seed)->default_value(Seed{1}, "1"), "seed of the prior, the topological map and the depth noise");
+      ("seed", po::value(&seed)->default_value(Seed{1}, "1"), "seed of the prior, the topological map, the depth noise and the detector's")
+      ("detector", po::value(&detector)->default_value("noisy"),
+       "what the robot's images are checked with: 'noisy' (the simulated detector: recall 0.9, 2 % false "
+       "positives per image; it looks until sure and answers yes / no / cannot tell), 'exact' (noise-free) "
+       "or 'none' (the image of v* is the answer, as in the paper)");
   // clang-format on
 }
 
@@ -32,6 +36,14 @@ session::SessionOptions SimulatedRobotOptions::session_options() const {
   o.scene.prior.seed = seed.value;
   o.scene.topomap.gibbs.seed = seed.value;
   if (!start.empty()) o.start = parse_pose(start, "start");
+  if (detector == "none") {
+    o.detector.reset();
+  } else if (detector == "exact" || detector == "noisy") {
+    o.detector = detector == "exact" ? sim::LabelDetectorOptions::exact() : sim::LabelDetectorOptions{};
+    o.detector->seed = seed.value;
+  } else {
+    throw po::validation_error(po::validation_error::invalid_option_value, "detector", detector);
+  }
   return o;
 }
 

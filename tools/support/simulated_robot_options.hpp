@@ -16,9 +16,10 @@ namespace qaview::tools {
 /// What the options read; add() declares them, session() turns them into a simulated session.
 struct SimulatedRobotOptions {
   std::string world, truth, truth_labels, truth_json, start;
-  Seed seed{1};  ///< --seed: "-1" and other negative text is bad usage (exit code 2)
+  Seed seed{1};                    ///< --seed: "-1" and other negative text is bad usage (exit code 2)
+  std::string detector = "noisy";  ///< --detector: noisy, exact or none (other text is bad usage)
 
-  /// Declares --world, --truth, --truth-labels, --truth-json, --start and --seed.
+  /// Declares --world, --truth, --truth-labels, --truth-json, --start, --seed and --detector.
   void add(boost::program_options::options_description& options);
   /// The sources and options of the session (start parsed: a validation_error naming `start`).
   session::SimulatedSources sources() const;

@@ -71,6 +71,9 @@ public:
   /// with it, or nullptr when the robot has none. The output is not trusted: run it through
   /// sanitize_detections(). Throws qaview::Error when the detector cannot run.
   virtual std::vector<Detection> detect(const CameraImage& image, const DepthFrame* depth = nullptr) = 0;
+  /// The target symbols it can report. A question about another target (a state such as
+  /// `occupied`) keeps the paper's single-image answer (Verdict::NotChecked, the result says so).
+  virtual std::vector<std::string> targets() const = 0;
 };
 
 /// How many detections sanitize_detections() dropped, by reason. A detection is counted once,

@@ -16,7 +16,9 @@
 #include "qaview/base/scene.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/live_scorer.hpp"
+#include "qaview/execution/presence.hpp"
 #include "qaview/execution/robot.hpp"
+#include "qaview/execution/verdict.hpp"
 
 namespace qaview::execution {
 
@@ -46,6 +48,9 @@ struct ExecutorOptions {
   /// noise of a standing robot's localisation.
   double moved_m = 0.01;
   double moved_rad = 0.01;
+  /// Look-until-sure, when the robot has a detector (Robot::detector) that can see the target:
+  /// the prior P(present), the detector's recall, the "no" threshold, the next look's choice.
+  PresenceOptions presence;
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
 };
@@ -60,10 +65,14 @@ enum class ExecutorStatus {
   DistanceBudget,  ///< max_distance_m ran out
   Cancelled,       ///< the cancel flag was set
   CameraFailed,    ///< the camera threw when the image was taken (message says why)
+  /// Look-until-sure stopped undecided: no reachable viewpoint adds mass, or max_looks images
+  /// were taken (the verdict is cannot_tell; its reason names the cause).
+  Undecided,
+  DetectorFailed,  ///< the detector threw (message says why; the verdict is cannot_tell)
 };
 
 /// `answered`, `not_a_question`, `nothing_visible`, `unreachable`, `time_budget`,
-/// `distance_budget`, `cancelled`, `camera_failed`.
+/// `distance_budget`, `cancelled`, `camera_failed`, `undecided`, `detector_failed`.
 std::string to_string(ExecutorStatus status);
 
 /// What happened, as the loop reports it through the event callback.
@@ -74,15 +83,17 @@ enum class EventKind {
   NavigationFailed,  ///< the navigator failed (or timed out) on the goal; `message` its reason
   FrameIntegrated,   ///< a depth frame was integrated; `frame` says what it changed
   Arrived,           ///< the navigator reached the goal; settling frames follow
-  ImageCaptured,     ///< the answer image was taken at `viewpoint`
-  Finished,          ///< the run ended; `message` is the status and its reason
+  ImageCaptured,     ///< an image was taken at `viewpoint` (the answer, or one look of look-until-sure)
+  /// The detector ran on the image just taken; `message` says what it found and P(present).
+  Looked,
+  Finished,  ///< the run ended; `message` is the status and its reason
   /// The robot moved this tick (more than ExecutorOptions::moved_m or moved_rad); `pose` is where
   /// it is now. For observers that follow the robot between depth frames (memory::Recorder).
   Moved,
 };
 
 /// `started`, `goal_sent`, `best_changed`, `navigation_failed`, `frame_integrated`, `arrived`,
-/// `image_captured`, `finished`, `moved`.
+/// `image_captured`, `looked`, `finished`, `moved`.
 std::string to_string(EventKind kind);
 
 /// One event of a run.
@@ -128,21 +139,27 @@ struct ExecutorResult {
   ExecutorStatus status = ExecutorStatus::Cancelled;
   std::string message;  ///< why, for people
   std::string question;
-  std::optional<language::ParseResult> parse;                 ///< when a question was asked
-  std::vector<language::ScoredDescriptor> descriptors;        ///< P(z | q) scored
-  std::optional<CameraImage> image;                           ///< the answer (Answered only)
-  std::optional<visibility::ViewpointScore> final_viewpoint;  ///< the last v* (the answer's viewpoint when answered)
-  visibility::ScoreResult final_scores;                       ///< every viewpoint's final score
-  std::vector<Pose2D> path;                                   ///< the robot's poses, one per tick it moved
-  double distance_m = 0;                                      ///< metres driven
-  double sim_time_s = 0;                                      ///< robot clock seconds from start to end
-  std::vector<ReEstimation> steps;                            ///< every re-estimation
-  int goal_changes = 0;                                       ///< goals sent after the first
-  std::vector<int> unreachable_places;                        ///< places navigation could not reach
+  std::optional<language::ParseResult> parse;           ///< when a question was asked
+  std::vector<language::ScoredDescriptor> descriptors;  ///< P(z | q) scored
+  /// The answer (Answered only): the image of v*, or with a verdict the decisive evidence image.
+  std::optional<CameraImage> image;
+  /// The last v* (the answer's viewpoint when answered: with a verdict, the decisive image's).
+  std::optional<visibility::ViewpointScore> final_viewpoint;
+  /// Look-until-sure's verdict, P(present) and evidence (Verdict::NotChecked without a detector
+  /// that sees the target).
+  VerdictReport verdict;
+  visibility::ScoreResult final_scores;  ///< every viewpoint's final score
+  std::vector<Pose2D> path;              ///< the robot's poses, one per tick it moved
+  double distance_m = 0;                 ///< metres driven
+  double sim_time_s = 0;                 ///< robot clock seconds from start to end
+  std::vector<ReEstimation> steps;       ///< every re-estimation
+  int goal_changes = 0;                  ///< goals sent after the first
+  std::vector<int> unreachable_places;   ///< places navigation could not reach
   /// Voxels whose occupancy in the final M3D differs from the start M3D (what the robot
   /// discovered: closed doors, objects the prior did not know, absent ones), voxel centres.
   std::vector<Eigen::Vector3d> discovered;
   ExecutorTiming timing;
+  /// An image answers the question: the paper's image of v*, or a verdict of yes or no.
   bool answered() const noexcept { return status == ExecutorStatus::Answered; }
 };
 
@@ -156,7 +173,12 @@ public:
   Executor(Executor&&) noexcept;
   Executor& operator=(Executor&&) noexcept;
 
-  /// Answers one question (or descriptor) by driving `robot`. A question arrives parsed
+  /// Answers one question (or descriptor) by driving `robot`. With a detector that sees the
+  /// target (Robot::detector), it looks until sure: after each image the detector runs; a
+  /// detection is "yes" (re-framed so that it lies inside the image), else the presence posterior
+  /// is updated and the robot drives to the viewpoint that rules out the most remaining mass per
+  /// second, until P(present) <= presence.no_threshold ("no") or no viewpoint adds mass ("cannot
+  /// tell"). A question arrives parsed
   /// (base::parse_query, with its asker): the loop uses that parse and never parses the text.
   /// Events go to `on_event`; a set `cancel` flag ends the run (status Cancelled, the goal
   /// cancelled) within one tick. Throws only for misuse (an empty query, a question not parsed:

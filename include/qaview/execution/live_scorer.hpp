@@ -6,6 +6,7 @@
 /// exactly what a from-scratch score of the current M3D gives (with the same reachability).
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "qaview/base/combination.hpp"
@@ -86,6 +87,15 @@ public:
   /// The combined scores of every viewpoint of the scene, ranked (viewpoints not cast score 0
   /// and are marked pruned).
   visibility::ScoreResult scores() const;
+  /// The same for other fields over the same locations, one per descriptor in order (the
+  /// residual fields of look-until-sure, PresenceBelief::residual_field): the same index,
+  /// combination and reachability. Throws InvalidArgument when the count differs from
+  /// descriptors() or a field has weight outside the locations' boxes.
+  visibility::ScoreResult scores_of(std::span<const world::InformationField> fields) const;
+  /// The voxels (within the locations' boxes) that viewpoint `viewpoint_id` sees on the current
+  /// M3D, each once; empty for a viewpoint out of range of every location. Throws
+  /// InvalidArgument for an unknown id.
+  std::vector<octomap::OcTreeKey> visible_voxels(int viewpoint_id) const;
 
   /// Marks every viewpoint of a place unreachable (navigation could not get there).
   void mark_place_unreachable(int place_id);

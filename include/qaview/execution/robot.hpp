@@ -143,12 +143,16 @@ public:
   virtual std::optional<DepthFrame> poll() = 0;
 };
 
-/// The four interfaces of one robot, as the executor takes them (non-owning).
+class Detector;  // detector.hpp
+
+/// The four interfaces of one robot, as the executor takes them (non-owning), and optionally a
+/// detector of what its images show (then the executor looks until sure: docs/design/verdict.md).
 struct Robot {
   Navigator& navigator;
   DepthSensor& depth;
   Camera& camera;
   Clock& clock;
+  Detector* detector = nullptr;  ///< null: the image of v* is the answer (the paper)
 };
 
 /// Map ← optical frame of a camera on a robot at `pose`: centre at height `height_m` above the

@@ -16,6 +16,10 @@ namespace qaview::execution {
 /// `descriptors` (with probabilities), `final_viewpoint` ({viewpoint_id, place_id, x, y, theta,
 /// score} or null), `sim_time_s`, `distance_m`, `goal_changes`, `unreachable_places`, `steps`
 /// (every re-estimation: time, pose, best and goal viewpoints, score, goal_changed, cause, reason),
+/// `verdict` (yes, no, cannot_tell, not_checked), `p_present`, `prior_present`, `reason` (the
+/// verdict's), `target`, `mass_seen`, `evidence` ([{viewpoint_id, x, y, theta, time_s,
+/// detections: [{target, box: [x0, y0, x1, y1], confidence}], field_mass, decisive}]),
+/// `dropped_detections` (by reason),
 /// `path` ([[x, y, theta], ...]), `discovered` (voxels), `image` ({stamp, camera position} or null)
 /// and `timing` (setup, integration, scoring and wall seconds, frames, milliseconds per frame).
 std::string to_json(const ExecutorResult& result);
@@ -31,6 +35,16 @@ render::Image run_figure(const base::Scene& scene, const ExecutorResult& result)
 /// recall figures outline.
 world::MultiPolygon descriptor_areas(const base::Scene& scene,
                                      const std::vector<language::ScoredDescriptor>& descriptors);
+
+/// One line that answers the question: "Yes: person seen in robotics_lab (image 2 of 3)", "No:
+/// no food seen in kitchen (P(present) = 0.021 after 3 images)", "Cannot tell whether ...: the
+/// reason", or without a verdict the paper's "Image of viewpoint 4822 (score 0.41)" with why no
+/// verdict was checked.
+std::string answer_line(const ExecutorResult& result);
+
+/// An evidence image with its detections drawn: a box per detection (green) with its target and
+/// confidence above it.
+render::Image evidence_figure(const Evidence& evidence);
 
 /// Short lines for people: descriptor, status, final viewpoint and score, simulated time and
 /// distance, re-estimations and goal changes with their reasons.

@@ -16,6 +16,7 @@
 #include "qaview/execution/executor.hpp"
 #include "qaview/execution/robot.hpp"
 #include "qaview/session/hooks.hpp"
+#include "qaview/sim/label_detector.hpp"
 #include "qaview/sim/simulation.hpp"
 #include "qaview/sim/truth_files.hpp"
 
@@ -36,6 +37,11 @@ struct SessionOptions {
   execution::ExecutorOptions executor;               ///< the closed loop
   std::optional<sim::SimulationOptions> simulation;  ///< default: SimulationOptions::from_manifest(world)
   std::optional<execution::Pose2D> start;            ///< the simulated robot's start; default: see default_starts()
+  /// The simulated robot's detector (sim::SimulationDetector over its label images), so that it
+  /// looks until sure and answers yes / no / cannot tell (executor.presence). Default: the
+  /// documented noise model; std::nullopt: no detector, the image of v* is the answer (the
+  /// paper). Unused for a caller's robot (give Robot::detector).
+  std::optional<sim::LabelDetectorOptions> detector = sim::LabelDetectorOptions{};
   /// std::nullopt when valid, else the field at fault (`executor.hysteresis`, `simulation.depth_rate_hz`).
   Validation validate() const;
 };
@@ -84,6 +90,8 @@ public:
   execution::Executor& executor() noexcept;
   /// The robot the session drives.
   execution::Robot robot() noexcept;
+  /// The simulated robot's detector (null for a caller's robot or SessionOptions::detector unset).
+  sim::SimulationDetector* detector() noexcept;
   /// The simulation (null for a caller's robot): the true world, the last image with its labels.
   sim::Simulation* simulation() noexcept;
   const sim::Simulation* simulation() const noexcept;

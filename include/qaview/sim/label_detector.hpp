@@ -112,6 +112,8 @@ public:
   /// size is not the simulation camera's.
   std::vector<execution::Detection> detect(const execution::CameraImage& image,
                                            const execution::DepthFrame* depth = nullptr) override;
+  /// The label detector's targets (LabelDetector::targets).
+  std::vector<std::string> targets() const override { return detector_.targets(); }
   /// The same, with the true instance of each detection.
   std::vector<LabelDetection> detect_labelled(const execution::CameraImage& image);
 

@@ -1,0 +1,63 @@
+#pragma once
+// What look-until-sure needs besides the presence model (presence.hpp): where a detection lies,
+// whether it is well framed, what a viewpoint's image sees, and how long the drive to it takes.
+// Private to the execution module.
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "qaview/execution/detector.hpp"
+#include "qaview/execution/live_scorer.hpp"
+#include "qaview/execution/robot.hpp"
+#include "qaview/world/occupancy_map.hpp"
+#include "qaview/world/semantic_map.hpp"
+#include "qaview/world/voxel_map.hpp"
+
+namespace qaview::execution::detail {
+
+/// The colour camera's intrinsics for an image of this size (the scene's field of view).
+PinholeIntrinsics intrinsics_of(const CameraImage& image, const world::CameraParameters& camera);
+
+/// The map-frame direction of the ray through pixel (u, v) (continuous pixel coordinates).
+Eigen::Vector3d pixel_ray(const CameraImage& image, const PinholeIntrinsics& k, double u, double v);
+
+/// True when a ray through the detection (a 3 × 3 grid of its box, or of its mask's pixels)
+/// ends over `area`: within 0.3 m of where it meets an occupied voxel of M3D, or anywhere along
+/// it within `max_range_m` when it meets none (beyond the depth camera's range). A person in the
+/// corridor in front of the room, once the depth camera saw them, ends the ray outside it.
+bool detection_in_area(const world::VoxelMap& m3d, const world::MultiPolygon& area, const CameraImage& image,
+                       const PinholeIntrinsics& k, const Detection& d, double max_range_m);
+
+/// The first occupied voxel of M3D on the ray through the detection's box centre, if any.
+std::optional<Eigen::Vector3d> detection_point(const world::VoxelMap& m3d, const CameraImage& image,
+                                               const PinholeIntrinsics& k, const Detection& d, double max_range_m);
+
+/// True when the box lies inside the image without touching its border and its centre lies in
+/// the middle half of the width.
+bool well_framed(const PixelBox& box, int width, int height);
+
+/// The M2D cells (row-major) of the voxels viewpoint `viewpoint_id` sees within `range_m` of its
+/// camera, each once.
+std::vector<std::size_t> seen_cells(const LiveScorer& live, const topology::Viewpoint& v, double camera_height_m,
+                                    const world::MapGeometry& grid, double range_m);
+
+/// Shortest driving distances (metres) over M2D's free cells with clearance >= the robot's
+/// radius from one start, 8-connected (Dijkstra): the next look's travel estimate. A start or
+/// goal in a narrow cell is joined to the nearest traversable cell within 1 m.
+class TravelDistances {
+public:
+  TravelDistances(const world::OccupancyMap& map, const std::vector<float>& clearance_m, double robot_radius_m,
+                  const Eigen::Vector2d& start);
+  /// Metres to drive to `goal` (straight-line distance × 1.5 when it is not connected).
+  double to(const Eigen::Vector2d& goal) const;
+
+private:
+  const world::OccupancyMap* map_;
+  std::vector<float> distance_;  // per cell, infinity where not reached
+  Eigen::Vector2d start_;
+  std::optional<std::size_t> nearest_reached(const Eigen::Vector2d& p) const;
+};
+
+}  // namespace qaview::execution::detail

@@ -1,0 +1,136 @@
+#pragma once
+// One run of the closed loop (execution::Executor::run): its state, its phases and stop rules as
+// named steps in the order execute() takes them (as Ceres' minimiser reads). A stop rule that
+// ends the run calls finish(), which sets the status and its reason. The phases of the loop are
+// in run.cpp, those of look-until-sure (after an image, with a detector) in looking.cpp.
+// Private to the execution module.
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "execution/detail/look.hpp"
+#include "qaview/core/stopwatch.hpp"
+#include "qaview/execution/executor.hpp"
+#include "qaview/execution/presence.hpp"
+#include "world/detail/voxel_key.hpp"
+
+namespace qaview::execution::detail {
+
+class Run {
+public:
+  /// `clearance_m`: M2D's obstacle distance per cell (for the next look's travel estimate).
+  Run(const base::Scene& scene, world::VoxelMap& m3d, const ExecutorOptions& options, const base::Query& query,
+      Robot robot, const EventCallback& on_event, const std::atomic<bool>* cancel,
+      const std::vector<float>* clearance_m);
+
+  ExecutorResult execute();
+
+private:
+  // --- phases of the loop (run.cpp) -------------------------------------------------------------
+  bool start();
+  void wait_for_tick();
+  void follow_pose();
+  std::string integrate_frames();
+  std::optional<std::string> follow_navigation();
+  bool re_estimate(const std::string& cause, bool goal_failed);
+  std::string change_goal(const visibility::ViewpointScore& best, double goal_score, bool goal_failed) const;
+  void capture();
+  void send_goal(const visibility::ViewpointScore& goal, const std::string& why);
+
+  // --- look-until-sure (looking.cpp) ----------------------------------------------------------
+  /// Which descriptors the detector can see; false (NotChecked) when none.
+  bool start_looking();
+  /// After an image: detect, update the belief, then decide (yes / no / cannot tell) or send the
+  /// next look's goal.
+  void look(CameraImage image);
+  /// The detections of the question's targets in their locations, the others counted.
+  std::vector<Detection> relevant_detections(const CameraImage& image, std::vector<Detection> raw,
+                                             std::vector<std::size_t>& descriptor_of);
+  /// Found: "yes" once the box is well framed (or the re-framing budget is spent), else a goal
+  /// that re-frames it.
+  void found(std::size_t evidence, const Detection& best);
+  /// The reachable, not yet looked-from viewpoint with the most mass ruled out per second.
+  struct NextLook {
+    visibility::ViewpointScore viewpoint;
+    double gain = 0;  ///< expected field mass ruled out
+    double rate = 0;  ///< gain per second of travel and look
+  };
+  std::optional<NextLook> next_look() const;
+  /// Re-plans the next look after frames flipped occupancy or the goal failed (the looking
+  /// phase's re_estimate). False when the run ended.
+  bool re_plan(const std::string& cause, bool goal_failed);
+  /// The next look chosen now (the beliefs refreshed), or the run ended undecided when none.
+  std::optional<NextLook> plan_look();
+  /// Makes `next` the goal (a step of the trace with `reason`).
+  void take_look(const NextLook& next, const std::string& reason);
+  /// Sends the next look's goal, or ends undecided when there is none.
+  bool go_look(const std::string& why);
+  /// P(present | the looks) over the tracked descriptors (weighted by P(z | q)).
+  double p_present() const;
+  /// Recomputes the beliefs' cell masses from the live fields (M3D changed).
+  void refresh_beliefs();
+  /// Why no viewpoint adds mass: the mass left, navigation failures, doors found closed.
+  std::string undecided_reason() const;
+  /// Sets the verdict of a run that ends without one (cannot tell, or not checked).
+  void settle_verdict();
+  void decide(Verdict verdict, std::string reason, int decisive);
+
+  // --- stop rules (run.cpp) -------------------------------------------------------------------
+  bool cancelled();
+  bool settled() const { return arrived_ && settled_ >= o_.settle_frames; }
+  bool out_of_time();
+  bool out_of_distance();
+  void nothing_to_see();
+
+  // --- bookkeeping ----------------------------------------------------------------------------
+  bool ended() const noexcept { return ended_; }
+  void finish(ExecutorStatus status, std::string message);
+  double elapsed() const { return robot_.clock.now() - t0_; }
+  void emit(EventKind kind, std::string message, std::optional<visibility::ViewpointScore> v = {},
+            const FrameIntegration* frame = nullptr) const;
+
+  const base::Scene& scene_;
+  world::VoxelMap& m3d_;
+  const ExecutorOptions& o_;
+  const base::Query& query_;
+  Robot robot_;
+  const EventCallback& on_event_;
+  const std::atomic<bool>* cancel_;
+  const std::vector<float>* clearance_m_;
+  const Stopwatch wall_;
+  const double t0_;
+  Pose2D pose_;
+  ExecutorResult r_;
+  std::optional<LiveScorer> live_;
+  // Voxels that flipped: occupied at the start? (Packed keys: the order `discovered` lists them in.)
+  std::unordered_map<world::detail::PackedKey, bool> start_occupied_;
+  visibility::ViewpointScore goal_;
+  std::uint64_t goal_id_ = 0;
+  bool arrived_ = false;
+  int settled_ = 0;  // depth frames integrated since the goal was reached
+  Pose2D progress_pose_;
+  double progress_time_ = 0;
+  double next_tick_ = 0;
+  bool ended_ = false;
+  std::vector<std::string> failures_;  // navigation failures, in order
+
+  // Look-until-sure (with a detector that sees a target of the question).
+  enum class Aim { Answer, Look, Reframe };
+  Aim aim_ = Aim::Answer;
+  bool looking_ = false;
+  std::vector<std::optional<PresenceBelief>> beliefs_;  // per descriptor; nullopt: not detectable
+  std::vector<std::string> known_targets_;
+  std::unordered_set<int> looked_;  // viewpoints looked from
+  int reframes_ = 0;
+  int found_evidence_ = -1;  // the first evidence image with a detection
+  double goal_rate_ = 0;     // the current look goal's mass per second when it was chosen
+  double last_plan_s_ = 0;   // when the next look was last chosen
+  bool verdict_decided_ = false;
+  std::vector<visibility::ViewpointScore> evidence_viewpoints_;  // the goal of each evidence image
+};
+
+}  // namespace qaview::execution::detail

@@ -1,0 +1,376 @@
+// Look-until-sure: the phases of a run after an image when the robot has a detector that sees
+// the question's target (docs/design/verdict.md).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "execution/detail/run.hpp"
+#include "qaview/core/angles.hpp"
+#include "qaview/core/error.hpp"
+#include "qaview/world/geometry.hpp"
+
+namespace qaview::execution::detail {
+
+namespace {
+
+std::string fixed(double x, int digits = 2) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+/// Distance from p to segment ab.
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+topology::Viewpoint as_viewpoint(const visibility::ViewpointScore& s) {
+  return {s.viewpoint_id, s.place_id, s.x, s.y, s.theta};
+}
+
+}  // namespace
+
+bool Run::start_looking() {
+  if (!robot_.detector) {
+    r_.verdict.reason = "no detector: the image of v* is the answer";
+    return false;
+  }
+  known_targets_ = robot_.detector->targets();
+  const auto& ds = live_->descriptors();
+  const auto top =
+      std::max_element(ds.begin(), ds.end(), [](const auto& a, const auto& b) { return a.score < b.score; });
+  r_.verdict.target = top->descriptor().target;
+  beliefs_.assign(ds.size(), std::nullopt);
+  bool any = false;
+  for (std::size_t k = 0; k < ds.size(); ++k) {
+    const world::Descriptor z = ds[k].descriptor();
+    if (std::find(known_targets_.begin(), known_targets_.end(), z.target) == known_targets_.end()) continue;
+    beliefs_[k].emplace(o_.presence.prior_for(z.location, z.target), o_.presence.recall);
+    any = true;
+  }
+  if (!any) {
+    r_.verdict.reason = "the detector cannot see '" + r_.verdict.target + "': the image of v* is the answer";
+    return false;
+  }
+  refresh_beliefs();
+  r_.verdict.prior = r_.verdict.p_present = p_present();
+  return true;
+}
+
+void Run::refresh_beliefs() {
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) beliefs_[k]->set_field(live_->fields()[k], m3d_, scene_.map.geometry());
+}
+
+double Run::p_present() const {
+  double p = 0, weight = 0;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) {
+      p += live_->descriptors()[k].score * beliefs_[k]->p_present();
+      weight += live_->descriptors()[k].score;
+    }
+  return weight > 0 ? p / weight : 0.0;
+}
+
+std::vector<Detection> Run::relevant_detections(const CameraImage& image, std::vector<Detection> raw,
+                                                std::vector<std::size_t>& descriptor_of) {
+  SanitizedDetections s = sanitize_detections(image, std::move(raw), known_targets_);
+  DroppedDetections& d = r_.verdict.dropped;
+  d.empty_box += s.dropped.empty_box;
+  d.outside_image += s.dropped.outside_image;
+  d.bad_confidence += s.dropped.bad_confidence;
+  d.unknown_target += s.dropped.unknown_target;
+  d.bad_mask += s.dropped.bad_mask;
+  const PinholeIntrinsics k = intrinsics_of(image, scene_.camera);
+  std::vector<Detection> out;
+  for (auto& det : s.kept) {
+    std::optional<std::size_t> of;
+    if (det.confidence >= o_.presence.min_confidence)
+      for (std::size_t z = 0; z < beliefs_.size() && !of; ++z) {
+        if (!beliefs_[z]) continue;
+        const world::Descriptor dz = live_->descriptors()[z].descriptor();
+        const world::Location* l = scene_.find_location(dz.location);
+        if (dz.target == det.target && l && detection_in_area(m3d_, l->area, image, k, det, scene_.camera.max_range_m))
+          of = z;
+      }
+    if (!of) {
+      ++r_.verdict.ignored_detections;
+      continue;
+    }
+    descriptor_of.push_back(*of);
+    out.push_back(std::move(det));
+  }
+  return out;
+}
+
+void Run::look(CameraImage image) {
+  std::vector<Detection> raw;
+  try {
+    raw = robot_.detector->detect(image, nullptr);
+  } catch (const std::exception& e) {
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::DetectorFailed, std::string("the detector failed: ") + e.what());
+    return;
+  }
+  std::vector<std::size_t> descriptor_of;
+  Evidence e;
+  e.detections = relevant_detections(image, std::move(raw), descriptor_of);
+  e.viewpoint_id = goal_.viewpoint_id;
+  e.pose = pose_;
+  e.time_s = elapsed();
+  // The cells this image saw (from the viewpoint's rays; a re-framing turn sees about the same).
+  const auto& ds = live_->descriptors();
+  std::vector<std::vector<std::size_t>> seen(beliefs_.size());
+  double total = 0;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) total += ds[k].score;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k) {
+    if (!beliefs_[k]) continue;
+    seen[k] = seen_cells(*live_, as_viewpoint(goal_), scene_.camera.height_m, scene_.map.geometry(),
+                         o_.presence.detection_range_for(ds[k].descriptor().target));
+    double shown = 0;
+    for (const std::size_t c : seen[k]) shown += beliefs_[k]->mass(c);
+    e.field_mass += total > 0 ? ds[k].score / total * shown : 0.0;
+  }
+  e.image = std::move(image);
+  r_.verdict.evidence.push_back(std::move(e));
+  evidence_viewpoints_.push_back(goal_);
+  const std::size_t index = r_.verdict.evidence.size() - 1;
+  const Evidence& ev = r_.verdict.evidence.back();
+  if (!ev.detections.empty()) {
+    for (const std::size_t z : descriptor_of) beliefs_[z]->observe_found();
+    // The largest detection is the one to frame.
+    const auto best = std::max_element(ev.detections.begin(), ev.detections.end(),
+                                       [](const auto& a, const auto& b) { return a.box.area() < b.box.area(); });
+    emit(EventKind::Looked, "found " + best->target + " (confidence " + fixed(best->confidence) + ")", goal_);
+    found(index, *best);
+    return;
+  }
+  if (aim_ == Aim::Reframe) {  // the turn lost it: the earlier image decides
+    decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (re-framing lost it)",
+           found_evidence_);
+    finish(ExecutorStatus::Answered, r_.verdict.reason);
+    return;
+  }
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) beliefs_[k]->observe_absent(seen[k]);
+  looked_.insert(goal_.viewpoint_id);
+  aim_ = Aim::Look;
+  const double p = p_present();
+  r_.verdict.p_present = p;
+  const std::string after = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) +
+                            " image" + (r_.verdict.evidence.size() == 1 ? "" : "s");
+  emit(EventKind::Looked, "nothing found: " + after, goal_);
+  if (p <= o_.presence.no_threshold) {
+    int decisive = 0;
+    for (std::size_t i = 0; i < r_.verdict.evidence.size(); ++i)
+      if (r_.verdict.evidence[i].field_mass > r_.verdict.evidence[decisive].field_mass) decisive = static_cast<int>(i);
+    decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")", decisive);
+    finish(ExecutorStatus::Answered, r_.verdict.reason);
+    return;
+  }
+  if (static_cast<int>(r_.verdict.evidence.size()) >= o_.presence.max_looks) {
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::Undecided,
+           "the look budget ran out (" + std::to_string(o_.presence.max_looks) + " images): " + after);
+    return;
+  }
+  go_look("the next look: " + after);
+}
+
+void Run::found(std::size_t evidence, const Detection& best) {
+  if (found_evidence_ < 0) found_evidence_ = static_cast<int>(evidence);
+  const CameraImage& image = r_.verdict.evidence[evidence].image;
+  const int w = image.image.width(), h = image.image.height();
+  const std::string where =
+      "image " + std::to_string(evidence + 1) + " of " + std::to_string(r_.verdict.evidence.size());
+  if (well_framed(best.box, w, h) || reframes_ >= o_.presence.max_reframes) {
+    // The decisive image: the well-framed one, else the one with the largest detection.
+    int decisive = static_cast<int>(evidence);
+    if (!well_framed(best.box, w, h))
+      for (std::size_t i = 0; i < r_.verdict.evidence.size(); ++i)
+        for (const auto& d : r_.verdict.evidence[i].detections)
+          if (well_framed(d.box, w, h)) decisive = static_cast<int>(i);
+    decide(Verdict::Yes, best.target + " detected in the location (" + where + ")", decisive);
+    finish(ExecutorStatus::Answered, r_.verdict.reason);
+    return;
+  }
+  // Turn in place toward the detection's centre (x right is a clockwise turn).
+  ++reframes_;
+  const PinholeIntrinsics k = intrinsics_of(image, scene_.camera);
+  const double bearing = std::atan((0.5 * (best.box.x0 + best.box.x1) - k.cx) / k.fx);
+  visibility::ViewpointScore turn = goal_;
+  turn.x = pose_.x;
+  turn.y = pose_.y;
+  turn.theta = wrap_pi(pose_.theta - bearing);
+  aim_ = Aim::Reframe;
+  send_goal(turn, "re-framing the detection: turning " + fixed(-bearing * 180 / std::numbers::pi, 1) + " degrees");
+}
+
+std::optional<Run::NextLook> Run::next_look() const {
+  std::vector<world::InformationField> residual(beliefs_.size());
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) residual[k] = beliefs_[k]->residual_field(live_->fields()[k], m3d_, scene_.map.geometry());
+  const visibility::ScoreResult scores = live_->scores_of(residual);
+  const auto& ds = live_->descriptors();
+  double total = 0;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) total += ds[k].score;
+  std::optional<TravelDistances> travel;
+  if (clearance_m_) travel.emplace(scene_.map, *clearance_m_, scene_.robot.radius_m, Eigen::Vector2d(pose_.x, pose_.y));
+  std::optional<NextLook> best;
+  int considered = 0;
+  for (const auto& v : scores.ranked) {
+    if (!(v.score > 0) || !v.reachable || looked_.count(v.viewpoint_id)) continue;
+    if (++considered > o_.presence.shortlist) break;
+    double gain = 0;
+    for (std::size_t k = 0; k < beliefs_.size(); ++k)
+      if (beliefs_[k])
+        gain += ds[k].score / total *
+                beliefs_[k]->gain(seen_cells(*live_, as_viewpoint(v), scene_.camera.height_m, scene_.map.geometry(),
+                                             o_.presence.detection_range_for(ds[k].descriptor().target)));
+    if (gain < o_.presence.min_gain) continue;
+    const Eigen::Vector2d to(v.x, v.y);
+    const double metres = travel ? travel->to(to) : (to - Eigen::Vector2d(pose_.x, pose_.y)).norm();
+    const double seconds = metres / o_.presence.travel_speed_mps +
+                           std::abs(wrap_pi(v.theta - pose_.theta)) / o_.presence.turn_rate_rps +
+                           o_.presence.look_overhead_s;
+    const double rate = gain / seconds;
+    if (!best || rate > best->rate) best = NextLook{v, gain, rate};
+  }
+  return best;
+}
+
+std::optional<Run::NextLook> Run::plan_look() {
+  refresh_beliefs();
+  const Stopwatch lap;
+  auto next = next_look();
+  r_.timing.score_s += lap.seconds();
+  last_plan_s_ = elapsed();
+  if (!next) {
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::Undecided, undecided_reason());
+  }
+  return next;
+}
+
+void Run::take_look(const NextLook& next, const std::string& reason) {
+  aim_ = Aim::Look;
+  goal_rate_ = next.rate;
+  r_.steps.push_back({elapsed(), pose_, next.viewpoint.viewpoint_id, next.viewpoint.score, next.viewpoint.viewpoint_id,
+                      true, "look", reason});
+  ++r_.goal_changes;
+  send_goal(next.viewpoint, reason);
+}
+
+bool Run::go_look(const std::string& why) {
+  const auto next = plan_look();
+  if (!next) return false;
+  take_look(*next, why + "; viewpoint " + std::to_string(next->viewpoint.viewpoint_id) + " rules out " +
+                       fixed(100 * next->gain, 1) + " % of the field (" + fixed(100 * next->rate, 2) + " %/s)");
+  return true;
+}
+
+bool Run::re_plan(const std::string& cause, bool goal_failed) {
+  if (aim_ == Aim::Reframe) {
+    if (!goal_failed) return true;
+    decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (the re-framing turn failed)",
+           found_evidence_);
+    finish(ExecutorStatus::Answered, r_.verdict.reason);
+    return false;
+  }
+  if (goal_failed) return go_look("the look's goal failed (" + cause + ")");
+  if (elapsed() - last_plan_s_ < o_.presence.replan_period_s) return true;
+  const auto next = plan_look();
+  if (!next) return false;
+  if (next->viewpoint.viewpoint_id == goal_.viewpoint_id) {
+    goal_rate_ = next->rate;
+  } else if (next->rate > goal_rate_ * (1 + o_.hysteresis)) {
+    take_look(*next, cause + ": viewpoint " + std::to_string(next->viewpoint.viewpoint_id) +
+                         " rules out more per second (" + fixed(100 * next->rate, 2) + " %/s against " +
+                         fixed(100 * goal_rate_, 2) + ")");
+  }
+  return true;
+}
+
+std::string Run::undecided_reason() const {
+  const double p = p_present();
+  std::string why = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) + " image" +
+                    (r_.verdict.evidence.size() == 1 ? "" : "s") +
+                    ", and no reachable viewpoint rules out more of the location's field";
+  double seen = 0, total = 0;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) {
+      seen += live_->descriptors()[k].score * beliefs_[k]->mass_seen();
+      total += live_->descriptors()[k].score;
+    }
+  if (total > 0) why += " (" + fixed(100 * seen / total, 0) + " % of it seen)";
+  // Doors of the semantic map the depth camera found closed (voxels occupied now, free at the start).
+  std::vector<std::string> closed;
+  if (scene_.world)
+    for (const auto& s : scene_.world->semantics.structures) {
+      if (s.kind != world::StructureKind::Door || !s.line || s.line->size() < 2) continue;
+      bool found_closed = false;
+      for (const auto& [packed, was_occupied] : start_occupied_) {
+        if (was_occupied) continue;
+        const octomap::OcTreeKey key = world::detail::unpack_key(packed);
+        if (m3d_.key_state(key) != world::VoxelState::Occupied) continue;
+        const Eigen::Vector3d c = m3d_.center(key);
+        for (std::size_t i = 1; i < s.line->size() && !found_closed; ++i)
+          found_closed = segment_distance({c.x(), c.y()}, (*s.line)[i - 1], (*s.line)[i]) <= 0.15;
+        if (found_closed) break;
+      }
+      if (found_closed) closed.push_back(s.id.empty() ? "a door" : s.id);
+    }
+  for (const auto& d : closed) why += "; " + d + " is closed";
+  std::vector<std::string> failures = failures_;
+  std::sort(failures.begin(), failures.end());
+  failures.erase(std::unique(failures.begin(), failures.end()), failures.end());
+  for (const auto& f : failures) why += "; navigation failed: " + f;
+  return why;
+}
+
+void Run::decide(Verdict verdict, std::string reason, int decisive) {
+  r_.verdict.verdict = verdict;
+  r_.verdict.reason = std::move(reason);
+  r_.verdict.decisive = decisive;
+  r_.verdict.p_present = p_present();
+  verdict_decided_ = true;
+  if (decisive >= 0) {
+    r_.image = r_.verdict.evidence[decisive].image;
+    r_.final_viewpoint = evidence_viewpoints_[decisive];
+  }
+}
+
+void Run::settle_verdict() {
+  if (looking_) {
+    double seen = 0, total = 0;
+    for (std::size_t k = 0; k < beliefs_.size(); ++k)
+      if (beliefs_[k]) {
+        seen += live_->descriptors()[k].score * beliefs_[k]->mass_seen();
+        total += live_->descriptors()[k].score;
+      }
+    r_.verdict.mass_seen = total > 0 ? seen / total : 0.0;
+  }
+  if (verdict_decided_) return;
+  if (!looking_) {
+    if (r_.status == ExecutorStatus::NotAQuestion) r_.verdict.reason = "not a question";
+    return;
+  }
+  r_.verdict.verdict = Verdict::CannotTell;
+  r_.verdict.p_present = p_present();
+  r_.verdict.reason = r_.message;
+  if (found_evidence_ >= 0) {  // cancelled or out of budget while re-framing: it was seen all the same
+    decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (" + r_.message + ")",
+           found_evidence_);
+    r_.status = ExecutorStatus::Answered;
+  }
+}
+
+}  // namespace qaview::execution::detail
