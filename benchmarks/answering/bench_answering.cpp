@@ -29,6 +29,7 @@
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
+#include "qaview/execution/trace.hpp"
 #include "qaview/experiment/trial.hpp"
 #include "qaview/render/image.hpp"
 #include "report.hpp"
@@ -105,7 +106,9 @@ struct ScenarioOutcome {
   std::vector<Record> records;
   std::vector<std::string> lines;                              ///< one printed line per method run
   std::vector<std::pair<std::string, render::Image>> figures;  ///< file stem -> Fig. 4 picture
-  std::optional<render::Image> qaview_image;                   ///< qaview's returned image
+  /// Fig. 3's image: qaview_sure's decisive image with its boxes and verdict (qaview's image
+  /// when qaview_sure did not run).
+  std::optional<GridCell> grid_cell;
   bool truth_yes = false;
   std::string descriptor;
 };
@@ -166,8 +169,19 @@ ScenarioOutcome run_scenario(ScenarioMaker& maker, const std::string& q, int i, 
         r.integrate_s = run.result.timing.integrate_s;
         r.score_s = run.result.timing.score_s;
         r.frames = run.result.timing.frames;
+        r.answer = run.answer;
+        r.reachable_mass = world->reachable_mass;
+        r.best_view_mass = world->best_view_mass;
         if (run.figure) out.figures.emplace_back(q + "_" + std::to_string(i) + "_" + m, std::move(*run.figure));
-        if (run.frame && m == "qaview") out.qaview_image = std::move(run.frame->camera.image);
+        if (m == "qaview_sure" && run.result.verdict.decisive >= 0) {
+          const auto& e = run.result.verdict.evidence[static_cast<std::size_t>(run.result.verdict.decisive)];
+          out.grid_cell = GridCell{execution::evidence_figure(e), execution::to_string(run.result.verdict.verdict)};
+        } else if (m == "qaview_sure") {
+          out.grid_cell =
+              GridCell{render::Image(320, 240, {225, 225, 225}), execution::to_string(run.result.verdict.verdict)};
+        } else if (run.frame && m == "qaview" && !out.grid_cell) {
+          out.grid_cell = GridCell{run.frame->camera.image, {}};
+        }
       } catch (const Error& e) {
         r.status = std::string("error: ") + e.what();
       }
@@ -175,11 +189,14 @@ ScenarioOutcome run_scenario(ScenarioMaker& maker, const std::string& q, int i, 
     char line[512];
     std::snprintf(line, sizeof line,
                   "%s #%d seed %llu %-9s truth %s %-10s %-12s dec %d px %5zu prior %.2f true %.2f sim %5.1f s path "
-                  "%4.1f m goals %2d wall %5.1f s (load %.1f setup %.1f integrate %.1f score %.1f, %zu frames)%s%s\n",
+                  "%4.1f m goals %2d wall %5.1f s (load %.1f setup %.1f integrate %.1f score %.1f, %zu frames) "
+                  "verdict %s (%s, %zu images)%s%s\n",
                   q.c_str(), i, static_cast<unsigned long long>(s.seed), s.start.c_str(), r.truth_yes ? "yes" : "no ",
                   m.c_str(), r.status.substr(0, 40).c_str(), r.decisive, r.verdict.target_pixels,
                   r.verdict.prior_mass_shown, r.verdict.true_mass_shown, r.sim_s, r.path_m, r.goal_changes, r.wall_s,
                   r.load_s, r.setup_s, r.integrate_s, r.score_s, r.frames,
+                  execution::to_string(r.answer.verdict).c_str(), r.answer.decisive ? "decisive" : "not decisive",
+                  r.answer.images,
                   s.differs.empty() ? "" : "  differs: ", s.differs.empty() ? "" : s.differs.front().c_str());
     out.lines.push_back(line);
     out.records.push_back(std::move(r));
@@ -281,6 +298,7 @@ int main(int argc, char** argv) {
                          {"min_target_pixels", options.judge.min_target_pixels},
                          {"min_prior_mass_fraction", options.judge.min_prior_mass_fraction},
                          {"max_distance_m", options.judge.max_distance_m},
+                         {"union_fraction", options.union_fraction},
                          {"jobs", args.jobs}};
     json scenarios = json::array();
     std::map<std::string, GridColumn> grid;
@@ -300,6 +318,7 @@ int main(int argc, char** argv) {
       report["methods"] = sum.at("methods");
       report["questions"] = sum.at("questions");
       report["targets"] = targets(records);
+      report["coverage"] = coverage(records);
       report["wall_s"] = total.seconds();
       report["cpu_s"] = bench::cpu_now() - cpu0;
       report["machine"]["load_average_end"] = bench::load_average();
@@ -321,13 +340,14 @@ int main(int argc, char** argv) {
           column.question = q;
           column.descriptor = o.descriptor;
           auto& cell = o.truth_yes ? column.yes : column.no;
-          if (o.qaview_image && cell.size() < 2) cell.push_back(std::move(*o.qaview_image));
+          if (o.grid_cell && cell.size() < 2) cell.push_back(std::move(*o.grid_cell));
           scenarios.push_back(std::move(o.scenario));
           records.insert(records.end(), o.records.begin(), o.records.end());
           if (!args.json_path.empty()) write_report(false);
         });
     if (cut && !args.json_path.empty()) write_report(true);
     std::printf("\n%s", table(records, args.methods).c_str());
+    std::printf("\nverdicts on the answerable runs:\n%s", verdict_table(records, args.methods).c_str());
     std::printf("%s", targets_text(targets(records)).c_str());
     std::printf("total: %zu method runs on %zu scenarios in %.1f s wall, %.1f s CPU; load average %.2f%s\n",
                 records.size(), scenarios.size(), total.seconds(), bench::cpu_now() - cpu0, bench::load_average(),

@@ -33,9 +33,13 @@ render::Image grid_figure(const std::vector<GridColumn>& columns) {
       const auto& images = row < 2 ? col.yes : col.no;
       const int y = head + pad + row * (h + pad);
       const auto k = static_cast<std::size_t>(row % 2);
-      if (k < images.size())
-        fig.paste(images[k].resized(w, h), x, y);
-      else
+      if (k < images.size()) {
+        fig.paste(images[k].image.resized(w, h), x, y);
+        if (!images[k].caption.empty()) {  // the verdict in a band at the bottom of the cell
+          fill(fig, x, y + h - 22, x + w, y + h, {255, 255, 255});
+          render::draw_text(fig, x + 4, y + h - 18, images[k].caption, kBlack, 3);
+        }
+      } else
         fill(fig, x, y, x + w, y + h, {225, 225, 225});
     }
   }
@@ -85,8 +89,11 @@ render::Image bars_figure(const std::vector<Record>& records, const std::vector<
         stack(v.answerable - v.decisive_answerable, kOrange);
         stack(v.runs - v.answerable, kGrey);
       }
-      // The method's initial under its bar: Q(aview), P(rior-only), N(earest), O(racle).
-      const std::string initial(1, static_cast<char>(m.empty() ? ' ' : m[0] - 'a' + 'A'));
+      // A letter under its bar: Q(aview), S(ure), E(xact), P(rior-only), N(earest), O(racle).
+      const std::string initial = m == "qaview_sure" ? "S"
+                                  : m == "qaview_sure_exact"
+                                      ? "E"
+                                      : std::string(1, static_cast<char>(m.empty() ? ' ' : m[0] - 'a' + 'A'));
       render::draw_text(img, x + bar / 2 - 3, top + h + 6, initial, kBlack, 2);
       x += bar + gap;
     }

@@ -120,7 +120,11 @@ std::optional<execution::Pose2D> fitting_start(const base::Scene& scene, const f
 }  // namespace
 
 std::vector<std::string> question_ids() {
-  return {"Q1", "Q2", "Q3", "Q4", "Q5"};
+  return {"Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"};
+}
+
+bool multi_view(const std::string& id) {
+  return id == "Q6" || id == "Q7";
 }
 
 struct ScenarioMaker::Impl {
@@ -171,6 +175,32 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
     for (const auto& p : b.knowledge.people)
       if (p.name == who.name && p.office) office = *p.office;
     s.question = {qid, std::string("Is ") + who.name + " in " + who.pronoun + " office?", {office, "person"}};
+  } else if (qid == "Q6") {
+    // Two places the food may be: the counter along the south wall and the table in the middle.
+    // Yes: on one of them (the table on runs 0 mod 4, the counter on 2 mod 4); no: on neither.
+    s.question = {qid, "Is there food in the kitchen?", {"kitchen", "food"}};
+    const double table_y = 15.0;
+    for (auto& o : b.truth.objects) {
+      if (o.object != "food" || o.location != "kitchen") continue;
+      const bool on_table = std::abs(o.center.y() - table_y) < 0.5;
+      const bool wanted = yes && on_table == (i % 4 == 0);
+      if (o.present != wanted)
+        s.changes.push_back(std::string(wanted ? "food put on the " : "food taken off the ") +
+                            (on_table ? "table" : "counter"));
+      o.present = wanted;
+    }
+  } else if (qid == "Q7") {
+    // A person who may sit at either end of the conference table (the west end on runs 0 mod 4,
+    // the east end on 2 mod 4); no: nobody in the room.
+    s.question = {qid, "Is anybody in the conference room?", {"conference_room", "person"}};
+    auto& people = b.truth.people_present;
+    const auto n = std::erase_if(people, [](const auto& p) { return p.location == "conference_room"; });
+    if (n) s.changes.push_back(std::to_string(n) + " people removed");
+    if (yes) {
+      const Eigen::Vector2d seat = i % 4 == 0 ? Eigen::Vector2d(1.45, 14.7) : Eigen::Vector2d(5.55, 14.7);
+      people.push_back({"", "conference_room", seat, 1.3, ""});
+      s.changes.push_back(std::string("a visitor seated at the ") + (i % 4 == 0 ? "west" : "east") + " end");
+    }
   } else if (qid == "Q5") {
     s.question = {qid, "Is there a stapler in the printer room?", {"printer_room", "stapler"}};
     for (auto& o : b.truth.objects)
@@ -189,9 +219,10 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
   // The true targets' label instances, as truth.json names them.
   const auto truth = json::parse(read_file(world_dir / "truth.json"));
   std::vector<std::string> targets;
-  if (qid == "Q5") {
+  if (qid == "Q5" || qid == "Q6") {
     for (const auto& o : truth.at("objects"))
-      if (o.at("object") == "stapler" && o.at("location") == "printer_room" && o.at("present").get<bool>())
+      if (o.at("object") == s.question.judged.target && o.at("location") == s.question.judged.location &&
+          o.at("present").get<bool>())
         targets.push_back(o.at("instance"));
   } else {
     for (const auto& p : truth.at("people_present"))
@@ -232,6 +263,7 @@ Scenario ScenarioMaker::make(const std::string& qid, int i) {
   s.trial.query = base::Query::ask(s.question.text);
   s.trial.judged = s.question.judged;
   s.trial.truth_yes = yes;
+  s.trial.seed = s.seed;
   s.trial.targets = targets;
   s.start = "reception";
   if (i % 4 >= 2) {

@@ -14,7 +14,7 @@ namespace qaview::experiment::bench {
 
 /// One question of the experiment.
 struct Question {
-  std::string id;            ///< `Q1` ... `Q5`
+  std::string id;            ///< `Q1` ... `Q7`
   std::string text;          ///< as asked (Q1: of the run's person)
   world::Descriptor judged;  ///< what the judge weighs
 };
@@ -33,8 +33,12 @@ struct Scenario {
   Trial trial;
 };
 
-/// The five questions' ids in order.
+/// The questions' ids in order: the paper's five (Q1-Q5) and two where no single accessible
+/// viewpoint sees the whole field (Q6 food on the kitchen's counter or table, Q7 a person at
+/// either end of the conference table).
 std::vector<std::string> question_ids();
+/// True for Q6 and Q7.
+bool multi_view(const std::string& id);
 
 /// Writes scenario worlds into `dir` (one folder per run, one shared topomap.json). Run i of a
 /// question has truth "yes" when i is even; runs with i % 4 in {2, 3} start at a random

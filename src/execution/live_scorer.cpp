@@ -263,6 +263,9 @@ std::size_t LiveScorer::inaccessible_viewpoints() const noexcept {
 const world::VoxelMap& LiveScorer::voxels() const noexcept {
   return *impl_->m3d;
 }
+const visibility::RayCaster& LiveScorer::caster() const {
+  return impl_->scorer->caster();
+}
 const visibility::VisibilityIndexStats& LiveScorer::index_stats() const {
   return impl_->scorer->index_stats();
 }

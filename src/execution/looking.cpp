@@ -22,14 +22,6 @@ std::string fixed(double x, int digits = 2) {
   return s.str();
 }
 
-/// Distance from p to segment ab.
-double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
 topology::Viewpoint as_viewpoint(const visibility::ViewpointScore& s) {
   return {s.viewpoint_id, s.place_id, s.x, s.y, s.theta};
 }
@@ -58,14 +50,47 @@ bool Run::start_looking() {
     r_.verdict.reason = "the detector cannot see '" + r_.verdict.target + "': the image of v* is the answer";
     return false;
   }
+  world::CameraParameters dense = scene_.camera;
+  dense.rays_h = o_.presence.look_rays_h;
+  dense.rays_v = o_.presence.look_rays_v;
+  look_rays_.emplace(dense);
+  // The cells a look could show: what the `observable_views` best permitted viewpoints on the
+  // starting M3D show, counted as a look counts them.
+  observable_.assign(ds.size(), {});
+  int views = 0;
+  for (const auto& v : live_->scores().ranked) {
+    if (!(v.score > 0) || !v.reachable) continue;
+    if (++views > o_.presence.observable_views) break;
+    const auto seen = dense_view(v.x, v.y, v.theta);
+    for (std::size_t k = 0; k < ds.size(); ++k) observable_[k].insert(seen[k].begin(), seen[k].end());
+  }
   refresh_beliefs();
   r_.verdict.prior = r_.verdict.p_present = p_present();
   return true;
 }
 
+std::vector<std::vector<std::size_t>> Run::dense_view(double x, double y, double theta) const {
+  std::vector<std::vector<std::size_t>> seen(beliefs_.size());
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k])
+      seen[k] = seen_cells_dense(*live_, *look_rays_, x, y, theta, live_->fields()[k], scene_.map.geometry(),
+                                 o_.presence.detection_range_for(live_->descriptors()[k].descriptor().target));
+  return seen;
+}
+
+double Run::weighted_gain(const std::vector<std::vector<std::size_t>>& seen) const {
+  double gain = 0, total = 0;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k)
+    if (beliefs_[k]) {
+      gain += live_->descriptors()[k].score * beliefs_[k]->gain(seen[k]);
+      total += live_->descriptors()[k].score;
+    }
+  return total > 0 ? gain / total : 0.0;
+}
+
 void Run::refresh_beliefs() {
   for (std::size_t k = 0; k < beliefs_.size(); ++k)
-    if (beliefs_[k]) beliefs_[k]->set_field(live_->fields()[k], m3d_, scene_.map.geometry());
+    if (beliefs_[k]) beliefs_[k]->set_field(live_->fields()[k], m3d_, scene_.map.geometry(), &observable_[k]);
 }
 
 double Run::p_present() const {
@@ -124,16 +149,14 @@ void Run::look(CameraImage image) {
   e.viewpoint_id = goal_.viewpoint_id;
   e.pose = pose_;
   e.time_s = elapsed();
-  // The cells this image saw (from the viewpoint's rays; a re-framing turn sees about the same).
+  // The cells this image saw: a dense cast on M3D from where the robot stands.
   const auto& ds = live_->descriptors();
-  std::vector<std::vector<std::size_t>> seen(beliefs_.size());
+  const std::vector<std::vector<std::size_t>> seen = dense_view(pose_.x, pose_.y, pose_.theta);
   double total = 0;
   for (std::size_t k = 0; k < beliefs_.size(); ++k)
     if (beliefs_[k]) total += ds[k].score;
   for (std::size_t k = 0; k < beliefs_.size(); ++k) {
     if (!beliefs_[k]) continue;
-    seen[k] = seen_cells(*live_, as_viewpoint(goal_), scene_.camera.height_m, scene_.map.geometry(),
-                         o_.presence.detection_range_for(ds[k].descriptor().target));
     double shown = 0;
     for (const std::size_t c : seen[k]) shown += beliefs_[k]->mass(c);
     e.field_mass += total > 0 ? ds[k].score / total * shown : 0.0;
@@ -150,6 +173,14 @@ void Run::look(CameraImage image) {
                                        [](const auto& a, const auto& b) { return a.box.area() < b.box.area(); });
     emit(EventKind::Looked, "found " + best->target + " (confidence " + fixed(best->confidence) + ")", goal_);
     found(index, *best);
+    return;
+  }
+  if (aim_ == Aim::Reframe && reframes_ < o_.presence.max_reframes) {
+    // The turned view missed it (the detector's recall): another image from where the robot
+    // stands, after settling again.
+    ++reframes_;
+    settled_ = 0;
+    emit(EventKind::Looked, "the re-framed image missed the detection: taking it again", goal_);
     return;
   }
   if (aim_ == Aim::Reframe) {  // the turn lost it: the earlier image decides
@@ -224,7 +255,9 @@ std::optional<Run::NextLook> Run::next_look() const {
     if (beliefs_[k]) total += ds[k].score;
   std::optional<TravelDistances> travel;
   if (clearance_m_) travel.emplace(scene_.map, *clearance_m_, scene_.robot.radius_m, Eigen::Vector2d(pose_.x, pose_.y));
-  std::optional<NextLook> best;
+  // The shortlist's gains from the index (coarse), then the best few cast densely.
+  std::vector<NextLook> coarse;
+  std::vector<double> seconds_of;
   int considered = 0;
   for (const auto& v : scores.ranked) {
     if (!(v.score > 0) || !v.reachable || looked_.count(v.viewpoint_id)) continue;
@@ -235,14 +268,25 @@ std::optional<Run::NextLook> Run::next_look() const {
         gain += ds[k].score / total *
                 beliefs_[k]->gain(seen_cells(*live_, as_viewpoint(v), scene_.camera.height_m, scene_.map.geometry(),
                                              o_.presence.detection_range_for(ds[k].descriptor().target)));
-    if (gain < o_.presence.min_gain) continue;
     const Eigen::Vector2d to(v.x, v.y);
     const double metres = travel ? travel->to(to) : (to - Eigen::Vector2d(pose_.x, pose_.y)).norm();
     const double seconds = metres / o_.presence.travel_speed_mps +
                            std::abs(wrap_pi(v.theta - pose_.theta)) / o_.presence.turn_rate_rps +
                            o_.presence.look_overhead_s;
-    const double rate = gain / seconds;
-    if (!best || rate > best->rate) best = NextLook{v, gain, rate};
+    coarse.push_back(NextLook{v, gain, gain / seconds});
+    seconds_of.push_back(seconds);
+  }
+  std::vector<std::size_t> order(coarse.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return coarse[a].rate > coarse[b].rate; });
+  std::optional<NextLook> best;
+  for (std::size_t n = 0; n < order.size() && n < static_cast<std::size_t>(o_.presence.dense_candidates); ++n) {
+    const NextLook& c = coarse[order[n]];
+    const double gain = weighted_gain(dense_view(c.viewpoint.x, c.viewpoint.y, c.viewpoint.theta));
+    if (gain < o_.presence.min_gain) continue;
+    const double rate = gain / seconds_of[order[n]];
+    if (!best || rate > best->rate) best = NextLook{c.viewpoint, gain, rate};
   }
   return best;
 }
@@ -311,22 +355,47 @@ std::string Run::undecided_reason() const {
       total += live_->descriptors()[k].score;
     }
   if (total > 0) why += " (" + fixed(100 * seen / total, 0) + " % of it seen)";
-  // Doors of the semantic map the depth camera found closed (voxels occupied now, free at the start).
+  return why + blocked_by();
+}
+
+std::string Run::blocked_by() const {
+  std::string why;
+  // Doors of the question's locations (their middle within 0.5 m of a location's box) that the
+  // depth camera found closed (voxels occupied now, free at the start).
+  std::vector<world::BoundingBox> boxes;
+  for (const auto& d : live_->descriptors())
+    if (const world::Location* l = scene_.find_location(d.location)) boxes.push_back(world::bounding_box(l->area));
+  const auto near_location = [&](const Eigen::Vector2d& p) {
+    return std::any_of(boxes.begin(), boxes.end(), [&](const world::BoundingBox& b) {
+      return p.x() >= b.min.x() - 0.5 && p.x() <= b.max.x() + 0.5 && p.y() >= b.min.y() - 0.5 &&
+             p.y() <= b.max.y() + 0.5;
+    });
+  };
+  // A door is closed when the voxels found occupied (free at the start) between 0.3 and 1.8 m
+  // block at least half of the points along its line (every 0.1 m, 0.15 m from the ends).
+  std::vector<Eigen::Vector2d> found;
+  for (const auto& [packed, was_occupied] : start_occupied_) {
+    if (was_occupied) continue;
+    const octomap::OcTreeKey key = world::detail::unpack_key(packed);
+    if (m3d_.key_state(key) != world::VoxelState::Occupied) continue;
+    const Eigen::Vector3d c = m3d_.center(key);
+    if (c.z() >= 0.3 && c.z() <= 1.8) found.emplace_back(c.x(), c.y());
+  }
   std::vector<std::string> closed;
   if (scene_.world)
     for (const auto& s : scene_.world->semantics.structures) {
       if (s.kind != world::StructureKind::Door || !s.line || s.line->size() < 2) continue;
-      bool found_closed = false;
-      for (const auto& [packed, was_occupied] : start_occupied_) {
-        if (was_occupied) continue;
-        const octomap::OcTreeKey key = world::detail::unpack_key(packed);
-        if (m3d_.key_state(key) != world::VoxelState::Occupied) continue;
-        const Eigen::Vector3d c = m3d_.center(key);
-        for (std::size_t i = 1; i < s.line->size() && !found_closed; ++i)
-          found_closed = segment_distance({c.x(), c.y()}, (*s.line)[i - 1], (*s.line)[i]) <= 0.15;
-        if (found_closed) break;
+      const Eigen::Vector2d a = s.line->front(), b = s.line->back();
+      if (!near_location(0.5 * (a + b))) continue;
+      const double length = (b - a).norm();
+      int points = 0, blocked = 0;
+      for (double t = 0.15; t <= length - 0.15; t += 0.1) {
+        const Eigen::Vector2d p = a + (b - a) * (t / length);
+        ++points;
+        blocked +=
+            std::any_of(found.begin(), found.end(), [&](const Eigen::Vector2d& f) { return (f - p).norm() <= 0.15; });
       }
-      if (found_closed) closed.push_back(s.id.empty() ? "a door" : s.id);
+      if (points > 0 && 2 * blocked >= points) closed.push_back(s.id.empty() ? "a door" : s.id);
     }
   for (const auto& d : closed) why += "; " + d + " is closed";
   std::vector<std::string> failures = failures_;
@@ -350,13 +419,15 @@ void Run::decide(Verdict verdict, std::string reason, int decisive) {
 
 void Run::settle_verdict() {
   if (looking_) {
-    double seen = 0, total = 0;
+    double seen = 0, hidden = 0, total = 0;
     for (std::size_t k = 0; k < beliefs_.size(); ++k)
       if (beliefs_[k]) {
         seen += live_->descriptors()[k].score * beliefs_[k]->mass_seen();
+        hidden += live_->descriptors()[k].score * beliefs_[k]->unobservable_mass();
         total += live_->descriptors()[k].score;
       }
     r_.verdict.mass_seen = total > 0 ? seen / total : 0.0;
+    r_.verdict.unobservable_mass = total > 0 ? hidden / total : 0.0;
   }
   if (verdict_decided_) return;
   if (!looking_) {
@@ -365,7 +436,7 @@ void Run::settle_verdict() {
   }
   r_.verdict.verdict = Verdict::CannotTell;
   r_.verdict.p_present = p_present();
-  r_.verdict.reason = r_.message;
+  r_.verdict.reason = r_.status == ExecutorStatus::Undecided ? r_.message : r_.message + blocked_by();
   if (found_evidence_ >= 0) {  // cancelled or out of budget while re-framing: it was seen all the same
     decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (" + r_.message + ")",
            found_evidence_);

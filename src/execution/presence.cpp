@@ -47,7 +47,11 @@ Validation PresenceOptions::validate() const {
   if (!(std::isfinite(turn_rate_rps) && turn_rate_rps > 0)) return invalid("turn_rate_rps", "must be finite and > 0");
   if (!(std::isfinite(look_overhead_s) && look_overhead_s >= 0))
     return invalid("look_overhead_s", "must be finite and >= 0 seconds");
+  if (look_rays_h < 1 || look_rays_h > 4096) return invalid("look_rays_h", "must be in [1, 4096]");
+  if (look_rays_v < 1 || look_rays_v > 4096) return invalid("look_rays_v", "must be in [1, 4096]");
   if (shortlist < 1 || shortlist > 100000) return invalid("shortlist", "must be in [1, 100000]");
+  if (observable_views < 1 || observable_views > 100000) return invalid("observable_views", "must be in [1, 100000]");
+  if (dense_candidates < 1 || dense_candidates > 100000) return invalid("dense_candidates", "must be in [1, 100000]");
   if (!(std::isfinite(replan_period_s) && replan_period_s >= 0))
     return invalid("replan_period_s", "must be finite and >= 0 seconds");
   if (max_reframes < 0 || max_reframes > 100) return invalid("max_reframes", "must be in [0, 100]");
@@ -69,19 +73,22 @@ PresenceBelief::PresenceBelief(double prior, double recall) : prior_(prior), rec
 }
 
 void PresenceBelief::set_field(const world::InformationField& field, const world::VoxelMap& voxels,
-                               const world::MapGeometry& grid) {
+                               const world::MapGeometry& grid, const std::unordered_set<std::size_t>* observable) {
   mass_.clear();
-  double total = 0;
+  double total = 0, kept = 0;
   for (const auto& v : field.voxels)
     if (const auto cell = column_cell(voxels, grid, v.key)) {
-      mass_[*cell] += v.weight;
       total += v.weight;
+      if (observable && !observable->count(*cell)) continue;
+      mass_[*cell] += v.weight;
+      kept += v.weight;
     }
-  if (total <= 0) {
+  unobservable_ = total > 0 ? 1 - kept / total : 0.0;
+  if (kept <= 0) {
     mass_.clear();
     return;
   }
-  for (auto& [cell, m] : mass_) m /= total;
+  for (auto& [cell, m] : mass_) m /= kept;
 }
 
 double PresenceBelief::observe_absent(std::span<const std::size_t> seen) {

@@ -60,6 +60,7 @@ std::string to_json(const ExecutorResult& r) {
   j["reason"] = v.reason;
   j["target"] = v.target;
   j["mass_seen"] = v.mass_seen;
+  j["unobservable_mass"] = v.unobservable_mass;
   j["evidence"] = json::array();
   for (std::size_t i = 0; i < v.evidence.size(); ++i) {
     const Evidence& e = v.evidence[i];

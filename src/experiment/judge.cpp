@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <octomap/OcTreeKey.h>
 
@@ -38,24 +39,18 @@ Validation JudgeOptions::validate() const {
   return std::nullopt;
 }
 
-double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field, double resolution,
-                           const JudgeOptions& options) {
+std::vector<std::uint32_t> shown_columns(const sim::RgbFrame& frame, const world::InformationField& field,
+                                         double resolution, const JudgeOptions& options) {
   throw_if_invalid(options.validate(), "JudgeOptions");
   check_frame(frame);
-  if (!(field.total_weight > 0)) return 0;
   const Eigen::Isometry3d optical_from_map = frame.camera.pose.inverse();
   const Eigen::Vector3d origin = frame.camera.pose.translation();
   const auto& in = frame.intrinsics;
-  // Per cell (the x, y key of a column): its field mass and whether any of its voxels is shown.
-  struct Cell {
-    double weight = 0;
-    bool shown = false;
-  };
-  std::unordered_map<std::uint32_t, Cell> cells;
+  // A column is shown when any of its voxels is.
+  std::unordered_set<std::uint32_t> shown;
   for (const auto& v : field.voxels) {
-    Cell& cell = cells[(static_cast<std::uint32_t>(v.key[0]) << 16) | v.key[1]];
-    cell.weight += v.weight;
-    if (cell.shown) continue;
+    const std::uint32_t column = column_of(v.key);
+    if (shown.count(column)) continue;
     const Eigen::Vector3d centre = key_centre(v.key, resolution);
     const Eigen::Vector3d p = optical_from_map * centre;
     const double range = p.norm();
@@ -70,12 +65,59 @@ double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationF
     const double sin_elevation = std::max(0.1, std::abs(centre.z() - origin.z()) / range);
     const double tolerance = options.depth_tolerance_m + 0.5 * resolution / sin_elevation * p.z() / range;
     // Nothing in range along the pixel, or the first surface lies at or behind the voxel.
-    if (d <= 0 || !std::isfinite(d) || d + tolerance >= p.z()) cell.shown = true;
+    if (d <= 0 || !std::isfinite(d) || d + tolerance >= p.z()) shown.insert(column);
   }
+  std::vector<std::uint32_t> out(shown.begin(), shown.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double column_mass_fraction(const world::InformationField& field, std::span<const std::uint32_t> columns) {
+  if (!(field.total_weight > 0)) return 0;
   double shown = 0;
-  for (const auto& [key, cell] : cells)
-    if (cell.shown) shown += cell.weight;
+  for (const auto& v : field.voxels)
+    if (std::binary_search(columns.begin(), columns.end(), column_of(v.key))) shown += v.weight;
   return std::min(1.0, shown / field.total_weight);
+}
+
+double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field, double resolution,
+                           const JudgeOptions& options) {
+  if (!(field.total_weight > 0)) {
+    throw_if_invalid(options.validate(), "JudgeOptions");
+    check_frame(frame);
+    return 0;
+  }
+  return column_mass_fraction(field, shown_columns(frame, field, resolution, options));
+}
+
+TargetInView target_in_view(const sim::RgbFrame& frame, std::span<const sim::InstanceId> targets) {
+  check_frame(frame);
+  struct Box {
+    std::size_t pixels = 0;
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  };
+  std::unordered_map<sim::InstanceId, Box> boxes;
+  const int w = frame.labels.width, h = frame.labels.height;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const auto id =
+          frame.labels
+              .instance[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+      if (id == 0 || std::find(targets.begin(), targets.end(), id) == targets.end()) continue;
+      Box& b = boxes[id];
+      if (b.pixels++ == 0) {
+        b.x0 = b.x1 = x;
+        b.y0 = b.y1 = y;
+      }
+      b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y0 = std::min(b.y0, y), b.y1 = std::max(b.y1, y);
+    }
+  TargetInView out;
+  for (const auto& [id, b] : boxes)
+    if (b.pixels > out.pixels) {
+      out.pixels = b.pixels;
+      out.inside = b.x0 > 0 && b.y0 > 0 && b.x1 < w - 1 && b.y1 < h - 1;
+    }
+  return out;
 }
 
 double pixel_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field) {

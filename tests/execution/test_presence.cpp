@@ -140,3 +140,16 @@ TEST_CASE("out-of-range priors, thresholds and recalls are refused with the fiel
   CHECK_THROWS_AS(PresenceBelief(2.0, 0.9), InvalidArgument);
   CHECK_THROWS_AS(PresenceBelief(0.5, 0.0), InvalidArgument);
 }
+
+TEST_CASE("cells no permitted view can see are left out of the mass, and reported") {
+  Scene s(4, {1, 1, 1, 1});
+  PresenceBelief b(0.5, 0.9);
+  const std::unordered_set<std::size_t> observable{0, 1, 2};  // cell 3 lies inside a wall
+  b.set_field(s.field, s.voxels, s.grid, &observable);
+  CHECK(b.unobservable_mass() == Approx(0.25));
+  CHECK(b.mass(3) == 0.0);
+  CHECK(b.mass(0) == Approx(1.0 / 3.0));
+  b.observe_absent(std::vector<std::size_t>{0, 1, 2});
+  b.observe_absent(std::vector<std::size_t>{0, 1, 2});
+  CHECK(b.p_present() == Approx(0.005 / 0.505));
+}

@@ -151,3 +151,41 @@ TEST_CASE("judge: invalid options and frames are refused", "[experiment]") {
   // An empty field shows nothing.
   CHECK(experiment::pixel_mass_fraction(shot(*empty), world::InformationField{}) == 0);
 }
+
+TEST_CASE("judge: a person in the middle of the image is inside the frame, at its edge not", "[experiment]") {
+  const auto open = scene({});
+  const auto person = *open->labels().find_instance("Michael Chung");
+  const std::vector<sim::InstanceId> targets{person};
+  const auto centred = experiment::target_in_view(shot(*open), targets);
+  CHECK(centred.pixels > 1000);
+  CHECK(centred.inside);
+  // Turned so that the person sits at the image's left border (the camera's hfov is 97 degrees:
+  // about 45 degrees to the right puts them at the left edge).
+  const auto edge =
+      experiment::target_in_view(sim::RgbCamera(*open).render(execution::Pose2D{0.5, 2.0, -0.80}), targets);
+  CHECK(edge.pixels > 0);  // (more than centred: a 97-degree pinhole stretches the image's edges)
+  CHECK_FALSE(edge.inside);
+  CHECK(experiment::target_in_view(shot(*open), std::vector<sim::InstanceId>{}).pixels == 0);
+}
+
+TEST_CASE("judge: shown columns add up over images as the union of what each shows", "[experiment]") {
+  const auto screened = scene({.person = false, .screen = true});
+  const auto field = floor_patch(*screened);
+  const auto frame = shot(*screened);
+  const auto columns = experiment::shown_columns(frame, field, kRes);
+  CHECK(std::is_sorted(columns.begin(), columns.end()));
+  CHECK(experiment::column_mass_fraction(field, columns) ==
+        Approx(experiment::shown_mass_fraction(frame, field, kRes)));
+  // The screen hides y < 2.0 from (0.5, 2.0); from (0.5, 1.0) looking across it is not in the way.
+  const auto other =
+      experiment::shown_columns(sim::RgbCamera(*screened).render(execution::Pose2D{3.3, 0.6, 0.9}), field, kRes);
+  std::vector<std::uint32_t> both = columns;
+  both.insert(both.end(), other.begin(), other.end());
+  std::sort(both.begin(), both.end());
+  both.erase(std::unique(both.begin(), both.end()), both.end());
+  const double alone = experiment::column_mass_fraction(field, columns);
+  const double together = experiment::column_mass_fraction(field, both);
+  CHECK(alone < 0.75);
+  CHECK(together > alone);
+  CHECK(together <= 1.0);
+}

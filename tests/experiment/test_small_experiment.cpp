@@ -77,14 +77,28 @@ TEST_CASE("small experiment: the stapler question with and without the stapler",
     } else {
       CHECK(s.trial.targets.empty());
     }
-    // All four methods on the "yes" world; qaview and nearest on the "no" one (the test's time).
-    const auto methods = yes ? experiment::all_methods()
-                             : std::vector<experiment::Method>{experiment::Method::Qaview, experiment::Method::Nearest};
+    // Every method on the "yes" world; qaview, look-until-sure noise-free and nearest on the "no"
+    // one (the test's time).
+    using experiment::Method;
+    const auto methods =
+        yes ? experiment::all_methods() : std::vector<Method>{Method::Qaview, Method::QaviewSureExact, Method::Nearest};
     for (const auto method : methods) {
+      INFO(experiment::to_string(method));
       const auto out = experiment::run_method(s.trial, method, options);
       check_verdict(out, options.judge);
-      if (method == experiment::Method::Qaview || method == experiment::Method::Oracle) {
+      if (method == Method::Qaview || method == Method::Oracle) {
         CHECK(out.verdict.decisive);
+      } else if (method == Method::QaviewSure || method == Method::QaviewSureExact) {
+        // Looks until sure: the noise-free detector's verdict is the truth, with a decisive image
+        // (the stapler in view and inside the frame, or the printer room's field shown).
+        CHECK(out.result.timing.frames > 0);
+        CHECK(out.answer.images >= 1);
+        CHECK(out.answer.images == out.result.verdict.evidence.size());
+        if (method == Method::QaviewSureExact) {
+          CHECK(out.answer.correct);
+          CHECK(out.answer.decisive);
+          CHECK(out.answer.verdict == (yes ? execution::Verdict::Yes : execution::Verdict::No));
+        }
       } else {
         // Prior-only and nearest integrate no depth frame, so their M3D never changes.
         CHECK(out.result.discovered.empty());

@@ -113,6 +113,9 @@ public:
   std::size_t inaccessible_viewpoints() const noexcept;
   /// The M3D it updates.
   const world::VoxelMap& voxels() const noexcept;
+  /// The ray caster over M3D the index uses, kept up to date where rays toward the locations go
+  /// (ViewpointScorer::caster): for denser casts toward the locations (look-until-sure).
+  const visibility::RayCaster& caster() const;
   /// Statistics of the visibility index (memory, build time).
   const visibility::VisibilityIndexStats& index_stats() const;
 

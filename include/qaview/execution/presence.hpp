@@ -21,6 +21,7 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <octomap/OcTreeKey.h>
@@ -65,11 +66,22 @@ struct PresenceOptions {
   double travel_speed_mps = 0.5;
   double turn_rate_rps = 1.0;
   double look_overhead_s = 2.0;
-  /// Candidate viewpoints whose gain is computed exactly, best residual score first, >= 1.
+  /// What a look sees is cast on M3D with a grid of this many rays across the camera's field
+  /// of view (a quarter of a 640 × 480 image's pixels, in [1, 4096] each): the scorer's 100 × 100
+  /// rays pass between many of the columns an image shows.
+  int look_rays_h = 320;
+  int look_rays_v = 240;
+  /// Candidate viewpoints whose gain is computed from the visibility index, best residual score
+  /// first, >= 1; of those, the `dense_candidates` (>= 1) best by mass per second are cast
+  /// densely as a look would be, and the best of these is the next look.
   int shortlist = 60;
+  int dense_candidates = 8;
+  /// The field's observable cells are those the `observable_views` (>= 1) best permitted
+  /// viewpoints on the starting M3D show, counted as a look counts them.
+  int observable_views = 40;
   /// While driving to a look, the next look is chosen again on new occupancy at most this often
   /// (robot clock seconds), >= 0; a failed goal re-plans at once.
-  double replan_period_s = 1.0;
+  double replan_period_s = 3.0;
   /// Re-framing attempts after a detection cut by the image border or off the middle half, >= 0.
   int max_reframes = 2;
   /// Looks (images) at most per question, >= 1 (then "cannot tell": the budget ran out).
@@ -92,8 +104,14 @@ public:
   PresenceBelief(double prior, double recall);
 
   /// The field's cells and their mass m_c (the field's weights per M2D column of `grid`,
-  /// normalised), recomputed from `field` (M3D changed): the residuals of the cells stay.
-  void set_field(const world::InformationField& field, const world::VoxelMap& voxels, const world::MapGeometry& grid);
+  /// normalised), recomputed from `field` (M3D changed): the residuals of the cells stay. With
+  /// `observable`, only those cells count (the cells some permitted viewpoint can see on the
+  /// prior map: mass inside walls or furniture that no camera can see is not a place the target
+  /// can be looked for), normalised over them; unobservable_mass() is the share left out.
+  void set_field(const world::InformationField& field, const world::VoxelMap& voxels, const world::MapGeometry& grid,
+                 const std::unordered_set<std::size_t>* observable = nullptr);
+  /// The fraction of the field's mass on cells left out by set_field()'s `observable`.
+  double unobservable_mass() const noexcept { return unobservable_; }
 
   /// A look without a detection of the target, seeing `seen` cells (row-major grid indices; those
   /// outside the field are ignored, each cell once): their residuals are multiplied by
@@ -125,6 +143,7 @@ private:
   double prior_;
   double recall_;
   bool found_ = false;
+  double unobservable_ = 0;
   std::unordered_map<std::size_t, double> mass_;      // m_c, summing to 1
   std::unordered_map<std::size_t, double> residual_;  // f_c of the cells seen (< 1)
 };

@@ -39,13 +39,16 @@ struct Evidence {
 /// The verdict of a run and how it was reached.
 struct VerdictReport {
   Verdict verdict = Verdict::NotChecked;
-  double p_present = 0;                ///< P(present | the images) at the end (the prior when nothing was looked at)
-  double prior = 0;                    ///< P(present) before the first look
-  std::string reason;                  ///< why, for people: what was found, the threshold, the closed door, the budget
-  std::string target;                  ///< the target looked for (the most probable descriptor's)
-  std::vector<Evidence> evidence;      ///< every image taken, in order
-  int decisive = -1;                   ///< index into `evidence` of the image that decides (-1: none)
-  double mass_seen = 0;                ///< fraction of the field mass on cells seen by at least one image, [0, 1]
+  double p_present = 0;            ///< P(present | the images) at the end (the prior when nothing was looked at)
+  double prior = 0;                ///< P(present) before the first look
+  std::string reason;              ///< why, for people: what was found, the threshold, the closed door, the budget
+  std::string target;              ///< the target looked for (the most probable descriptor's)
+  std::vector<Evidence> evidence;  ///< every image taken, in order
+  int decisive = -1;               ///< index into `evidence` of the image that decides (-1: none)
+  double mass_seen = 0;  ///< fraction of the (observable) field mass on cells seen by at least one image, [0, 1]
+  /// Fraction of the field mass on cells no permitted viewpoint sees on the starting M3D (inside
+  /// walls and furniture, hidden from every place the robot may go): left out of P(present).
+  double unobservable_mass = 0;
   DroppedDetections dropped;           ///< detections sanitize_detections() dropped, over every image
   std::size_t ignored_detections = 0;  ///< kept but not the target in the location (or below min_confidence)
 };

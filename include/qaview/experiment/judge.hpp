@@ -19,7 +19,9 @@
 /// in the field computed on the true world, of the voxels the image's pixels show.
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "qaview/core/validation.hpp"
 #include "qaview/sim/rgb_camera.hpp"
@@ -51,6 +53,29 @@ struct Verdict {
 /// comment); 0 for an empty field.
 double shown_mass_fraction(const sim::RgbFrame& frame, const world::InformationField& field, double resolution,
                            const JudgeOptions& options = {});
+
+/// The columns (x and y key of a voxel, `(x << 16) | y`) of `field` that `frame` shows
+/// unoccluded (as shown_mass_fraction() counts them), sorted: the cells several images show
+/// together are the union of their columns.
+std::vector<std::uint32_t> shown_columns(const sim::RgbFrame& frame, const world::InformationField& field,
+                                         double resolution, const JudgeOptions& options = {});
+
+/// The column of a voxel key, as shown_columns() names it.
+inline std::uint32_t column_of(const octomap::OcTreeKey& key) noexcept {
+  return (static_cast<std::uint32_t>(key[0]) << 16) | key[1];
+}
+
+/// The fraction of `field`'s mass on `columns` (sorted, as shown_columns() returns them); 0 for
+/// an empty field.
+double column_mass_fraction(const world::InformationField& field, std::span<const std::uint32_t> columns);
+
+/// How a true target appears in a frame: the pixels of the instance of `targets` that covers the
+/// most, and whether that instance's pixels stay off the frame's border (its box inside the frame).
+struct TargetInView {
+  std::size_t pixels = 0;
+  bool inside = false;
+};
+TargetInView target_in_view(const sim::RgbFrame& frame, std::span<const sim::InstanceId> targets);
 
 /// The fraction of `field`'s mass on the voxels `frame`'s pixels show (per-pixel voxel keys
 /// where the depth is > 0, each voxel once); 0 for an empty field.

@@ -11,6 +11,7 @@
 #include "qaview/execution/detector.hpp"
 #include "qaview/execution/live_scorer.hpp"
 #include "qaview/execution/robot.hpp"
+#include "qaview/visibility/camera_rays.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "qaview/world/semantic_map.hpp"
 #include "qaview/world/voxel_map.hpp"
@@ -39,9 +40,20 @@ std::optional<Eigen::Vector3d> detection_point(const world::VoxelMap& m3d, const
 bool well_framed(const PixelBox& box, int width, int height);
 
 /// The M2D cells (row-major) of the voxels viewpoint `viewpoint_id` sees within `range_m` of its
-/// camera, each once.
+/// camera, each once, from the live scorer's index (the camera's 100 × 100 rays: they miss many
+/// columns between them; for ranking candidates).
 std::vector<std::size_t> seen_cells(const LiveScorer& live, const topology::Viewpoint& v, double camera_height_m,
                                     const world::MapGeometry& grid, double range_m);
+
+/// The cells of `field` an image from (x, y, camera height) at yaw `theta` shows, as Experiment
+/// I's judge counts them: a field voxel is shown when it lies in the field of view within
+/// `range_m` and the nearest ray of the dense grid `rays` (cast now on M3D through the live
+/// scorer's caster) does not end in front of it (7.5 cm, plus the half voxel a grazing ray
+/// crosses first); its column's cell is then seen. Rays alone would miss the columns between
+/// them.
+std::vector<std::size_t> seen_cells_dense(const LiveScorer& live, const visibility::CameraRayGrid& rays, double x,
+                                          double y, double theta, const world::InformationField& field,
+                                          const world::MapGeometry& grid, double range_m);
 
 /// Shortest driving distances (metres) over M2D's free cells with clearance >= the robot's
 /// radius from one start, 8-connected (Dijkstra): the next look's travel estimate. A start or

@@ -69,12 +69,20 @@ private:
   void take_look(const NextLook& next, const std::string& reason);
   /// Sends the next look's goal, or ends undecided when there is none.
   bool go_look(const std::string& why);
+  /// Per tracked descriptor, the cells an image from (x, y) at yaw theta would see (a dense cast
+  /// on M3D within the target's detection range).
+  std::vector<std::vector<std::size_t>> dense_view(double x, double y, double theta) const;
+  /// The field mass such a view would rule out, weighted by P(z | q).
+  double weighted_gain(const std::vector<std::vector<std::size_t>>& seen) const;
   /// P(present | the looks) over the tracked descriptors (weighted by P(z | q)).
   double p_present() const;
   /// Recomputes the beliefs' cell masses from the live fields (M3D changed).
   void refresh_beliefs();
   /// Why no viewpoint adds mass: the mass left, navigation failures, doors found closed.
   std::string undecided_reason() const;
+  /// "; door_x is closed; navigation failed: ...": the doors of the semantic map the depth camera
+  /// found closed and the navigation failures, or "".
+  std::string blocked_by() const;
   /// Sets the verdict of a run that ends without one (cannot tell, or not checked).
   void settle_verdict();
   void decide(Verdict verdict, std::string reason, int decisive);
@@ -122,9 +130,11 @@ private:
   enum class Aim { Answer, Look, Reframe };
   Aim aim_ = Aim::Answer;
   bool looking_ = false;
-  std::vector<std::optional<PresenceBelief>> beliefs_;  // per descriptor; nullopt: not detectable
+  std::vector<std::optional<PresenceBelief>> beliefs_;       // per descriptor; nullopt: not detectable
+  std::vector<std::unordered_set<std::size_t>> observable_;  // per descriptor: cells a permitted view sees
   std::vector<std::string> known_targets_;
-  std::unordered_set<int> looked_;  // viewpoints looked from
+  std::optional<visibility::CameraRayGrid> look_rays_;  // the dense grid a look is cast with
+  std::unordered_set<int> looked_;                      // viewpoints looked from
   int reframes_ = 0;
   int found_evidence_ = -1;  // the first evidence image with a detection
   double goal_rate_ = 0;     // the current look goal's mass per second when it was chosen
