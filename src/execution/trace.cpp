@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "execution/detail/verdict_json.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/render/map_render.hpp"
 #include "qaview/visibility/score_figure.hpp"
@@ -53,35 +54,7 @@ std::string to_json(const ExecutorResult& r) {
                           {"goal_changed", s.goal_changed},
                           {"cause", s.cause},
                           {"reason", s.reason}});
-  const VerdictReport& v = r.verdict;
-  j["verdict"] = to_string(v.verdict);
-  j["p_present"] = v.p_present;
-  j["prior_present"] = v.prior;
-  j["reason"] = v.reason;
-  j["target"] = v.target;
-  j["mass_seen"] = v.mass_seen;
-  j["evidence"] = json::array();
-  for (std::size_t i = 0; i < v.evidence.size(); ++i) {
-    const Evidence& e = v.evidence[i];
-    json detections = json::array();
-    for (const auto& d : e.detections)
-      detections.push_back(
-          {{"target", d.target}, {"box", {d.box.x0, d.box.y0, d.box.x1, d.box.y1}}, {"confidence", d.confidence}});
-    j["evidence"].push_back({{"viewpoint_id", e.viewpoint_id},
-                             {"x", e.pose.x},
-                             {"y", e.pose.y},
-                             {"theta", e.pose.theta},
-                             {"time_s", e.time_s},
-                             {"detections", detections},
-                             {"field_mass", e.field_mass},
-                             {"decisive", static_cast<int>(i) == v.decisive}});
-  }
-  j["dropped_detections"] = {{"empty_box", v.dropped.empty_box},
-                             {"outside_image", v.dropped.outside_image},
-                             {"bad_confidence", v.dropped.bad_confidence},
-                             {"unknown_target", v.dropped.unknown_target},
-                             {"bad_mask", v.dropped.bad_mask},
-                             {"ignored", v.ignored_detections}};
+  detail::add_verdict_json(j, r.verdict);
   j["path"] = json::array();
   for (const auto& p : r.path) j["path"].push_back(pose_json(p));
   j["discovered"] = json::array();

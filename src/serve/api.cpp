@@ -82,6 +82,15 @@ std::optional<std::uint64_t> parse_id(const std::string& s) {
   return id;
 }
 
+/// A decimal index ("0", "12"; no sign, no leading zeros but "0").
+std::optional<std::size_t> parse_index(const std::string& s) {
+  std::size_t i = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), i);
+  if (ec != std::errc{} || end != s.data() + s.size() || s.empty() || (s.size() > 1 && s[0] == '0'))
+    return std::nullopt;
+  return i;
+}
+
 /// A question people can ask instead, for one descriptor of a several-locations parse.
 json alternative(const world::SemanticMap* semantics, const language::ScoredDescriptor& d) {
   std::string name = d.location;
@@ -131,6 +140,7 @@ struct Api::Impl {
   ApiResponse submit(const ApiRequest& request) const;
   ApiResponse submit_past(Question question) const;
   ApiResponse question_route(const std::vector<std::string>& parts, const ApiRequest& request) const;
+  ApiResponse evidence_png(std::uint64_t id, const std::vector<std::string>& parts, const ApiRequest& request) const;
   ApiResponse robot() const;
   ApiResponse map_png() const;
 };
@@ -286,7 +296,8 @@ ApiResponse Api::Impl::submit_past(Question q) const {
 
 ApiResponse Api::Impl::question_route(const std::vector<std::string>& parts, const ApiRequest& request) const {
   const auto id = parse_id(parts[2]);
-  if (!id || parts.size() > 4) return error_response(404, "no such question: " + request.path);
+  if (!id || parts.size() > 5) return error_response(404, "no such question: " + request.path);
+  if (parts.size() == 5) return evidence_png(*id, parts, request);
   if (parts.size() == 3) {
     if (request.method == "DELETE") {
       switch (queue.cancel(*id)) {
@@ -312,6 +323,26 @@ ApiResponse Api::Impl::question_route(const std::vector<std::string>& parts, con
   if (!q) return error_response(404, "no question " + parts[2]);
   const PngBytes& png = file == "image.png" ? q->image : q->figure;
   if (!png) return error_response(404, "question " + parts[2] + " has no " + file + " (yet)");
+  return png_response(png);
+}
+
+/// GET /api/questions/{id}/evidence/{index}.png: one evidence picture (with its boxes).
+ApiResponse Api::Impl::evidence_png(std::uint64_t id, const std::vector<std::string>& parts,
+                                    const ApiRequest& request) const {
+  const std::string& file = parts[4];
+  const auto parsed = file.size() > 4 && file.ends_with(".png") ? parse_index(file.substr(0, file.size() - 4))
+                                                                : std::optional<std::size_t>();
+  if (parts[3] != "evidence" || !parsed) return error_response(404, "no such path: " + request.path);
+  if (request.method != "GET") return method_not_allowed("GET");
+  const std::size_t index = *parsed;
+  const auto q = queue.get(id, false);
+  if (!q) return error_response(404, "no question " + parts[2]);
+  const std::size_t n = q->verdict ? q->verdict->evidence.size() : 0;
+  if (index >= n)
+    return error_response(404, "question " + parts[2] + " has " + std::to_string(n) + " evidence image" +
+                                   (n == 1 ? "" : "s") + " (yet): no index " + std::to_string(index));
+  const PngBytes& png = q->verdict->evidence[index].image;
+  if (!png) return error_response(404, "the picture of evidence " + std::to_string(index) + " was not kept");
   return png_response(png);
 }
 

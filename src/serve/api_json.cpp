@@ -1,5 +1,6 @@
 #include "serve/api_json.hpp"
 
+#include "execution/detail/verdict_json.hpp"
 #include "qaview/core/error.hpp"
 #include "visibility/detail/viewpoint_json.hpp"
 
@@ -39,6 +40,71 @@ QuestionStatus status_from(const std::string& s) {
   throw InvalidArgument("status", "unknown status '" + s + "'");
 }
 
+execution::Verdict verdict_from(const std::string& s) {
+  using execution::Verdict;
+  for (const auto v : {Verdict::NotChecked, Verdict::Yes, Verdict::No, Verdict::CannotTell})
+    if (execution::to_string(v) == s) return v;
+  throw InvalidArgument("verdict", "unknown verdict '" + s + "'");
+}
+
+/// The evidence list of a question: evidence_json each, with its index and the URL of its picture.
+json evidence_list(const Question& q, const std::string& url) {
+  json list = json::array();
+  if (!q.verdict) return list;
+  for (std::size_t i = 0; i < q.verdict->evidence.size(); ++i) {
+    const EvidenceImage& e = q.verdict->evidence[i];
+    json o = execution::detail::evidence_json(e.viewpoint_id, e.pose, e.time_s, e.detections, e.field_mass,
+                                              static_cast<int>(i) == q.verdict->decisive);
+    o["index"] = i;
+    o["image_url"] = e.image ? json(url + "/evidence/" + std::to_string(i) + ".png") : json(nullptr);
+    list.push_back(std::move(o));
+  }
+  return list;
+}
+
+/// A verdict as the store keeps it (the pictures go in their own table).
+json verdict_record(const QuestionVerdict& v) {
+  json evidence = json::array();
+  for (const auto& e : v.evidence)
+    evidence.push_back(
+        execution::detail::evidence_json(e.viewpoint_id, e.pose, e.time_s, e.detections, e.field_mass, false));
+  return json{{"verdict", execution::to_string(v.verdict)},
+              {"p_present", v.p_present},
+              {"reason", v.reason},
+              {"answer", v.answer},
+              {"target", v.target},
+              {"decisive", v.decisive},
+              {"evidence", std::move(evidence)}};
+}
+
+QuestionVerdict verdict_from_record(const json& r) {
+  QuestionVerdict v;
+  v.verdict = verdict_from(r.at("verdict").get<std::string>());
+  v.p_present = r.at("p_present").get<double>();
+  v.reason = r.at("reason").get<std::string>();
+  v.answer = r.at("answer").get<std::string>();
+  v.target = r.at("target").get<std::string>();
+  v.decisive = r.at("decisive").get<int>();
+  for (const json& e : r.at("evidence")) {
+    EvidenceImage kept;
+    kept.viewpoint_id = e.at("viewpoint_id").get<int>();
+    kept.pose = pose_from(e);
+    kept.time_s = e.at("time_s").get<double>();
+    kept.field_mass = e.at("field_mass").get<double>();
+    for (const json& d : e.at("detections")) {
+      const json& b = d.at("box");
+      kept.detections.push_back({d.at("target").get<std::string>(),
+                                 {b.at(0).get<int>(), b.at(1).get<int>(), b.at(2).get<int>(), b.at(3).get<int>()},
+                                 {},
+                                 d.at("confidence").get<double>()});
+    }
+    v.evidence.push_back(std::move(kept));
+  }
+  if (v.decisive < -1 || v.decisive >= static_cast<int>(v.evidence.size()))
+    throw InvalidArgument("verdict.decisive", "is not an index of the evidence");
+  return v;
+}
+
 }  // namespace
 
 json pose_object(const execution::Pose2D& pose) {
@@ -75,6 +141,16 @@ json question_object(const Question& q, std::size_t position) {
          {"submitted_at", q.submitted_at},
          {"started_at", time_or_null(q.started_at)},
          {"finished_at", time_or_null(q.finished_at)}};
+  // The verdict (null members until the run ended, or for an answer without one).
+  const QuestionVerdict* v = q.verdict ? &*q.verdict : nullptr;
+  const bool checked = v && v->verdict != execution::Verdict::NotChecked;
+  o["verdict"] = v ? json(execution::to_string(v->verdict)) : json(nullptr);
+  o["p_present"] = checked ? json(v->p_present) : json(nullptr);
+  o["verdict_reason"] = v ? json(v->reason) : json(nullptr);
+  o["answer"] = v ? json(v->answer) : json(nullptr);
+  o["target"] = v ? json(v->target) : json(nullptr);
+  o["decisive"] = v && v->decisive >= 0 ? json(v->decisive) : json(nullptr);
+  o["evidence"] = evidence_list(q, url);
   return o;
 }
 
@@ -114,6 +190,7 @@ json question_record(const Question& q) {
               {"events", std::move(events)},
               {"image_stamp", q.image_stamp},
               {"from_memory", q.from_memory},
+              {"verdict", q.verdict ? verdict_record(*q.verdict) : json(nullptr)},
               {"submitted_at", q.submitted_at},
               {"started_at", q.started_at},
               {"finished_at", q.finished_at}};
@@ -140,6 +217,8 @@ Question question_from_record(const json& r) {
   for (const json& e : r.at("events")) q.events.push_back(e.get<std::string>());
   q.image_stamp = r.at("image_stamp").get<double>();
   q.from_memory = r.at("from_memory").get<bool>();
+  // Records stored before verdicts have no `verdict`.
+  if (const auto v = r.find("verdict"); v != r.end() && !v->is_null()) q.verdict = verdict_from_record(*v);
   q.submitted_at = r.at("submitted_at").get<double>();
   q.started_at = r.at("started_at").get<double>();
   q.finished_at = r.at("finished_at").get<double>();

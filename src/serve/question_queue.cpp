@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "qaview/core/error.hpp"
+#include "qaview/execution/trace.hpp"
+#include "qaview/render/image.hpp"
 #include "qaview/serve/question_store.hpp"
 
 namespace qaview::serve {
@@ -35,6 +37,27 @@ Validation QueueOptions::validate() const {
     return invalid("max_kept", "must be >= max_waiting + 1 = " + std::to_string(max_waiting + 1) + " (got " +
                                    std::to_string(max_kept) + ")");
   return std::nullopt;
+}
+
+QuestionVerdict question_verdict(const execution::ExecutorResult& result, std::size_t max_images) {
+  if (max_images < 1) throw InvalidArgument("max_images", "must be >= 1 (got 0)");
+  const execution::VerdictReport& v = result.verdict;
+  QuestionVerdict out;
+  out.verdict = v.verdict;
+  out.p_present = v.p_present;
+  out.reason = v.reason;
+  out.answer = execution::answer_line(result);
+  out.target = v.target;
+  out.decisive = v.decisive;
+  for (std::size_t i = 0; i < v.evidence.size(); ++i) {
+    const execution::Evidence& e = v.evidence[i];
+    EvidenceImage kept{e.viewpoint_id, e.pose, e.time_s, e.detections, e.field_mass, nullptr};
+    for (auto& d : kept.detections) d.mask.clear();  // width x height bytes each: not kept
+    if (i + 1 < max_images || static_cast<int>(i) == v.decisive)
+      kept.image = std::make_shared<const std::vector<std::uint8_t>>(render::encode_png(execution::evidence_figure(e)));
+    out.evidence.push_back(std::move(kept));
+  }
+  return out;
 }
 
 double unix_now() {
@@ -157,7 +180,7 @@ void QuestionQueue::add_event(std::uint64_t id, std::string event_json,
 
 void QuestionQueue::finish(std::uint64_t id, QuestionStatus status, std::string reason, std::string outcome,
                            std::optional<visibility::ViewpointScore> best, PngBytes image, PngBytes figure,
-                           double image_stamp) {
+                           double image_stamp, std::optional<QuestionVerdict> verdict) {
   std::lock_guard lock(mutex_);
   if (driving_ == id) driving_.reset();
   Question* q = find(id);
@@ -169,6 +192,7 @@ void QuestionQueue::finish(std::uint64_t id, QuestionStatus status, std::string 
   q->image = std::move(image);
   q->figure = std::move(figure);
   q->image_stamp = image_stamp;
+  q->verdict = std::move(verdict);
   q->finished_at = unix_now();
   persist(*q);
   drop_old();

@@ -12,10 +12,14 @@ namespace qaview::serve {
 
 namespace {
 
-// One table; `record` is the question without its images as JSON (detail::question_record).
+// `record` is the question without its images as JSON (detail::question_record); the pictures
+// of its evidence (QuestionVerdict::evidence, by index) are rows of `evidence`, written in the
+// same transaction as the question. A file of a server without verdicts gains the empty table.
 constexpr const char* kSchema =
     "CREATE TABLE IF NOT EXISTS questions(id INTEGER PRIMARY KEY, status TEXT NOT NULL, record TEXT NOT NULL, "
     "image BLOB, figure BLOB);"
+    "CREATE TABLE IF NOT EXISTS evidence(question INTEGER NOT NULL, idx INTEGER NOT NULL, image BLOB NOT NULL, "
+    "PRIMARY KEY(question, idx));"
     "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
     "INSERT OR IGNORE INTO meta(key, value) VALUES('format', 'qaview-serve-questions 1');";
 
@@ -79,6 +83,14 @@ std::vector<Question> QuestionStore::load(std::size_t limit) const {
       q.id = id;
       q.image = blob(s, 2);
       q.figure = blob(s, 3);
+      if (q.verdict && !q.verdict->evidence.empty()) {
+        Statement e(*impl_->db, "SELECT idx, image FROM evidence WHERE question = ? ORDER BY idx");
+        e.bind(1, static_cast<std::int64_t>(id));
+        auto& images = q.verdict->evidence;
+        while (e.step("cannot read the evidence"))
+          if (const auto idx = e.integer(0); idx >= 0 && idx < static_cast<std::int64_t>(images.size()))
+            images[static_cast<std::size_t>(idx)].image = blob(e, 1);
+      }
       out.push_back(std::move(q));
     } catch (const std::exception& e) {
       throw FormatError(impl_->file.string(), "question " + std::to_string(id), e.what());
@@ -90,7 +102,10 @@ std::vector<Question> QuestionStore::load(std::size_t limit) const {
 void QuestionStore::save(const Question& q) {
   const std::string record = detail::question_record(q).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   const std::string status = to_string(q.status);
+  const std::string what = "cannot save question " + std::to_string(q.id);
   std::lock_guard lock(impl_->mutex);
+  // The question and its evidence pictures together: a crash keeps both or neither.
+  sqlite::Transaction transaction(*impl_->db);
   Statement s(*impl_->db, "INSERT OR REPLACE INTO questions(id, status, record, image, figure) VALUES(?, ?, ?, ?, ?)");
   s.bind(1, static_cast<std::int64_t>(q.id)).bind(2, status).bind(3, record);
   const auto bind_png = [&](int index, const PngBytes& png) {
@@ -101,7 +116,21 @@ void QuestionStore::save(const Question& q) {
   };
   bind_png(4, q.image);
   bind_png(5, q.figure);
-  s.step("cannot save question " + std::to_string(q.id));
+  s.step(what);
+  Statement clear(*impl_->db, "DELETE FROM evidence WHERE question = ?");
+  clear.bind(1, static_cast<std::int64_t>(q.id));
+  clear.step(what);
+  if (q.verdict) {
+    Statement add(*impl_->db, "INSERT INTO evidence(question, idx, image) VALUES(?, ?, ?)");
+    for (std::size_t i = 0; i < q.verdict->evidence.size(); ++i) {
+      if (!q.verdict->evidence[i].image) continue;
+      add.bind(1, static_cast<std::int64_t>(q.id)).bind(2, static_cast<std::int64_t>(i));
+      add.bind_blob(3, *q.verdict->evidence[i].image);
+      add.step(what);
+      add.reset();
+    }
+  }
+  transaction.commit();
 }
 
 std::uint64_t QuestionStore::max_id() const {

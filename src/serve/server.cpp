@@ -25,6 +25,7 @@ Validation ServerOptions::validate() const {
   if (listen_backlog < 1) return invalid("listen_backlog", "must be >= 1 (got " + std::to_string(listen_backlog) + ")");
   if (!(event_keepalive_s > 0)) return invalid("event_keepalive_s", "must be > 0");
   if (!(read_timeout_s > 0)) return invalid("read_timeout_s", "must be > 0");
+  if (max_evidence_images < 1) return invalid("max_evidence_images", "must be >= 1 (got 0)");
   if (auto v = nested("api", api.validate())) return v;
   return nested("queue", queue.validate());
 }
@@ -238,7 +239,7 @@ void Server::Impl::run_one(const Question& q) {
       outcome = "server_stopped";
     }
     queue.finish(q.id, status, std::move(reason), std::move(outcome), r.final_viewpoint, image, figure,
-                 r.image ? r.image->stamp : 0.0);
+                 r.image ? r.image->stamp : 0.0, question_verdict(r, options.max_evidence_images));
     if (!r.final_scores.ranked.empty()) api.scores_changed(r.final_scores);
   } catch (const std::exception& e) {
     queue.finish(q.id, QuestionStatus::Failed, std::string("error: ") + e.what(), "error", std::nullopt, nullptr,

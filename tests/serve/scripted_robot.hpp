@@ -1,6 +1,7 @@
 #pragma once
 // A robot for the serve tests that answers in milliseconds: a few executor events `step` apart
-// and an image; a question containing "hold" drives until it is cancelled (bounded: 30 s).
+// and an image; a question containing "hold" drives until it is cancelled (bounded: 30 s). With
+// `look`, it answers as a robot with a detector: two evidence images, the second decisive.
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -16,6 +17,47 @@ struct ScriptedRobot {
   std::chrono::milliseconds step{10};
   std::atomic<int> runs{0};
   int image_width = 6, image_height = 4;  ///< the answer image: a gradient of this size
+  /// Look until sure: verdict yes, P(present) 1, two evidence images (viewpoints 5 and 7, the
+  /// second with a `person` detection in the middle of the image, decisive).
+  bool look = false;
+
+  render::Image gradient(std::uint8_t blue) const {
+    render::Image image(image_width, image_height);
+    for (int y = 0; y < image_height; ++y)
+      for (int x = 0; x < image_width; ++x)
+        image.set(x, y,
+                  render::Rgb{static_cast<std::uint8_t>(255 * x / image_width),
+                              static_cast<std::uint8_t>(255 * y / image_height), blue});
+    return image;
+  }
+
+  void add_verdict(execution::ExecutorResult& r) const {
+    using execution::Verdict;
+    execution::VerdictReport& v = r.verdict;
+    v.verdict = Verdict::Yes;
+    v.p_present = 1;
+    v.prior = 0.5;
+    v.target = "person";
+    v.reason = "person detected in the location (image 2 of 2)";
+    execution::Evidence first;
+    first.image = execution::CameraImage{gradient(60), Eigen::Isometry3d::Identity(), 2.5};
+    first.viewpoint_id = 5;
+    first.pose = {3, 1, 0.5};
+    first.time_s = 2.5;
+    first.field_mass = 0.4;
+    execution::Evidence second = first;
+    second.image = *r.image;
+    second.viewpoint_id = 7;
+    second.pose = {4.5, 1, 0};
+    second.time_s = 4.5;
+    second.field_mass = 0.7;
+    second.detections.push_back(
+        {"person", {image_width / 3, image_height / 4, 2 * image_width / 3, 3 * image_height / 4}, {}, 0.9});
+    v.evidence = {std::move(first), std::move(second)};
+    v.decisive = 1;
+    v.mass_seen = 0.8;
+    r.message = v.reason;
+  }
 
   execution::ExecutorResult operator()(const base::Query& q, const execution::EventCallback& on_event,
                                        const std::atomic<bool>* cancel) {
@@ -55,13 +97,9 @@ struct ScriptedRobot {
     r.status = execution::ExecutorStatus::Answered;
     r.message = "answered";
     r.final_viewpoint = v;
-    render::Image image(image_width, image_height);
-    for (int y = 0; y < image_height; ++y)
-      for (int x = 0; x < image_width; ++x)
-        image.set(x, y,
-                  render::Rgb{static_cast<std::uint8_t>(255 * x / image_width),
-                              static_cast<std::uint8_t>(255 * y / image_height), 160});
-    r.image = execution::CameraImage{std::move(image), Eigen::Isometry3d::Identity(), 4.5};
+    if (q.parse) r.descriptors = q.parse->descriptors;
+    r.image = execution::CameraImage{gradient(160), Eigen::Isometry3d::Identity(), 4.5};
+    if (look) add_verdict(r);
     return r;
   }
 };

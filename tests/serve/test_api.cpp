@@ -8,7 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "example_scene.hpp"
+#include "qaview/core/error.hpp"
+#include "qaview/render/image.hpp"
 #include "qaview/serve/api.hpp"
+#include "scripted_robot.hpp"
 
 using namespace qaview;
 using nlohmann::json;
@@ -253,4 +256,102 @@ TEST_CASE("the robot's pose and the map follow what the worker reports", "[serve
   robot = body(f.get("/api/robot"));
   CHECK(robot["pose"]["x"] == 3.0);
   CHECK(f.get("/api/map.png").body != before.body);  // the robot moved on the map
+}
+
+TEST_CASE("an answer's verdict and evidence strip: the JSON, each picture, and 404 for the rest", "[serve]") {
+  Fixture f;
+  const auto id = body(f.post(R"({"text": "Is there anyone in the robotics lab?"})"))["id"].get<std::uint64_t>();
+  const std::string path = "/api/questions/" + std::to_string(id);
+  CHECK(f.get(path + "/evidence/0.png").status == 404);  // queued: no evidence yet
+  CHECK(body(f.get(path))["verdict"].is_null());
+  CHECK(body(f.get(path))["evidence"].empty());
+  const auto q = f.queue.take();
+  REQUIRE(q);
+  test::ScriptedRobot robot;
+  robot.look = true;
+  robot.image_width = 64;
+  robot.image_height = 48;
+  robot.step = std::chrono::milliseconds(0);
+  const execution::ExecutorResult r = robot(
+      q->query, [](const execution::ExecutorEvent&) {}, nullptr);
+  const auto png = std::make_shared<const std::vector<std::uint8_t>>(render::encode_png(r.image->image));
+  f.queue.finish(id, serve::QuestionStatus::Answered, r.message, "answered", r.final_viewpoint, png, nullptr,
+                 r.image->stamp, serve::question_verdict(r));
+
+  const auto b = body(f.get(path));
+  CHECK(b["verdict"] == "yes");
+  CHECK(b["p_present"] == 1.0);
+  CHECK(b["verdict_reason"] == "person detected in the location (image 2 of 2)");
+  CHECK(b["answer"] == "Yes: person seen in robotics_lab (image 2 of 2)");
+  CHECK(b["target"] == "person");
+  CHECK(b["decisive"] == 1);
+  REQUIRE(b["evidence"].size() == 2);
+  const auto& first = b["evidence"][0];
+  CHECK(first["index"] == 0);
+  CHECK(first["viewpoint_id"] == 5);
+  CHECK(first["x"] == 3.0);
+  CHECK(first["theta"] == 0.5);
+  CHECK(first["time_s"] == 2.5);
+  CHECK(first["field_mass"] == 0.4);
+  CHECK(first["decisive"] == false);
+  CHECK(first["detections"].empty());
+  const auto& second = b["evidence"][1];
+  CHECK(second["decisive"] == true);
+  REQUIRE(second["detections"].size() == 1);
+  CHECK(second["detections"][0]["target"] == "person");
+  CHECK(second["detections"][0]["box"] == json::array({21, 12, 42, 36}));
+  CHECK(second["detections"][0]["confidence"] == 0.9);
+  CHECK(second["image_url"] == path + "/evidence/1.png");
+
+  // Each picture is a PNG of the image with its boxes drawn: the second differs from the raw image.
+  const auto shown = f.get(second["image_url"].get<std::string>());
+  REQUIRE(shown.status == 200);
+  CHECK(shown.content_type == "image/png");
+  const std::vector<std::uint8_t> bytes(shown.body.begin(), shown.body.end());
+  const render::Image drawn = render::decode_png(bytes, "evidence");
+  CHECK(drawn.width() == 64);
+  CHECK(drawn.at(21, 12) != r.image->image.at(21, 12));  // the box's corner is green
+  CHECK(f.get(first["image_url"].get<std::string>()).status == 200);
+  // Anything else under evidence/ is a 404 with a message; other methods a 405.
+  for (const std::string bad : {"/evidence/2.png", "/evidence/99999999999999999999999.png", "/evidence/-1.png",
+                                "/evidence/01.png", "/evidence/1", "/evidence/.png", "/evidence/1.PNG",
+                                "/evidence/x.png", "/evidences/1.png", "/evidence/1.png/more"}) {
+    const auto miss = f.get(path + bad);
+    INFO(bad);
+    CHECK(miss.status == 404);
+    CHECK(body(miss).contains("error"));
+  }
+  CHECK(f.get("/api/questions/999/evidence/0.png").status == 404);
+  CHECK(f.api.handle(request("DELETE", path + "/evidence/0.png")).status == 405);
+}
+
+TEST_CASE("a verdict keeps at most max_images pictures, the decisive one always", "[serve]") {
+  test::ScriptedRobot robot;
+  robot.look = true;
+  robot.step = std::chrono::milliseconds(0);
+  execution::ExecutorResult r = robot(
+      base::Query::ask("Is there anyone in the lab?"), [](const execution::ExecutorEvent&) {}, nullptr);
+  const auto one = serve::question_verdict(r, 1);
+  REQUIRE(one.evidence.size() == 2);
+  CHECK_FALSE(one.evidence[0].image);
+  CHECK(one.evidence[1].image);  // decisive
+  CHECK(one.evidence[1].detections.size() == 1);
+  CHECK(one.evidence[1].detections[0].mask.empty());
+  const auto all = serve::question_verdict(r);
+  CHECK(all.evidence[0].image);
+  CHECK(all.answer == "Yes: person seen in the location (image 2 of 2)");
+  CHECK_THROWS_AS(serve::question_verdict(r, 0), InvalidArgument);
+  // A run without a detector: not checked, no P(present) in the JSON.
+  r.verdict = {};
+  r.verdict.reason = "no detector: the image of v* is the answer";
+  const auto none = serve::question_verdict(r);
+  CHECK(none.verdict == execution::Verdict::NotChecked);
+  CHECK(none.answer.find("Image of viewpoint 7") == 0);
+  serve::Question q;
+  q.id = 3;
+  q.verdict = none;
+  const auto j = json::parse(serve::question_json(q, 0));
+  CHECK(j["verdict"] == "not_checked");
+  CHECK(j["p_present"].is_null());
+  CHECK(j["evidence"].empty());
 }

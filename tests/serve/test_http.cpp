@@ -197,6 +197,56 @@ TEST_CASE("a restarted server on the same data folder keeps every question and i
   CHECK(submit(c, "Is there anyone in the kitchen?") == cancelled + 1);
 }
 
+TEST_CASE("a verdict with its evidence strip over loopback, kept by a restarted server", "[serve][http]") {
+  const test::TempDir dir;
+  test::ScriptedRobot robot;
+  robot.look = true;
+  robot.image_width = 96;
+  robot.image_height = 72;
+  auto o = loopback_options();
+  o.data_dir = dir.path() / "data";
+  std::uint64_t id = 0;
+  std::vector<std::string> pictures;
+  {
+    serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+    auto c = test::loopback_client(server.start());
+    id = submit(c, "Is there anyone in the robotics lab?");
+    const auto q = test::poll_until_final(c, id, 30);
+    INFO(q.dump());
+    CHECK(q["status"] == "answered");
+    CHECK(q["verdict"] == "yes");
+    CHECK(q["p_present"] == 1.0);
+    CHECK(q["answer"] == "Yes: person seen in robotics_lab (image 2 of 2)");
+    CHECK(q["verdict_reason"].get<std::string>().find("detected") != std::string::npos);
+    CHECK(q["decisive"] == 1);
+    REQUIRE(q["evidence"].size() == 2);
+    for (const auto& e : q["evidence"]) {
+      const auto r = c.Get(e["image_url"].get<std::string>().c_str());
+      REQUIRE(r);
+      CHECK(r->status == 200);
+      CHECK(r->get_header_value("Content-Type") == "image/png");
+      CHECK(is_png(r->body));
+      pictures.push_back(r->body);
+    }
+    CHECK(pictures[0] != pictures[1]);
+    const auto past = c.Get(("/api/questions/" + std::to_string(id) + "/evidence/2.png").c_str());
+    REQUIRE(past);
+    CHECK(past->status == 404);
+    CHECK(past->get_header_value("Content-Type").find("json") != std::string::npos);
+  }
+  serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  auto c = test::loopback_client(server.start());
+  const auto q = json::parse(c.Get(("/api/questions/" + std::to_string(id)).c_str())->body);
+  CHECK(q["verdict"] == "yes");
+  CHECK(q["evidence"][1]["detections"][0]["target"] == "person");
+  REQUIRE(q["evidence"].size() == 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto r = c.Get(q["evidence"][i]["image_url"].get<std::string>().c_str());
+    REQUIRE(r);
+    CHECK(r->body == pictures[i]);
+  }
+}
+
 TEST_CASE("the token and the rate limit over HTTP", "[serve][http]") {
   test::ScriptedRobot robot;
   auto o = loopback_options();

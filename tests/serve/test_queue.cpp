@@ -211,3 +211,63 @@ TEST_CASE("a file that is not a question database is refused with its name", "[s
   write_text_file(file, "not a database at all, just text that is long enough to be read as a header.....");
   CHECK_THROWS_WITH(serve::QuestionStore(file), Catch::Contains(file.string()));
 }
+
+TEST_CASE("a stored verdict comes back with its evidence pictures after a restart", "[serve]") {
+  const test::TempDir dir;
+  const auto file = dir.path() / "questions.sqlite";
+  const auto png = [](std::uint8_t b) {
+    return std::make_shared<const std::vector<std::uint8_t>>(std::vector<std::uint8_t>{b, 2, 3});
+  };
+  std::uint64_t id = 0, plain = 0;
+  {
+    serve::QuestionStore store(file);
+    QuestionQueue queue({}, &store);
+    id = *queue.submit(question("Is there food in the kitchen?"));
+    plain = *queue.submit(question("Is there anyone in the lab?"));
+    REQUIRE(queue.take()->id == id);
+    serve::QuestionVerdict v;
+    v.verdict = execution::Verdict::No;
+    v.p_present = 0.042;
+    v.reason = "not detected: P(present) = 0.042 after 3 images (threshold 0.050)";
+    v.answer = "No: no food seen in kitchen (P(present) = 0.042 after 3 images)";
+    v.target = "food";
+    v.decisive = 2;
+    for (int i = 0; i < 3; ++i)
+      v.evidence.push_back({10 + i,
+                            execution::Pose2D{1.0 * i, 2, 0.5},
+                            3.0 * i,
+                            {},
+                            0.25 * i,
+                            i == 1 ? nullptr : png(static_cast<std::uint8_t>(i))});
+    v.evidence[2].detections.push_back({"stapler", {1, 2, 30, 40}, {}, 0.4});
+    queue.finish(id, QuestionStatus::Answered, v.reason, "answered", std::nullopt, png(9), nullptr, 9.0, v);
+    REQUIRE(queue.take()->id == plain);
+    queue.finish(plain, QuestionStatus::Answered, "answered", "answered", std::nullopt, nullptr, nullptr, 0);
+  }
+  serve::QuestionStore store(file);
+  QuestionQueue queue({}, &store);
+  const auto q = queue.get(id);
+  REQUIRE(q);
+  REQUIRE(q->verdict);
+  const auto& v = *q->verdict;
+  CHECK(v.verdict == execution::Verdict::No);
+  CHECK(v.p_present == 0.042);
+  CHECK(v.answer.rfind("No: no food", 0) == 0);
+  CHECK(v.target == "food");
+  CHECK(v.decisive == 2);
+  REQUIRE(v.evidence.size() == 3);
+  CHECK(v.evidence[1].viewpoint_id == 11);
+  CHECK(v.evidence[2].pose.x == 2.0);
+  CHECK(v.evidence[2].time_s == 6.0);
+  CHECK(v.evidence[2].field_mass == 0.5);
+  REQUIRE(v.evidence[0].image);
+  CHECK(*v.evidence[0].image == std::vector<std::uint8_t>{0, 2, 3});
+  CHECK_FALSE(v.evidence[1].image);  // not kept: still not there
+  REQUIRE(v.evidence[2].image);
+  CHECK(*v.evidence[2].image == std::vector<std::uint8_t>{2, 2, 3});
+  REQUIRE(v.evidence[2].detections.size() == 1);
+  CHECK(v.evidence[2].detections[0].target == "stapler");
+  CHECK(v.evidence[2].detections[0].box == execution::PixelBox{1, 2, 30, 40});
+  CHECK(v.evidence[2].detections[0].confidence == 0.4);
+  CHECK_FALSE(queue.get(plain)->verdict);
+}

@@ -20,7 +20,9 @@
 
 #include "qaview/base/query.hpp"
 #include "qaview/core/validation.hpp"
+#include "qaview/execution/executor.hpp"
 #include "qaview/execution/robot.hpp"
+#include "qaview/execution/verdict.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
 
 namespace qaview::serve {
@@ -45,6 +47,35 @@ bool is_final(QuestionStatus status) noexcept;
 /// A PNG file's bytes, shared between snapshots without copying.
 using PngBytes = std::shared_ptr<const std::vector<std::uint8_t>>;
 
+/// One image the robot took while looking until sure (execution::Evidence), as a server keeps it:
+/// what it showed, and the picture with its detections' boxes drawn.
+struct EvidenceImage {
+  int viewpoint_id = -1;   ///< the viewpoint it was taken from (-1: a re-framing turn off the viewpoints)
+  execution::Pose2D pose;  ///< the robot's pose then, map frame
+  double time_s = 0;       ///< robot clock seconds since the start of the run
+  /// The detections of the target in the location (without their masks).
+  std::vector<execution::Detection> detections;
+  double field_mass = 0;  ///< the fraction of the location's field mass the image saw, [0, 1]
+  PngBytes image;         ///< execution::evidence_figure() as PNG; null when not kept (see question_verdict)
+};
+
+/// What the robot concluded about a question (execution::VerdictReport), as a server keeps it.
+struct QuestionVerdict {
+  execution::Verdict verdict = execution::Verdict::NotChecked;
+  double p_present = 0;                 ///< P(present | the images) at the end
+  std::string reason;                   ///< the verdict's reason (why yes, no, cannot tell, or why not checked)
+  std::string answer;                   ///< the one-line answer (execution::answer_line)
+  std::string target;                   ///< the target looked for
+  std::vector<EvidenceImage> evidence;  ///< every image taken while looking, in order
+  int decisive = -1;                    ///< index into `evidence` of the image that decides (-1: none)
+};
+
+/// The verdict of a run as a server keeps it: the report's members, answer_line() and every
+/// evidence image drawn by evidence_figure() and encoded as PNG — the first `max_images` − 1 and
+/// the decisive one; the others keep what they showed without their picture (a caller's robot
+/// may look more often than the default budget of 12 images). `max_images` >= 1.
+QuestionVerdict question_verdict(const execution::ExecutorResult& result, std::size_t max_images = 16);
+
 /// One question and what became of it.
 struct Question {
   std::uint64_t id = 0;  ///< 1, 2, … in submission order
@@ -61,9 +92,12 @@ struct Question {
   PngBytes figure;                                      ///< the run's Fig. 4 (once it ran)
   double image_stamp = 0;                               ///< the image's robot clock seconds
   bool from_memory = false;                             ///< answered from the memory (past tense)
-  double submitted_at = 0;                              ///< when it was submitted, Unix time seconds
-  double started_at = -1;                               ///< when the robot took it, Unix seconds, -1 = not yet
-  double finished_at = -1;                              ///< when it ended, Unix seconds, -1 = not yet
+  /// The verdict once the run ended (the robot has a detector: yes, no, cannot tell; or why it
+  /// was not checked); std::nullopt before, and for questions answered without a run.
+  std::optional<QuestionVerdict> verdict;
+  double submitted_at = 0;  ///< when it was submitted, Unix time seconds
+  double started_at = -1;   ///< when the robot took it, Unix seconds, -1 = not yet
+  double finished_at = -1;  ///< when it ended, Unix seconds, -1 = not yet
 };
 
 /// Bounds of a queue.
@@ -110,9 +144,11 @@ public:
   /// Appends an event (a JSON object) to a question, and updates its v* and pose when given.
   void add_event(std::uint64_t id, std::string event_json, const std::optional<visibility::ViewpointScore>& best,
                  const std::optional<execution::Pose2D>& pose);
-  /// Ends the driving question with its final status, reason, the run's outcome and images.
+  /// Ends the driving question with its final status, reason, the run's outcome and images, and
+  /// the run's verdict (question_verdict) when it has one.
   void finish(std::uint64_t id, QuestionStatus status, std::string reason, std::string outcome,
-              std::optional<visibility::ViewpointScore> best, PngBytes image, PngBytes figure, double image_stamp);
+              std::optional<visibility::ViewpointScore> best, PngBytes image, PngBytes figure, double image_stamp,
+              std::optional<QuestionVerdict> verdict = std::nullopt);
 
   /// Cancels a question (see CancelOutcome).
   CancelOutcome cancel(std::uint64_t id);

@@ -45,8 +45,11 @@ struct ServerOptions {
   std::filesystem::path data_dir;
   double event_keepalive_s = 10;  ///< an event stream sends a comment after this much silence, > 0 seconds
   double read_timeout_s = 10;     ///< a client that sends nothing for this long is dropped, > 0 seconds
-  ApiOptions api;                 ///< bounds of the API
-  QueueOptions queue;             ///< bounds of the queue
+  /// Evidence pictures (the images taken while looking until sure, boxes drawn) kept per
+  /// question, the decisive one always (serve::question_verdict), >= 1.
+  std::size_t max_evidence_images = 16;
+  ApiOptions api;      ///< bounds of the API
+  QueueOptions queue;  ///< bounds of the queue
   /// std::nullopt when valid, else the field at fault.
   Validation validate() const;
 };
