@@ -1,5 +1,6 @@
 // The page of qaview-serve: submit questions, follow the robot through Server-Sent Events,
-// refresh the map, show the answer image. Plain JavaScript, no build step, no CDN.
+// refresh the map, show the answer: the verdict, the answer image and the evidence strip. Plain
+// JavaScript, no build step, no CDN.
 "use strict";
 
 const $ = (id) => document.getElementById(id);
@@ -25,14 +26,67 @@ function clock(unixSeconds) {
   return new Date(unixSeconds * 1000).toLocaleTimeString();
 }
 
+// The verdict line (yes / no / cannot tell, or why it was not checked), P(present) and the
+// reason, and the evidence strip: every image taken while looking, boxes drawn, the decisive one
+// framed. Returns the URL of the picture to show as the answer (the decisive one), if any.
+function showVerdict(q) {
+  const line = $("answer-line"), detail = $("answer-detail"), strip = $("evidence-strip");
+  strip.textContent = "";
+  const v = q.verdict;
+  line.hidden = detail.hidden = !v;
+  $("evidence").hidden = !v || !q.evidence.length;
+  if (!v) return null;
+  line.textContent = q.answer;
+  line.className = "verdict " + v;
+  const parts = [];
+  if (q.p_present !== null) parts.push(`P(present) = ${q.p_present.toFixed(3)}`);
+  if (q.verdict_reason) parts.push(q.verdict_reason);
+  detail.textContent = parts.join(" · ");
+  let decisive = null;
+  for (const e of q.evidence) {
+    const li = document.createElement("li");
+    li.className = "evidence-item" + (e.decisive ? " decisive" : "");
+    const found = e.detections.map((d) => `${d.target} ${d.confidence.toFixed(2)}`).join(", ");
+    const text = `${e.index + 1}: ` + (e.viewpoint_id >= 0 ? `viewpoint ${e.viewpoint_id}` : "re-framed") +
+      `, t = ${e.time_s.toFixed(1)} s, ${(100 * e.field_mass).toFixed(0)} % of the field` +
+      (found ? `, ${found}` : ", nothing detected");
+    if (e.image_url) {
+      const b = document.createElement("button");
+      b.type = "button";
+      b.title = "show this image above";
+      const img = document.createElement("img");
+      img.src = e.image_url;
+      img.alt = `evidence image ${e.index + 1}` + (found ? `: ${found}` : "");
+      img.loading = "lazy";
+      b.appendChild(img);
+      b.onclick = () => { $("answer-image").src = e.image_url; };
+      li.appendChild(b);
+      if (e.decisive) decisive = e.image_url;
+    }
+    const caption = document.createElement("span");
+    caption.className = "evidence-caption";
+    caption.textContent = text;
+    li.appendChild(caption);
+    if (e.decisive) {
+      const badge = document.createElement("strong");
+      badge.className = "badge";
+      badge.textContent = "decisive";
+      li.appendChild(badge);
+    }
+    strip.appendChild(li);
+  }
+  return decisive;
+}
+
 function showAnswer(q) {
   const img = $("answer-image");
-  if (!q.image_url) {
+  const decisive = showVerdict(q);
+  if (!q.image_url && !decisive) {
     img.hidden = true;
     $("answer-caption").textContent = `“${q.text}”: ${q.status}${q.reason ? ": " + q.reason : ""}`;
     return;
   }
-  img.src = q.image_url;
+  img.src = decisive || q.image_url;
   img.hidden = false;
   const v = q.best
     ? ` from viewpoint ${q.best.viewpoint_id} (x ${q.best.x.toFixed(2)} m, y ${q.best.y.toFixed(2)} m,` +

@@ -1,6 +1,7 @@
 // The page in a real browser: headless Chromium, driven through chromedriver (WebDriver over
 // loopback), loads the page, asks "Is there anyone in the robotics lab?", waits for the answer
-// image and keeps screenshots (desktop and phone width) in the build folder as artefacts:
+// image, the verdict line and the evidence strip (every image with its boxes, the decisive one
+// marked) and keeps screenshots (desktop and phone width) in the build folder as artefacts:
 // serve-browser.png, serve-browser-phone.png. The robot is the scripted one (answers in
 // milliseconds); QAVIEW_BROWSER_SIM=1 drives the simulated robot on the example building
 // instead (a whole run: about a minute). Without chromium and chromedriver (Debian `chromium`,
@@ -154,14 +155,24 @@ constexpr const char* kImageShown =
     "const i = document.getElementById('answer-image');"
     "return !i.hidden && i.complete && i.naturalWidth > 0;";
 
+/// Every thumbnail of the evidence strip has loaded.
+constexpr const char* kStripLoaded =
+    "const s = [...document.querySelectorAll('#evidence-strip img')];"
+    "return s.length > 0 && s.every(i => i.complete && i.naturalWidth > 0);";
+
+std::string text_of(Browser& browser, const std::string& id) {
+  return browser.run("return document.getElementById('" + id + "').textContent;").get<std::string>();
+}
+
 }  // namespace
 
-TEST_CASE("a person asks in the page and the answer image arrives", "[serve][browser]") {
+TEST_CASE("a person asks in the page and the answer image, the verdict and the evidence arrive", "[serve][browser]") {
   const bool sim = std::getenv("QAVIEW_BROWSER_SIM") && std::string(std::getenv("QAVIEW_BROWSER_SIM")) == "1";
   test::ScriptedRobot scripted;
   scripted.step = std::chrono::milliseconds(150);  // slow enough to see it drive
   scripted.image_width = 320;
   scripted.image_height = 240;
+  scripted.look = true;  // a robot with a detector: yes, two evidence images, the second decisive
   std::optional<session::Session> session;
   serve::ServerOptions o;
   o.port = 0;
@@ -191,6 +202,34 @@ TEST_CASE("a person asks in the page and the answer image arrives", "[serve][bro
   CHECK(caption.find("robotics lab") != std::string::npos);
   CHECK(caption.find("viewpoint") != std::string::npos);
   CHECK(browser.wait_for("return document.querySelector('#questions .status.answered') !== null;", 10));
+  // The verdict line, P(present) and the reason above the image; the strip below it.
+  CHECK(browser.run("return document.getElementById('answer-line').hidden;") == false);
+  const std::string line = text_of(browser, "answer-line");
+  CHECK((line.rfind("Yes:", 0) == 0 || line.rfind("No:", 0) == 0 || line.rfind("Cannot tell", 0) == 0));
+  const std::string detail = text_of(browser, "answer-detail");
+  CHECK(detail.find("P(present) = ") != std::string::npos);
+  REQUIRE(browser.wait_for(kStripLoaded, 20));
+  const int shown = browser.run("return document.querySelectorAll('#evidence-strip li').length;").get<int>();
+  CHECK(shown >= 1);
+  CHECK(browser.run("return document.querySelectorAll('#evidence-strip li.decisive .badge').length;") == 1);
+  if (!sim) {
+    CHECK(line == "Yes: person seen in robotics_lab (image 2 of 2)");
+    CHECK(detail == "P(present) = 1.000 · person detected in the location (image 2 of 2)");
+    CHECK(shown == 2);
+    CHECK(browser.run("return document.querySelectorAll('#evidence-strip li')[1].classList.contains('decisive');") ==
+          true);
+    const std::string caption1 =
+        browser.run("return document.querySelectorAll('#evidence-strip .evidence-caption')[1].textContent;");
+    CHECK(caption1 == "2: viewpoint 7, t = 4.5 s, 70 % of the field, person 0.90");
+    // The answer image is the decisive picture with its box; a click on a thumbnail shows that one.
+    const std::string decisive = "return document.getElementById('answer-image').src.endsWith('/evidence/1.png');";
+    CHECK(browser.run(decisive) == true);
+    browser.run("document.querySelector('#evidence-strip li button').click();");
+    CHECK(browser.run("return document.getElementById('answer-image').src.endsWith('/evidence/0.png');") == true);
+    browser.run("document.querySelectorAll('#evidence-strip li button')[1].click();");
+    CHECK(browser.wait_for(decisive, 5));
+    CHECK(browser.wait_for(kImageShown, 10));
+  }
   // Everything the page loaded came from the server itself (no CDN).
   CHECK(browser.run(
             "return performance.getEntriesByType('resource').every(e => e.name.startsWith(location.origin));") == true);
