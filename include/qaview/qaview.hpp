@@ -16,6 +16,7 @@
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/core/strings.hpp"
 #include "qaview/core/validation.hpp"
+#include "qaview/execution/detection_area.hpp"
 #include "qaview/execution/detector.hpp"
 #include "qaview/execution/executor.hpp"
 #include "qaview/execution/live_scorer.hpp"

@@ -1,5 +1,6 @@
 # Sources of the execution module (the robot interfaces and the closed loop over them).
 target_sources(qaview PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/detection_area.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detector.cpp
   ${CMAKE_CURRENT_LIST_DIR}/executor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/live_scorer.cpp

@@ -1,5 +1,6 @@
 #include "qaview/execution/presence.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_set>
 
@@ -61,6 +62,18 @@ std::optional<std::size_t> column_cell(const world::VoxelMap& voxels, const worl
   const Eigen::Vector2i cell = grid.world_to_cell({c.x(), c.y()});
   if (!grid.contains(cell.x(), cell.y())) return std::nullopt;
   return grid.index(cell.x(), cell.y());
+}
+
+std::vector<std::size_t> cells_seen(const world::VoxelMap& voxels, std::span<const octomap::OcTreeKey> visible,
+                                    const Eigen::Vector3d& camera, const world::MapGeometry& grid, double range_m) {
+  std::unordered_set<std::size_t> cells;
+  for (const auto& key : visible) {
+    if ((voxels.center(key) - camera).norm() > range_m) continue;
+    if (const auto cell = column_cell(voxels, grid, key)) cells.insert(*cell);
+  }
+  std::vector<std::size_t> out(cells.begin(), cells.end());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 PresenceBelief::PresenceBelief(double prior, double recall) : prior_(prior), recall_(recall) {

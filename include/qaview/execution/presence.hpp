@@ -18,12 +18,14 @@
 /// are correlated for the same view), so it brings no information.
 
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include <octomap/OcTreeKey.h>
+#include <Eigen/Core>
 
 #include "qaview/core/validation.hpp"
 #include "qaview/world/information_field.hpp"
@@ -132,5 +134,13 @@ private:
 /// The row-major M2D cell of the column under a voxel key of `voxels` (std::nullopt outside the grid).
 std::optional<std::size_t> column_cell(const world::VoxelMap& voxels, const world::MapGeometry& grid,
                                        const octomap::OcTreeKey& key);
+
+/// The cells S(v) an image sees, for PresenceBelief::observe_absent() and gain(): the row-major
+/// M2D cells (each once, sorted) under the voxels `visible` from a camera at `camera` (map frame,
+/// metres) whose centres lie within `range_m` of it (the detection range,
+/// PresenceOptions::detection_range_for). `visible` is what a scorer reports for the viewpoint
+/// (LiveScorer or visibility::ViewpointScorer::visible_voxels); voxels outside the grid are skipped.
+std::vector<std::size_t> cells_seen(const world::VoxelMap& voxels, std::span<const octomap::OcTreeKey> visible,
+                                    const Eigen::Vector3d& camera, const world::MapGeometry& grid, double range_m);
 
 }  // namespace qaview::execution

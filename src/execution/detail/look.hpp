@@ -1,13 +1,14 @@
 #pragma once
-// What look-until-sure needs besides the presence model (presence.hpp): where a detection lies,
-// whether it is well framed, what a viewpoint's image sees, and how long the drive to it takes.
-// Private to the execution module.
+// What look-until-sure needs besides the presence model (presence.hpp) and where a detection
+// lies (detection_area.hpp): the detection's hit point, whether it is well framed, what a
+// viewpoint's image sees, and how long the drive to it takes. Private to the execution module.
 
 #include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "qaview/execution/detection_area.hpp"
 #include "qaview/execution/detector.hpp"
 #include "qaview/execution/live_scorer.hpp"
 #include "qaview/execution/robot.hpp"
@@ -16,19 +17,6 @@
 #include "qaview/world/voxel_map.hpp"
 
 namespace qaview::execution::detail {
-
-/// The colour camera's intrinsics for an image of this size (the scene's field of view).
-PinholeIntrinsics intrinsics_of(const CameraImage& image, const world::CameraParameters& camera);
-
-/// The map-frame direction of the ray through pixel (u, v) (continuous pixel coordinates).
-Eigen::Vector3d pixel_ray(const CameraImage& image, const PinholeIntrinsics& k, double u, double v);
-
-/// True when a ray through the detection (a 3 × 3 grid of its box, or of its mask's pixels)
-/// ends over `area`: within 0.3 m of where it meets an occupied voxel of M3D, or anywhere along
-/// it within `max_range_m` when it meets none (beyond the depth camera's range). A person in the
-/// corridor in front of the room, once the depth camera saw them, ends the ray outside it.
-bool detection_in_area(const world::VoxelMap& m3d, const world::MultiPolygon& area, const CameraImage& image,
-                       const PinholeIntrinsics& k, const Detection& d, double max_range_m);
 
 /// The first occupied voxel of M3D on the ray through the detection's box centre, if any.
 std::optional<Eigen::Vector3d> detection_point(const world::VoxelMap& m3d, const CameraImage& image,
