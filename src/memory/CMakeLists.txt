@@ -7,6 +7,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/patrol.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recall.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recall_output.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/recall_verdict.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recorder.cpp
 )
 target_link_libraries(qaview PRIVATE OpenSSL::Crypto)

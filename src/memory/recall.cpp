@@ -9,6 +9,7 @@
 #include <sstream>
 #include <unordered_set>
 
+#include "memory/detail/recall_verdict.hpp"
 #include "qaview/base/scene_field.hpp"
 #include "qaview/core/stopwatch.hpp"
 #include "qaview/visibility/score_ranking.hpp"
@@ -18,7 +19,7 @@ namespace qaview::memory {
 Validation RecallOptions::validate() const {
   if (auto v = nested("scorer", scorer.validate())) return v;
   if (would_see < 0) return invalid("would_see", "must be >= 0");
-  return std::nullopt;
+  return nested("presence", presence.validate());
 }
 
 std::string to_string(RecallStatus status) {
@@ -95,13 +96,42 @@ visibility::ScoreResult visited_among(const visibility::ScoreResult& all, const 
   return out;
 }
 
-/// How a recall gets its scores: every viewpoint's, and the visited ones'.
+/// How a recall gets its scores: every viewpoint's, and the visited ones'; and what its verdict
+/// needs (the fields, what a visited viewpoint sees).
 struct Scoring {
   std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&)> all;
   std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&,
                                         const std::vector<Observation>&)>
       visited;
+  detail::VerdictInputs verdict;
 };
+
+/// The voxels viewpoint `id` of `scorer` sees (none for a viewpoint it does not score).
+std::vector<octomap::OcTreeKey> visible_from(const visibility::ViewpointScorer& scorer, int id) {
+  const auto& vs = scorer.viewpoints();
+  const auto it = std::find_if(vs.begin(), vs.end(), [&](const topology::Viewpoint& v) { return v.id == id; });
+  return it == vs.end() ? std::vector<octomap::OcTreeKey>{}
+                        : scorer.visible_voxels(static_cast<std::size_t>(it - vs.begin()));
+}
+
+/// The verdict (when a detector is given), then the answer: for a "yes" the decisive image.
+void settle_verdict(const base::Scene& scene, const ImageMemory& memory, const RecallOptions& options,
+                    const Scoring& scoring, RecallResult& r) {
+  const Stopwatch lap;
+  detail::recall_verdict(scene, memory, options, scoring.verdict, r);
+  r.timing.verdict_s = lap.seconds();
+  const auto& v = r.verdict;
+  if (!r.answered() || v.decisive < 0) return;
+  const execution::Evidence& e = v.evidence[static_cast<std::size_t>(v.decisive)];
+  if (e.viewpoint_id == r.observation->viewpoint_id) return;
+  const auto o = std::find_if(r.visited.begin(), r.visited.end(),
+                              [&](const Observation& x) { return x.viewpoint_id == e.viewpoint_id; });
+  const auto s = std::find_if(r.scores.ranked.begin(), r.scores.ranked.end(),
+                              [&](const auto& x) { return x.viewpoint_id == e.viewpoint_id; });
+  r.observation = *o;
+  r.best = *s;
+  r.image = e.image.image;
+}
 
 RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, const base::Query& query,
                          const RecallOptions& options, const Progress& progress, const Scoring& scoring) {
@@ -118,6 +148,7 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
   const auto finish = [&](RecallStatus status, std::string message) {
     r.status = status;
     r.message = std::move(message);
+    settle_verdict(scene, memory, options, scoring, r);
     r.timing.total_s = total.seconds();
     return r;
   };
@@ -180,8 +211,10 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
   r.observation = *it;
   r.image = memory.load_image(*it);
   r.timing.image_s = lap.restart();
-  return finish(RecallStatus::Answered,
-                "the image of viewpoint " + std::to_string(it->viewpoint_id) + " taken " + iso8601(it->time) + tense);
+  r = finish(RecallStatus::Answered, "");
+  r.message = "the image of viewpoint " + std::to_string(r.observation->viewpoint_id) + " taken " +
+              iso8601(r.observation->time) + tense;
+  return r;
 }
 
 }  // namespace
@@ -192,12 +225,21 @@ RecallResult recall(const base::Scene& scene, const ImageMemory& memory, const b
   scoring.all = [&](const std::vector<language::ScoredDescriptor>& d) {
     return score_viewpoints(scene, scene.topomap.viewpoints(), d, options, progress);
   };
+  // The visited viewpoints' scorer stays for the verdict (what each of them sees).
+  std::optional<visibility::ViewpointScorer> visited_scorer;
   scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
     std::vector<topology::Viewpoint> viewpoints;
     viewpoints.reserve(visited.size());
     for (const auto& o : visited)
       viewpoints.push_back({o.viewpoint_id, o.place_id, o.viewpoint_x, o.viewpoint_y, o.viewpoint_theta});
-    return score_viewpoints(scene, std::move(viewpoints), d, options, progress);
+    visited_scorer.emplace(scene.voxels, std::move(viewpoints), scene.camera, options.scorer);
+    return score_with(*visited_scorer, scene, d, options, progress);
+  };
+  scoring.verdict.field = [&](const world::Descriptor& f) {
+    return std::make_shared<const world::InformationField>(base::scene_field(scene, scene.voxels, f));
+  };
+  scoring.verdict.visible = [&](int id) {
+    return visited_scorer ? visible_from(*visited_scorer, id) : std::vector<octomap::OcTreeKey>{};
   };
   return recall_with(scene, memory, query, options, progress, scoring);
 }
@@ -240,6 +282,8 @@ RecallResult Recaller::recall(const ImageMemory& memory, const base::Query& quer
   scoring.visited = [&](const std::vector<language::ScoredDescriptor>& d, const std::vector<Observation>& visited) {
     return visited_among(score_all(d), visited);
   };
+  scoring.verdict.field = field_of;
+  scoring.verdict.visible = [this](int id) { return visible_from(*scorer_, id); };
   return recall_with(scene_, memory, query, options, progress, scoring);
 }
 
@@ -258,6 +302,7 @@ std::vector<execution::Pose2D> recorded_path(const ImageMemory& memory, std::opt
 std::string to_text(const RecallResult& r) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(4);
+  out << answer_line(r) << "\n";
   out << "status: " << to_string(r.status) << ": " << r.message << "\n";
   if (!r.descriptors.empty())
     out << "descriptor: location " << r.descriptors.front().location << ", target " << r.descriptors.front().target

@@ -2,10 +2,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "execution/detail/verdict_json.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/execution/trace.hpp"
 #include "qaview/memory/recall.hpp"
@@ -78,6 +81,44 @@ render::Image with_legend_and_image(const render::Image& map_part, const RecallR
 
 }  // namespace
 
+std::string answer_line(const RecallResult& r) {
+  const execution::VerdictReport& v = r.verdict;
+  const std::string location = r.descriptors.empty() ? std::string("the location") : r.descriptors.front().location;
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  const std::string images =
+      std::to_string(v.evidence.size()) + (v.evidence.size() == 1 ? " stored image" : " stored images");
+  switch (v.verdict) {
+    case execution::Verdict::Yes: {
+      const execution::Evidence& e = v.evidence[static_cast<std::size_t>(v.decisive)];
+      out << "Yes: " << v.target << " seen in " << location << " (image taken " << iso8601(e.time_s) << " at viewpoint "
+          << e.viewpoint_id << ", " << v.decisive + 1 << " of " << v.evidence.size() << " stored images checked)";
+      break;
+    }
+    case execution::Verdict::No: {
+      double first = v.evidence.front().time_s, last = first;
+      for (const auto& e : v.evidence) first = std::min(first, e.time_s), last = std::max(last, e.time_s);
+      out << "No: no " << v.target << " seen in " << location << " (P(present) = " << v.p_present << " after " << images
+          << ", taken " << iso8601(first);
+      if (last > first) out << " to " << iso8601(last);
+      out << ")";
+      break;
+    }
+    case execution::Verdict::CannotTell:
+      out << "Cannot tell whether " << v.target << " was in " << location << ": " << v.reason;
+      break;
+    case execution::Verdict::NotChecked:
+      if (r.answered() && r.observation && r.best)
+        out << "Image of viewpoint " << r.observation->viewpoint_id << " taken " << iso8601(r.observation->time)
+            << " (score " << std::setprecision(4) << std::defaultfloat << r.best->score << "; not checked: " << v.reason
+            << ")";
+      else
+        out << "No answer: " << to_string(r.status) << ": " << r.message;
+      break;
+  }
+  return out.str();
+}
+
 std::string to_json(const RecallResult& r, const std::string& image_path) {
   json j;
   j["status"] = to_string(r.status);
@@ -100,8 +141,14 @@ std::string to_json(const RecallResult& r, const std::string& image_path) {
   for (const auto& v : r.would_see) j["would_see"].push_back(viewpoint_json(v));
   j["visited"] = r.visited.size();
   j["at"] = r.at ? json(iso8601(*r.at)) : json(nullptr);
-  j["timing"] = {{"parse_s", r.timing.parse_s},       {"memory_s", r.timing.memory_s}, {"score_s", r.timing.score_s},
-                 {"would_go_s", r.timing.would_go_s}, {"image_s", r.timing.image_s},   {"total_s", r.timing.total_s}};
+  j["timing"] = {{"parse_s", r.timing.parse_s}, {"memory_s", r.timing.memory_s},
+                 {"score_s", r.timing.score_s}, {"would_go_s", r.timing.would_go_s},
+                 {"image_s", r.timing.image_s}, {"verdict_s", r.timing.verdict_s},
+                 {"total_s", r.timing.total_s}};
+  execution::detail::add_verdict_json(j, r.verdict);
+  for (std::size_t i = 0; i < r.verdict.evidence.size(); ++i)
+    j["evidence"][i]["time"] = iso8601(r.verdict.evidence[i].time_s);  // time_s: UNIX seconds
+  j["answer"] = answer_line(r);
   return j.dump(2) + "\n";
 }
 

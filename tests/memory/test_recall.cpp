@@ -2,12 +2,14 @@
 // viewpoints it passes; recall answers past-tense questions from those images only (the paper's
 // Sec. V-C): the best visited viewpoint's stored image, its time, the would-go viewpoint; the
 // statuses memory empty, not visible (naming the viewpoints that would see it), not
-// retrospective; the JSON and the Fig. 6 picture; a task's executor events record too.
+// retrospective; the JSON and the Fig. 6 picture; a task's executor events record too; and with
+// a detector the verdicts: yes with the time of the image, no, cannot tell, a failing detector.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include <octomap/OcTree.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +20,7 @@
 #include "qaview/memory/patrol.hpp"
 #include "qaview/memory/recall.hpp"
 #include "qaview/session/session.hpp"
+#include "qaview/sim/label_detector.hpp"
 #include "qaview/topology/topomap_io.hpp"
 
 using namespace qaview;
@@ -75,6 +78,19 @@ std::filesystem::path small_topomap(const test::TempDir& dir) {
     if ((place.position - Eigen::Vector2d(19.1, 11.0)).norm() < 6.0) small.places.push_back(place);
   topology::save_topological_map_json(small, dir / "small.json");
   return dir / "small.json";
+}
+
+/// A record of an image taken at viewpoint `v` (the robot on it), `age_s` seconds ago.
+memory::Observation at_viewpoint(const topology::Viewpoint& v, double age_s = 60) {
+  memory::Observation o;
+  o.viewpoint_id = v.id;
+  o.place_id = v.place_id;
+  o.viewpoint_x = v.x;
+  o.viewpoint_y = v.y;
+  o.viewpoint_theta = v.theta;
+  o.pose = {v.x, v.y, v.theta};
+  o.time = memory::unix_now() - age_s;
+  return o;
 }
 
 memory::ImageMemory reader() {
@@ -273,15 +289,7 @@ TEST_CASE("a Recaller with the visibility index answers as recall() does", "[mem
     auto w = memory::ImageMemory::open_writer(dir / "m.sqlite", memory::map_identity(scene));
     const auto vps = scene.topomap.viewpoints();
     for (std::size_t i = 0; i < vps.size(); i += 3) {
-      memory::Observation o;
-      o.viewpoint_id = vps[i].id;
-      o.place_id = vps[i].place_id;
-      o.viewpoint_x = vps[i].x;
-      o.viewpoint_y = vps[i].y;
-      o.viewpoint_theta = vps[i].theta;
-      o.pose = {vps[i].x, vps[i].y, vps[i].theta};
-      o.time = memory::unix_now() - 60;
-      w.record(o, render::Image(8, 6, {static_cast<std::uint8_t>(i), 1, 2}));
+      w.record(at_viewpoint(vps[i]), render::Image(8, 6, {static_cast<std::uint8_t>(i), 1, 2}));
     }
   }
   const auto mem = memory::ImageMemory::open_reader(dir / "m.sqlite", memory::map_identity(scene).hash);
@@ -304,4 +312,200 @@ TEST_CASE("a Recaller with the visibility index answers as recall() does", "[mem
     CHECK(a.answered() == b.answered());
     if (a.answered()) CHECK(a.observation->id == b.observation->id);
   }
+}
+
+namespace {
+
+/// A memory of images rendered by the patrol's simulation at the `n` viewpoints that see the
+/// location of `question` best (as if the robot had stopped at each), recorded a minute ago.
+std::filesystem::path views_of(const test::TempDir& dir, const std::string& question, int n) {
+  const auto& p = patrolled();
+  const auto& scene = p.session.scene();
+  const sim::Simulation& simulation = *p.session.simulation();
+  { auto empty = memory::ImageMemory::open_writer(dir / "empty.sqlite", memory::map_identity(scene)); }
+  memory::RecallOptions o;
+  o.would_see = n;  // an empty memory: the best n viewpoints of all
+  const auto best =
+      memory::recall(scene, memory::ImageMemory::open_reader(dir / "empty.sqlite", ""), base::Query::ask(question), o)
+          .would_see;
+  REQUIRE(static_cast<int>(best.size()) == n);
+  auto w = memory::ImageMemory::open_writer(dir / "views.sqlite", memory::map_identity(scene));
+  for (const auto& v : best) {
+    memory::Observation ob = at_viewpoint({v.viewpoint_id, v.place_id, v.x, v.y, v.theta});
+    ob.robot_stamp = 1.0;
+    w.record(ob, simulation.rgb_camera().render(simulation.rgb_camera().pose_of(ob.pose), 1.0).camera.image);
+  }
+  return dir / "views.sqlite";
+}
+
+/// A detector of the caller's: `detect` answers, `targets` are what it sees.
+struct ScriptedDetector final : execution::Detector {
+  std::function<std::vector<execution::Detection>(const execution::CameraImage&)> answer;
+  std::vector<std::string> known{"person", "food"};
+  int calls = 0;
+  std::vector<execution::Detection> detect(const execution::CameraImage& image, const execution::DepthFrame*) override {
+    ++calls;
+    return answer(image);
+  }
+  std::vector<std::string> targets() const override { return known; }
+};
+
+}  // namespace
+
+TEST_CASE("recall with a detector says yes when a stored image shows the target, and when it was taken",
+          "[memory][recall][verdict]") {
+  const auto& p = patrolled();
+  const auto mem = reader();
+  const auto q = base::Query::ask("Was there anyone in the breakout area?");  // Anna Kim is there
+  memory::RecallOptions o;
+  o.would_go = false;
+  const auto plain = memory::recall(p.session.scene(), mem, q, o);
+  REQUIRE(plain.answered());
+  CHECK(plain.verdict.verdict == execution::Verdict::NotChecked);
+  CHECK(plain.verdict.reason == "no detector: the stored image is the answer");
+  CHECK_THAT(memory::answer_line(plain), Catch::StartsWith("Image of viewpoint "));
+
+  sim::SimulationDetector detector(*p.session.simulation(), sim::LabelDetectorOptions::exact());
+  o.detector = &detector;
+  const auto r = memory::recall(p.session.scene(), mem, q, o);
+  REQUIRE(r.answered());
+  const auto& v = r.verdict;
+  REQUIRE(v.verdict == execution::Verdict::Yes);
+  CHECK(v.target == "person");
+  CHECK(v.p_present == 1.0);
+  CHECK(v.prior == Approx(0.5));
+  REQUIRE(v.decisive >= 0);
+  REQUIRE(v.decisive < static_cast<int>(v.evidence.size()));
+  const auto& e = v.evidence[static_cast<std::size_t>(v.decisive)];
+  REQUIRE_FALSE(e.detections.empty());
+  CHECK(e.detections.front().target == "person");
+  CHECK(e.field_mass > 0);
+  // The decisive stored image is the answer, and the line says when it was taken.
+  REQUIRE(r.observation);
+  CHECK(r.observation->viewpoint_id == e.viewpoint_id);
+  CHECK(e.time_s == r.observation->time);
+  CHECK(r.image->pixels() == e.image.image.pixels());
+  CHECK(r.image->pixels() == mem.load_image(*r.observation).pixels());
+  const std::string line = memory::answer_line(r);
+  CHECK_THAT(line, Catch::StartsWith("Yes: person seen in breakout_area (image taken " + memory::iso8601(e.time_s) +
+                                     " at viewpoint " + std::to_string(e.viewpoint_id)));
+  CHECK_THAT(memory::to_text(r), Catch::StartsWith(line + "\n"));
+  const auto j = nlohmann::json::parse(memory::to_json(r, "a.png"));
+  CHECK(j["verdict"] == "yes");
+  CHECK(j["answer"] == line);
+  CHECK(j["p_present"] == 1.0);
+  CHECK(j["evidence"][v.decisive]["decisive"] == true);
+  CHECK(j["evidence"][v.decisive]["time"] == memory::iso8601(e.time_s));
+  CHECK(j["evidence"][v.decisive]["detections"][0]["target"] == "person");
+  CHECK(j["viewpoint"]["viewpoint_id"] == e.viewpoint_id);
+  // The images are checked as the camera took them: the pose rebuilt from the record's.
+  const Eigen::Vector3d c = e.image.pose.translation();
+  CHECK(c.x() == Approx(e.pose.x));
+  CHECK(c.z() == Approx(p.session.scene().camera.height_m));
+}
+
+TEST_CASE("recall with a detector says no once the stored images rule out enough of the field, else cannot tell",
+          "[memory][recall][verdict]") {
+  const auto& p = patrolled();
+  const test::TempDir dir;
+  const auto q = base::Query::ask("Was there anyone in the conference room?");  // nobody is
+  const auto mem = memory::ImageMemory::open_reader(views_of(dir, q.question, 12), "");
+  sim::SimulationDetector detector(*p.session.simulation(), sim::LabelDetectorOptions::exact());
+  memory::RecallOptions o;
+  o.would_go = false;
+  o.detector = &detector;
+  const auto r = memory::recall(p.session.scene(), mem, q, o);
+  REQUIRE(r.answered());
+  const auto& v = r.verdict;
+  INFO(memory::answer_line(r));
+  REQUIRE(v.verdict == execution::Verdict::No);
+  CHECK(v.p_present <= o.presence.no_threshold);
+  CHECK(v.mass_seen > 0.5);
+  CHECK(v.evidence.size() >= 2);  // one image never says no (P = 0.091 after a full look)
+  CHECK(v.evidence.size() <= 12);
+  // Each stored image is from a distinct viewpoint and shows nobody in the room.
+  std::set<int> viewpoints;
+  for (const auto& e : v.evidence) {
+    viewpoints.insert(e.viewpoint_id);
+    CHECK(e.detections.empty());
+  }
+  CHECK(viewpoints.size() == v.evidence.size());
+  // The decisive image saw the most of the field.
+  for (const auto& e : v.evidence) CHECK(e.field_mass <= v.evidence[static_cast<std::size_t>(v.decisive)].field_mass);
+  CHECK_THAT(v.reason, Catch::Contains("threshold 0.050"));
+  CHECK_THAT(memory::answer_line(r), Catch::StartsWith("No: no person seen in conference_room (P(present) = "));
+
+  // A stricter threshold: the same images cannot tell, and say how much they saw.
+  o.presence.no_threshold = 0.001;
+  const auto strict = memory::recall(p.session.scene(), mem, q, o);
+  CHECK(strict.verdict.verdict == execution::Verdict::CannotTell);
+  CHECK_THAT(strict.verdict.reason, Catch::Contains("% of the location's field seen"));
+  CHECK(strict.verdict.decisive == -1);
+  CHECK_THAT(memory::answer_line(strict), Catch::StartsWith("Cannot tell whether person was in conference_room: "));
+  // A budget of one image: cannot tell, the budget named.
+  o.presence.no_threshold = 0.05;
+  o.presence.max_looks = 1;
+  const auto one = memory::recall(p.session.scene(), mem, q, o);
+  CHECK(one.verdict.verdict == execution::Verdict::CannotTell);
+  CHECK(one.verdict.evidence.size() == 1);
+  CHECK_THAT(one.verdict.reason, Catch::Contains("the look budget ran out (1 images)"));
+  // The Recaller gives the same verdict.
+  o.presence.max_looks = 12;
+  const memory::Recaller recaller(p.session.scene());
+  const auto again = recaller.recall(mem, q, o);
+  CHECK(again.verdict.verdict == v.verdict);
+  CHECK(again.verdict.p_present == Approx(v.p_present));
+  REQUIRE(again.verdict.evidence.size() == v.evidence.size());
+  for (std::size_t i = 0; i < v.evidence.size(); ++i)
+    CHECK(again.verdict.evidence[i].viewpoint_id == v.evidence[i].viewpoint_id);
+}
+
+TEST_CASE("recall verdicts without images to look at, targets a detector cannot see and failing detectors",
+          "[memory][recall][verdict]") {
+  const auto& p = patrolled();
+  const auto mem = reader();
+  ScriptedDetector detector;
+  detector.answer = [](const execution::CameraImage&) { return std::vector<execution::Detection>{}; };
+  memory::RecallOptions o;
+  o.would_go = false;
+  o.detector = &detector;
+  // No visited viewpoint sees the mail room: cannot tell, with the recall's reason; no image looked at.
+  const auto unseen = memory::recall(p.session.scene(), mem, base::Query::ask("Was there mail in the mail room?"), o);
+  CHECK(unseen.status == RecallStatus::NotVisible);
+  CHECK(unseen.verdict.verdict == execution::Verdict::NotChecked);  // this detector cannot see mail
+  detector.known.push_back("mail");
+  const auto unseen2 = memory::recall(p.session.scene(), mem, base::Query::ask("Was there mail in the mail room?"), o);
+  CHECK(unseen2.verdict.verdict == execution::Verdict::CannotTell);
+  CHECK(unseen2.verdict.reason == unseen2.message);
+  CHECK(detector.calls == 0);
+  // A state no detector sees keeps the paper's answer, and says why.
+  const auto state = memory::recall(p.session.scene(), mem, base::Query::ask("Was the breakout area occupied?"), o);
+  CHECK(state.answered());
+  CHECK(state.verdict.verdict == execution::Verdict::NotChecked);
+  CHECK(state.verdict.reason == "the detector cannot see 'occupied': the stored image is the answer");
+  // A detector's bad output is dropped and counted; a detection outside the location is ignored.
+  detector.answer = [](const execution::CameraImage& image) {
+    const int w = image.image.width(), h = image.image.height();
+    return std::vector<execution::Detection>{{"person", {0, 0, w + 5, h}, {}, 0.9},   // outside the image
+                                             {"person", {10, 10, 20, 20}, {}, NAN},   // bad confidence
+                                             {"unicorn", {10, 10, 20, 20}, {}, 0.9},  // unknown target
+                                             {"food", {0, 0, 4, 4}, {}, 0.9}};        // not the target
+  };
+  const auto q = base::Query::ask("Was there anyone in the breakout area?");
+  const auto noisy = memory::recall(p.session.scene(), mem, q, o);
+  CHECK(noisy.verdict.verdict != execution::Verdict::Yes);
+  CHECK(noisy.verdict.dropped.outside_image == noisy.verdict.evidence.size());
+  CHECK(noisy.verdict.dropped.bad_confidence == noisy.verdict.evidence.size());
+  CHECK(noisy.verdict.dropped.unknown_target == noisy.verdict.evidence.size());
+  CHECK(noisy.verdict.ignored_detections == noisy.verdict.evidence.size());
+  // A detector that throws: cannot tell, never a silent no.
+  detector.answer = [](const execution::CameraImage&) -> std::vector<execution::Detection> {
+    throw IoError("gpu", "out of memory");
+  };
+  const auto failed = memory::recall(p.session.scene(), mem, q, o);
+  CHECK(failed.answered());
+  CHECK(failed.verdict.verdict == execution::Verdict::CannotTell);
+  CHECK_THAT(failed.verdict.reason, Catch::StartsWith("the detector failed: ") && Catch::Contains("out of memory"));
+  o.presence.no_threshold = 2;
+  CHECK_THROWS_WITH(memory::recall(p.session.scene(), mem, q, o), Catch::Contains("presence.no_threshold"));
 }

@@ -5,6 +5,18 @@
 /// the memory holds an image of, as of a time), and the stored image of the best one is the
 /// answer — at once, without driving. For comparison, the viewpoint the robot would drive to
 /// now (v* over every viewpoint) is computed too.
+///
+/// With a detector (RecallOptions::detector) the stored images are looked at as the closed loop
+/// looks at the ones it takes (docs/design/verdict.md): the answer is a verdict — yes when a
+/// stored image of the location shows the target (and the answer says when it was taken), no
+/// when the stored images rule out enough of the location's field mass, else cannot tell.
+///
+/// ```cpp
+/// memory::RecallOptions o;
+/// o.detector = &detector;  // e.g. a sim::SimulationDetector in simulation
+/// const auto r = memory::recall(scene, memory, base::Query::ask("Was there food in the kitchen?"), o);
+/// std::cout << memory::answer_line(r) << "\n";  // "Yes: food seen in kitchen (image taken 2026-...)"
+/// ```
 
 #include <memory>
 #include <optional>
@@ -16,7 +28,10 @@
 #include "qaview/base/scene.hpp"
 #include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
+#include "qaview/execution/detector.hpp"
+#include "qaview/execution/presence.hpp"
 #include "qaview/execution/robot.hpp"
+#include "qaview/execution/verdict.hpp"
 #include "qaview/language/question_parser.hpp"
 #include "qaview/memory/image_memory.hpp"
 #include "qaview/visibility/viewpoint_scorer.hpp"
@@ -33,6 +48,17 @@ struct RecallOptions {
   /// viewpoints see nothing scores them anyway, to name those that would (`would_see`).
   bool would_go = true;
   int would_see = 5;  ///< how many unvisited viewpoints that see the location to name, best first, >= 0
+  /// Checks the stored images with this detector (not owned: it must outlive the call, and no
+  /// other thread may use it meanwhile) and answers with a verdict (RecallResult::verdict) when
+  /// it can see a descriptor's target. Null (the default): the stored image is the answer, as in
+  /// the paper, and the verdict is `not_checked`.
+  execution::Detector* detector = nullptr;
+  /// The presence model of that verdict, as the closed loop's (defaults: prior 0.5, recall 0.9,
+  /// "no" at P(present) <= 0.05, detections below confidence 0.5 ignored, the detection range
+  /// 6 m, 15 m for a person). A stored image is checked only when it would rule out at least
+  /// `min_gain` of the field; at most `max_looks` (12) images are checked. The travel,
+  /// re-framing and re-planning members do not apply to a recall.
+  execution::PresenceOptions presence;
   Validation validate() const;
 };
 
@@ -54,6 +80,7 @@ struct RecallTiming {
   double score_s = 0;     ///< fields and scoring the visited viewpoints
   double would_go_s = 0;  ///< scoring every viewpoint (on another thread while the memory is read)
   double image_s = 0;     ///< reading the stored image
+  double verdict_s = 0;   ///< reading the checked images and running the detector on them
   double total_s = 0;
 };
 
@@ -74,6 +101,15 @@ struct RecallResult {
   std::optional<visibility::ViewpointScore> would_go;   ///< v* over every viewpoint now
   std::vector<visibility::ViewpointScore> would_see;    ///< unvisited viewpoints that see it, best first
   std::optional<double> at;                             ///< the time asked about
+  /// The verdict (RecallOptions::detector): yes, no or cannot tell with P(present), the reason,
+  /// and the stored images checked as `evidence`, best score first — each with its record's
+  /// viewpoint and robot pose, `time_s` the UNIX time the image was taken (Observation::time),
+  /// the target's detections in the location and the share of the field it saw. For a yes the
+  /// decisive image is the first that shows the target, and it is the answer (`observation`,
+  /// `best`, `image`); for a no the one that saw the most mass. A memory that is empty or holds
+  /// no image of the location is "cannot tell" with the recall's message; without a detector, or
+  /// with one that cannot see the target, `not_checked` and the reason.
+  execution::VerdictReport verdict;
   RecallTiming timing;
   bool answered() const noexcept { return status == RecallStatus::Answered; }
 };
@@ -119,11 +155,22 @@ private:
 /// probable: location, target, probability), `descriptors`, `viewpoint` ({viewpoint_id, place_id,
 /// x, y, theta, score} of the best visited viewpoint, or null), `time` (ISO 8601 of its image, or
 /// null), `image` (`image_path`, or null), `record` (the stored record), `would_go` (a viewpoint
-/// or null), `would_see`, `visited` (how many), `at` (ISO 8601 or null), `timing`. Members
-/// sorted by name. Documented in docs/formats/recall-json.md.
+/// or null), `would_see`, `visited` (how many), `at` (ISO 8601 or null), `timing`, and the
+/// verdict's members as in the trace JSON (`answer`, `verdict`, `p_present`, `prior_present`,
+/// `reason`, `target`, `mass_seen`, `evidence` with each image's `time` in ISO 8601 and
+/// `time_s` in UNIX seconds, `dropped_detections`). Members sorted by name. Documented in
+/// docs/formats/recall-json.md.
 std::string to_json(const RecallResult& result, const std::string& image_path = {});
 
-/// A summary for people: status, descriptor, the best visited viewpoint, its time, would-go.
+/// One line that answers the question: "Yes: food seen in kitchen (image taken
+/// 2026-12-21T11:57:34.761Z at viewpoint 5458, 1 of 3 stored images checked)", "No: no food seen
+/// in kitchen (P(present) = 0.021 after 4 stored images, taken 2026-... to 2026-...)", "Cannot
+/// tell whether ...: the reason", or without a verdict "Image of viewpoint 5458 taken ... (score
+/// ...; not checked: the reason)" and "No answer: the status: the message".
+std::string answer_line(const RecallResult& result);
+
+/// A summary for people: the answer line, status, descriptor, the best visited viewpoint, its
+/// time, would-go.
 std::string to_text(const RecallResult& result);
 
 /// The paper's Fig. 6: the map, the path the records trace (`path`, in time order) with arrows
