@@ -2,14 +2,24 @@
 # along the central corridor past the breakout area, then past-tense questions answered from the
 # memory (the JSON's fields, the answer image and the Fig. 6 picture), the statuses memory empty
 # (--at before the patrol), not visible (the viewpoints that would see it named) and not
-# retrospective, determinism of the patrol for a seed, and the exit codes of usage and input
-# errors (no file left behind).
+# retrospective, the verdicts with --detector (yes with the time of the image, not checked for a
+# state or without a detector, cannot tell when nothing stored shows the location), determinism
+# of the patrol for a seed, and the exit codes of usage and input errors (no file left behind).
 # Arguments: -DQAVIEW_PATROL=<tool> -DQAVIEW_RECALL=<tool> -DMAKE_BUILDING=<qaview-make-building>
 #            -DWORK_DIR=<scratch folder>
 cmake_minimum_required(VERSION 3.19)
 include("${CMAKE_CURRENT_LIST_DIR}/../support/tool_test.cmake")
 file(REMOVE_RECURSE "${WORK_DIR}")
 file(MAKE_DIRECTORY "${WORK_DIR}")
+
+# expect_json_member(<file> <member> <expected>): fails unless the JSON file's top-level member is that.
+function(expect_json_member file member expected)
+  file(READ "${file}" j)
+  string(JSON v GET "${j}" ${member})
+  if(NOT v STREQUAL "${expected}")
+    message(FATAL_ERROR "${file}: ${member} is ${v}, expected ${expected}")
+  endif()
+endfunction()
 qaview_run(0 "${MAKE_BUILDING}" --out "${WORK_DIR}/b" --seed 1)
 set(w "${WORK_DIR}/b/world.yaml")
 set(mem "${WORK_DIR}/mem.sqlite")
@@ -55,6 +65,7 @@ qaview_run(0 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was the breako
            --image "${WORK_DIR}/answer.png" --json "${WORK_DIR}/answer.json" --png "${WORK_DIR}/figure.png")
 expect_contains("${out}" "status: answered")
 expect_contains("${out}" "best visited viewpoint")
+set(first_out "${out}")
 png_size("${WORK_DIR}/answer.png" s)
 if(NOT s STREQUAL "640x480")
   message(FATAL_ERROR "answer.png is ${s}, expected 640x480")
@@ -85,6 +96,42 @@ if(NOT s MATCHES "^[0-9]+x[0-9]+$")
   message(FATAL_ERROR "figure.png: ${s}")
 endif()
 
+# The stored images checked with the simulated detector (the default, noisy; and exact): Anna Kim
+# is in the breakout area, so yes, and the answer line says when the image showing her was taken.
+foreach(detector noisy exact)
+  qaview_run(0 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was there anyone in the breakout area?"
+             --image "${WORK_DIR}/yes.png" --json "${WORK_DIR}/yes.json" --no-would-go --detector ${detector})
+  expect_matches("${out}" "^Yes: person seen in breakout_area \\(image taken 20[0-9-]+T[0-9:.]+Z at viewpoint [0-9]+, ")
+  file(READ "${WORK_DIR}/yes.json" j)
+  string(JSON verdict GET "${j}" verdict)
+  string(JSON time GET "${j}" time)
+  string(JSON answer GET "${j}" answer)
+  string(JSON n_evidence LENGTH "${j}" evidence)
+  math(EXPR last "${n_evidence} - 1")
+  string(JSON decisive GET "${j}" evidence ${last} decisive)
+  string(JSON decisive_time GET "${j}" evidence ${last} time)
+  if(NOT verdict STREQUAL "yes" OR NOT decisive STREQUAL "ON" OR NOT decisive_time STREQUAL time)
+    message(FATAL_ERROR "yes.json (${detector}): verdict ${verdict}, decisive ${decisive} at ${decisive_time}, time ${time}")
+  endif()
+  expect_contains("${answer}" "image taken ${time}")
+  expect_contains("${out}" "status: answered")
+endforeach()
+# Without a detector (no truth needed: a missing one is not read) the stored image is the answer.
+qaview_run(0 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was there anyone in the breakout area?"
+           --image "${WORK_DIR}/plain.png" --json "${WORK_DIR}/plain.json" --no-would-go --detector none
+           --truth "${WORK_DIR}/no-truth.bt")
+expect_matches("${out}" "^Image of viewpoint [0-9]+ taken .*not checked: no detector")
+expect_json_member("${WORK_DIR}/plain.json" verdict "not_checked")
+# A state the detector cannot see keeps the stored image, and says why.
+expect_contains("${first_out}" "not checked: the detector cannot see 'occupied'")
+# With a detector a missing truth is an error naming it (1); an unknown detector bad usage (2).
+qaview_run(1 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was there anyone in the breakout area?"
+           --image "${WORK_DIR}/x.png" --truth "${WORK_DIR}/no-truth.bt")
+expect_contains("${err}" "no-truth.bt")
+qaview_run(2 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was there anyone in the breakout area?"
+           --image "${WORK_DIR}/x.png" --detector fuzzy)
+expect_contains("${err}" "detector")
+
 # Not in the past tense: still answered from memory, and said so.
 qaview_run(0 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Is the breakout area occupied?"
            --image "${WORK_DIR}/now.png" --json "${WORK_DIR}/now.json" --no-would-go)
@@ -112,6 +159,7 @@ qaview_run(4 "${QAVIEW_RECALL}" --world "${w}" --memory "${mem}" "Was there mail
            --image "${WORK_DIR}/x.png" --json "${WORK_DIR}/unseen.json" --png "${WORK_DIR}/unseen.png")
 expect_contains("${err}" "not_visible")
 expect_matches("${err}" "viewpoints [0-9]+(, [0-9]+)* would")
+expect_matches("${out}" "^Cannot tell whether mail was in mail_room: none of the [0-9]+ visited viewpoints")
 file(READ "${WORK_DIR}/unseen.json" j)
 string(JSON status GET "${j}" status)
 string(JSON n_would_see LENGTH "${j}" would_see)

@@ -36,14 +36,16 @@ session::SessionOptions SimulatedRobotOptions::session_options() const {
   o.scene.prior.seed = seed.value;
   o.scene.topomap.gibbs.seed = seed.value;
   if (!start.empty()) o.start = parse_pose(start, "start");
-  if (detector == "none") {
-    o.detector.reset();
-  } else if (detector == "exact" || detector == "noisy") {
-    o.detector = detector == "exact" ? sim::LabelDetectorOptions::exact() : sim::LabelDetectorOptions{};
-    o.detector->seed = seed.value;
-  } else {
-    throw po::validation_error(po::validation_error::invalid_option_value, "detector", detector);
-  }
+  o.detector = detector_options(detector, seed.value);
+  return o;
+}
+
+std::optional<sim::LabelDetectorOptions> detector_options(const std::string& name, std::uint64_t seed) {
+  if (name == "none") return std::nullopt;
+  if (name != "exact" && name != "noisy")
+    throw po::validation_error(po::validation_error::invalid_option_value, "detector", name);
+  sim::LabelDetectorOptions o = name == "exact" ? sim::LabelDetectorOptions::exact() : sim::LabelDetectorOptions{};
+  o.seed = seed;
   return o;
 }
 

@@ -4,7 +4,9 @@
 // session's sources and options.
 
 #include <boost/program_options.hpp>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,11 @@ struct SimulatedRobotOptions {
   /// Sets the simulation from the world's manifest (read now), seeded.
   void add_simulation(session::SessionOptions& options) const;
 };
+
+/// The simulated detector named by --detector: `noisy` (the documented noise model), `exact`
+/// (noise-free) or `none` (std::nullopt), seeded with `seed`. Other text is bad usage (a
+/// validation_error naming `detector`).
+std::optional<sim::LabelDetectorOptions> detector_options(const std::string& name, std::uint64_t seed);
 
 /// Every file a simulated session over `sources` reads (the scene's files and the truth's), for
 /// a tool's output policy (OutputSet::add_inputs).
