@@ -3,8 +3,9 @@
 // image, the verdict line and the evidence strip (every image with its boxes, the decisive one
 // marked) and keeps screenshots (desktop and phone width) in the build folder as artefacts:
 // serve-browser.png, serve-browser-phone.png. The robot is the scripted one (answers in
-// milliseconds); QAVIEW_BROWSER_SIM=1 drives the simulated robot on the example building
-// instead (a whole run: about a minute). Without chromium and chromedriver (Debian `chromium`,
+// milliseconds); QAVIEW_BROWSER_SIM=1 drives the simulated robot with its detector on the example
+// building instead, for "Is there food in the kitchen?" (a whole run, looking until sure: a
+// minute or more). Without chromium and chromedriver (Debian `chromium`,
 // `chromium-driver`) every case exits with 77, which ctest reports as skipped, with the reason.
 #include <catch2/catch.hpp>
 
@@ -155,6 +156,9 @@ constexpr const char* kImageShown =
     "const i = document.getElementById('answer-image');"
     "return !i.hidden && i.complete && i.naturalWidth > 0;";
 
+/// The answer's verdict line is shown (a robot with a detector; "cannot tell" has no image).
+constexpr const char* kVerdictShown = "return !document.getElementById('answer-line').hidden;";
+
 /// Every thumbnail of the evidence strip has loaded.
 constexpr const char* kStripLoaded =
     "const s = [...document.querySelectorAll('#evidence-strip img')];"
@@ -194,24 +198,30 @@ TEST_CASE("a person asks in the page and the answer image, the verdict and the e
   REQUIRE(browser.wait_for("return document.readyState === 'complete';", 20));
   CHECK(browser.run("return document.title;") == "qaview: ask the robot");
   const auto field = browser.element("#question");
-  browser.call("POST", "/session/element/" + field + "/value", {{"text", "Is there anyone in the robotics lab?"}});
+  const std::string question = sim ? "Is there food in the kitchen?" : "Is there anyone in the robotics lab?";
+  browser.call("POST", "/session/element/" + field + "/value", {{"text", question}});
   browser.call("POST", "/session/element/" + browser.element("#submit") + "/click");
-  REQUIRE(browser.wait_for(kImageShown, sim ? 300 : 30));
-  // The caption says when and from where; the list shows the question answered.
-  const std::string caption = browser.run("return document.getElementById('answer-caption').textContent;");
-  CHECK(caption.find("robotics lab") != std::string::npos);
-  CHECK(caption.find("viewpoint") != std::string::npos);
-  CHECK(browser.wait_for("return document.querySelector('#questions .status.answered') !== null;", 10));
+  REQUIRE(browser.wait_for(kVerdictShown, sim ? 600 : 30));
   // The verdict line, P(present) and the reason above the image; the strip below it.
-  CHECK(browser.run("return document.getElementById('answer-line').hidden;") == false);
   const std::string line = text_of(browser, "answer-line");
-  CHECK((line.rfind("Yes:", 0) == 0 || line.rfind("No:", 0) == 0 || line.rfind("Cannot tell", 0) == 0));
+  const bool decided = line.rfind("Yes:", 0) == 0 || line.rfind("No:", 0) == 0;
+  CHECK((decided || line.rfind("Cannot tell", 0) == 0));
   const std::string detail = text_of(browser, "answer-detail");
   CHECK(detail.find("P(present) = ") != std::string::npos);
   REQUIRE(browser.wait_for(kStripLoaded, 20));
   const int shown = browser.run("return document.querySelectorAll('#evidence-strip li').length;").get<int>();
   CHECK(shown >= 1);
-  CHECK(browser.run("return document.querySelectorAll('#evidence-strip li.decisive .badge').length;") == 1);
+  // The decisive image is badged and is the answer image (cannot tell has neither).
+  CHECK(browser.run("return document.querySelectorAll('#evidence-strip li.decisive .badge').length;") ==
+        (decided ? 1 : 0));
+  if (decided) {
+    REQUIRE(browser.wait_for(kImageShown, 10));
+    // The caption says when and from where; the list shows the question answered.
+    const std::string caption = text_of(browser, "answer-caption");
+    CHECK(caption.find(sim ? "kitchen" : "robotics lab") != std::string::npos);
+    CHECK(caption.find("viewpoint") != std::string::npos);
+    CHECK(browser.wait_for("return document.querySelector('#questions .status.answered') !== null;", 10));
+  }
   if (!sim) {
     CHECK(line == "Yes: person seen in robotics_lab (image 2 of 2)");
     CHECK(detail == "P(present) = 1.000 · person detected in the location (image 2 of 2)");
