@@ -114,6 +114,17 @@ std::vector<octomap::OcTreeKey> visible_from(const visibility::ViewpointScorer& 
                         : scorer.visible_voxels(static_cast<std::size_t>(it - vs.begin()));
 }
 
+/// What a recall's message adds when the question was not in the past tense.
+std::string tense_note(const RecallResult& r) {
+  return r.retrospective ? "" : " (the question is not in the past tense: answered from memory anyway)";
+}
+
+/// The message of an answered recall: which stored image, taken when.
+std::string answered_message(const RecallResult& r) {
+  return "the image of viewpoint " + std::to_string(r.observation->viewpoint_id) + " taken " +
+         iso8601(r.observation->time) + tense_note(r);
+}
+
 /// The verdict (when a detector is given), then the answer: for a "yes" the decisive image.
 void settle_verdict(const base::Scene& scene, const ImageMemory& memory, const RecallOptions& options,
                     const Scoring& scoring, RecallResult& r) {
@@ -131,6 +142,7 @@ void settle_verdict(const base::Scene& scene, const ImageMemory& memory, const R
   r.observation = *o;
   r.best = *s;
   r.image = e.image.image;
+  r.message = answered_message(r);
 }
 
 RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, const base::Query& query,
@@ -150,7 +162,7 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
     r.message = std::move(message);
     settle_verdict(scene, memory, options, scoring, r);
     r.timing.total_s = total.seconds();
-    return r;
+    return std::move(r);  // every return goes through here, once
   };
   if (r.parse && !r.parse->valid) return finish(RecallStatus::NotAQuestion, r.parse->reason);
   if (r.descriptors.empty()) return finish(RecallStatus::NotAQuestion, "no descriptor to score");
@@ -188,8 +200,7 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
   };
   if (options.would_go) score_all();
   progress.throw_if_cancelled();
-  const std::string tense =
-      r.retrospective ? "" : " (the question is not in the past tense: answered from memory anyway)";
+  const std::string tense = tense_note(r);
   if (r.visited.empty())
     return finish(RecallStatus::MemoryEmpty, std::string("the memory holds no image") +
                                                  (options.at ? " as of " + iso8601(*options.at) : "") + tense);
@@ -211,10 +222,7 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
   r.observation = *it;
   r.image = memory.load_image(*it);
   r.timing.image_s = lap.restart();
-  r = finish(RecallStatus::Answered, "");
-  r.message = "the image of viewpoint " + std::to_string(r.observation->viewpoint_id) + " taken " +
-              iso8601(r.observation->time) + tense;
-  return r;
+  return finish(RecallStatus::Answered, answered_message(r));
 }
 
 }  // namespace
