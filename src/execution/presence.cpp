@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <unordered_set>
 
 #include "qaview/core/error.hpp"
@@ -74,6 +76,55 @@ std::vector<std::size_t> cells_seen(const world::VoxelMap& voxels, std::span<con
   for (const auto& key : visible) {
     if ((voxels.center(key) - camera).norm() > range_m) continue;
     if (const auto cell = column_cell(voxels, grid, key)) cells.insert(*cell);
+  }
+  std::vector<std::size_t> out(cells.begin(), cells.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::size_t> cells_shown(const visibility::RayCaster& caster, const world::VoxelMap& m3d,
+                                     const visibility::CameraRayGrid& rays, double x, double y, double theta,
+                                     const world::InformationField& field, const world::MapGeometry& grid,
+                                     double range_m) {
+  const world::CameraParameters& camera = rays.camera();
+  std::vector<Eigen::Vector3f> directions;
+  rays.directions(theta, directions);
+  std::vector<visibility::RayHit> hits(directions.size());
+  const Eigen::Vector3f origin = rays.origin(x, y);
+  const double reach = std::min(range_m, camera.max_range_m);
+  caster.cast_from(origin, directions, reach, hits);
+  // The distance to the first hit of ray (i, j), infinity without one.
+  const int w = camera.rays_h, h = camera.rays_v;
+  std::vector<double> depth(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
+                            std::numeric_limits<double>::infinity());
+  const Eigen::Vector3d o = origin.cast<double>();
+  for (std::size_t n = 0; n < hits.size(); ++n)
+    if (hits[n].hit) {
+      const Eigen::Vector2i ij = rays.cells()[n];
+      depth[static_cast<std::size_t>(ij.y()) * static_cast<std::size_t>(w) + static_cast<std::size_t>(ij.x())] =
+          (m3d.center(hits[n].key) - o).norm();
+    }
+  const double hfov = camera.hfov_deg * std::numbers::pi / 180, vfov = camera.vfov_deg * std::numbers::pi / 180;
+  const double pitch0 = camera.pitch_deg * std::numbers::pi / 180;
+  const double half_voxel = 0.5 * m3d.resolution();
+  std::unordered_set<std::size_t> cells;
+  for (const auto& v : field.voxels) {
+    const Eigen::Vector3d c = m3d.center(v.key);
+    const Eigen::Vector3d d = c - o;
+    const double range = d.norm();
+    if (range > reach || range <= 0) continue;
+    const double yaw = std::remainder(std::atan2(d.y(), d.x()) - theta, 2 * std::numbers::pi);
+    const double pitch = std::atan2(d.z(), std::hypot(d.x(), d.y())) - pitch0;
+    const long i = w > 1 ? std::lround((0.5 * hfov - yaw) * (w - 1) / hfov) : 0;
+    const long j = h > 1 ? std::lround((0.5 * vfov - pitch) * (h - 1) / vfov) : 0;
+    if (i < 0 || j < 0 || i >= w || j >= h) continue;
+    const double sin_elevation = std::max(0.1, std::abs(d.z()) / range);
+    const double tolerance = 0.075 + half_voxel / sin_elevation;
+    if (depth[static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)] + tolerance <
+        range)
+      continue;  // something in front of it
+    const Eigen::Vector2i cell = grid.world_to_cell({c.x(), c.y()});
+    if (grid.contains(cell.x(), cell.y())) cells.insert(grid.index(cell.x(), cell.y()));
   }
   std::vector<std::size_t> out(cells.begin(), cells.end());
   std::sort(out.begin(), out.end());

@@ -97,7 +97,7 @@ visibility::ScoreResult visited_among(const visibility::ScoreResult& all, const 
 }
 
 /// How a recall gets its scores: every viewpoint's, and the visited ones'; and what its verdict
-/// needs (the fields, what a visited viewpoint sees).
+/// needs (the fields, a ray caster; recall_with adds every viewpoint's scores).
 struct Scoring {
   std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&)> all;
   std::function<visibility::ScoreResult(const std::vector<language::ScoredDescriptor>&,
@@ -105,14 +105,6 @@ struct Scoring {
       visited;
   detail::VerdictInputs verdict;
 };
-
-/// The voxels viewpoint `id` of `scorer` sees (none for a viewpoint it does not score).
-std::vector<octomap::OcTreeKey> visible_from(const visibility::ViewpointScorer& scorer, int id) {
-  const auto& vs = scorer.viewpoints();
-  const auto it = std::find_if(vs.begin(), vs.end(), [&](const topology::Viewpoint& v) { return v.id == id; });
-  return it == vs.end() ? std::vector<octomap::OcTreeKey>{}
-                        : scorer.visible_voxels(static_cast<std::size_t>(it - vs.begin()));
-}
 
 /// What a recall's message adds when the question was not in the past tense.
 std::string tense_note(const RecallResult& r) {
@@ -127,9 +119,9 @@ std::string answered_message(const RecallResult& r) {
 
 /// The verdict (when a detector is given), then the answer: for a "yes" the decisive image.
 void settle_verdict(const base::Scene& scene, const ImageMemory& memory, const RecallOptions& options,
-                    const Scoring& scoring, RecallResult& r) {
+                    const detail::VerdictInputs& inputs, RecallResult& r) {
   const Stopwatch lap;
-  detail::recall_verdict(scene, memory, options, scoring.verdict, r);
+  detail::recall_verdict(scene, memory, options, inputs, r);
   r.timing.verdict_s = lap.seconds();
   const auto& v = r.verdict;
   if (!r.answered() || v.decisive < 0) return;
@@ -157,10 +149,17 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
   r.parse = parsed.parse;
   r.descriptors = base::query_descriptors(parsed);
   r.timing.parse_s = lap.restart();
+  // Every viewpoint's scores, once: would-go, and the verdict's observable cells.
+  std::optional<visibility::ScoreResult> all_kept;
+  detail::VerdictInputs verdict = scoring.verdict;
+  verdict.all = [&]() -> const visibility::ScoreResult& {
+    if (!all_kept) all_kept = scoring.all(r.descriptors);
+    return *all_kept;
+  };
   const auto finish = [&](RecallStatus status, std::string message) {
     r.status = status;
     r.message = std::move(message);
-    settle_verdict(scene, memory, options, scoring, r);
+    settle_verdict(scene, memory, options, verdict, r);
     r.timing.total_s = total.seconds();
     return std::move(r);  // every return goes through here, once
   };
@@ -186,7 +185,7 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
   bool scored_all = false;
   const auto score_all = [&] {
     const Stopwatch w;
-    const auto all = all_scores.valid() ? all_scores.get() : scoring.all(r.descriptors);
+    const auto& all = all_kept.emplace(all_scores.valid() ? all_scores.get() : scoring.all(r.descriptors));
     r.would_go = all.best;
     std::unordered_set<int> visited;
     for (const auto& o : r.visited) visited.insert(o.viewpoint_id);
@@ -246,9 +245,8 @@ RecallResult recall(const base::Scene& scene, const ImageMemory& memory, const b
   scoring.verdict.field = [&](const world::Descriptor& f) {
     return std::make_shared<const world::InformationField>(base::scene_field(scene, scene.voxels, f));
   };
-  scoring.verdict.visible = [&](int id) {
-    return visited_scorer ? visible_from(*visited_scorer, id) : std::vector<octomap::OcTreeKey>{};
-  };
+  // The verdict casts through the visited scorer's (it exists whenever there are images to check).
+  scoring.verdict.caster = [&]() -> const visibility::RayCaster& { return visited_scorer->caster(); };
   return recall_with(scene, memory, query, options, progress, scoring);
 }
 
@@ -291,7 +289,7 @@ RecallResult Recaller::recall(const ImageMemory& memory, const base::Query& quer
     return visited_among(score_all(d), visited);
   };
   scoring.verdict.field = field_of;
-  scoring.verdict.visible = [this](int id) { return visible_from(*scorer_, id); };
+  scoring.verdict.caster = [this]() -> const visibility::RayCaster& { return scorer_->caster(); };
   return recall_with(scene_, memory, query, options, progress, scoring);
 }
 

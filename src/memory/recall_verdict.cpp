@@ -6,10 +6,12 @@
 #include <iomanip>
 #include <optional>
 #include <sstream>
+#include <unordered_set>
 
 #include "qaview/base/scene_field.hpp"
 #include "qaview/core/angles.hpp"
 #include "qaview/execution/detection_area.hpp"
+#include "qaview/visibility/camera_rays.hpp"
 
 namespace qaview::memory::detail {
 
@@ -21,11 +23,26 @@ std::string fixed(double x, int digits) {
   return s.str();
 }
 
-/// The presence belief of each descriptor whose target the detector sees, weighed by P(z | q).
+/// The presence belief of each descriptor whose target the detector sees, weighed by P(z | q),
+/// and what an image shows of each one's field.
 struct Beliefs {
   std::vector<language::ScoredDescriptor> descriptors;
+  std::vector<std::shared_ptr<const world::InformationField>> fields;
   std::vector<execution::PresenceBelief> of;
   double total = 0;  // Σ P(z | q) over them
+
+  /// Per descriptor, the cells of its field an image from (x, y) at yaw `theta` shows (a dense
+  /// cast on the scene's M3D, execution::cells_shown).
+  std::vector<std::vector<std::size_t>> shown(const base::Scene& scene, const RecallOptions& options,
+                                              const visibility::RayCaster& caster,
+                                              const visibility::CameraRayGrid& rays, double x, double y,
+                                              double theta) const {
+    std::vector<std::vector<std::size_t>> out(of.size());
+    for (std::size_t k = 0; k < of.size(); ++k)
+      out[k] = execution::cells_shown(caster, scene.voxels, rays, x, y, theta, *fields[k], scene.map.geometry(),
+                                      options.presence.detection_range_for(descriptors[k].target));
+    return out;
+  }
 
   /// P(present): the beliefs' mean weighted by P(z | q).
   double p_present() const {
@@ -99,16 +116,14 @@ void recall_verdict(const base::Scene& scene, const ImageMemory& memory, const R
   for (const auto& d : r.descriptors) {
     if (std::find(known.begin(), known.end(), d.target) == known.end()) continue;
     beliefs.descriptors.push_back(d);
+    beliefs.fields.push_back(inputs.field(base::field_descriptor(scene, d.descriptor())));
     beliefs.of.emplace_back(options.presence.prior_for(d.location, d.target), options.presence.recall);
-    beliefs.of.back().set_field(*inputs.field(base::field_descriptor(scene, d.descriptor())), scene.voxels,
-                                scene.map.geometry());
     beliefs.total += d.score;
   }
   if (beliefs.of.empty()) {
     v.reason = "the detector cannot see '" + v.target + "': the stored image is the answer";
     return;
   }
-  v.prior = v.p_present = beliefs.p_present();
   const auto decide = [&](execution::Verdict verdict, std::string reason, int decisive) {
     v.verdict = verdict;
     v.reason = std::move(reason);
@@ -117,9 +132,34 @@ void recall_verdict(const base::Scene& scene, const ImageMemory& memory, const R
     v.mass_seen = beliefs.mass_seen();
   };
   if (r.status != RecallStatus::Answered) {  // nothing stored shows the location
+    for (std::size_t k = 0; k < beliefs.of.size(); ++k)
+      beliefs.of[k].set_field(*beliefs.fields[k], scene.voxels, scene.map.geometry());
+    v.prior = beliefs.p_present();
     decide(execution::Verdict::CannotTell, r.message, -1);
     return;
   }
+  // The field's observable cells, as the loop takes them: what the `observable_views` best
+  // permitted viewpoints (reachable, outside inaccessible locations) show, cast as a look is.
+  world::CameraParameters dense = scene.camera;
+  dense.rays_h = options.presence.look_rays_h;
+  dense.rays_v = options.presence.look_rays_v;
+  const visibility::CameraRayGrid rays(dense);
+  const visibility::RayCaster& caster = inputs.caster();
+  std::vector<std::unordered_set<std::size_t>> observable(beliefs.of.size());
+  int views = 0;
+  for (const auto& s : inputs.all().ranked) {
+    if (!(s.score > 0) || !s.reachable || (scene.world && !scene.world->semantics.accessible_at({s.x, s.y}))) continue;
+    if (++views > options.presence.observable_views) break;
+    const auto cells = beliefs.shown(scene, options, caster, rays, s.x, s.y, s.theta);
+    for (std::size_t k = 0; k < beliefs.of.size(); ++k) observable[k].insert(cells[k].begin(), cells[k].end());
+  }
+  double hidden = 0;
+  for (std::size_t k = 0; k < beliefs.of.size(); ++k) {
+    beliefs.of[k].set_field(*beliefs.fields[k], scene.voxels, scene.map.geometry(), &observable[k]);
+    hidden += beliefs.descriptors[k].score * beliefs.of[k].unobservable_mass();
+  }
+  v.unobservable_mass = hidden / beliefs.total;
+  v.prior = v.p_present = beliefs.p_present();
   const auto images_text = [&] {
     return std::to_string(v.evidence.size()) + " stored image" + (v.evidence.size() == 1 ? "" : "s");
   };
@@ -129,14 +169,10 @@ void recall_verdict(const base::Scene& scene, const ImageMemory& memory, const R
     const auto o = std::find_if(r.visited.begin(), r.visited.end(),
                                 [&](const Observation& x) { return x.viewpoint_id == s.viewpoint_id; });
     if (o == r.visited.end()) continue;
-    // The cells its viewpoint sees within the detection range, and what a look there rules out.
-    const std::vector<octomap::OcTreeKey> visible = inputs.visible(o->viewpoint_id);
-    const Eigen::Vector3d camera(o->viewpoint_x, o->viewpoint_y, scene.camera.height_m);
-    std::vector<std::vector<std::size_t>> seen(beliefs.of.size());
+    // The cells the image showed (a dense cast from where the robot stood), and what it rules out.
+    const auto seen = beliefs.shown(scene, options, caster, rays, o->pose.x, o->pose.y, o->pose.theta);
     double gain = 0, shown = 0;
     for (std::size_t k = 0; k < beliefs.of.size(); ++k) {
-      seen[k] = execution::cells_seen(scene.voxels, visible, camera, scene.map.geometry(),
-                                      options.presence.detection_range_for(beliefs.descriptors[k].target));
       const double w = beliefs.descriptors[k].score / beliefs.total;
       gain += w * beliefs.of[k].gain(seen[k]);
       for (const std::size_t c : seen[k]) shown += w * beliefs.of[k].mass(c);

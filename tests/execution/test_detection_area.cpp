@@ -1,12 +1,15 @@
 // Where a detection lies, on a hand-made M3D: the rays through its box or mask end at the wall
 // they meet (in the room in front of it, not the one behind), or anywhere along them within the
-// range when they meet nothing; and the cells an image sees within the detection range.
+// range when they meet nothing; the cells an image sees within the detection range (by the
+// scorer's visible voxels) and shows (a dense cast, behind walls not).
 #include <catch2/catch.hpp>
 
 #include <vector>
 
 #include "qaview/execution/detection_area.hpp"
 #include "qaview/execution/presence.hpp"
+#include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/ray_caster.hpp"
 
 using namespace qaview;
 
@@ -84,4 +87,29 @@ TEST_CASE("an image sees the cells under its visible voxels within the detection
   CHECK(execution::cells_seen(voxels, visible, camera, grid, 100) == std::vector<std::size_t>{0, 2, 5, 9, 32});
   CHECK(execution::cells_seen(voxels, visible, camera, grid, 3) == std::vector<std::size_t>{0, 2});
   CHECK(execution::cells_seen(voxels, {}, camera, grid, 100).empty());
+}
+
+TEST_CASE("an image shows the field's cells its dense rays reach, not those behind a wall or beyond the range",
+          "[execution]") {
+  // Boxes on the floor 2-3 m and 4-5 m ahead of a camera at (0, 0), 1 m high, looking along +x; a
+  // wall at x = 3.5 m between them. 1 m cells.
+  const world::MapGeometry grid{8, 4, 1.0, {0.0, -2.0}, 0.0};
+  world::VoxelMap m3d(0.1);
+  world::InformationField field;
+  for (const double x : {2.05, 2.55, 4.05, 4.55}) {
+    m3d.set_occupied({x, 0.05, 0.05});
+    field.voxels.push_back({*m3d.key({x, 0.05, 0.05}), 1.0});
+    field.total_weight += 1.0;
+  }
+  for (double y = -1.5; y <= 1.5; y += 0.05)
+    for (double z = 0.05; z <= 2.5; z += 0.05) m3d.set_occupied({3.55, y, z});
+  const visibility::CameraRayGrid rays(
+      world::CameraParameters{.height_m = 1.0, .hfov_deg = 90, .vfov_deg = 70, .rays_h = 160, .rays_v = 120});
+  const auto caster = visibility::make_ray_caster(m3d.octree(), visibility::RayCasterBackend::Octomap);
+  // Cells (2, 2) (x in [2, 3), y in [0, 1)) shown; (4, 2) behind the wall not.
+  CHECK(execution::cells_shown(*caster, m3d, rays, 0, 0, 0, field, grid, 15) == std::vector<std::size_t>{18});
+  CHECK(execution::cells_shown(*caster, m3d, rays, 0, 0, 0, field, grid, 1.5).empty());       // beyond the range
+  CHECK(execution::cells_shown(*caster, m3d, rays, 0, 0, 3.14159, field, grid, 15).empty());  // looking away
+  // From beyond the wall, looking back (-x): the far boxes are in view, the near ones behind it.
+  CHECK(execution::cells_shown(*caster, m3d, rays, 6.5, 0, 3.14159, field, grid, 15) == std::vector<std::size_t>{20});
 }

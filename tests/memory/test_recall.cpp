@@ -421,6 +421,10 @@ TEST_CASE("recall with a detector says no once the stored images rule out enough
   REQUIRE(v.verdict == execution::Verdict::No);
   CHECK(v.p_present <= o.presence.no_threshold);
   CHECK(v.mass_seen > 0.5);
+  // As the loop: the mass no permitted view shows (inside the table) is left out, and reported.
+  CHECK(v.unobservable_mass >= 0);
+  CHECK(v.unobservable_mass < 0.5);
+  CHECK(nlohmann::json::parse(memory::to_json(r))["unobservable_mass"] == Approx(v.unobservable_mass));
   CHECK(v.evidence.size() >= 2);  // one image never says no (P = 0.091 after a full look)
   CHECK(v.evidence.size() <= 12);
   // Each stored image is from a distinct viewpoint and shows nobody in the room.

@@ -29,6 +29,8 @@
 #include <Eigen/Core>
 
 #include "qaview/core/validation.hpp"
+#include "qaview/visibility/camera_rays.hpp"
+#include "qaview/visibility/ray_caster.hpp"
 #include "qaview/world/information_field.hpp"
 #include "qaview/world/occupancy_map.hpp"
 #include "qaview/world/voxel_map.hpp"
@@ -154,7 +156,20 @@ private:
 std::optional<std::size_t> column_cell(const world::VoxelMap& voxels, const world::MapGeometry& grid,
                                        const octomap::OcTreeKey& key);
 
-/// The cells S(v) an image sees, for PresenceBelief::observe_absent() and gain(): the row-major
+/// The cells of `field` an image from (x, y, camera height) at yaw `theta` shows, as Experiment
+/// I's judge counts them (what a look rules out, PresenceBelief::observe_absent()): a field voxel
+/// is shown when it lies in the field of view within `range_m` (metres; and the camera's range)
+/// and the nearest ray of the dense grid `rays` (PresenceOptions::look_rays_h × look_rays_v, cast
+/// now on `m3d` through `caster`) does not end in front of it (7.5 cm, plus the half voxel a
+/// grazing ray crosses first); its column's row-major M2D cell is then shown. Each cell once,
+/// sorted. Rays alone would miss the columns between them.
+std::vector<std::size_t> cells_shown(const visibility::RayCaster& caster, const world::VoxelMap& m3d,
+                                     const visibility::CameraRayGrid& rays, double x, double y, double theta,
+                                     const world::InformationField& field, const world::MapGeometry& grid,
+                                     double range_m);
+
+/// The cells S(v) an image sees by the scorer's index (coarse: for ranking candidates), for
+/// PresenceBelief::gain(): the row-major
 /// M2D cells (each once, sorted) under the voxels `visible` from a camera at `camera` (map frame,
 /// metres) whose centres lie within `range_m` of it (the detection range,
 /// PresenceOptions::detection_range_for). `visible` is what a scorer reports for the viewpoint

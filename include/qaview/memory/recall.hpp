@@ -55,9 +55,11 @@ struct RecallOptions {
   execution::Detector* detector = nullptr;
   /// The presence model of that verdict, as the closed loop's (defaults: prior 0.5, recall 0.9,
   /// "no" at P(present) <= 0.05, detections below confidence 0.5 ignored, the detection range
-  /// 6 m, 15 m for a person). A stored image is checked only when it would rule out at least
-  /// `min_gain` of the field; at most `max_looks` (12) images are checked. The travel,
-  /// re-framing and re-planning members do not apply to a recall.
+  /// 6 m, 15 m for a person; the field's observable cells those the `observable_views` best
+  /// permitted viewpoints show, an image's cells a dense cast of `look_rays_h` × `look_rays_v`
+  /// rays from where it was taken). A stored image is checked only when it would rule out at
+  /// least `min_gain` of the field; at most `max_looks` (12) images are checked. The travel,
+  /// candidate, re-framing and re-planning members do not apply to a recall.
   execution::PresenceOptions presence;
   Validation validate() const;
 };

@@ -33,12 +33,8 @@ bool well_framed(const PixelBox& box, int width, int height);
 std::vector<std::size_t> seen_cells(const LiveScorer& live, const topology::Viewpoint& v, double camera_height_m,
                                     const world::MapGeometry& grid, double range_m);
 
-/// The cells of `field` an image from (x, y, camera height) at yaw `theta` shows, as Experiment
-/// I's judge counts them: a field voxel is shown when it lies in the field of view within
-/// `range_m` and the nearest ray of the dense grid `rays` (cast now on M3D through the live
-/// scorer's caster) does not end in front of it (7.5 cm, plus the half voxel a grazing ray
-/// crosses first); its column's cell is then seen. Rays alone would miss the columns between
-/// them.
+/// The cells of `field` an image from (x, y, camera height) at yaw `theta` shows, cast now on M3D
+/// through the live scorer's caster (cells_shown(), presence.hpp).
 std::vector<std::size_t> seen_cells_dense(const LiveScorer& live, const visibility::CameraRayGrid& rays, double x,
                                           double y, double theta, const world::InformationField& field,
                                           const world::MapGeometry& grid, double range_m);
