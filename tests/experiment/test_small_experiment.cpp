@@ -77,11 +77,13 @@ TEST_CASE("small experiment: the stapler question with and without the stapler",
     } else {
       CHECK(s.trial.targets.empty());
     }
-    // Every method on the "yes" world; qaview, look-until-sure noise-free and nearest on the "no"
-    // one (the test's time).
+    // Every method but the noisy look-until-sure (the noise-free one runs the same loop) on the
+    // "yes" world; qaview, look-until-sure noise-free and nearest on the "no" one (the test's
+    // time, also under the sanitizers).
     using experiment::Method;
-    const auto methods =
-        yes ? experiment::all_methods() : std::vector<Method>{Method::Qaview, Method::QaviewSureExact, Method::Nearest};
+    const auto methods = yes ? std::vector<Method>{Method::Qaview, Method::QaviewSureExact, Method::PriorOnly,
+                                                   Method::Nearest, Method::Oracle}
+                             : std::vector<Method>{Method::Qaview, Method::QaviewSureExact, Method::Nearest};
     for (const auto method : methods) {
       INFO(experiment::to_string(method));
       const auto out = experiment::run_method(s.trial, method, options);
