@@ -10,19 +10,6 @@
 
 namespace qaview::execution::detail {
 
-std::optional<Eigen::Vector3d> detection_point(const world::VoxelMap& m3d, const CameraImage& image,
-                                               const PinholeIntrinsics& k, const Detection& d, double max_range_m) {
-  const Eigen::Vector3d origin = image.pose.translation();
-  const Eigen::Vector3d dir = pixel_ray(image, k, 0.5 * (d.box.x0 + d.box.x1), 0.5 * (d.box.y0 + d.box.y1));
-  octomap::point3d end;
-  if (!m3d.octree().castRay(
-          {static_cast<float>(origin.x()), static_cast<float>(origin.y()), static_cast<float>(origin.z())},
-          {static_cast<float>(dir.x()), static_cast<float>(dir.y()), static_cast<float>(dir.z())}, end, true,
-          max_range_m))
-    return std::nullopt;
-  return Eigen::Vector3d(end.x(), end.y(), end.z());
-}
-
 bool well_framed(const PixelBox& box, int width, int height) {
   if (box.empty() || box.x0 <= 0 || box.y0 <= 0 || box.x1 >= width || box.y1 >= height) return false;
   const double centre = 0.5 * (box.x0 + box.x1);

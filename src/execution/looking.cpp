@@ -78,14 +78,18 @@ std::vector<std::vector<std::size_t>> Run::dense_view(double x, double y, double
   return seen;
 }
 
-double Run::weighted_gain(const std::vector<std::vector<std::size_t>>& seen) const {
-  double gain = 0, total = 0;
+double Run::weighted(const std::function<double(std::size_t, const PresenceBelief&)>& f) const {
+  double sum = 0, total = 0;
   for (std::size_t k = 0; k < beliefs_.size(); ++k)
     if (beliefs_[k]) {
-      gain += live_->descriptors()[k].score * beliefs_[k]->gain(seen[k]);
+      sum += live_->descriptors()[k].score * f(k, *beliefs_[k]);
       total += live_->descriptors()[k].score;
     }
-  return total > 0 ? gain / total : 0.0;
+  return total > 0 ? sum / total : 0.0;
+}
+
+double Run::weighted_gain(const std::vector<std::vector<std::size_t>>& seen) const {
+  return weighted([&](std::size_t k, const PresenceBelief& b) { return b.gain(seen[k]); });
 }
 
 void Run::refresh_beliefs() {
@@ -93,14 +97,12 @@ void Run::refresh_beliefs() {
     if (beliefs_[k]) beliefs_[k]->set_field(live_->fields()[k], m3d_, scene_.map.geometry(), &observable_[k]);
 }
 
+double Run::mass_seen() const {
+  return weighted([](std::size_t, const PresenceBelief& b) { return b.mass_seen(); });
+}
+
 double Run::p_present() const {
-  double p = 0, weight = 0;
-  for (std::size_t k = 0; k < beliefs_.size(); ++k)
-    if (beliefs_[k]) {
-      p += live_->descriptors()[k].score * beliefs_[k]->p_present();
-      weight += live_->descriptors()[k].score;
-    }
-  return weight > 0 ? p / weight : 0.0;
+  return weighted([](std::size_t, const PresenceBelief& b) { return b.p_present(); });
 }
 
 std::vector<Detection> Run::relevant_detections(const CameraImage& image, std::vector<Detection> raw,
@@ -150,17 +152,12 @@ void Run::look(CameraImage image) {
   e.pose = pose_;
   e.time_s = elapsed();
   // The cells this image saw: a dense cast on M3D from where the robot stands.
-  const auto& ds = live_->descriptors();
   const std::vector<std::vector<std::size_t>> seen = dense_view(pose_.x, pose_.y, pose_.theta);
-  double total = 0;
-  for (std::size_t k = 0; k < beliefs_.size(); ++k)
-    if (beliefs_[k]) total += ds[k].score;
-  for (std::size_t k = 0; k < beliefs_.size(); ++k) {
-    if (!beliefs_[k]) continue;
+  e.field_mass = weighted([&](std::size_t k, const PresenceBelief& b) {
     double shown = 0;
-    for (const std::size_t c : seen[k]) shown += beliefs_[k]->mass(c);
-    e.field_mass += total > 0 ? ds[k].score / total * shown : 0.0;
-  }
+    for (const std::size_t c : seen[k]) shown += b.mass(c);
+    return shown;
+  });
   e.image = std::move(image);
   r_.verdict.evidence.push_back(std::move(e));
   evidence_viewpoints_.push_back(goal_);
@@ -250,9 +247,6 @@ std::optional<Run::NextLook> Run::next_look() const {
     if (beliefs_[k]) residual[k] = beliefs_[k]->residual_field(live_->fields()[k], m3d_, scene_.map.geometry());
   const visibility::ScoreResult scores = live_->scores_of(residual);
   const auto& ds = live_->descriptors();
-  double total = 0;
-  for (std::size_t k = 0; k < beliefs_.size(); ++k)
-    if (beliefs_[k]) total += ds[k].score;
   std::optional<TravelDistances> travel;
   if (clearance_m_) travel.emplace(scene_.map, *clearance_m_, scene_.robot.radius_m, Eigen::Vector2d(pose_.x, pose_.y));
   // The shortlist's gains from the index (coarse), then the best few cast densely.
@@ -262,12 +256,10 @@ std::optional<Run::NextLook> Run::next_look() const {
   for (const auto& v : scores.ranked) {
     if (!(v.score > 0) || !v.reachable || looked_.count(v.viewpoint_id)) continue;
     if (++considered > o_.presence.shortlist) break;
-    double gain = 0;
-    for (std::size_t k = 0; k < beliefs_.size(); ++k)
-      if (beliefs_[k])
-        gain += ds[k].score / total *
-                beliefs_[k]->gain(seen_cells(*live_, as_viewpoint(v), scene_.camera.height_m, scene_.map.geometry(),
-                                             o_.presence.detection_range_for(ds[k].descriptor().target)));
+    const double gain = weighted([&](std::size_t k, const PresenceBelief& b) {
+      return b.gain(seen_cells(*live_, as_viewpoint(v), scene_.camera.height_m, scene_.map.geometry(),
+                               o_.presence.detection_range_for(ds[k].descriptor().target)));
+    });
     const Eigen::Vector2d to(v.x, v.y);
     const double metres = travel ? travel->to(to) : (to - Eigen::Vector2d(pose_.x, pose_.y)).norm();
     const double seconds = metres / o_.presence.travel_speed_mps +
@@ -348,13 +340,7 @@ std::string Run::undecided_reason() const {
   std::string why = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) + " image" +
                     (r_.verdict.evidence.size() == 1 ? "" : "s") +
                     ", and no reachable viewpoint rules out more of the location's field";
-  double seen = 0, total = 0;
-  for (std::size_t k = 0; k < beliefs_.size(); ++k)
-    if (beliefs_[k]) {
-      seen += live_->descriptors()[k].score * beliefs_[k]->mass_seen();
-      total += live_->descriptors()[k].score;
-    }
-  if (total > 0) why += " (" + fixed(100 * seen / total, 0) + " % of it seen)";
+  why += " (" + fixed(100 * mass_seen(), 0) + " % of it seen)";
   return why + blocked_by();
 }
 
@@ -419,15 +405,8 @@ void Run::decide(Verdict verdict, std::string reason, int decisive) {
 
 void Run::settle_verdict() {
   if (looking_) {
-    double seen = 0, hidden = 0, total = 0;
-    for (std::size_t k = 0; k < beliefs_.size(); ++k)
-      if (beliefs_[k]) {
-        seen += live_->descriptors()[k].score * beliefs_[k]->mass_seen();
-        hidden += live_->descriptors()[k].score * beliefs_[k]->unobservable_mass();
-        total += live_->descriptors()[k].score;
-      }
-    r_.verdict.mass_seen = total > 0 ? seen / total : 0.0;
-    r_.verdict.unobservable_mass = total > 0 ? hidden / total : 0.0;
+    r_.verdict.mass_seen = mass_seen();
+    r_.verdict.unobservable_mass = weighted([](std::size_t, const PresenceBelief& b) { return b.unobservable_mass(); });
   }
   if (verdict_decided_) return;
   if (!looking_) {

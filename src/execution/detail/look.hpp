@@ -19,10 +19,6 @@
 
 namespace qaview::execution::detail {
 
-/// The first occupied voxel of M3D on the ray through the detection's box centre, if any.
-std::optional<Eigen::Vector3d> detection_point(const world::VoxelMap& m3d, const CameraImage& image,
-                                               const PinholeIntrinsics& k, const Detection& d, double max_range_m);
-
 /// True when the box lies inside the image without touching its border and its centre lies in
 /// the middle half of the width.
 bool well_framed(const PixelBox& box, int width, int height);

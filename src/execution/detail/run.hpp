@@ -6,6 +6,7 @@
 // Private to the execution module.
 
 #include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -74,6 +75,11 @@ private:
   std::vector<std::vector<std::size_t>> dense_view(double x, double y, double theta) const;
   /// The field mass such a view would rule out, weighted by P(z | q).
   double weighted_gain(const std::vector<std::vector<std::size_t>>& seen) const;
+  /// Σ P(z | q) · f(k, belief of z) / Σ P(z | q) over the tracked descriptors (0 when none):
+  /// how every per-descriptor quantity of the verdict is combined.
+  double weighted(const std::function<double(std::size_t, const PresenceBelief&)>& f) const;
+  /// The fraction of the field mass seen by at least one image, weighted by P(z | q).
+  double mass_seen() const;
   /// P(present | the looks) over the tracked descriptors (weighted by P(z | q)).
   double p_present() const;
   /// Recomputes the beliefs' cell masses from the live fields (M3D changed).
