@@ -211,13 +211,7 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < history; ++k) {
         const auto& v = viewpoints[k % std::min(visited_n, viewpoints.size())];
         render::Image img(32, 24, {static_cast<std::uint8_t>(v.id), static_cast<std::uint8_t>(v.id >> 8), 7});
-        memory::Observation o;
-        o.viewpoint_id = v.id;
-        o.place_id = v.place_id;
-        o.viewpoint_x = v.x;
-        o.viewpoint_y = v.y;
-        o.viewpoint_theta = v.theta;
-        o.pose = {v.x, v.y, v.theta};
+        memory::Observation o = memory::observation_at(v, {v.x, v.y, v.theta});
         o.time = now - age(rng);
         o.source = "bench";
         mem.record(o, img);

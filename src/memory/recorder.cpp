@@ -31,8 +31,7 @@ Recorder::Recorder(ImageMemory& memory, std::vector<topology::Viewpoint> viewpoi
   m3d_version_ = memory_.m3d_version();
 }
 
-Observation Recorder::record(const topology::Viewpoint& v, const execution::CameraImage& image,
-                             const execution::Pose2D& pose) {
+Observation observation_at(const topology::Viewpoint& v, const execution::Pose2D& pose) {
   Observation o;
   o.viewpoint_id = v.id;
   o.place_id = v.place_id;
@@ -40,6 +39,12 @@ Observation Recorder::record(const topology::Viewpoint& v, const execution::Came
   o.viewpoint_y = v.y;
   o.viewpoint_theta = v.theta;
   o.pose = pose;
+  return o;
+}
+
+Observation Recorder::record(const topology::Viewpoint& v, const execution::CameraImage& image,
+                             const execution::Pose2D& pose) {
+  Observation o = observation_at(v, pose);
   o.robot_stamp = image.stamp;
   o.time = time_(image.stamp);
   o.m3d_version = m3d_version_;

@@ -19,6 +19,7 @@
 #include "qaview/core/error.hpp"
 #include "qaview/memory/patrol.hpp"
 #include "qaview/memory/recall.hpp"
+#include "qaview/memory/recorder.hpp"
 #include "qaview/session/session.hpp"
 #include "qaview/sim/label_detector.hpp"
 #include "qaview/topology/topomap_io.hpp"
@@ -82,13 +83,7 @@ std::filesystem::path small_topomap(const test::TempDir& dir) {
 
 /// A record of an image taken at viewpoint `v` (the robot on it), `age_s` seconds ago.
 memory::Observation at_viewpoint(const topology::Viewpoint& v, double age_s = 60) {
-  memory::Observation o;
-  o.viewpoint_id = v.id;
-  o.place_id = v.place_id;
-  o.viewpoint_x = v.x;
-  o.viewpoint_y = v.y;
-  o.viewpoint_theta = v.theta;
-  o.pose = {v.x, v.y, v.theta};
+  memory::Observation o = memory::observation_at(v, {v.x, v.y, v.theta});
   o.time = memory::unix_now() - age_s;
   return o;
 }

@@ -57,6 +57,10 @@ struct RecorderStats {
   std::vector<double> record_s;
 };
 
+/// An Observation of an image taken at viewpoint `v` with the robot at `pose`: the viewpoint's
+/// id, place and pose filled in, the rest (time, stamps, source) left to the caller.
+Observation observation_at(const topology::Viewpoint& v, const execution::Pose2D& pose);
+
 /// Records the viewpoints a robot passes. Not thread-safe; the memory, camera and viewpoints
 /// must outlive it.
 class Recorder {
