@@ -54,19 +54,62 @@ bool Run::start_looking() {
   dense.rays_h = o_.presence.look_rays_h;
   dense.rays_v = o_.presence.look_rays_v;
   look_rays_.emplace(dense);
-  // The cells a look could show: what the `observable_views` best permitted viewpoints on the
-  // starting M3D show, counted as a look counts them.
-  observable_.assign(ds.size(), {});
+  // The cells a look could show, on the starting M3D.
+  observable_ = observable_now();
+  refresh_beliefs();
+  r_.verdict.prior = r_.verdict.p_present = p_present();
+  return true;
+}
+
+std::vector<std::unordered_set<std::size_t>> Run::observable_now() const {
+  std::vector<std::unordered_set<std::size_t>> observable(beliefs_.size());
   int views = 0;
   for (const auto& v : live_->scores().ranked) {
     if (!(v.score > 0) || !v.reachable) continue;
     if (++views > o_.presence.observable_views) break;
     const auto seen = dense_view(v.x, v.y, v.theta);
-    for (std::size_t k = 0; k < ds.size(); ++k) observable_[k].insert(seen[k].begin(), seen[k].end());
+    for (std::size_t k = 0; k < seen.size(); ++k) observable[k].insert(seen[k].begin(), seen[k].end());
   }
+  return observable;
+}
+
+std::optional<Run::NextLook> Run::observe_again() {
+  observed_again_ = true;
+  std::vector<std::unordered_set<std::size_t>> now = observable_now();
+  bool any = false;
+  for (std::size_t k = 0; k < beliefs_.size(); ++k) {
+    if (!beliefs_[k]) continue;
+    for (const std::size_t c : observable_[k])  // what a look has seen stays
+      if (beliefs_[k]->residual(c) < 1) now[k].insert(c);
+    any = any || !now[k].empty();
+  }
+  if (!any) return std::nullopt;
+  const double before = weighted([](std::size_t, const PresenceBelief& b) { return b.unobservable_mass(); });
+  observable_ = std::move(now);
   refresh_beliefs();
-  r_.verdict.prior = r_.verdict.p_present = p_present();
-  return true;
+  const double hidden = weighted([](std::size_t, const PresenceBelief& b) { return b.unobservable_mass(); }) - before;
+  const double p = p_present();
+  r_.verdict.p_present = p;
+  const std::string after = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) +
+                            " image" + (r_.verdict.evidence.size() == 1 ? "" : "s");
+  const std::string why = fixed(100 * std::max(0.0, hidden), 0) +
+                          " % of the field turned out hidden from every permitted viewpoint (what the depth "
+                          "camera found since the start)";
+  emit(EventKind::Looked, why + ": " + after, goal_);
+  if (p <= o_.presence.no_threshold) {
+    decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + "); " + why,
+           most_mass_seen());
+    finish(ExecutorStatus::Answered, r_.verdict.reason);
+    return std::nullopt;
+  }
+  return next_look();
+}
+
+int Run::most_mass_seen() const {
+  int decisive = 0;
+  for (std::size_t i = 0; i < r_.verdict.evidence.size(); ++i)
+    if (r_.verdict.evidence[i].field_mass > r_.verdict.evidence[decisive].field_mass) decisive = static_cast<int>(i);
+  return decisive;
 }
 
 std::vector<std::vector<std::size_t>> Run::dense_view(double x, double y, double theta) const {
@@ -196,10 +239,8 @@ void Run::look(CameraImage image) {
                             " image" + (r_.verdict.evidence.size() == 1 ? "" : "s");
   emit(EventKind::Looked, "nothing found: " + after, goal_);
   if (p <= o_.presence.no_threshold) {
-    int decisive = 0;
-    for (std::size_t i = 0; i < r_.verdict.evidence.size(); ++i)
-      if (r_.verdict.evidence[i].field_mass > r_.verdict.evidence[decisive].field_mass) decisive = static_cast<int>(i);
-    decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")", decisive);
+    decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")",
+           most_mass_seen());
     finish(ExecutorStatus::Answered, r_.verdict.reason);
     return;
   }
@@ -287,8 +328,12 @@ std::optional<Run::NextLook> Run::plan_look() {
   refresh_beliefs();
   const Stopwatch lap;
   auto next = next_look();
+  // Nothing left to look at: what the depth camera found may hide some of the field from every
+  // view (furniture, people); a door found closed keeps what it hides (cannot tell).
+  if (!next && !observed_again_ && closed_doors().empty()) next = observe_again();
   r_.timing.score_s += lap.seconds();
   last_plan_s_ = elapsed();
+  if (ended_) return std::nullopt;
   if (!next) {
     robot_.navigator.cancel();
     finish(ExecutorStatus::Undecided, undecided_reason());
@@ -346,6 +391,15 @@ std::string Run::undecided_reason() const {
 
 std::string Run::blocked_by() const {
   std::string why;
+  for (const auto& d : closed_doors()) why += "; " + d + " is closed";
+  std::vector<std::string> failures = failures_;
+  std::sort(failures.begin(), failures.end());
+  failures.erase(std::unique(failures.begin(), failures.end()), failures.end());
+  for (const auto& f : failures) why += "; navigation failed: " + f;
+  return why;
+}
+
+std::vector<std::string> Run::closed_doors() const {
   // Doors of the question's locations (their middle within 0.5 m of a location's box) that the
   // depth camera found closed (voxels occupied now, free at the start).
   std::vector<world::BoundingBox> boxes;
@@ -383,12 +437,7 @@ std::string Run::blocked_by() const {
       }
       if (points > 0 && 2 * blocked >= points) closed.push_back(s.id.empty() ? "a door" : s.id);
     }
-  for (const auto& d : closed) why += "; " + d + " is closed";
-  std::vector<std::string> failures = failures_;
-  std::sort(failures.begin(), failures.end());
-  failures.erase(std::unique(failures.begin(), failures.end()), failures.end());
-  for (const auto& f : failures) why += "; navigation failed: " + f;
-  return why;
+  return closed;
 }
 
 void Run::decide(Verdict verdict, std::string reason, int decisive) {

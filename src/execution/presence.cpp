@@ -186,6 +186,7 @@ double PresenceBelief::residual_mass() const noexcept {
 
 double PresenceBelief::p_present() const noexcept {
   if (found_) return 1.0;
+  if (mass_.empty()) return prior_;  // nothing observable: no look can tell
   const double pm = prior_ * residual_mass();
   const double denominator = pm + (1 - prior_);
   return denominator > 0 ? pm / denominator : 0.0;

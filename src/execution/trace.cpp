@@ -80,6 +80,12 @@ std::string to_json(const ExecutorResult& r) {
   return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
+std::string out_of_sight_note(const VerdictReport& v) {
+  if (!(v.unobservable_mass >= 0.05)) return "";
+  return "; " + std::to_string(static_cast<int>(std::lround(100 * v.unobservable_mass))) +
+         " % of where it could be is out of sight";
+}
+
 std::string answer_line(const ExecutorResult& r) {
   const VerdictReport& v = r.verdict;
   const std::string location = r.descriptors.empty() ? std::string("the location") : r.descriptors.front().location;
@@ -93,7 +99,7 @@ std::string answer_line(const ExecutorResult& r) {
       break;
     case Verdict::No:
       out << "No: no " << v.target << " seen in " << location << " (P(present) = " << v.p_present << " after " << images
-          << ")";
+          << ")" << out_of_sight_note(v);
       break;
     case Verdict::CannotTell:
       out << "Cannot tell whether " << v.target << " is in " << location << ": " << v.reason;

@@ -101,7 +101,7 @@ std::string answer_line(const RecallResult& r) {
       out << "No: no " << v.target << " seen in " << location << " (P(present) = " << v.p_present << " after " << images
           << ", taken " << iso8601(first);
       if (last > first) out << " to " << iso8601(last);
-      out << ")";
+      out << ")" << execution::out_of_sight_note(v);
       break;
     }
     case execution::Verdict::CannotTell:

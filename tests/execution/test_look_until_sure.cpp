@@ -162,6 +162,33 @@ TEST_CASE("never found: looks from several viewpoints until P(present) <= the th
   CHECK(r.verdict.prior == Approx(0.5));
 }
 
+TEST_CASE("furniture the depth camera finds hides part of the field: out of sight, and still no") {
+  // The truth gains a cabinet between the conference room's door (x 5.6 to 6.6 at y 17.4, its
+  // only opening) and its table, where the prior M3D has nothing: what it hides from every view
+  // is found only on the way.
+  const execution::PresenceOptions presence;
+  const auto run = [](const world::VoxelMap& truth) {
+    test::FakeRobot robot(truth, kReceptionStart);
+    BlindDetector detector;
+    return ask("Is anybody in the conference room?", detector, robot);
+  };
+  const auto plain = run(example_truth());
+  INFO("plain: " << plain.verdict.reason);
+  auto truth = world::VoxelMap::load(test::example_world_dir() / "truth.bt");
+  for (double x = 2.5; x <= 4.5; x += 0.05)
+    for (double y = 15.8; y <= 16.1; y += 0.05)
+      for (double z = 0.0; z <= 1.9; z += 0.05) truth.set_occupied({x, y, z});
+  const auto r = run(truth);
+  INFO("cabinet: " << r.verdict.reason);
+  REQUIRE(plain.verdict.verdict == Verdict::No);
+  REQUIRE(r.verdict.verdict == Verdict::No);
+  CHECK(r.verdict.p_present <= presence.no_threshold);
+  // What the cabinet hides is left out of P(present), reported, and said in the answer.
+  CHECK(r.verdict.reason.find("turned out hidden from every permitted viewpoint") != std::string::npos);
+  CHECK(r.verdict.unobservable_mass > plain.verdict.unobservable_mass + 0.05);
+  CHECK(execution::answer_line(r).find("% of where it could be is out of sight") != std::string::npos);
+}
+
 TEST_CASE("a detector that throws ends the run detector_failed, cannot tell, never a silent no") {
   test::FakeRobot robot(example_truth(), kReceptionStart);
   BlindDetector detector(false, true);

@@ -153,3 +153,13 @@ TEST_CASE("cells no permitted view can see are left out of the mass, and reporte
   b.observe_absent(std::vector<std::size_t>{0, 1, 2});
   CHECK(b.p_present() == Approx(0.005 / 0.505));
 }
+
+TEST_CASE("with no observable cell P(present) stays the prior: no look can say no") {
+  Scene s(3, {1, 1, 1});
+  PresenceBelief b(0.5, 0.9);
+  const std::unordered_set<std::size_t> none;
+  b.set_field(s.field, s.voxels, s.grid, &none);
+  CHECK(b.unobservable_mass() == Approx(1.0));
+  b.observe_absent(std::vector<std::size_t>{0, 1, 2});
+  CHECK(b.p_present() == Approx(0.5));
+}

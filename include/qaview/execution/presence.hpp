@@ -128,7 +128,8 @@ public:
   double prior() const noexcept { return prior_; }
   /// M = Σ_c m_c f_c: the field mass not yet ruled out (1 before any look, 0 for an empty field).
   double residual_mass() const noexcept;
-  /// P(present | looks): 1 when found, else π M / (π M + 1 − π).
+  /// P(present | looks): 1 when found, the prior when no cell is observable (no look can tell),
+  /// else π M / (π M + 1 − π).
   double p_present() const noexcept;
   /// The fraction of the field mass on cells seen by at least one look.
   double mass_seen() const noexcept;

@@ -42,6 +42,11 @@ world::MultiPolygon descriptor_areas(const base::Scene& scene,
 /// verdict was checked.
 std::string answer_line(const ExecutorResult& result);
 
+/// What a "no" cannot speak for: "; 18 % of where it could be is out of sight" when at least 5 %
+/// of the field's mass is unobservable (VerdictReport::unobservable_mass), else "". Both answer
+/// lines (this one and memory::answer_line) append it.
+std::string out_of_sight_note(const VerdictReport& verdict);
+
 /// An evidence image with its detections drawn: a box per detection (green) with its target and
 /// confidence above it.
 render::Image evidence_figure(const Evidence& evidence);

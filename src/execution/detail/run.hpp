@@ -70,6 +70,15 @@ private:
   void take_look(const NextLook& next, const std::string& reason);
   /// Sends the next look's goal, or ends undecided when there is none.
   bool go_look(const std::string& why);
+  /// Per tracked descriptor, the cells of its field the `observable_views` best permitted
+  /// viewpoints show on the current M3D (dense casts, as a look counts them).
+  std::vector<std::unordered_set<std::size_t>> observable_now() const;
+  /// Once, when no viewpoint adds mass and no door was found closed: the observable cells become
+  /// what the views show now (plus what the looks saw), then "no" if P(present) is low enough,
+  /// else the next look (std::nullopt when none, or the run ended).
+  std::optional<NextLook> observe_again();
+  /// The evidence image that saw the most field mass (the decisive image of a "no").
+  int most_mass_seen() const;
   /// Per tracked descriptor, the cells an image from (x, y) at yaw theta would see (a dense cast
   /// on M3D within the target's detection range).
   std::vector<std::vector<std::size_t>> dense_view(double x, double y, double theta) const;
@@ -89,6 +98,9 @@ private:
   /// "; door_x is closed; navigation failed: ...": the doors of the semantic map the depth camera
   /// found closed and the navigation failures, or "".
   std::string blocked_by() const;
+  /// The doors near the question's locations the depth camera found closed (voxels occupied now,
+  /// free at the start, across at least half of the door's line between 0.3 and 1.8 m).
+  std::vector<std::string> closed_doors() const;
   /// Sets the verdict of a run that ends without one (cannot tell, or not checked).
   void settle_verdict();
   void decide(Verdict verdict, std::string reason, int decisive);
@@ -146,6 +158,7 @@ private:
   double goal_rate_ = 0;     // the current look goal's mass per second when it was chosen
   double last_plan_s_ = 0;   // when the next look was last chosen
   bool verdict_decided_ = false;
+  bool observed_again_ = false;                                  // observe_again() ran
   std::vector<visibility::ViewpointScore> evidence_viewpoints_;  // the goal of each evidence image
 };
 
