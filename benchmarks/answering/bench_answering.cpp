@@ -10,12 +10,14 @@
 //      [--max-wall-s S] [--jobs N]
 #include <unistd.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -141,7 +143,18 @@ ScenarioOutcome run_scenario(ScenarioMaker& maker, const std::string& q, int i, 
   } catch (const Error& e) {
     load_error = std::string("error: ") + e.what();
   }
-  for (const auto& m : args.methods) {
+  // The paper's loop (qaview) is the prefix of look-until-sure (qaview_sure) up to its first
+  // image: when both run, qaview's outcome is taken from qaview_sure's single_view
+  // (experiment::single_view_outcome) instead of driving the same run again.
+  std::vector<std::string> order = args.methods;
+  const auto at = [&](const std::string& m) { return std::find(order.begin(), order.end(), m); };
+  const bool derive = at("qaview") != order.end() && at("qaview_sure") != order.end();
+  if (derive) {
+    order.erase(at("qaview"));
+    order.insert(std::next(at("qaview_sure")), "qaview");
+  }
+  std::optional<experiment::MethodOutcome> sure;
+  for (const auto& m : order) {
     auto o = options;
     o.figure = !args.figures.empty() && figure_candidate(s, m);
     Record r;
@@ -156,7 +169,10 @@ ScenarioOutcome run_scenario(ScenarioMaker& maker, const std::string& q, int i, 
       r.status = load_error;
     } else {
       try {
-        auto run = experiment::run_method(s.trial, *world, by_name.at(m), o);
+        auto run = derive && m == "qaview" && sure && sure->result.single_view
+                       ? experiment::single_view_outcome(s.trial, *world, *sure, o)
+                       : experiment::run_method(s.trial, *world, by_name.at(m), o);
+        if (m == "qaview_sure") sure = run;
         r.status = execution::to_string(run.result.status);
         r.verdict = run.verdict;
         r.decisive = run.verdict.decisive;

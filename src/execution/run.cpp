@@ -245,13 +245,26 @@ void Run::capture() {
     return;
   }
   emit(EventKind::ImageCaptured, "image taken at viewpoint " + std::to_string(goal_.viewpoint_id), goal_);
+  const std::string answered =
+      "image of viewpoint " + std::to_string(goal_.viewpoint_id) + " (score " + std::to_string(goal_.score) + ")";
   if (looking_) {
+    if (r_.verdict.evidence.empty()) {  // the paper's loop would end here
+      auto single = std::make_shared<ExecutorResult>(r_);
+      single->image = image;
+      single->status = ExecutorStatus::Answered;
+      single->message = answered;
+      single->verdict = {};
+      single->verdict.reason = "the single-view answer: the image of v*";
+      single->discovered = discovered();
+      single->sim_time_s = elapsed();
+      single->timing.wall_s = wall_.seconds();
+      r_.single_view = std::move(single);
+    }
     look(std::move(image));
     return;
   }
   r_.image = std::move(image);
-  finish(ExecutorStatus::Answered,
-         "image of viewpoint " + std::to_string(goal_.viewpoint_id) + " (score " + std::to_string(goal_.score) + ")");
+  finish(ExecutorStatus::Answered, answered);
 }
 
 // --- stop rules -------------------------------------------------------------------------------
@@ -297,11 +310,17 @@ void Run::nothing_to_see() {
 
 /// Ends the run: the status, its reason, the verdict when none was reached, what the robot
 /// discovered, the times, and the Finished event.
-void Run::finish(ExecutorStatus status, std::string message) {
+std::vector<Eigen::Vector3d> Run::discovered() const {
+  std::vector<Eigen::Vector3d> out;
   for (const auto& [packed, was] : start_occupied_) {
     const octomap::OcTreeKey k = world::detail::unpack_key(packed);
-    if ((m3d_.key_state(k) == world::VoxelState::Occupied) != was) r_.discovered.push_back(m3d_.center(k));
+    if ((m3d_.key_state(k) == world::VoxelState::Occupied) != was) out.push_back(m3d_.center(k));
   }
+  return out;
+}
+
+void Run::finish(ExecutorStatus status, std::string message) {
+  r_.discovered = discovered();
   r_.status = status;
   r_.message = std::move(message);
   settle_verdict();

@@ -174,6 +174,19 @@ VerdictOutcome judge_answer(const Trial& trial, const TrialWorld& w, const sim::
   return a;
 }
 
+/// The judge's verdict on the answer frame, the method's yes / no / cannot tell (its own with a
+/// detector, else single_view_verdict()) and how decisive its images are.
+void judge_outcome(const Trial& trial, const TrialWorld& world, sim::Simulation& simulation, MethodOutcome& out,
+                   bool own_verdict, const TrialOptions& options) {
+  out.verdict.truth_yes = trial.truth_yes;
+  if (out.frame)
+    out.verdict = judge(*out.frame, trial.truth_yes, world.targets, world.prior_field, world.true_field,
+                        world.truth->resolution(), options.judge);
+  const execution::Verdict verdict =
+      own_verdict ? out.result.verdict.verdict : single_view_verdict(trial, simulation, out, options);
+  out.answer = judge_answer(trial, world, simulation, out, verdict, options);
+}
+
 }  // namespace
 
 std::string to_string(Method method) {
@@ -278,14 +291,28 @@ MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method met
     else if (simulation->last_capture())
       out.frame = *simulation->last_capture();
   }
-  out.verdict.truth_yes = trial.truth_yes;
-  if (out.frame)
-    out.verdict = judge(*out.frame, trial.truth_yes, world.targets, world.prior_field, world.true_field,
-                        world.truth->resolution(), options.judge);
-  const execution::Verdict verdict =
-      detector ? out.result.verdict.verdict : single_view_verdict(trial, *simulation, out, options);
-  out.answer = judge_answer(trial, world, *simulation, out, verdict, options);
+  judge_outcome(trial, world, *simulation, out, detector.has_value(), options);
   out.wall_s = wall.seconds();
+  return out;
+}
+
+MethodOutcome single_view_outcome(const Trial& trial, const TrialWorld& world, const MethodOutcome& sure,
+                                  const TrialOptions& options) {
+  throw_if_invalid(options.validate(), "TrialOptions");
+  if (!sure.result.single_view || !sure.result.single_view->image)
+    throw InvalidArgument("sure", "not a look-until-sure run that took an image (no single_view)");
+  const Stopwatch wall;
+  MethodOutcome out;
+  out.method = Method::Qaview;
+  out.result = *sure.result.single_view;
+  const base::Scene& scene = world.prior;
+  const auto sim_options = options.session.simulation ? *options.session.simulation
+                                                      : sim::SimulationOptions::from_manifest(scene.world->manifest);
+  auto simulation = start_simulation(scene, world.truth, trial, sim_options);
+  out.frame = simulation->rgb_camera().render(out.result.image->pose, out.result.image->stamp);
+  judge_outcome(trial, world, *simulation, out, false, options);
+  if (options.figure) out.figure = execution::run_figure(scene, out.result);
+  out.wall_s = out.result.timing.wall_s + wall.seconds();
   return out;
 }
 

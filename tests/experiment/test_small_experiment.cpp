@@ -9,9 +9,11 @@
 #include <unistd.h>
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <numbers>
 
 #include "building_generator.hpp"
+#include "qaview/core/error.hpp"
 #include "qaview/experiment/trial.hpp"
 #include "qaview/sim/true_world.hpp"
 #include "qaview/world/knowledge_base.hpp"
@@ -84,9 +86,10 @@ TEST_CASE("small experiment: the stapler question with and without the stapler",
     const auto methods = yes ? std::vector<Method>{Method::Qaview, Method::QaviewSureExact, Method::PriorOnly,
                                                    Method::Nearest, Method::Oracle}
                              : std::vector<Method>{Method::Qaview, Method::QaviewSureExact, Method::Nearest};
+    std::map<Method, experiment::MethodOutcome> outcomes;
     for (const auto method : methods) {
       INFO(experiment::to_string(method));
-      const auto out = experiment::run_method(s.trial, method, options);
+      const auto& out = outcomes[method] = experiment::run_method(s.trial, method, options);
       check_verdict(out, options.judge);
       if (method == Method::Qaview || method == Method::Oracle) {
         CHECK(out.verdict.decisive);
@@ -108,6 +111,30 @@ TEST_CASE("small experiment: the stapler question with and without the stapler",
       }
       if (method == experiment::Method::Qaview) CHECK(out.result.timing.frames > 0);
     }
+    // The paper's loop is look-until-sure's run up to its first image: the outcome taken from
+    // its single_view is the one driven on its own.
+    const auto world = experiment::load_trial_world(s.trial, options);
+    const auto& sure = outcomes.at(Method::QaviewSureExact);
+    REQUIRE(sure.result.single_view);
+    const auto derived = experiment::single_view_outcome(s.trial, world, sure, options);
+    const auto& alone = outcomes.at(Method::Qaview);
+    CHECK(derived.result.status == alone.result.status);
+    CHECK(derived.result.sim_time_s == alone.result.sim_time_s);
+    CHECK(derived.result.distance_m == alone.result.distance_m);
+    CHECK(derived.result.path.size() == alone.result.path.size());
+    CHECK(derived.result.steps.size() == alone.result.steps.size());
+    CHECK(derived.result.goal_changes == alone.result.goal_changes);
+    CHECK(derived.result.timing.frames == alone.result.timing.frames);
+    CHECK(derived.result.discovered.size() == alone.result.discovered.size());
+    REQUIRE(derived.result.final_viewpoint);
+    CHECK(derived.result.final_viewpoint->viewpoint_id == alone.result.final_viewpoint->viewpoint_id);
+    CHECK(derived.result.image->stamp == alone.result.image->stamp);
+    CHECK(derived.result.verdict.verdict == execution::Verdict::NotChecked);
+    CHECK(derived.verdict.decisive == alone.verdict.decisive);
+    CHECK(derived.verdict.target_pixels == alone.verdict.target_pixels);
+    CHECK(derived.answer.verdict == alone.answer.verdict);
+    CHECK(derived.answer.decisive == alone.answer.decisive);
+    CHECK_THROWS_AS(experiment::single_view_outcome(s.trial, world, alone, options), InvalidArgument);
   }
   fs::remove_all(dir);
 }

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -159,6 +160,11 @@ struct ExecutorResult {
   /// discovered: closed doors, objects the prior did not know, absent ones), voxel centres.
   std::vector<Eigen::Vector3d> discovered;
   ExecutorTiming timing;
+  /// With a verdict (look-until-sure ran): the run as the paper's single-view loop ends it, at the
+  /// first image of v* — status answered, that image and viewpoint, the path, steps, time and
+  /// timing up to then, Verdict::NotChecked — since a run with a detector is the run without one
+  /// up to its first image. Null otherwise, or when no image was taken.
+  std::shared_ptr<const ExecutorResult> single_view;
   /// An image answers the question: the paper's image of v*, or a verdict of yes or no.
   bool answered() const noexcept { return status == ExecutorStatus::Answered; }
 };

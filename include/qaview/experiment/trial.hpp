@@ -126,6 +126,14 @@ TrialWorld load_trial_world(const Trial& trial, const TrialOptions& options = {}
 MethodOutcome run_method(const Trial& trial, const TrialWorld& world, Method method, const TrialOptions& options = {},
                          const std::atomic<bool>* cancel = nullptr);
 
+/// Method::Qaview's outcome taken from a look-until-sure run of the same trial (Method::QaviewSure
+/// or QaviewSureExact): its ExecutorResult::single_view, judged as run_method() judges the
+/// single-view loop. Up to its first image a run with a detector is the run without one, so this
+/// is that run without driving it again (MethodOutcome::wall_s: the wall time to the first image
+/// plus the judging). Throws InvalidArgument (`sure`) when `sure` took no image.
+MethodOutcome single_view_outcome(const Trial& trial, const TrialWorld& world, const MethodOutcome& sure,
+                                  const TrialOptions& options = {});
+
 /// The same, loading the trial's world first (MethodOutcome::wall_s includes it).
 MethodOutcome run_method(const Trial& trial, Method method, const TrialOptions& options = {},
                          const std::atomic<bool>* cancel = nullptr);

@@ -115,6 +115,8 @@ private:
   // --- bookkeeping ----------------------------------------------------------------------------
   bool ended() const noexcept { return ended_; }
   void finish(ExecutorStatus status, std::string message);
+  /// The voxels whose occupancy now differs from the start (ExecutorResult::discovered).
+  std::vector<Eigen::Vector3d> discovered() const;
   double elapsed() const { return robot_.clock.now() - t0_; }
   void emit(EventKind kind, std::string message, std::optional<visibility::ViewpointScore> v = {},
             const FrameIntegration* frame = nullptr) const;
