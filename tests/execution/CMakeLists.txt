@@ -2,6 +2,7 @@
 qaview_add_test(test_execution_robot test_robot.cpp)
 qaview_add_test(test_execution_detector test_detector.cpp)
 qaview_add_test(test_execution_detection_area test_detection_area.cpp)
+qaview_add_test(test_execution_travel_distances test_travel_distances.cpp)
 qaview_add_test(test_execution_executor test_executor.cpp)
 qaview_link_example_building(test_execution_executor)
 target_link_libraries(test_execution_executor PRIVATE nlohmann_json::nlohmann_json)

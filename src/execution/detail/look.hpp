@@ -3,7 +3,9 @@
 // lies (detection_area.hpp): the detection's hit point, whether it is well framed, what a
 // viewpoint's image sees, and how long the drive to it takes. Private to the execution module.
 
+#include <functional>
 #include <optional>
+#include <queue>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,19 +39,28 @@ std::vector<std::size_t> seen_cells_dense(const LiveScorer& live, const visibili
 
 /// Shortest driving distances (metres) over M2D's free cells with clearance >= the robot's
 /// radius from one start, 8-connected (Dijkstra): the next look's travel estimate. A start or
-/// goal in a narrow cell is joined to the nearest traversable cell within 1 m.
+/// goal in a narrow cell is joined to the nearest traversable cell within 1 m. The search runs
+/// only as far as the goals asked for need (nearby looks settle a few rooms, not the building).
 class TravelDistances {
 public:
+  /// `map` and `clearance_m` must outlive the object.
   TravelDistances(const world::OccupancyMap& map, const std::vector<float>& clearance_m, double robot_radius_m,
                   const Eigen::Vector2d& start);
   /// Metres to drive to `goal` (straight-line distance × 1.5 when it is not connected).
-  double to(const Eigen::Vector2d& goal) const;
+  double to(const Eigen::Vector2d& goal);
 
 private:
   const world::OccupancyMap* map_;
-  std::vector<float> distance_;  // per cell, infinity where not reached
+  const std::vector<float>* clearance_m_;
+  double radius_m_;
+  std::vector<float> distance_;  // per cell: final once settled, tentative while open, else infinity
   Eigen::Vector2d start_;
-  std::optional<std::size_t> nearest_reached(const Eigen::Vector2d& p) const;
+  using Item = std::pair<float, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open_;
+  bool free(int cx, int cy) const;
+  /// Pops the nearest open cell and relaxes its neighbours; true when one in the box lo .. hi
+  /// got shorter.
+  bool settle_one(const Eigen::Vector2i& lo, const Eigen::Vector2i& hi);
 };
 
 }  // namespace qaview::execution::detail
