@@ -92,9 +92,10 @@ std::optional<Run::NextLook> Run::observe_again() {
   r_.verdict.p_present = p;
   const std::string after = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) +
                             " image" + (r_.verdict.evidence.size() == 1 ? "" : "s");
-  const std::string why = fixed(100 * std::max(0.0, hidden), 0) +
-                          " % of the field turned out hidden from every permitted viewpoint (what the depth "
-                          "camera found since the start)";
+  std::string why = fixed(100 * std::max(0.0, hidden), 0) +
+                    " % of the field turned out hidden from every permitted viewpoint (what the depth camera "
+                    "found since the start)";
+  for (const auto& d : closed_doors()) why += "; " + d + " is closed";
   emit(EventKind::Looked, why + ": " + after, goal_);
   if (p <= o_.presence.no_threshold) {
     decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + "); " + why,
@@ -207,7 +208,8 @@ void Run::look(CameraImage image) {
   const std::size_t index = r_.verdict.evidence.size() - 1;
   const Evidence& ev = r_.verdict.evidence.back();
   if (!ev.detections.empty()) {
-    for (const std::size_t z : descriptor_of) beliefs_[z]->observe_found();
+    if (found_evidence_ < 0) found_descriptors_ = descriptor_of;
+    ++hits_;
     // The largest detection is the one to frame.
     const auto best = std::max_element(ev.detections.begin(), ev.detections.end(),
                                        [](const auto& a, const auto& b) { return a.box.area() < b.box.area(); });
@@ -216,17 +218,19 @@ void Run::look(CameraImage image) {
     return;
   }
   if (aim_ == Aim::Reframe && reframes_ < o_.presence.max_reframes) {
-    // The turned view missed it (the detector's recall): another image from where the robot
-    // stands, after settling again.
+    // The image taken again missed it (the detector's recall): another one from where the
+    // robot stands, after settling again.
     ++reframes_;
     settled_ = 0;
-    emit(EventKind::Looked, "the re-framed image missed the detection: taking it again", goal_);
+    emit(EventKind::Looked, "the image taken again missed the detection: taking it once more", goal_);
     return;
   }
-  if (aim_ == Aim::Reframe) {  // the turn lost it: the earlier image decides
-    decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (re-framing lost it)",
-           found_evidence_);
-    finish(ExecutorStatus::Answered, r_.verdict.reason);
+  if (aim_ == Aim::Reframe) {  // the spot's images are spent
+    if (confirmed()) {
+      yes_from_first("the last image taken again missed it");
+    } else {
+      unconfirmed("the images taken again did not detect it");
+    }
     return;
   }
   for (std::size_t k = 0; k < beliefs_.size(); ++k)
@@ -259,27 +263,65 @@ void Run::found(std::size_t evidence, const Detection& best) {
   const int w = image.image.width(), h = image.image.height();
   const std::string where =
       "image " + std::to_string(evidence + 1) + " of " + std::to_string(r_.verdict.evidence.size());
-  if (well_framed(best.box, w, h) || reframes_ >= o_.presence.max_reframes) {
+  const bool framed = well_framed(best.box, w, h);
+  if (confirmed() && (framed || reframes_ >= o_.presence.max_reframes)) {
     // The decisive image: the well-framed one, else the one with the largest detection.
     int decisive = static_cast<int>(evidence);
-    if (!well_framed(best.box, w, h))
-      for (std::size_t i = 0; i < r_.verdict.evidence.size(); ++i)
+    if (!framed)
+      for (std::size_t i = static_cast<std::size_t>(found_evidence_); i < r_.verdict.evidence.size(); ++i)
         for (const auto& d : r_.verdict.evidence[i].detections)
           if (well_framed(d.box, w, h)) decisive = static_cast<int>(i);
+    for (const std::size_t z : found_descriptors_) beliefs_[z]->observe_found();
     decide(Verdict::Yes, best.target + " detected in the location (" + where + ")", decisive);
     finish(ExecutorStatus::Answered, r_.verdict.reason);
     return;
   }
-  // Turn in place toward the detection's centre (x right is a clockwise turn).
+  if (reframes_ >= o_.presence.max_reframes) {
+    unconfirmed("no image left to confirm it");
+    return;
+  }
   ++reframes_;
+  aim_ = Aim::Reframe;
+  if (framed) {  // well framed, not yet confirmed: the same view once more
+    settled_ = 0;
+    emit(EventKind::Looked, "confirming the detection: taking the image again", goal_);
+    return;
+  }
+  // Turn in place toward the detection's centre (x right is a clockwise turn).
   const PinholeIntrinsics k = intrinsics_of(image, scene_.camera);
   const double bearing = std::atan((0.5 * (best.box.x0 + best.box.x1) - k.cx) / k.fx);
   visibility::ViewpointScore turn = goal_;
   turn.x = pose_.x;
   turn.y = pose_.y;
   turn.theta = wrap_pi(pose_.theta - bearing);
-  aim_ = Aim::Reframe;
   send_goal(turn, "re-framing the detection: turning " + fixed(-bearing * 180 / std::numbers::pi, 1) + " degrees");
+}
+
+void Run::yes_from_first(const std::string& how) {
+  for (const std::size_t z : found_descriptors_) beliefs_[z]->observe_found();
+  decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (" + how + ")", found_evidence_);
+  finish(ExecutorStatus::Answered, r_.verdict.reason);
+}
+
+bool Run::unconfirmed(const std::string& why) {
+  ++r_.verdict.unconfirmed_detections;
+  emit(EventKind::Looked,
+       "the detection in image " + std::to_string(found_evidence_ + 1) + " is not confirmed (" + why +
+           "): taken for a false positive, it rules nothing out",
+       goal_);
+  found_evidence_ = -1;
+  hits_ = 0;
+  reframes_ = 0;
+  found_descriptors_.clear();
+  looked_.insert(goal_.viewpoint_id);
+  aim_ = Aim::Look;
+  if (static_cast<int>(r_.verdict.evidence.size()) >= o_.presence.max_looks) {
+    robot_.navigator.cancel();
+    finish(ExecutorStatus::Undecided, "the look budget ran out (" + std::to_string(o_.presence.max_looks) +
+                                          " images), the last detection unconfirmed");
+    return false;
+  }
+  return go_look("the next look: the detection was not confirmed");
 }
 
 std::optional<Run::NextLook> Run::next_look() const {
@@ -329,8 +371,8 @@ std::optional<Run::NextLook> Run::plan_look() {
   const Stopwatch lap;
   auto next = next_look();
   // Nothing left to look at: what the depth camera found may hide some of the field from every
-  // view (furniture, people); a door found closed keeps what it hides (cannot tell).
-  if (!next && !observed_again_ && closed_doors().empty()) next = observe_again();
+  // view (furniture, people, a closed door).
+  if (!next && !observed_again_) next = observe_again();
   r_.timing.score_s += lap.seconds();
   last_plan_s_ = elapsed();
   if (ended_) return std::nullopt;
@@ -361,9 +403,8 @@ bool Run::go_look(const std::string& why) {
 bool Run::re_plan(const std::string& cause, bool goal_failed) {
   if (aim_ == Aim::Reframe) {
     if (!goal_failed) return true;
-    decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (the re-framing turn failed)",
-           found_evidence_);
-    finish(ExecutorStatus::Answered, r_.verdict.reason);
+    if (!confirmed()) return unconfirmed("the re-framing turn failed");
+    yes_from_first("the re-framing turn failed");
     return false;
   }
   if (goal_failed) return go_look("the look's goal failed (" + cause + ")");
@@ -465,10 +506,13 @@ void Run::settle_verdict() {
   r_.verdict.verdict = Verdict::CannotTell;
   r_.verdict.p_present = p_present();
   r_.verdict.reason = r_.status == ExecutorStatus::Undecided ? r_.message : r_.message + blocked_by();
-  if (found_evidence_ >= 0) {  // cancelled or out of budget while re-framing: it was seen all the same
+  if (confirmed()) {  // cancelled or out of budget while re-framing: it was seen all the same
+    for (const std::size_t z : found_descriptors_) beliefs_[z]->observe_found();
     decide(Verdict::Yes, "detected in image " + std::to_string(found_evidence_ + 1) + " (" + r_.message + ")",
            found_evidence_);
     r_.status = ExecutorStatus::Answered;
+  } else if (found_evidence_ >= 0) {
+    r_.verdict.reason += "; the detection in image " + std::to_string(found_evidence_ + 1) + " was not confirmed";
   }
 }
 

@@ -58,6 +58,8 @@ Validation PresenceOptions::validate() const {
   if (!(std::isfinite(replan_period_s) && replan_period_s >= 0))
     return invalid("replan_period_s", "must be finite and >= 0 seconds");
   if (max_reframes < 0 || max_reframes > 100) return invalid("max_reframes", "must be in [0, 100]");
+  if (confirmations < 0 || confirmations > max_reframes)
+    return invalid("confirmations", "must be in [0, max_reframes]");
   if (max_looks < 1 || max_looks > 1000) return invalid("max_looks", "must be in [1, 1000]");
   return std::nullopt;
 }

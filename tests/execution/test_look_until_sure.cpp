@@ -120,6 +120,11 @@ TEST_CASE("found: yes, the detection well framed in the decisive image, P(presen
   REQUIRE(r.image);
   CHECK(r.image->stamp == decisive.image.stamp);
   CHECK(detector.calls == static_cast<int>(r.verdict.evidence.size()));
+  // Confirmed: the detection in at least two images (PresenceOptions::confirmations).
+  std::size_t with = 0;
+  for (const auto& e : r.verdict.evidence) with += !e.detections.empty();
+  CHECK(with >= 2);
+  CHECK(r.verdict.unconfirmed_detections == 0);
   CHECK(execution::answer_line(r).rfind("Yes: food seen in kitchen (image ", 0) == 0);
   // The trace carries the verdict and the evidence.
   const auto j = nlohmann::json::parse(execution::to_json(r));
@@ -129,6 +134,41 @@ TEST_CASE("found: yes, the detection well framed in the decisive image, P(presen
   CHECK(j["evidence"][r.verdict.decisive]["decisive"] == true);
   CHECK(j["evidence"][r.verdict.decisive]["detections"][0]["target"] == "food");
   CHECK(j["final_viewpoint"]["viewpoint_id"] == decisive.viewpoint_id);
+}
+
+/// A false positive: the first detection `inner` makes, and nothing after it.
+class OnceDetector final : public execution::Detector {
+public:
+  explicit OnceDetector(execution::Detector& inner) : inner_(inner) {}
+  std::vector<execution::Detection> detect(const execution::CameraImage& image,
+                                           const execution::DepthFrame* depth) override {
+    auto d = inner_.detect(image, depth);
+    if (fired_) return {};
+    fired_ = !d.empty();
+    return d;
+  }
+  std::vector<std::string> targets() const override { return inner_.targets(); }
+
+private:
+  execution::Detector& inner_;
+  bool fired_ = false;
+};
+
+TEST_CASE("a detection the images taken again do not confirm is no yes, and rules nothing out") {
+  test::FakeRobot robot(example_truth(), kReceptionStart);
+  PointDetector point("food", {9.5, 15.0, 0.8});
+  OnceDetector once(point);
+  const auto r = ask("Is there food in the kitchen?", once, robot);
+  INFO(r.message << " / " << r.verdict.reason);
+  CHECK(r.verdict.verdict != Verdict::Yes);
+  CHECK(r.verdict.unconfirmed_detections == 1);
+  // The images after the detection were taken where the robot stood (it looked on elsewhere).
+  std::size_t with = 0;
+  for (const auto& e : r.verdict.evidence) with += !e.detections.empty();
+  CHECK(with == 1);
+  CHECK(r.verdict.evidence.size() >= 3);
+  const auto j = nlohmann::json::parse(execution::to_json(r));
+  CHECK(j["dropped_detections"]["unconfirmed"] == 1);
 }
 
 TEST_CASE("never found: looks from several viewpoints until P(present) <= the threshold, then no") {
@@ -254,4 +294,7 @@ TEST_CASE("presence options out of range are refused, naming the field") {
   o = {};
   o.presence.no_threshold = -1;
   CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("presence.no_threshold"));
+  o = {};
+  o.presence.confirmations = 3;  // more than max_reframes (2) images could confirm
+  CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("presence.confirmations"));
 }

@@ -86,10 +86,19 @@ struct PresenceOptions {
   /// While driving to a look, the next look is chosen again on new occupancy at most this often
   /// (robot clock seconds), >= 0; a failed goal re-plans at once.
   double replan_period_s = 3.0;
-  /// Re-framing attempts after a detection cut by the image border or off the middle half, >= 0.
+  /// Images taken again where the robot stands after a detection, >= 0: to re-frame one cut by
+  /// the image border or off the middle half (turned toward it), to confirm it, or because the
+  /// detector missed it in the image before.
   int max_reframes = 2;
-  /// Looks (images) at most per question, >= 1 (then "cannot tell": the budget ran out).
-  int max_looks = 12;
+  /// Images after the first that must detect the target there too before it is "yes", in
+  /// [0, max_reframes]. With the simulated detector's 2 % false positives per image and recall
+  /// 0.9, one confirmation makes a false "yes" need two false detections in the location in a
+  /// row (0.04 %), and a present target fails it only if both further images miss it (1 %; the
+  /// search then goes on elsewhere). A detection that is not confirmed rules nothing out.
+  int confirmations = 1;
+  /// Looks (images) at most per question, >= 1 (then "cannot tell": the budget ran out). A room
+  /// seen only through its door needs each cell seen twice from a few places: up to ~16 images.
+  int max_looks = 20;
 
   /// P(present) before any look for the target `target` in location `location`.
   double prior_for(const std::string& location, const std::string& target) const;

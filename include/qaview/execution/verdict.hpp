@@ -51,6 +51,9 @@ struct VerdictReport {
   double unobservable_mass = 0;
   DroppedDetections dropped;           ///< detections sanitize_detections() dropped, over every image
   std::size_t ignored_detections = 0;  ///< kept but not the target in the location (or below min_confidence)
+  /// Detections the images taken again where the robot stood did not confirm
+  /// (PresenceOptions::confirmations): taken for false positives, they ruled nothing out.
+  std::size_t unconfirmed_detections = 0;
 };
 
 }  // namespace qaview::execution

@@ -54,6 +54,13 @@ private:
   /// Found: "yes" once the box is well framed (or the re-framing budget is spent), else a goal
   /// that re-frames it.
   void found(std::size_t evidence, const Detection& best);
+  /// The detection at this spot is confirmed (PresenceOptions::confirmations further hits).
+  bool confirmed() const { return found_evidence_ >= 0 && hits_ >= 1 + o_.presence.confirmations; }
+  /// "Yes" with the first detection's image deciding (`how` says why not a later one).
+  void yes_from_first(const std::string& how);
+  /// The detection was not confirmed: counted, nothing ruled out, the search goes on (or ends
+  /// undecided at the look budget). False when the run ended.
+  bool unconfirmed(const std::string& why);
   /// The reachable, not yet looked-from viewpoint with the most mass ruled out per second.
   struct NextLook {
     visibility::ViewpointScore viewpoint;
@@ -73,7 +80,7 @@ private:
   /// Per tracked descriptor, the cells of its field the `observable_views` best permitted
   /// viewpoints show on the current M3D (dense casts, as a look counts them).
   std::vector<std::unordered_set<std::size_t>> observable_now() const;
-  /// Once, when no viewpoint adds mass and no door was found closed: the observable cells become
+  /// Once, when no viewpoint adds mass: the observable cells become
   /// what the views show now (plus what the looks saw), then "no" if P(present) is low enough,
   /// else the next look (std::nullopt when none, or the run ended).
   std::optional<NextLook> observe_again();
@@ -155,10 +162,12 @@ private:
   std::vector<std::string> known_targets_;
   std::optional<visibility::CameraRayGrid> look_rays_;  // the dense grid a look is cast with
   std::unordered_set<int> looked_;                      // viewpoints looked from
-  int reframes_ = 0;
-  int found_evidence_ = -1;  // the first evidence image with a detection
-  double goal_rate_ = 0;     // the current look goal's mass per second when it was chosen
-  double last_plan_s_ = 0;   // when the next look was last chosen
+  int reframes_ = 0;                                    // images taken again where the robot stands since the detection
+  int found_evidence_ = -1;                     // the first evidence image with a detection (of the current spot)
+  int hits_ = 0;                                // images with a detection at the current spot
+  std::vector<std::size_t> found_descriptors_;  // the descriptors the first detection there is of
+  double goal_rate_ = 0;                        // the current look goal's mass per second when it was chosen
+  double last_plan_s_ = 0;                      // when the next look was last chosen
   bool verdict_decided_ = false;
   bool observed_again_ = false;                                  // observe_again() ran
   std::vector<visibility::ViewpointScore> evidence_viewpoints_;  // the goal of each evidence image

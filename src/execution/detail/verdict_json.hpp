@@ -27,7 +27,7 @@ inline nlohmann::json evidence_json(int viewpoint_id, const Pose2D& pose, double
 
 /// The members a verdict adds to a JSON object: `verdict`, `p_present`, `prior_present`,
 /// `reason`, `target`, `mass_seen`, `unobservable_mass`, `evidence` (evidence_json each) and `dropped_detections`
-/// (by reason, and `ignored`).
+/// (by reason, `ignored` and `unconfirmed`).
 inline void add_verdict_json(nlohmann::json& j, const VerdictReport& v) {
   j["verdict"] = to_string(v.verdict);
   j["p_present"] = v.p_present;
@@ -47,7 +47,8 @@ inline void add_verdict_json(nlohmann::json& j, const VerdictReport& v) {
                              {"bad_confidence", v.dropped.bad_confidence},
                              {"unknown_target", v.dropped.unknown_target},
                              {"bad_mask", v.dropped.bad_mask},
-                             {"ignored", v.ignored_detections}};
+                             {"ignored", v.ignored_detections},
+                             {"unconfirmed", v.unconfirmed_detections}};
 }
 
 }  // namespace qaview::execution::detail
