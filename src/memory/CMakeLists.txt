@@ -3,6 +3,7 @@
 target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/detail/sha256.cpp
   ${CMAKE_CURRENT_LIST_DIR}/image_memory.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/image_folder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/memory_support.cpp
   ${CMAKE_CURRENT_LIST_DIR}/patrol.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recall.cpp

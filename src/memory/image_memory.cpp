@@ -2,17 +2,21 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <set>
 #include <sstream>
 
 #include "core/detail/sqlite.hpp"
+#include "memory/detail/image_folder.hpp"
 #include "memory/detail/sha256.hpp"
 #include "qaview/core/atomic_file.hpp"
 
@@ -69,62 +73,162 @@ Observation read_row(const Statement& s) {
   return o;
 }
 
-/// Writes `bytes` to `path` with POSIX calls (so that every failure, ENOSPC included, is seen),
-/// fsyncs it when asked. Throws IoError naming `report` (the final name).
-void write_file(const fs::path& path, const std::vector<std::uint8_t>& bytes, bool sync, const fs::path& report) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(report.string(), std::string("cannot create the image: ") + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int e = n < 0 ? errno : ENOSPC;
-      ::close(fd);
-      throw IoError(report.string(), std::string("writing the image failed: ") + std::strerror(e));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (sync && ::fsync(fd) != 0) {
-    const int e = errno;
-    ::close(fd);
-    throw IoError(report.string(), std::string("flushing the image failed: ") + std::strerror(e));
-  }
-  if (::close(fd) != 0)
-    throw IoError(report.string(), std::string("closing the image failed: ") + std::strerror(errno));
+using detail::ImageFolder;
+
+/// The largest image file read back, bytes (a 4096 x 4096 RGB image unfiltered is 48 MiB).
+constexpr std::size_t kMaxImageBytes = std::size_t{256} << 20;
+
+std::string errno_text() {
+  return std::strerror(errno);
 }
 
-void sync_dir(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) throw IoError(dir.string(), std::string("cannot open the folder: ") + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int e = errno;
-  ::close(fd);
-  if (rc != 0) throw IoError(dir.string(), std::string("flushing the folder failed: ") + std::strerror(e));
+/// The path with its symbolic links resolved (its folder's, when it does not exist yet), so that
+/// every name of one database finds the same lock, images and M3D.
+fs::path resolved(const fs::path& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec);
+  if (ec) return path;
+  const fs::path r = fs::weakly_canonical(absolute, ec);
+  return ec ? absolute : r;
 }
 
-bool is_sqlite_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
+/// Checks that `fd` (the database, opened) is a regular file with SQLite's header. Throws
+/// IoError / FormatError naming `name`.
+void check_database_fd(int fd, const std::string& name) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw IoError(name, "cannot read the memory: " + errno_text());
+  if (!S_ISREG(st.st_mode)) throw IoError(name, "not a regular file (a FIFO, device or folder)");
   char header[16] = {};
-  in.read(header, 16);
-  return in.gcount() == 16 && std::memcmp(header, "SQLite format 3\0", 16) == 0;
+  if (::pread(fd, header, 16, 0) != 16 || std::memcmp(header, "SQLite format 3\0", 16) != 0)
+    throw FormatError(name, "header", "not an SQLite database");
+}
+
+/// Opens the database file read-only without blocking (a FIFO is refused at once) and checks it
+/// as check_database_fd(); the caller closes it. Throws IoError naming `name` when it cannot.
+int open_database_fd(const fs::path& file, const std::string& name) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw IoError(name, "cannot open the memory: " + errno_text());
+  try {
+    check_database_fd(fd, name);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  return fd;
+}
+
+/// 128 random bits as hex: the token a memory and the marker of its image folder share.
+std::string random_token() {
+  std::random_device rd;
+  std::string out;
+  static constexpr char kHex[] = "0123456789abcdef";
+  for (int k = 0; k < 4; ++k) {
+    const std::uint32_t v = rd();
+    for (int b = 0; b < 8; ++b) out += kHex[(v >> (4 * b)) & 0xF];
+  }
+  return out;
+}
+
+std::string marker_text(const std::string& token) {
+  return std::string("qaview-memory images\n") + token + "\n";
+}
+
+/// Whether the process `pid` is gone (so that a file named after it is a leftover).
+bool process_gone(long pid) {
+  return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+/// Removes the leftovers of a crash while creating the memory `real` (`NAME.new-PID`, and its
+/// `-wal`, `-shm`, `-journal`, of a process that is gone): regular files of that form only.
+void sweep_creation_leftovers(const fs::path& real) {
+  const std::string prefix = real.filename().string() + ".new-";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(real.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::string rest = name.substr(prefix.size());
+    for (const char* suffix : {"-wal", "-shm", "-journal"})
+      if (rest.size() > std::strlen(suffix) &&
+          rest.compare(rest.size() - std::strlen(suffix), std::string::npos, suffix) == 0)
+        rest.resize(rest.size() - std::strlen(suffix));
+    if (rest.empty() || rest.size() > 9 || rest.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code e2;
+    if (process_gone(std::stol(rest)) && entry.is_regular_file(e2) && !entry.is_symlink(e2))
+      fs::remove(entry.path(), e2);
+  }
 }
 
 }  // namespace
 
 struct ImageMemory::Impl {
-  fs::path path;
-  fs::path images;
+  fs::path path;    // as given (errors name it)
+  fs::path real;    // resolved: the lock, the images and the M3D are named after it
+  fs::path images;  // images_dir_of(real)
   MapIdentity map;
   MemoryOptions options;
   OpenReport report;
   bool writable = false;
   std::optional<sqlite::Connection> db;
-  int lock_fd = -1;
+  mutable ImageFolder folder;  // a reader opens it when it first needs it
+  int lock_fd = -1;            // the lock file, flock-ed (writer)
+  bool lock_made = false;      // this writer created the lock file
+  int db_fd = -1;              // the database file itself, flock-ed (writer; hard links share it)
 
-  ~Impl() {
-    db.reset();                          // closed before the lock goes
-    if (lock_fd >= 0) ::close(lock_fd);  // releases the writer lock
+  ~Impl() { release(); }
+
+  /// Closes the database, then drops the locks; `refused`: removes the lock file this writer
+  /// made (a refused memory leaves none).
+  void release(bool refused = false) {
+    db.reset();  // closed before the locks go
+    if (db_fd >= 0) ::close(db_fd);
+    db_fd = -1;
+    if (lock_fd >= 0) {
+      if (refused && lock_made) ::unlink(lock_path().c_str());  // still locked: no other writer has it
+      ::close(lock_fd);
+    }
+    lock_fd = -1;
+  }
+
+  fs::path lock_path() const { return fs::path(real.string() + ".lock"); }
+
+  /// open_writer() once the lock is held: creates or opens, checks, sweeps.
+  void open_writer(const MapIdentity& m);
+
+  /// Takes the lock file's exclusive flock, creating the file when absent.
+  void lock() {
+    const fs::path file = lock_path();
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+      const bool made = fd >= 0;
+      if (fd < 0 && errno == EEXIST) fd = ::open(file.c_str(), O_RDWR | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+      if (fd < 0) throw IoError(file.string(), "cannot create the lock file: " + errno_text());
+      struct stat held {
+      }, named{};
+      if (::fstat(fd, &held) != 0 || !S_ISREG(held.st_mode)) {
+        ::close(fd);
+        throw IoError(file.string(), "the lock file is not a regular file");
+      }
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        ::close(fd);
+        throw IoError(file.string(), "another process is writing this memory (one writer at a time)");
+      }
+      // A refused writer may have removed the file between the open and the lock: hold the one
+      // that is in place.
+      if (::stat(file.c_str(), &named) == 0 && named.st_ino == held.st_ino && named.st_dev == held.st_dev) {
+        lock_fd = fd;
+        lock_made = made;
+        return;
+      }
+      ::close(fd);
+    }
+    throw IoError(file.string(), "the lock file keeps being replaced");
+  }
+
+  /// Opens the database file and takes its own flock (so that a hard link is no second memory).
+  void lock_database() {
+    db_fd = open_database_fd(real, ps());
+    if (::flock(db_fd, LOCK_EX | LOCK_NB) != 0)
+      throw IoError(ps(), "another process is writing this memory (one writer at a time)");
   }
 
   std::string ps() const { return path.string(); }
@@ -145,7 +249,7 @@ struct ImageMemory::Impl {
   bool has_table(const char* name) { return db->has_table(name); }
 
   void open_db(int flags) {
-    db.emplace(ps(), sqlite::Options{flags, options.busy_timeout_ms, true},
+    db.emplace(real.string(), sqlite::Options{flags, options.busy_timeout_ms, true},
                sqlite::classify(ps(), "cannot open the memory"));
   }
 
@@ -163,7 +267,7 @@ struct ImageMemory::Impl {
     if (!expected_hash.empty() && map.hash != expected_hash) throw ForeignMapError(ps(), expected_hash, map.hash);
   }
 
-  void create_schema(const MapIdentity& m) {
+  void create_schema(const MapIdentity& m, const std::string& token) {
     sqlite::Transaction tx(*db);
     db->exec(
         "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
@@ -180,6 +284,7 @@ struct ImageMemory::Impl {
     set_meta("map_hash", m.hash);
     set_meta("map_name", m.name);
     set_meta("m3d_version", "0");
+    set_meta("images_marker", token);
     tx.commit();
   }
 
@@ -189,26 +294,55 @@ struct ImageMemory::Impl {
     return s.step();
   }
 
-  /// Removes temporaries and images no record names; counts records whose image is gone.
-  void sweep() {
+  /// Opens the image folder (making it when absent) and checks it is this memory's: its marker
+  /// holds the token of meta.images_marker. A folder without a marker is adopted only when it is
+  /// empty (a crash between making it and marking it) or the memory predates the markers
+  /// (`legacy`: its orphans are then kept, not swept). Throws IoError naming the folder.
+  void open_folder(bool legacy) {
+    folder = ImageFolder::open(images, true);
+    std::string token = meta("images_marker").value_or("");
+    const auto found = folder.marker();
+    if (found && (legacy || *found != marker_text(token)))
+      throw IoError(images.string(), "the image folder belongs to another memory (its " +
+                                         std::string(detail::kFolderMarker) + " differs): refusing to use it");
+    if (!found) {
+      // A marker's temporary is this memory's own (a crash while marking): removed, not counted.
+      std::vector<std::string> names;
+      for (std::string& n : folder.names())
+        if (n.rfind(std::string(detail::kFolderMarker) + ".tmp-", 0) != 0)
+          names.push_back(std::move(n));
+        else
+          folder.remove(n);
+      if (!legacy && !folder.made() && !names.empty())
+        throw IoError(images.string(), "the image folder was not made by this memory (it has no " +
+                                           std::string(detail::kFolderMarker) + "): refusing to adopt it");
+      if (legacy) {
+        token = random_token();
+        set_meta("images_marker", token);
+      }
+      folder.write_marker(marker_text(token));
+    }
+  }
+
+  /// Removes temporaries and images no record names (of the memory's name forms, regular files,
+  /// in its own folder; `keep_orphans`: only counted); counts records whose image is gone.
+  void sweep(bool keep_orphans) {
     std::set<std::string> named;
     {
       Statement s(*db, "SELECT DISTINCT image FROM observations");
       while (s.step()) named.insert(s.text(0));
     }
-    std::error_code ec;
     std::set<std::string> present;
-    for (const auto& entry : fs::directory_iterator(images, ec)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind(".tmp-", 0) == 0) {
-        if (fs::remove(entry.path(), ec)) ++report.temporaries_removed;
-      } else if (entry.path().extension() == ".png" && !named.count(name)) {
-        if (fs::remove(entry.path(), ec)) ++report.orphans_removed;
-      } else {
-        present.insert(name);
+    for (const std::string& name : folder.names()) {
+      if (detail::is_temporary_name(name)) {
+        if (folder.remove(name)) ++report.temporaries_removed;
+      } else if (detail::is_image_name(name) && folder.kind(name) == ImageFolder::Kind::regular) {
+        if (named.count(name))
+          present.insert(name);
+        else if (!keep_orphans && folder.remove(name))
+          ++report.orphans_removed;
       }
     }
-    if (ec) throw IoError(images.string(), "cannot list the images: " + ec.message());
     for (const auto& n : named)
       if (!present.count(n)) ++report.missing_images;
   }
@@ -225,10 +359,23 @@ struct ImageMemory::Impl {
   void remove_released(const std::vector<std::string>& released, const std::string& keep) {
     std::set<std::string> done;
     for (const auto& name : released) {
-      if (name == keep || !done.insert(name).second || referenced(name)) continue;
-      std::error_code ec;
-      fs::remove(images / name, ec);  // a failure leaves an orphan, swept on the next open
+      if (name == keep || !detail::is_image_name(name) || !done.insert(name).second || referenced(name)) continue;
+      folder.remove(name);  // a failure leaves an orphan, swept on the next open
     }
+  }
+
+  /// The image folder, opened when a reader first needs it. Throws IoError naming the folder.
+  const ImageFolder& open_folder_for_reading() const {
+    if (!folder.is_open()) folder = ImageFolder::open(images, false);
+    return folder;
+  }
+
+  /// Throws FormatError naming the database for a record whose image is not a name of this memory.
+  void check_image_name(const Observation& o) const {
+    if (!detail::is_image_name(o.image))
+      throw FormatError(ps(), "observations.image",
+                        "record " + std::to_string(o.id) + " names '" + o.image +
+                            "', not an image of this memory (<sha256>.png in its image folder)");
   }
 };
 
@@ -242,84 +389,115 @@ ImageMemory ImageMemory::open_writer(const fs::path& path, const MapIdentity& ma
   if (map.hash.empty()) throw InvalidArgument("map.hash", "must not be empty");
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  impl->images = images_dir_of(path);
+  impl->real = resolved(path);
+  impl->images = images_dir_of(impl->real);
   impl->options = options;
   impl->writable = true;
-  const fs::path lock = fs::path(path.string() + ".lock");
-  impl->lock_fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (impl->lock_fd < 0)
-    throw IoError(lock.string(), std::string("cannot create the lock file: ") + std::strerror(errno));
-  if (::flock(impl->lock_fd, LOCK_EX | LOCK_NB) != 0)
-    throw IoError(lock.string(), "another process is writing this memory (one writer at a time)");
-  std::error_code ec;
-  if (!fs::exists(path, ec)) {
-    // A new memory is made complete under another name and renamed into place, so that a crash
-    // while creating it leaves no half-made memory (only the temporary, removed next time).
-    const fs::path fresh(path.string() + ".new");
-    fs::remove(fresh, ec);
-    fs::remove(fresh.string() + "-wal", ec);
-    fs::remove(fresh.string() + "-shm", ec);
+  impl->lock();
+  try {
+    impl->open_writer(map);
+  } catch (...) {
+    impl->release(true);
+    throw;
+  }
+  return ImageMemory(std::move(impl));
+}
+
+void ImageMemory::Impl::open_writer(const MapIdentity& m) {
+  const std::string name = ps();
+  struct stat st {};
+  if (::lstat(real.c_str(), &st) != 0) {
+    if (errno != ENOENT) throw IoError(name, "cannot open the memory: " + errno_text());
+    // A new memory takes no folder of its images' name that holds anything (files it would
+    // sweep as orphans): it did not make them.
+    std::error_code ec;
+    const fs::file_status images_status = fs::symlink_status(images, ec);
+    if (fs::exists(images_status) && (!fs::is_directory(images_status) || !fs::is_empty(images, ec) || ec))
+      throw IoError(images.string(),
+                    "exists, and was not made by this memory (a new one): refusing to use it; move "
+                    "it away or choose another name for the memory");
+    // Made complete under another name and renamed into place, so that a crash while creating
+    // it leaves no half-made memory (only the temporary, removed next time).
+    sweep_creation_leftovers(real);
+    const fs::path fresh(real.string() + ".new-" + std::to_string(::getpid()));
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(fresh.string() + suffix, ec);
     {
       Impl maker;
       maker.path = fresh;
+      maker.real = fresh;
       maker.options = options;
       maker.open_db(SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
       maker.db->exec("PRAGMA journal_mode=WAL");
-      maker.create_schema(map);
+      maker.create_schema(m, random_token());
     }
-    fs::rename(fresh, path, ec);
-    if (ec) throw IoError(path.string(), "cannot create the memory: " + ec.message());
-    impl->report.created = true;
+    fs::rename(fresh, real, ec);
+    if (ec) throw IoError(name, "cannot create the memory: " + ec.message());
+    report.created = true;
   }
-  if (!is_sqlite_file(path)) throw FormatError(path.string(), "header", "not an SQLite database");
-  impl->open_db(SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
+  lock_database();
+  open_db(SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
   {
-    Statement wal(*impl->db, "PRAGMA journal_mode=WAL");
-    if (!wal.step() || wal.text(0) != "wal") throw IoError(path.string(), "cannot switch the database to WAL mode");
+    Statement wal(*db, "PRAGMA journal_mode=WAL");
+    if (!wal.step() || wal.text(0) != "wal") throw IoError(name, "cannot switch the database to WAL mode");
   }
-  impl->db->exec("PRAGMA synchronous=NORMAL");
-  if (!impl->has_table("meta") && !impl->has_table("observations")) {
-    Statement any(*impl->db, "SELECT 1 FROM sqlite_master WHERE type = 'table'");
-    if (any.step()) throw FormatError(path.string(), "meta", "not a qaview memory (a database with other tables)");
-    throw FormatError(path.string(), "meta", "not a qaview memory (an empty database)");
+  db->exec("PRAGMA synchronous=NORMAL");
+  if (!has_table("meta") && !has_table("observations")) {
+    Statement any(*db, "SELECT 1 FROM sqlite_master WHERE type = 'table'");
+    if (any.step()) throw FormatError(name, "meta", "not a qaview memory (a database with other tables)");
+    throw FormatError(name, "meta", "not a qaview memory (an empty database)");
   }
-  impl->check_meta(map.hash);
+  check_meta(m.hash);
   // The path driven and the latest record of each viewpoint (added in a later version: created
   // in older memories too; `latest` is kept in the transaction of every record).
-  const bool had_latest = impl->has_table("latest");
-  impl->db->exec(
+  const bool had_latest = has_table("latest");
+  db->exec(
       "CREATE TABLE IF NOT EXISTS track(time REAL NOT NULL, x REAL NOT NULL, y REAL NOT NULL, theta REAL NOT NULL);"
       "CREATE INDEX IF NOT EXISTS track_time ON track(time);"
       "CREATE TABLE IF NOT EXISTS latest(viewpoint_id INTEGER PRIMARY KEY, id INTEGER NOT NULL, time REAL NOT NULL);");
   if (!had_latest)
-    impl->db->exec(
+    db->exec(
         "INSERT OR REPLACE INTO latest(viewpoint_id, id, time) SELECT viewpoint_id, id, MAX(time) FROM observations"
         " GROUP BY viewpoint_id");
-  fs::create_directories(impl->images, ec);
-  if (ec || !fs::is_directory(impl->images))
-    throw IoError(impl->images.string(), "cannot create the image folder: " + ec.message());
-  impl->sweep();
+  // Memories made before the folder markers: their folder is adopted, its orphans kept once.
+  const bool legacy = !meta("images_marker");
+  open_folder(legacy);
+  sweep(legacy);
   std::vector<std::string> released;
   {
-    sqlite::Transaction tx(*impl->db);
-    released = impl->prune_old(unix_now());
+    sqlite::Transaction tx(*db);
+    released = prune_old(unix_now());
     tx.commit();
   }
-  impl->remove_released(released, {});
-  return ImageMemory(std::move(impl));
+  remove_released(released, {});
 }
 
 ImageMemory ImageMemory::open_reader(const fs::path& path, const std::string& map_hash, const MemoryOptions& options) {
   throw_if_invalid(options.validate(), "MemoryOptions");
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError(path.string(), "no such memory");
-  if (!is_sqlite_file(path)) throw FormatError(path.string(), "header", "not an SQLite database");
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  impl->images = images_dir_of(path);
+  impl->real = resolved(path);
+  impl->images = images_dir_of(impl->real);
   impl->options = options;
-  impl->open_db(SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
-  impl->check_meta(map_hash);
+  struct stat st {};
+  if (::stat(impl->real.c_str(), &st) != 0) throw IoError(path.string(), "no such memory");
+  ::close(open_database_fd(impl->real, impl->ps()));
+  try {
+    impl->open_db(SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    impl->check_meta(map_hash);
+  } catch (const FormatError&) {
+    throw;
+  } catch (const IoError&) {
+    // A read-only copy (a folder or medium this process cannot write) without its `-shm`: WAL
+    // mode cannot make one, so it is read as immutable (no writer can be at work there).
+    std::error_code ec;
+    if (fs::exists(impl->real.string() + "-shm", ec)) throw;
+    impl->db.reset();
+    impl->db.emplace(
+        sqlite::immutable_uri(impl->real),
+        sqlite::Options{SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, options.busy_timeout_ms, true},
+        sqlite::classify(impl->ps(), "cannot open the memory"));
+    impl->check_meta(map_hash);
+  }
   return ImageMemory(std::move(impl));
 }
 
@@ -337,21 +515,17 @@ Observation ImageMemory::record(Observation o, const render::Image& image) {
   o.image = sha.hex() + ".png";
   o.width = image.width();
   o.height = image.height();
-  const fs::path file = m.images / o.image;
-  std::error_code ec;
-  const bool new_file = !fs::exists(file, ec);
-  if (new_file) {
-    const fs::path tmp = m.images / (".tmp-" + o.image + "-" + std::to_string(::getpid()));
+  // An image of that name is trusted only when it holds these bytes (a changed file is rewritten).
+  bool new_file = m.folder.kind(o.image) != ImageFolder::Kind::regular;
+  if (!new_file) {
     try {
-      write_file(tmp, bytes, m.options.sync_images, file);
-      fs::rename(tmp, file, ec);
-      if (ec) throw IoError(file.string(), "renaming the image failed: " + ec.message());
-      if (m.options.sync_images) sync_dir(m.images);
-    } catch (...) {
-      fs::remove(tmp, ec);
-      throw;
+      new_file = m.folder.read(o.image, kMaxImageBytes, "missing") != bytes;
+    } catch (const IoError&) {
+      new_file = true;
     }
   }
+  if (new_file)
+    m.folder.write(".tmp-" + o.image + "-" + std::to_string(::getpid()), o.image, bytes, m.options.sync_images);
   std::vector<std::string> released;
   try {
     sqlite::Transaction tx(*m.db);
@@ -389,7 +563,7 @@ Observation ImageMemory::record(Observation o, const render::Image& image) {
     while (old.step()) released.push_back(old.text(0));
     tx.commit();
   } catch (...) {  // rolled back by now
-    if (new_file && !m.referenced(o.image)) fs::remove(file, ec);
+    if (new_file && !m.referenced(o.image)) m.folder.remove(o.image);
     throw;
   }
   m.remove_released(released, o.image);
@@ -471,19 +645,35 @@ std::vector<TrackPoint> ImageMemory::track(std::optional<double> as_of) const {
 }
 
 fs::path ImageMemory::image_path(const Observation& o) const {
+  impl_->check_image_name(o);
   return impl_->images / o.image;
 }
 
 render::Image ImageMemory::load_image(const Observation& o) const {
-  const fs::path file = image_path(o);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw IoError(file.string(), "the image of record " + std::to_string(o.id) + " is missing");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  impl_->check_image_name(o);
+  const fs::path file = impl_->images / o.image;
+  const std::string missing = "the image of record " + std::to_string(o.id) + " is missing";
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = impl_->open_folder_for_reading().read(o.image, kMaxImageBytes, missing);
+  } catch (const IoError& e) {
+    std::error_code ec;
+    if (e.path() == impl_->images.string() && !fs::exists(fs::symlink_status(impl_->images, ec)))
+      throw IoError(file.string(), missing);
+    throw;
+  }
+  detail::Sha256 sha;
+  sha.update(bytes);
+  const std::string hash = sha.hex();
+  if (hash + ".png" != o.image)
+    throw FormatError(file.string(), "content",
+                      "the image of record " + std::to_string(o.id) + " does not match its name (its SHA-256 is " +
+                          hash + "): the file was changed");
   return render::decode_png(bytes, file.string());
 }
 
 fs::path ImageMemory::m3d_path() const {
-  return fs::path(impl_->path.string() + ".m3d.bt");
+  return fs::path(impl_->real.string() + ".m3d.bt");
 }
 
 std::int64_t ImageMemory::m3d_version() const {

@@ -1,6 +1,7 @@
 #include "qaview/memory/recall.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <functional>
 #include <future>
 #include <iomanip>
@@ -215,13 +216,39 @@ RecallResult recall_with(const base::Scene& scene, const ImageMemory& memory, co
                       (which.empty() ? std::string(" (nor does any other)") : " (viewpoints " + which + " would)") +
                       tense);
   }
-  r.best = r.scores.best;
-  const auto it = std::find_if(r.visited.begin(), r.visited.end(),
-                               [&](const Observation& o) { return o.viewpoint_id == r.best->viewpoint_id; });
-  r.observation = *it;
-  r.image = memory.load_image(*it);
+  // The best visited viewpoint whose image can be read: a record whose image is missing or
+  // refused (changed on disk, not a name of the memory) gives way to the next best one.
+  std::exception_ptr first_failure;
+  for (const auto& s : r.scores.ranked) {
+    if (s.score <= 0) break;
+    const auto it = std::find_if(r.visited.begin(), r.visited.end(),
+                                 [&](const Observation& o) { return o.viewpoint_id == s.viewpoint_id; });
+    if (it == r.visited.end()) continue;
+    try {
+      r.image = memory.load_image(*it);
+    } catch (const IoError&) {
+      if (!first_failure) first_failure = std::current_exception();
+    } catch (const FormatError&) {
+      if (!first_failure) first_failure = std::current_exception();
+    }
+    if (!r.image) {
+      r.unreadable.push_back(s.viewpoint_id);
+      continue;
+    }
+    r.best = s;
+    r.observation = *it;
+    break;
+  }
+  if (!r.image) std::rethrow_exception(first_failure);
   r.timing.image_s = lap.restart();
-  return finish(RecallStatus::Answered, answered_message(r));
+  std::string message = answered_message(r);
+  if (!r.unreadable.empty()) {
+    std::string which;
+    for (const int v : r.unreadable) which += (which.empty() ? "" : ", ") + std::to_string(v);
+    message += " (the stored image of better viewpoint" + std::string(r.unreadable.size() > 1 ? "s " : " ") + which +
+               " could not be read)";
+  }
+  return finish(RecallStatus::Answered, message);
 }
 
 }  // namespace

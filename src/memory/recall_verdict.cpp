@@ -185,7 +185,13 @@ void recall_verdict(const base::Scene& scene, const ImageMemory& memory, const R
     // The stored image as the camera took it: its pose from the record's robot pose and the
     // scene's camera mount.
     execution::Evidence e;
-    e.image.image = memory.load_image(*o);
+    try {
+      e.image.image = memory.load_image(*o);
+    } catch (const IoError&) {
+      continue;  // a missing or refused image is no evidence: the next viewpoint is looked at
+    } catch (const FormatError&) {
+      continue;
+    }
     e.image.pose = execution::camera_pose(o->pose, scene.camera.height_m, radians(scene.camera.pitch_deg));
     e.image.stamp = o->robot_stamp;
     e.viewpoint_id = o->viewpoint_id;

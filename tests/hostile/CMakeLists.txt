@@ -1,6 +1,9 @@
 # The hostile-input suite (issue 15): scripts that run the built tools on bad inputs and check the
 # exit code, the message, that nothing was written and no input changed (hostile_tools.sh), and
-# that Ctrl-C stops a long run within a second with no output (hostile_cancel.sh).
+# that Ctrl-C stops a long run within a second with no output (hostile_cancel.sh); the image
+# memory's cases (issue 27) as a library test (test_hostile_memory.cpp).
+qaview_add_test(test_hostile_memory test_hostile_memory.cpp)
+target_link_libraries(test_hostile_memory PRIVATE SQLite::SQLite3)
 set(_tools qaview-info qaview-kb qaview-parse qaview-prior qaview-score qaview-topomap)
 set(_have_tools TRUE)
 foreach(t ${_tools})

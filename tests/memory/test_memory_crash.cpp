@@ -136,6 +136,7 @@ TEST_CASE("a recorder killed with SIGKILL at random moments loses no committed r
   for (const auto& o : m.all()) named.insert(o.image);
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(m.images_dir())) {
+    if (e.path().filename() == ".qaview-memory") continue;  // the folder's marker
     ++files;
     CHECK(named.count(e.path().filename().string()) == 1);
   }

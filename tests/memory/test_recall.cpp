@@ -166,6 +166,29 @@ TEST_CASE("recall answers from the best visited viewpoint's stored image", "[mem
   const auto fig = memory::recall_figure(p.session.scene(), r, memory::recorded_path(mem));
   CHECK(fig.width() > 320);
   CHECK(fig.height() >= 240);
+
+  // Hostile (issue 27): a record whose image is missing gives way to the next best viewpoint.
+  {
+    test::TempDir dir;
+    const auto copy = dir / "mem.sqlite";
+    std::filesystem::copy_file(p.path, copy);
+    std::filesystem::copy(memory::images_dir_of(p.path), memory::images_dir_of(copy),
+                          std::filesystem::copy_options::recursive);
+    const auto query = base::Query::ask("Was the breakout area occupied?");
+    const auto hash = memory::map_identity(p.session.scene()).hash;
+    const auto before = memory::recall(p.session.scene(), memory::ImageMemory::open_reader(copy, hash), query);
+    REQUIRE(before.answered());
+    REQUIRE(before.scores.ranked.size() >= 2);
+    REQUIRE(before.scores.ranked[1].score > 0);
+    std::filesystem::remove(memory::images_dir_of(copy) / before.observation->image);
+    const auto after = memory::recall(p.session.scene(), memory::ImageMemory::open_reader(copy, hash), query);
+    REQUIRE(after.answered());
+    REQUIRE(after.best);
+    CHECK(after.best->viewpoint_id != before.best->viewpoint_id);
+    CHECK(after.unreadable == std::vector<int>{before.best->viewpoint_id});
+    CHECK_THAT(after.message, Catch::Contains("could not be read"));
+    REQUIRE(after.image);
+  }
 }
 
 TEST_CASE("a present-tense question is answered from memory and says so", "[memory][recall]") {

@@ -100,9 +100,12 @@ struct RecallResult {
   std::optional<Observation> observation;               ///< the record of the best (Answered)
   std::optional<visibility::ViewpointScore> best;       ///< its score
   std::optional<render::Image> image;                   ///< its stored image (Answered)
-  std::optional<visibility::ViewpointScore> would_go;   ///< v* over every viewpoint now
-  std::vector<visibility::ViewpointScore> would_see;    ///< unvisited viewpoints that see it, best first
-  std::optional<double> at;                             ///< the time asked about
+  /// Visited viewpoints scored above `best` whose stored image could not be read (missing, or
+  /// refused by ImageMemory::load_image): recall answered from the next one.
+  std::vector<int> unreadable;
+  std::optional<visibility::ViewpointScore> would_go;  ///< v* over every viewpoint now
+  std::vector<visibility::ViewpointScore> would_see;   ///< unvisited viewpoints that see it, best first
+  std::optional<double> at;                            ///< the time asked about
   /// The verdict (RecallOptions::detector): yes, no or cannot tell with P(present), the reason,
   /// and the stored images checked as `evidence`, best score first — each with its record's
   /// viewpoint and robot pose, `time_s` the UNIX time the image was taken (Observation::time),
@@ -118,8 +121,9 @@ struct RecallResult {
 
 /// Answers `query` from `memory` on `scene` (its M3D should be the robot's latest: load the
 /// scene with the memory's m3d_path() as octomap when it exists). Throws InvalidArgument for
-/// invalid options or an `at` in the future, the memory's IoError when the chosen image is
-/// missing, Cancelled; every other outcome is a status.
+/// invalid options or an `at` in the future, the memory's IoError (or FormatError) when no
+/// visited viewpoint that sees the location has a readable image (a missing one gives way to the
+/// next best: `unreadable`), Cancelled; every other outcome is a status.
 RecallResult recall(const base::Scene& scene, const ImageMemory& memory, const base::Query& query,
                     const RecallOptions& options = {}, const Progress& progress = {});
 
