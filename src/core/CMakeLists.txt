@@ -5,6 +5,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/progress.cpp
   ${CMAKE_CURRENT_LIST_DIR}/validation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/sqlite.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/json_input.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/text_input.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/yaml_fields.cpp
 )

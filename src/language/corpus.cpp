@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "core/detail/text_input.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/stopwatch.hpp"
@@ -13,12 +14,7 @@
 namespace qaview::language {
 
 std::vector<CorpusEntry> parse_question_corpus(const std::string& text, const std::string& name) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw FormatError(name, "byte " + std::to_string(e.byte), "invalid JSON");
-  }
+  const nlohmann::json j = qaview::detail::parse_json(text, name);
   if (!j.is_array()) throw FormatError(name, "top level", "must be a list of questions");
   std::vector<CorpusEntry> out;
   for (std::size_t i = 0; i < j.size(); ++i) {

@@ -1,6 +1,7 @@
 // JSON output of a ParseResult (nlohmann_json stays private to the library).
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/language/question_parser.hpp"
 
@@ -54,7 +55,7 @@ ParseResult parse_result_from_json(std::string_view text) {
   using nlohmann::json;
   ParseResult r;
   try {
-    const json j = json::parse(text);
+    const json j = qaview::detail::parse_json(text, "parse");
     r.valid = j.at("valid").get<bool>();
     r.verdict = enum_named(j.at("verdict").get<std::string>(), Verdict::UnknownAsker, "verdict");
     r.reason = j.at("reason").get<std::string>();

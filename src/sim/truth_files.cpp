@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "core/detail/text_input.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/sim/true_world.hpp"
@@ -15,12 +16,7 @@ using nlohmann::json;
 
 fs::path labels_named_by(const fs::path& truth_json) {
   const std::string text = qaview::detail::read_text_file(truth_json);
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw FormatError(truth_json.string(), "byte " + std::to_string(e.byte), "invalid JSON");
-  }
+  const json j = qaview::detail::parse_json(text, truth_json.string());
   if (!j.is_object()) throw FormatError(truth_json.string(), "document", "must be a JSON object");
   const auto text_at = [&](const char* key) -> std::string {
     const auto it = j.find(key);

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "core/detail/text_input.hpp"
 #include "qaview/core/atomic_file.hpp"
 #include "qaview/core/error.hpp"
@@ -36,12 +37,7 @@ std::string to_json(const TopologicalMap& map) {
 }
 
 TopologicalMap from_json(const std::string& text, const std::string& file) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw FormatError(file, "byte " + std::to_string(e.byte), e.what());
-  }
+  const json doc = qaview::detail::parse_json(text, file);
   const auto number = [&](const json& o, const char* key, const std::string& where) {
     if (!o.is_object() || !o.contains(key) || !o[key].is_number())
       throw FormatError(file, where + "." + key, "missing or not a number");

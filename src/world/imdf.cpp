@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "core/detail/json_input.hpp"
 #include "core/detail/text_input.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/core/strings.hpp"
@@ -21,6 +23,9 @@ namespace {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
+
+/// The longest id, name or category taken from an archive, bytes (a name is a few words).
+constexpr std::size_t kMaxTextBytes = 1024;
 
 /// One IMDF feature file: its features, and how to name them in errors.
 struct FeatureFile {
@@ -36,28 +41,28 @@ struct FeatureFile {
 };
 
 /// Reads `dir/name`; an absent optional file is an empty collection.
-FeatureFile read_features(const fs::path& dir, const std::string& name, const std::string& feature_type,
-                          bool required) {
+FeatureFile read_features(const fs::path& dir, const std::string& name, const std::string& feature_type, bool required,
+                          const Progress& progress) {
   FeatureFile out;
   const fs::path path = dir / name;
   out.file = path.string();
   if (!required && !fs::exists(path)) return out;
-  json doc;
-  try {
-    doc = json::parse(qaview::detail::read_text_file(path));
-  } catch (const json::parse_error& e) {
-    throw FormatError(out.file, "byte " + std::to_string(e.byte), std::string("invalid JSON: ") + e.what());
-  }
+  json doc = qaview::detail::parse_json(qaview::detail::read_text_file(path), out.file, {}, progress);
   if (!doc.is_object() || doc.value("type", "") != "FeatureCollection")
     throw FormatError(out.file, "type", "must be an IMDF FeatureCollection");
   if (!doc.contains("features") || !doc["features"].is_array())
     throw FormatError(out.file, "features", "must be an array");
-  out.features = doc["features"];
+  out.features = std::move(doc["features"]);
+  std::map<std::string, std::size_t> ids;
   for (std::size_t i = 0; i < out.features.size(); ++i) {
     const json& f = out.features[i];
     if (!f.is_object() || f.value("type", "") != "Feature") out.fail(i, "type", "must be a GeoJSON Feature");
     if (!f.contains("id") || !f["id"].is_string() || f["id"].get<std::string>().empty())
       out.fail(i, "id", "must be a non-empty string (IMDF ids are UUIDs)");
+    if (f["id"].get_ref<const std::string&>().size() > kMaxTextBytes)
+      out.fail(i, "id", "longer than " + std::to_string(kMaxTextBytes) + " bytes");
+    if (const auto [at, fresh] = ids.emplace(f["id"].get<std::string>(), i); !fresh)
+      out.fail(i, "id", "duplicate feature id (features[" + std::to_string(at->second) + "] has it too)");
     if (f.contains("feature_type") && f["feature_type"] != feature_type)
       out.fail(i, "feature_type", "must be '" + feature_type + "' in " + name);
     if (!f.contains("properties") || !f["properties"].is_object()) out.fail(i, "properties", "must be an object");
@@ -75,6 +80,10 @@ std::vector<std::string> labels(const FeatureFile& in, std::size_t i, const char
   std::map<std::string, std::string> rest;
   for (const auto& [lang, v] : p[key].items()) {
     if (!v.is_string()) in.fail(i, std::string("properties.") + key + "." + lang, "must be a string");
+    if (v.get_ref<const std::string&>().size() > kMaxTextBytes)
+      in.fail(i, std::string("properties.") + key + "." + lang,
+              "longer than " + std::to_string(kMaxTextBytes) + " bytes (" +
+                  std::to_string(v.get_ref<const std::string&>().size()) + ")");
     if (lang == "en")
       out.push_back(v.get<std::string>());
     else
@@ -88,6 +97,8 @@ std::string category(const FeatureFile& in, std::size_t i) {
   const json& p = in.features[i]["properties"];
   if (!p.contains("category") || p["category"].is_null()) return {};
   if (!p["category"].is_string()) in.fail(i, "properties.category", "must be a string");
+  if (p["category"].get_ref<const std::string&>().size() > kMaxTextBytes)
+    in.fail(i, "properties.category", "longer than " + std::to_string(kMaxTextBytes) + " bytes");
   return p["category"].get<std::string>();
 }
 
@@ -116,6 +127,9 @@ std::string slug(const std::string& s) {
   return out;
 }
 
+/// The smallest area of a ring, square metres (1 cm²): less is a line or a point.
+constexpr double kMinRingArea_m2 = 1e-4;
+
 /// Converts WGS84 positions of one feature into the map frame.
 class ToMap {
 public:
@@ -138,6 +152,14 @@ public:
     Ring out;
     for (std::size_t k = 0; k + 1 < r.size(); ++k)
       out.push_back(point(in, i, r[k], where + "[" + std::to_string(k) + "]"));
+    double twice_area = 0;  // the shoelace formula, map frame
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const Eigen::Vector2d& a = out[k];
+      const Eigen::Vector2d& b = out[(k + 1) % out.size()];
+      twice_area += a.x() * b.y() - a.y() * b.x();
+    }
+    if (!(std::abs(twice_area) / 2 >= kMinRingArea_m2))
+      in.fail(i, where, "the ring has no area (its positions are repeated or on one line)");
     return out;
   }
 
@@ -205,18 +227,27 @@ bool on_level(const FeatureFile& in, std::size_t i, const std::set<std::string>&
 
 }  // namespace
 
-ImdfImport import_imdf(const fs::path& dir, const std::string& level_id, const ImdfAnchor& anchor) {
+ImdfImport import_imdf(const fs::path& dir, const std::string& level_id, const ImdfAnchor& anchor,
+                       const Progress& progress) {
   if (!fs::is_directory(dir)) throw IoError(dir.string(), "not a folder (an IMDF archive unpacked)");
-  const FeatureFile level_file = read_features(dir, "level.geojson", "level", true);
+  const FeatureFile level_file = read_features(dir, "level.geojson", "level", true, progress);
   std::set<std::string> levels;
   for (const auto& f : level_file.features) levels.insert(f["id"].get<std::string>());
   if (!levels.count(level_id))
     throw FormatError(
         level_file.file, "features",
         "no level with id '" + level_id + "' (the archive has " + std::to_string(levels.size()) + " levels)");
-  const FeatureFile units = read_features(dir, "unit.geojson", "unit", true);
-  const FeatureFile openings = read_features(dir, "opening.geojson", "opening", false);
-  const FeatureFile fixtures = read_features(dir, "fixture.geojson", "fixture", false);
+  const FeatureFile units = read_features(dir, "unit.geojson", "unit", true, progress);
+  const FeatureFile openings = read_features(dir, "opening.geojson", "opening", false, progress);
+  const FeatureFile fixtures = read_features(dir, "fixture.geojson", "fixture", false, progress);
+  // IMDF ids are unique across the archive, not only in their file.
+  std::map<std::string, std::string> ids;
+  for (const FeatureFile* file : {&level_file, &units, &openings, &fixtures})
+    for (std::size_t i = 0; i < file->features.size(); ++i) {
+      const std::string& id = file->features[i]["id"].get_ref<const std::string&>();
+      if (const auto [at, fresh] = ids.emplace(id, file->file); !fresh)
+        file->fail(i, "id", "duplicate feature id (a feature of " + at->second + " has it too)");
+    }
 
   ImdfImport out;
   out.fit = fit_anchor(anchor);
@@ -224,6 +255,7 @@ ImdfImport import_imdf(const fs::path& dir, const std::string& level_id, const I
 
   std::set<std::string> symbols, names_taken;  // names_taken: lower-cased
   for (std::size_t i = 0; i < units.features.size(); ++i) {
+    if ((i & 255U) == 0) progress.throw_if_cancelled();
     if (!on_level(units, i, levels, level_id, level_file.file)) {
       ++out.stats.other_levels;
       continue;
@@ -257,6 +289,7 @@ ImdfImport import_imdf(const fs::path& dir, const std::string& level_id, const I
   if (out.stats.units == 0) throw FormatError(units.file, "features", "no unit on level '" + level_id + "'");
 
   for (std::size_t i = 0; i < openings.features.size(); ++i) {
+    if ((i & 255U) == 0) progress.throw_if_cancelled();
     if (!on_level(openings, i, levels, level_id, level_file.file)) {
       ++out.stats.other_levels;
       continue;
@@ -273,6 +306,7 @@ ImdfImport import_imdf(const fs::path& dir, const std::string& level_id, const I
     }
   }
   for (std::size_t i = 0; i < fixtures.features.size(); ++i) {
+    if ((i & 255U) == 0) progress.throw_if_cancelled();
     if (!on_level(fixtures, i, levels, level_id, level_file.file)) {
       ++out.stats.other_levels;
       continue;
@@ -287,9 +321,11 @@ ImdfImport import_imdf(const fs::path& dir, const std::string& level_id, const I
       ++out.stats.fixtures;
     }
   }
+  progress.throw_if_cancelled();
   // Validated (and normalised) exactly as a loaded semantic map.
   // Errors name the converted map's features (locations first, then structures).
-  out.map = parse_semantic_map(format_semantic_map(out.map), dir.string() + " (level '" + level_id + "' converted)");
+  out.map = parse_semantic_map(format_semantic_map(out.map, progress),
+                               dir.string() + " (level '" + level_id + "' converted)", progress);
   return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -84,7 +85,7 @@ Validation ImdfAnchor::validate() const {
   if (georeferenced) {
     if (auto v = check_geo(origin)) return nested("origin.wgs84", v);
     if (!origin_map.allFinite()) return invalid("origin.map", "must be finite");
-    if (!std::isfinite(rotation_deg)) return invalid("rotation_deg", "must be finite");
+    if (!(std::abs(rotation_deg) <= 360)) return invalid("rotation_deg", "must be in [-360, 360] degrees");
   }
   if (!(std::isfinite(max_residual_m) && max_residual_m > 0))
     return invalid("max_residual_m", "must be finite and > 0");
@@ -147,6 +148,11 @@ ImdfAnchor load_imdf_anchor(const std::filesystem::path& path) {
   return a;
 }
 
+namespace {
+/// The range of a fitted scale (map metres per projected metre).
+constexpr double kMinScale = 0.5, kMaxScale = 2.0;
+}  // namespace
+
 AnchorFit fit_anchor(const ImdfAnchor& anchor) {
   if (auto v = anchor.validate()) throw FormatError(anchor.source, v->field, v->reason);
   AnchorFit fit;
@@ -184,6 +190,17 @@ AnchorFit fit_anchor(const ImdfAnchor& anchor) {
   fit.scale = std::hypot(dot, cross) / spread;
   if (!(fit.scale > 0))
     throw FormatError(anchor.source, "pairs", "the map points coincide: no rotation or scale can be fitted");
+  // Both frames are metres: the fitted scale is 1 but for the projection's and the map's errors.
+  if (!(fit.scale >= kMinScale && fit.scale <= kMaxScale))
+    throw FormatError(
+        anchor.source, "pairs",
+        "the fitted scale " +
+            [&] {
+              std::ostringstream out;
+              out << fit.scale;
+              return out.str();
+            }() +
+            " is not in [0.5, 2]" + ": the map is not in metres, or a pair's points do not match");
   fit.translation = Eigen::Vector2d(0, 0);
   fit.translation = m_mean - detail::apply_fit(fit, e_mean);
   double sum2 = 0;

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "core/detail/text_input.hpp"
 #include "core/detail/yaml_fields.hpp"
 #include "qaview/core/atomic_file.hpp"
@@ -288,7 +289,7 @@ std::string feature_id(const Context& ctx, const json& feature, const json& prop
   return {};
 }
 
-SemanticMap parse_document(const json& doc, const std::string& source) {
+SemanticMap parse_document(const json& doc, const std::string& source, const Progress& progress) {
   const Context top{source, "document"};
   if (!doc.is_object()) top.fail("expected a GeoJSON FeatureCollection object");
   const auto type = doc.find("type");
@@ -307,6 +308,7 @@ SemanticMap parse_document(const json& doc, const std::string& source) {
   SemanticMap map;
   std::map<std::string, std::size_t> location_index;  // id -> feature index, for duplicates
   for (std::size_t i = 0; i < features->size(); ++i) {
+    if ((i & 255U) == 0) progress.throw_if_cancelled();
     const json& feature = (*features)[i];
     Context ctx{source, "features[" + std::to_string(i) + "]"};
     if (!feature.is_object()) ctx.fail("must be a GeoJSON Feature object");
@@ -441,17 +443,15 @@ std::vector<std::string> SemanticMap::target_symbols() const {
   return symbols;
 }
 
-SemanticMap parse_semantic_map(std::string_view geojson, const std::string& source) {
+SemanticMap parse_semantic_map(std::string_view geojson, const std::string& source, const Progress& progress) {
   json doc;
   try {
-    doc = json::parse(geojson.begin(), geojson.end());
-  } catch (const json::parse_error& e) {
-    throw FormatError(source, "byte " + std::to_string(e.byte), std::string("invalid JSON: ") + e.what());
+    doc = qaview::detail::parse_json(geojson, source, {}, progress);
   } catch (const json::exception& e) {
     throw FormatError(source, "document", std::string("invalid JSON: ") + e.what());
   }
   try {
-    return parse_document(doc, source);
+    return parse_document(doc, source, progress);
   } catch (const json::exception& e) {  // every access is type-checked; this is a safety net
     throw FormatError(source, "document", std::string("unexpected JSON structure: ") + e.what());
   }
@@ -461,19 +461,20 @@ SemanticMap load_semantic_map(const std::filesystem::path& path) {
   return parse_semantic_map(qaview::detail::read_text_file(path), path.string());
 }
 
-std::string format_semantic_map(const SemanticMap& map) {
-  std::vector<json> features;
-  for (const Location& l : map.locations) features.push_back(location_json(l));
-  for (const TargetPrior& t : map.targets) features.push_back(target_json(t));
-  for (const Structure& s : map.structures) features.push_back(structure_json(s));
+std::string format_semantic_map(const SemanticMap& map, const Progress& progress) {
   std::string text = "{\"type\": \"FeatureCollection\", \"frame\": \"map\", \"features\": [";
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    text += (i == 0 ? "\n" : ",\n");
-    text += features[i].dump();
-  }
+  std::size_t n = 0;
+  const auto add = [&](const json& feature) {
+    if ((n & 255U) == 0) progress.throw_if_cancelled();
+    text += (n++ == 0 ? "\n" : ",\n");
+    text += feature.dump();
+  };
+  for (const Location& l : map.locations) add(location_json(l));
+  for (const TargetPrior& t : map.targets) add(target_json(t));
+  for (const Structure& s : map.structures) add(structure_json(s));
   text += "\n]}\n";
   try {
-    (void)parse_semantic_map(text, "<semantic map being saved>");
+    (void)parse_semantic_map(text, "<semantic map being saved>", progress);
   } catch (const FormatError& e) {
     throw InvalidArgument("map", std::string("not a valid semantic map: ") + e.what());
   }

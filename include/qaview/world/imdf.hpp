@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/world/knowledge_base.hpp"
 #include "qaview/world/semantic_map.hpp"
@@ -37,7 +38,7 @@ struct ImdfAnchor {
   bool georeferenced = false;     ///< the georeference form
   GeoPoint origin;                ///< georeference: the WGS84 position of `origin_map`
   Eigen::Vector2d origin_map{0, 0};
-  double rotation_deg = 0;  ///< georeference: the map's x axis, degrees counter-clockwise from east
+  double rotation_deg = 0;  ///< georeference: the map's x axis, degrees counter-clockwise from east, [-360, 360]
   /// Largest distance, metres, between a pair's map point and where the fit puts its WGS84 point;
   /// a larger residual is an error (a wrong pair, or a map that is not metric). > 0.
   double max_residual_m = 0.25;
@@ -67,7 +68,9 @@ struct AnchorFit {
 };
 
 /// Fits the anchor. Throws FormatError(anchor.source, "pairs", ...) when the pairs' WGS84 points
-/// coincide or the residual exceeds anchor.max_residual_m, and for an invalid anchor.
+/// coincide, the fitted scale is outside [0.5, 2] (both frames are metres: a map that is not, or
+/// pairs that do not match) or the residual exceeds anchor.max_residual_m, and for an invalid
+/// anchor.
 AnchorFit fit_anchor(const ImdfAnchor& anchor);
 
 /// Counts of what import_imdf() converted.
@@ -92,10 +95,13 @@ struct ImdfImport {
 /// required, opening.geojson and fixture.geojson optional): units become locations (symbol from
 /// the name, names from `name` and `alt_name`, IMDF category), openings open doors, fixtures
 /// furniture (category `wall`: walls). Throws IoError for a missing or unreadable file;
-/// FormatError naming the file and `features[i] (id '…')` and member for bad features, a feature
-/// whose level_id is not a level of level.geojson, a level_id that level.geojson does not hold,
-/// a level without units; anchor errors as fit_anchor().
-ImdfImport import_imdf(const std::filesystem::path& dir, const std::string& level_id, const ImdfAnchor& anchor);
+/// FormatError naming the file and `features[i] (id '…')` and member for bad features (an id
+/// another feature of the archive has, a ring without area, an id, name or category longer than
+/// 1024 bytes), a feature whose level_id is not a level of level.geojson, a level_id that
+/// level.geojson does not hold, a level without units, JSON nested deeper than 64 levels;
+/// anchor errors as fit_anchor(); Cancelled.
+ImdfImport import_imdf(const std::filesystem::path& dir, const std::string& level_id, const ImdfAnchor& anchor,
+                       const Progress& progress = {});
 
 /// The rows as a `locations.csv` of the knowledge base (header `symbol,category,names`, names
 /// separated by `;`, RFC 4180 quoting), read back by read_knowledge_base_csv().

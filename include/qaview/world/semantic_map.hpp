@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "qaview/core/progress.hpp"
 #include "qaview/world/geometry.hpp"
 #include "qaview/world/occupancy_map.hpp"
 
@@ -88,12 +89,16 @@ inline constexpr double kMaxCoordinateM = kMaxCoordinate;
 /// is accepted); consecutive repeated vertices are dropped.
 SemanticMap load_semantic_map(const std::filesystem::path& path);
 
-/// Parses a GeoJSON semantic map from a string; `source` names it in errors.
-SemanticMap parse_semantic_map(std::string_view geojson, const std::string& source = "<string>");
+/// Parses a GeoJSON semantic map from a string; `source` names it in errors. Throws as
+/// load_semantic_map (also for JSON nested deeper than 64 levels or a string over 1 MiB), and
+/// Cancelled when `progress` is (checked every few hundred features).
+SemanticMap parse_semantic_map(std::string_view geojson, const std::string& source = "<string>",
+                               const Progress& progress = {});
 
 /// Serialises a semantic map as GeoJSON text (one feature per line; locations, then targets, then
-/// structures). Throws InvalidArgument when the map would not load back (e.g. an invalid polygon).
-std::string format_semantic_map(const SemanticMap& map);
+/// structures). Throws InvalidArgument when the map would not load back (e.g. an invalid polygon),
+/// Cancelled when `progress` is.
+std::string format_semantic_map(const SemanticMap& map, const Progress& progress = {});
 
 /// Writes a semantic map as GeoJSON (atomically); load_semantic_map() reads it back equal when
 /// its rings are normalised (as every loaded map is). Throws as format_semantic_map, IoError.
