@@ -46,7 +46,10 @@ int render_main(int argc, char** argv) {
   if (o.image.empty() && o.depth.empty() && o.label_image.empty())
     throw po::error("give at least one of --image, --depth, --labels");
 
-  const auto s = qaview::sim::render_robot_views(o);
+  const auto s = qaview::sim::render_robot_views(o, qaview::tools::tool_progress(false));
+  if (s.pose_in_obstacle)
+    std::cerr << "qaview-render: warning: the pose (" << o.pose.x << ", " << o.pose.y
+              << ") is in an occupied cell of the map (inside a wall or furniture): the views are from inside it\n";
   std::cout << "truth: " << s.truth.string() << (s.labels.empty() ? " (no labels)" : ", labels " + s.labels.string())
             << "\n";
   for (const auto& f : s.written) std::cout << "wrote " << f.string() << "\n";

@@ -1,5 +1,6 @@
 #include "qaview/core/output_set.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,11 +16,12 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A fresh hidden name beside `path` that keeps its extension (writers that choose the format by
-/// the extension see the destination's): `.<name>.<random>.tmp<ext>`, unique per call without
-/// global state (a random suffix from the OS entropy source).
+/// the extension see the destination's): `.<name>.<pid>-<random>.tmp<ext>`, unique per call
+/// without global state (a random suffix from the OS entropy source); the process id tells a
+/// later run whose temporary it is (sweep_stale_temporaries).
 fs::path temporary_beside(const fs::path& path) {
   std::random_device rd;
-  const std::string suffix = std::to_string(rd()) + std::to_string(rd());
+  const std::string suffix = std::to_string(::getpid()) + "-" + std::to_string(rd()) + std::to_string(rd());
   std::string name(".");
   name += path.filename().string();
   name += '.';
@@ -27,6 +29,29 @@ fs::path temporary_beside(const fs::path& path) {
   name += ".tmp";
   name += path.extension().string();
   return path.parent_path() / name;
+}
+
+/// Removes the temporaries of `dest` that a process which is gone left (killed while writing,
+/// e.g. by SIGXFSZ): regular files named `.<name>.<pid>-<digits>.tmp<ext>`, nothing else.
+void sweep_stale_temporaries(const fs::path& dest) {
+  const std::string prefix = "." + dest.filename().string() + ".";
+  const std::string suffix = ".tmp" + dest.extension().string();
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dest.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string middle = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    const std::size_t dash = middle.find('-');
+    if (dash == 0 || dash == std::string::npos || dash > 9 || middle.find_first_not_of("0123456789") != dash ||
+        middle.find_first_not_of("0123456789", dash + 1) != std::string::npos || dash + 1 == middle.size())
+      continue;
+    const long pid = std::stol(middle.substr(0, dash));
+    std::error_code e2;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH && entry.is_regular_file(e2) && !entry.is_symlink(e2))
+      fs::remove(entry.path(), e2);
+  }
 }
 
 void remove_quietly(const fs::path& p) {
@@ -168,6 +193,7 @@ void OutputSet::commit() {
       }
     }
   };
+  for (const fs::path& dest : dests) sweep_stale_temporaries(dest);
   try {
     for (std::size_t i = 0; i < items_.size(); ++i) {
       staged[i].tmp = temporary_beside(dests[i]);

@@ -38,7 +38,7 @@ std::string label_legend_json(const LabelImage& labels, const TruthLabels& truth
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
-RobotViewSummary render_robot_views(const RobotViewOptions& options) {
+RobotViewSummary render_robot_views(const RobotViewOptions& options, const Progress& progress) {
   throw_if_invalid(options.validate(), "RobotViewOptions");
   RobotViewSummary summary;
   summary.truth = options.truth.empty() ? options.world.parent_path() / "truth.bt" : options.truth;
@@ -70,16 +70,21 @@ RobotViewSummary render_robot_views(const RobotViewOptions& options) {
             {".png"});
   files.check();
 
+  // A cancel between the stages (each a fraction of a second): nothing is written after it.
+  progress.throw_if_cancelled();
   const world::World w = world::load_world(options.world);
   const auto& g = w.map.geometry();
   const Eigen::Vector2i cell = g.world_to_cell({options.pose.x, options.pose.y});
   if (!g.contains(cell.x(), cell.y()))
     throw InvalidArgument("pose", "(" + std::to_string(options.pose.x) + ", " + std::to_string(options.pose.y) +
                                       ") is outside the map " + w.manifest.map.string());
+  summary.pose_in_obstacle = w.map.state(cell.x(), cell.y()) == world::CellState::Occupied;
+  progress.throw_if_cancelled();
   const TrueWorld truth = TrueWorld::load(summary.truth, options.labels);
   if (truth.has_labels())
     summary.labels = options.labels.empty() ? TrueWorld::sidecar_labels_path(summary.truth) : options.labels;
 
+  progress.throw_if_cancelled();
   if (!options.image.empty() || !options.label_image.empty()) {
     const RgbCamera camera(truth, RgbCameraOptions::from_camera(w.manifest.camera));
     frame = camera.render(options.pose);
@@ -102,6 +107,7 @@ RobotViewSummary render_robot_views(const RobotViewOptions& options) {
       legend = label_legend_json(frame->labels, truth.labels(), options.label_image.filename().string());
     }
   }
+  progress.throw_if_cancelled();
   if (!options.depth.empty()) {
     const DepthCamera camera(truth);
     const DepthImage img = camera.render(
@@ -111,6 +117,7 @@ RobotViewSummary render_robot_views(const RobotViewOptions& options) {
     summary.depth_returns = img.returns();
     mm = img.millimetres();
   }
+  progress.throw_if_cancelled();
   files.commit();
   summary.written = files.paths();
   return summary;

@@ -14,6 +14,10 @@ std::string got(double value) {
 
 constexpr int kMaxRays = 4096;
 constexpr long long kMaxRaysPerView = 1'000'000;
+// The work and memory of a view grow with the rays times their length: at most 2·10^6
+// ray-metres (10^5 rays of 20 m, or 2000 rays of 1000 m; the default is 1.5·10^5): about a
+// second of work that no cancel interrupts (the interest rays of ViewpointScorer).
+constexpr double kMaxRayMetresPerView = 2e6;
 
 }  // namespace
 
@@ -28,6 +32,9 @@ Validation CameraParameters::validate() const {
                                  std::to_string(static_cast<long long>(rays_h) * rays_v) + ")");
   if (!(max_range_m > 0.0 && max_range_m <= 1000.0))
     return invalid("max_range_m", "must be in (0, 1000] m" + got(max_range_m));
+  if (static_cast<double>(rays_h) * rays_v * max_range_m > kMaxRayMetresPerView)
+    return invalid("max_range_m", "rays_h × rays_v × max_range_m must be at most 2·10^6 ray-metres per view (got " +
+                                      got(static_cast<double>(rays_h) * rays_v * max_range_m).substr(6));
   if (!(pitch_deg >= -90.0 && pitch_deg <= 90.0)) return invalid("pitch_deg", "must be in [-90, 90]" + got(pitch_deg));
   if (yaws < 1 || yaws > 360) return invalid("yaws", "must be in [1, 360] viewpoints per place" + got(yaws));
   return std::nullopt;

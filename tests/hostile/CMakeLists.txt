@@ -4,7 +4,8 @@
 # memory's cases (issue 27) as a library test (test_hostile_memory.cpp).
 qaview_add_test(test_hostile_memory test_hostile_memory.cpp)
 target_link_libraries(test_hostile_memory PRIVATE SQLite::SQLite3)
-set(_tools qaview-info qaview-kb qaview-parse qaview-prior qaview-score qaview-topomap)
+set(_tools qaview-ask qaview-import-imdf qaview-info qaview-kb qaview-parse qaview-prior qaview-render qaview-score
+           qaview-topomap)
 set(_have_tools TRUE)
 foreach(t ${_tools})
   if(NOT TARGET ${t})

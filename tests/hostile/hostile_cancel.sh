@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Ctrl-C stops any long tool within one second and leaves no output (issue 15): each case starts a
+# Ctrl-C stops any long tool within one second and leaves no output (issues 15 and 27): each case starts a
 # tool on a map big enough to keep it busy, sends SIGINT (or SIGTERM) to its PID a delay after the
 # tool is ready for it (so that the signal lands in a given stage), and checks the exit code,
 # "cancelled" on stderr, the time from the signal to the exit, and that the scratch folder did
@@ -75,6 +75,24 @@ interrupt INT 4 "${TOPO[@]}"     # sampling
 interrupt TERM 4 "${TOPO[@]}"
 # qaview-score builds the prior and the topological map of a world without one (interrupted there).
 interrupt INT 0.5 "$BIN/qaview-score" --world big-world.yaml --location room --json out.json
+# qaview-render (issue 27): a signal before the render ends writes no image (it takes ~0.3 s).
+"$BIN/qaview-prior" --world big-world.yaml --out truth.bt >/dev/null
+RENDER=("$BIN/qaview-render" --world big-world.yaml --truth truth.bt --pose 50,50,0 --image out.png --depth depth.png)
+interrupt INT 0.05 "${RENDER[@]}"
+interrupt INT 0.15 "${RENDER[@]}"
+# qaview-import-imdf on a large archive (issue 27): 30 000 units, 10 MB (seconds of parsing,
+# converting, validating and formatting).
+mkdir imdf
+printf '{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "L1", "feature_type": "level", "properties": {}, "geometry": null}]}\n' >imdf/level.geojson
+awk -v N=30000 'BEGIN { printf "{\"type\": \"FeatureCollection\", \"features\": [";
+  for (i = 0; i < N; i++) { x = -122.3 + (i % 250) * 0.00005; y = 47.6 + int(i / 250) * 0.00005;
+    printf "%s{\"type\": \"Feature\", \"id\": \"u%d\", \"feature_type\": \"unit\", \"properties\": {\"category\": \"room\", \"level_id\": \"L1\", \"name\": {\"en\": \"Room %d\"}}, \"geometry\": {\"type\": \"Polygon\", \"coordinates\": [[[%.6f, %.6f], [%.6f, %.6f], [%.6f, %.6f], [%.6f, %.6f], [%.6f, %.6f]]]}}",
+      (i ? ", " : ""), i, i, x, y, x + 0.00004, y, x + 0.00004, y + 0.00004, x, y + 0.00004, x, y }
+  printf "]}\n" }' >imdf/unit.geojson
+printf 'origin:\n  wgs84: [-122.3, 47.6]\n  map: [0, 0]\nrotation_deg: 0\n' >anchor.yaml
+IMPORT=("$BIN/qaview-import-imdf" --imdf imdf --level L1 --anchor anchor.yaml --out floor.geojson --kb-out kb)
+interrupt INT 0.3 "${IMPORT[@]}"  # parsing
+interrupt INT 1.2 "${IMPORT[@]}"  # converting and validating
 if [[ -n "$DATA" && -f "$DATA/uw-cse/real-floor4.yaml" ]]; then
   interrupt INT 3 "$BIN/qaview-topomap" --map "$DATA/uw-cse/real-floor4.yaml" --sweeps 1000000 --out out.yaml
 else

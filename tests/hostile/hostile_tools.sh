@@ -152,6 +152,96 @@ else
   echo "skip: sqlite3 is not installed (knowledge-base schema cases)"
 fi
 
+echo "== IMDF archives (issue 27): deep nesting, huge strings, duplicate ids, rings without area, anchors"
+# imdf_unit <file> <name> <ring>: a unit.geojson of one unit on level L1.
+imdf_unit() {
+  printf '{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "u1", "feature_type": "unit", "properties": {"category": "room", "level_id": "L1", "name": {"en": "%s"}}, "geometry": {"type": "Polygon", "coordinates": [%s]}}]}\n' "$2" "$3" >"$1"
+}
+BOX='[[-122.30000, 47.60000], [-122.29990, 47.60000], [-122.29990, 47.60006], [-122.30000, 47.60006], [-122.30000, 47.60000]]'
+mkdir imdf
+printf '{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "L1", "feature_type": "level", "properties": {}, "geometry": null}]}\n' >imdf/level.geojson
+imdf_unit imdf/unit.geojson "Room" "$BOX"
+printf 'origin:\n  wgs84: [-122.3, 47.6]\n  map: [0, 0]\nrotation_deg: 0\n' >anchor.yaml
+IMDF=("$BIN/qaview-import-imdf" --imdf imdf --level L1 --anchor anchor.yaml --out floor.geojson)
+"${IMDF[@]}" >/dev/null || echo "FAIL: the IMDF fixture does not import"
+rm -f floor.geojson
+cp imdf/unit.geojson unit.saved
+# Valid JSON nested 100 000 levels deep (a recursive copy of it overflows the stack).
+deep_json() { printf '%s' "$1"; head -c 100000 /dev/zero | tr '\0' '['; head -c 100000 /dev/zero | tr '\0' ']'; printf '}\n'; }
+deep_json '{"type": "FeatureCollection", "features": ' >imdf/unit.geojson
+expect 1 "unit.geojson: nesting: arrays and objects nested deeper than 64 levels" "${IMDF[@]}"
+imdf_unit imdf/unit.geojson "$(head -c 2000000 /dev/zero | tr '\0' 'x')" "$BOX"
+expect 1 "unit.geojson: string: a string of 2000000 bytes, more than the limit" "${IMDF[@]}"
+imdf_unit imdf/unit.geojson "$(head -c 5000 /dev/zero | tr '\0' 'x')" "$BOX"
+expect 1 "unit.geojson: features\[0\] \(id 'u1'\): properties.name.en: longer than 1024 bytes" "${IMDF[@]}"
+imdf_unit imdf/unit.geojson "Room" '[[-122.3, 47.6], [-122.2999, 47.6], [-122.2998, 47.6], [-122.3, 47.6]]'
+expect 1 "unit.geojson: features\[0\] \(id 'u1'\): geometry.coordinates\[0\]: the ring has no area" "${IMDF[@]}"
+printf '{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "L1", "feature_type": "unit", "properties": {"level_id": "L1"}, "geometry": {"type": "Polygon", "coordinates": [%s]}}]}\n' "$BOX" >imdf/unit.geojson
+expect 1 "unit.geojson: features\[0\] \(id 'L1'\): id: duplicate feature id" "${IMDF[@]}"
+printf '{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "u1", "feature_type": "unit", "properties": {"level_id": "L1"}, "geometry": {"type": "Polygon", "coordinates": [%s]}}, {"type": "Feature", "id": "u1", "feature_type": "unit", "properties": {"level_id": "L1"}, "geometry": {"type": "Polygon", "coordinates": [%s]}}]}\n' "$BOX" "$BOX" >imdf/unit.geojson
+expect 1 "unit.geojson: features\[1\] \(id 'u1'\): id: duplicate feature id" "${IMDF[@]}"
+cp unit.saved imdf/unit.geojson
+printf 'origin:\n  wgs84: [-122.3, 47.6]\nrotation_deg: 1e308\n' >bad-anchor.yaml
+expect 1 "bad-anchor.yaml: rotation_deg: must be in \[-360, 360\]" "$BIN/qaview-import-imdf" --imdf imdf --level L1 \
+  --anchor bad-anchor.yaml --out floor.geojson
+printf 'pairs:\n  - {map: [0, 0], wgs84: [-122.3, 47.6]}\n  - {map: [0.00001, 0], wgs84: [-122.2999, 47.6]}\n' >bad-anchor.yaml
+expect 1 "bad-anchor.yaml: pairs: the fitted scale .* is not in \[0.5, 2" "$BIN/qaview-import-imdf" --imdf imdf \
+  --level L1 --anchor bad-anchor.yaml --out floor.geojson
+rm bad-anchor.yaml
+# Other JSON readers bound the nesting too: a topological map, a semantic map.
+deep_json '{"id": "t", "places": ' >deep.json
+expect 1 "deep.json: nesting" "$BIN/qaview-score" --world world.yaml --location room --topomap deep.json
+mkdir deep && cp tiny.pgm tiny.yaml kb.sqlite deep/
+printf 'map: tiny.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\n' >deep/world.yaml
+deep_json '{"type": "FeatureCollection", "frame": "map", "features": ' >deep/tiny.geojson
+expect 1 "tiny.geojson: nesting" "$BIN/qaview-info" --world deep/world.yaml
+rm -r deep deep.json
+
+echo "== --kb-out makes its folder; temporaries of a killed run are swept by the next (issue 27)"
+CASES=$((CASES + 1))
+if "${IMDF[@]}" --kb-out kb/new >/dev/null 2>"$LOG/err" && [[ -f kb/new/locations.csv && -f floor.geojson ]]; then
+  echo "ok   case $CASES: --kb-out kb/new made the folder"
+else
+  echo "FAIL case $CASES: --kb-out kb/new:"; sed 's/^/    /' "$LOG/err" | head -3; FAILURES=$((FAILURES + 1))
+fi
+rm -rf kb floor.geojson
+CASES=$((CASES + 1))
+imdf_unit imdf/unit.geojson "$(head -c 1000 /dev/zero | tr '\0' 'x')" "$BOX"
+{ (ulimit -f 1; exec "${IMDF[@]}") >/dev/null 2>&1; } 2>/dev/null
+left=$(find . -maxdepth 1 -name '.floor.geojson.*.tmp.geojson' | wc -l)
+"${IMDF[@]}" >/dev/null 2>&1
+after=$(find . -maxdepth 1 -name '.floor.geojson.*.tmp.geojson' | wc -l)
+if [[ $left -ge 1 && $after == 0 && -f floor.geojson ]]; then
+  echo "ok   case $CASES: the temporary a SIGXFSZ left was swept by the next run"
+else
+  echo "FAIL case $CASES: temporaries after the killed run: $left, after the next run: $after"
+  FAILURES=$((FAILURES + 1))
+fi
+find . -maxdepth 1 -name '.floor.geojson.*.tmp.geojson' -delete
+rm -f floor.geojson
+cp unit.saved imdf/unit.geojson && rm unit.saved
+
+echo "== a pose inside a wall renders, with a warning (issue 27)"
+CASES=$((CASES + 1))
+"$BIN/qaview-prior" --world world.yaml --out truth.bt >/dev/null
+# tiny.pgm's occupied cell in row 2 (from the top), column 3: x 0.175, y 0.125 m.
+if "$BIN/qaview-render" --world world.yaml --truth truth.bt --pose 0.175,0.125,0 --image wall.png >/dev/null \
+  2>"$LOG/err" && grep -q "warning: the pose (0.175, 0.125) is in an occupied cell" "$LOG/err" && [[ -f wall.png ]] &&
+  "$BIN/qaview-render" --world world.yaml --truth truth.bt --pose 0.025,0.025,0 --image free.png >/dev/null \
+    2>"$LOG/err2" && ! grep -q warning "$LOG/err2"; then
+  echo "ok   case $CASES: qaview-render warns of a pose in an occupied cell, not of a free one"
+else
+  echo "FAIL case $CASES: qaview-render in a wall:"; sed 's/^/    /' "$LOG/err" | head -3; FAILURES=$((FAILURES + 1))
+fi
+rm -f truth.bt wall.png free.png
+
+echo "== a camera whose rays × range is too much work (issue 27)"
+mkdir cam && cp tiny.pgm tiny.yaml tiny.geojson kb.sqlite cam/
+printf 'map: tiny.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\ncamera:\n  rays_h: 1000\n  rays_v: 1000\n  max_range_m: 1000\n' >cam/world.yaml
+expect 1 "world.yaml: key 'camera.max_range_m': rays_h × rays_v × max_range_m must be at most" "$BIN/qaview-ask" \
+  --world cam/world.yaml --image a.png "Is Anna in the room?"
+rm -r cam
+
 echo "== spoilt OctoMaps: extreme res, truncated, bit-flipped"
 for res in 1e-300 5e-324 1e300 0 -1 nan; do
   printf '# Octomap OcTree binary file\nid OcTree\nsize 0\nres %s\ndata\n' "$res" >m.bt

@@ -12,7 +12,9 @@
 /// - each output is written to a hidden temporary beside its (resolved) destination, and only
 ///   when every one succeeded are they renamed into place. A failure or a cancel leaves none of
 ///   them and deletes nothing that was there before (the temporaries have unique names, so a
-///   user's `X.partial` is never touched); errors carry the system's reason (errno).
+///   user's `X.partial` is never touched); errors carry the system's reason (errno);
+/// - a temporary of a process that is gone (killed while writing, e.g. by SIGXFSZ) is removed by
+///   the next commit() of the same output (the temporaries carry their process id).
 
 #include <filesystem>
 #include <functional>

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "qaview/core/progress.hpp"
 #include "qaview/core/validation.hpp"
 #include "qaview/execution/robot.hpp"
 #include "qaview/sim/rgb_camera.hpp"
@@ -52,13 +53,17 @@ struct RobotViewSummary {
   std::vector<VisibleInstance>
       visible;  ///< in the colour image, most pixels first (instance 0 = nothing/unlabelled included)
   std::vector<std::filesystem::path> written;  ///< the files written
+  /// The pose lies in an occupied cell of the map (inside a wall or furniture): rendered anyway,
+  /// from inside it. For the caller to warn about.
+  bool pose_in_obstacle = false;
 };
 
 /// Loads the world and the truth, renders the views at the pose and writes the requested files,
 /// all or none (a failure leaves none of them). Throws InvalidArgument (invalid options, a pose
 /// off the map, an instance id above 65535 for the label PNG), IoError / FormatError of the file
-/// at fault.
-RobotViewSummary render_robot_views(const RobotViewOptions& options);
+/// at fault, Cancelled (checked between the stages and before anything is written: a cancelled
+/// call writes nothing).
+RobotViewSummary render_robot_views(const RobotViewOptions& options, const Progress& progress = {});
 
 /// The legend of a label image: `{"format": "qaview-label-legend", "version": 1, "image": NAME,
 /// "labels": {"ID": {"class": ..., "instance": ..., "pixels": N}, ...}}` for every id the image

@@ -14,7 +14,7 @@ struct CameraParameters {
   double vfov_deg = 79.0;     ///< vertical field of view, degrees, in (0, 180)
   int rays_h = 100;           ///< rays across the horizontal field of view, [1, 4096]
   int rays_v = 100;           ///< rays across the vertical field of view, [1, 4096]; rays_h·rays_v <= 10^6
-  double max_range_m = 15.0;  ///< maximum ray length, metres, (0, 1000]
+  double max_range_m = 15.0;  ///< maximum ray length, metres, (0, 1000]; rays_h·rays_v·max_range_m <= 2·10^6
   double pitch_deg = 0.0;     ///< camera pitch, degrees (positive looks up)
   int yaws = 12;              ///< viewpoints per place (yaw every 360°/yaws), [1, 360]
 
