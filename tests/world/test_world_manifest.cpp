@@ -57,7 +57,10 @@ TEST_CASE("camera and robot parameters: the paper's defaults are valid, each bou
       {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 0, "rays_h: must be in [1, 4096] rays"},
       {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 1, ""},
       {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 100000, "rays_h: must be in [1, 4096]"},
-      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 4096, ""},
+      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v), c.rays_v = 10; }, 4096, ""},
+      // 4096 × 100 rays of 15 m: more work than the product bound allows (issue 27).
+      {[](CameraParameters& c, double v) { c.rays_h = static_cast<int>(v); }, 4096,
+       "max_range_m: rays_h × rays_v × max_range_m must be at most 2·10^6 ray-metres"},
       {[](CameraParameters& c, double v) { c.rays_v = static_cast<int>(v); }, -3, "rays_v: must be in [1, 4096] rays"},
       {[](CameraParameters& c, double v) { c.max_range_m = v; }, 0.0, "max_range_m: must be in (0, 1000] m"},
       {[](CameraParameters& c, double v) { c.max_range_m = v; }, inf, "max_range_m: must be in (0, 1000] m"},

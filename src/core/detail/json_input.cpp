@@ -26,8 +26,8 @@ public:
   bool end_object() { return close() && dom_.end_object(); }
   bool start_array(std::size_t n) { return open() && dom_.start_array(n); }
   bool end_array() { return close() && dom_.end_array(); }
-  bool parse_error(std::size_t position, const std::string& last_token, const nlohmann::detail::exception& e) {
-    return dom_.parse_error(position, last_token, e);  // throws json::parse_error
+  bool parse_error(std::size_t position, const std::string& /*last_token*/, const nlohmann::detail::exception& e) {
+    throw FormatError(file_, "byte " + std::to_string(position), std::string("invalid JSON: ") + e.what());
   }
 
 private:
@@ -66,11 +66,7 @@ private:
 json parse_json(std::string_view text, const std::string& file, const JsonLimits& limits, const Progress& progress) {
   json root;
   BoundedSax sax(root, file, limits, progress);
-  try {
-    json::sax_parse(text.begin(), text.end(), &sax);
-  } catch (const json::parse_error& e) {
-    throw FormatError(file, "byte " + std::to_string(e.byte), std::string("invalid JSON: ") + e.what());
-  }
+  json::sax_parse(text.begin(), text.end(), &sax);  // a syntax error throws in BoundedSax::parse_error
   return root;
 }
 
