@@ -9,6 +9,7 @@ target_sources(qaview_serve PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/question_store.cpp
   ${CMAKE_CURRENT_LIST_DIR}/api_json.cpp
   ${CMAKE_CURRENT_LIST_DIR}/api.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/connection_gate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/server.cpp
 )
 # The page's files in the source tree, found by default_web_dir() when running from the build tree.

@@ -136,6 +136,7 @@ struct Api::Impl {
   }
 
   ApiResponse route(const ApiRequest& request) const;
+  std::optional<ApiResponse> refuse_token(const ApiRequest& request) const;
   std::optional<ApiResponse> refuse_change(const ApiRequest& request) const;
   ApiResponse submit(const ApiRequest& request) const;
   ApiResponse submit_past(Question question) const;
@@ -145,27 +146,29 @@ struct Api::Impl {
   ApiResponse map_png() const;
 };
 
+/// Submitting and cancelling without the token this server needs: 401.
+std::optional<ApiResponse> Api::Impl::refuse_token(const ApiRequest& request) const {
+  if (options.token.empty() || (request.method != "POST" && request.method != "DELETE")) return std::nullopt;
+  // Compare every byte, so the time taken does not tell how much of the token was right.
+  unsigned char diff = request.token.size() == options.token.size() ? 0 : 1;
+  for (std::size_t i = 0; i < request.token.size(); ++i)
+    diff |= static_cast<unsigned char>(request.token[i] ^ options.token[i % options.token.size()]);
+  if (diff == 0) return std::nullopt;
+  return error_response(401, request.token.empty()
+                                 ? "this server needs a token to submit or cancel: send 'Authorization: Bearer <token>'"
+                                 : "wrong token");
+}
+
 /// Submitting and cancelling: the rate limit (429), then the token (401).
 std::optional<ApiResponse> Api::Impl::refuse_change(const ApiRequest& request) const {
-  if (request.method != "POST" && request.method != "DELETE") return std::nullopt;
+  if (request.checked_before_body || (request.method != "POST" && request.method != "DELETE")) return std::nullopt;
   if (const int wait = limiter.take(request.client); wait > 0) {
     ApiResponse r = error_response(
         429, "too many requests from " + request.client + "; try again in " + std::to_string(wait) + " s");
     r.retry_after_s = wait;
     return r;
   }
-  if (!options.token.empty()) {
-    // Compare every byte, so the time taken does not tell how much of the token was right.
-    unsigned char diff = request.token.size() == options.token.size() ? 0 : 1;
-    for (std::size_t i = 0; i < request.token.size(); ++i)
-      diff |= static_cast<unsigned char>(request.token[i] ^ options.token[i % options.token.size()]);
-    if (diff != 0)
-      return error_response(401,
-                            request.token.empty()
-                                ? "this server needs a token to submit or cancel: send 'Authorization: Bearer <token>'"
-                                : "wrong token");
-  }
-  return std::nullopt;
+  return refuse_token(request);
 }
 
 ApiResponse Api::Impl::route(const ApiRequest& request) const {
@@ -317,6 +320,9 @@ ApiResponse Api::Impl::question_route(const std::vector<std::string>& parts, con
     return json_response(200, detail::question_object(*q, queue.position(*id)));
   }
   const std::string& file = parts[3];
+  if (file == "events")  // streamed by the server (Server), not by these handlers
+    return request.method == "GET" ? error_response(404, "the event stream is served by serve::Server")
+                                   : method_not_allowed("GET");
   if (file != "image.png" && file != "figure.png") return error_response(404, "no such path: " + request.path);
   if (request.method != "GET") return method_not_allowed("GET");
   const auto q = queue.get(*id, false);
@@ -420,6 +426,21 @@ ApiResponse Api::handle(const ApiRequest& request) const noexcept {
     return error_response(500, std::string("internal error: ") + e.what());
   } catch (...) {
     return error_response(500, "internal error");
+  }
+}
+
+std::optional<ApiResponse> Api::refuse_before_body(const ApiRequest& head,
+                                                   std::optional<std::uint64_t> content_length) const noexcept {
+  try {
+    ApiRequest counted = head;
+    counted.checked_before_body = false;
+    if (auto refused = impl_->refuse_change(counted)) return refused;
+    if (head.method == "POST" && content_length && *content_length > impl_->options.max_body_bytes)
+      return error_response(413, "the request body has " + std::to_string(*content_length) + " bytes, more than the " +
+                                     std::to_string(impl_->options.max_body_bytes) + " allowed");
+    return std::nullopt;
+  } catch (const std::exception& e) {
+    return error_response(500, std::string("internal error: ") + e.what());
   }
 }
 

@@ -1,8 +1,14 @@
 #include "qaview/serve/server.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <condition_variable>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +21,7 @@
 #include "qaview/serve/question_store.hpp"
 #include "qaview/session/session.hpp"
 #include "serve/api_json.hpp"
+#include "serve/connection_gate.hpp"
 
 namespace qaview::serve {
 
@@ -22,7 +29,20 @@ Validation ServerOptions::validate() const {
   if (bind.empty()) return invalid("bind", "must name an address (e.g. 127.0.0.1)");
   if (port < 0 || port > 65535) return invalid("port", "must be in [0, 65535] (got " + std::to_string(port) + ")");
   if (http_threads < 2) return invalid("http_threads", "must be >= 2 (got " + std::to_string(http_threads) + ")");
+  if (max_event_streams < 0 || max_event_streams >= http_threads)
+    return invalid("max_event_streams", "must be 0 or in [1, http_threads - 1] (got " +
+                                            std::to_string(max_event_streams) + " with " +
+                                            std::to_string(http_threads) + " threads)");
   if (listen_backlog < 1) return invalid("listen_backlog", "must be >= 1 (got " + std::to_string(listen_backlog) + ")");
+  if (max_connections < 1)
+    return invalid("max_connections", "must be >= 1 (got " + std::to_string(max_connections) + ")");
+  if (max_connections_per_client < 0)
+    return invalid("max_connections_per_client",
+                   "must be >= 0 (0: no limit; got " + std::to_string(max_connections_per_client) + ")");
+  if (!(head_timeout_s > 0)) return invalid("head_timeout_s", "must be > 0");
+  if (!(keep_alive_s > 0)) return invalid("keep_alive_s", "must be > 0");
+  if (max_head_bytes < 1024)
+    return invalid("max_head_bytes", "must be >= 1024 (got " + std::to_string(max_head_bytes) + ")");
   if (!(event_keepalive_s > 0)) return invalid("event_keepalive_s", "must be > 0");
   if (!(read_timeout_s > 0)) return invalid("read_timeout_s", "must be > 0");
   if (max_evidence_images < 1) return invalid("max_evidence_images", "must be >= 1 (got 0)");
@@ -49,7 +69,7 @@ namespace {
 
 ApiRequest to_api(const httplib::Request& req) {
   ApiRequest a;
-  a.method = req.method;
+  a.method = req.method == "HEAD" ? "GET" : req.method;  // httplib drops the body of a HEAD
   a.path = req.path;
   a.body = req.body;
   a.client = req.remote_addr;
@@ -78,6 +98,84 @@ QuestionStatus final_status(execution::ExecutorStatus s) {
   return QuestionStatus::Failed;
 }
 
+ApiResponse error_of(int status, const std::string& message) {
+  ApiResponse r;
+  r.status = status;
+  r.body = nlohmann::json{{"error", message}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return r;
+}
+
+/// The page's files: the paths served and the file (in web_dir) and type of each.
+struct PageFile {
+  const char* path;
+  const char* name;
+  const char* type;
+};
+constexpr PageFile kPageFiles[] = {{"/", "index.html", "text/html; charset=utf-8"},
+                                   {"/index.html", "index.html", "text/html; charset=utf-8"},
+                                   {"/app.js", "app.js", "text/javascript; charset=utf-8"},
+                                   {"/style.css", "style.css", "text/css; charset=utf-8"}};
+
+const PageFile* page_file(const std::string& path) {
+  for (const PageFile& f : kPageFiles)
+    if (path == f.path) return &f;
+  return nullptr;
+}
+
+/// One of the page's files: a regular file directly in `dir` (no symlink followed, no FIFO
+/// waited for), at most 4 MiB; std::nullopt otherwise.
+std::optional<std::string> read_page_file(const std::filesystem::path& dir, const char* name) {
+  const int d = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (d < 0) return std::nullopt;
+  const int fd = ::openat(d, name, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  ::close(d);
+  if (fd < 0) return std::nullopt;
+  std::optional<std::string> out;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size <= 4 * 1024 * 1024) {
+    std::string bytes(static_cast<std::size_t>(st.st_size), '\0');
+    std::size_t got = 0;
+    while (got < bytes.size()) {
+      const ssize_t n = ::read(fd, bytes.data() + got, bytes.size() - got);
+      if (n <= 0) break;
+      got += static_cast<std::size_t>(n);
+    }
+    if (got == bytes.size()) out = std::move(bytes);
+  }
+  ::close(fd);
+  return out;
+}
+
+/// `Last-Event-ID`: the index of the next event to send (after the one named); a value that is
+/// not a decimal event index sends them all, one beyond any stream's length sends none.
+std::size_t next_event(const std::string& last) {
+  if (last.empty()) return 0;
+  std::size_t seen = 0;
+  const auto [end, ec] = std::from_chars(last.data(), last.data() + last.size(), seen);
+  if (end != last.data() + last.size() || last.front() == '-' || last.front() == '+') return 0;
+  if (ec == std::errc::result_out_of_range || (ec == std::errc{} && seen == std::numeric_limits<std::size_t>::max()))
+    return std::numeric_limits<std::size_t>::max();
+  return ec == std::errc{} ? seen + 1 : 0;
+}
+
+/// Whether a request has a body to read (a declared length > 0, or chunked).
+bool has_body(const httplib::Request& req) {
+  if (req.has_header("Transfer-Encoding")) return true;
+  const std::string n = req.get_header_value("Content-Length");
+  return !n.empty() && n.find_first_not_of('0') != std::string::npos;
+}
+
+/// The declared body length, std::nullopt when none or not a number.
+std::optional<std::uint64_t> content_length(const httplib::Request& req) {
+  if (!req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) return std::nullopt;
+  const std::string n = req.get_header_value("Content-Length");
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(n.data(), n.data() + n.size(), v);
+  if (ec == std::errc::result_out_of_range) return std::numeric_limits<std::uint64_t>::max();
+  if (ec != std::errc{} || end != n.data() + n.size()) return std::nullopt;
+  return v;
+}
+
 PngBytes png_bytes(const render::Image& image) {
   return std::make_shared<const std::vector<std::uint8_t>>(render::encode_png(image));
 }
@@ -99,12 +197,11 @@ struct Server::Impl {
   std::unique_ptr<QuestionStore> store;
   QuestionQueue queue;
   Api api;
-  httplib::Server http;
-  std::thread http_thread;
+  detail::GatedServer http;
   std::thread worker;
   int port = 0;
-  socket_t listen_socket = INVALID_SOCKET;
   bool started = false;
+  std::atomic<int> streams{0};  // event streams open now
   std::mutex mutex;
   std::condition_variable stopped_cv;
   bool stopped = false;
@@ -119,32 +216,27 @@ struct Server::Impl {
         api(scene, queue, start, options.api, std::move(past)) {}
 
   void routes();
+  httplib::Server::HandlerResponse before_body(const httplib::Request& req, httplib::Response& res);
+  void with_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& read);
   void stream_events(std::uint64_t id, const httplib::Request& req, httplib::Response& res);
   void work();
   void run_one(const Question& q);
 };
 
 void Server::Impl::routes() {
-  http.new_task_queue = [n = options.http_threads] { return new httplib::ThreadPool(static_cast<std::size_t>(n)); };
   http.set_payload_max_length(options.api.max_body_bytes);
-  const auto seconds = static_cast<time_t>(options.read_timeout_s);
-  http.set_read_timeout(std::max<time_t>(1, seconds));
-  http.set_tcp_nodelay(true);  // headers and body go in two writes: Nagle + delayed ACK would add 40 ms
-  http.set_keep_alive_timeout(5);
-  http.set_keep_alive_max_count(1000);  // pollers keep their connection (each holds a thread meanwhile)
+  http.set_keep_alive_timeout(static_cast<time_t>(std::max(1.0, options.keep_alive_s)));
+  http.set_keep_alive_max_count(1000);  // said in the Keep-Alive header; the gate keeps them
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
     res.status = 500;
     res.set_content(R"({"error": "internal error"})", "application/json");
   });
-  // The listening socket, seen before bind: the default options (reuse the address) and its
-  // descriptor, so that start() can widen httplib's short listen backlog.
-  http.set_socket_options([this](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
-    listen_socket = sock;
+  http.set_pre_routing_handler(
+      [this](const httplib::Request& req, httplib::Response& res) { return before_body(req, res); });
+  http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    res.set_header("X-Content-Type-Options", "nosniff");
+    if (!res.has_header("Cache-Control")) res.set_header("Cache-Control", "no-store");
   });
-  http.set_post_routing_handler(
-      [](const httplib::Request&, httplib::Response& res) { res.set_header("X-Content-Type-Options", "nosniff"); });
   http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
     res.set_content(nlohmann::json{{"error", "HTTP " + std::to_string(res.status)}}.dump(), "application/json");
@@ -157,16 +249,81 @@ void Server::Impl::routes() {
     }
     stream_events(id, req, res);
   });
-  const auto handler = [this](const httplib::Request& req, httplib::Response& res) {
-    to_http(api.handle(to_api(req)), res);
+  http.Get(R"(/api/.*)",
+           [this](const httplib::Request& req, httplib::Response& res) { to_http(api.handle(to_api(req)), res); });
+  const auto reading = [this](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& read) {
+    with_body(req, res, read);
   };
-  http.Get(R"(/api/.*)", handler);
-  http.Post(R"(/api/.*)", handler);
-  http.Delete(R"(/api/.*)", handler);
-  http.Put(R"(/api/.*)", handler);
-  http.Patch(R"(/api/.*)", handler);
-  // The page: static files only from web_dir (httplib refuses paths with '..').
-  if (!options.web_dir.empty()) http.set_mount_point("/", options.web_dir.string());
+  http.Post(R"(/api/.*)", reading);
+  http.Delete(R"(/api/.*)", reading);
+  // The page: exactly its files (kPageFiles), each a regular file of web_dir.
+  if (!options.web_dir.empty())
+    http.Get(R"(/|/index\.html|/app\.js|/style\.css)", [this](const httplib::Request& req, httplib::Response& res) {
+      const PageFile* f = page_file(req.path);
+      const auto bytes = f ? read_page_file(options.web_dir, f->name) : std::nullopt;
+      if (!bytes) return to_http(error_of(404, "no such file: " + req.path), res);
+      res.set_content(*bytes, f->type);
+      res.set_header("Cache-Control", "no-cache");  // the page may change with the server: ask each time
+    });
+}
+
+/// Before the body is read: methods and paths that take none (405 with Allow, 404), then the
+/// token and a declared length beyond the limit. A request answered here with its body unread
+/// closes its connection after the answer.
+httplib::Server::HandlerResponse Server::Impl::before_body(const httplib::Request& req, httplib::Response& res) {
+  const bool api_path = req.path.rfind("/api/", 0) == 0;
+  const bool known = req.method == "GET" || req.method == "HEAD" || req.method == "POST" || req.method == "DELETE";
+  std::optional<ApiResponse> answer;
+  if (api_path && !known) {
+    ApiRequest head = to_api(req);
+    head.body.clear();
+    answer = api.handle(head);  // 405 with the methods of the path, or 404
+  } else if (!api_path && (!known || req.method == "POST" || req.method == "DELETE")) {
+    if (!options.web_dir.empty() && page_file(req.path)) {
+      answer = error_of(405, "method not allowed; this path takes GET, HEAD");
+      answer->allow = "GET, HEAD";
+    } else {
+      answer = error_of(404, "no such path: " + req.path);
+    }
+  } else if (req.method == "POST" || req.method == "DELETE") {
+    answer = api.refuse_before_body(to_api(req), content_length(req));  // the rate limit and the token
+  }
+  if (!answer) return httplib::Server::HandlerResponse::Unhandled;
+  to_http(*answer, res);
+  if (has_body(req)) {
+    res.set_header("Connection", "close");
+    detail::GatedServer::close_after_response();
+  }
+  return httplib::Server::HandlerResponse::Handled;
+}
+
+/// POST and DELETE: the body read through a bound (413 as soon as it passes max_body_bytes,
+/// chunked or not), then the API.
+void Server::Impl::with_body(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& read) {
+  ApiRequest a = to_api(req);
+  a.checked_before_body = true;  // before_body() applied the rate limit and the token
+  if (has_body(req)) {
+    const std::size_t limit = options.api.max_body_bytes;
+    bool too_long = false;
+    const bool ok = read([&](const char* data, std::size_t n) {
+      if (a.body.size() + n > limit) {
+        too_long = true;
+        return false;
+      }
+      a.body.append(data, n);
+      return true;
+    });
+    if (too_long || !ok) {
+      to_http(too_long
+                  ? error_of(413, "the request body is longer than the " + std::to_string(limit) + " bytes allowed")
+                  : error_of(400, "the request body could not be read"),
+              res);
+      res.set_header("Connection", "close");
+      detail::GatedServer::close_after_response();
+      return;
+    }
+  }
+  to_http(api.handle(a), res);
 }
 
 void Server::Impl::stream_events(std::uint64_t id, const httplib::Request& req, httplib::Response& res) {
@@ -177,18 +334,23 @@ void Server::Impl::stream_events(std::uint64_t id, const httplib::Request& req, 
     to_http(missing, res);
     return;
   }
+  // Each open stream holds an HTTP thread: beyond max_event_streams, come back later.
+  const int max_streams = options.max_event_streams > 0 ? options.max_event_streams : options.http_threads / 2;
+  if (++streams > max_streams) {
+    --streams;
+    ApiResponse busy = error_of(503, "too many event streams are open; try again later");
+    busy.retry_after_s = 5;
+    to_http(busy, res);
+    return;
+  }
+  auto slot = std::shared_ptr<void>(nullptr, [this](void*) { --streams; });  // freed with the provider
   res.set_header("Cache-Control", "no-store");
   res.set_header("X-Accel-Buffering", "no");
   // A browser reconnecting sends the id of the last event it saw: go on after it.
-  auto next = std::make_shared<std::size_t>(0);
-  if (const std::string last = req.get_header_value("Last-Event-ID"); !last.empty()) {
-    std::size_t seen = 0;
-    const auto [end, ec] = std::from_chars(last.data(), last.data() + last.size(), seen);
-    if (ec == std::errc{} && end == last.data() + last.size()) *next = seen + 1;
-  }
+  auto next = std::make_shared<std::size_t>(next_event(req.get_header_value("Last-Event-ID")));
   const auto keepalive = std::chrono::duration<double>(options.event_keepalive_s);
   auto last_write = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
-  res.set_chunked_content_provider("text/event-stream", [this, id, next, keepalive, last_write](
+  res.set_chunked_content_provider("text/event-stream", [this, id, next, keepalive, last_write, slot](
                                                             std::size_t, httplib::DataSink& sink) {
     // Short waits so that stop() ends the stream promptly; httplib calls again when nothing is written.
     auto batch = queue.events_since(id, *next, std::chrono::milliseconds(500));
@@ -267,20 +429,23 @@ Server::~Server() {
 int Server::start() {
   Impl& m = *impl_;
   if (m.started) throw InvalidArgument("start", "the server was started already");
-  const std::string where = m.options.bind + ":" + std::to_string(m.options.port);
-  if (m.options.port == 0) {
-    m.port = m.http.bind_to_any_port(m.options.bind);
-    if (m.port <= 0) throw IoError(where, "cannot bind (no free port on that address?)");
-  } else {
-    if (!m.http.bind_to_port(m.options.bind, m.options.port))
-      throw IoError(where, "cannot bind (address in use, or not an address of this host)");
-    m.port = m.options.port;
-  }
-  // httplib listens with a backlog of 5: a burst of connections would wait for SYN retries (1 s).
-  if (m.listen_socket != INVALID_SOCKET) ::listen(m.listen_socket, m.options.listen_backlog);
+  detail::GateOptions g;
+  g.bind = m.options.bind;
+  g.port = m.options.port;
+  g.backlog = m.options.listen_backlog;
+  g.workers = m.options.http_threads;
+  g.max_connections = static_cast<std::size_t>(m.options.max_connections);
+  g.max_per_client = static_cast<std::size_t>(m.options.max_connections_per_client);
+  g.head_timeout_s = m.options.head_timeout_s;
+  g.body_timeout_s = m.options.read_timeout_s;
+  g.write_timeout_s = m.options.read_timeout_s;
+  g.keep_alive_s = m.options.keep_alive_s;
+  g.max_head_bytes = m.options.max_head_bytes;
+  g.max_request_bytes = m.options.max_head_bytes + 2 * m.options.api.max_body_bytes + 64 * 1024;
+  m.port = m.http.bind_and_listen(g);
   m.started = true;
   m.worker = std::thread([&m] { m.work(); });
-  m.http_thread = std::thread([&m] { m.http.listen_after_bind(); });
+  m.http.start();
   return m.port;
 }
 
@@ -298,8 +463,7 @@ void Server::stop() {
     m.stopped = true;
   }
   m.queue.stop();
-  if (m.started) m.http.stop();
-  if (m.http_thread.joinable()) m.http_thread.join();
+  if (m.started) m.http.stop_gate();
   if (m.worker.joinable()) m.worker.join();
   m.stopped_cv.notify_all();
 }

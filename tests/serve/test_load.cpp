@@ -25,8 +25,10 @@ constexpr int kQuestions = 50;
 serve::ServerOptions load_options(const std::filesystem::path& data) {
   serve::ServerOptions o;
   o.port = 0;
-  o.http_threads = 2 * kClients + 64;  // a stream and a kept-alive poller per client
-  o.api.rate_per_minute = 0;           // every client is 127.0.0.1
+  o.http_threads = kClients + 64;    // a thread per stream (pollers wait at the gate between requests)
+  o.max_event_streams = kClients;    // a stream per client
+  o.api.rate_per_minute = 0;         // every client is 127.0.0.1
+  o.max_connections_per_client = 0;  // likewise
   o.queue.max_waiting = kQuestions;
   o.data_dir = data;
   return o;

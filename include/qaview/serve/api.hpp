@@ -29,6 +29,9 @@ struct ApiRequest {
   std::size_t limit = 50;  ///< `?limit=` of GET /api/questions
   std::string client;      ///< who sends it (the remote address), for the rate limit
   std::string token;       ///< the `Authorization: Bearer …` token sent, empty: none
+  /// Api::refuse_before_body() let this request's head through: the rate limit and the token
+  /// are not applied again.
+  bool checked_before_body = false;
 };
 
 /// One response.
@@ -73,6 +76,14 @@ public:
 
   /// Answers one request; never throws (an internal error is a 500 with its message).
   ApiResponse handle(const ApiRequest& request) const noexcept;
+  /// What to answer a request from its head alone, before its body is read (so that nobody can
+  /// make the server buffer a body it would refuse): for a POST or DELETE, 429 beyond the rate
+  /// limit (this takes one of the client's tokens), 401 without the token this API needs, 413 for a POST whose declared
+  /// `content_length` (bytes; std::nullopt: not declared, e.g. chunked) is beyond max_body_bytes. std::nullopt: read
+  /// the body (at most max_body_bytes, the server refuses a longer one as soon as it passes the limit) and call
+  /// handle(). `head.body` is ignored.
+  std::optional<ApiResponse> refuse_before_body(const ApiRequest& head,
+                                                std::optional<std::uint64_t> content_length) const noexcept;
 
   /// The worker: the robot is at `pose` (working on `question`, 0 = idle).
   void robot_at(const execution::Pose2D& pose, std::uint64_t question);

@@ -33,18 +33,38 @@ namespace qaview::serve {
 struct ServerOptions {
   std::string bind = "127.0.0.1";  ///< address to listen on (loopback unless told otherwise)
   int port = 8080;                 ///< TCP port, 0 = any free one (start() returns it), in [0, 65535]
-  /// HTTP worker threads, >= 2: each open event stream holds one while it lasts, a request one
-  /// while it is answered; more requests wait for a free thread.
+  /// HTTP worker threads, >= 2: a request holds one while it is answered (from its complete
+  /// head to the end of its response), an open event stream one while it lasts. Connections
+  /// waiting for a request (idle, kept alive, or sending their head slowly) hold none: one thread
+  /// waits for all of them.
   int http_threads = 64;
+  /// Event streams open at once at most, in [1, http_threads - 1] (the other threads stay for
+  /// requests), 0 = half the threads; more get 503 with Retry-After.
+  int max_event_streams = 0;
   int listen_backlog = 1024;  ///< connections waiting to be accepted at most (the kernel may cap it), >= 1
-  /// Folder of the page (index.html, app.js, style.css) served at `/`; empty: no page, API only.
+  /// Connections open at once at most (also kept below the process's descriptor limit); more
+  /// are answered 503 and closed, >= 1.
+  int max_connections = 1024;
+  /// Connections open at once from one client address at most (more: 503 and closed), 0 = no limit.
+  int max_connections_per_client = 64;
+  /// A connection must send its whole request head (request line and headers) within this long
+  /// from when it connected, or from its first byte after a kept-alive response (408 and
+  /// closed otherwise), > 0 seconds.
+  double head_timeout_s = 5;
+  double keep_alive_s = 5;                 ///< a kept-alive connection idle this long is closed, > 0 seconds
+  std::size_t max_head_bytes = 16 * 1024;  ///< a longer request head gets 431 and is closed, >= 1024 bytes
+  /// Folder of the page served at `/`: exactly index.html (also as `/`), app.js and style.css,
+  /// each a regular file in that folder (a symlink or anything else is not served); empty: no
+  /// page, API only.
   std::filesystem::path web_dir;
   /// Folder kept by the server: `questions.sqlite` with every question, its status and images,
   /// so that a restart keeps the history (see QuestionQueue). Created when missing. Empty: the
   /// questions live in memory only.
   std::filesystem::path data_dir;
   double event_keepalive_s = 10;  ///< an event stream sends a comment after this much silence, > 0 seconds
-  double read_timeout_s = 10;     ///< a client that sends nothing for this long is dropped, > 0 seconds
+  /// A request's whole body must arrive within this long after its head (the connection is
+  /// dropped otherwise); also the time a response may wait to be written, > 0 seconds.
+  double read_timeout_s = 10;
   /// Evidence pictures (the images taken while looking until sure, boxes drawn) kept per
   /// question, the decisive one always (serve::question_verdict), >= 1.
   std::size_t max_evidence_images = 16;
