@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   const int port = server.start();
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(30, 0);
+  c.set_default_headers(test::session_headers());
   const std::uint64_t first = submit(c);
   while (!server.queue().get(first) || !is_final(server.queue().get(first)->status))
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <mutex>
+#include <random>
 
 #include <nlohmann/json.hpp>
 
@@ -59,6 +60,31 @@ ApiResponse method_not_allowed(const std::string& allow) {
   ApiResponse r = error_response(405, "method not allowed; this path takes " + allow);
   r.allow = allow;
   return r;
+}
+
+/// Equal strings, in a time that does not tell how much of them matched.
+bool same_secret(const std::string& a, const std::string& b) {
+  if (b.empty()) return false;
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i % b.size()]);
+  return diff == 0;
+}
+
+/// A session as clients send it: 32 lowercase hex digits.
+bool valid_session(const std::string& s) {
+  return s.size() == 32 && s.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+/// A new session: 128 random bits (the system's random device) as 32 hex digits.
+std::string new_session_key() {
+  std::random_device device;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (int i = 0; i < 4; ++i) {
+    const std::uint32_t v = device();
+    for (int k = 0; k < 8; ++k) out.push_back(kHex[(v >> (4 * k)) & 0xf]);
+  }
+  return out;
 }
 
 /// Splits `/api/questions/12/image.png` into its segments after `/api/`.
@@ -137,23 +163,29 @@ struct Api::Impl {
 
   ApiResponse route(const ApiRequest& request) const;
   std::optional<ApiResponse> refuse_token(const ApiRequest& request) const;
+  bool is_operator(const ApiRequest& request) const { return same_secret(request.token, options.token); }
+  bool sees(const Question& q, const ApiRequest& request) const {
+    return is_operator(request) || (valid_session(request.session) && same_secret(request.session, q.owner));
+  }
+  /// The session a submission is kept under: the client's, or a new one (set in `response`).
+  std::string owner_of(const ApiRequest& request, std::string& issued) const {
+    if (valid_session(request.session)) return request.session;
+    issued = new_session_key();
+    return issued;
+  }
   std::optional<ApiResponse> refuse_change(const ApiRequest& request) const;
   ApiResponse submit(const ApiRequest& request) const;
   ApiResponse submit_past(Question question) const;
   ApiResponse question_route(const std::vector<std::string>& parts, const ApiRequest& request) const;
   ApiResponse evidence_png(std::uint64_t id, const std::vector<std::string>& parts, const ApiRequest& request) const;
-  ApiResponse robot() const;
+  ApiResponse robot(const ApiRequest& request) const;
   ApiResponse map_png() const;
 };
 
 /// Submitting and cancelling without the token this server needs: 401.
 std::optional<ApiResponse> Api::Impl::refuse_token(const ApiRequest& request) const {
   if (options.token.empty() || (request.method != "POST" && request.method != "DELETE")) return std::nullopt;
-  // Compare every byte, so the time taken does not tell how much of the token was right.
-  unsigned char diff = request.token.size() == options.token.size() ? 0 : 1;
-  for (std::size_t i = 0; i < request.token.size(); ++i)
-    diff |= static_cast<unsigned char>(request.token[i] ^ options.token[i % options.token.size()]);
-  if (diff == 0) return std::nullopt;
+  if (is_operator(request)) return std::nullopt;
   return error_response(401, request.token.empty()
                                  ? "this server needs a token to submit or cancel: send 'Authorization: Bearer <token>'"
                                  : "wrong token");
@@ -181,13 +213,16 @@ ApiResponse Api::Impl::route(const ApiRequest& request) const {
       if (request.method == "POST") return submit(request);
       if (request.method != "GET") return method_not_allowed("GET, POST");
       json list = json::array();
-      for (const Question& q : queue.recent(std::clamp<std::size_t>(request.limit, 1, 500)))
-        list.push_back(detail::question_object(q, queue.position(q.id)));
+      const std::size_t limit = std::clamp<std::size_t>(request.limit, 1, 500);
+      for (const Question& q : queue.recent(queue.options().max_kept)) {  // the client's own, newest first
+        if (list.size() >= limit) break;
+        if (sees(q, request)) list.push_back(detail::question_object(q, queue.position(q.id)));
+      }
       return json_response(200, json{{"questions", std::move(list)}});
     }
     return question_route(parts, request);
   }
-  if (parts.size() == 2 && what == "robot") return request.method == "GET" ? robot() : method_not_allowed("GET");
+  if (parts.size() == 2 && what == "robot") return request.method == "GET" ? robot(request) : method_not_allowed("GET");
   if (parts.size() == 2 && what == "map.png") return request.method == "GET" ? map_png() : method_not_allowed("GET");
   return error_response(404, "no such path: " + request.path);
 }
@@ -235,7 +270,13 @@ ApiResponse Api::Impl::submit(const ApiRequest& request) const {
     q.descriptors = parse.descriptors;
     const bool past_tense = parse.retrospective();
     q.query.parse = parse;  // the one parse, with the asker: the worker and the memory use it
-    if (past_tense) return submit_past(std::move(q));
+    if (past_tense) {
+      std::string issued;
+      q.owner = owner_of(request, issued);
+      ApiResponse r = submit_past(std::move(q));
+      r.new_session = issued;
+      return r;
+    }
   } else if (body.contains("descriptor")) {
     const json& d = body["descriptor"];
     if (!d.is_object() || !d.contains("location") || !d["location"].is_string() ||
@@ -249,6 +290,8 @@ ApiResponse Api::Impl::submit(const ApiRequest& request) const {
   } else {
     return error_response(400, "the body needs 'text' (a question) or 'descriptor'");
   }
+  std::string issued;
+  q.owner = owner_of(request, issued);
   const auto id = queue.submit(std::move(q));
   if (!id) {
     ApiResponse r = error_response(503, "the robot's queue is full (" + std::to_string(queue.options().max_waiting) +
@@ -257,10 +300,12 @@ ApiResponse Api::Impl::submit(const ApiRequest& request) const {
     return r;
   }
   const auto position = queue.position(*id);
-  return json_response(
+  ApiResponse accepted = json_response(
       202,
       json{
           {"id", *id}, {"status", "queued"}, {"position", position}, {"url", "/api/questions/" + std::to_string(*id)}});
+  accepted.new_session = issued;
+  return accepted;
 }
 
 ApiResponse Api::Impl::submit_past(Question q) const {
@@ -300,6 +345,9 @@ ApiResponse Api::Impl::submit_past(Question q) const {
 ApiResponse Api::Impl::question_route(const std::vector<std::string>& parts, const ApiRequest& request) const {
   const auto id = parse_id(parts[2]);
   if (!id || parts.size() > 5) return error_response(404, "no such question: " + request.path);
+  // Another client's question is as good as none (its id says nothing else).
+  if (const auto q = queue.get(*id, false); q && !sees(*q, request))
+    return error_response(404, "no question " + parts[2] + " of yours (questions are seen by who asked them)");
   if (parts.size() == 5) return evidence_png(*id, parts, request);
   if (parts.size() == 3) {
     if (request.method == "DELETE") {
@@ -352,14 +400,18 @@ ApiResponse Api::Impl::evidence_png(std::uint64_t id, const std::vector<std::str
   return png_response(png);
 }
 
-ApiResponse Api::Impl::robot() const {
+ApiResponse Api::Impl::robot(const ApiRequest& request) const {
   std::lock_guard lock(mutex);
   json task = nullptr;
+  bool driving = false;
   if (question != 0)
-    if (const auto q = queue.get(question, false); q && q->status == QuestionStatus::Driving)
-      task = json{{"id", q->id}, {"text", q->query.question}, {"url", "/api/questions/" + std::to_string(q->id)}};
+    if (const auto q = queue.get(question, false); q && q->status == QuestionStatus::Driving) {
+      driving = true;
+      if (sees(*q, request))  // which question, to its client only
+        task = json{{"id", q->id}, {"text", q->query.question}, {"url", "/api/questions/" + std::to_string(q->id)}};
+    }
   return json_response(200, json{{"pose", detail::pose_object(pose)},
-                                 {"status", task.is_null() ? "idle" : "driving"},
+                                 {"status", driving ? "driving" : "idle"},
                                  {"question", task},
                                  {"best", best ? detail::viewpoint_object(*best) : json(nullptr)},
                                  {"waiting", queue.waiting()},
@@ -441,6 +493,15 @@ std::optional<ApiResponse> Api::refuse_before_body(const ApiRequest& head,
     return std::nullopt;
   } catch (const std::exception& e) {
     return error_response(500, std::string("internal error: ") + e.what());
+  }
+}
+
+bool Api::can_see(std::uint64_t id, const ApiRequest& request) const noexcept {
+  try {
+    const auto q = impl_->queue.get(id, false);
+    return q && impl_->sees(*q, request);
+  } catch (const std::exception&) {
+    return false;
   }
 }
 

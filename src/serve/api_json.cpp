@@ -190,6 +190,7 @@ json question_record(const Question& q) {
               {"events", std::move(events)},
               {"image_stamp", q.image_stamp},
               {"from_memory", q.from_memory},
+              {"owner", q.owner},
               {"verdict", q.verdict ? verdict_record(*q.verdict) : json(nullptr)},
               {"submitted_at", q.submitted_at},
               {"started_at", q.started_at},
@@ -217,6 +218,7 @@ Question question_from_record(const json& r) {
   for (const json& e : r.at("events")) q.events.push_back(e.get<std::string>());
   q.image_stamp = r.at("image_stamp").get<double>();
   q.from_memory = r.at("from_memory").get<bool>();
+  q.owner = r.value("owner", std::string());  // records stored before sessions have none: the operator's
   // Records stored before verdicts have no `verdict`.
   if (const auto v = r.find("verdict"); v != r.end() && !v->is_null()) q.verdict = verdict_from_record(*v);
   q.submitted_at = r.at("submitted_at").get<double>();

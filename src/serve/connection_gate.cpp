@@ -119,7 +119,8 @@ public:
   }
   bool is_writable() const override {
     pollfd p{c_.fd, POLLOUT, 0};
-    if (::poll(&p, 1, millis_until(Clock::now() + write_timeout_)) <= 0 || (p.revents & (POLLERR | POLLHUP))) return false;
+    if (::poll(&p, 1, millis_until(Clock::now() + write_timeout_)) <= 0 || (p.revents & (POLLERR | POLLHUP)))
+      return false;
     pollfd r{c_.fd, POLLIN, 0};
     if (::poll(&r, 1, 0) <= 0) return true;
     char byte;

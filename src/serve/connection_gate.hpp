@@ -22,13 +22,13 @@ struct GateOptions {
   std::string bind = "127.0.0.1";
   int port = 0;
   int backlog = 1024;
-  int workers = 64;                       ///< threads that answer requests, >= 1
-  std::size_t max_connections = 1024;     ///< open connections at most (more are answered 503 and closed)
-  std::size_t max_per_client = 64;        ///< per remote address, 0 = no limit
-  double head_timeout_s = 5;              ///< from accept (or the first byte after a kept-alive response) to the whole head
-  double body_timeout_s = 10;             ///< from the complete head to the whole body
-  double keep_alive_s = 5;                ///< a kept-alive connection idle this long is closed
-  double write_timeout_s = 10;            ///< a response that cannot be written for this long is dropped
+  int workers = 64;                    ///< threads that answer requests, >= 1
+  std::size_t max_connections = 1024;  ///< open connections at most (more are answered 503 and closed)
+  std::size_t max_per_client = 64;     ///< per remote address, 0 = no limit
+  double head_timeout_s = 5;    ///< from accept (or the first byte after a kept-alive response) to the whole head
+  double body_timeout_s = 10;   ///< from the complete head to the whole body
+  double keep_alive_s = 5;      ///< a kept-alive connection idle this long is closed
+  double write_timeout_s = 10;  ///< a response that cannot be written for this long is dropped
   std::size_t max_head_bytes = 16 * 1024;  ///< a longer request line + headers gets 431
   /// A request may read this much (head, body and chunk framing) at most; the connection is
   /// dropped beyond (a handler refuses a long body before).

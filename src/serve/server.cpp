@@ -67,12 +67,30 @@ std::filesystem::path default_web_dir(const std::filesystem::path& program) {
 
 namespace {
 
+/// The value of cookie `name` in a request's Cookie headers, empty when absent.
+std::string cookie(const httplib::Request& req, const std::string& name) {
+  const std::size_t n = req.get_header_value_count("Cookie");
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string all = req.get_header_value("Cookie", i);
+    std::size_t at = 0;
+    while (at < all.size()) {
+      const std::size_t end = std::min(all.find(';', at), all.size());
+      std::size_t k = all.find_first_not_of(' ', at);
+      if (k < end && all.compare(k, name.size() + 1, name + "=") == 0)
+        return all.substr(k + name.size() + 1, end - k - name.size() - 1);
+      at = end + 1;
+    }
+  }
+  return {};
+}
+
 ApiRequest to_api(const httplib::Request& req) {
   ApiRequest a;
   a.method = req.method == "HEAD" ? "GET" : req.method;  // httplib drops the body of a HEAD
   a.path = req.path;
   a.body = req.body;
   a.client = req.remote_addr;
+  a.session = cookie(req, "qaview_session");
   if (const std::string auth = req.get_header_value("Authorization"); auth.rfind("Bearer ", 0) == 0)
     a.token = auth.substr(7);
   if (req.has_param("limit")) {
@@ -90,6 +108,9 @@ void to_http(const ApiResponse& a, httplib::Response& res) {
   res.set_header("Cache-Control", "no-store");
   if (a.retry_after_s > 0) res.set_header("Retry-After", std::to_string(a.retry_after_s));
   if (!a.allow.empty()) res.set_header("Allow", a.allow);
+  if (!a.new_session.empty())  // a year; the page's script never reads it
+    res.set_header("Set-Cookie",
+                   "qaview_session=" + a.new_session + "; Path=/; Max-Age=31536000; HttpOnly; SameSite=Strict");
 }
 
 QuestionStatus final_status(execution::ExecutorStatus s) {
@@ -327,7 +348,7 @@ void Server::Impl::with_body(const httplib::Request& req, httplib::Response& res
 }
 
 void Server::Impl::stream_events(std::uint64_t id, const httplib::Request& req, httplib::Response& res) {
-  if (!queue.get(id, false)) {
+  if (!api.can_see(id, to_api(req))) {
     ApiResponse missing;
     missing.status = 404;
     missing.body = R"({"error": "no such question"})";

@@ -10,6 +10,14 @@
 
 namespace qaview::test {
 
+/// The session the tests' clients share (one person's browser): each sees the questions the
+/// others submitted. A test of the privacy policy uses other sessions, or none.
+inline const std::string kSession = "0123456789abcdef0123456789abcdef";
+inline httplib::Headers session_headers(httplib::Headers more = {}) {
+  more.emplace("Cookie", "qaview_session=" + kSession);
+  return more;
+}
+
 inline bool read_event_stream(httplib::Client& c, std::uint64_t id,
                               const std::function<void(const std::string& data)>& on_data) {
   bool ended = false;

@@ -14,9 +14,10 @@
 
 namespace qaview::test {
 
-/// A client of 127.0.0.1:port whose every request ends within `timeout_s`.
+/// A client of 127.0.0.1:port whose every request ends within `timeout_s`, in session kSession.
 inline httplib::Client loopback_client(int port, int timeout_s = 30) {
   httplib::Client c("127.0.0.1", port);
+  c.set_default_headers(session_headers());
   c.set_connection_timeout(timeout_s, 0);
   c.set_read_timeout(timeout_s, 0);
   c.set_write_timeout(timeout_s, 0);

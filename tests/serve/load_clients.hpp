@@ -71,6 +71,7 @@ private:
     c.set_read_timeout(30, 0);
     c.set_write_timeout(30, 0);
     c.set_tcp_nodelay(true);
+    c.set_default_headers(session_headers());
     return c;
   }
 

@@ -26,6 +26,7 @@ ApiRequest request(std::string method, std::string path, std::string body = {}, 
   r.body = std::move(body);
   r.client = "127.0.0.1";
   r.token = std::move(token);
+  r.session = "0123456789abcdef0123456789abcdef";  // one client throughout (privacy: test_serve_http)
   return r;
 }
 

@@ -124,9 +124,10 @@ TEST_CASE("a body is refused as soon as it passes the limit (chunked too) and th
     Raw c(port);
     std::string chunks;
     for (int i = 0; i < 8; ++i) chunks += "200\r\n" + std::string(512, 'a') + "\r\n";  // 4 KiB, never ended
-    REQUIRE(c.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                       "Transfer-Encoding: chunked\r\n\r\n" +
-                       chunks));
+    REQUIRE(
+        c.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                   "Transfer-Encoding: chunked\r\n\r\n" +
+                   chunks));
     const auto r = c.receive(2);
     CHECK(status_of(r) == 413);
     c.receive(2);
@@ -134,18 +135,20 @@ TEST_CASE("a body is refused as soon as it passes the limit (chunked too) and th
   }
   SECTION("a declared length beyond the limit gets 413 before the body is read") {
     Raw c(port);
-    REQUIRE(c.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                       "Content-Length: 300000000\r\n\r\n" +
-                       std::string(1000, 'a')));
+    REQUIRE(
+        c.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                   "Content-Length: 300000000\r\n\r\n" +
+                   std::string(1000, 'a')));
     CHECK(status_of(c.receive(2)) == 413);
   }
   SECTION("a chunked body within the limit is read and answered") {
     Raw c(port);
     char size[16];
     std::snprintf(size, sizeof size, "%zx", kQuestion.size());
-    REQUIRE(c.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                       "Transfer-Encoding: chunked\r\n\r\n" +
-                       std::string(size) + "\r\n" + kQuestion + "\r\n0\r\n\r\n"));
+    REQUIRE(
+        c.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                   "Transfer-Encoding: chunked\r\n\r\n" +
+                   std::string(size) + "\r\n" + kQuestion + "\r\n0\r\n\r\n"));
     CHECK(status_of(c.receive(5)) == 202);
   }
   SECTION("with a token 401 comes before any of a body is read (declared or chunked)") {
@@ -160,8 +163,9 @@ TEST_CASE("a body is refused as soon as it passes the limit (chunked too) and th
     REQUIRE(chunked.send_all("POST /api/questions HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n10\r\n"));
     CHECK(status_of(chunked.receive(2)) == 401);
     Raw wrong(p);
-    REQUIRE(wrong.send_all("DELETE /api/questions/1 HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer t0ke\r\n"
-                           "Content-Length: 100000\r\n\r\n"));
+    REQUIRE(
+        wrong.send_all("DELETE /api/questions/1 HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer t0ke\r\n"
+                       "Content-Length: 100000\r\n\r\n"));
     CHECK(status_of(wrong.receive(2)) == 401);
   }
 }
@@ -257,27 +261,28 @@ TEST_CASE("Last-Event-ID beyond any stream replays nothing and other methods get
   const auto id = json::parse(posted->body)["id"].get<std::uint64_t>();
   test::poll_until_final(c, id, 30);
   for (const char* last : {"18446744073709551615", "18446744073709551616", "99999999999999999999999"}) {
-    c.set_default_headers({{"Last-Event-ID", last}});
+    c.set_default_headers(test::session_headers({{"Last-Event-ID", last}}));
     const auto rest = test::read_events(c, id);
     INFO(last);
     CHECK(rest.ended);
     CHECK(rest.events.empty());
   }
-  c.set_default_headers({});
+  c.set_default_headers(test::session_headers());
   struct Case {
     const char* method;
     std::string path;
     const char* allow;
   };
   const std::string q = "/api/questions/" + std::to_string(id);
-  for (const Case& k : {Case{"TRACE", "/api/questions", "GET, POST"}, Case{"OPTIONS", "/api/questions", "GET, POST"},
-                        Case{"PUT", q, "GET, DELETE"}, Case{"PATCH", q, "GET, DELETE"},
-                        Case{"OPTIONS", q + "/image.png", "GET"}, Case{"PUT", q + "/events", "GET"},
-                        Case{"TRACE", "/api/robot", "GET"}, Case{"PUT", "/api/map.png", "GET"},
-                        Case{"TRACE", "/", "GET, HEAD"}, Case{"PUT", "/app.js", "GET, HEAD"},
-                        Case{"POST", "/style.css", "GET, HEAD"}}) {
+  for (const Case& k :
+       {Case{"TRACE", "/api/questions", "GET, POST"}, Case{"OPTIONS", "/api/questions", "GET, POST"},
+        Case{"PUT", q, "GET, DELETE"}, Case{"PATCH", q, "GET, DELETE"}, Case{"OPTIONS", q + "/image.png", "GET"},
+        Case{"PUT", q + "/events", "GET"}, Case{"TRACE", "/api/robot", "GET"}, Case{"PUT", "/api/map.png", "GET"},
+        Case{"TRACE", "/", "GET, HEAD"}, Case{"PUT", "/app.js", "GET, HEAD"},
+        Case{"POST", "/style.css", "GET, HEAD"}}) {
     Raw raw(port);
-    REQUIRE(raw.send_all(std::string(k.method) + " " + k.path + " HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n"));
+    REQUIRE(raw.send_all(std::string(k.method) + " " + k.path + " HTTP/1.1\r\nHost: x\r\nCookie: qaview_session=" +
+                         test::kSession + "\r\nContent-Length: 0\r\n\r\n"));
     const auto r = raw.receive(3);
     INFO(k.method << " " << k.path << ": " << r.substr(0, 300));
     CHECK(status_of(r) == 405);

@@ -69,9 +69,9 @@ TEST_CASE("every route over loopback with a scripted robot", "[serve][http]") {
   CHECK(stream.events[5]["kind"] == "arrived");
   CHECK(stream.events.back()["kind"] == "finished");
   // A browser reconnecting with the last event id it saw gets the rest only.
-  c.set_default_headers({{"Last-Event-ID", "5"}});
+  c.set_default_headers(test::session_headers({{"Last-Event-ID", "5"}}));
   const auto rest = test::read_events(c, id);
-  c.set_default_headers({});
+  c.set_default_headers(test::session_headers());
   CHECK(rest.ended);
   REQUIRE(rest.events.size() == 2);
   CHECK(rest.events[0]["kind"] == "image_captured");
@@ -420,4 +420,98 @@ TEST_CASE("the simulated robot drives for a question over HTTP", "[serve][http][
   REQUIRE(map);
   CHECK(is_png(map->body));
   write_text_file(std::filesystem::path(QAVIEW_BINARY_DIR) / "serve-map.png", map->body);
+}
+
+TEST_CASE("privacy: a client sees and cancels only its own questions and the operator sees all", "[serve][http]") {
+  const test::TempDir dir;
+  test::ScriptedRobot robot;
+  robot.step = std::chrono::milliseconds(200);  // still driving while the others look
+  auto o = loopback_options();
+  o.data_dir = dir / "data";
+  o.api.token = "op3rator";
+  const auto& kb = test::example_scene().world->knowledge;
+  const auto person = std::find_if(kb.people().begin(), kb.people().end(), [](const auto& p) { return p.office; });
+  REQUIRE(person != kb.people().end());
+  std::optional<serve::Server> server;
+  server.emplace(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  int port = server->start();
+  // A asks (with the token, which this server needs to submit) and gets a session cookie.
+  httplib::Client a("127.0.0.1", port);
+  a.set_read_timeout(30, 0);
+  const auto posted =
+      a.Post("/api/questions", {{"Authorization", "Bearer op3rator"}},
+             json{{"text", "Is there anyone in my office?"}, {"asker", person->name}}.dump(), "application/json");
+  REQUIRE(posted);
+  REQUIRE(posted->status == 202);
+  const std::string set_cookie = posted->get_header_value("Set-Cookie");
+  INFO("Set-Cookie: " << set_cookie);
+  REQUIRE(set_cookie.rfind("qaview_session=", 0) == 0);
+  CHECK(set_cookie.find("HttpOnly") != std::string::npos);
+  CHECK(set_cookie.find("SameSite=Strict") != std::string::npos);
+  const std::string session = set_cookie.substr(0, set_cookie.find(';'));
+  const auto id = json::parse(posted->body)["id"].get<std::uint64_t>();
+  const std::string path = "/api/questions/" + std::to_string(id);
+  a.set_default_headers({{"Cookie", session}});
+  for (int i = 0; i < 300 && server->queue().driving() != id; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+
+  // B (another browser, no cookie or another one) sees none of it, cannot cancel it.
+  for (const httplib::Headers& b_headers :
+       {httplib::Headers{}, httplib::Headers{{"Cookie", "qaview_session=ffffffffffffffffffffffffffffffff"}},
+        httplib::Headers{{"Cookie", "qaview_session=x"}}}) {
+    httplib::Client b("127.0.0.1", port);
+    b.set_read_timeout(30, 0);
+    b.set_default_headers(b_headers);
+    const auto list = b.Get("/api/questions");
+    REQUIRE(list);
+    CHECK(json::parse(list->body)["questions"].empty());
+    for (const std::string& p : {path, path + "/image.png", path + "/figure.png", path + "/evidence/0.png"}) {
+      const auto r = b.Get(p.c_str());
+      REQUIRE(r);
+      CHECK(r->status == 404);
+      CHECK(r->body.find(person->name) == std::string::npos);
+    }
+    const auto events = b.Get((path + "/events").c_str());
+    REQUIRE(events);
+    CHECK(events->status == 404);
+    const auto robot_state = b.Get("/api/robot");
+    REQUIRE(robot_state);
+    CHECK(robot_state->body.find("office") == std::string::npos);
+    CHECK(json::parse(robot_state->body)["question"].is_null());
+    const auto cancel = b.Delete(path.c_str(), {{"Authorization", "Bearer wrong"}});
+    REQUIRE(cancel);
+    CHECK(cancel->status == 401);
+  }
+  // A sees its own question, asker included, and its events; the robot says what it drives for A.
+  const auto own = a.Get("/api/questions");
+  REQUIRE(own);
+  REQUIRE(json::parse(own->body)["questions"].size() == 1);
+  CHECK(json::parse(own->body)["questions"][0]["asker"] == person->name);
+  CHECK(json::parse(a.Get("/api/robot")->body)["question"]["id"] == id);
+  const auto stream = test::read_events(a, id);
+  CHECK(stream.ended);
+  CHECK(test::poll_until_final(a, id, 30)["status"] == "answered");
+  CHECK(a.Get((path + "/image.png").c_str())->status == 200);
+
+  // The operator's token sees everything, askers included.
+  httplib::Client op("127.0.0.1", port);
+  op.set_read_timeout(30, 0);
+  op.set_bearer_token_auth("op3rator");
+  const auto all = op.Get("/api/questions");
+  REQUIRE(all);
+  REQUIRE(json::parse(all->body)["questions"].size() == 1);
+  CHECK(json::parse(all->body)["questions"][0]["asker"] == person->name);
+  CHECK(op.Get((path + "/image.png").c_str())->status == 200);
+
+  // A restarted server keeps whose question it is.
+  server.reset();
+  server.emplace(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
+  port = server->start();
+  httplib::Client a2("127.0.0.1", port);
+  a2.set_default_headers({{"Cookie", session}});
+  const auto again = a2.Get(path.c_str());
+  REQUIRE(again);
+  CHECK(again->status == 200);
+  httplib::Client b2("127.0.0.1", port);
+  CHECK(b2.Get(path.c_str())->status == 404);
 }

@@ -29,6 +29,9 @@ struct ApiRequest {
   std::size_t limit = 50;  ///< `?limit=` of GET /api/questions
   std::string client;      ///< who sends it (the remote address), for the rate limit
   std::string token;       ///< the `Authorization: Bearer …` token sent, empty: none
+  /// The client's session (the `qaview_session` cookie; 32 lowercase hex digits, anything else
+  /// is no session): it sees and cancels the questions it submitted.
+  std::string session;
   /// Api::refuse_before_body() let this request's head through: the rate limit and the token
   /// are not applied again.
   bool checked_before_body = false;
@@ -41,6 +44,9 @@ struct ApiResponse {
   std::string body;
   int retry_after_s = 0;  ///< > 0: send a Retry-After header (503 queue full, 429 rate limit)
   std::string allow;      ///< the methods a path takes (405)
+  /// Not empty: a session issued to a client that submitted without one (the HTTP layer sets
+  /// it as the `qaview_session` cookie, HttpOnly, SameSite=Strict).
+  std::string new_session;
 };
 
 /// Bounds and details of the API.
@@ -50,7 +56,9 @@ struct ApiOptions {
   int retry_after_s = 30;                  ///< the Retry-After of a 503 (queue full), seconds, >= 1
   int map_max_pixels = 900;                ///< GET /api/map.png: the longer side at most this, pixels, >= 100
   /// Submitting (POST) and cancelling (DELETE) need this token when not empty (401 otherwise),
-  /// sent as `Authorization: Bearer <token>`.
+  /// sent as `Authorization: Bearer <token>`. A request with it is the operator's: it sees and
+  /// cancels every question, askers included. Without it a client sees only its own questions
+  /// (its session, ApiRequest::session).
   std::string token;
   /// Submissions and cancellations a client (remote address) may make a minute (429 with
   /// Retry-After beyond), <= 0: no limit; `rate_burst` of them at once, >= 1.
@@ -84,6 +92,10 @@ public:
   /// handle(). `head.body` is ignored.
   std::optional<ApiResponse> refuse_before_body(const ApiRequest& head,
                                                 std::optional<std::uint64_t> content_length) const noexcept;
+
+  /// Whether `request`'s client may see question `id` (its session submitted it, or the
+  /// operator's token); false for an unknown question.
+  bool can_see(std::uint64_t id, const ApiRequest& request) const noexcept;
 
   /// The worker: the robot is at `pose` (working on `question`, 0 = idle).
   void robot_at(const execution::Pose2D& pose, std::uint64_t question);

@@ -92,6 +92,10 @@ struct Question {
   PngBytes figure;                                      ///< the run's Fig. 4 (once it ran)
   double image_stamp = 0;                               ///< the image's robot clock seconds
   bool from_memory = false;                             ///< answered from the memory (past tense)
+  /// The session of the client that submitted it (Api: the `qaview_session` cookie); only that
+  /// client and the operator see or cancel it. Empty: the operator alone (questions stored
+  /// before sessions existed).
+  std::string owner;
   /// The verdict once the run ended (the robot has a detector: yes, no, cannot tell; or why it
   /// was not checked); std::nullopt before, and for questions answered without a run.
   std::optional<QuestionVerdict> verdict;
