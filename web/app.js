@@ -97,16 +97,35 @@ function showAnswer(q) {
   $("answer-caption").textContent = `“${q.text}”: image taken${when}${source}${v}.`;
 }
 
+// The events a person follows, and how each reads; the others (depth frames, movement, v*
+// re-estimated) only move the robot on the map.
+const LISTED = {
+  started: "started",
+  goal_sent: "goal chosen",
+  navigation_failed: "could not get there",
+  arrived: "arrived",
+  image_captured: "image taken",
+  looked: "looked",
+  finished: "finished",
+};
+let lastMapRefresh = 0;
+
 function addEvent(e) {
-  if (e.kind === "frame_integrated") return;  // many a second: not listed
+  const now = Date.now();
+  if (now - lastMapRefresh > 500) {  // movement shows on the map, at most twice a second
+    lastMapRefresh = now;
+    refreshMap();
+  }
+  const label = LISTED[e.kind];
+  if (!label) return;
   const li = document.createElement("li");
-  let text = `t = ${e.time.toFixed(1)} s ${e.kind.replace(/_/g, " ")}`;
-  if (e.viewpoint) text += ` (viewpoint ${e.viewpoint.viewpoint_id}, score ${e.viewpoint.score.toFixed(3)})`;
+  li.dataset.kind = e.kind;
+  let text = `t = ${e.time.toFixed(1)} s ${label}`;
+  if (e.viewpoint && e.kind !== "finished") text += ` (viewpoint ${e.viewpoint.viewpoint_id})`;
   if (e.message) text += `: ${e.message}`;
   li.textContent = text;
   $("events").appendChild(li);
   $("events").scrollTop = $("events").scrollHeight;
-  refreshMap();
 }
 
 async function showQuestion(id) {
@@ -174,8 +193,10 @@ async function refreshRobot() {
     if (!r.ok) throw new Error(r.status);
     const robot = await r.json();
     $("token-row").hidden = !robot.token_required;
-    $("robot-status").textContent =
-      robot.status === "driving" ? `driving: ${robot.question.text}` : robot.waiting ? "busy" : "idle";
+    // The question it drives for is named to the one who asked it only.
+    $("robot-status").textContent = robot.status === "driving"
+      ? (robot.question ? `driving: ${robot.question.text}` : "driving for someone else's question")
+      : robot.waiting ? "busy" : "idle";
   } catch (e) {
     $("robot-status").textContent = "server unreachable";
   }

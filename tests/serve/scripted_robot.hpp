@@ -59,6 +59,8 @@ struct ScriptedRobot {
     r.message = v.reason;
   }
 
+  int moves = 0;  ///< Moved events sent after the goal (none: the other tests count 8 events)
+
   execution::ExecutorResult operator()(const base::Query& q, const execution::EventCallback& on_event,
                                        const std::atomic<bool>* cancel) {
     ++runs;
@@ -81,6 +83,13 @@ struct ScriptedRobot {
     };
     emit(EventKind::Started, 0);
     emit(EventKind::GoalSent, 0.1);
+    for (int i = 0; i < moves; ++i) {  // the robot's movement between frames (no wait)
+      execution::ExecutorEvent e;
+      e.kind = EventKind::Moved;
+      e.time = 0.1 + 0.1 * i;
+      e.pose = execution::Pose2D{0.1 * i, 1, 0};
+      on_event(e);
+    }
     const bool hold = q.question.find("hold") != std::string::npos;
     for (int i = 0; hold ? i < 3000 : i < 3; ++i) {
       if (cancel && *cancel) {

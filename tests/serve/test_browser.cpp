@@ -2,7 +2,9 @@
 // loopback), loads the page, asks "Is there anyone in the robotics lab?", waits for the answer
 // image, the verdict line and the evidence strip (every image with its boxes, the decisive one
 // marked) and keeps screenshots (desktop and phone width) in the build folder as artefacts:
-// serve-browser.png, serve-browser-phone.png. The robot is the scripted one (answers in
+// serve-browser.png, serve-browser-phone.png; no image before the first answer, an event list
+// without the robot's movement, and a second browser profile that sees none of the first one's
+// questions (the privacy policy). The robot is the scripted one (answers in
 // milliseconds); QAVIEW_BROWSER_SIM=1 drives the simulated robot with its detector on the example
 // building instead, for "Is there food in the kitchen?" (a whole run, looking until sure: a
 // minute or more). Without chromium and chromedriver (Debian `chromium`,
@@ -177,6 +179,7 @@ TEST_CASE("a person asks in the page and the answer image, the verdict and the e
   scripted.image_width = 320;
   scripted.image_height = 240;
   scripted.look = true;  // a robot with a detector: yes, two evidence images, the second decisive
+  scripted.moves = 60;   // the robot's movement: on the map, not in the event list
   std::optional<session::Session> session;
   serve::ServerOptions o;
   o.port = 0;
@@ -197,6 +200,10 @@ TEST_CASE("a person asks in the page and the answer image, the verdict and the e
   browser.call("POST", "/session/url", {{"url", "http://127.0.0.1:" + std::to_string(port) + "/"}});
   REQUIRE(browser.wait_for("return document.readyState === 'complete';", 20));
   CHECK(browser.run("return document.title;") == "qaview: ask the robot");
+  // Before any answer the answer panel shows no image (no broken-image placeholder).
+  CHECK(browser.run("const i = document.getElementById('answer-image');"
+                    "return getComputedStyle(i).display === 'none' && i.getBoundingClientRect().height === 0;") ==
+        true);
   const auto field = browser.element("#question");
   const std::string question = sim ? "Is there food in the kitchen?" : "Is there anyone in the robotics lab?";
   browser.call("POST", "/session/element/" + field + "/value", {{"text", question}});
@@ -239,6 +246,20 @@ TEST_CASE("a person asks in the page and the answer image, the verdict and the e
     browser.run("document.querySelectorAll('#evidence-strip li button')[1].click();");
     CHECK(browser.wait_for(decisive, 5));
     CHECK(browser.wait_for(kImageShown, 10));
+    // The event list: what a person follows; no movement, no depth frames.
+    const json kinds = browser.run("return [...document.querySelectorAll('#events li')].map(l => l.dataset.kind);");
+    CHECK(kinds == json({"started", "goal_sent", "arrived", "image_captured", "finished"}));
+    // Another browser profile (its own cookies) sees none of it, on the page or from the API;
+    // this one still has its question after a reload.
+    Browser second;
+    second.call("POST", "/session/url", {{"url", "http://127.0.0.1:" + std::to_string(port) + "/"}});
+    REQUIRE(second.wait_for("return document.readyState === 'complete';", 20));
+    second.run("refreshList().then(() => { window.listed = document.querySelectorAll('#questions li').length; });");
+    CHECK(second.wait_for("return window.listed === 0;", 5));
+    CHECK(second.run("return document.body.textContent.includes('robotics lab');") == false);
+    second.run("fetch('/api/questions').then(r => r.json()).then(j => { window.seen = j.questions.length; });");
+    CHECK(second.wait_for("return window.seen === 0;", 5));
+    CHECK(browser.wait_for("return document.querySelectorAll('#questions li').length === 1;", 10));
   }
   // Everything the page loaded came from the server itself (no CDN).
   CHECK(browser.run(

@@ -176,7 +176,7 @@ TEST_CASE("300 slow or idle connections hold no worker and a well-behaved reques
   auto o = options();
   o.http_threads = 8;  // far fewer than the connections
   o.max_connections_per_client = 40;
-  o.head_timeout_s = 2;
+  o.head_timeout_s = 1.5;
   serve::Server server(test::example_scene(), std::ref(robot), execution::Pose2D{1, 1, 0}, o);
   const int port = server.start();
   std::vector<Raw> hostile;
@@ -206,11 +206,11 @@ TEST_CASE("300 slow or idle connections hold no worker and a well-behaved reques
   one_too_many.receive(2);
   CHECK(one_too_many.closed());
   // A head that does not come whole within head_timeout_s is dropped (408 for a partial one).
-  const auto slow = hostile[1].receive(4);
+  const auto slow = hostile[1].receive(3);
   CHECK(status_of(slow) == 408);
-  hostile[1].receive(2);
+  hostile[1].receive(1);
   CHECK(hostile[1].closed());
-  hostile[0].receive(2);
+  hostile[0].receive(1);
   CHECK(hostile[0].closed());
 }
 
