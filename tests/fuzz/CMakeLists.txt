@@ -1,4 +1,4 @@
-# libFuzzer targets (clang only), one per parser. Seeds in corpus/<name>/.
+# libFuzzer targets (clang only), one per parser and one for the server's request path. Seeds in corpus/<name>/.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(STATUS "qaview: fuzz targets need clang; skipped with ${CMAKE_CXX_COMPILER_ID}")
   return()
@@ -10,3 +10,13 @@ foreach(name fuzz_geojson fuzz_map_yaml fuzz_octomap fuzz_parse)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+# The server's request path through the Api (no sockets), on the example building.
+if(TARGET qaview::serve AND COMMAND qaview_link_example_building)
+  add_executable(fuzz_serve_api fuzz_serve_api.cpp)
+  target_link_libraries(fuzz_serve_api PRIVATE qaview::serve nlohmann_json::nlohmann_json)
+  target_include_directories(fuzz_serve_api PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/support)
+  qaview_link_example_building(fuzz_serve_api)
+  target_compile_definitions(fuzz_serve_api PRIVATE QAVIEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(fuzz_serve_api PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_serve_api PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
