@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/render/image.hpp"
 #include "qaview/render/map_render.hpp"
@@ -233,8 +234,8 @@ ApiResponse Api::Impl::submit(const ApiRequest& request) const {
                                    " bytes, more than the " + std::to_string(options.max_body_bytes) + " allowed");
   json body;
   try {
-    body = json::parse(request.body);
-  } catch (const json::exception& e) {
+    body = qaview::detail::parse_json(request.body, "the request body");
+  } catch (const FormatError& e) {  // a syntax error, or nested or long beyond detail::JsonLimits
     return error_response(400, std::string("the body is not valid JSON (UTF-8): ") + e.what());
   }
   if (!body.is_object()) return error_response(400, "the body must be a JSON object {\"text\": \"...\"}");

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/detail/json_input.hpp"
 #include "core/detail/sqlite.hpp"
 #include "qaview/core/error.hpp"
 #include "serve/api_json.hpp"
@@ -79,7 +80,8 @@ std::vector<Question> QuestionStore::load(std::size_t limit) const {
   while (s.step("cannot read the questions")) {
     const auto id = static_cast<std::uint64_t>(s.integer(0));
     try {
-      Question q = detail::question_from_record(nlohmann::json::parse(s.text(1)));
+      Question q = detail::question_from_record(
+          qaview::detail::parse_json(s.text(1), impl_->file.string() + ": question " + std::to_string(id)));
       q.id = id;
       q.image = blob(s, 2);
       q.figure = blob(s, 3);

@@ -120,6 +120,10 @@ TEST_CASE("bad requests get 4xx with a message, never a crash", "[serve]") {
   CHECK(f.post(json{{"text", std::string(600, 'a')}}.dump()).status == 413);
   CHECK(f.post(std::string(20000, ' ')).status == 413);
   CHECK(body(f.post("{not json"))["error"].get<std::string>().find("JSON") != std::string::npos);
+  // Nested beyond the shared JSON reader's bound (64 levels), within the body limit: refused, named.
+  const auto deep = f.post("{\"text\": " + std::string(100, '[') + std::string(100, ']') + "}");
+  CHECK(deep.status == 400);
+  CHECK(body(deep)["error"].get<std::string>().find("nest") != std::string::npos);
   CHECK(f.get("/api/questions/999").status == 404);
   CHECK(f.get("/api/questions/abc").status == 404);
   CHECK(f.get("/api/questions/0").status == 404);
