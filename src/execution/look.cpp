@@ -89,11 +89,13 @@ double TravelDistances::to(const Eigen::Vector2d& goal) {
   const Eigen::Vector2i lo(std::max(0, c.x() - reach), std::max(0, c.y() - reach));
   const Eigen::Vector2i hi(std::min(g.width - 1, c.x() + reach), std::min(g.height - 1, c.y() + reach));
   if (lo.x() > hi.x() || lo.y() > hi.y()) return 1.5 * (goal - start_).norm();  // off the map
-  // The way to the goal through the box's cell with the least distance plus offset.
-  std::optional<std::size_t> via;
+  // The way to the goal through the box's cell with the least distance plus offset (`none`: no
+  // cell of the box reached yet).
+  constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+  std::size_t via = none;
   double best = std::numeric_limits<double>::infinity();
   const auto through_box = [&] {
-    via.reset();
+    via = none;
     best = std::numeric_limits<double>::infinity();
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x) {
@@ -106,11 +108,11 @@ double TravelDistances::to(const Eigen::Vector2d& goal) {
   through_box();
   // Dijkstra goes on only until no cell still open can beat it: a tentative distance never falls
   // below the open set's smallest, so the result is the one a complete run would give.
-  while (!open_.empty() && !(via && open_.top().first >= best))
+  while (!open_.empty() && !(via != none && open_.top().first >= best))
     if (settle_one(lo, hi)) through_box();
-  if (!via) return 1.5 * (goal - start_).norm();
-  const Eigen::Vector2d centre = g.cell_center(static_cast<int>(*via % g.width), static_cast<int>(*via / g.width));
-  return distance_[*via] + (goal - centre).norm();
+  if (via == none) return 1.5 * (goal - start_).norm();
+  const Eigen::Vector2d centre = g.cell_center(static_cast<int>(via % g.width), static_cast<int>(via / g.width));
+  return distance_[via] + (goal - centre).norm();
 }
 
 }  // namespace qaview::execution::detail
