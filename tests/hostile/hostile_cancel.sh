@@ -75,11 +75,12 @@ interrupt INT 4 "${TOPO[@]}"     # sampling
 interrupt TERM 4 "${TOPO[@]}"
 # qaview-score builds the prior and the topological map of a world without one (interrupted there).
 interrupt INT 0.5 "$BIN/qaview-score" --world big-world.yaml --location room --json out.json
-# qaview-render (issue 27): a signal before the render ends writes no image (it takes ~0.3 s).
+# qaview-render (issue 27): a signal before the render ends writes no image (0.1 to 0.3 s).
 "$BIN/qaview-prior" --world big-world.yaml --out truth.bt >/dev/null
 RENDER=("$BIN/qaview-render" --world big-world.yaml --truth truth.bt --pose 50,50,0 --image out.png --depth depth.png)
+# (One signal, early: on a quiet machine the whole render ends in less than 0.15 s, so a later
+# one would test nothing.)
 interrupt INT 0.05 "${RENDER[@]}"
-interrupt INT 0.15 "${RENDER[@]}"
 # qaview-import-imdf on a large archive (issue 27): 30 000 units, 10 MB (seconds of parsing,
 # converting, validating and formatting).
 mkdir imdf
