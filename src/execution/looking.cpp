@@ -90,8 +90,7 @@ std::optional<Run::NextLook> Run::observe_again() {
   const double hidden = weighted([](std::size_t, const PresenceBelief& b) { return b.unobservable_mass(); }) - before;
   const double p = p_present();
   r_.verdict.p_present = p;
-  const std::string after = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) +
-                            " image" + (r_.verdict.evidence.size() == 1 ? "" : "s");
+  const std::string after = p_after(p);
   std::string why = fixed(100 * std::max(0.0, hidden), 0) +
                     " % of the field turned out hidden from every permitted viewpoint (what the depth camera "
                     "found since the start)";
@@ -239,8 +238,7 @@ void Run::look(CameraImage image) {
   aim_ = Aim::Look;
   const double p = p_present();
   r_.verdict.p_present = p;
-  const std::string after = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) +
-                            " image" + (r_.verdict.evidence.size() == 1 ? "" : "s");
+  const std::string after = p_after(p);
   emit(EventKind::Looked, "nothing found: " + after, goal_);
   if (p <= o_.presence.no_threshold) {
     decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")",
@@ -421,11 +419,14 @@ bool Run::re_plan(const std::string& cause, bool goal_failed) {
   return true;
 }
 
+std::string Run::p_after(double p) const {
+  const std::size_t n = r_.verdict.evidence.size();
+  return "P(present) = " + fixed(p, 3) + " after " + std::to_string(n) + " image" + (n == 1 ? "" : "s");
+}
+
 std::string Run::undecided_reason() const {
   const double p = p_present();
-  std::string why = "P(present) = " + fixed(p, 3) + " after " + std::to_string(r_.verdict.evidence.size()) + " image" +
-                    (r_.verdict.evidence.size() == 1 ? "" : "s") +
-                    ", and no reachable viewpoint rules out more of the location's field";
+  std::string why = p_after(p) + ", and no reachable viewpoint rules out more of the location's field";
   why += " (" + fixed(100 * mass_seen(), 0) + " % of it seen)";
   return why + blocked_by();
 }

@@ -100,6 +100,8 @@ private:
   double p_present() const;
   /// Recomputes the beliefs' cell masses from the live fields (M3D changed).
   void refresh_beliefs();
+  /// "P(present) = 0.126 after 9 images": how the reasons state where the belief stands.
+  std::string p_after(double p) const;
   /// Why no viewpoint adds mass: the mass left, navigation failures, doors found closed.
   std::string undecided_reason() const;
   /// "; door_x is closed; navigation failed: ...": the doors of the semantic map the depth camera
