@@ -19,6 +19,7 @@
 #include "qaview/execution/detection_area.hpp"
 #include "qaview/execution/detector.hpp"
 #include "qaview/execution/executor.hpp"
+#include "qaview/execution/frame_insert.hpp"
 #include "qaview/execution/live_scorer.hpp"
 #include "qaview/execution/presence.hpp"
 #include "qaview/execution/robot.hpp"

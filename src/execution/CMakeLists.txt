@@ -3,6 +3,7 @@ target_sources(qaview PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/detection_area.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detector.cpp
   ${CMAKE_CURRENT_LIST_DIR}/executor.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/frame_insert.cpp
   ${CMAKE_CURRENT_LIST_DIR}/live_scorer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/look.cpp
   ${CMAKE_CURRENT_LIST_DIR}/looking.cpp

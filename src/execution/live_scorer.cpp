@@ -1,5 +1,7 @@
 #include "qaview/execution/live_scorer.hpp"
 
+#include "qaview/execution/frame_insert.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -141,26 +143,14 @@ FrameIntegration LiveScorer::integrate(const DepthFrame& frame) {
   const Stopwatch total;
   FrameIntegration out;
   out.stamp = frame.stamp;
-  if (!frame.origin.allFinite() || !m.m3d->key(frame.origin)) {
-    out.skipped = true;
-    out.dropped_points = frame.points.size();
-    return out;
-  }
-  std::vector<Eigen::Vector3f> obstacles, ground;
-  obstacles.reserve(frame.points.size());
-  const float ground_top = static_cast<float>(m.options.floor_z_m + m.options.ground_clearance_m);
-  for (const auto& p : frame.points) {
-    if (!p.allFinite() || !m.m3d->key(p.cast<double>())) {
-      ++out.dropped_points;
-      continue;
-    }
-    (p.z() < ground_top ? ground : obstacles).push_back(p);
-  }
-  out.points = obstacles.size();
-  out.ground_points = ground.size();
-  const double range = std::isfinite(frame.max_range_m) && frame.max_range_m > 0 ? frame.max_range_m : -1.0;
   Stopwatch lap;
-  const world::VoxelUpdate u = m.m3d->insert_point_cloud(obstacles, frame.origin, range, ground);
+  const FrameInsert in =
+      insert_frame(*m.m3d, frame, {m.options.floor_z_m, m.options.ground_clearance_m, m.options.ray_tracing});
+  out.points = in.points;
+  out.ground_points = in.ground_points;
+  out.dropped_points = in.dropped_points;
+  out.skipped = in.skipped;
+  const world::VoxelUpdate& u = in.update;
   out.insert_s = lap.restart();
   out.voxels_changed = u.voxels_changed;
   out.voxels_flipped = u.flipped.size();

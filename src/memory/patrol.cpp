@@ -1,5 +1,7 @@
 #include "qaview/memory/patrol.hpp"
 
+#include "qaview/execution/frame_insert.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -19,19 +21,6 @@ Validation PatrolOptions::validate() const {
 }
 
 namespace {
-
-/// Inserts a depth frame as the executor's LiveScorer does: floor returns clear space.
-void insert_frame(world::VoxelMap& voxels, const execution::DepthFrame& frame, const PatrolOptions& o) {
-  if (!frame.origin.allFinite() || !voxels.key(frame.origin)) return;
-  std::vector<Eigen::Vector3f> obstacles, ground;
-  const float ground_top = static_cast<float>(o.floor_z_m + o.ground_clearance_m);
-  for (const auto& p : frame.points) {
-    if (!p.allFinite() || !voxels.key(p.cast<double>())) continue;
-    (p.z() < ground_top ? ground : obstacles).push_back(p);
-  }
-  const double range = std::isfinite(frame.max_range_m) && frame.max_range_m > 0 ? frame.max_range_m : -1.0;
-  voxels.insert_point_cloud(obstacles, frame.origin, range, ground);
-}
 
 std::vector<Pose2D> facing_next(const std::vector<Eigen::Vector2d>& points) {
   std::vector<Pose2D> goals;
@@ -70,7 +59,7 @@ PatrolResult patrol(execution::Robot robot, const std::vector<Pose2D>& goals, Re
     pose = now;
     while (auto frame = robot.depth.poll()) {
       if (!voxels) continue;
-      insert_frame(*voxels, *frame, o);
+      execution::insert_frame(*voxels, *frame, {o.floor_z_m, o.ground_clearance_m});
       ++r.frames;
     }
     recorder.observe(pose, robot.clock.now());

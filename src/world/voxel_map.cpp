@@ -373,14 +373,15 @@ void VoxelMap::set_occupied(const Eigen::Vector3d& p, bool occupied) {
 }
 
 VoxelUpdate VoxelMap::insert_point_cloud(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& sensor_origin,
-                                         double max_range, std::span<const Eigen::Vector3f> ground) {
+                                         double max_range, std::span<const Eigen::Vector3f> ground,
+                                         RayTracing tracing) {
   if (std::isnan(max_range)) throw InvalidArgument("max_range", "must not be NaN");
   if (!key(sensor_origin)) throw InvalidArgument("sensor_origin", "not finite or outside the octree's range");
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite()) throw InvalidArgument("points[" + std::to_string(i) + "]", "not finite");
   for (std::size_t i = 0; i < ground.size(); ++i)
     if (!ground[i].allFinite()) throw InvalidArgument("ground[" + std::to_string(i) + "]", "not finite");
-  return detail::batch_insert(*tree_, points, ground, sensor_origin, max_range);
+  return detail::batch_insert(*tree_, points, ground, sensor_origin, max_range, tracing == RayTracing::PerEndVoxel);
 }
 
 VoxelUpdate VoxelMap::insert_point_cloud(const std::vector<Eigen::Vector3d>& points,

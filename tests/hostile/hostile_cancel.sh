@@ -75,17 +75,30 @@ interrupt INT 4 "${TOPO[@]}"     # sampling
 interrupt TERM 4 "${TOPO[@]}"
 # qaview-score builds the prior and the topological map of a world without one (interrupted there).
 interrupt INT 0.5 "$BIN/qaview-score" --world big-world.yaml --location room --json out.json
-# qaview-render (issue 27): a signal before the render ends writes no image (0.1 to 0.3 s).
-"$BIN/qaview-prior" --world big-world.yaml --out truth.bt >/dev/null
-RENDER=("$BIN/qaview-render" --world big-world.yaml --truth truth.bt --pose 50,50,0 --image out.png --depth depth.png)
-# (One signal, early: on a quiet machine the whole render ends in less than 0.15 s, so a later
-# one would test nothing.)
-interrupt INT 0.05 "${RENDER[@]}"
-# qaview-import-imdf on a large archive (issue 27): 30 000 units, 10 MB (seconds of parsing,
+# qaview-render (issue 27): a signal before the render ends writes no image. Its truth has walls
+# every 10 m over the 100 m floor (about 1.6 M voxels), so loading and preparing it takes half a
+# second: on the free floor the whole render ended in 0.05 s on a quiet machine, before any
+# signal. (With walls every metre, 16 M voxels, it stopped 2.8 s after the signal: loading a
+# truth is not interruptible.)
+python3 - <<'PY'
+import sys
+n = 2000
+with open("walls.pgm", "wb") as f:
+    f.write(b"P5\n%d %d\n255\n" % (n, n))
+    wall, room = bytes([0]) * n, bytes((0 if x % 200 == 0 else 254) for x in range(n))
+    for y in range(n):
+        f.write(wall if y % 200 == 0 else room)
+PY
+sed 's/big.pgm/walls.pgm/' big.yaml >walls.yaml
+printf 'map: walls.yaml\nsemantics: tiny.geojson\nknowledge: kb.sqlite\n' >walls-world.yaml
+"$BIN/qaview-prior" --world walls-world.yaml --out truth.bt >/dev/null
+RENDER=("$BIN/qaview-render" --world walls-world.yaml --truth truth.bt --pose 52.5,52.5,0 --image out.png --depth depth.png)
+interrupt INT 0.1 "${RENDER[@]}"  # loading the truth
+# qaview-import-imdf on a large archive (issue 27): 60 000 units, 20 MB (seconds of parsing,
 # converting, validating and formatting).
 mkdir imdf
 printf '{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "L1", "feature_type": "level", "properties": {}, "geometry": null}]}\n' >imdf/level.geojson
-awk -v N=30000 'BEGIN { printf "{\"type\": \"FeatureCollection\", \"features\": [";
+awk -v N=60000 'BEGIN { printf "{\"type\": \"FeatureCollection\", \"features\": [";
   for (i = 0; i < N; i++) { x = -122.3 + (i % 250) * 0.00005; y = 47.6 + int(i / 250) * 0.00005;
     printf "%s{\"type\": \"Feature\", \"id\": \"u%d\", \"feature_type\": \"unit\", \"properties\": {\"category\": \"room\", \"level_id\": \"L1\", \"name\": {\"en\": \"Room %d\"}}, \"geometry\": {\"type\": \"Polygon\", \"coordinates\": [[[%.6f, %.6f], [%.6f, %.6f], [%.6f, %.6f], [%.6f, %.6f], [%.6f, %.6f]]]}}",
       (i ? ", " : ""), i, i, x, y, x + 0.00004, y, x + 0.00004, y + 0.00004, x, y + 0.00004, x, y }

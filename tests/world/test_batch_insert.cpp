@@ -199,3 +199,67 @@ TEST_CASE("ground points clear space up to and including the point, unless anoth
   const std::vector<Vector3f> nan = {Vector3f(std::nanf(""), 0, 0)};
   CHECK_THROWS_AS(m.insert_point_cloud({}, origin, 4.5, nan), qaview::InvalidArgument);
 }
+
+TEST_CASE("per end voxel tracing traces the first ray of each end voxel and marks every end point") {
+  // Two rays from row y = 1 (0.05..0.1) end in the same voxel of row y = 0 at x = 1.0: A (to
+  // y = 0.049) stays in row 1 until x ~ 0.96, B (to y = 0.001) drops to row 0 at x ~ 0.35.
+  const Vector3d origin(0.025, 0.075, 0.025);
+  const Vector3f a(1.01f, 0.049f, 0.025f), b(1.01f, 0.001f, 0.025f);
+  const Vector3d row1(0.525, 0.075, 0.025), row0(0.525, 0.025, 0.025);
+  const auto insert = [&](std::vector<Vector3f> pts, RayTracing tracing) {
+    VoxelMap m(0.05);
+    m.insert_point_cloud(pts, origin, 4.5, {}, tracing);
+    return m;
+  };
+  const VoxelMap exact = insert({a, b}, RayTracing::Exact);
+  CHECK(exact.state(row1) == VoxelState::Free);
+  CHECK(exact.state(row0) == VoxelState::Free);
+  const VoxelMap first_a = insert({a, b}, RayTracing::PerEndVoxel);
+  CHECK(first_a.state(row1) == VoxelState::Free);
+  CHECK(first_a.state(row0) == VoxelState::Unknown);
+  const VoxelMap first_b = insert({b, a}, RayTracing::PerEndVoxel);
+  CHECK(first_b.state(row1) == VoxelState::Unknown);
+  CHECK(first_b.state(row0) == VoxelState::Free);
+  for (const VoxelMap* m : {&exact, &first_a, &first_b}) CHECK(m->state(a.cast<double>()) == VoxelState::Occupied);
+  // A ground point whose voxel another ray already reaches is still cleared.
+  VoxelMap g(0.05);
+  g.insert_point_cloud({}, origin, 4.5, std::vector<Vector3f>{a, b}, RayTracing::PerEndVoxel);
+  CHECK(g.state(a.cast<double>()) == VoxelState::Free);
+}
+
+TEST_CASE("per end voxel tracing of a dense frame: the same occupied voxels, free space within 5 % of exact") {
+  // 40 000 rays ending on the room's walls (the inner faces at 0.05 and 3.95 m), floor and
+  // ceiling from inside it, as a depth camera's: many rays per end voxel.
+  std::mt19937 rng(5);
+  const Vector3d origin(1.0, 1.2, 1.25);
+  VoxelMap exact(room(0.05)), merged(room(0.05));
+  std::vector<Vector3f> pts;
+  std::uniform_real_distribution<double> az(-0.5, 0.5), el(-0.4, 0.4);
+  for (int i = 0; i < 40000; ++i) {
+    const double a = 0.3 + az(rng), e = el(rng);
+    const Vector3d d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    double t = 1e9;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = k < 2 ? 0.05 : 0.0, hi = k < 2 ? 3.95 : 2.5;
+      if (d[k] > 0) t = std::min(t, (hi - origin[k]) / d[k]);
+      if (d[k] < 0) t = std::min(t, (lo - origin[k]) / d[k]);
+    }
+    pts.push_back((origin + (t - 1e-4) * d).cast<float>());
+  }
+  exact.insert_point_cloud(pts, origin, 4.5);
+  merged.insert_point_cloud(pts, origin, 4.5, {}, RayTracing::PerEndVoxel);
+  const auto e = states(exact, 3.1), m = states(merged, 3.1);
+  std::size_t exact_free = 0, merged_free = 0, occupied_differ = 0, free_only_merged = 0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    exact_free += e[i] == VoxelState::Free;
+    merged_free += m[i] == VoxelState::Free;
+    occupied_differ += (e[i] == VoxelState::Occupied) != (m[i] == VoxelState::Occupied);
+    free_only_merged += m[i] == VoxelState::Free && e[i] != VoxelState::Free;
+  }
+  CHECK(occupied_differ == 0);
+  CHECK(free_only_merged == 0);
+  REQUIRE(exact_free > 10000);
+  CHECK(merged_free < exact_free);  // some free space was only on the other rays
+  // Measured: 75 036 of 77 768 (96.5 %); docs/design/m3d-updates.md.
+  CHECK(static_cast<double>(merged_free) >= 0.95 * static_cast<double>(exact_free));
+}

@@ -28,6 +28,11 @@ struct LiveScorerOptions {
   /// clear the space up to them and mark nothing occupied (octomap_server's ground points).
   double ground_clearance_m = 0.05;
   double floor_z_m = 0.0;  ///< z of the floor, metres (the prior's PriorOptions::floor_z_m)
+  /// How a frame's rays are traced into M3D (world::RayTracing): one ray per end voxel by
+  /// default, several times faster on a dense frame, with the same occupied voxels and a little
+  /// less free space than OctoMap's insertPointCloud (measured: docs/design/m3d-updates.md);
+  /// RayTracing::Exact for exactly OctoMap's result.
+  world::RayTracing ray_tracing = world::RayTracing::PerEndVoxel;
   /// Viewpoints inside `accessible: false` locations may be goals (default: they score 0 — the
   /// robot looks into such rooms from outside, as the paper's robot kept to public space).
   bool allow_inaccessible = false;

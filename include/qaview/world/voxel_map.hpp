@@ -62,6 +62,18 @@ struct VoxelUpdate {
   std::vector<octomap::OcTreeKey> flipped;  ///< the voxels whose occupancy flipped (finest keys)
 };
 
+/// How insert_point_cloud() traces a frame's rays.
+enum class RayTracing {
+  /// Every ray: exactly octomap's insertPointCloud (discretize off).
+  Exact,
+  /// One ray per end voxel, the frame's first ray ending there: the same occupied voxels (every
+  /// end point is marked), the free space of fewer rays. A dense frame has many rays per end
+  /// voxel (about 10 at 640 × 480 and 3 m), so it traces several times fewer; a free voxel
+  /// only the other rays of its bundle passed stays as it was. The difference, measured in
+  /// voxels and in v*: docs/design/m3d-updates.md.
+  PerEndVoxel,
+};
+
 /// The 3D occupancy map. Move-only; owns its octree.
 class VoxelMap {
 public:
@@ -115,9 +127,10 @@ public:
   /// occupancy flipped. Rays to the `ground` points (returns from the floor, which the prior does
   /// not hold) clear space up to and including the point, as octomap_server inserts its ground
   /// points. Throws InvalidArgument for non-finite points, an origin outside the octree or a NaN
-  /// max_range.
+  /// max_range. `tracing` RayTracing::PerEndVoxel trades the exact free space for speed (above).
   VoxelUpdate insert_point_cloud(std::span<const Eigen::Vector3f> points, const Eigen::Vector3d& sensor_origin,
-                                 double max_range = -1.0, std::span<const Eigen::Vector3f> ground = {});
+                                 double max_range = -1.0, std::span<const Eigen::Vector3f> ground = {},
+                                 RayTracing tracing = RayTracing::Exact);
   /// The same for double-precision points (rounded to float, as octomap's point clouds are).
   VoxelUpdate insert_point_cloud(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& sensor_origin,
                                  double max_range = -1.0);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -38,6 +39,16 @@ unsigned child_at(std::uint64_t code, int d) noexcept {
   return static_cast<unsigned>((code >> (3 * (kDepth - 1 - d))) & 7u);
 }
 
+/// A key as a cell of the grid of every key (strides kPackedStride).
+std::size_t pack_cell(const octomap::OcTreeKey& k) noexcept {
+  return std::size_t{k[0]} | (std::size_t{k[1]} << 16) | (std::size_t{k[2]} << 32);
+}
+constexpr std::ptrdiff_t kPackedStride[3] = {1, std::ptrdiff_t{1} << 16, std::ptrdiff_t{1} << 32};
+octomap::OcTreeKey unpack_cell(std::size_t c) noexcept {
+  return {static_cast<octomap::key_type>(c & 0xffff), static_cast<octomap::key_type>((c >> 16) & 0xffff),
+          static_cast<octomap::key_type>(c >> 32)};
+}
+
 struct Item {
   std::uint64_t code;
   octomap::OcTreeKey key;
@@ -48,46 +59,90 @@ VoxelState state_of(float log_odds, float threshold) noexcept {
   return log_odds >= threshold ? VoxelState::Occupied : VoxelState::Free;
 }
 
-/// Calls visit(key) for every key octomap's computeRayKeys(origin, end) puts into its KeyRay,
-/// in the same order: the same 3D DDA (Amanatides & Woo) with the same float and double
-/// arithmetic, so the keys are identical, but without the KeyRay buffer. Both ends must have
-/// keys (checked by the caller).
-template <class Visit>
-void ray_keys(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
-              const octomap::OcTreeKey& key_origin, const octomap::OcTreeKey& key_end, Visit&& visit) {
-  if (key_origin == key_end) return;
-  visit(key_origin);
+/// Sorts items with distinct codes by code: an LSD radix sort over the bits that differ (the
+/// codes of one frame's box share their high bits), 11 bits per pass, stable.
+void sort_by_code(std::vector<Item>& items) {
+  if (items.size() < 2) return;
+  std::uint64_t any = 0;
+  for (const Item& it : items) any |= it.code ^ items[0].code;
+  const int bits = any == 0 ? 0 : 64 - std::countl_zero(any);
+  constexpr int kDigit = 11;
+  std::vector<Item> other(items.size());
+  std::vector<std::uint32_t> count(std::size_t{1} << kDigit);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(count.begin(), count.end(), 0u);
+    for (const Item& it : items) ++count[(it.code >> shift) & ((1u << kDigit) - 1)];
+    std::uint32_t sum = 0;
+    for (auto& c : count) sum += std::exchange(c, sum);
+    for (const Item& it : items) other[count[(it.code >> shift) & ((1u << kDigit) - 1)]++] = it;
+    items.swap(other);
+  }
+}
+
+/// Calls mark(cell) for every key octomap's computeRayKeys(origin, end) puts into its KeyRay, in
+/// the same order: the same 3D DDA (Amanatides & Woo) with the same float and double arithmetic,
+/// so the keys are identical, but without the KeyRay buffer. A key is a cell of a grid with the
+/// given strides (x, y, z), e.g. the frame's key box (x fastest; strides 1, sx, sx·sy) or the
+/// packed keys (1, 2^16, 2^32; pack_cell); `cell_origin` and `cell_end` are the ends' cells.
+template <class Mark>
+void ray_cells(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
+               const octomap::OcTreeKey& key_origin, std::size_t cell_origin, std::size_t cell_end,
+               const std::ptrdiff_t (&stride)[3], Mark&& mark) {
+  if (cell_origin == cell_end) return;
+  mark(cell_origin);
   octomap::point3d direction = end - origin;
   const float length = static_cast<float>(direction.norm());
   direction /= length;
   const double resolution = tree.getResolution();
-  int step[3];
+  std::ptrdiff_t step[3];
   double t_max[3], t_delta[3];
-  octomap::OcTreeKey current = key_origin;
   for (unsigned i = 0; i < 3; ++i) {
-    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
-    if (step[i] != 0) {
-      double border = tree.keyToCoord(current[i]);
-      border += static_cast<float>(step[i] * resolution * 0.5);
+    const int s = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    step[i] = s * stride[i];
+    if (s != 0) {
+      double border = tree.keyToCoord(key_origin[i]);
+      border += static_cast<float>(s * resolution * 0.5);
       t_max[i] = (border - origin(i)) / direction(i);
       t_delta[i] = resolution / std::fabs(direction(i));
     } else {
       t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
     }
   }
+  // The walk keeps the cell (its index) and the three t_max in registers (an array indexed by the axis keeps them in
+  // memory, a store-to-load chain per step); the axis chosen as above: x if t_x < t_y and t_x <
+  // t_z, else z if t_x < t_y, else y if t_y < t_z, else z.
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
+  const std::ptrdiff_t sx = step[0], sy = step[1], sz = step[2];
+  const double stop = length;
+  std::ptrdiff_t cell = static_cast<std::ptrdiff_t>(cell_origin);
+  const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(cell_end);
   while (true) {
-    const unsigned dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0u : 2u) : (t_max[1] < t_max[2] ? 1u : 2u);
-    current[dim] = static_cast<octomap::key_type>(current[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (current == key_end) return;
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return;
-    visit(current);
+    if (tx < ty) {
+      if (tx < tz) {
+        cell += sx;
+        tx += dx;
+      } else {
+        cell += sz;
+        tz += dz;
+      }
+    } else if (ty < tz) {
+      cell += sy;
+      ty += dy;
+    } else {
+      cell += sz;
+      tz += dz;
+    }
+    if (cell == last) return;
+    if (std::min(std::min(tx, ty), tz) > stop) return;
+    mark(static_cast<std::size_t>(cell));
   }
 }
 
 /// The rays of one frame as (key, hit) items, de-duplicated with occupied end points winning.
 std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
-                        std::span<const Eigen::Vector3f> ground, const octomap::point3d& origin, double max_range) {
+                        std::span<const Eigen::Vector3f> ground, const octomap::point3d& origin, double max_range,
+                        bool merge) {
   // End of every ray (the point, or the range along it) and what its end point is: 1 a hit,
   // 0 only the ray's free space (beyond the range), 2 free too (a ground point).
   const std::size_t n = points.size() + ground.size();
@@ -133,14 +188,34 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
     const auto mark = [](std::vector<std::uint8_t>& grid, std::size_t c) {
       std::atomic_ref<std::uint8_t>(grid[c]).store(1, std::memory_order_relaxed);
     };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+    const std::size_t origin_cell = index(origin_key);
+    const std::ptrdiff_t stride[3] = {1, static_cast<std::ptrdiff_t>(sx), static_cast<std::ptrdiff_t>(sx * sy)};
+    // The rays to trace: all of them, or with `merge` the first of each end voxel (in input
+    // order, so the choice does not depend on the threads). Every ray's end is marked either way.
+    std::vector<std::uint32_t> traced;
+    traced.reserve(n);
+    if (merge) {
+      std::vector<std::uint8_t> seen(cells, 0);
+      for (std::size_t i = 0; i < n; ++i) {
         if (!inside[i]) continue;
-        ray_keys(tree, origin, ends[i], origin_key, end_keys[i],
-                 [&](const octomap::OcTreeKey& key) { mark(free_marks, index(key)); });
-        if (hits[i]) mark(hits[i] == 1 ? hit_marks : free_marks, index(end_keys[i]));
+        std::uint8_t& s = seen[index(end_keys[i])];
+        if (!s) traced.push_back(static_cast<std::uint32_t>(i));
+        s = 1;
       }
-    });
+    } else {
+      for (std::size_t i = 0; i < n; ++i)
+        if (inside[i]) traced.push_back(static_cast<std::uint32_t>(i));
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, traced.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t j = r.begin(); j != r.end(); ++j) {
+                          const std::size_t i = traced[j];
+                          ray_cells(tree, origin, ends[i], origin_key, origin_cell, index(end_keys[i]), stride,
+                                    [&](std::size_t c) { mark(free_marks, c); });
+                        }
+                      });
+    for (std::size_t i = 0; i < n; ++i)
+      if (inside[i] && hits[i]) mark(hits[i] == 1 ? hit_marks : free_marks, index(end_keys[i]));
     // The marked voxels in key order (x fastest), eight cells at a time where none is marked.
     for (std::size_t c = 0; c < cells;) {
       if (c + 8 <= cells) {
@@ -167,9 +242,11 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
     for (std::size_t i = 0; i < n; ++i) {
       if (!inside[i]) continue;
       const octomap::OcTreeKey& k = end_keys[i];
-      ray_keys(tree, origin, ends[i], origin_key, k, [&](const octomap::OcTreeKey& key) {
-        items.push_back({morton(key), key, false});
-      });
+      ray_cells(tree, origin, ends[i], origin_key, pack_cell(origin_key), pack_cell(k), kPackedStride,
+                [&](std::size_t c) {
+                  const octomap::OcTreeKey key = unpack_cell(c);
+                  items.push_back({morton(key), key, false});
+                });
       if (hits[i]) items.push_back({morton(k), k, hits[i] == 1});
     }
     std::sort(items.begin(), items.end(),
@@ -178,17 +255,18 @@ std::vector<Item> trace(const octomap::OcTree& tree, std::span<const Eigen::Vect
                 items.end());
     return items;
   }
-  std::sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.code < b.code; });
+  sort_by_code(items);
   return items;
 }
 
 }  // namespace
 
 VoxelUpdate batch_insert(octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
-                         std::span<const Eigen::Vector3f> ground, const Eigen::Vector3d& origin, double max_range) {
+                         std::span<const Eigen::Vector3f> ground, const Eigen::Vector3d& origin, double max_range,
+                         bool merge) {
   const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
                            static_cast<float>(origin.z()));
-  const std::vector<Item> items = trace(tree, points, ground, o, max_range);
+  const std::vector<Item> items = trace(tree, points, ground, o, max_range, merge);
   VoxelUpdate update;
   if (items.empty()) return update;
 

@@ -25,9 +25,11 @@ namespace qaview::world::detail {
 /// Inserts `points` (map frame) seen from `origin`; points farther than `max_range` (< 0: no
 /// limit) clear space up to the range only. Rays to `ground` points clear space up to and
 /// including the point (octomap_server's ground points), unless another ray ends there. Returns
-/// the classified changes. Preconditions (checked by the caller): finite points, origin inside
-/// the octree.
+/// the classified changes. With `merge`, only the first ray (in input order) of each end voxel
+/// is traced, and every ray's end voxel is marked (RayTracing::PerEndVoxel). Preconditions
+/// (checked by the caller): finite points, origin inside the octree.
 VoxelUpdate batch_insert(octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
-                         std::span<const Eigen::Vector3f> ground, const Eigen::Vector3d& origin, double max_range);
+                         std::span<const Eigen::Vector3f> ground, const Eigen::Vector3d& origin, double max_range,
+                         bool merge);
 
 }  // namespace qaview::world::detail
