@@ -96,13 +96,18 @@ std::optional<Run::NextLook> Run::observe_again() {
                     "found since the start)";
   for (const auto& d : closed_doors()) why += "; " + d + " is closed";
   emit(EventKind::Looked, why + ": " + after, goal_);
-  if (p <= o_.presence.no_threshold) {
-    decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + "); " + why,
-           most_mass_seen());
-    finish(ExecutorStatus::Answered, r_.verdict.reason);
-    return std::nullopt;
-  }
+  if (answer_no_if_sure(p, after, why)) return std::nullopt;
   return next_look();
+}
+
+bool Run::answer_no_if_sure(double p, const std::string& after, const std::string& why) {
+  if (p > o_.presence.no_threshold) return false;
+  decide(Verdict::No,
+         "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")" +
+             (why.empty() ? "" : "; " + why),
+         most_mass_seen());
+  finish(ExecutorStatus::Answered, r_.verdict.reason);
+  return true;
 }
 
 int Run::most_mass_seen() const {
@@ -240,12 +245,7 @@ void Run::look(CameraImage image) {
   r_.verdict.p_present = p;
   const std::string after = p_after(p);
   emit(EventKind::Looked, "nothing found: " + after, goal_);
-  if (p <= o_.presence.no_threshold) {
-    decide(Verdict::No, "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")",
-           most_mass_seen());
-    finish(ExecutorStatus::Answered, r_.verdict.reason);
-    return;
-  }
+  if (answer_no_if_sure(p, after)) return;
   if (static_cast<int>(r_.verdict.evidence.size()) >= o_.presence.max_looks) {
     robot_.navigator.cancel();
     finish(ExecutorStatus::Undecided,

@@ -113,6 +113,9 @@ private:
   /// Sets the verdict of a run that ends without one (cannot tell, or not checked).
   void settle_verdict();
   void decide(Verdict verdict, std::string reason, int decisive);
+  /// P(present) `p` (stated as `after`) at or below the "no" threshold: the verdict is no (with
+  /// `why` when given), the run answered; true then.
+  bool answer_no_if_sure(double p, const std::string& after, const std::string& why = {});
 
   // --- stop rules (run.cpp) -------------------------------------------------------------------
   bool cancelled();
