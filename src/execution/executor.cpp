@@ -15,6 +15,8 @@ Validation ExecutorOptions::validate() const {
   if (auto why = nested("presence", presence.validate())) return why;
   if (!(hysteresis >= 0 && hysteresis <= 10)) return invalid("hysteresis", "must be in [0, 10] (a fraction)");
   if (!(std::isfinite(tick_s) && tick_s > 0 && tick_s <= 10)) return invalid("tick_s", "must be in (0, 10] seconds");
+  if (!(std::isfinite(max_frame_lag_s) && max_frame_lag_s > 0))
+    return invalid("max_frame_lag_s", "must be finite and > 0 seconds");
   if (settle_frames < 0 || settle_frames > 1000) return invalid("settle_frames", "must be in [0, 1000]");
   if (!(std::isfinite(max_time_s) && max_time_s > 0)) return invalid("max_time_s", "must be finite and > 0 seconds");
   if (!(std::isfinite(max_distance_m) && max_distance_m > 0))

@@ -1,5 +1,6 @@
 #include "execution/detail/run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -17,6 +18,14 @@ std::optional<double> score_of(const visibility::ScoreResult& r, int viewpoint_i
   for (const auto& v : r.ranked)
     if (v.viewpoint_id == viewpoint_id) return v.reachable ? v.score : 0.0;
   return std::nullopt;
+}
+
+/// "0.25 s".
+std::string seconds(double s) {
+  std::ostringstream out;
+  out.precision(3);
+  out << s << " s";
+  return out.str();
 }
 
 std::string percent(double x) {
@@ -104,9 +113,10 @@ bool Run::start() {
   return true;
 }
 
-/// Sleeps on the robot's clock until the next tick (a simulated clock advances the world).
+/// Sleeps on the robot's clock until the next tick (a simulated clock advances the world). A
+/// tick that overran is not made up for: the next one is a period later, or now.
 void Run::wait_for_tick() {
-  next_tick_ += o_.tick_s;
+  next_tick_ = std::max(next_tick_ + o_.tick_s, robot_.clock.now());
   robot_.clock.sleep_until(next_tick_);
 }
 
@@ -127,19 +137,35 @@ void Run::follow_pose() {
   }
 }
 
-/// Integrates every depth frame that arrived into M3D (and the fields and index); frames at
-/// the goal count toward settling. The re-estimation's cause when occupancy flipped, else "".
+/// Integrates the depth frames that arrived into M3D (and the fields and index), oldest first:
+/// polled once, then each integrated unless it is older than max_frame_lag_s and a newer one
+/// waits (dropped, counted); frames at the goal count toward settling. The re-estimation's
+/// cause when occupancy flipped, else "".
 std::string Run::integrate_frames() {
-  std::size_t flips = 0;
-  while (auto frame = robot_.depth.poll()) {
-    const FrameIntegration fi = live_->integrate(*frame);
+  std::vector<DepthFrame> backlog;
+  while (auto frame = robot_.depth.poll()) backlog.push_back(std::move(*frame));
+  std::size_t flips = 0, dropped = 0;
+  for (std::size_t i = 0; i < backlog.size(); ++i) {
+    const double lag = robot_.clock.now() - backlog[i].stamp;
+    if (i + 1 < backlog.size() && lag > o_.max_frame_lag_s) {
+      ++dropped;
+      ++r_.timing.frames_dropped;
+      continue;
+    }
+    const FrameIntegration fi = live_->integrate(backlog[i]);
     ++r_.timing.frames;
     r_.timing.integrate_s += fi.total_s;
+    r_.timing.max_frame_lag_s = std::max(r_.timing.max_frame_lag_s, lag);
     for (const auto& k : fi.flipped_keys)
       start_occupied_.try_emplace(world::detail::pack_key(k), m3d_.key_state(k) != world::VoxelState::Occupied);
     flips += fi.voxels_flipped;
     if (arrived_) ++settled_;
-    emit(EventKind::FrameIntegrated, std::to_string(fi.voxels_flipped) + " voxels flipped", {}, &fi);
+    std::string message = std::to_string(fi.voxels_flipped) + " voxels flipped";
+    if (dropped > 0)
+      message += "; " + std::to_string(dropped) + (dropped == 1 ? " older frame" : " older frames") +
+                 " dropped (lag > " + seconds(o_.max_frame_lag_s) + ")";
+    dropped = 0;
+    emit(EventKind::FrameIntegrated, message, {}, &fi);
   }
   return flips > 0 ? "frame: " + std::to_string(flips) + " voxels flipped" : std::string{};
 }

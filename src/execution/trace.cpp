@@ -75,6 +75,8 @@ std::string to_json(const ExecutorResult& r) {
                  {"wall_s", t.wall_s},
                  {"load_s", t.load_s},
                  {"frames", t.frames},
+                 {"frames_dropped", t.frames_dropped},
+                 {"max_frame_lag_s", t.max_frame_lag_s},
                  {"ms_per_frame", t.frames ? 1000 * t.integrate_s / static_cast<double>(t.frames) : 0.0},
                  {"sim_seconds_per_wall_second", t.wall_s > 0 ? r.sim_time_s / t.wall_s : 0.0}};
   return j.dump(1, ' ', false, json::error_handler_t::replace) + "\n";
@@ -148,8 +150,11 @@ std::string to_text(const ExecutorResult& r) {
         << std::defaultfloat << std::setprecision(6) << r.final_viewpoint->score << std::fixed << std::setprecision(3)
         << "\n";
   out << std::setprecision(1) << "simulated " << r.sim_time_s << " s, " << r.distance_m << " m driven, "
-      << r.timing.frames << " depth frames, " << r.steps.size() << " re-estimations, " << r.goal_changes
-      << " goal changes\n";
+      << r.timing.frames << " depth frames";
+  if (r.timing.frames_dropped > 0)
+    out << " integrated, " << r.timing.frames_dropped << " dropped (behind by up to " << std::setprecision(2)
+        << r.timing.max_frame_lag_s << std::setprecision(1) << " s)";
+  out << ", " << r.steps.size() << " re-estimations, " << r.goal_changes << " goal changes\n";
   for (const auto& s : r.steps)
     if (s.goal_changed && s.cause != "start")
       out << "  t = " << s.time << " s: goal -> viewpoint " << s.goal_viewpoint_id << ": " << s.reason << " ("

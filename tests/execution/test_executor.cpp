@@ -39,7 +39,82 @@ void check_equal(const visibility::ScoreResult& live, const visibility::ScoreRes
   if (live.best) CHECK(live.best->viewpoint_id == fresh.best->viewpoint_id);
 }
 
+/// A depth sensor faster than the loop: every `period` seconds of the robot's clock it delivers
+/// a burst of frames seen from where the robot is, stamped `lags` seconds before the poll that
+/// finds them (oldest first), as a camera whose frames waited in a driver's queue.
+struct BurstySensor final : execution::DepthSensor {
+  BurstySensor(test::FakeRobot& r, std::vector<double> frame_lags) : robot(r), lags(std::move(frame_lags)) {}
+  std::optional<execution::DepthFrame> poll() override {
+    if (pending.empty() && robot.time + 1e-9 >= next_burst) {
+      for (const double lag : lags) {
+        auto f = robot.capture_depth();
+        f.stamp = robot.time - lag;
+        pending.push_back(std::move(f));
+      }
+      next_burst += period;
+    }
+    if (pending.empty()) return std::nullopt;
+    auto f = std::move(pending.front());
+    pending.erase(pending.begin());
+    ++delivered;
+    return f;
+  }
+  test::FakeRobot& robot;
+  std::vector<double> lags;
+  double period = 0.5, next_burst = 0;
+  std::vector<execution::DepthFrame> pending;
+  std::size_t delivered = 0;
+};
+
 }  // namespace
+
+TEST_CASE("a sensor faster than the loop: frames too old are dropped and counted, the newest always integrated") {
+  test::FakeRobot robot(example_truth(), kReceptionStart);
+  // Four frames per burst, 0.9 s to 0 s old: with max_frame_lag_s 0.25 the two oldest are dropped.
+  BurstySensor sensor(robot, {0.9, 0.6, 0.2, 0.0});
+  execution::ExecutorOptions o = quick();
+  REQUIRE(o.max_frame_lag_s == 0.25);  // the default
+  execution::Executor executor(example_scene(), o);
+  struct Integrated {
+    double time, lag;
+    std::string message;
+  };
+  std::vector<Integrated> integrated;
+  const double t0 = robot.time;
+  const execution::Robot bundle{robot.nav, sensor, robot.camera, robot.clock};
+  const auto r = executor.run(base::parse_query(example_scene(), base::Query::ask("Is there food in the kitchen?")),
+                              bundle, [&](const execution::ExecutorEvent& e) {
+                                if (e.kind != execution::EventKind::FrameIntegrated) return;
+                                integrated.push_back({e.time, t0 + e.time - e.frame->stamp, e.message});
+                              });
+  INFO(r.message);
+  REQUIRE(r.status == ExecutorStatus::Answered);  // the run still answers
+  REQUIRE(integrated.size() == r.timing.frames);
+  CHECK(r.timing.frames + r.timing.frames_dropped == sensor.delivered);  // every frame polled is one or the other
+  CHECK(r.timing.frames_dropped == 2 * (sensor.delivered / 4));
+  CHECK(r.timing.frames == 2 * (sensor.delivered / 4));
+  CHECK(r.timing.max_frame_lag_s == Approx(0.2));
+  // Every frame integrated but the newest of its tick is within the lag; the newest is the burst's last.
+  std::size_t bursts = 0;
+  for (std::size_t i = 0; i < integrated.size(); ++i) {
+    const bool newest = i + 1 == integrated.size() || integrated[i + 1].time != integrated[i].time;
+    if (!newest) CHECK(integrated[i].lag <= o.max_frame_lag_s + 1e-9);
+    if (newest) {
+      CHECK(integrated[i].lag == Approx(0.0).margin(1e-9));
+      ++bursts;
+    }
+    // The first frame integrated after a drop says so, the others do not.
+    if (integrated[i].lag == Approx(0.2))
+      CHECK_THAT(integrated[i].message, Catch::EndsWith("; 2 older frames dropped (lag > 0.25 s)"));
+    else
+      CHECK_THAT(integrated[i].message, !Catch::Contains("dropped"));
+  }
+  CHECK(bursts == sensor.delivered / 4);
+  const auto j = nlohmann::json::parse(execution::to_json(r));
+  CHECK(j["timing"]["frames_dropped"] == r.timing.frames_dropped);
+  CHECK(j["timing"]["max_frame_lag_s"].get<double>() == r.timing.max_frame_lag_s);
+  CHECK_THAT(execution::to_text(r), Catch::Contains(std::to_string(r.timing.frames_dropped) + " dropped"));
+}
 
 TEST_CASE("the loop answers a question about the kitchen on the robot double") {
   test::FakeRobot robot(example_truth(), kReceptionStart);
@@ -57,6 +132,10 @@ TEST_CASE("the loop answers a question about the kitchen on the robot double") {
   CHECK(std::hypot(robot.pose.x - r.final_viewpoint->x, robot.pose.y - r.final_viewpoint->y) < 0.01);
   CHECK(std::abs(std::remainder(robot.pose.theta - r.final_viewpoint->theta, 2 * M_PI)) < 0.01);
   CHECK(r.timing.frames > 0);
+  // A sensor no faster than the loop: every frame integrated, none dropped.
+  CHECK(r.timing.frames == robot.polled);
+  CHECK(r.timing.frames_dropped == 0);
+  CHECK(r.timing.max_frame_lag_s < quick().tick_s);
   CHECK(r.distance_m > 0);
   CHECK(r.sim_time_s > 0);
   REQUIRE_FALSE(r.steps.empty());
@@ -227,6 +306,12 @@ TEST_CASE("invalid executor options name the field") {
   execution::ExecutorOptions o;
   o.hysteresis = -1;
   CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("ExecutorOptions::hysteresis"));
+  o = {};
+  o.max_frame_lag_s = 0;
+  CHECK_THROWS_WITH(execution::Executor(example_scene(), o),
+                    "ExecutorOptions::max_frame_lag_s: must be finite and > 0 seconds");
+  o.max_frame_lag_s = INFINITY;
+  CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("max_frame_lag_s"));
   o = {};
   o.live.ground_clearance_m = std::nan("");
   CHECK_THROWS_WITH(execution::Executor(example_scene(), o), Catch::Contains("live.ground_clearance_m"));

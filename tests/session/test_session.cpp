@@ -108,6 +108,15 @@ TEST_CASE("food in the kitchen: the robot drives there and the image shows the k
   CHECK(r.descriptors.front().target == "food");
   CHECK(r.distance_m > 5.0);  // from the reception across the floor
   CHECK(r.timing.load_s > 0);
+  // The default 2 Hz camera on the simulated clock: every frame rendered is integrated, none dropped.
+  CHECK(r.timing.frames_dropped == 0);
+  CHECK(r.timing.frames == s.simulation()->frames_rendered());
+  CHECK(s.simulation()->frames_dropped() == 0);
+  // The single-view answer's timing is the run's up to its image.
+  REQUIRE(r.single_view);
+  CHECK(r.single_view->timing.frames <= r.timing.frames);
+  CHECK(r.single_view->timing.frames_dropped == 0);
+  CHECK(r.single_view->timing.max_frame_lag_s <= r.timing.max_frame_lag_s);
   // The robot stands where it may go: a public location.
   const auto& semantics = s.scene().world->semantics;
   const Eigen::Vector2d at(r.final_viewpoint->x, r.final_viewpoint->y);

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// The closed loop (the paper's Fig. 1 b–c, Sec. IV-A): drive toward v*, integrate every depth
-/// frame into M3D, re-estimate v* on the updated map, change the goal when another viewpoint is
-/// clearly better, and once v* is reached and stays v* over the frames seen there, take the image
-/// that answers the question. Drives any robot through the interfaces of robot.hpp; knows nothing
+/// The closed loop (the paper's Fig. 1 b–c, Sec. IV-A): drive toward v*, integrate the depth
+/// frames into M3D (dropping those it cannot keep up with: ExecutorOptions::max_frame_lag_s),
+/// re-estimate v* on the updated map, change the goal when another viewpoint is clearly better,
+/// and once v* is reached and stays v* over the frames seen there, take the image that answers
+/// the question. Drives any robot through the interfaces of robot.hpp; knows nothing
 /// of simulation. Design notes: docs/design/executor.md.
 
 #include <atomic>
@@ -31,7 +32,17 @@ struct ExecutorOptions {
   /// by this fraction (0.15 = 15 %), or the goal's score fell to 0, so the robot does not
   /// oscillate between near-equal viewpoints. In [0, 10].
   double hysteresis = 0.15;
-  double tick_s = 0.1;  ///< loop period (robot clock seconds), > 0
+  /// Loop period (robot clock seconds), > 0. A tick that overran its period does not make the
+  /// next ones run back to back: the next tick is at max(previous tick + tick_s, now).
+  double tick_s = 0.1;
+  /// Back-pressure. At each tick the loop polls every frame the DepthSensor has (once: frames
+  /// arriving while it integrates wait for the next tick) and integrates them oldest first, but
+  /// drops a frame that is older than this on the robot's clock (clock.now() − stamp, read before
+  /// each frame) when a newer frame waits behind it; the newest frame of a tick is always
+  /// integrated. A sensor faster than the integration thus costs frames (counted in
+  /// ExecutorTiming::frames_dropped), never a loop that falls behind the clock. Seconds, finite
+  /// and > 0.
+  double max_frame_lag_s = 0.25;
   /// Depth frames integrated at v* (after the navigator reports it reached) with v* unchanged
   /// before the image is taken, >= 0.
   int settle_frames = 2;
@@ -133,6 +144,10 @@ struct ExecutorTiming {
   /// (session::Session does); 0 otherwise.
   double load_s = 0;
   std::size_t frames = 0;  ///< depth frames integrated
+  /// Depth frames polled but not integrated: older than ExecutorOptions::max_frame_lag_s with a
+  /// newer frame behind them (the loop's back-pressure).
+  std::size_t frames_dropped = 0;
+  double max_frame_lag_s = 0;  ///< the largest lag (robot clock − stamp, seconds) of a frame integrated
 };
 
 /// The outcome of a run.
