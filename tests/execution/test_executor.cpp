@@ -116,6 +116,34 @@ TEST_CASE("a sensor faster than the loop: frames too old are dropped and counted
   CHECK_THAT(execution::to_text(r), Catch::Contains(std::to_string(r.timing.frames_dropped) + " dropped"));
 }
 
+TEST_CASE("a tick that overran is not made up for: the ticks after it keep their period") {
+  test::FakeRobot robot(example_truth(), kReceptionStart);
+  // The robot's clock, the 10th sleep of which overruns by 1 s (a slow integration, say).
+  struct SlowOnce final : execution::Clock {
+    explicit SlowOnce(execution::Clock& c) : inner(c) {}
+    double now() const override { return inner.now(); }
+    void sleep_until(double t) override {
+      asked.push_back({t, inner.now()});
+      inner.sleep_until(asked.size() == 10 ? t + 1.0 : t);
+    }
+    execution::Clock& inner;
+    std::vector<std::pair<double, double>> asked;  // (t, now when asked)
+  } clock(robot.clock);
+  execution::ExecutorOptions o = quick();
+  o.max_time_s = 3;
+  execution::Executor executor(example_scene(), o);
+  const auto r = executor.run(base::parse_query(example_scene(), base::Query::ask("Is there food in the kitchen?")),
+                              {robot.nav, robot.depth, robot.camera, clock});
+  CHECK(r.status == ExecutorStatus::TimeBudget);
+  REQUIRE(clock.asked.size() > 15);
+  // One tick at once after the overrun (its t is now), then one per tick_s again.
+  CHECK(clock.asked[10].first == Approx(clock.asked[10].second));
+  for (std::size_t i = 11; i < clock.asked.size(); ++i) {
+    CHECK(clock.asked[i].first == Approx(clock.asked[i - 1].first + o.tick_s));
+    CHECK(clock.asked[i].first > clock.asked[i].second);  // in the future: never back to back
+  }
+}
+
 TEST_CASE("the loop answers a question about the kitchen on the robot double") {
   test::FakeRobot robot(example_truth(), kReceptionStart);
   execution::Executor executor(example_scene(), quick());
