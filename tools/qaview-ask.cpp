@@ -1,13 +1,16 @@
 // qaview-ask: answer a question by driving the simulated robot in the world's ground truth.
 //
 //   qaview-ask --world W.yaml [--truth TRUTH.bt] [--truth-json TRUTH.json] [--start X,Y,THETA] [--seed N]
-//              [--detector noisy|exact|none] "QUESTION" --image ANSWER.png [--images DIR]
-//              [--trace TRACE.json] [--png FIGURE.png] [--progress]
+//              [--detector noisy|exact|none] [--depth WxH@HZ] [--real-time] "QUESTION" --image ANSWER.png
+//              [--images DIR] [--trace TRACE.json] [--png FIGURE.png] [--progress]
 //
 // With a detector (the default: the simulated one with its noise model), the robot looks until
 // sure and the first line on stdout is the answer: "Yes: ...", "No: ..." or "Cannot tell ...".
 // --image is the decisive image with the detection drawn, --images DIR every evidence image
 // (DIR/evidence-01.png, ...). With --detector none, the image of v* is the answer (the paper).
+// --depth sets the simulated depth camera's size and rate (default 160x120@2; a real camera's is
+// 640x480@30), --real-time paces the simulated world by the wall time the loop spends, so that a
+// loop slower than its camera drops frames as on a real robot (not deterministic).
 //
 // Exit codes: 0 = answered (yes or no, or without a detector the image of v*; --image written),
 // 1 = error (nothing written), 2 = bad usage, 3 = not a question one viewpoint can answer
@@ -61,18 +64,22 @@ int ask_main(int argc, char** argv) {
   po::options_description options(
       "qaview-ask: answer a question by driving the simulated robot in the world's ground truth\n"
       "  qaview-ask --world W.yaml [--truth T.bt] [--truth-json T.json] [--start X,Y,THETA] [--seed N]\n"
-      "             [--detector noisy|exact|none] \"QUESTION\" --image ANSWER.png [--images DIR]\n"
-      "             [--trace TRACE.json] [--png FIGURE.png] [--progress]\nOptions");
+      "             [--detector noisy|exact|none] [--depth WxH@HZ] [--real-time] \"QUESTION\"\n"
+      "             --image ANSWER.png [--images DIR] [--trace TRACE.json] [--png FIGURE.png] [--progress]\nOptions");
   tools::SimulatedRobotOptions robot_options;
-  std::string question, asker, image, images, trace, png;
+  std::string question, asker, image, images, trace, png, depth;
   double max_time = 0;
-  bool progress = false;
+  bool progress = false, real_time = false;
   options.add_options()("help,h", "show this help");
   robot_options.add(options);
   // clang-format off
   options.add_options()
       ("asker", po::value(&asker), "who asks (a person of the knowledge base), for 'my office'")
       ("max-time", po::value(&max_time), "time budget in simulated seconds (default 900)")
+      ("depth", po::value(&depth), "the depth camera's size and rate WIDTHxHEIGHT@HZ, e.g. 640x480@30 (default 160x120@2)")
+      ("real-time", po::bool_switch(&real_time),
+       "pace the simulated world by the wall time the robot's loop spends: a loop slower than its camera "
+       "drops frames, as on a real robot (the run then depends on the machine)")
       ("question", po::value(&question)->required(), "the question (positional)")
       ("image", po::value(&image)->required(), "the answer: the decisive image with its detection drawn (PNG)")
       ("images", po::value(&images), "a folder for every evidence image, detections drawn (evidence-01.png, ...)")
@@ -88,6 +95,8 @@ int ask_main(int argc, char** argv) {
   const session::SimulatedSources in = robot_options.sources();
   session::SessionOptions o = robot_options.session_options();
   if (vm.count("max-time")) o.executor.max_time_s = max_time;
+  std::optional<tools::DepthStream> stream;
+  if (vm.count("depth")) stream = tools::parse_depth_stream(depth, "depth");
   const Progress report = tools::tool_progress(progress);
   const bool show_events = tools::progress_wanted(progress);
 
@@ -119,6 +128,12 @@ int ask_main(int argc, char** argv) {
   outputs(true).check();
 
   robot_options.add_simulation(o);
+  if (stream) {
+    o.simulation->depth.width = stream->width;
+    o.simulation->depth.height = stream->height;
+    o.simulation->depth_rate_hz = stream->hz;
+  }
+  o.simulation->real_time = real_time;
   robot.emplace(session::Session::simulated(in, o, report));
   r.emplace(robot->ask(base::Query::ask(question, asker),
                        show_events ? execution::EventCallback(print_event) : execution::EventCallback{},
@@ -128,6 +143,9 @@ int ask_main(int argc, char** argv) {
     return tools::kNotAQuestion;
   }
   std::cout << execution::to_text(*r);
+  if (const sim::Simulation* sim = robot->simulation(); sim && sim->frames_dropped() > 0)
+    std::cout << "depth camera: " << sim->frames_dropped() << " of " << sim->frames_rendered()
+              << " frames lost from its full queue (not polled in time)\n";
   if (!images.empty()) std::filesystem::create_directories(images);
   outputs(r->answered() && r->image).commit();
   if (!r->answered()) {

@@ -1,10 +1,12 @@
 #include "qaview/sim/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 #include "sim/detail/pinhole_rays.hpp"
 
 namespace qaview::sim {
@@ -39,7 +41,7 @@ struct Simulation::Impl {
   public:
     explicit Clock(Impl& s) : s_(s) {}
     double now() const override { return s_.time; }
-    void sleep_until(double t) override { s_.advance_to(t); }
+    void sleep_until(double t) override { s_.sleep_until(t); }
 
   private:
     Impl& s_;
@@ -119,6 +121,15 @@ struct Simulation::Impl {
     }
   }
 
+  /// The clock's sleep: advance_to(t), in real time first charging the caller's wall time since
+  /// the previous sleep returned.
+  void sleep_until(double t) {
+    if (!std::isfinite(t)) throw InvalidArgument("t", "must be finite seconds");
+    if (options.real_time && caller_since) t = std::max(t, time + caller_since->seconds());
+    advance_to(t);
+    if (options.real_time) caller_since.emplace();
+  }
+
   void render_due_frames() {
     while (static_cast<double>(next_frame) / options.depth_rate_hz <= time + 1e-9) {
       const std::uint64_t n = next_frame++;
@@ -162,6 +173,7 @@ struct Simulation::Impl {
   std::uint64_t next_frame = 0;
   std::deque<execution::DepthFrame> queue;
   std::size_t rendered = 0, dropped = 0;
+  std::optional<Stopwatch> caller_since;  // real_time: since the last sleep_until returned
   std::optional<RgbFrame> last_capture;
   std::optional<DepthImage> last_depth;
 };

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/stopwatch.hpp"
 #include "qaview/sim/simulation.hpp"
 #include "sim_scenes.hpp"
 
@@ -199,6 +200,50 @@ TEST_CASE("simulation: depth frames at the rate in simulated time, oldest first,
   CHECK(img.stamp == Approx(10.0));
   REQUIRE(sim.last_capture());
   CHECK(sim.last_capture()->labels.instance.size() == 640u * 480u);
+}
+
+TEST_CASE("simulation: in real time, sleeping first charges the caller's wall time, frames due meanwhile queue",
+          "[sim]") {
+  auto scene = hall_and_room({{4.5, 5.5}});
+  const auto truth = scene.truth();
+  sim::SimulationOptions o;
+  o.depth_rate_hz = 25.0;  // a frame every 2 motion steps
+  o.depth.width = 16;
+  o.depth.height = 12;
+  auto busy = [](double s) {  // the robot's computation, in wall time
+    const Stopwatch w;
+    while (w.seconds() < s) {
+    }
+  };
+  {  // Not in real time: only the time asked for passes, however long the caller computes.
+    sim::Simulation sim(scene.map(), scene.semantics, truth, {2.0, 1.5, 0.0}, o);
+    sim.clock().sleep_until(0.1);
+    busy(0.15);
+    sim.clock().sleep_until(0.2);
+    CHECK(sim.now() == Approx(0.2));
+  }
+  o.real_time = true;
+  sim::Simulation sim(scene.map(), scene.semantics, truth, {2.0, 1.5, 0.0}, o);
+  auto robot = sim.robot();
+  robot.clock.sleep_until(0.1);  // the first sleep charges nothing
+  CHECK(sim.now() == Approx(0.1));
+  while (robot.depth.poll()) {
+  }
+  busy(0.15);
+  robot.clock.sleep_until(0.12);
+  CHECK(sim.now() >= 0.25 - 1e-9);  // 0.1 + the 0.15 s spent, not 0.12
+  // The frames due meanwhile were rendered at their due times (25 Hz), oldest first.
+  std::vector<double> stamps;
+  while (auto f = robot.depth.poll()) stamps.push_back(f->stamp);
+  REQUIRE(stamps.size() >= 3);
+  CHECK(stamps.front() == Approx(0.12));
+  for (std::size_t i = 1; i < stamps.size(); ++i) CHECK(stamps[i] == Approx(stamps[i - 1] + 0.04));
+  CHECK(stamps.back() <= sim.now() + 1e-9);
+  // A time in the past still returns at once, the caller's time charged.
+  const double before = sim.now();
+  busy(0.05);
+  robot.clock.sleep_until(0.0);
+  CHECK(sim.now() >= before + 0.05 - 1e-9);
 }
 
 TEST_CASE("simulation: the same seed gives the same run", "[sim]") {

@@ -30,6 +30,13 @@ if(TARGET qaview-patrol AND TARGET qaview-recall AND TARGET qaview-make-building
   set_tests_properties(tools_qaview_memory PROPERTIES TIMEOUT 300)
 endif()
 
+if(TARGET qaview-ask AND TARGET qaview-make-building)
+  add_test(NAME tools_qaview_ask
+    COMMAND ${CMAKE_COMMAND} -DQAVIEW_ASK=$<TARGET_FILE:qaview-ask> -DMAKE_BUILDING=$<TARGET_FILE:qaview-make-building>
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/qaview-ask -P ${CMAKE_CURRENT_SOURCE_DIR}/qaview_ask_test.cmake)
+  set_tests_properties(tools_qaview_ask PROPERTIES TIMEOUT 300)
+endif()
+
 if(TARGET qaview-ask AND TARGET qaview-patrol AND TARGET qaview-recall AND TARGET qaview-serve AND TARGET qaview-render)
   add_test(NAME tools_qaview_seed
     COMMAND ${CMAKE_COMMAND} -DQAVIEW_ASK=$<TARGET_FILE:qaview-ask> -DQAVIEW_PATROL=$<TARGET_FILE:qaview-patrol>

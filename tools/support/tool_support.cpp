@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <csignal>
@@ -10,6 +12,7 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -126,25 +129,58 @@ void throw_if_invalid_option(const Validation& v, const std::vector<OptionName>&
   throw_if_invalid(v, owner);
 }
 
+namespace {
+
+/// The whole of `text` as a finite number, else nullopt.
+std::optional<double> finite_number(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
 std::vector<double> parse_numbers(const std::string& text, std::size_t count, const char* option) {
   std::vector<double> out;
   std::istringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
-      throw po::validation_error(po::validation_error::invalid_option_value, option, text);
-    out.push_back(v);
+    const auto v = finite_number(item);
+    if (!v) throw po::validation_error(po::validation_error::invalid_option_value, option, text);
+    out.push_back(*v);
   }
   if (out.size() != count || (!text.empty() && text.back() == ','))
     throw po::validation_error(po::validation_error::invalid_option_value, option, text);
   return out;
+}
+
+DepthStream parse_depth_stream(const std::string& text, const char* option) {
+  const auto bad = [&](const std::string& why) {
+    return po::error(std::string("--") + option + ": " + why + " (expected WIDTHxHEIGHT@HZ, e.g. 640x480@30; got '" +
+                     text + "')");
+  };
+  const std::size_t x = text.find('x'), at = text.find('@');
+  if (x == std::string::npos || at == std::string::npos || at < x) throw bad("malformed");
+  const auto pixels = [&](const std::string& part, const char* what) {
+    const bool digits =
+        !part.empty() && std::all_of(part.begin(), part.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+    if (!digits) throw bad(std::string("the ") + what + " is not a whole number");
+    const double v = finite_number(part).value_or(0);
+    if (v < 1 || v > 4096) throw bad(std::string("the ") + what + " must be in [1, 4096] pixels");
+    return static_cast<int>(v);
+  };
+  DepthStream d;
+  d.width = pixels(text.substr(0, x), "width");
+  d.height = pixels(text.substr(x + 1, at - x - 1), "height");
+  d.hz = finite_number(text.substr(at + 1)).value_or(0);
+  if (!(d.hz > 0 && d.hz <= 1000)) throw bad("the rate must be a number of frames per second in (0, 1000]");
+  return d;
 }
 
 execution::Pose2D parse_pose(const std::string& text, const char* option) {

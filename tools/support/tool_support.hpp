@@ -56,6 +56,15 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t count, co
 /// boost::program_options validation_error naming `option` otherwise.
 execution::Pose2D parse_pose(const std::string& text, const char* option);
 
+/// A depth camera's stream: its image size and frame rate.
+struct DepthStream {
+  int width = 0, height = 0;  ///< pixels, in [1, 4096]
+  double hz = 0;              ///< frames per second, in (0, 1000]
+};
+/// "WIDTHxHEIGHT@HZ" (e.g. "640x480@30"); bad usage otherwise (a boost::program_options error
+/// naming `option` and the expected form).
+DepthStream parse_depth_stream(const std::string& text, const char* option);
+
 /// A `--seed` value: an unsigned 64-bit integer written in decimal. "-1" and other negative or
 /// out-of-range text is a usage error (boost would wrap "-1" to 2^64 - 1).
 struct Seed {

@@ -7,7 +7,8 @@
 /// Time advances only through the clock, in steps of time_step_s: each step moves the robot
 /// (checked against the truth), and whenever a depth frame is due it is rendered at the robot's
 /// pose, given to the robot's planner and queued for DepthSensor::poll(). Everything is
-/// deterministic for a seed: the same options, truth, start and calls give the same run.
+/// deterministic for a seed: the same options, truth, start and calls give the same run —
+/// unless SimulationOptions::real_time paces the world by the caller's wall time.
 
 #include <cstddef>
 #include <cstdint>
@@ -43,6 +44,15 @@ struct SimulationOptions {
   double time_step_s = 0.02;           ///< motion step, simulated seconds, > 0
   std::uint64_t seed = 0;              ///< seed of everything random (the depth noise)
   std::size_t max_queued_frames = 64;  ///< frames kept for poll(); older ones are dropped, >= 1
+  /// Paced in real time: the clock's sleep_until(t) first charges the wall time the caller spent
+  /// since the previous sleep_until returned (the robot's own computation, not the simulator's
+  /// rendering), i.e. it advances the world to max(t, now() + that time); the first call charges
+  /// nothing. Frames due meanwhile are rendered at their due times and queue, so a loop slower
+  /// than its camera sees a backlog (and drops frames, ExecutorOptions::max_frame_lag_s) as on a
+  /// real robot. A run then depends on the machine and its load: not deterministic, for
+  /// benchmarks and demos. Between two runs the caller's idle time is charged too (the world runs
+  /// on, as a real robot's does). Default false: simulated time passes only as asked.
+  bool real_time = false;
   SimulationFaults faults;
 
   /// The robot's radius and the colour camera from a world manifest, the rest default.
