@@ -1,8 +1,9 @@
 // Simulator benchmark on the example building (seed 1) and its labelled ground truth: a depth
-// frame (160 × 120), a colour image with labels (640 × 480), a path plan across the floor, and
-// simulated seconds per wall second of a robot driving across the floor with its cameras
-// running. Each against a baseline in the same run (OctoMap castRay for the frames, Dijkstra for
-// A*, the castRay depth camera for the drive), with the ratios; JSON with --json.
+// frame (160 × 120, and a real RGB-D camera's 640 × 480 with and without labels), a colour image
+// with labels (640 × 480), a path plan across the floor, and simulated seconds per wall second of
+// a robot driving across the floor with its cameras running. Each against a baseline in the same
+// run (OctoMap castRay for the frames, Dijkstra for A*, the castRay depth camera for the drive),
+// with the ratios; JSON with --json.
 //
 //   bench_sim [--repeats N] [--json OUT.json]
 #include <algorithm>
@@ -177,6 +178,63 @@ int main(int argc, char** argv) {
                           {"pixels_differing", differ}};
     std::printf("depth frame 160 x 120: %s (castRay %.2f ms, %.0fx); %zu of %zu pixels differ; target <= 5 ms: %s\n",
                 describe(te, kPoses.size()).c_str(), c, c / e, differ, pixels, e <= 5.0 ? "met" : "NOT met");
+  }
+
+  // 1b. Depth frames at a real RGB-D camera's 640 × 480: render + to_frame (the frame the
+  // simulated robot queues), all threads and one thread, against castRay on a few poses (its
+  // noise-free depths compared pixel by pixel).
+  {
+    sim::DepthCameraOptions full;
+    full.width = 640;
+    full.height = 480;
+    const sim::DepthCamera fast(*embree, full), slow(*castray, full);
+    const std::size_t few = 3;
+    std::size_t differ = 0, pixels = 0, points = 0;
+    const Timing tc = time_it(1, [&] {
+      for (std::size_t i = 0; i < few; ++i) (void)slow.to_frame(slow.render(kPoses[i], 0, i));
+    });
+    for (std::size_t i = 0; i < few; ++i) {
+      const auto a = fast.render(kPoses[i], 0, std::nullopt), b = slow.render(kPoses[i], 0, std::nullopt);
+      for (std::size_t k = 0; k < a.depth_m.size(); ++k) differ += a.depth_m[k] != b.depth_m[k];
+      pixels += a.depth_m.size();
+    }
+    const Timing te = time_it(repeats, [&] {
+      for (std::size_t i = 0; i < kPoses.size(); ++i)
+        points += fast.to_frame(fast.render(kPoses[i], 0, i)).points.size();
+    });
+    Timing one;
+    {
+      tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+      one = time_it(std::max(1, repeats / 2), [&] {
+        for (std::size_t i = 0; i < kPoses.size(); ++i) (void)fast.to_frame(fast.render(kPoses[i], 0, i));
+      });
+    }
+    const Timing tl = time_it(repeats, [&] {
+      for (std::size_t i = 0; i < kPoses.size(); ++i) {
+        sim::LabelImage labels;
+        (void)fast.to_frame(fast.render(kPoses[i], 0, i, &labels));
+      }
+    });
+    const double e = te.median_ms / kPoses.size(), c = tc.median_ms / few, l = tl.median_ms / kPoses.size();
+    out["depth_frame_full"] = {{"width", 640},
+                               {"height", 480},
+                               {"what", "DepthCamera::render + to_frame, noisy"},
+                               {"embree", per(te, kPoses.size())},
+                               {"embree_one_thread", per(one, kPoses.size())},
+                               {"embree_with_labels", per(tl, kPoses.size())},
+                               {"castray_ms", c},
+                               {"castray_poses", few},
+                               {"ratio", c / e},
+                               {"mean_points", points / (kPoses.size() * static_cast<std::size_t>(repeats))},
+                               {"target_ms", 10.0},
+                               {"met", l <= 10.0},
+                               {"pixels_compared", pixels},
+                               {"pixels_differing", differ}};
+    std::printf(
+        "depth frame 640 x 480 (render + to_frame): %s (one thread: %s; with labels: %s; castRay %.0f ms, %.0fx); "
+        "%zu of %zu pixels differ; depth + labels target <= 10 ms: %s\n",
+        describe(te, kPoses.size()).c_str(), describe(one, kPoses.size()).c_str(), describe(tl, kPoses.size()).c_str(),
+        c, c / e, differ, pixels, l <= 10.0 ? "met" : "NOT met");
   }
 
   // 2. Colour images with labels: all threads, one thread, and castRay on a few poses.

@@ -39,22 +39,36 @@ DepthCamera::DepthCamera(const TrueWorld& truth, DepthCameraOptions options)
   auto rays = detail::make_pinhole_rays(intrinsics_);
   rays_ = std::move(rays.rays);
   pixel_ = std::move(rays.pixel);
+  // Ray length per metre of depth, for the range cut's quick test.
+  length_per_depth_.reserve(pixel_.size());
+  const auto w = static_cast<std::uint32_t>(intrinsics_.width);
+  for (const std::uint32_t p : pixel_)
+    length_per_depth_.push_back(
+        static_cast<float>(detail::ray_length(intrinsics_, static_cast<int>(p % w), static_cast<int>(p / w), 1.0f)));
 }
 
 Eigen::Isometry3d DepthCamera::pose_of(const execution::Pose2D& robot) const {
   return execution::camera_pose(robot, options_.height_m, radians(options_.pitch_deg));
 }
 
-DepthImage DepthCamera::render(const Eigen::Isometry3d& pose, double stamp,
-                               std::optional<std::uint64_t> noise_seed) const {
+DepthImage DepthCamera::render(const Eigen::Isometry3d& pose, double stamp, std::optional<std::uint64_t> noise_seed,
+                               LabelImage* labels) const {
   DepthImage img;
   img.intrinsics = intrinsics_;
   img.pose = pose;
   img.stamp = stamp;
   img.depth_m.assign(pixel_.size(), 0.0f);
+  if (labels) {
+    labels->width = intrinsics_.width;
+    labels->height = intrinsics_.height;
+    labels->instance.assign(pixel_.size(), 0);
+    labels->class_id.assign(pixel_.size(), 0);
+  }
+  const std::vector<LabelInstance>& instances = truth_->labels().instances();
   // The noise may carry a return past the range: cast a little farther and cut after the noise.
   const double slack = noise_seed ? 6.0 * options_.noise_sigma_per_m2 * options_.max_range_m * options_.max_range_m : 0;
   const auto w = static_cast<std::uint32_t>(intrinsics_.width);
+  const double near = options_.max_range_m * (1 - 1e-6), far = options_.max_range_m * (1 + 1e-6);
   detail::cast_pinhole(*truth_, rays_, pose, options_.max_range_m + slack,
                        [&](std::size_t first, std::span<const SurfaceHit> hits, std::span<const Eigen::Vector3f>) {
                          for (std::size_t k = 0; k < hits.size(); ++k) {
@@ -69,9 +83,20 @@ DepthImage DepthCamera::render(const Eigen::Isometry3d& pose, double stamp,
                            const float d = static_cast<float>(z);
                            // The rule of back_project(): depth >= min range, ray length <= max range.
                            if (!(d > 0) || d < options_.min_range_m) continue;
-                           const int u = static_cast<int>(pixel_[i] % w), v = static_cast<int>(pixel_[i] / w);
-                           if (detail::ray_length(intrinsics_, u, v, d) > options_.max_range_m) continue;
+                           // The ray length to within 1e-7 (the per-pixel factor is a float);
+                           // exactly as back_project() computes it only near the range.
+                           const double length = static_cast<double>(d) * length_per_depth_[i];
+                           if (length > far) continue;
+                           if (length >= near) {
+                             const int u = static_cast<int>(pixel_[i] % w), v = static_cast<int>(pixel_[i] / w);
+                             if (detail::ray_length(intrinsics_, u, v, d) > options_.max_range_m) continue;
+                           }
                            img.depth_m[pixel_[i]] = d;
+                           if (labels) {
+                             const InstanceId inst = truth_->instance_at(hits[k].key);
+                             labels->instance[pixel_[i]] = inst;
+                             labels->class_id[pixel_[i]] = instances[inst].class_id;
+                           }
                          }
                        });
   return img;

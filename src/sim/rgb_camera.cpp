@@ -85,16 +85,6 @@ Validation RgbCameraOptions::validate() const {
   return std::nullopt;
 }
 
-std::size_t LabelImage::count(InstanceId id) const {
-  return static_cast<std::size_t>(std::count(instance.begin(), instance.end(), id));
-}
-
-std::map<InstanceId, std::size_t> LabelImage::counts() const {
-  std::map<InstanceId, std::size_t> n;
-  for (const InstanceId id : instance) ++n[id];
-  return n;
-}
-
 RgbCamera::RgbCamera(const TrueWorld& truth, RgbCameraOptions options) : truth_(&truth), options_(std::move(options)) {
   throw_if_invalid(options_.validate(), "RgbCameraOptions");
   intrinsics_ =

@@ -88,6 +88,16 @@ struct RunsHash {
 
 }  // namespace
 
+std::size_t LabelImage::count(InstanceId id) const {
+  return static_cast<std::size_t>(std::count(instance.begin(), instance.end(), id));
+}
+
+std::map<InstanceId, std::size_t> LabelImage::counts() const {
+  std::map<InstanceId, std::size_t> n;
+  for (const InstanceId id : instance) ++n[id];
+  return n;
+}
+
 TruthLabels::TruthLabels(double resolution) : resolution_(resolution), classes_{kUnlabelled}, instances_{{"", 0}} {
   if (!(std::isfinite(resolution) && resolution > 0))
     throw InvalidArgument("TruthLabels::resolution", "must be finite and > 0 metres");

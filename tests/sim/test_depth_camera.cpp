@@ -2,7 +2,8 @@
 // depths worked out by hand, pixel by pixel (the middle of each ray's chord through the first
 // voxel it enters); the noise has the documented spread and is
 // determined by its seed; frames back-project onto the surfaces; and on the example building's
-// truth the Embree caster gives the same depths as OctoMap's castRay.
+// truth the Embree caster gives the same depths as OctoMap's castRay, and the labels of the same
+// cast are those the colour camera sees.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "example_truth.hpp"
 #include "qaview/core/error.hpp"
 #include "qaview/sim/depth_camera.hpp"
+#include "qaview/sim/rgb_camera.hpp"
 #include "sim_scenes.hpp"
 
 using namespace qaview;
@@ -204,6 +206,14 @@ TEST_CASE("depth camera: on the example building Embree and OctoMap castRay give
   CHECK(embree.caster().name() == "embree");
   CHECK(castray.caster().name() == "octomap");
   const sim::DepthCamera a(embree), b(castray);
+  sim::RgbCameraOptions same;
+  same.width = a.options().width;
+  same.height = a.options().height;
+  same.hfov_deg = a.options().hfov_deg;
+  same.vfov_deg = a.options().vfov_deg;
+  same.height_m = a.options().height_m;
+  same.pitch_deg = a.options().pitch_deg;
+  const sim::RgbCamera rgb_like_depth(embree, same);
   std::size_t returns = 0, pixels = 0;
   for (const execution::Pose2D& pose :
        {execution::Pose2D{10.0, 5.5, 0.0}, execution::Pose2D{2.0, 5.5, std::numbers::pi / 2},
@@ -217,6 +227,22 @@ TEST_CASE("depth camera: on the example building Embree and OctoMap castRay give
     CHECK(differ == 0);
     returns += da.returns();
     pixels += da.depth_m.size();
+    // The labels of the same cast: the depths unchanged, and per return the instance the colour
+    // camera with the depth camera's intrinsics and mount sees there (0 without a return).
+    sim::LabelImage labels;
+    const auto dl = a.render(pose, 0, 7, &labels);
+    CHECK(dl.depth_m == a.render(pose, 0, 7).depth_m);
+    REQUIRE(labels.instance.size() == dl.depth_m.size());
+    CHECK(labels.width == dl.intrinsics.width);
+    const sim::RgbFrame rgb = rgb_like_depth.render(pose);
+    std::size_t labelled = 0, wrong = 0;
+    for (std::size_t i = 0; i < dl.depth_m.size(); ++i) {
+      const sim::InstanceId want = dl.depth_m[i] > 0 ? rgb.labels.instance[i] : 0;
+      wrong += labels.instance[i] != want || labels.class_id[i] != embree.labels().instances()[want].class_id;
+      labelled += labels.instance[i] != 0;
+    }
+    CHECK(wrong == 0);
+    CHECK(labelled > 0);
   }
   CHECK(returns > pixels / 2);  // the poses look at walls, doors and rooms, not into the void
 }

@@ -66,11 +66,15 @@ public:
   Eigen::Isometry3d pose_of(const execution::Pose2D& robot) const;
 
   /// The depth image from the camera at `pose` (map ← optical). `noise_seed`: the seed of the
-  /// noise (the same seed gives the same image); nullopt renders without noise.
-  DepthImage render(const Eigen::Isometry3d& pose, double stamp, std::optional<std::uint64_t> noise_seed) const;
+  /// noise (the same seed gives the same image); nullopt renders without noise. With `labels`,
+  /// also the label image of the same cast: per pixel with a return, the instance and class of
+  /// the true voxel it hit (0 elsewhere) — no second cast.
+  DepthImage render(const Eigen::Isometry3d& pose, double stamp, std::optional<std::uint64_t> noise_seed,
+                    LabelImage* labels = nullptr) const;
   /// The same from the camera of a robot at `robot`.
-  DepthImage render(const execution::Pose2D& robot, double stamp, std::optional<std::uint64_t> noise_seed) const {
-    return render(pose_of(robot), stamp, noise_seed);
+  DepthImage render(const execution::Pose2D& robot, double stamp, std::optional<std::uint64_t> noise_seed,
+                    LabelImage* labels = nullptr) const {
+    return render(pose_of(robot), stamp, noise_seed, labels);
   }
   /// The image as the point cloud a DepthSensor delivers (back_project() with this camera's ranges).
   execution::DepthFrame to_frame(const DepthImage& image) const;
@@ -79,8 +83,9 @@ private:
   const TrueWorld* truth_;
   DepthCameraOptions options_;
   execution::PinholeIntrinsics intrinsics_;
-  std::vector<Eigen::Vector3f> rays_;  // unit rays in the optical frame, in 4 × 4 tiles
-  std::vector<std::uint32_t> pixel_;   // pixel index of each ray
+  std::vector<Eigen::Vector3f> rays_;    // unit rays in the optical frame, in 4 × 4 tiles
+  std::vector<std::uint32_t> pixel_;     // pixel index of each ray
+  std::vector<float> length_per_depth_;  // ray length per metre of depth, of each ray
 };
 
 }  // namespace qaview::sim

@@ -8,7 +8,6 @@
 /// evaluation judges answers with, and the depth of every pixel.
 
 #include <cstdint>
-#include <map>
 #include <string_view>
 #include <vector>
 
@@ -40,19 +39,6 @@ struct RgbCameraOptions {
   static RgbCameraOptions from_camera(const world::CameraParameters& camera);
   /// std::nullopt when valid, else the field at fault and why.
   Validation validate() const;
-};
-
-/// The per-pixel labels of an image: what the pixel's ray hit (0 = nothing or unlabelled).
-struct LabelImage {
-  int width = 0;
-  int height = 0;
-  std::vector<InstanceId> instance;  ///< row-major, top row first
-  std::vector<ClassId> class_id;     ///< row-major, top row first
-
-  /// Pixels showing `id`.
-  std::size_t count(InstanceId id) const;
-  /// Pixels per instance shown (instance 0 = no surface or unlabelled), sorted by id.
-  std::map<InstanceId, std::size_t> counts() const;
 };
 
 /// One rendered colour image with its labels.

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -99,6 +100,20 @@ private:
   std::vector<std::uint32_t> column_profile_;  // row-major, ky0 first; 0 = no runs
   std::vector<std::uint32_t> profile_start_;   // runs of profile p: [start[p], start[p + 1])
   std::vector<LabelRun> runs_;
+};
+
+/// The per-pixel labels of an image (a colour camera's, or a depth camera's): what the pixel's
+/// ray hit (0 = nothing or unlabelled).
+struct LabelImage {
+  int width = 0;
+  int height = 0;
+  std::vector<InstanceId> instance;  ///< row-major, top row first
+  std::vector<ClassId> class_id;     ///< row-major, top row first
+
+  /// Pixels showing `id`.
+  std::size_t count(InstanceId id) const;
+  /// Pixels per instance shown (instance 0 = no surface or unlabelled), sorted by id.
+  std::map<InstanceId, std::size_t> counts() const;
 };
 
 /// How a painted box treats voxels that already have a label.
