@@ -4,7 +4,7 @@
 # Run: <build>/benchmarks/execution/bench_execution [--json OUT.json]
 # Reference result: reference.json beside this file; figures in README.md.
 if(TARGET qaview_example_building)
-  qaview_add_benchmark(bench_execution bench_execution.cpp)
+  qaview_add_benchmark(bench_execution bench_execution.cpp full_rate.cpp replay.cpp)
   target_link_libraries(bench_execution PRIVATE qaview_example_building nlohmann_json::nlohmann_json TBB::tbb)
   target_compile_definitions(bench_execution PRIVATE QAVIEW_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/building/data")
 endif()

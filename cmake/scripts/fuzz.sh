@@ -11,9 +11,9 @@ if ! compgen -G "$build/tests/fuzz/fuzz_*" >/dev/null; then
   exit 0
 fi
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-status=0
-for fuzzer in "$build"/tests/fuzz/fuzz_*; do
-  [[ -x "$fuzzer" && -f "$fuzzer" ]] || continue
+# One target per core at a time (each fuzzer is one process): the run takes seconds x targets / cores.
+run_one() {
+  local fuzzer=$1 name corpus seeds dirs
   name=$(basename "$fuzzer")
   corpus="$build/fuzz-corpus/$name"
   mkdir -p "$corpus"
@@ -26,8 +26,23 @@ for fuzzer in "$build"/tests/fuzz/fuzz_*; do
   else
     echo "fuzz: $name failed:" >&2
     tail -n 40 "$build/$name.log" >&2
-    status=1
+    return 1
   fi
+}
+status=0
+running=0
+for fuzzer in "$build"/tests/fuzz/fuzz_*; do
+  [[ -x "$fuzzer" && -f "$fuzzer" ]] || continue
+  if ((running >= $(nproc))); then
+    wait -n || status=1
+    running=$((running - 1))
+  fi
+  run_one "$fuzzer" &
+  running=$((running + 1))
+done
+while ((running > 0)); do
+  wait -n || status=1
+  running=$((running - 1))
 done
 [[ $status -eq 0 ]] && echo "fuzz: all targets ran clean" >&2
 exit $status

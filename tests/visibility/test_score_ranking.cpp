@@ -71,3 +71,26 @@ TEST_CASE("rank_scores: a place's tie goes to its lower viewpoint id, all zero m
   CHECK(empty.places.empty());
   CHECK_FALSE(empty.best);
 }
+
+TEST_CASE("rank_scores on many viewpoints, most 0, in any order and with sparse place ids: the full order") {
+  // The order a plain sort by (score desc, id) gives, for zeros out of id order, place ids far
+  // apart (the hash-map path) and one negative score (below the zeros).
+  std::vector<ViewpointScore> in;
+  for (int i = 0; i < 500; ++i)
+    in.push_back(view((i * 7919) % 500, (i % 5) * 1000000, i % 9 == 0 ? 0.01 * (i % 13) : 0));
+  in.push_back(view(777, 3, -1.0));
+  ScoreResult r;
+  r.ranked = in;
+  visibility::rank_scores(r);
+  std::vector<ViewpointScore> want = in;
+  std::sort(want.begin(), want.end(), [](const ViewpointScore& a, const ViewpointScore& b) {
+    return a.score != b.score ? a.score > b.score : a.viewpoint_id < b.viewpoint_id;
+  });
+  std::vector<int> want_ids;
+  for (const auto& v : want) want_ids.push_back(v.viewpoint_id);
+  CHECK(ids(r) == want_ids);
+  CHECK(r.ranked.back().viewpoint_id == 777);
+  REQUIRE(r.best);
+  CHECK(r.best->viewpoint_id == want_ids.front());
+  CHECK(r.places.size() == 6);
+}
