@@ -108,9 +108,9 @@ void ray_cells(const octomap::OcTree& tree, const octomap::point3d& origin, cons
       t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
     }
   }
-  // The walk keeps the cell (its index) and the three t_max in registers (an array indexed by the axis keeps them in
-  // memory, a store-to-load chain per step); the axis chosen as above: x if t_x < t_y and t_x <
-  // t_z, else z if t_x < t_y, else y if t_y < t_z, else z.
+  // The walk keeps the cell (its index) and the three t_max in registers (an array indexed by
+  // the axis keeps them in memory: a store-to-load chain per step). The axis is octomap's
+  // choice: x if t_x < t_y and t_x < t_z, else z if t_x < t_y, else y if t_y < t_z, else z.
   double tx = t_max[0], ty = t_max[1], tz = t_max[2];
   const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
   const std::ptrdiff_t sx = step[0], sy = step[1], sz = step[2];

@@ -26,7 +26,8 @@ namespace qaview::world::detail {
 /// limit) clear space up to the range only. Rays to `ground` points clear space up to and
 /// including the point (octomap_server's ground points), unless another ray ends there. Returns
 /// the classified changes. With `merge`, only the first ray (in input order) of each end voxel
-/// is traced, and every ray's end voxel is marked (RayTracing::PerEndVoxel). Preconditions
+/// is traced, and every ray's end voxel is marked (RayTracing::PerEndVoxel); a frame whose key
+/// box is too large for the mark grids (no range limit) is traced exactly. Preconditions
 /// (checked by the caller): finite points, origin inside the octree.
 VoxelUpdate batch_insert(octomap::OcTree& tree, std::span<const Eigen::Vector3f> points,
                          std::span<const Eigen::Vector3f> ground, const Eigen::Vector3d& origin, double max_range,
