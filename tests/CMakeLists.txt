@@ -27,6 +27,22 @@ function(qaview_check_test_names)
   endforeach()
 endfunction()
 
+# One ctest test per TEST_CASE (each case in its own process), or with QAVIEW_TEST_PER_CASE=OFF
+# one per test executable: its cases in one process, sharing the fixtures it loads once (the
+# example scene). The sanitizer build uses OFF, since there loading the scene again for every
+# case took most of the suite's time.
+option(QAVIEW_TEST_PER_CASE "One ctest test per Catch2 test case (OFF: one per test executable)" ON)
+# qaview_register_tests(<name> <timeout per case> [ctest properties...]).
+function(qaview_register_tests name timeout)
+  if(QAVIEW_TEST_PER_CASE)
+    catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES ${ARGN} TIMEOUT ${timeout})
+  else()
+    add_test(NAME ${name} COMMAND ${name} --warn NoTests)
+    math(EXPR whole "${timeout} * 4")
+    set_tests_properties(${name} PROPERTIES ${ARGN} TIMEOUT ${whole})
+  endif()
+endfunction()
+
 # qaview_add_test(<name> <sources>...): a Catch2 test executable, one ctest test per TEST_CASE.
 function(qaview_add_test name)
   qaview_check_test_names(${ARGN})
@@ -39,7 +55,7 @@ function(qaview_add_test name)
   qaview_set_warnings(${name})
   qaview_test_optimisation(${name})
   # --warn NoTests: a test whose name filter matches no case fails instead of passing silently.
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES TIMEOUT 600)
+  qaview_register_tests(${name} 600)
 endfunction()
 
 # qaview_add_real_data_test(<name> <sources>...): as above, on ../shared/data; every test case
@@ -54,7 +70,7 @@ function(qaview_add_real_data_test name)
     QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
   qaview_set_warnings(${name})
   qaview_test_optimisation(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  qaview_register_tests(${name} 900 SKIP_RETURN_CODE 77)
 endfunction()
 
 # qaview_link_example_building(<target>): the example building generator for a test (the library

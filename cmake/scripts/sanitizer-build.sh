@@ -12,8 +12,10 @@ build="$root/build-asan"
 bash "$here/install-deps.sh" >&2
 # -O1 -g1 (line tables for the reports): compiles 2-2.3x faster than RelWithDebInfo's -O2 -g
 # under the sanitizers (measured on viewpoint_scorer.cpp and semantic_map.cpp).
+# One ctest test per test executable (tests/CMakeLists.txt, QAVIEW_TEST_PER_CASE): under the
+# sanitizers, loading the example scene again for every test case took most of the suite's time.
 args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DQAVIEW_SANITIZE=ON
-  -DQAVIEW_BUILD_BENCHMARKS=OFF)
+  -DQAVIEW_BUILD_BENCHMARKS=OFF -DQAVIEW_TEST_PER_CASE=OFF)
 # A configured folder keeps its compiler and options.
 if [[ ! -f "$build/CMakeCache.txt" ]] && command -v clang++ >/dev/null; then
   export CC=clang CXX=clang++

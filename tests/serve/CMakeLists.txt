@@ -29,8 +29,7 @@ target_compile_definitions(test_serve_browser PRIVATE QAVIEW_SOURCE_DIR="${PROJE
                                                       QAVIEW_BINARY_DIR="${PROJECT_BINARY_DIR}")
 qaview_set_warnings(test_serve_browser)
 qaview_link_example_building(test_serve_browser)
-catch_discover_tests(test_serve_browser TEST_PREFIX "test_serve_browser:" EXTRA_ARGS --warn NoTests
-                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+qaview_register_tests(test_serve_browser 600 SKIP_RETURN_CODE 77)
 qaview_add_test(test_serve_memory_link test_memory_link.cpp)
 qaview_link_example_building(test_serve_memory_link)
 target_link_libraries(test_serve_memory_link PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
