@@ -3,24 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 #include "execution/detail/run.hpp"
 #include "qaview/core/angles.hpp"
 #include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
 #include "qaview/world/geometry.hpp"
 
 namespace qaview::execution::detail {
 
 namespace {
-
-std::string fixed(double x, int digits = 2) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
 
 topology::Viewpoint as_viewpoint(const visibility::ViewpointScore& s) {
   return {s.viewpoint_id, s.place_id, s.x, s.y, s.theta};
@@ -91,7 +83,7 @@ std::optional<Run::NextLook> Run::observe_again() {
   const double p = p_present();
   r_.verdict.p_present = p;
   const std::string after = p_after(p);
-  std::string why = fixed(100 * std::max(0.0, hidden), 0) +
+  std::string why = fixed_digits(100 * std::max(0.0, hidden), 0) +
                     " % of the field turned out hidden from every permitted viewpoint (what the depth camera "
                     "found since the start)";
   for (const auto& d : closed_doors()) why += "; " + d + " is closed";
@@ -103,7 +95,7 @@ std::optional<Run::NextLook> Run::observe_again() {
 bool Run::answer_no_if_sure(double p, const std::string& after, const std::string& why) {
   if (p > o_.presence.no_threshold) return false;
   decide(Verdict::No,
-         "not detected: " + after + " (threshold " + fixed(o_.presence.no_threshold, 3) + ")" +
+         "not detected: " + after + " (threshold " + fixed_digits(o_.presence.no_threshold, 3) + ")" +
              (why.empty() ? "" : "; " + why),
          most_mass_seen());
   finish(ExecutorStatus::Answered, r_.verdict.reason);
@@ -217,7 +209,7 @@ void Run::look(CameraImage image) {
     // The largest detection is the one to frame.
     const auto best = std::max_element(ev.detections.begin(), ev.detections.end(),
                                        [](const auto& a, const auto& b) { return a.box.area() < b.box.area(); });
-    emit(EventKind::Looked, "found " + best->target + " (confidence " + fixed(best->confidence) + ")", goal_);
+    emit(EventKind::Looked, "found " + best->target + " (confidence " + fixed_digits(best->confidence, 2) + ")", goal_);
     found(index, *best);
     return;
   }
@@ -292,7 +284,8 @@ void Run::found(std::size_t evidence, const Detection& best) {
   turn.x = pose_.x;
   turn.y = pose_.y;
   turn.theta = wrap_pi(pose_.theta - bearing);
-  send_goal(turn, "re-framing the detection: turning " + fixed(-bearing * 180 / std::numbers::pi, 1) + " degrees");
+  send_goal(turn,
+            "re-framing the detection: turning " + fixed_digits(-bearing * 180 / std::numbers::pi, 1) + " degrees");
 }
 
 void Run::yes_from_first(const std::string& how) {
@@ -394,7 +387,8 @@ bool Run::go_look(const std::string& why) {
   const auto next = plan_look();
   if (!next) return false;
   take_look(*next, why + "; viewpoint " + std::to_string(next->viewpoint.viewpoint_id) + " rules out " +
-                       fixed(100 * next->gain, 1) + " % of the field (" + fixed(100 * next->rate, 2) + " %/s)");
+                       fixed_digits(100 * next->gain, 1) + " % of the field (" + fixed_digits(100 * next->rate, 2) +
+                       " %/s)");
   return true;
 }
 
@@ -413,21 +407,21 @@ bool Run::re_plan(const std::string& cause, bool goal_failed) {
     goal_rate_ = next->rate;
   } else if (next->rate > goal_rate_ * (1 + o_.hysteresis)) {
     take_look(*next, cause + ": viewpoint " + std::to_string(next->viewpoint.viewpoint_id) +
-                         " rules out more per second (" + fixed(100 * next->rate, 2) + " %/s against " +
-                         fixed(100 * goal_rate_, 2) + ")");
+                         " rules out more per second (" + fixed_digits(100 * next->rate, 2) + " %/s against " +
+                         fixed_digits(100 * goal_rate_, 2) + ")");
   }
   return true;
 }
 
 std::string Run::p_after(double p) const {
   const std::size_t n = r_.verdict.evidence.size();
-  return "P(present) = " + fixed(p, 3) + " after " + std::to_string(n) + " image" + (n == 1 ? "" : "s");
+  return "P(present) = " + fixed_digits(p, 3) + " after " + std::to_string(n) + " image" + (n == 1 ? "" : "s");
 }
 
 std::string Run::undecided_reason() const {
   const double p = p_present();
   std::string why = p_after(p) + ", and no reachable viewpoint rules out more of the location's field";
-  why += " (" + fixed(100 * mass_seen(), 0) + " % of it seen)";
+  why += " (" + fixed_digits(100 * mass_seen(), 0) + " % of it seen)";
   return why + blocked_by();
 }
 

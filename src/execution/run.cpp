@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "qaview/core/error.hpp"
+#include "qaview/core/strings.hpp"
 
 namespace qaview::execution::detail {
 
@@ -22,17 +22,11 @@ std::optional<double> score_of(const visibility::ScoreResult& r, int viewpoint_i
 
 /// "0.25 s".
 std::string seconds(double s) {
-  std::ostringstream out;
-  out.precision(3);
-  out << s << " s";
-  return out.str();
+  return significant(s, 3) + " s";
 }
 
 std::string percent(double x) {
-  std::ostringstream s;
-  s.precision(3);
-  s << 100 * x << " %";
-  return s.str();
+  return significant(100 * x, 3) + " %";
 }
 
 }  // namespace

@@ -3,25 +3,18 @@
 #include "memory/detail/recall_verdict.hpp"
 
 #include <algorithm>
-#include <iomanip>
 #include <optional>
-#include <sstream>
 #include <unordered_set>
 
 #include "qaview/base/scene_field.hpp"
 #include "qaview/core/angles.hpp"
+#include "qaview/core/strings.hpp"
 #include "qaview/execution/detection_area.hpp"
 #include "qaview/visibility/camera_rays.hpp"
 
 namespace qaview::memory::detail {
 
 namespace {
-
-std::string fixed(double x, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << x;
-  return s.str();
-}
 
 /// The presence belief of each descriptor whose target the detector sees, weighed by P(z | q),
 /// and what an image shows of each one's field.
@@ -224,14 +217,14 @@ void recall_verdict(const base::Scene& scene, const ImageMemory& memory, const R
       for (std::size_t i = 0; i < v.evidence.size(); ++i)
         if (v.evidence[i].field_mass > v.evidence[decisive].field_mass) decisive = static_cast<int>(i);
       decide(execution::Verdict::No,
-             "not detected: P(present) = " + fixed(p, 3) + " after " + images_text() + " (threshold " +
-                 fixed(options.presence.no_threshold, 3) + ")",
+             "not detected: P(present) = " + fixed_digits(p, 3) + " after " + images_text() + " (threshold " +
+                 fixed_digits(options.presence.no_threshold, 3) + ")",
              decisive);
       return;
     }
   }
-  std::string why = "P(present) = " + fixed(beliefs.p_present(), 3) + " after " + images_text() + " (" +
-                    fixed(100 * beliefs.mass_seen(), 0) + " % of the location's field seen)";
+  std::string why = "P(present) = " + fixed_digits(beliefs.p_present(), 3) + " after " + images_text() + " (" +
+                    fixed_digits(100 * beliefs.mass_seen(), 0) + " % of the location's field seen)";
   if (budget)
     why = "the look budget ran out (" + std::to_string(options.presence.max_looks) + " images): " + why;
   else

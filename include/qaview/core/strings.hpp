@@ -2,11 +2,30 @@
 /// @file
 /// Small text helpers shared by the library and its tools.
 
+#include <ios>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace qaview {
+
+/// `x` with `digits` digits after the point: fixed_digits(0.0912, 3) == "0.091".
+inline std::string fixed_digits(double x, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+/// `x` to `digits` significant digits: significant(0.2512, 3) == "0.251", significant(12.0, 3) == "12".
+inline std::string significant(double x, int digits) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
 
 /// The items joined by `separator`: join({"a", "b"}, ", ") == "a, b".
 inline std::string join(const std::vector<std::string>& items, std::string_view separator = " ") {
